@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(clfnav VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Anytime CLF reactive planning for bipedal and omnidirectional robots")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(CLFNAV_BUILD_TESTS "Build the unit and property tests" ON)
+option(CLFNAV_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CLFNAV_BUILD_APPS "Build the clfnav command-line tool" ON)
+option(CLFNAV_WERROR "Treat warnings as errors" ON)
+set(CLFNAV_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (e.g. address,undefined)")
+
+include(GNUInstallDirs)
+include(cmake/ClfnavTargets.cmake)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-png cairo-svg)
+
+if(CLFNAV_SANITIZE)
+  add_compile_options(-fsanitize=${CLFNAV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${CLFNAV_SANITIZE})
+endif()
+
+# Library modules, an acyclic chain: core <- clf <- sim; viz on the side.
+clfnav_add_module(core)
+clfnav_add_module(clf DEPENDS clfnav_core)
+clfnav_add_module(sim DEPENDS clfnav_clf)
+clfnav_add_module(viz DEPENDS clfnav_core PRIVATE_DEPENDS PkgConfig::CAIRO)
+
+# The umbrella target users link: clfnav::clfnav.
+add_library(clfnav INTERFACE)
+add_library(clfnav::clfnav ALIAS clfnav)
+target_link_libraries(clfnav INTERFACE clfnav_core clfnav_clf clfnav_sim clfnav_viz)
+install(TARGETS clfnav EXPORT clfnavTargets)
+
+if(CLFNAV_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(CLFNAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(CLFNAV_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# Installation: headers, libraries and a relocatable CMake package.
+install(DIRECTORY include/clfnav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+include(CMakePackageConfigHelpers)
+set(CLFNAV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/clfnav)
+install(EXPORT clfnavTargets NAMESPACE clfnav:: DESTINATION ${CLFNAV_CMAKE_DIR})
+configure_package_config_file(cmake/clfnavConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/clfnavConfig.cmake INSTALL_DESTINATION ${CLFNAV_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/clfnavConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/clfnavConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/clfnavConfigVersion.cmake
+        DESTINATION ${CLFNAV_CMAKE_DIR})

@@ -1,0 +1,52 @@
+// The clfnav command-line tool. Each verb lives in its own file; main()
+// owns argv, the exit status and the one-line error reporting.
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <iostream>
+
+#include "clfnav/cli_util.hpp"
+#include "clfnav/steer_command.hpp"
+
+int main(int argc, char** argv) {
+  using namespace clfnav::app;
+  CLI::App app{
+      "clfnav: anytime CLF reactive planning for bipedal and omnidirectional robots.\n"
+      "Units are SI (m, s, rad); frames follow REP-103 (x forward, y left, yaw CCW).\n"
+      "Exit status: 0 success, 1 runtime failure, 2 bad usage.",
+      "clfnav"};
+  app.require_subcommand(1, 1);
+  app.set_help_all_flag("--help-all", "Describe every verb and option");
+  std::function<int()> run_steer = add_steer_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return kExitOk;
+  } catch (const CLI::CallForAllHelp&) {
+    std::cout << app.help("", CLI::AppFormatMode::All);
+    return kExitOk;
+  } catch (const CLI::ParseError& e) {
+    // CLI11 reports sub-command help as an error whose exit code is 0.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "clfnav: error: %s\n", e.what());
+    return kExitUsage;
+  }
+
+  try {
+    if (app.got_subcommand("steer")) return run_steer();
+    std::fprintf(stderr, "clfnav: error: no verb given (try --help)\n");
+    return kExitUsage;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "clfnav: error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "clfnav: error: %s\n", e.what());
+    return kExitFailure;
+  }
+}

@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+
+add_executable(clf_bench clf_bench.cpp)
+target_link_libraries(clf_bench PRIVATE clfnav::clf benchmark::benchmark)
+clfnav_set_warnings(clf_bench)

@@ -1,0 +1,131 @@
+#pragma once
+/// @file
+/// The omnidirectional Control Lyapunov Function of Huang & Grizzle,
+/// "Efficient Anytime CLF Reactive Planning System for a Bipedal Robot on
+/// Undulating Terrain", Section III, and its closed-form feedback law.
+///
+/// State: a robot pose (x, y, theta) and a target position (x_t, y_t) give
+/// the robot-pose-centric polar state (r, delta), r the distance to the
+/// target and delta = wrap(bearing_to_target - theta) in (-pi, pi].
+///
+/// Sign convention. In the paper's model (eq. RobotState)
+///   r_dot = -cos(delta) v_x - sin(delta) v_y,
+///   delta_dot = (sin(delta) v_x - cos(delta) v_y) / r + omega,
+/// so the paper's omega is the rate that a pure rotation adds to delta, which
+/// is minus the robot's REP-103 yaw rate. The paper's variables live in
+/// ClfControl; the single conversion to a robot command is
+/// to_body_command(), which sets yaw_rate = -omega.
+
+#include <clfnav/core/command.hpp>
+#include <clfnav/core/pose.hpp>
+#include <clfnav/core/validate.hpp>
+
+namespace clfnav::clf {
+
+/// Parameters of the CLF and its feedback; defaults are the paper's Table I.
+struct ClfParams {
+  double alpha{10.0};    ///< [s^2 m^2/rad^2 ~ 1] yaw penalty in J = v_y^2 + alpha omega^2 (eq. optimization), > 0.
+  double beta{1.2};      ///< [1] angular scale; field of view is +-pi/(2 beta), > 0.
+  double gamma{1.0};     ///< [m] weight of the heading term in ell (eq. CLFDistance), > 0.
+  double k_r1{1.0};      ///< [m/s] asymptotic radial speed of v_r (eq. NewCLFConditions1), > 0.
+  double k_r2{5.0};      ///< [m] distance at which v_r reaches half of k_r1, > 0.
+  double k_delta1{0.1};  ///< [rad/s] gain of the angular feedback v_delta, > 0.
+  double k_delta2{10.0}; ///< [m] distance at which v_delta reaches half of its gain, > 0.
+
+  /// Empty when every field is finite and > 0; else names the field and value.
+  [[nodiscard]] ValidationError validate() const;
+};
+
+/// Largest distance [m] the law distinguishes: r is clamped to this so that
+/// r^2 and every command stay finite for every finite input.
+inline constexpr double kMaxRange = 1e100;
+
+/// Robot-pose-centric polar state of a target (Section III-B).
+struct PolarState {
+  double r{0.0};      ///< [m] distance from the robot to the target, in [0, kMaxRange].
+  double delta{0.0};  ///< [rad] bearing to the target minus heading, in (-pi, pi].
+};
+
+/// The polar state of target position @p p_WT seen from @p pose_WB (world frame).
+/// r = 0 gives delta = 0.
+[[nodiscard]] PolarState polar_state(const Pose2& pose_WB, Vec2 p_WT) noexcept;
+
+/// The CLF value ell = (r^2 + gamma^2 sin^2(beta delta)) / 2 (eq. CLFDistance) [m^2].
+[[nodiscard]] double lyapunov(const PolarState& state, const ClfParams& params) noexcept;
+
+/// ell from a pose to a target position; the target's heading plays no role.
+[[nodiscard]] double lyapunov(const Pose2& pose_WB, Vec2 p_WT, const ClfParams& params) noexcept;
+
+/// Half-width [rad] of the field of view, pi / (2 beta): the repulsive
+/// invariant manifolds of Remark III.2.
+[[nodiscard]] double fov_half_angle(const ClfParams& params) noexcept;
+
+/// True when |delta| <= pi / (2 beta).
+[[nodiscard]] bool in_field_of_view(double delta, const ClfParams& params) noexcept;
+
+/// The FoV-penalised distance of the remark in Section IV-B-2:
+/// d = ell + k_fov * max(|delta| - pi/(2 beta), 0); @p k_fov [m^2/rad] >= 0.
+[[nodiscard]] double fov_penalized_distance(const PolarState& state, const ClfParams& params,
+                                            double k_fov) noexcept;
+
+/// The feedback-linearised inputs (v_r, v_delta) with r_dot = -v_r, delta_dot = v_delta.
+struct PolarFeedback {
+  double v_r{0.0};      ///< [m/s]
+  double v_delta{0.0};  ///< [rad/s]
+};
+
+/// The feedback of eq. NewCLFConditions1:
+/// v_r = k_r1 r / (k_r2 + r), v_delta = -(2/beta) k_delta1 r / (k_delta2 + r) sin(2 beta delta).
+[[nodiscard]] PolarFeedback polar_feedback(const PolarState& state, const ClfParams& params) noexcept;
+
+/// The paper's control variables: body velocities and omega, the rate that
+/// rotation adds to delta (omega = -yaw_rate).
+struct ClfControl {
+  double v_x{0.0};    ///< [m/s] body frame, forward.
+  double v_y{0.0};    ///< [m/s] body frame, left.
+  double omega{0.0};  ///< [rad/s] paper's omega; the robot's yaw rate is -omega.
+};
+
+/// The closed-form minimiser of J = v_y^2 + alpha omega^2 subject to eq.
+/// LinearizingFeedbackInverse: omega* (eq. CLFOmega) and v_x*, v_y* (eq. CLFVxVy).
+/// D = alpha + r^2 cos^2(delta) >= alpha > 0, so nothing is singular.
+[[nodiscard]] ClfControl closed_form_control(const PolarState& state, const PolarFeedback& feedback,
+                                             double alpha) noexcept;
+
+/// The one place where the paper's omega becomes a REP-103 yaw rate.
+[[nodiscard]] constexpr BodyCommand to_body_command(const ClfControl& control) noexcept {
+  return {control.v_x, control.v_y, -control.omega};
+}
+
+/// The inverse conversion, for analysis and tests.
+[[nodiscard]] constexpr ClfControl to_clf_control(const BodyCommand& command) noexcept {
+  return {command.v_x, command.v_y, -command.yaw_rate};
+}
+
+/// eq. LinearizingFeedback: (v_r, v_delta) produced by a control (v_x, v_y, omega).
+[[nodiscard]] PolarFeedback linearizing_feedback(const PolarState& state,
+                                                 const ClfControl& control) noexcept;
+
+/// eq. LinearizingFeedbackInverse: the (v_x, v_y) [m/s] that realise
+/// (v_r, v_delta) for a given omega.
+[[nodiscard]] Vec2 linearizing_feedback_inverse(const PolarState& state,
+                                                const PolarFeedback& feedback,
+                                                double omega) noexcept;
+
+/// ell_dot [m^2/s] for given polar rates: -r v_r + (beta gamma^2 / 2) sin(2 beta delta) v_delta.
+/// Under polar_feedback() this is
+/// -k_r1 r^2/(k_r2 + r) - k_delta1 gamma^2 r/(k_delta2 + r) sin^2(2 beta delta) < 0 for r > 0
+/// (eq. DNewCLFConditions1, whose sine factor the paper prints without the square).
+[[nodiscard]] double lyapunov_rate(const PolarState& state, const PolarFeedback& rates,
+                                   const ClfParams& params) noexcept;
+
+/// The full law for one instant: body-frame command steering @p pose_WB to
+/// the target @p p_WT. Allocation-free. Non-finite input gives the zero
+/// command; the result is finite for every finite input and valid params.
+[[nodiscard]] BodyCommand clf_command(const Pose2& pose_WB, Vec2 p_WT,
+                                      const ClfParams& params) noexcept;
+
+/// The same from a polar state.
+[[nodiscard]] BodyCommand clf_command(const PolarState& state, const ClfParams& params) noexcept;
+
+}  // namespace clfnav::clf

@@ -1,0 +1,87 @@
+#pragma once
+/// @file
+/// Closed-loop rollouts of the CLF law: the integral curves of the vector
+/// field of Section III that become the edges of the CLF-RRT* (Section IV,
+/// "Steering and Extending") and the paths of Figs. 5 and 6.
+///
+/// The world-frame kinematics x_dot_W = R(theta) v_B, theta_dot = yaw_rate
+/// are integrated, never the polar model, so the sign convention of the
+/// command is exercised by every rollout.
+
+#include <clfnav/clf/clf.hpp>
+#include <clfnav/core/command.hpp>
+#include <clfnav/core/pose.hpp>
+#include <clfnav/core/validate.hpp>
+
+#include <cstddef>
+#include <limits>
+#include <string_view>
+#include <vector>
+
+namespace clfnav::clf {
+
+/// How the command is applied along a rollout.
+enum class CommandMode {
+  kContinuous,         ///< Re-evaluated continuously (fixed-step RK4).
+  kPiecewiseConstant,  ///< Evaluated at the start of each step of duration tau and held (biped).
+};
+
+/// Parameters of a rollout.
+struct RolloutParams {
+  double dt{0.02};         ///< [s] RK4 step, and sample spacing in both modes, (0, 1].
+  double tolerance{0.05};  ///< [m] stop once r <= tolerance, > 0.
+  double max_length{std::numeric_limits<double>::infinity()};  ///< [m] kappa: path-length cap, > 0 (inf: none).
+  std::size_t max_steps{200000};  ///< cap on integration steps, >= 1.
+  CommandMode mode{CommandMode::kContinuous};  ///< continuous or piecewise constant.
+  double step_duration{0.3};  ///< [s] tau, the hold time in kPiecewiseConstant mode, (0, 10].
+
+  /// Empty when valid; otherwise names the field and value.
+  [[nodiscard]] ValidationError validate() const;
+};
+
+/// Why a rollout ended.
+enum class RolloutEnd {
+  kReachedTarget,  ///< r <= tolerance.
+  kMaxLength,      ///< travelled max_length metres (the RRT* "extend" end).
+  kStepCap,        ///< max_steps taken without reaching the target.
+  kInvalidInput,   ///< non-finite start pose or target; the rollout holds the start only.
+};
+
+/// Human-readable name of a RolloutEnd ("reached_target", ...).
+[[nodiscard]] std::string_view to_string(RolloutEnd end) noexcept;
+
+/// One sample of a rollout.
+struct RolloutSample {
+  double t{0.0};          ///< [s] time since the start.
+  double length{0.0};     ///< [m] path length travelled since the start.
+  Pose2 pose;             ///< world-frame pose.
+  BodyCommand command;    ///< command applied from this instant on (held value in piecewise mode).
+  PolarState polar;       ///< (r, delta) of the target from this pose.
+  double lyapunov{0.0};   ///< ell at this pose [m^2].
+};
+
+/// A sampled closed-loop curve from a start pose towards a target position.
+struct Rollout {
+  std::vector<RolloutSample> samples;  ///< first is the start; never empty after rollout().
+  RolloutEnd end{RolloutEnd::kInvalidInput};
+
+  /// Total path length [m] (0 when empty).
+  [[nodiscard]] double length() const noexcept {
+    return samples.empty() ? 0.0 : samples.back().length;
+  }
+  /// Final pose (the start when only one sample).
+  [[nodiscard]] const Pose2& end_pose() const { return samples.back().pose; }
+};
+
+/// Rolls out the closed loop from @p start_WB towards @p p_WT. The params are
+/// validated (throws ParameterError naming the field). Non-finite inputs end
+/// with RolloutEnd::kInvalidInput instead of throwing.
+[[nodiscard]] Rollout rollout(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
+                              const RolloutParams& params);
+
+/// The same, reusing @p out's storage (no allocation once it is large enough).
+/// Params are assumed valid (call validate() once beforehand).
+void rollout_into(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
+                  const RolloutParams& params, Rollout& out);
+
+}  // namespace clfnav::clf

@@ -1,0 +1,100 @@
+#pragma once
+/// @file
+/// The Angular Linear Inverted Pendulum (ALIP) biped of the paper's
+/// Section VI-A remark: per axis, over one step of duration tau with the
+/// stance foot at p, rho = sqrt(g/H) and xi = rho tau,
+///   x+    = cosh(xi) x + sinh(xi)/rho xdot + (1 - cosh(xi)) p,
+///   xdot+ = rho sinh(xi) x + cosh(xi) xdot - rho sinh(xi) p,
+/// the exact solution of xddot = rho^2 (x - p). Commands are read once at
+/// the start of each step and held for the whole step.
+
+#include <clfnav/core/command.hpp>
+#include <clfnav/core/pose.hpp>
+#include <clfnav/core/random.hpp>
+#include <clfnav/core/validate.hpp>
+
+#include <cstdint>
+
+namespace clfnav::sim {
+
+/// Parameters of the ALIP robot.
+struct AlipParams {
+  double gravity{9.81};             ///< [m/s^2] g, (0, 100].
+  double com_height{0.8};           ///< [m] H, centre-of-mass height, (0, 10].
+  double step_duration{0.3};        ///< [s] tau, nominal swing time, (0, 5].
+  double step_time_jitter{0.0};     ///< [s] each step lasts tau + U(-j, j); [0, tau/2]. 0: off.
+  double foot_placement_noise{0.0}; ///< [m] std dev of the foot error per axis, [0, 1]. 0: off.
+
+  /// Empty when valid; otherwise names the field and value.
+  [[nodiscard]] ValidationError validate() const;
+  /// rho = sqrt(g / H) [1/s].
+  [[nodiscard]] double rho() const noexcept;
+};
+
+/// Position [m] and velocity [m/s] of the centre of mass along one axis.
+struct AlipAxis {
+  double position{0.0};
+  double velocity{0.0};
+};
+
+/// The step-to-step map above, evaluated after @p duration [s] with the
+/// stance foot at @p foot [m]; also valid for any time inside the step.
+[[nodiscard]] AlipAxis alip_flow(const AlipAxis& state, double foot, double rho,
+                                 double duration) noexcept;
+
+/// The foot position that makes the step of @p duration end at velocity
+/// @p end_velocity: p = x + (cosh(xi) xdot - v) / (rho sinh(xi)).
+[[nodiscard]] double alip_foot_for_end_velocity(const AlipAxis& state, double end_velocity,
+                                                double rho, double duration) noexcept;
+
+/// The robot's state at one instant.
+struct AlipState {
+  double t{0.0};     ///< [s] simulated time.
+  Pose2 pose;        ///< world-frame CoM position and heading.
+  Vec2 velocity_W;   ///< [m/s] world-frame CoM velocity.
+};
+
+/// One step: what the robot decided at its start, and how it unfolds.
+struct AlipStep {
+  AlipState start;        ///< state at touchdown, when the command was read.
+  BodyCommand command;    ///< the command held for the whole step.
+  Vec2 foot_W;            ///< [m] stance foot position (world frame), including placement noise.
+  double duration{0.0};   ///< [s] actual duration, including jitter.
+  double rho{1.0};        ///< [1/s] sqrt(g/H) of the robot that took the step.
+
+  /// The state at time @p t [s], clamped to [start.t, start.t + duration].
+  [[nodiscard]] AlipState at(double t) const noexcept;
+  /// The state at the end of the step.
+  [[nodiscard]] AlipState end() const noexcept { return at(start.t + duration); }
+};
+
+/// A simulated ALIP biped: take a body-frame command at each touchdown,
+/// place the foot so that the step ends at the commanded world velocity
+/// (body command rotated by the heading at touchdown), turn by
+/// yaw_rate * duration over the step. The foot is planned for the nominal
+/// tau; jitter changes the actual touchdown time, as on a real robot.
+class AlipRobot {
+ public:
+  /// Starts at rest at @p start_WB. Throws ParameterError for invalid params
+  /// or a non-finite start pose. @p seed drives jitter and foot noise.
+  AlipRobot(const AlipParams& params, const Pose2& start_WB, std::uint64_t seed = 0);
+
+  /// Executes one step under @p command (a non-finite command is treated as
+  /// the zero command) and returns its record; state() moves to its end.
+  const AlipStep& step(const BodyCommand& command) noexcept;
+
+  /// The state at the current touchdown (end of the last step).
+  [[nodiscard]] const AlipState& state() const noexcept { return state_; }
+  /// The last step taken (a zero-length step at the start before any step).
+  [[nodiscard]] const AlipStep& last_step() const noexcept { return last_step_; }
+  [[nodiscard]] const AlipParams& params() const noexcept { return params_; }
+
+ private:
+  AlipParams params_;
+  double rho_;
+  AlipState state_;
+  AlipStep last_step_;
+  Rng rng_;
+};
+
+}  // namespace clfnav::sim

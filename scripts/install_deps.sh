@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs every build, test and tool dependency of clfnav from Debian 12's
+# archive. Idempotent: packages already present are not touched, and apt is
+# only contacted when something is missing. Run as root (or with sudo).
+set -euo pipefail
+
+packages=(
+  cmake ninja-build g++ clang pkg-config ccache fonts-dejavu-core
+  libeigen3-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libyaml-cpp-dev libnanoflann-dev libpng-dev libcairo2-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "install_deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+echo "install_deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

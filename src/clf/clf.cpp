@@ -1,0 +1,104 @@
+#include <clfnav/clf/clf.hpp>
+#include <clfnav/core/angle.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace clfnav::clf {
+
+ValidationError ClfParams::validate() const {
+  for (const auto& [name, value] :
+       {std::pair{"ClfParams.alpha", alpha}, std::pair{"ClfParams.beta", beta},
+        std::pair{"ClfParams.gamma", gamma}, std::pair{"ClfParams.k_r1", k_r1},
+        std::pair{"ClfParams.k_r2", k_r2}, std::pair{"ClfParams.k_delta1", k_delta1},
+        std::pair{"ClfParams.k_delta2", k_delta2}}) {
+    if (auto error = require_positive(name, value)) return error;
+  }
+  return std::nullopt;
+}
+
+PolarState polar_state(const Pose2& pose_WB, Vec2 p_WT) noexcept {
+  const double dx = p_WT.x - pose_WB.x;
+  const double dy = p_WT.y - pose_WB.y;
+  double r = std::sqrt(dx * dx + dy * dy);
+  if (!(r <= kMaxRange) && !std::isnan(dx) && !std::isnan(dy)) r = kMaxRange;  // huge or overflowed
+  if (r == 0.0) return {0.0, 0.0};
+  return {r, wrap_angle(std::atan2(dy, dx) - pose_WB.theta)};
+}
+
+double lyapunov(const PolarState& state, const ClfParams& params) noexcept {
+  const double s = std::sin(params.beta * state.delta);
+  return 0.5 * (state.r * state.r + params.gamma * params.gamma * s * s);
+}
+
+double lyapunov(const Pose2& pose_WB, Vec2 p_WT, const ClfParams& params) noexcept {
+  return lyapunov(polar_state(pose_WB, p_WT), params);
+}
+
+double fov_half_angle(const ClfParams& params) noexcept { return kPi / (2.0 * params.beta); }
+
+bool in_field_of_view(double delta, const ClfParams& params) noexcept {
+  return std::abs(delta) <= fov_half_angle(params);
+}
+
+double fov_penalized_distance(const PolarState& state, const ClfParams& params,
+                              double k_fov) noexcept {
+  return lyapunov(state, params) +
+         k_fov * std::max(std::abs(state.delta) - fov_half_angle(params), 0.0);
+}
+
+PolarFeedback polar_feedback(const PolarState& state, const ClfParams& params) noexcept {
+  const double r = state.r;
+  return {params.k_r1 * r / (params.k_r2 + r),
+          -(2.0 / params.beta) * params.k_delta1 * (r / (params.k_delta2 + r)) *
+              std::sin(2.0 * params.beta * state.delta)};
+}
+
+ClfControl closed_form_control(const PolarState& state, const PolarFeedback& feedback,
+                               double alpha) noexcept {
+  const double r = state.r;
+  const double c = std::cos(state.delta);
+  const double s = std::sin(state.delta);
+  const double v_r = feedback.v_r;
+  const double v_d = feedback.v_delta;
+  const double denominator = alpha + r * r * c * c;
+  ClfControl control;
+  control.omega = r * c * (r * v_d * c - v_r * s) / denominator;                   // eq. CLFOmega
+  control.v_y = alpha * (v_r * s - r * v_d * c) / denominator;                     // eq. CLFVxVy
+  control.v_x = (v_r * c * r * r + alpha * v_d * s * r + alpha * v_r * c) / denominator;  // eq. CLFVxVy
+  return control;
+}
+
+PolarFeedback linearizing_feedback(const PolarState& state, const ClfControl& control) noexcept {
+  const double c = std::cos(state.delta);
+  const double s = std::sin(state.delta);
+  return {c * control.v_x + s * control.v_y,
+          (s * control.v_x - c * control.v_y) / state.r + control.omega};
+}
+
+Vec2 linearizing_feedback_inverse(const PolarState& state, const PolarFeedback& feedback,
+                                  double omega) noexcept {
+  const double c = std::cos(state.delta);
+  const double s = std::sin(state.delta);
+  const double turn = feedback.v_delta - omega;
+  return {c * feedback.v_r + state.r * s * turn, s * feedback.v_r - state.r * c * turn};
+}
+
+double lyapunov_rate(const PolarState& state, const PolarFeedback& rates,
+                     const ClfParams& params) noexcept {
+  return -state.r * rates.v_r + 0.5 * params.beta * params.gamma * params.gamma *
+                                    std::sin(2.0 * params.beta * state.delta) * rates.v_delta;
+}
+
+BodyCommand clf_command(const PolarState& state, const ClfParams& params) noexcept {
+  const BodyCommand command =
+      to_body_command(closed_form_control(state, polar_feedback(state, params), params.alpha));
+  return command.is_finite() ? command : BodyCommand{};
+}
+
+BodyCommand clf_command(const Pose2& pose_WB, Vec2 p_WT, const ClfParams& params) noexcept {
+  if (!pose_WB.is_finite() || !p_WT.is_finite()) return {};
+  return clf_command(polar_state(pose_WB, p_WT), params);
+}
+
+}  // namespace clfnav::clf

@@ -1,0 +1,181 @@
+#include <clfnav/clf/rollout.hpp>
+#include <clfnav/core/angle.hpp>
+#include <clfnav/core/kinematics.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace clfnav::clf {
+
+ValidationError RolloutParams::validate() const {
+  if (auto e = require_in_range("RolloutParams.dt", dt, 1e-9, 1.0)) return e;
+  if (auto e = require_positive("RolloutParams.tolerance", tolerance)) return e;
+  if (!(max_length > 0.0)) {
+    return "RolloutParams.max_length = " + format_value(max_length) +
+           " is invalid: must be > 0 (infinity for no cap)";
+  }
+  if (max_steps < 1) return std::string("RolloutParams.max_steps = 0 is invalid: must be >= 1");
+  if (auto e = require_in_range("RolloutParams.step_duration", step_duration, 1e-6, 10.0)) return e;
+  return std::nullopt;
+}
+
+std::string_view to_string(RolloutEnd end) noexcept {
+  switch (end) {
+    case RolloutEnd::kReachedTarget: return "reached_target";
+    case RolloutEnd::kMaxLength: return "max_length";
+    case RolloutEnd::kStepCap: return "step_cap";
+    case RolloutEnd::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+namespace {
+
+/// State integrated in continuous mode: the pose (heading unwrapped) and the
+/// path length.
+struct FlowState {
+  double x, y, theta, length;
+};
+
+FlowState flow(const FlowState& s, Vec2 p_WT, const ClfParams& params) noexcept {
+  const BodyCommand u = clf_command(Pose2{s.x, s.y, s.theta}, p_WT, params);
+  const PoseRate rate = pose_rate(Pose2{s.x, s.y, s.theta}, u);
+  return {rate.x_dot, rate.y_dot, rate.theta_dot, u.speed()};
+}
+
+FlowState axpy(const FlowState& s, double h, const FlowState& k) noexcept {
+  return {s.x + h * k.x, s.y + h * k.y, s.theta + h * k.theta, s.length + h * k.length};
+}
+
+FlowState rk4_step(const FlowState& s, double h, Vec2 p_WT, const ClfParams& params) noexcept {
+  const FlowState k1 = flow(s, p_WT, params);
+  const FlowState k2 = flow(axpy(s, 0.5 * h, k1), p_WT, params);
+  const FlowState k3 = flow(axpy(s, 0.5 * h, k2), p_WT, params);
+  const FlowState k4 = flow(axpy(s, h, k3), p_WT, params);
+  return {s.x + h / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
+          s.y + h / 6.0 * (k1.y + 2.0 * k2.y + 2.0 * k3.y + k4.y),
+          s.theta + h / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta),
+          s.length + h / 6.0 * (k1.length + 2.0 * k2.length + 2.0 * k3.length + k4.length)};
+}
+
+RolloutSample make_sample(double t, double length, const Pose2& pose, const BodyCommand& command,
+                          Vec2 p_WT, const ClfParams& params) noexcept {
+  RolloutSample sample;
+  sample.t = t;
+  sample.length = length;
+  sample.pose = pose;
+  sample.command = command;
+  sample.polar = polar_state(pose, p_WT);
+  sample.lyapunov = lyapunov(sample.polar, params);
+  return sample;
+}
+
+void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
+                        const RolloutParams& params, Rollout& out) {
+  FlowState s{start.x, start.y, start.theta, 0.0};
+  double t = 0.0;
+  for (std::size_t step = 0; step < params.max_steps; ++step) {
+    double h = params.dt;
+    FlowState next = rk4_step(s, h, p_WT, clf_params);
+    bool at_cap = false;
+    if (next.length >= params.max_length) {
+      // Shorten the last step so that it ends on kappa; the length grows
+      // almost linearly over one step, so two secant corrections suffice.
+      for (int refine = 0; refine < 2 && next.length > s.length; ++refine) {
+        h *= (params.max_length - s.length) / (next.length - s.length);
+        next = rk4_step(s, h, p_WT, clf_params);
+      }
+      at_cap = true;
+    }
+    s = next;
+    t += h;
+    const Pose2 pose{s.x, s.y, wrap_angle(s.theta)};
+    out.samples.push_back(
+        make_sample(t, s.length, pose, clf_command(pose, p_WT, clf_params), p_WT, clf_params));
+    if (out.samples.back().polar.r <= params.tolerance) {
+      out.end = RolloutEnd::kReachedTarget;
+      return;
+    }
+    if (at_cap) {
+      out.end = RolloutEnd::kMaxLength;
+      return;
+    }
+  }
+  out.end = RolloutEnd::kStepCap;
+}
+
+void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
+                       const RolloutParams& params, Rollout& out) {
+  const auto substeps =
+      static_cast<std::size_t>(std::max(1.0, std::ceil(params.step_duration / params.dt - 1e-9)));
+  const double h = params.step_duration / static_cast<double>(substeps);
+  Pose2 step_start = start;
+  double t = 0.0;
+  double length = 0.0;
+  std::size_t taken = 0;
+  while (taken < params.max_steps) {
+    // The command is read once, at the start of the step, and held.
+    const BodyCommand held = clf_command(step_start, p_WT, clf_params);
+    out.samples.back().command = held;
+    const double speed = held.speed();
+    for (std::size_t k = 1; k <= substeps && taken < params.max_steps; ++k, ++taken) {
+      double elapsed = h * static_cast<double>(k);
+      bool at_cap = false;
+      if (length + speed * h >= params.max_length) {
+        elapsed = h * static_cast<double>(k - 1) + (params.max_length - length) / speed;
+        at_cap = true;
+      }
+      const Pose2 pose = integrate_constant_command(step_start, held, elapsed);
+      const double step_length = at_cap ? params.max_length : length + speed * h;
+      const double t_sample = at_cap ? t + elapsed : t + h * static_cast<double>(k);
+      out.samples.push_back(make_sample(t_sample, step_length, pose, held, p_WT, clf_params));
+      length = step_length;
+      if (out.samples.back().polar.r <= params.tolerance) {
+        out.end = RolloutEnd::kReachedTarget;
+        return;
+      }
+      if (at_cap) {
+        out.end = RolloutEnd::kMaxLength;
+        return;
+      }
+    }
+    t += params.step_duration;
+    step_start = out.samples.back().pose;
+  }
+  out.end = RolloutEnd::kStepCap;
+}
+
+}  // namespace
+
+void rollout_into(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
+                  const RolloutParams& params, Rollout& out) {
+  out.samples.clear();
+  const Pose2 start{start_WB.x, start_WB.y, wrap_angle(start_WB.theta)};
+  out.samples.push_back(
+      make_sample(0.0, 0.0, start, clf_command(start, p_WT, clf_params), p_WT, clf_params));
+  if (!start_WB.is_finite() || !p_WT.is_finite()) {
+    out.samples.back().command = {};
+    out.end = RolloutEnd::kInvalidInput;
+    return;
+  }
+  if (out.samples.back().polar.r <= params.tolerance) {
+    out.end = RolloutEnd::kReachedTarget;
+    return;
+  }
+  if (params.mode == CommandMode::kContinuous) {
+    rollout_continuous(start, p_WT, clf_params, params, out);
+  } else {
+    rollout_piecewise(start, p_WT, clf_params, params, out);
+  }
+}
+
+Rollout rollout(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
+                const RolloutParams& params) {
+  throw_if_invalid(clf_params.validate());
+  throw_if_invalid(params.validate());
+  Rollout out;
+  rollout_into(start_WB, p_WT, clf_params, params, out);
+  return out;
+}
+
+}  // namespace clfnav::clf

@@ -1,0 +1,41 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# clfnav_add_test(module name): tests/<module>/<name>_test.cpp -> <module>_<name>_test
+function(clfnav_add_test module name)
+  set(target ${module}_${name}_test)
+  add_executable(${target} ${module}/${name}_test.cpp)
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  clfnav_set_warnings(${target})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+endfunction()
+
+clfnav_add_test(core angle clfnav::core)
+clfnav_add_test(core random clfnav::core)
+clfnav_add_test(core kinematics clfnav::core)
+clfnav_add_test(core validate clfnav::core)
+clfnav_add_test(clf clf clfnav::clf)
+clfnav_add_test(clf claims clfnav::clf)
+clfnav_add_test(clf rollout clfnav::clf)
+clfnav_add_test(sim alip clfnav::sim)
+clfnav_add_test(viz canvas clfnav::viz)
+
+if(CLFNAV_BUILD_APPS)
+  add_test(NAME cli_steer
+    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_steer
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/steer_cli_test.cmake)
+  set_tests_properties(cli_steer PROPERTIES LABELS apps)
+endif()
+
+# Installs the tree into a scratch prefix and builds a consumer project
+# against it with find_package(clfnav). Skipped under sanitizers (the
+# consumer would need the same flags).
+if(NOT CLFNAV_SANITIZE)
+  add_test(NAME install_consumer
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DGENERATOR=${CMAKE_GENERATOR}
+            -DCXX=${CMAKE_CXX_COMPILER}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer_test.cmake)
+  set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)
+endif()
