@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Environment of every test: sanitizer settings (harmless without sanitizers).
+set(CLFNAV_TEST_ENV
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
+  "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+
 # clfnav_add_test(module name): tests/<module>/<name>_test.cpp -> <module>_<name>_test
 function(clfnav_add_test module name)
   set(target ${module}_${name}_test)
@@ -8,7 +13,8 @@ function(clfnav_add_test module name)
   target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   clfnav_set_warnings(${target})
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module}
+    ENVIRONMENT "${CLFNAV_TEST_ENV}")
 endfunction()
 
 clfnav_add_test(core angle clfnav::core)
@@ -25,7 +31,7 @@ if(CLFNAV_BUILD_APPS)
   add_test(NAME cli_steer
     COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_steer
             -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/steer_cli_test.cmake)
-  set_tests_properties(cli_steer PROPERTIES LABELS apps)
+  set_tests_properties(cli_steer PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
 endif()
 
 # Installs the tree into a scratch prefix and builds a consumer project

@@ -54,19 +54,34 @@ PolarFeedback polar_feedback(const PolarState& state, const ClfParams& params) n
               std::sin(2.0 * params.beta * state.delta)};
 }
 
-ClfControl closed_form_control(const PolarState& state, const PolarFeedback& feedback,
-                               double alpha) noexcept {
-  const double r = state.r;
-  const double c = std::cos(state.delta);
-  const double s = std::sin(state.delta);
+namespace {
+
+/// eqs. CLFOmega and CLFVxVy with cos(delta), sin(delta) already known.
+ClfControl closed_form(double r, double c, double s, const PolarFeedback& feedback,
+                       double alpha) noexcept {
   const double v_r = feedback.v_r;
   const double v_d = feedback.v_delta;
   const double denominator = alpha + r * r * c * c;
   ClfControl control;
-  control.omega = r * c * (r * v_d * c - v_r * s) / denominator;                   // eq. CLFOmega
-  control.v_y = alpha * (v_r * s - r * v_d * c) / denominator;                     // eq. CLFVxVy
+  control.omega = r * c * (r * v_d * c - v_r * s) / denominator;                         // eq. CLFOmega
+  control.v_y = alpha * (v_r * s - r * v_d * c) / denominator;                           // eq. CLFVxVy
   control.v_x = (v_r * c * r * r + alpha * v_d * s * r + alpha * v_r * c) / denominator;  // eq. CLFVxVy
   return control;
+}
+
+/// The whole law from r, delta and its cosine and sine.
+BodyCommand command_from(double r, double delta, double c, double s,
+                         const ClfParams& params) noexcept {
+  const PolarFeedback feedback = polar_feedback(PolarState{r, delta}, params);
+  const BodyCommand command = to_body_command(closed_form(r, c, s, feedback, params.alpha));
+  return command.is_finite() ? command : BodyCommand{};
+}
+
+}  // namespace
+
+ClfControl closed_form_control(const PolarState& state, const PolarFeedback& feedback,
+                               double alpha) noexcept {
+  return closed_form(state.r, std::cos(state.delta), std::sin(state.delta), feedback, alpha);
 }
 
 PolarFeedback linearizing_feedback(const PolarState& state, const ClfControl& control) noexcept {
@@ -91,14 +106,20 @@ double lyapunov_rate(const PolarState& state, const PolarFeedback& rates,
 }
 
 BodyCommand clf_command(const PolarState& state, const ClfParams& params) noexcept {
-  const BodyCommand command =
-      to_body_command(closed_form_control(state, polar_feedback(state, params), params.alpha));
-  return command.is_finite() ? command : BodyCommand{};
+  return command_from(state.r, state.delta, std::cos(state.delta), std::sin(state.delta), params);
 }
 
 BodyCommand clf_command(const Pose2& pose_WB, Vec2 p_WT, const ClfParams& params) noexcept {
   if (!pose_WB.is_finite() || !p_WT.is_finite()) return {};
-  return clf_command(polar_state(pose_WB, p_WT), params);
+  // Work with the target in the body frame: delta = atan2(y_B, x_B) is
+  // already in (-pi, pi] and cos/sin(delta) come from the vector itself,
+  // which saves a wrap and a sincos per evaluation.
+  const Vec2 p_B = to_body(pose_WB, p_WT);
+  const double r = std::sqrt(p_B.x * p_B.x + p_B.y * p_B.y);
+  if (!(r <= kMaxRange) || r == 0.0) return clf_command(polar_state(pose_WB, p_WT), params);
+  double delta = std::atan2(p_B.y, p_B.x);
+  if (delta <= -kPi) delta = kPi;  // atan2(-0, x < 0) = -pi lies outside (-pi, pi]
+  return command_from(r, delta, p_B.x / r, p_B.y / r, params);
 }
 
 }  // namespace clfnav::clf

@@ -165,6 +165,27 @@ TEST(ClfCommand, DefinedEverywhere) {
   EXPECT_TRUE(clf_command(Pose2{1e200, 0.0, 0.0}, Vec2{-1e200, 1e-200}, p).is_finite());
 }
 
+// The pose overload takes a faster body-frame path; it must agree with the
+// polar one everywhere, including straight behind (delta = pi).
+TEST(ClfCommand, PoseAndPolarOverloadsAgree) {
+  const ClfParams p;
+  Rng rng(23);
+  for (int i = 0; i < 100000; ++i) {
+    const Pose2 pose{rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-4, 4)};
+    const Vec2 target{rng.uniform(-50, 50), rng.uniform(-50, 50)};
+    const BodyCommand a = clf_command(pose, target, p);
+    const BodyCommand b = clf_command(polar_state(pose, target), p);
+    ASSERT_NEAR(a.v_x, b.v_x, 1e-9);
+    ASSERT_NEAR(a.v_y, b.v_y, 1e-9);
+    ASSERT_NEAR(a.yaw_rate, b.yaw_rate, 1e-9);
+  }
+  const BodyCommand behind = clf_command(Pose2{0, 0, 0}, Vec2{-3.0, -0.0}, p);
+  const BodyCommand behind_polar = clf_command(PolarState{3.0, kPi}, p);
+  EXPECT_NEAR(behind.v_x, behind_polar.v_x, 1e-12);
+  EXPECT_NEAR(behind.v_y, behind_polar.v_y, 1e-12);
+  EXPECT_NEAR(behind.yaw_rate, behind_polar.yaw_rate, 1e-12);
+}
+
 TEST(ClfCommand, VanishesAtTheTarget) {
   const ClfParams p;
   const BodyCommand at = clf_command(Pose2{1, 1, 0.3}, Vec2{1.0, 1.0}, p);
