@@ -27,16 +27,17 @@ if(CLFNAV_SANITIZE)
   add_link_options(-fsanitize=${CLFNAV_SANITIZE})
 endif()
 
-# Library modules, an acyclic chain: core <- clf <- sim; viz on the side.
+# Library modules, an acyclic chain: core <- clf <- sim, core <- map; viz on the side.
 clfnav_add_module(core)
 clfnav_add_module(clf DEPENDS clfnav_core)
 clfnav_add_module(sim DEPENDS clfnav_clf)
+clfnav_add_module(map DEPENDS clfnav_core)
 clfnav_add_module(viz DEPENDS clfnav_core PRIVATE_DEPENDS PkgConfig::CAIRO)
 
 # The umbrella target users link: clfnav::clfnav.
 add_library(clfnav INTERFACE)
 add_library(clfnav::clfnav ALIAS clfnav)
-target_link_libraries(clfnav INTERFACE clfnav_core clfnav_clf clfnav_sim clfnav_viz)
+target_link_libraries(clfnav INTERFACE clfnav_core clfnav_clf clfnav_sim clfnav_map clfnav_viz)
 install(TARGETS clfnav EXPORT clfnavTargets)
 
 if(CLFNAV_BUILD_APPS)

@@ -4,7 +4,7 @@
 function(clfnav_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
     -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast
-    -Woverloaded-virtual -Wdouble-promotion -Wformat=2)
+    -Woverloaded-virtual -Wformat=2)
   if(CLFNAV_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

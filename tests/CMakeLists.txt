@@ -26,6 +26,10 @@ clfnav_add_test(clf claims clfnav::clf)
 clfnav_add_test(clf rollout clfnav::clf)
 clfnav_add_test(sim alip clfnav::sim)
 clfnav_add_test(viz canvas clfnav::viz)
+clfnav_add_test(map grid clfnav::map)
+clfnav_add_test(map terrain clfnav::map)
+clfnav_add_test(map raycast clfnav::map)
+clfnav_add_test(map local_map clfnav::map)
 
 if(CLFNAV_BUILD_APPS)
   add_test(NAME cli_steer

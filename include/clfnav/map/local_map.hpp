@@ -1,0 +1,109 @@
+#pragma once
+/// @file
+/// The robot-centric local map (paper Sec. V-B-1): a square crop of the
+/// global map around the robot with all derived layers. Only the local map
+/// reaches the planner. Hot loops read its layers as plain arrays.
+
+#include <clfnav/core/pose.hpp>
+#include <clfnav/core/validate.hpp>
+#include <clfnav/map/grid.hpp>
+#include <clfnav/map/terrain.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace clfnav::map {
+
+/// Parameters of the local map.
+struct LocalMapParams {
+  double side{8.0};               ///< [m] side of the square, (0, 20] (paper: 8 m in simulation).
+  bool glass_wall_cleanup{false}; ///< cast rays from the robot and shadow cells behind obstacles.
+  TerrainParams terrain;          ///< derived-layer parameters.
+
+  /// Empty when valid; otherwise names the field and value.
+  [[nodiscard]] ValidationError validate() const;
+};
+
+/// A robot-centric crop with its derived layers, all of geometry().cell_count() cells.
+class LocalMap {
+ public:
+  LocalMap() = default;
+
+  [[nodiscard]] const GridGeometry& geometry() const noexcept { return geometry_; }
+  [[nodiscard]] const Pose2& center_pose() const noexcept { return pose_; }
+  /// [m] elevation of the robot z_r used by the traversability terms.
+  [[nodiscard]] double robot_elevation() const noexcept { return z_robot_; }
+  [[nodiscard]] bool empty() const noexcept { return classes_.empty(); }
+
+  [[nodiscard]] std::span<const float> raw_elevation() const noexcept { return raw_; }
+  [[nodiscard]] std::span<const float> elevation() const noexcept { return smoothed_; }
+  [[nodiscard]] std::span<const float> slope() const noexcept { return slope_; }
+  [[nodiscard]] std::span<const CellClass> classes() const noexcept { return classes_; }
+  [[nodiscard]] std::span<const float> clearance() const noexcept { return clearance_; }
+  [[nodiscard]] std::span<const float> cost() const noexcept { return cost_; }
+
+  /// The class at @p p_W; kOutside outside the local map.
+  [[nodiscard]] CellClass class_at(Vec2 p_W) const noexcept;
+  /// [m] clearance at @p p_W's cell; 0 outside the local map.
+  [[nodiscard]] float clearance_at(Vec2 p_W) const noexcept;
+  /// True when a disc of @p radius [m] at @p p_W touches no blocked cell
+  /// (one look-up: clearance > radius + half a cell diagonal), and lies
+  /// inside the local map.
+  [[nodiscard]] bool is_free(Vec2 p_W, double radius) const noexcept;
+  /// Traversability integrand at @p p_W's cell; NaN outside.
+  [[nodiscard]] float cost_at(Vec2 p_W) const noexcept;
+
+  /// Counts of walkable (free + unknown), blocked and unknown cells.
+  struct Counts {
+    std::size_t free{0};
+    std::size_t unknown{0};
+    std::size_t blocked{0};
+  };
+  [[nodiscard]] Counts counts() const noexcept;
+
+  /// The layers as a GridMap (elevation_raw, elevation, slope, class,
+  /// clearance, cost), for drawing and export.
+  [[nodiscard]] GridMap to_grid_map() const;
+
+ private:
+  friend class LocalMapBuilder;
+  GridGeometry geometry_;
+  Pose2 pose_;
+  double z_robot_{0.0};
+  std::vector<float> raw_, smoothed_, slope_, explicit_, clearance_, cost_;
+  std::vector<CellClass> classes_;
+};
+
+/// Builds local maps from a global map, reusing its buffers between cycles.
+class LocalMapBuilder {
+ public:
+  /// Throws ParameterError for invalid params.
+  explicit LocalMapBuilder(const LocalMapParams& params);
+
+  /// Crops the square of side params.side centred on the cell of @p pose_W
+  /// (aligned with the global grid), copies the "elevation" layer (required)
+  /// and the optional "obstacle" layer, marks cells outside the global map
+  /// kOutside, and computes every derived layer. @p z_robot [m] defaults to
+  /// the smoothed elevation under the robot (or the median known elevation
+  /// when that is unknown, 0 when nothing is known). Throws
+  /// std::invalid_argument for a non-finite pose or a missing elevation layer.
+  void build(const GridMap& global, const Pose2& pose_W, LocalMap& out,
+             std::optional<double> z_robot = std::nullopt) const;
+
+  /// Convenience: a new local map.
+  [[nodiscard]] LocalMap build(const GridMap& global, const Pose2& pose_W,
+                               std::optional<double> z_robot = std::nullopt) const;
+
+  [[nodiscard]] const LocalMapParams& params() const noexcept { return params_; }
+
+ private:
+  LocalMapParams params_;
+};
+
+/// Computes the derived layers of a whole grid map (smoothed elevation,
+/// slope, class, clearance, cost) in place, adding them as layers named
+/// "elevation_smoothed", "slope", "class" (CellClass as float), "clearance"
+/// and "cost". Used for drawing and statistics of global maps.
+void compute_derived_layers(GridMap& map, const TerrainParams& params, double z_robot = 0.0);
+
+}  // namespace clfnav::map

@@ -1,0 +1,98 @@
+#pragma once
+/// @file
+/// Derived terrain layers of a grid (paper Secs. IV-B-3 and V-B-1), each a
+/// documented function of the raw layers and TerrainParams:
+///  - smoothed elevation: disc average of the known raw cells;
+///  - slope C_s: magnitude of the elevation gradient;
+///  - cell classes: free, unknown-but-walkable, obstacle, hole, shadow, outside;
+///  - clearance: exact Euclidean distance to the nearest blocked cell;
+///  - traversability integrand: C_e + k_s C_s + k_r |C_e - z_r| (+ unknown cost).
+
+#include <clfnav/core/validate.hpp>
+#include <clfnav/map/grid.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string_view>
+
+namespace clfnav::map {
+
+/// Parameters of the derived layers.
+struct TerrainParams {
+  double smoothing_radius{0.1};    ///< [m] radius of the smoothing disc, [0, 2].
+  double min_known_fraction{0.2};  ///< [1] a cell stays known when at least this fraction of its disc is known, [0, 1].
+  double max_slope{1.0};           ///< [1] rise over run (over +-smoothing_radius); steeper cells are obstacles, > 0.
+  double max_step_height{0.3};     ///< [m] a raw height jump to a neighbour above this is an obstacle, > 0.
+  double max_elevation{std::numeric_limits<double>::infinity()};  ///< [m] absolute elevation above which a cell is an obstacle (inf: off).
+  double k_s{1.0};                 ///< [m] weight of the slope C_s in the traversability integrand, >= 0.
+  double k_r{1.0};                 ///< [1] weight of the height relative to the robot |C_e - z_r|, >= 0.
+  double unknown_cost{2.0};        ///< [m] cost added on walkable cells whose raw elevation is unknown, >= 0.
+  double blocked_cost{10.0};       ///< [m] cost value stored on blocked cells (display only), >= 0.
+
+  /// Empty when valid; otherwise names the field and value.
+  [[nodiscard]] ValidationError validate() const;
+};
+
+/// What a cell is, for walking.
+enum class CellClass : std::uint8_t {
+  kFree = 0,      ///< known and walkable.
+  kUnknown = 1,   ///< raw elevation unknown but filled in by smoothing; walkable at a cost.
+  kObstacle = 2,  ///< explicit obstacle, too steep, too high or a step too tall.
+  kHole = 3,      ///< unknown even after smoothing (an unknown pit): not walkable.
+  kShadow = 4,    ///< behind an obstacle from the robot (glass-wall cleanup): not walkable.
+  kOutside = 5,   ///< outside the source map: not walkable.
+};
+
+/// Free and unknown-but-smoothed cells are walkable; the rest block.
+[[nodiscard]] constexpr bool is_walkable(CellClass c) noexcept {
+  return c == CellClass::kFree || c == CellClass::kUnknown;
+}
+/// Only obstacles stop the sensor's rays in the glass-wall cleanup.
+[[nodiscard]] constexpr bool blocks_view(CellClass c) noexcept { return c == CellClass::kObstacle; }
+
+/// "free", "unknown", "obstacle", "hole", "shadow", "outside".
+[[nodiscard]] std::string_view to_string(CellClass c) noexcept;
+
+/// Disc average of the known (non-NaN) cells of @p raw within @p radius [m]
+/// of each cell centre; NaN where fewer than @p min_known_fraction of the
+/// disc's cells inside the grid are known. Cost O(cells x disc cells).
+void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double radius,
+                      double min_known_fraction, std::span<float> out);
+
+/// Magnitude of the gradient of @p elevation by central differences over
+/// +-k cells, k = max(1, floor(half_baseline / resolution)) (one-sided when a
+/// neighbour is unknown or outside; a component is 0 when both are); NaN on
+/// unknown cells. A baseline of the smoothing radius keeps sensor noise from
+/// looking like steep ground.
+void compute_slope(const GridGeometry& g, std::span<const float> elevation, double half_baseline,
+                   std::span<float> out);
+
+/// Classifies every cell. @p explicit_obstacle may be empty (no such layer);
+/// a value > 0.5 marks an obstacle. Order of precedence: explicit obstacle,
+/// hole (smoothed unknown), obstacle by threshold (slope > max_slope, raw
+/// jump to a 4-neighbour > max_step_height, elevation > max_elevation),
+/// unknown (raw unknown), free.
+void classify_cells(const GridGeometry& g, std::span<const float> raw,
+                    std::span<const float> smoothed, std::span<const float> slope,
+                    std::span<const float> explicit_obstacle, const TerrainParams& params,
+                    std::span<CellClass> out);
+
+/// Exact Euclidean distance [m] from each cell centre to the nearest
+/// non-walkable cell centre (0 on such cells, +inf when there is none), by
+/// the separable lower-envelope transform of Felzenszwalb & Huttenlocher
+/// (O(cells)).
+void clearance_transform(const GridGeometry& g, std::span<const CellClass> classes,
+                         std::span<float> out);
+
+/// Per-cell integrand of the traversability T (paper Sec. IV-B-3) for a
+/// robot at elevation @p z_robot [m]: (C_e - e_ref) + k_s C_s +
+/// k_r |C_e - z_robot| (+ unknown_cost on kUnknown cells), with e_ref the
+/// lowest known smoothed elevation of the grid, so that the cost does not
+/// depend on the map's datum and is never negative. Blocked cells get
+/// blocked_cost. See docs/maps.md for why |.| replaces the paper's signed term.
+void traversability_cost(const GridGeometry& g, std::span<const float> smoothed,
+                         std::span<const float> slope, std::span<const CellClass> classes,
+                         double z_robot, const TerrainParams& params, std::span<float> out);
+
+}  // namespace clfnav::map

@@ -1,0 +1,77 @@
+#include <clfnav/map/grid.hpp>
+
+#include <stdexcept>
+
+namespace clfnav::map {
+
+ValidationError GridGeometry::validate() const {
+  if (auto e = require_in_range("GridGeometry.resolution", resolution, 1e-6, 100.0)) return e;
+  if (auto e = require_finite("GridGeometry.origin.x", origin.x)) return e;
+  if (auto e = require_finite("GridGeometry.origin.y", origin.y)) return e;
+  constexpr int kMaxSide = 1 << 16;
+  if (width < 1 || width > kMaxSide) {
+    return "GridGeometry.width = " + std::to_string(width) + " is invalid: must be in [1, 65536]";
+  }
+  if (height < 1 || height > kMaxSide) {
+    return "GridGeometry.height = " + std::to_string(height) + " is invalid: must be in [1, 65536]";
+  }
+  if (cell_count() > (std::size_t{1} << 28)) {
+    return "GridGeometry: " + std::to_string(width) + " x " + std::to_string(height) +
+           " cells is too large: at most 2^28 cells";
+  }
+  return std::nullopt;
+}
+
+CellIndex GridGeometry::cell_of(Vec2 p_W) const noexcept {
+  // A position within 1e-9 of a cell of a boundary counts as on it, so that
+  // decimal coordinates such as origin + 0.1 m land where users expect.
+  constexpr double kSnap = 1e-9;
+  const double fx = std::floor((p_W.x - origin.x) / resolution + kSnap);
+  const double fy = std::floor((p_W.y - origin.y) / resolution + kSnap);
+  // Positions beyond int range (or NaN) map to a cell outside any grid.
+  constexpr double kLimit = 1e9;
+  if (!(std::abs(fx) < kLimit) || !(std::abs(fy) < kLimit)) return {-1, -1};
+  return {static_cast<int>(fx), static_cast<int>(fy)};
+}
+
+std::optional<CellIndex> GridGeometry::cell_at(Vec2 p_W) const noexcept {
+  const CellIndex c = cell_of(p_W);
+  if (!contains(c)) return std::nullopt;
+  return c;
+}
+
+GridMap::GridMap(const GridGeometry& geometry) : geometry_(geometry) {
+  throw_if_invalid(geometry.validate());
+}
+
+LayerId GridMap::add_layer(std::string_view name, float fill) {
+  if (name.empty()) throw std::invalid_argument("GridMap: a layer name must not be empty");
+  if (find_layer(name)) {
+    throw std::invalid_argument("GridMap: layer '" + std::string(name) + "' already exists");
+  }
+  names_.emplace_back(name);
+  data_.emplace_back(geometry_.cell_count(), fill);
+  return {names_.size() - 1};
+}
+
+std::optional<LayerId> GridMap::find_layer(std::string_view name) const noexcept {
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    if (names_[i] == name) return LayerId{i};
+  }
+  return std::nullopt;
+}
+
+LayerId GridMap::layer_id(std::string_view name) const {
+  if (auto id = find_layer(name)) return *id;
+  std::string known;
+  for (const auto& n : names_) known += (known.empty() ? "" : ", ") + n;
+  throw std::out_of_range("GridMap: no layer '" + std::string(name) + "' (layers: " +
+                          (known.empty() ? "none" : known) + ")");
+}
+
+LayerId GridMap::ensure_layer(std::string_view name, float fill) {
+  if (auto id = find_layer(name)) return *id;
+  return add_layer(name, fill);
+}
+
+}  // namespace clfnav::map

@@ -1,0 +1,191 @@
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/map/raycast.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace clfnav::map {
+
+ValidationError LocalMapParams::validate() const {
+  if (!(side > 0.0 && side <= 20.0)) {
+    return "LocalMapParams.side = " + format_value(side) + " is invalid: must be in (0, 20]";
+  }
+  return terrain.validate();
+}
+
+CellClass LocalMap::class_at(Vec2 p_W) const noexcept {
+  const auto c = geometry_.cell_at(p_W);
+  return c ? classes_[geometry_.linear(*c)] : CellClass::kOutside;
+}
+
+float LocalMap::clearance_at(Vec2 p_W) const noexcept {
+  const auto c = geometry_.cell_at(p_W);
+  return c ? clearance_[geometry_.linear(*c)] : 0.0f;
+}
+
+bool LocalMap::is_free(Vec2 p_W, double radius) const noexcept {
+  const auto c = geometry_.cell_at(p_W);
+  if (!c) return false;
+  const double margin = radius + 0.5 * std::sqrt(2.0) * geometry_.resolution;
+  return static_cast<double>(clearance_[geometry_.linear(*c)]) > margin;
+}
+
+float LocalMap::cost_at(Vec2 p_W) const noexcept {
+  const auto c = geometry_.cell_at(p_W);
+  return c ? cost_[geometry_.linear(*c)] : std::numeric_limits<float>::quiet_NaN();
+}
+
+LocalMap::Counts LocalMap::counts() const noexcept {
+  Counts n;
+  for (CellClass c : classes_) {
+    if (c == CellClass::kFree) {
+      ++n.free;
+    } else if (c == CellClass::kUnknown) {
+      ++n.unknown;
+    } else {
+      ++n.blocked;
+    }
+  }
+  return n;
+}
+
+GridMap LocalMap::to_grid_map() const {
+  GridMap m(geometry_);
+  const auto put = [&](std::string_view name, std::span<const float> values) {
+    const LayerId id = m.add_layer(name);
+    std::copy(values.begin(), values.end(), m.layer(id).begin());
+  };
+  put("elevation_raw", raw_);
+  put("elevation", smoothed_);
+  put("slope", slope_);
+  const LayerId cls = m.add_layer("class");
+  for (std::size_t i = 0; i < classes_.size(); ++i) {
+    m.layer(cls)[i] = static_cast<float>(classes_[i]);
+  }
+  put("clearance", clearance_);
+  put("cost", cost_);
+  return m;
+}
+
+LocalMapBuilder::LocalMapBuilder(const LocalMapParams& params) : params_(params) {
+  throw_if_invalid(params.validate());
+}
+
+namespace {
+
+double default_robot_elevation(std::span<const float> smoothed, CellIndex robot,
+                               const GridGeometry& g) {
+  if (g.contains(robot)) {
+    const float e = smoothed[g.linear(robot)];
+    if (!std::isnan(e)) return static_cast<double>(e);
+  }
+  std::vector<float> known;
+  for (float v : smoothed) {
+    if (!std::isnan(v)) known.push_back(v);
+  }
+  if (known.empty()) return 0.0;
+  auto mid = known.begin() + static_cast<std::ptrdiff_t>(known.size() / 2);
+  std::nth_element(known.begin(), mid, known.end());
+  return static_cast<double>(*mid);
+}
+
+}  // namespace
+
+void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap& out,
+                            std::optional<double> z_robot) const {
+  if (!pose_W.is_finite()) {
+    throw std::invalid_argument("LocalMapBuilder: robot pose (" + format_value(pose_W.x) + ", " +
+                                format_value(pose_W.y) + ", " + format_value(pose_W.theta) +
+                                ") is not finite");
+  }
+  if (z_robot && !std::isfinite(*z_robot)) {
+    throw std::invalid_argument("LocalMapBuilder: robot elevation " + format_value(*z_robot) +
+                                " is not finite");
+  }
+  const GridGeometry& gg = global.geometry();
+  const LayerId elevation_id = global.layer_id(layers::kElevation);
+  const std::optional<LayerId> obstacle_id = global.find_layer(layers::kObstacle);
+
+  const int n = std::max(1, static_cast<int>(std::lround(params_.side / gg.resolution)));
+  const CellIndex robot_global = gg.cell_of(pose_W.position());
+  const CellIndex first{robot_global.x - n / 2, robot_global.y - n / 2};
+  GridGeometry& g = out.geometry_;
+  g.resolution = gg.resolution;
+  g.width = n;
+  g.height = n;
+  g.origin = {gg.origin.x + first.x * gg.resolution, gg.origin.y + first.y * gg.resolution};
+  out.pose_ = pose_W;
+  const std::size_t cells = g.cell_count();
+  for (auto* v : {&out.raw_, &out.smoothed_, &out.slope_, &out.explicit_, &out.clearance_, &out.cost_}) {
+    v->resize(cells);
+  }
+  out.classes_.resize(cells);
+
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::span<const float> elevation = global.layer(elevation_id);
+  std::span<const float> obstacle;
+  if (obstacle_id) obstacle = global.layer(*obstacle_id);
+  for (int y = 0; y < n; ++y) {
+    const int gy = first.y + y;
+    for (int x = 0; x < n; ++x) {
+      const CellIndex gc{first.x + x, gy};
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x);
+      if (gg.contains(gc)) {
+        const std::size_t j = gg.linear(gc);
+        out.raw_[i] = elevation[j];
+        out.explicit_[i] = obstacle.empty() ? 0.0f : obstacle[j];
+      } else {
+        out.raw_[i] = nan;
+        out.explicit_[i] = 0.0f;
+      }
+    }
+  }
+  const TerrainParams& tp = params_.terrain;
+  smooth_elevation(g, out.raw_, tp.smoothing_radius, tp.min_known_fraction, out.smoothed_);
+  compute_slope(g, out.smoothed_, tp.smoothing_radius, out.slope_);
+  classify_cells(g, out.raw_, out.smoothed_, out.slope_, out.explicit_, tp, out.classes_);
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      if (!gg.contains(CellIndex{first.x + x, first.y + y})) out.classes_[g.linear({x, y})] = CellClass::kOutside;
+    }
+  }
+  const CellIndex robot_local{robot_global.x - first.x, robot_global.y - first.y};
+  if (params_.glass_wall_cleanup) glass_wall_cleanup(g, robot_local, out.classes_);
+  clearance_transform(g, out.classes_, out.clearance_);
+  out.z_robot_ = z_robot ? *z_robot : default_robot_elevation(out.smoothed_, robot_local, g);
+  traversability_cost(g, out.smoothed_, out.slope_, out.classes_, out.z_robot_, tp, out.cost_);
+}
+
+LocalMap LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W,
+                                std::optional<double> z_robot) const {
+  LocalMap out;
+  build(global, pose_W, out, z_robot);
+  return out;
+}
+
+void compute_derived_layers(GridMap& map, const TerrainParams& params, double z_robot) {
+  throw_if_invalid(params.validate());
+  const GridGeometry& g = map.geometry();
+  const LayerId elevation_id = map.layer_id(layers::kElevation);
+  const std::optional<LayerId> obstacle_id = map.find_layer(layers::kObstacle);
+  const LayerId smoothed = map.ensure_layer("elevation_smoothed");
+  const LayerId slope = map.ensure_layer("slope");
+  const LayerId cls = map.ensure_layer("class");
+  const LayerId clearance = map.ensure_layer("clearance");
+  const LayerId cost = map.ensure_layer("cost");
+  smooth_elevation(g, map.layer(elevation_id), params.smoothing_radius, params.min_known_fraction,
+                   map.layer(smoothed));
+  compute_slope(g, map.layer(smoothed), params.smoothing_radius, map.layer(slope));
+  std::vector<CellClass> classes(g.cell_count());
+  std::span<const float> obstacle;
+  if (obstacle_id) obstacle = map.layer(*obstacle_id);
+  classify_cells(g, map.layer(elevation_id), map.layer(smoothed), map.layer(slope), obstacle, params,
+                 classes);
+  for (std::size_t i = 0; i < classes.size(); ++i) map.layer(cls)[i] = static_cast<float>(classes[i]);
+  clearance_transform(g, classes, map.layer(clearance));
+  traversability_cost(g, map.layer(smoothed), map.layer(slope), classes, z_robot, params,
+                      map.layer(cost));
+}
+
+}  // namespace clfnav::map

@@ -1,0 +1,242 @@
+#include <clfnav/map/terrain.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace clfnav::map {
+
+ValidationError TerrainParams::validate() const {
+  if (auto e = require_in_range("TerrainParams.smoothing_radius", smoothing_radius, 0.0, 2.0)) return e;
+  if (auto e = require_in_range("TerrainParams.min_known_fraction", min_known_fraction, 0.0, 1.0)) return e;
+  if (auto e = require_positive("TerrainParams.max_slope", max_slope)) return e;
+  if (auto e = require_positive("TerrainParams.max_step_height", max_step_height)) return e;
+  if (std::isnan(max_elevation)) {
+    return std::string("TerrainParams.max_elevation = nan is invalid: must be a number (inf: off)");
+  }
+  if (auto e = require_non_negative("TerrainParams.k_s", k_s)) return e;
+  if (auto e = require_non_negative("TerrainParams.k_r", k_r)) return e;
+  if (auto e = require_non_negative("TerrainParams.unknown_cost", unknown_cost)) return e;
+  if (auto e = require_non_negative("TerrainParams.blocked_cost", blocked_cost)) return e;
+  return std::nullopt;
+}
+
+std::string_view to_string(CellClass c) noexcept {
+  switch (c) {
+    case CellClass::kFree: return "free";
+    case CellClass::kUnknown: return "unknown";
+    case CellClass::kObstacle: return "obstacle";
+    case CellClass::kHole: return "hole";
+    case CellClass::kShadow: return "shadow";
+    case CellClass::kOutside: return "outside";
+  }
+  return "invalid";
+}
+
+void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double radius,
+                      double min_known_fraction, std::span<float> out) {
+  const int w = g.width;
+  const int h = g.height;
+  const int k = static_cast<int>(std::floor(radius / g.resolution + 1e-9));
+  // Offsets of the disc, row by row: for each dy the half-width in x.
+  std::vector<int> half_width(static_cast<std::size_t>(2 * k + 1));
+  for (int dy = -k; dy <= k; ++dy) {
+    half_width[static_cast<std::size_t>(dy + k)] =
+        static_cast<int>(std::floor(std::sqrt(static_cast<double>(k * k - dy * dy)) + 1e-9));
+  }
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      double sum = 0.0;
+      int known = 0;
+      int total = 0;
+      for (int dy = std::max(-k, -y); dy <= std::min(k, h - 1 - y); ++dy) {
+        const int hw = half_width[static_cast<std::size_t>(dy + k)];
+        const int x0 = std::max(x - hw, 0);
+        const int x1 = std::min(x + hw, w - 1);
+        const float* row = raw.data() + static_cast<std::size_t>(y + dy) * static_cast<std::size_t>(w);
+        total += x1 - x0 + 1;
+        for (int xx = x0; xx <= x1; ++xx) {
+          const float v = row[xx];
+          if (!std::isnan(v)) {
+            sum += static_cast<double>(v);
+            ++known;
+          }
+        }
+      }
+      const bool enough = known > 0 && static_cast<double>(known) >= min_known_fraction * total;
+      out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] =
+          enough ? static_cast<float>(sum / known) : std::numeric_limits<float>::quiet_NaN();
+    }
+  }
+}
+
+namespace {
+/// One gradient component from the values a and b k cells before and after
+/// a cell of value c, spacing res; unknown neighbours fall back to one-sided.
+double derivative(float a, float c, float b, double span) {
+  const bool has_a = !std::isnan(a);
+  const bool has_b = !std::isnan(b);
+  if (has_a && has_b) return (static_cast<double>(b) - static_cast<double>(a)) / (2.0 * span);
+  if (has_b) return (static_cast<double>(b) - static_cast<double>(c)) / span;
+  if (has_a) return (static_cast<double>(c) - static_cast<double>(a)) / span;
+  return 0.0;
+}
+}  // namespace
+
+void compute_slope(const GridGeometry& g, std::span<const float> e, double half_baseline,
+                   std::span<float> out) {
+  const int w = g.width;
+  const int h = g.height;
+  const int k = std::max(1, static_cast<int>(std::floor(half_baseline / g.resolution + 1e-9)));
+  const double span = k * g.resolution;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::size_t row = static_cast<std::size_t>(w) * static_cast<std::size_t>(k);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = g.linear({x, y});
+      const float c = e[i];
+      if (std::isnan(c)) {
+        out[i] = nan;
+        continue;
+      }
+      const float left = x - k >= 0 ? e[i - static_cast<std::size_t>(k)] : nan;
+      const float right = x + k < w ? e[i + static_cast<std::size_t>(k)] : nan;
+      const float down = y - k >= 0 ? e[i - row] : nan;
+      const float up = y + k < h ? e[i + row] : nan;
+      const double gx = derivative(left, c, right, span);
+      const double gy = derivative(down, c, up, span);
+      out[i] = static_cast<float>(std::sqrt(gx * gx + gy * gy));
+    }
+  }
+}
+
+void classify_cells(const GridGeometry& g, std::span<const float> raw,
+                    std::span<const float> smoothed, std::span<const float> slope,
+                    std::span<const float> explicit_obstacle, const TerrainParams& params,
+                    std::span<CellClass> out) {
+  const int w = g.width;
+  const int h = g.height;
+  const float max_step = static_cast<float>(params.max_step_height);
+  const auto step_to = [&](float v, std::size_t j) {
+    const float n = raw[j];
+    return !std::isnan(n) && std::abs(n - v) > max_step;
+  };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = g.linear({x, y});
+      CellClass c = CellClass::kFree;
+      if (!explicit_obstacle.empty() && explicit_obstacle[i] > 0.5f) {
+        c = CellClass::kObstacle;
+      } else if (std::isnan(smoothed[i])) {
+        c = CellClass::kHole;
+      } else {
+        const float v = raw[i];
+        bool blocked = static_cast<double>(slope[i]) > params.max_slope ||
+                       static_cast<double>(smoothed[i]) > params.max_elevation;
+        if (!blocked && !std::isnan(v)) {
+          blocked = (x > 0 && step_to(v, i - 1)) || (x < w - 1 && step_to(v, i + 1)) ||
+                    (y > 0 && step_to(v, i - static_cast<std::size_t>(w))) ||
+                    (y < h - 1 && step_to(v, i + static_cast<std::size_t>(w))) ||
+                    static_cast<double>(v) > params.max_elevation;
+        }
+        if (blocked) {
+          c = CellClass::kObstacle;
+        } else if (std::isnan(v)) {
+          c = CellClass::kUnknown;
+        }
+      }
+      out[i] = c;
+    }
+  }
+}
+
+namespace {
+/// 1D squared distance transform (Felzenszwalb & Huttenlocher 2012) of f
+/// (0 at sites, +inf elsewhere) into d; v, z are scratch of sizes n, n + 1.
+void distance_transform_1d(const float* f, int n, float* d, int* v, float* z) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (f[q] == kInf) continue;
+    while (k >= 0) {
+      const int p = v[k];
+      const float s = ((f[q] + static_cast<float>(q) * static_cast<float>(q)) -
+                       (f[p] + static_cast<float>(p) * static_cast<float>(p))) /
+                      (2.0f * static_cast<float>(q - p));
+      if (s > z[k]) break;
+      --k;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = k == 0 ? -kInf
+                  : ((f[q] + static_cast<float>(q) * static_cast<float>(q)) -
+                     (f[v[k - 1]] + static_cast<float>(v[k - 1]) * static_cast<float>(v[k - 1]))) /
+                        (2.0f * static_cast<float>(q - v[k - 1]));
+  }
+  if (k < 0) {
+    std::fill(d, d + n, kInf);
+    return;
+  }
+  z[k + 1] = kInf;
+  int j = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[j + 1] < static_cast<float>(q)) ++j;
+    const float diff = static_cast<float>(q - v[j]);
+    d[q] = diff * diff + f[v[j]];
+  }
+}
+}  // namespace
+
+void clearance_transform(const GridGeometry& g, std::span<const CellClass> classes,
+                         std::span<float> out) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const int w = g.width;
+  const int h = g.height;
+  const int n = std::max(w, h);
+  std::vector<float> f(static_cast<std::size_t>(n));
+  std::vector<float> d(static_cast<std::size_t>(n));
+  std::vector<int> v(static_cast<std::size_t>(n));
+  std::vector<float> z(static_cast<std::size_t>(n) + 1);
+  // Columns: squared distance along y to the nearest blocked cell.
+  for (int x = 0; x < w; ++x) {
+    for (int y = 0; y < h; ++y) {
+      f[static_cast<std::size_t>(y)] = is_walkable(classes[g.linear({x, y})]) ? kInf : 0.0f;
+    }
+    distance_transform_1d(f.data(), h, d.data(), v.data(), z.data());
+    for (int y = 0; y < h; ++y) out[g.linear({x, y})] = d[static_cast<std::size_t>(y)];
+  }
+  // Rows: combine, then convert to metres.
+  const auto res = static_cast<float>(g.resolution);
+  for (int y = 0; y < h; ++y) {
+    float* row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    std::copy(row, row + w, f.begin());
+    distance_transform_1d(f.data(), w, d.data(), v.data(), z.data());
+    for (int x = 0; x < w; ++x) {
+      const float d2 = d[static_cast<std::size_t>(x)];
+      row[x] = d2 == kInf ? kInf : std::sqrt(d2) * res;
+    }
+  }
+}
+
+void traversability_cost(const GridGeometry& g, std::span<const float> smoothed,
+                         std::span<const float> slope, std::span<const CellClass> classes,
+                         double z_robot, const TerrainParams& params, std::span<float> out) {
+  float reference = std::numeric_limits<float>::infinity();
+  for (std::size_t i = 0; i < g.cell_count(); ++i) {
+    if (is_walkable(classes[i])) reference = std::min(reference, smoothed[i]);
+  }
+  for (std::size_t i = 0; i < g.cell_count(); ++i) {
+    const CellClass c = classes[i];
+    if (!is_walkable(c)) {
+      out[i] = static_cast<float>(params.blocked_cost);
+      continue;
+    }
+    const double e = static_cast<double>(smoothed[i]);
+    double cost = (e - static_cast<double>(reference)) + params.k_s * static_cast<double>(slope[i]) +
+                  params.k_r * std::abs(e - z_robot);
+    if (c == CellClass::kUnknown) cost += params.unknown_cost;
+    out[i] = static_cast<float>(cost);
+  }
+}
+
+}  // namespace clfnav::map

@@ -1,0 +1,140 @@
+#include <clfnav/core/random.hpp>
+#include <clfnav/map/local_map.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace clfnav::map {
+namespace {
+
+GridMap hilly_map() {
+  GridMap m({0.05, {-10.0, -5.0}, 400, 200});
+  const LayerId e = m.add_layer(layers::kElevation);
+  const LayerId o = m.add_layer(layers::kObstacle, 0.0f);
+  const GridGeometry& g = m.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Vec2 c = g.center({x, y});
+      m.at(e, {x, y}) = static_cast<float>(0.3 * std::sin(0.5 * c.x) + 0.1 * c.y);
+    }
+  }
+  // A wall of explicit obstacles at x in [2, 2.2).
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 240; x < 244; ++x) m.at(o, {x, y}) = 1.0f;
+  }
+  return m;
+}
+
+TEST(LocalMapParams, Validation) {
+  LocalMapParams p;
+  EXPECT_FALSE(p.validate());
+  p.side = 25.0;
+  EXPECT_NE(p.validate()->find("LocalMapParams.side = 25"), std::string::npos);
+  EXPECT_THROW(LocalMapBuilder{p}, ParameterError);
+  p = {};
+  p.terrain.max_slope = -1.0;
+  EXPECT_TRUE(p.validate());
+}
+
+TEST(LocalMap, CropIsAlignedWithTheGlobalGrid) {
+  const GridMap global = hilly_map();
+  const LocalMapBuilder builder(LocalMapParams{});
+  const LocalMap local = builder.build(global, {1.234, 0.567, 0.3});
+  const GridGeometry& g = local.geometry();
+  EXPECT_EQ(g.width, 160);
+  EXPECT_EQ(g.height, 160);
+  EXPECT_EQ(g.resolution, 0.05);
+  // The robot is in the central cell; the square spans about +-4 m.
+  EXPECT_NEAR(g.origin.x + 0.5 * g.size_x(), 1.234, 0.05);
+  EXPECT_NEAR(g.origin.y + 0.5 * g.size_y(), 0.567, 0.05);
+  const LayerId e = global.layer_id(layers::kElevation);
+  for (int y = 0; y < g.height; y += 7) {
+    for (int x = 0; x < g.width; x += 7) {
+      const Vec2 c = g.center({x, y});
+      const auto gc = global.geometry().cell_at(c);
+      ASSERT_TRUE(gc);
+      const Vec2 gcenter = global.geometry().center(*gc);
+      ASSERT_NEAR(gcenter.x, c.x, 1e-9);
+      ASSERT_NEAR(gcenter.y, c.y, 1e-9);
+      ASSERT_EQ(local.raw_elevation()[g.linear({x, y})], global.at(e, *gc));
+    }
+  }
+  EXPECT_EQ(local.class_at({2.1, 0.5}), CellClass::kObstacle);
+  EXPECT_EQ(local.class_at({0.0, 0.5}), CellClass::kFree);
+}
+
+TEST(LocalMap, CellsOutsideTheGlobalMapAreOutside) {
+  const GridMap global = hilly_map();
+  const LocalMap local = LocalMapBuilder(LocalMapParams{}).build(global, {-9.0, -4.0, 0.0});
+  EXPECT_EQ(local.class_at({-11.0, -4.0}), CellClass::kOutside);
+  EXPECT_EQ(local.class_at({-9.0, -6.0}), CellClass::kOutside);
+  EXPECT_EQ(local.class_at({-8.0, -3.0}), CellClass::kFree);
+  EXPECT_EQ(local.class_at({100.0, 100.0}), CellClass::kOutside);
+  EXPECT_FALSE(local.is_free({-9.95, -3.0}, 0.2));  // too close to the outside
+}
+
+TEST(LocalMap, RobotElevationDefaultsToTheGroundUnderIt) {
+  const GridMap global = hilly_map();
+  const LocalMapBuilder builder(LocalMapParams{});
+  const LocalMap local = builder.build(global, {0.0, 1.0, 0.0});
+  EXPECT_NEAR(local.robot_elevation(), 0.1, 0.01);
+  const LocalMap given = builder.build(global, {0.0, 1.0, 0.0}, 3.0);
+  EXPECT_EQ(given.robot_elevation(), 3.0);
+  EXPECT_THROW((void)builder.build(global, {std::numeric_limits<double>::quiet_NaN(), 0, 0}),
+               std::invalid_argument);
+  GridMap no_elevation({0.05, {0, 0}, 10, 10});
+  EXPECT_THROW((void)builder.build(no_elevation, {0, 0, 0}), std::out_of_range);
+}
+
+TEST(LocalMap, FootprintCheckAgreesWithBruteForceDisc) {
+  const GridMap global = hilly_map();
+  const LocalMap local = LocalMapBuilder(LocalMapParams{}).build(global, {1.0, 0.0, 0.0});
+  const GridGeometry& g = local.geometry();
+  Rng rng(71);
+  const double radius = 0.2;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec2 p{rng.uniform(g.origin.x, g.origin.x + g.size_x()),
+                 rng.uniform(g.origin.y, g.origin.y + g.size_y())};
+    if (!local.is_free(p, radius)) continue;
+    // Every cell whose centre lies within the footprint is walkable.
+    for (std::size_t j = 0; j < g.cell_count(); ++j) {
+      const Vec2 c = g.center(g.cell(j));
+      if ((c - p).norm() <= radius) {
+        ASSERT_TRUE(is_walkable(local.classes()[j])) << "point " << p.x << "," << p.y;
+      }
+    }
+  }
+}
+
+TEST(LocalMap, GlassCleanupIsApplied) {
+  const GridMap global = hilly_map();
+  LocalMapParams p;
+  p.glass_wall_cleanup = true;
+  const LocalMap local = LocalMapBuilder(p).build(global, {0.0, 0.0, 0.0});
+  EXPECT_EQ(local.class_at({3.0, 0.0}), CellClass::kShadow);  // behind the wall
+  EXPECT_EQ(local.class_at({1.0, 0.0}), CellClass::kFree);
+}
+
+TEST(LocalMap, ExportsItsLayers) {
+  const GridMap global = hilly_map();
+  const LocalMap local = LocalMapBuilder(LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
+  const GridMap m = local.to_grid_map();
+  for (const char* name : {"elevation_raw", "elevation", "slope", "class", "clearance", "cost"}) {
+    EXPECT_TRUE(m.has_layer(name)) << name;
+  }
+  const auto n = local.counts();
+  EXPECT_EQ(n.free + n.unknown + n.blocked, local.geometry().cell_count());
+  EXPECT_GT(n.blocked, 0u);
+}
+
+TEST(DerivedLayers, WholeMap) {
+  GridMap global = hilly_map();
+  compute_derived_layers(global, TerrainParams{});
+  const LayerId cls = global.layer_id("class");
+  EXPECT_EQ(global.at(cls, {241, 10}), static_cast<float>(CellClass::kObstacle));
+  EXPECT_EQ(global.at(global.layer_id("clearance"), {241, 10}), 0.0f);
+}
+
+}  // namespace
+}  // namespace clfnav::map
