@@ -65,6 +65,44 @@ Color palette(std::size_t index) noexcept {
   return kColors[index % (sizeof(kColors) / sizeof(kColors[0]))];
 }
 
+Color colormap(Colormap map, double t) noexcept {
+  // Control points sampled from matplotlib's viridis and magma.
+  static constexpr Color kViridis[] = {{0.267, 0.005, 0.329}, {0.283, 0.141, 0.458},
+                                       {0.254, 0.265, 0.530}, {0.207, 0.372, 0.553},
+                                       {0.164, 0.471, 0.558}, {0.128, 0.567, 0.551},
+                                       {0.135, 0.659, 0.518}, {0.267, 0.749, 0.441},
+                                       {0.478, 0.821, 0.318}, {0.741, 0.873, 0.150},
+                                       {0.993, 0.906, 0.144}};
+  static constexpr Color kMagma[] = {{0.001, 0.000, 0.014}, {0.078, 0.054, 0.211},
+                                     {0.232, 0.060, 0.438}, {0.390, 0.100, 0.502},
+                                     {0.550, 0.161, 0.506}, {0.716, 0.215, 0.475},
+                                     {0.868, 0.288, 0.409}, {0.967, 0.439, 0.360},
+                                     {0.994, 0.624, 0.427}, {0.995, 0.812, 0.573},
+                                     {0.987, 0.991, 0.750}};
+  if (!(t >= 0.0)) t = 0.0;
+  if (t > 1.0) t = 1.0;
+  if (map == Colormap::kGray) return {t, t, t};
+  const Color* table = map == Colormap::kViridis ? kViridis : kMagma;
+  const double x = t * 10.0;
+  const int i = std::min(9, static_cast<int>(x));
+  const double f = x - i;
+  const Color a = table[i];
+  const Color b = table[i + 1];
+  return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b)};
+}
+
+ColorRaster colorize(std::span<const float> values, int width, int height, Colormap map,
+                     double lo, double hi, Color unknown) {
+  ColorRaster raster{width, height, {}};
+  raster.pixels.resize(values.size());
+  const double span = hi > lo ? hi - lo : 1.0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const float v = values[i];
+    raster.pixels[i] = std::isnan(v) ? unknown : colormap(map, (static_cast<double>(v) - lo) / span);
+  }
+  return raster;
+}
+
 Bounds Bounds::around(std::span<const Vec2> points) {
   if (points.empty()) return {};
   Bounds b{points[0].x, points[0].x, points[0].y, points[0].y};
@@ -109,6 +147,34 @@ Axes Canvas::axes(PixelRect rect, Bounds bounds, AxesStyle style) {
 void Canvas::text(double x_px, double y_px, std::string_view text, double size_px, Color color) {
   set_color(impl_->cr, color);
   show_text(impl_->cr, x_px, y_px, text, size_px);
+}
+
+void Canvas::colorbar(PixelRect rect, Colormap map, double lo, double hi, std::string_view label) {
+  cairo_t* cr = impl_->cr;
+  const double bar_w = std::min(18.0, rect.width * 0.4);
+  const double top = rect.top + 20.0;
+  const double height = std::max(10.0, rect.height - 40.0);
+  const int steps = static_cast<int>(height);
+  for (int i = 0; i < steps; ++i) {
+    const Color c = colormap(map, 1.0 - static_cast<double>(i) / std::max(1, steps - 1));
+    set_color(cr, c);
+    cairo_rectangle(cr, rect.left, top + i, bar_w, 1.5);
+    cairo_fill(cr);
+  }
+  cairo_set_source_rgb(cr, 0.0, 0.0, 0.0);
+  cairo_set_line_width(cr, 1.0);
+  cairo_rectangle(cr, rect.left + 0.5, top + 0.5, bar_w, height);
+  cairo_stroke(cr);
+  const double span = hi > lo ? hi - lo : 1.0;
+  const double step = nice_step(span, 5.0);
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) {
+    const double y = top + height * (1.0 - (v - lo) / span);
+    cairo_move_to(cr, rect.left + bar_w, y);
+    cairo_line_to(cr, rect.left + bar_w + 4.0, y);
+    cairo_stroke(cr);
+    show_text(cr, rect.left + bar_w + 6.0, y, tick_text(v, step), 11.0, 0.0, 0.4);
+  }
+  show_text(cr, rect.left, rect.top + 12.0, label, 12.0);
 }
 
 void Canvas::save_png(const std::string& path) const {
@@ -251,6 +317,50 @@ void Axes::label(Vec2 at, std::string_view text, Color color, double dx_px, doub
   set_color(cr, color);
   show_text(cr, q.x + dx_px, q.y + dy_px, text, 12.0);
   cairo_restore(cr);
+}
+
+void Axes::image(const ColorRaster& raster, const Bounds& extent) {
+  if (raster.width <= 0 || raster.height <= 0 ||
+      raster.pixels.size() != static_cast<std::size_t>(raster.width) * static_cast<std::size_t>(raster.height)) {
+    throw std::invalid_argument("Axes::image: raster size does not match its pixels");
+  }
+  cairo_surface_t* surface =
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, raster.width, raster.height);
+  cairo_surface_flush(surface);
+  unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  const auto channel = [](double v) {
+    return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+  };
+  for (int y = 0; y < raster.height; ++y) {
+    // Image row 0 is the top: data row height - 1.
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    const std::size_t src_row = static_cast<std::size_t>(raster.height - 1 - y) * static_cast<std::size_t>(raster.width);
+    for (int x = 0; x < raster.width; ++x) {
+      const Color c = raster.pixels[src_row + static_cast<std::size_t>(x)];
+      const std::uint32_t a = channel(c.a);
+      row[x] = (a << 24U) | ((channel(c.r * c.a)) << 16U) | ((channel(c.g * c.a)) << 8U) | channel(c.b * c.a);
+    }
+  }
+  cairo_surface_mark_dirty(surface);
+  cairo_t* cr = canvas_->impl_->cr;
+  clip_to(cr, rect_);
+  const Vec2 top_left = to_pixel({extent.x_min, extent.y_max});
+  const Vec2 bottom_right = to_pixel({extent.x_max, extent.y_min});
+  cairo_translate(cr, top_left.x, top_left.y);
+  cairo_scale(cr, (bottom_right.x - top_left.x) / raster.width, (bottom_right.y - top_left.y) / raster.height);
+  cairo_set_source_surface(cr, surface, 0.0, 0.0);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+  cairo_paint(cr);
+  cairo_restore(cr);
+  cairo_surface_destroy(surface);
+}
+
+void Axes::polygon(std::span<const Vec2> points, Color color, double width_px) {
+  if (points.size() < 2) return;
+  std::vector<Vec2> closed(points.begin(), points.end());
+  closed.push_back(points.front());
+  line(closed, color, width_px);
 }
 
 void Axes::legend(const std::vector<std::pair<std::string, Color>>& entries) {

@@ -25,6 +25,29 @@ struct Color {
 /// A qualitative palette colour by index (cycles), for families of curves.
 [[nodiscard]] Color palette(std::size_t index) noexcept;
 
+/// Continuous colour maps for raster layers.
+enum class Colormap {
+  kViridis,  ///< perceptually uniform, dark blue to yellow (elevation).
+  kMagma,    ///< black to light yellow (cost).
+  kGray,     ///< black to white (clearance).
+};
+
+/// The colour of @p t in [0, 1] (clamped) on @p map.
+[[nodiscard]] Color colormap(Colormap map, double t) noexcept;
+
+/// A raster of colours, row 0 at the bottom (data y up), for Axes::image.
+struct ColorRaster {
+  int width{0};
+  int height{0};
+  std::vector<Color> pixels;  ///< width * height, row-major from the bottom row.
+};
+
+/// Maps @p values (row-major, row 0 at the bottom) through @p map over
+/// [lo, hi]; NaN cells get @p unknown.
+[[nodiscard]] ColorRaster colorize(std::span<const float> values, int width, int height,
+                                   Colormap map, double lo, double hi,
+                                   Color unknown = {0.75, 0.75, 0.75});
+
 /// An axis-aligned rectangle in data coordinates.
 struct Bounds {
   double x_min{0.0};
@@ -74,6 +97,11 @@ class Axes {
   void cross(Vec2 at, double size_px, Color color, double width_px = 2.0);
   /// A text label anchored at data point @p at, offset by (dx, dy) pixels.
   void label(Vec2 at, std::string_view text, Color color, double dx_px = 6.0, double dy_px = -6.0);
+  /// Paints @p raster so that it covers @p extent in data coordinates
+  /// (nearest-neighbour, no smoothing).
+  void image(const ColorRaster& raster, const Bounds& extent);
+  /// A polygon outline through @p points (closed).
+  void polygon(std::span<const Vec2> points, Color color, double width_px = 1.5);
   /// A legend box in the top-left corner of the axes.
   void legend(const std::vector<std::pair<std::string, Color>>& entries);
   /// Frame, ticks, tick labels, axis labels and title; call last.
@@ -114,6 +142,9 @@ class Canvas {
   /// Text at pixel position (x, y) (baseline-left), @p size_px high.
   void text(double x_px, double y_px, std::string_view text, double size_px = 14.0,
             Color color = {});
+
+  /// A vertical colour bar for @p map over [lo, hi] in @p rect, with ticks and a label.
+  void colorbar(PixelRect rect, Colormap map, double lo, double hi, std::string_view label);
 
   /// Writes the canvas as PNG; throws std::runtime_error naming the path on failure.
   void save_png(const std::string& path) const;

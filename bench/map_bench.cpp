@@ -1,0 +1,62 @@
+// Local-map construction (target: <= 1 ms for 8 m x 8 m at 0.05 m with all
+// layers) and its parts.
+#include <benchmark/benchmark.h>
+#include <clfnav/core/random.hpp>
+#include <clfnav/map/local_map.hpp>
+
+#include <cmath>
+
+namespace {
+
+using namespace clfnav;
+using namespace clfnav::map;
+
+GridMap noisy_terrain() {
+  GridMap m({0.05, {-15.0, -15.0}, 600, 600});
+  const LayerId e = m.add_layer(layers::kElevation);
+  Rng rng(99);
+  const GridGeometry& g = m.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Vec2 c = g.center({x, y});
+      float v = static_cast<float>(0.5 * std::sin(0.6 * c.x) * std::cos(0.4 * c.y) + rng.uniform(-0.1, 0.1));
+      if (rng.bernoulli(0.01)) v = std::numeric_limits<float>::quiet_NaN();
+      m.at(e, {x, y}) = v;
+    }
+  }
+  return m;
+}
+
+void BM_LocalMapBuild(benchmark::State& state) {
+  const GridMap global = noisy_terrain();
+  LocalMapParams params;
+  params.side = static_cast<double>(state.range(0));
+  params.glass_wall_cleanup = state.range(1) != 0;
+  const LocalMapBuilder builder(params);
+  LocalMap local;
+  Rng rng(1);
+  for (auto _ : state) {
+    builder.build(global, {rng.uniform(-5, 5), rng.uniform(-5, 5), 0.0}, local);
+    benchmark::DoNotOptimize(local.cost().data());
+  }
+  state.counters["cells"] = static_cast<double>(local.geometry().cell_count());
+}
+BENCHMARK(BM_LocalMapBuild)->Args({8, 0})->Args({8, 1})->Args({20, 0})->ArgNames({"side_m", "glass"})
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_ClearanceTransform(benchmark::State& state) {
+  const GridGeometry g{0.05, {0, 0}, 160, 160};
+  std::vector<CellClass> classes(g.cell_count(), CellClass::kFree);
+  Rng rng(2);
+  for (auto& c : classes) c = rng.bernoulli(0.05) ? CellClass::kObstacle : CellClass::kFree;
+  std::vector<float> out(g.cell_count());
+  for (auto _ : state) {
+    clearance_transform(g, classes, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_ClearanceTransform)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

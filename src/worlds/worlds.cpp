@@ -1,0 +1,359 @@
+#include <clfnav/core/angle.hpp>
+#include <clfnav/core/random.hpp>
+#include <clfnav/worlds/worlds.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace clfnav::worlds {
+namespace {
+
+constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+
+/// A map covering [origin, origin + size) with elevation `base` and an
+/// all-zero obstacle layer.
+map::GridMap make_map(Vec2 origin, double size_x, double size_y, double resolution, float base) {
+  map::GridGeometry g;
+  g.resolution = resolution;
+  g.origin = origin;
+  g.width = std::max(1, static_cast<int>(std::lround(size_x / resolution)));
+  g.height = std::max(1, static_cast<int>(std::lround(size_y / resolution)));
+  map::GridMap m(g);
+  m.add_layer(map::layers::kElevation, base);
+  m.add_layer(map::layers::kObstacle, 0.0f);
+  return m;
+}
+
+/// Calls f(cell, centre) for every cell whose centre lies in the rectangle.
+template <class F>
+void for_rect(const map::GridGeometry& g, Vec2 lo, Vec2 hi, F&& f) {
+  const map::CellIndex a = g.cell_of(lo);
+  const map::CellIndex b = g.cell_of(hi);
+  for (int y = std::max(a.y, 0); y <= std::min(b.y, g.height - 1); ++y) {
+    for (int x = std::max(a.x, 0); x <= std::min(b.x, g.width - 1); ++x) {
+      const Vec2 c = g.center({x, y});
+      if (c.x >= lo.x && c.x < hi.x && c.y >= lo.y && c.y < hi.y) f(map::CellIndex{x, y}, c);
+    }
+  }
+}
+
+void fill_rect(map::GridMap& m, Vec2 lo, Vec2 hi, float value) {
+  const map::LayerId e = m.layer_id(map::layers::kElevation);
+  for_rect(m.geometry(), lo, hi, [&](map::CellIndex c, Vec2) { m.at(e, c) = value; });
+}
+
+void fill_disc(map::GridMap& m, Vec2 center, double radius, float value) {
+  const map::LayerId e = m.layer_id(map::layers::kElevation);
+  for_rect(m.geometry(), center - Vec2{radius, radius}, center + Vec2{radius, radius},
+           [&](map::CellIndex c, Vec2 p) {
+             if ((p - center).squared_norm() <= radius * radius) m.at(e, c) = value;
+           });
+}
+
+/// Carves a corridor of @p width centred on the segment a-b (axis-aligned
+/// or not: a capsule), setting the floor to 0.
+void carve(map::GridMap& m, Vec2 a, Vec2 b, double width) {
+  const double r = 0.5 * width;
+  const Vec2 lo{std::min(a.x, b.x) - r, std::min(a.y, b.y) - r};
+  const Vec2 hi{std::max(a.x, b.x) + r, std::max(a.y, b.y) + r};
+  const map::LayerId e = m.layer_id(map::layers::kElevation);
+  const Vec2 d = b - a;
+  const double len2 = std::max(d.squared_norm(), 1e-12);
+  for_rect(m.geometry(), lo, hi, [&](map::CellIndex c, Vec2 p) {
+    const double t = std::clamp(((p - a).x * d.x + (p - a).y * d.y) / len2, 0.0, 1.0);
+    const Vec2 q = a + t * d;
+    // Axis-aligned corridors are rectangles (Chebyshev), others capsules.
+    const Vec2 off = p - q;
+    const bool axis = std::abs(d.x) < 1e-12 || std::abs(d.y) < 1e-12;
+    const bool inside = axis ? std::max(std::abs(off.x), std::abs(off.y)) <= r : off.norm() <= r;
+    if (inside) m.at(e, c) = 0.0f;
+  });
+}
+
+ValidationError check_all(std::initializer_list<ValidationError> errors) {
+  for (const auto& e : errors) {
+    if (e) return e;
+  }
+  return std::nullopt;
+}
+
+ValidationError require_count(std::string_view field, int value, int lo, int hi) {
+  if (value >= lo && value <= hi) return std::nullopt;
+  return std::string(field) + " = " + std::to_string(value) + " is invalid: must be in [" +
+         std::to_string(lo) + ", " + std::to_string(hi) + "]";
+}
+
+}  // namespace
+
+ValidationError CommonParams::validate() const {
+  return require_in_range("world.resolution", resolution, 0.01, 1.0);
+}
+
+ValidationError WaveFieldParams::validate() const {
+  return check_all({require_in_range("wave_field.size_x", size_x, 2, 200),
+                    require_in_range("wave_field.size_y", size_y, 2, 200),
+                    require_in_range("wave_field.amplitude", amplitude, 0, 5),
+                    require_in_range("wave_field.wavelength", wavelength, 0.5, 100),
+                    require_in_range("wave_field.ripple", ripple, 0, 2),
+                    require_in_range("wave_field.ripple_wavelength", ripple_wavelength, 0.5, 100),
+                    require_in_range("wave_field.noise", noise, 0, 0.5)});
+}
+
+ValidationError OutdoorParams::validate() const {
+  return check_all({require_in_range("outdoor.size_x", size_x, 2, 200),
+                    require_in_range("outdoor.size_y", size_y, 2, 200),
+                    require_count("outdoor.humps", humps, 0, 1000),
+                    require_in_range("outdoor.hump_height", hump_height, 0, 5),
+                    require_in_range("outdoor.hump_sigma", hump_sigma, 0.1, 20),
+                    require_count("outdoor.rocks", rocks, 0, 1000),
+                    require_in_range("outdoor.unknown_fraction", unknown_fraction, 0, 0.5),
+                    require_in_range("outdoor.unknown_patch_fraction", unknown_patch_fraction, 0, 0.1),
+                    require_in_range("outdoor.noise", noise, 0, 0.5)});
+}
+
+ValidationError IndoorParams::validate() const {
+  return check_all({require_in_range("indoor_lab.size_x", size_x, 4, 200),
+                    require_in_range("indoor_lab.size_y", size_y, 4, 200),
+                    require_count("indoor_lab.boxes", boxes, 0, 1000),
+                    require_in_range("indoor_lab.box_height", box_height, 0.05, 5),
+                    require_count("indoor_lab.holes", holes, 0, 1000),
+                    require_in_range("indoor_lab.wall_height", wall_height, 0.1, 10),
+                    require_in_range("indoor_lab.clear_radius", clear_radius, 0, 10)});
+}
+
+ValidationError CorridorParams::validate() const {
+  return check_all({require_in_range("plus_corridors.size_x", size_x, 6, 200),
+                    require_in_range("plus_corridors.size_y", size_y, 6, 200),
+                    require_in_range("plus_corridors.width", width, 0.5, 10),
+                    require_count("plus_corridors.crossings", crossings, 1, 20),
+                    require_in_range("plus_corridors.wall_height", wall_height, 0.1, 10)});
+}
+
+ValidationError FourBlockParams::validate() const {
+  return check_all({require_in_range("four_block_loop.width", width, 0.8, 5),
+                    require_in_range("four_block_loop.wall_height", wall_height, 0.1, 10)});
+}
+
+ValidationError SpiralParams::validate() const {
+  return check_all({require_in_range("spiral_maze.size", size, 8, 200),
+                    require_in_range("spiral_maze.corridor", corridor, 0.8, 10),
+                    require_in_range("spiral_maze.wall_thickness", wall_thickness, 0.1, 2),
+                    require_in_range("spiral_maze.wall_height", wall_height, 0.1, 10)});
+}
+
+ValidationError GlassLoopParams::validate() const {
+  return check_all({require_in_range("glass_loop.width", width, 0.8, 5),
+                    require_in_range("glass_loop.wall_thickness", wall_thickness, 0.1, 1),
+                    require_in_range("glass_loop.wall_height", wall_height, 0.1, 10)});
+}
+
+World wave_field(const WaveFieldParams& p, const CommonParams& c, std::uint64_t seed) {
+  throw_if_invalid(p.validate());
+  throw_if_invalid(c.validate());
+  World w{"wave_field", make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
+          {1.0, 0.5 * p.size_y, 0.0}, {{p.size_x - 1.0, 0.5 * p.size_y}}};
+  Rng rng(seed);
+  const map::LayerId e = w.map.layer_id(map::layers::kElevation);
+  const map::GridGeometry& g = w.map.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Vec2 q = g.center({x, y});
+      const double h = 0.5 * p.amplitude * std::sin(kTwoPi * q.x / p.wavelength) +
+                       0.5 * p.ripple * std::sin(kTwoPi * q.y / p.ripple_wavelength) +
+                       rng.uniform(-p.noise, p.noise);
+      w.map.at(e, {x, y}) = static_cast<float>(h);
+    }
+  }
+  return w;
+}
+
+World outdoor(const OutdoorParams& p, const CommonParams& c, std::uint64_t seed) {
+  throw_if_invalid(p.validate());
+  throw_if_invalid(c.validate());
+  World w{"outdoor", make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
+          {2.0, 2.0, kPi / 4.0}, {{p.size_x - 2.0, p.size_y - 2.0}}};
+  Rng rng(seed);
+  struct Hump {
+    Vec2 center;
+    double height, sigma;
+  };
+  std::vector<Hump> humps;
+  for (int i = 0; i < p.humps; ++i) {
+    const double sign = rng.bernoulli(0.75) ? 1.0 : -1.0;
+    humps.push_back({{rng.uniform(0, p.size_x), rng.uniform(0, p.size_y)},
+                     sign * p.hump_height * rng.uniform(0.3, 1.0), p.hump_sigma * rng.uniform(0.4, 1.0)});
+  }
+  const Vec2 keep[] = {w.start.position(), w.goals.front()};
+  for (int i = 0; i < p.rocks; ++i) {
+    Vec2 at;
+    do {
+      at = {rng.uniform(0, p.size_x), rng.uniform(0, p.size_y)};
+    } while ((at - keep[0]).norm() < 2.0 || (at - keep[1]).norm() < 2.0);
+    humps.push_back({at, 0.6, 0.15});
+  }
+  const map::LayerId e = w.map.layer_id(map::layers::kElevation);
+  const map::GridGeometry& g = w.map.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Vec2 q = g.center({x, y});
+      double h = 0.0;
+      for (const Hump& hump : humps) {
+        const double d2 = (q - hump.center).squared_norm();
+        if (d2 < 16.0 * hump.sigma * hump.sigma) h += hump.height * std::exp(-0.5 * d2 / (hump.sigma * hump.sigma));
+      }
+      w.map.at(e, {x, y}) = static_cast<float>(h + rng.uniform(-p.noise, p.noise));
+    }
+  }
+  // Unknown cells and unknown patches (REFERENCE.md section 7).
+  for (std::size_t i = 0; i < g.cell_count(); ++i) {
+    if (rng.bernoulli(p.unknown_fraction)) w.map.layer(e)[i] = kNan;
+    if (rng.bernoulli(p.unknown_patch_fraction)) {
+      const Vec2 center = g.center(g.cell(i));
+      if ((center - keep[0]).norm() > 1.0 && (center - keep[1]).norm() > 1.0) {
+        fill_disc(w.map, center, rng.uniform(0.05, 0.3), kNan);
+      }
+    }
+  }
+  return w;
+}
+
+World indoor_lab(const IndoorParams& p, const CommonParams& c, std::uint64_t seed) {
+  throw_if_invalid(p.validate());
+  throw_if_invalid(c.validate());
+  World w{"indoor_lab", make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
+          {1.5, 1.5, 0.0}, {{p.size_x - 1.5, p.size_y - 1.5}}};
+  w.recommended_max_elevation = 0.5 * p.box_height;
+  Rng rng(seed);
+  const auto wall = static_cast<float>(p.wall_height);
+  constexpr double kWall = 0.3;
+  fill_rect(w.map, {0, 0}, {p.size_x, kWall}, wall);
+  fill_rect(w.map, {0, p.size_y - kWall}, {p.size_x, p.size_y}, wall);
+  fill_rect(w.map, {0, 0}, {kWall, p.size_y}, wall);
+  fill_rect(w.map, {p.size_x - kWall, 0}, {p.size_x, p.size_y}, wall);
+  const auto near_keep = [&](Vec2 q, double margin) {
+    return (q - w.start.position()).norm() < p.clear_radius + margin ||
+           (q - w.goals.front()).norm() < p.clear_radius + margin;
+  };
+  for (int i = 0; i < p.boxes; ++i) {
+    const double sx = rng.uniform(0.4, 1.2);
+    const double sy = rng.uniform(0.4, 1.2);
+    Vec2 lo;
+    int tries = 0;
+    do {
+      lo = {rng.uniform(kWall, p.size_x - kWall - sx), rng.uniform(kWall, p.size_y - kWall - sy)};
+    } while (near_keep(lo + Vec2{0.5 * sx, 0.5 * sy}, 0.9) && ++tries < 100);
+    if (tries < 100) fill_rect(w.map, lo, lo + Vec2{sx, sy}, static_cast<float>(p.box_height));
+  }
+  for (int i = 0; i < p.holes; ++i) {
+    const double r = rng.uniform(0.3, 0.6);
+    Vec2 at;
+    int tries = 0;
+    do {
+      at = {rng.uniform(kWall + r, p.size_x - kWall - r), rng.uniform(kWall + r, p.size_y - kWall - r)};
+    } while (near_keep(at, r) && ++tries < 100);
+    if (tries < 100) fill_disc(w.map, at, r, kNan);
+  }
+  return w;
+}
+
+World plus_corridors(const CorridorParams& p, const CommonParams& c, std::uint64_t) {
+  throw_if_invalid(p.validate());
+  throw_if_invalid(c.validate());
+  const double mid_y = 0.5 * p.size_y;
+  World w{"plus_corridors",
+          make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, static_cast<float>(p.wall_height)),
+          {1.5, mid_y, 0.0}, {{p.size_x - 1.5, mid_y}}};
+  w.recommended_max_elevation = 0.5 * p.wall_height;
+  const double margin = 0.5;
+  carve(w.map, {margin + 0.5 * p.width, mid_y}, {p.size_x - margin - 0.5 * p.width, mid_y}, p.width);
+  for (int i = 0; i < p.crossings; ++i) {
+    const double x = p.size_x * (i + 1) / (p.crossings + 1);
+    carve(w.map, {x, margin + 0.5 * p.width}, {x, p.size_y - margin - 0.5 * p.width}, p.width);
+  }
+  return w;
+}
+
+World four_block_loop(const FourBlockParams& p, const CommonParams& c, std::uint64_t) {
+  throw_if_invalid(p.validate());
+  throw_if_invalid(c.validate());
+  World w{"four_block_loop",
+          make_map({-16.0, -2.0}, 18.0, 13.0, c.resolution, static_cast<float>(p.wall_height)),
+          {-10.0, 0.0, 0.0},
+          {{0.0, 0.0}, {0.0, 9.0}, {-14.0, 9.0}, {-14.0, 0.0}, {-10.0, 0.0}}};
+  w.recommended_max_elevation = 0.5 * p.wall_height;
+  // Perimeter corridors through the goals and a central cross.
+  carve(w.map, {-14.0, 0.0}, {0.0, 0.0}, p.width);
+  carve(w.map, {-14.0, 9.0}, {0.0, 9.0}, p.width);
+  carve(w.map, {-14.0, 0.0}, {-14.0, 9.0}, p.width);
+  carve(w.map, {0.0, 0.0}, {0.0, 9.0}, p.width);
+  carve(w.map, {-7.0, 0.0}, {-7.0, 9.0}, p.width);
+  carve(w.map, {-14.0, 4.5}, {0.0, 4.5}, p.width);
+  return w;
+}
+
+World spiral_maze(const SpiralParams& p, const CommonParams& c, std::uint64_t) {
+  throw_if_invalid(p.validate());
+  throw_if_invalid(c.validate());
+  World w{"spiral_maze",
+          make_map({0.0, 0.0}, p.size, p.size, c.resolution, static_cast<float>(p.wall_height)),
+          {}, {}};
+  w.recommended_max_elevation = 0.5 * p.wall_height;
+  // A square spiral of corridor centre lines, shrinking by one pitch
+  // (corridor + wall) every two legs.
+  const double pitch = p.corridor + p.wall_thickness;
+  const double h = p.wall_thickness + 0.5 * p.corridor;
+  std::vector<Vec2> path{{h, h}};
+  double lo_x = h, lo_y = h, hi_x = p.size - h, hi_y = p.size - h;
+  for (int leg = 0; leg < 400; ++leg) {
+    const Vec2 last = path.back();
+    Vec2 next = last;
+    switch (leg % 4) {
+      case 0: next.x = hi_x; break;
+      case 1: next.y = hi_y; break;
+      case 2: next.x = lo_x; lo_y += pitch; break;
+      case 3: next.y = lo_y; lo_x += pitch; hi_x -= pitch; hi_y -= pitch; break;
+    }
+    if ((next - last).norm() < p.corridor) break;
+    carve(w.map, last, next, p.corridor);
+    path.push_back(next);
+  }
+  w.start = {path.front().x, path.front().y, 0.0};
+  w.goals = {path.back()};
+  return w;
+}
+
+World glass_loop(const GlassLoopParams& p, const CommonParams& c, std::uint64_t) {
+  throw_if_invalid(p.validate());
+  throw_if_invalid(c.validate());
+  // Free floor everywhere; thin walls: an outer ring 1.5 m inside the map
+  // border and a hollow central block. Both sides of each wall read as free.
+  constexpr double kSizeX = 22.0;
+  constexpr double kSizeY = 16.0;
+  constexpr double kMargin = 1.5;
+  World w{"glass_loop", make_map({0.0, 0.0}, kSizeX, kSizeY, c.resolution, 0.0f), {}, {}};
+  w.recommended_max_elevation = 0.5 * p.wall_height;
+  const auto wall = static_cast<float>(p.wall_height);
+  const double t = p.wall_thickness;
+  const auto ring = [&](Vec2 lo, Vec2 hi) {
+    fill_rect(w.map, lo, {hi.x, lo.y + t}, wall);
+    fill_rect(w.map, {lo.x, hi.y - t}, hi, wall);
+    fill_rect(w.map, lo, {lo.x + t, hi.y}, wall);
+    fill_rect(w.map, {hi.x - t, lo.y}, hi, wall);
+  };
+  ring({kMargin, kMargin}, {kSizeX - kMargin, kSizeY - kMargin});
+  const double inner = kMargin + t + p.width;
+  ring({inner, inner}, {kSizeX - inner, kSizeY - inner});
+  const double lane = kMargin + t + 0.5 * p.width;
+  w.start = {lane, lane, 0.0};
+  w.goals = {{kSizeX - lane, lane}, {kSizeX - lane, kSizeY - lane}, {lane, kSizeY - lane}, {lane, lane}};
+  return w;
+}
+
+const std::vector<std::string_view>& generator_names() {
+  static const std::vector<std::string_view> kNames{"wave_field",      "outdoor",     "indoor_lab",
+                                                    "plus_corridors",  "four_block_loop",
+                                                    "spiral_maze",     "glass_loop"};
+  return kNames;
+}
+
+}  // namespace clfnav::worlds
