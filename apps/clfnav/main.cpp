@@ -2,6 +2,8 @@
 // owns argv, the exit status and the one-line error reporting.
 
 #include <CLI/CLI.hpp>
+#include <clfnav/core/validate.hpp>
+#include <clfnav/io/image.hpp>
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include <iostream>
 
 #include "clfnav/cli_util.hpp"
+#include "clfnav/map_command.hpp"
 #include "clfnav/steer_command.hpp"
 
 int main(int argc, char** argv) {
@@ -22,6 +25,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1, 1);
   app.set_help_all_flag("--help-all", "Describe every verb and option");
   std::function<int()> run_steer = add_steer_command(app);
+  std::function<int()> run_map = add_map_command(app);
+  std::function<int()> run_schema = add_schema_command(app);
 
   try {
     app.parse(argc, argv);
@@ -40,9 +45,18 @@ int main(int argc, char** argv) {
 
   try {
     if (app.got_subcommand("steer")) return run_steer();
+    if (app.got_subcommand("map")) return run_map();
+    if (app.got_subcommand("schema")) return run_schema();
     std::fprintf(stderr, "clfnav: error: no verb given (try --help)\n");
     return kExitUsage;
   } catch (const UsageError& e) {
+    std::fprintf(stderr, "clfnav: error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const clfnav::io::FormatError& e) {
+    // A bad input file is bad usage: one line naming the file and the problem.
+    std::fprintf(stderr, "clfnav: error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const clfnav::ParameterError& e) {
     std::fprintf(stderr, "clfnav: error: %s\n", e.what());
     return kExitUsage;
   } catch (const std::exception& e) {

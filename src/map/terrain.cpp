@@ -14,6 +14,7 @@ ValidationError TerrainParams::validate() const {
   if (std::isnan(max_elevation)) {
     return std::string("TerrainParams.max_elevation = nan is invalid: must be a number (inf: off)");
   }
+  if (auto e = require_in_range("TerrainParams.min_hole_radius", min_hole_radius, 0.0, 10.0)) return e;
   if (auto e = require_non_negative("TerrainParams.k_s", k_s)) return e;
   if (auto e = require_non_negative("TerrainParams.k_r", k_r)) return e;
   if (auto e = require_non_negative("TerrainParams.unknown_cost", unknown_cost)) return e;
@@ -110,6 +111,57 @@ void compute_slope(const GridGeometry& g, std::span<const float> e, double half_
   }
 }
 
+namespace {
+
+/// Unknown regions narrower than min_radius are walkable unknowns, not holes:
+/// label 4-connected regions of kHole cells and keep the label only when the
+/// region's largest distance to a known cell reaches min_radius.
+void demote_narrow_holes(const GridGeometry& g, std::span<const float> smoothed, double min_radius,
+                         std::span<CellClass> classes) {
+  const std::size_t n = g.cell_count();
+  bool any = false;
+  for (CellClass c : classes) any = any || c == CellClass::kHole;
+  if (!any) return;
+  std::vector<std::uint8_t> known(n);
+  for (std::size_t i = 0; i < n; ++i) known[i] = std::isnan(smoothed[i]) ? 0 : 1;
+  std::vector<float> depth(n);
+  distance_to_sites(g, known, depth);
+  std::vector<std::uint8_t> visited(n, 0);
+  std::vector<std::size_t> region;
+  std::vector<std::size_t> stack;
+  const auto w = static_cast<std::size_t>(g.width);
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (visited[seed] || classes[seed] != CellClass::kHole) continue;
+    region.clear();
+    stack.assign(1, seed);
+    visited[seed] = 1;
+    float widest = 0.0f;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      region.push_back(i);
+      widest = std::max(widest, depth[i]);
+      const std::size_t x = i % w;
+      const auto push = [&](std::size_t j) {
+        if (!visited[j] && classes[j] == CellClass::kHole) {
+          visited[j] = 1;
+          stack.push_back(j);
+        }
+      };
+      if (x > 0) push(i - 1);
+      if (x + 1 < w) push(i + 1);
+      if (i >= w) push(i - w);
+      if (i + w < n) push(i + w);
+    }
+    // A region touching no known cell at all (widest = inf) is a hole.
+    if (static_cast<double>(widest) < min_radius) {
+      for (std::size_t i : region) classes[i] = CellClass::kUnknown;
+    }
+  }
+}
+
+}  // namespace
+
 void classify_cells(const GridGeometry& g, std::span<const float> raw,
                     std::span<const float> smoothed, std::span<const float> slope,
                     std::span<const float> explicit_obstacle, const TerrainParams& params,
@@ -148,6 +200,7 @@ void classify_cells(const GridGeometry& g, std::span<const float> raw,
       out[i] = c;
     }
   }
+  demote_narrow_holes(g, smoothed, params.min_hole_radius, out);
 }
 
 namespace {
@@ -187,8 +240,8 @@ void distance_transform_1d(const float* f, int n, float* d, int* v, float* z) {
 }
 }  // namespace
 
-void clearance_transform(const GridGeometry& g, std::span<const CellClass> classes,
-                         std::span<float> out) {
+void distance_to_sites(const GridGeometry& g, std::span<const std::uint8_t> is_site,
+                       std::span<float> out) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const int w = g.width;
   const int h = g.height;
@@ -197,10 +250,10 @@ void clearance_transform(const GridGeometry& g, std::span<const CellClass> class
   std::vector<float> d(static_cast<std::size_t>(n));
   std::vector<int> v(static_cast<std::size_t>(n));
   std::vector<float> z(static_cast<std::size_t>(n) + 1);
-  // Columns: squared distance along y to the nearest blocked cell.
+  // Columns: squared distance along y to the nearest site.
   for (int x = 0; x < w; ++x) {
     for (int y = 0; y < h; ++y) {
-      f[static_cast<std::size_t>(y)] = is_walkable(classes[g.linear({x, y})]) ? kInf : 0.0f;
+      f[static_cast<std::size_t>(y)] = is_site[g.linear({x, y})] != 0 ? 0.0f : kInf;
     }
     distance_transform_1d(f.data(), h, d.data(), v.data(), z.data());
     for (int y = 0; y < h; ++y) out[g.linear({x, y})] = d[static_cast<std::size_t>(y)];
@@ -218,6 +271,13 @@ void clearance_transform(const GridGeometry& g, std::span<const CellClass> class
   }
 }
 
+void clearance_transform(const GridGeometry& g, std::span<const CellClass> classes,
+                         std::span<float> out) {
+  std::vector<std::uint8_t> blocked(g.cell_count());
+  for (std::size_t i = 0; i < blocked.size(); ++i) blocked[i] = is_walkable(classes[i]) ? 0 : 1;
+  distance_to_sites(g, blocked, out);
+}
+
 void traversability_cost(const GridGeometry& g, std::span<const float> smoothed,
                          std::span<const float> slope, std::span<const CellClass> classes,
                          double z_robot, const TerrainParams& params, std::span<float> out) {
@@ -232,6 +292,11 @@ void traversability_cost(const GridGeometry& g, std::span<const float> smoothed,
       continue;
     }
     const double e = static_cast<double>(smoothed[i]);
+    if (std::isnan(e)) {
+      // A narrow unknown patch: nothing is known but that it is unknown.
+      out[i] = static_cast<float>(params.unknown_cost);
+      continue;
+    }
     double cost = (e - static_cast<double>(reference)) + params.k_s * static_cast<double>(slope[i]) +
                   params.k_r * std::abs(e - z_robot);
     if (c == CellClass::kUnknown) cost += params.unknown_cost;

@@ -149,6 +149,16 @@ void Canvas::text(double x_px, double y_px, std::string_view text, double size_p
   show_text(impl_->cr, x_px, y_px, text, size_px);
 }
 
+void Canvas::swatch(PixelRect rect, Color color) {
+  cairo_t* cr = impl_->cr;
+  set_color(cr, color);
+  cairo_rectangle(cr, rect.left, rect.top, rect.width, rect.height);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgba(cr, 0.0, 0.0, 0.0, 0.6);
+  cairo_set_line_width(cr, 1.0);
+  cairo_stroke(cr);
+}
+
 void Canvas::colorbar(PixelRect rect, Colormap map, double lo, double hi, std::string_view label) {
   cairo_t* cr = impl_->cr;
   const double bar_w = std::min(18.0, rect.width * 0.4);

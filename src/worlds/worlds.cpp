@@ -107,7 +107,7 @@ ValidationError OutdoorParams::validate() const {
                     require_in_range("outdoor.hump_sigma", hump_sigma, 0.1, 20),
                     require_count("outdoor.rocks", rocks, 0, 1000),
                     require_in_range("outdoor.unknown_fraction", unknown_fraction, 0, 0.5),
-                    require_in_range("outdoor.unknown_patch_fraction", unknown_patch_fraction, 0, 0.1),
+                    require_in_range("outdoor.unknown_patches", unknown_patches, 0, 10),
                     require_in_range("outdoor.noise", noise, 0, 0.5)});
 }
 
@@ -204,14 +204,17 @@ World outdoor(const OutdoorParams& p, const CommonParams& c, std::uint64_t seed)
       w.map.at(e, {x, y}) = static_cast<float>(h + rng.uniform(-p.noise, p.noise));
     }
   }
-  // Unknown cells and unknown patches (REFERENCE.md section 7).
+  // Unknown cells and unknown patches (REFERENCE.md section 7, with the
+  // patch density per square metre so that it does not grow with resolution).
   for (std::size_t i = 0; i < g.cell_count(); ++i) {
     if (rng.bernoulli(p.unknown_fraction)) w.map.layer(e)[i] = kNan;
-    if (rng.bernoulli(p.unknown_patch_fraction)) {
-      const Vec2 center = g.center(g.cell(i));
-      if ((center - keep[0]).norm() > 1.0 && (center - keep[1]).norm() > 1.0) {
-        fill_disc(w.map, center, rng.uniform(0.05, 0.3), kNan);
-      }
+  }
+  const auto patches = static_cast<int>(std::lround(p.unknown_patches * p.size_x * p.size_y));
+  for (int i = 0; i < patches; ++i) {
+    const Vec2 center{rng.uniform(0, p.size_x), rng.uniform(0, p.size_y)};
+    const double radius = rng.uniform(0.05, 0.3);
+    if ((center - keep[0]).norm() > 1.0 + radius && (center - keep[1]).norm() > 1.0 + radius) {
+      fill_disc(w.map, center, radius, kNan);
     }
   }
   return w;

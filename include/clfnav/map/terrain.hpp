@@ -25,6 +25,7 @@ struct TerrainParams {
   double max_slope{1.0};           ///< [1] rise over run (over +-smoothing_radius); steeper cells are obstacles, > 0.
   double max_step_height{0.3};     ///< [m] a raw height jump to a neighbour above this is an obstacle, > 0.
   double max_elevation{std::numeric_limits<double>::infinity()};  ///< [m] absolute elevation above which a cell is an obstacle (inf: off).
+  double min_hole_radius{0.25};    ///< [m] unknown regions (after smoothing) this wide or wider are holes; smaller ones are walkable unknowns, [0, 10].
   double k_s{1.0};                 ///< [m] weight of the slope C_s in the traversability integrand, >= 0.
   double k_r{1.0};                 ///< [1] weight of the height relative to the robot |C_e - z_r|, >= 0.
   double unknown_cost{2.0};        ///< [m] cost added on walkable cells whose raw elevation is unknown, >= 0.
@@ -37,9 +38,9 @@ struct TerrainParams {
 /// What a cell is, for walking.
 enum class CellClass : std::uint8_t {
   kFree = 0,      ///< known and walkable.
-  kUnknown = 1,   ///< raw elevation unknown but filled in by smoothing; walkable at a cost.
+  kUnknown = 1,   ///< raw elevation unknown, but filled in by smoothing or in a patch narrower than min_hole_radius; walkable at a cost.
   kObstacle = 2,  ///< explicit obstacle, too steep, too high or a step too tall.
-  kHole = 3,      ///< unknown even after smoothing (an unknown pit): not walkable.
+  kHole = 3,      ///< in an unknown region (after smoothing) at least min_hole_radius wide (an unknown pit): not walkable.
   kShadow = 4,    ///< behind an obstacle from the robot (glass-wall cleanup): not walkable.
   kOutside = 5,   ///< outside the source map: not walkable.
 };
@@ -69,14 +70,22 @@ void compute_slope(const GridGeometry& g, std::span<const float> elevation, doub
                    std::span<float> out);
 
 /// Classifies every cell. @p explicit_obstacle may be empty (no such layer);
-/// a value > 0.5 marks an obstacle. Order of precedence: explicit obstacle,
-/// hole (smoothed unknown), obstacle by threshold (slope > max_slope, raw
-/// jump to a 4-neighbour > max_step_height, elevation > max_elevation),
-/// unknown (raw unknown), free.
+/// a value > 0.5 marks an obstacle. Order of precedence: explicit obstacle;
+/// hole (smoothed unknown, in a 4-connected unknown region whose largest
+/// distance to a known cell is >= min_hole_radius); obstacle by threshold
+/// (slope > max_slope, raw jump to a 4-neighbour > max_step_height,
+/// elevation > max_elevation); unknown (raw unknown, or a narrower unknown
+/// patch); free. Cost O(cells).
 void classify_cells(const GridGeometry& g, std::span<const float> raw,
                     std::span<const float> smoothed, std::span<const float> slope,
                     std::span<const float> explicit_obstacle, const TerrainParams& params,
                     std::span<CellClass> out);
+
+/// Exact Euclidean distance [m] from each cell centre to the nearest cell
+/// with @p is_site != 0 (+inf when there is none), by the separable
+/// lower-envelope transform of Felzenszwalb & Huttenlocher (O(cells)).
+void distance_to_sites(const GridGeometry& g, std::span<const std::uint8_t> is_site,
+                       std::span<float> out);
 
 /// Exact Euclidean distance [m] from each cell centre to the nearest
 /// non-walkable cell centre (0 on such cells, +inf when there is none), by

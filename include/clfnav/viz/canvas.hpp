@@ -143,6 +143,9 @@ class Canvas {
   void text(double x_px, double y_px, std::string_view text, double size_px = 14.0,
             Color color = {});
 
+  /// A filled rectangle in pixels with a thin dark outline (legend swatches).
+  void swatch(PixelRect rect, Color color);
+
   /// A vertical colour bar for @p map over [lo, hi] in @p rect, with ticks and a label.
   void colorbar(PixelRect rect, Colormap map, double lo, double hi, std::string_view label);
 

@@ -54,7 +54,7 @@ struct OutdoorParams {
   double hump_sigma{2.0};      ///< [m] largest hump standard deviation (uniform in [0.4, 1] x this), [0.1, 20].
   int rocks{12};               ///< narrow 0.6 m rocks that are obstacles, [0, 1000].
   double unknown_fraction{0.01};     ///< fraction of single unknown cells, [0, 0.5].
-  double unknown_patch_fraction{0.005};  ///< fraction of cells seeding an unknown disc of radius <= 0.3 m, [0, 0.1].
+  double unknown_patches{0.5};      ///< [1/m^2] unknown discs of radius U(0.05, 0.3) m per square metre, [0, 10].
   double noise{0.1};           ///< [m] half-width of uniform elevation noise, [0, 0.5].
   [[nodiscard]] ValidationError validate() const;
 };

@@ -1,0 +1,27 @@
+#pragma once
+// Drawing of grid-map layers (shared by the verbs that show maps).
+
+#include <clfnav/map/grid.hpp>
+#include <clfnav/viz/canvas.hpp>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace clfnav::app {
+
+/// The layers `clfnav map --layer` can draw.
+enum class MapLayer { kElevation, kSlope, kObstacle, kClearance, kCost };
+
+/// "elevation", "slope", "obstacle", "clearance", "cost".
+[[nodiscard]] std::string_view to_string(MapLayer layer) noexcept;
+[[nodiscard]] const std::vector<MapLayer>& all_map_layers();
+
+/// Draws @p layer of @p map (which must hold the derived layers of
+/// map::compute_derived_layers) into @p rect with a colour bar (or a class
+/// legend) and a grid every @p grid_spacing metres; returns the axes for
+/// overlays. Call Axes::finish() after the overlays.
+viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& map,
+                         MapLayer layer, const std::string& title, double grid_spacing = 1.0);
+
+}  // namespace clfnav::app
