@@ -1,4 +1,7 @@
 find_package(GTest REQUIRED)
+
+# Real maps that nobody on the project wrote (../shared/data beside the repo).
+set(CLFNAV_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared real maps")
 include(GoogleTest)
 
 # Environment of every test: sanitizer settings (harmless without sanitizers).
@@ -13,6 +16,9 @@ function(clfnav_add_test module name)
   target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   clfnav_set_warnings(${target})
+  target_compile_definitions(${target} PRIVATE
+    CLFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CLFNAV_SHARED_DATA_DIR="${CLFNAV_SHARED_DATA_DIR}")
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module}
     ENVIRONMENT "${CLFNAV_TEST_ENV}")
 endfunction()
@@ -30,6 +36,9 @@ clfnav_add_test(map grid clfnav::map)
 clfnav_add_test(map terrain clfnav::map)
 clfnav_add_test(map raycast clfnav::map)
 clfnav_add_test(map local_map clfnav::map)
+clfnav_add_test(worlds worlds clfnav::worlds)
+clfnav_add_test(io formats clfnav::io PNG::PNG)
+clfnav_add_test(io scenario clfnav::io)
 
 if(CLFNAV_BUILD_APPS)
   add_test(NAME cli_steer

@@ -160,6 +160,34 @@ void demote_narrow_holes(const GridGeometry& g, std::span<const float> smoothed,
   }
 }
 
+/// Smoothing fills the rim of an unknown pit from its known surroundings;
+/// the rim's raw cells are still unknown, so they belong to the hole: flood
+/// each hole into 4-connected raw-unknown kUnknown cells.
+void grow_holes_over_unknown_rims(const GridGeometry& g, std::span<const float> raw,
+                                  std::span<CellClass> classes) {
+  const std::size_t n = g.cell_count();
+  const auto w = static_cast<std::size_t>(g.width);
+  std::vector<std::size_t> stack;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (classes[i] == CellClass::kHole) stack.push_back(i);
+  }
+  while (!stack.empty()) {
+    const std::size_t i = stack.back();
+    stack.pop_back();
+    const std::size_t x = i % w;
+    const auto grow = [&](std::size_t j) {
+      if (classes[j] == CellClass::kUnknown && std::isnan(raw[j])) {
+        classes[j] = CellClass::kHole;
+        stack.push_back(j);
+      }
+    };
+    if (x > 0) grow(i - 1);
+    if (x + 1 < w) grow(i + 1);
+    if (i >= w) grow(i - w);
+    if (i + w < n) grow(i + w);
+  }
+}
+
 }  // namespace
 
 void classify_cells(const GridGeometry& g, std::span<const float> raw,
@@ -201,6 +229,7 @@ void classify_cells(const GridGeometry& g, std::span<const float> raw,
     }
   }
   demote_narrow_holes(g, smoothed, params.min_hole_radius, out);
+  grow_holes_over_unknown_rims(g, raw, out);
 }
 
 namespace {

@@ -72,7 +72,8 @@ void compute_slope(const GridGeometry& g, std::span<const float> elevation, doub
 /// Classifies every cell. @p explicit_obstacle may be empty (no such layer);
 /// a value > 0.5 marks an obstacle. Order of precedence: explicit obstacle;
 /// hole (smoothed unknown, in a 4-connected unknown region whose largest
-/// distance to a known cell is >= min_hole_radius); obstacle by threshold
+/// distance to a known cell is >= min_hole_radius, grown over the raw-unknown
+/// cells of its rim that smoothing filled in); obstacle by threshold
 /// (slope > max_slope, raw jump to a 4-neighbour > max_step_height,
 /// elevation > max_elevation); unknown (raw unknown, or a narrower unknown
 /// patch); free. Cost O(cells).

@@ -1,0 +1,165 @@
+#include <clfnav/io/scenario.hpp>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+namespace clfnav::io {
+namespace {
+
+const std::string kSource = CLFNAV_SOURCE_DIR;
+const std::string kShared = CLFNAV_SHARED_DATA_DIR;
+
+std::string error_of(std::string_view yaml) {
+  try {
+    (void)parse_scenario(yaml, "s.yaml", "");
+  } catch (const FormatError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a FormatError for:\n" << yaml;
+  return {};
+}
+
+TEST(Scenario, ParsesEverySection) {
+  const Scenario s = parse_scenario(R"(
+name: demo
+world:
+  generator: indoor_lab
+  resolution: 0.1
+  params: {boxes: 5, holes: 2}
+  seed: 9
+start: [1.5, 1.5, 0.3]
+goals: [[5, 5], [8, 2]]
+mission: waypoints
+seed: 4
+time_limit: 120
+clf: {alpha: 20, beta: 1.5}
+robot: {footprint_radius: 0.3, step_duration: 0.4}
+map: {side: 10, glass_wall_cleanup: true, max_slope: 0.8}
+)", "demo.yaml", "");
+  EXPECT_EQ(s.name, "demo");
+  EXPECT_EQ(s.world.generator, "indoor_lab");
+  EXPECT_EQ(s.world.common.resolution, 0.1);
+  EXPECT_EQ(std::get<worlds::IndoorParams>(s.world.generator_params).boxes, 5);
+  EXPECT_EQ(s.world.seed, 9u);
+  EXPECT_EQ(*s.start, (Pose2{1.5, 1.5, 0.3}));
+  ASSERT_EQ(s.goals.size(), 2u);
+  EXPECT_EQ(s.mission, Mission::kWaypoints);
+  EXPECT_EQ(s.seed, 4u);
+  EXPECT_EQ(s.time_limit, 120.0);
+  EXPECT_EQ(s.clf.alpha, 20.0);
+  EXPECT_EQ(s.clf.beta, 1.5);
+  EXPECT_EQ(s.clf.gamma, 1.0);  // untouched default
+  EXPECT_EQ(s.robot.footprint_radius, 0.3);
+  EXPECT_EQ(s.alip.step_duration, 0.4);
+  EXPECT_EQ(s.map.side, 10.0);
+  EXPECT_TRUE(s.map.glass_wall_cleanup);
+  EXPECT_EQ(s.map.terrain.max_slope, 0.8);
+  const LoadedWorld w = load_world(s);
+  EXPECT_EQ(w.map.geometry().resolution, 0.1);
+  EXPECT_EQ(w.goals.size(), 2u);
+  EXPECT_EQ(w.map_params.terrain.max_elevation, 0.25);  // the indoor world's recommendation
+}
+
+TEST(Scenario, ErrorsNameTheKeyAndLine) {
+  EXPECT_NE(error_of("world: {generator: wave_field}\nspeed: 3\n").find("s.yaml:2: speed: unknown key"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nclf:\n  alpha: -1\n").find("s.yaml:3: clf.alpha: ClfParams.alpha = -1 is invalid"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nclf:\n  alfa: 2\n").find("s.yaml:3: clf.alfa: unknown key (known: alpha"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nmap:\n  side: abc\n").find("s.yaml:3: map.side: 'abc' is not a number"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nmap:\n  side: 50\n").find("s.yaml:3: map.side: LocalMapParams.side = 50"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nrobot:\n  step_duration: 0.2\n  step_time_jitter: 0.15\n").find("s.yaml:4: robot.step_time_jitter"), std::string::npos);
+  EXPECT_NE(error_of("world:\n  generator: wave_field\n  params: {amplitude: -2}\n").find("s.yaml:3: world.params.amplitude: wave_field.amplitude = -2"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: lava}\n").find("unknown generator 'lava' (known: wave_field"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field, file: a.map}\n").find("exactly one of"), std::string::npos);
+  EXPECT_NE(error_of("world: {file: a.map, params: {x: 1}}\n").find("world.params: not used with a map file"), std::string::npos);
+  EXPECT_NE(error_of("seed: 3\n").find("world: missing"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nstart: [1, 2]\n").find("s.yaml:2: start: expected a list of 3 numbers"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nstart: [1, 2, .nan]\n").find("start"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nmission: dance\n").find("mission: 'dance' is not go_to_goal"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nseed: -1\n").find("seed: '-1' is not a non-negative integer"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\ntime_limit: 0\n").find("time_limit: must be in (0, 1e6]"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field\n").find("invalid YAML"), std::string::npos);
+  EXPECT_NE(error_of("- 1\n- 2\n").find("must be a mapping"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\ngoal: [1, 1]\ngoals: [[2, 2]]\n").find("not both"), std::string::npos);
+}
+
+TEST(Scenario, LoadWorldChecksStartGoalAndMission) {
+  const auto load_error = [](std::string_view yaml) {
+    try {
+      (void)load_world(parse_scenario(yaml, "w.yaml", ""));
+    } catch (const FormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(load_error("world: {generator: wave_field}\nstart: [100, 0, 0]\n").find("start: lies outside the map"), std::string::npos);
+  EXPECT_NE(load_error("world: {generator: wave_field}\ngoals: [[1, 1], [2, 2]]\n").find("go_to_goal takes one goal"), std::string::npos);
+  EXPECT_NE(load_error("world: {file: nowhere.csv}\nstart: [0, 0, 0]\n").find("nowhere.csv: cannot open"), std::string::npos);
+  EXPECT_EQ(load_error("world: {generator: plus_corridors}\nmission: turn_left\n"), "");
+}
+
+TEST(Scenario, OverridesUseTheSameTables) {
+  Scenario s = parse_scenario("world: {generator: wave_field}\n", "o.yaml", "");
+  apply_override(s, "clf.alpha", "42");
+  apply_override(s, "map.glass_wall_cleanup", "true");
+  apply_override(s, "robot.max_yaw_rate", "1.5");
+  EXPECT_EQ(s.clf.alpha, 42.0);
+  EXPECT_TRUE(s.map.glass_wall_cleanup);
+  EXPECT_EQ(s.robot.max_yaw_rate, 1.5);
+  EXPECT_THROW(apply_override(s, "clf.alpha", "-3"), FormatError);
+  EXPECT_THROW(apply_override(s, "clf.omega", "1"), FormatError);
+  EXPECT_THROW(apply_override(s, "planet.alpha", "1"), FormatError);
+}
+
+TEST(Scenario, EveryShippedScenarioLoads) {
+  std::size_t count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kSource + "/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Scenario s = load_scenario(entry.path().string());
+    if (!s.world.file.empty() && !std::filesystem::exists(s.world.file)) {
+      std::cout << "skipping " << entry.path() << ": " << s.world.file << " not present\n";
+      continue;
+    }
+    const LoadedWorld w = load_world(s);
+    EXPECT_TRUE(w.map.geometry().contains(w.start.position())) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 11u);
+}
+
+TEST(Scenario, RealMovingAiProblemGivesStartAndGoal) {
+  if (!std::filesystem::exists(kShared + "/movingai/Berlin_0_256.map")) GTEST_SKIP() << "no shared data";
+  const Scenario s = load_scenario(kSource + "/scenarios/berlin_street.yaml");
+  const LoadedWorld w = load_world(s);
+  ASSERT_EQ(w.goals.size(), 1u);
+  // Start and goal are cell centres of passable cells.
+  const map::LayerId o = w.map.layer_id("obstacle");
+  EXPECT_EQ(w.map.at(o, w.map.geometry().cell_of(w.start.position())), 0.0f);
+  EXPECT_EQ(w.map.at(o, w.map.geometry().cell_of(w.goals[0])), 0.0f);
+}
+
+TEST(Scenario, DocsAreTheGeneratedSchema) {
+  std::ifstream file(kSource + "/docs/scenario.md");
+  ASSERT_TRUE(file) << "docs/scenario.md missing: run `clfnav schema > docs/scenario.md`";
+  std::stringstream text;
+  text << file.rdbuf();
+  EXPECT_EQ(text.str(), scenario_schema_markdown())
+      << "docs/scenario.md is stale: run `build/apps/clfnav schema > docs/scenario.md`";
+}
+
+TEST(MapInput, DetectsScenarioAndRosYaml) {
+  const MapInput in = load_map_input(kSource + "/scenarios/wave_field.yaml", {});
+  EXPECT_EQ(in.kind, "scenario");
+  EXPECT_TRUE(in.start.has_value());
+  if (std::filesystem::exists(kShared + "/ros_maps/turtlebot3_world.yaml")) {
+    EXPECT_EQ(load_map_input(kShared + "/ros_maps/turtlebot3_world.yaml", {}).kind, "ros");
+  }
+  const std::string bad = ::testing::TempDir() + "/neither.yaml";
+  std::ofstream(bad) << "hello: 1\n";
+  EXPECT_THROW((void)load_map_input(bad, {}), FormatError);
+}
+
+}  // namespace
+}  // namespace clfnav::io
