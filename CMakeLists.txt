@@ -14,6 +14,7 @@ option(CLFNAV_BUILD_TESTS "Build the unit and property tests" ON)
 option(CLFNAV_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CLFNAV_BUILD_APPS "Build the clfnav command-line tool" ON)
 option(CLFNAV_WERROR "Treat warnings as errors" ON)
+option(CLFNAV_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang)" OFF)
 set(CLFNAV_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (e.g. address,undefined)")
 
 include(GNUInstallDirs)
@@ -27,6 +28,11 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-png cairo-svg)
 if(CLFNAV_SANITIZE)
   add_compile_options(-fsanitize=${CLFNAV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${CLFNAV_SANITIZE})
+endif()
+
+if(CLFNAV_BUILD_FUZZERS)
+  # Coverage instrumentation for the libraries the fuzz targets exercise.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Library modules, an acyclic chain: core <- clf <- sim, core <- map; viz on the side.
@@ -55,6 +61,10 @@ endif()
 
 if(CLFNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(CLFNAV_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Installation: headers, libraries and a relocatable CMake package.

@@ -59,4 +59,32 @@ BENCHMARK(BM_ClearanceTransform)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
+
+namespace {
+
+/// The stages of a local-map build, one by one, on the same 8 m crop.
+void BM_LocalMapStage(benchmark::State& state) {
+  const GridMap global = noisy_terrain();
+  const LocalMap local = LocalMapBuilder(LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
+  const GridGeometry& g = local.geometry();
+  const TerrainParams p;
+  std::vector<float> out(g.cell_count());
+  std::vector<CellClass> classes(g.cell_count());
+  const std::vector<float> no_obstacles;
+  for (auto _ : state) {
+    switch (state.range(0)) {
+      case 0: smooth_elevation(g, local.raw_elevation(), p.smoothing_radius, p.min_known_fraction, out); break;
+      case 1: compute_slope(g, local.elevation(), p.smoothing_radius, out); break;
+      case 2: classify_cells(g, local.raw_elevation(), local.elevation(), local.slope(), no_obstacles, p, classes); break;
+      case 3: clearance_transform(g, local.classes(), out); break;
+      default: traversability_cost(g, local.elevation(), local.slope(), local.classes(), 0.0, p, out); break;
+    }
+    benchmark::DoNotOptimize(out.data());
+    benchmark::DoNotOptimize(classes.data());
+  }
+}
+BENCHMARK(BM_LocalMapStage)->DenseRange(0, 4)->ArgNames({"stage"})->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
 BENCHMARK_MAIN();

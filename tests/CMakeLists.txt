@@ -45,6 +45,11 @@ if(CLFNAV_BUILD_APPS)
     COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_steer
             -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/steer_cli_test.cmake)
   set_tests_properties(cli_steer PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
+  add_test(NAME cli_map
+    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_map
+            -DSOURCE=${PROJECT_SOURCE_DIR} -DSHARED=${CLFNAV_SHARED_DATA_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/map_cli_test.cmake)
+  set_tests_properties(cli_map PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
 endif()
 
 # Installs the tree into a scratch prefix and builds a consumer project

@@ -39,34 +39,49 @@ void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double 
   const int w = g.width;
   const int h = g.height;
   const int k = static_cast<int>(std::floor(radius / g.resolution + 1e-9));
-  // Offsets of the disc, row by row: for each dy the half-width in x.
+  // Half-width in x of the disc's row at each dy.
   std::vector<int> half_width(static_cast<std::size_t>(2 * k + 1));
   for (int dy = -k; dy <= k; ++dy) {
     half_width[static_cast<std::size_t>(dy + k)] =
         static_cast<int>(std::floor(std::sqrt(static_cast<double>(k * k - dy * dy)) + 1e-9));
   }
+  // Prefix sums of known values and of known counts along each row, so that
+  // every row segment of the disc costs O(1): O(cells x (2k + 1)) in all.
+  const std::size_t stride = static_cast<std::size_t>(w) + 1;
+  std::vector<double> sum(stride * static_cast<std::size_t>(h));
+  std::vector<int> known(stride * static_cast<std::size_t>(h));
   for (int y = 0; y < h; ++y) {
+    const float* row = raw.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    double* s_row = sum.data() + static_cast<std::size_t>(y) * stride;
+    int* k_row = known.data() + static_cast<std::size_t>(y) * stride;
+    s_row[0] = 0.0;
+    k_row[0] = 0;
     for (int x = 0; x < w; ++x) {
-      double sum = 0.0;
-      int known = 0;
+      const bool is_known = !std::isnan(row[x]);
+      s_row[x + 1] = s_row[x] + (is_known ? static_cast<double>(row[x]) : 0.0);
+      k_row[x + 1] = k_row[x] + (is_known ? 1 : 0);
+    }
+  }
+  for (int y = 0; y < h; ++y) {
+    const int dy0 = std::max(-k, -y);
+    const int dy1 = std::min(k, h - 1 - y);
+    for (int x = 0; x < w; ++x) {
+      double total_sum = 0.0;
+      int total_known = 0;
       int total = 0;
-      for (int dy = std::max(-k, -y); dy <= std::min(k, h - 1 - y); ++dy) {
+      for (int dy = dy0; dy <= dy1; ++dy) {
         const int hw = half_width[static_cast<std::size_t>(dy + k)];
         const int x0 = std::max(x - hw, 0);
-        const int x1 = std::min(x + hw, w - 1);
-        const float* row = raw.data() + static_cast<std::size_t>(y + dy) * static_cast<std::size_t>(w);
-        total += x1 - x0 + 1;
-        for (int xx = x0; xx <= x1; ++xx) {
-          const float v = row[xx];
-          if (!std::isnan(v)) {
-            sum += static_cast<double>(v);
-            ++known;
-          }
-        }
+        const int x1 = std::min(x + hw, w - 1) + 1;
+        const std::size_t base = static_cast<std::size_t>(y + dy) * stride;
+        total_sum += sum[base + static_cast<std::size_t>(x1)] - sum[base + static_cast<std::size_t>(x0)];
+        total_known += known[base + static_cast<std::size_t>(x1)] - known[base + static_cast<std::size_t>(x0)];
+        total += x1 - x0;
       }
-      const bool enough = known > 0 && static_cast<double>(known) >= min_known_fraction * total;
+      const bool enough =
+          total_known > 0 && static_cast<double>(total_known) >= min_known_fraction * total;
       out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] =
-          enough ? static_cast<float>(sum / known) : std::numeric_limits<float>::quiet_NaN();
+          enough ? static_cast<float>(total_sum / total_known) : std::numeric_limits<float>::quiet_NaN();
     }
   }
 }
@@ -279,13 +294,24 @@ void distance_to_sites(const GridGeometry& g, std::span<const std::uint8_t> is_s
   std::vector<float> d(static_cast<std::size_t>(n));
   std::vector<int> v(static_cast<std::size_t>(n));
   std::vector<float> z(static_cast<std::size_t>(n) + 1);
-  // Columns: squared distance along y to the nearest site.
-  for (int x = 0; x < w; ++x) {
-    for (int y = 0; y < h; ++y) {
-      f[static_cast<std::size_t>(y)] = is_site[g.linear({x, y})] != 0 ? 0.0f : kInf;
+  // Columns: distance along y (in cells) to the nearest site, by a forward
+  // and a backward sweep over rows (cache friendly, no division).
+  constexpr float kFar = 1e15f;
+  for (int y = 0; y < h; ++y) {
+    float* row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    const std::uint8_t* site = is_site.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    const float* below = y > 0 ? row - w : nullptr;
+    for (int x = 0; x < w; ++x) {
+      row[x] = site[x] != 0 ? 0.0f : (below != nullptr ? std::min(below[x] + 1.0f, kFar) : kFar);
     }
-    distance_transform_1d(f.data(), h, d.data(), v.data(), z.data());
-    for (int y = 0; y < h; ++y) out[g.linear({x, y})] = d[static_cast<std::size_t>(y)];
+  }
+  for (int y = h - 2; y >= 0; --y) {
+    float* row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    const float* above = row + w;
+    for (int x = 0; x < w; ++x) row[x] = std::min(row[x], above[x] + 1.0f);
+  }
+  for (std::size_t i = 0; i < g.cell_count(); ++i) {
+    out[i] = out[i] >= kFar ? kInf : out[i] * out[i];
   }
   // Rows: combine, then convert to metres.
   const auto res = static_cast<float>(g.resolution);

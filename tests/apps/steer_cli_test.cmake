@@ -4,30 +4,7 @@
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
-function(expect_ok)
-  execute_process(COMMAND ${CLFNAV} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "clfnav ${ARGN}: exit ${rc}, stderr: ${err}")
-  endif()
-  set(LAST_OUT "${out}" PARENT_SCOPE)
-endfunction()
-
-# expect_usage_error(<substring of stderr> args...): exit 2, one line naming it.
-function(expect_usage_error needle)
-  execute_process(COMMAND ${CLFNAV} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 2)
-    message(FATAL_ERROR "clfnav ${ARGN}: expected exit 2, got ${rc} (stderr: ${err})")
-  endif()
-  string(FIND "${err}" "${needle}" found)
-  if(found EQUAL -1)
-    message(FATAL_ERROR "clfnav ${ARGN}: stderr '${err}' does not mention '${needle}'")
-  endif()
-  string(STRIP "${err}" stripped)
-  string(FIND "${stripped}" "\n" newline)
-  if(NOT newline EQUAL -1)
-    message(FATAL_ERROR "clfnav ${ARGN}: error is more than one line: '${err}'")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 
 # CSV to stdout with the exact header.
 expect_ok(steer --pose 0,0,0.5 --target 4,2)

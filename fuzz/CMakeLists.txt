@@ -1,0 +1,14 @@
+# libFuzzer targets for every parser (clang only): configure with
+# -DCMAKE_CXX_COMPILER=clang++ -DCLFNAV_BUILD_FUZZERS=ON, then run e.g.
+# build/fuzz/fuzz_pgm -max_total_time=60 fuzz/corpus/pgm
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "CLFNAV_BUILD_FUZZERS needs clang (libFuzzer)")
+endif()
+
+foreach(name pgm png ros_yaml movingai_map movingai_scen csv scenario)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE clfnav::io)
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  clfnav_set_warnings(fuzz_${name})
+endforeach()

@@ -1,0 +1,18 @@
+// libFuzzer target: decode_png must reject any input with a FormatError or parse
+// it, never crash, hang or read out of bounds.
+#include <clfnav/io/image.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  [[maybe_unused]] const std::string_view text(reinterpret_cast<const char*>(data), size);
+  [[maybe_unused]] const std::span<const std::uint8_t> bytes(data, size);
+  try {
+    (void)clfnav::io::decode_png(bytes, "fuzz.png");
+  } catch (const clfnav::io::FormatError&) {
+  }
+  return 0;
+}
