@@ -191,48 +191,48 @@ std::vector<Binding> generator_bindings(GeneratorParams& params) {
         using T = std::decay_t<decltype(p)>;
         if constexpr (std::is_same_v<T, WaveFieldParams>) {
           const char* s = "wave_field";
-          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x"), bind(p, s, "size_y", &T::size_y, "m", "extent along y"),
-                  bind(p, s, "amplitude", &T::amplitude, "m", "valley-to-crest height of the humps"),
-                  bind(p, s, "wavelength", &T::wavelength, "m", "crest-to-crest distance"),
-                  bind(p, s, "ripple", &T::ripple, "m", "valley-to-crest height of the orthogonal ripple"),
-                  bind(p, s, "ripple_wavelength", &T::ripple_wavelength, "m", "ripple wavelength"),
-                  bind(p, s, "noise", &T::noise, "m", "half-width of uniform noise")};
+          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x, [2, 200]"), bind(p, s, "size_y", &T::size_y, "m", "extent along y, [2, 200]"),
+                  bind(p, s, "amplitude", &T::amplitude, "m", "valley-to-crest height of the humps, [0, 5]"),
+                  bind(p, s, "wavelength", &T::wavelength, "m", "crest-to-crest distance, [0.5, 100]"),
+                  bind(p, s, "ripple", &T::ripple, "m", "valley-to-crest height of the orthogonal ripple, [0, 2]"),
+                  bind(p, s, "ripple_wavelength", &T::ripple_wavelength, "m", "ripple wavelength, [0.5, 100]"),
+                  bind(p, s, "noise", &T::noise, "m", "half-width of uniform noise, [0, 0.5]")};
         } else if constexpr (std::is_same_v<T, OutdoorParams>) {
           const char* s = "outdoor";
-          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x"), bind(p, s, "size_y", &T::size_y, "m", "extent along y"),
-                  bind(p, s, "humps", &T::humps, "-", "number of Gaussian humps"),
-                  bind(p, s, "hump_height", &T::hump_height, "m", "largest hump peak"),
-                  bind(p, s, "hump_sigma", &T::hump_sigma, "m", "largest hump standard deviation"),
-                  bind(p, s, "rocks", &T::rocks, "-", "narrow 0.6 m rocks (obstacles)"),
-                  bind(p, s, "unknown_fraction", &T::unknown_fraction, "1", "fraction of unknown cells"),
-                  bind(p, s, "unknown_patches", &T::unknown_patches, "1/m^2", "unknown discs (radius 0.05-0.3 m) per square metre"),
-                  bind(p, s, "noise", &T::noise, "m", "half-width of uniform noise")};
+          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x, [2, 200]"), bind(p, s, "size_y", &T::size_y, "m", "extent along y, [2, 200]"),
+                  bind(p, s, "humps", &T::humps, "-", "number of Gaussian humps, [0, 1000]"),
+                  bind(p, s, "hump_height", &T::hump_height, "m", "largest hump peak, [0, 5]"),
+                  bind(p, s, "hump_sigma", &T::hump_sigma, "m", "largest hump standard deviation, [0.1, 20]"),
+                  bind(p, s, "rocks", &T::rocks, "-", "narrow 0.6 m rocks (obstacles), [0, 1000]"),
+                  bind(p, s, "unknown_fraction", &T::unknown_fraction, "1", "fraction of unknown cells, [0, 0.5]"),
+                  bind(p, s, "unknown_patches", &T::unknown_patches, "1/m^2", "unknown discs (radius 0.05-0.3 m) per square metre, [0, 10]"),
+                  bind(p, s, "noise", &T::noise, "m", "half-width of uniform noise, [0, 0.5]")};
         } else if constexpr (std::is_same_v<T, IndoorParams>) {
           const char* s = "indoor_lab";
-          return {bind(p, s, "size_x", &T::size_x, "m", "room extent along x"), bind(p, s, "size_y", &T::size_y, "m", "room extent along y"),
-                  bind(p, s, "boxes", &T::boxes, "-", "number of boxes"), bind(p, s, "box_height", &T::box_height, "m", "box height"),
-                  bind(p, s, "holes", &T::holes, "-", "number of unknown pits"),
-                  bind(p, s, "wall_height", &T::wall_height, "m", "outer wall height"),
-                  bind(p, s, "clear_radius", &T::clear_radius, "m", "kept free around start and goal")};
+          return {bind(p, s, "size_x", &T::size_x, "m", "room extent along x, [4, 200]"), bind(p, s, "size_y", &T::size_y, "m", "room extent along y, [4, 200]"),
+                  bind(p, s, "boxes", &T::boxes, "-", "number of boxes, [0, 1000]"), bind(p, s, "box_height", &T::box_height, "m", "box height, [0.05, 5]"),
+                  bind(p, s, "holes", &T::holes, "-", "number of unknown pits, [0, 1000]"),
+                  bind(p, s, "wall_height", &T::wall_height, "m", "outer wall height, [0.1, 10]"),
+                  bind(p, s, "clear_radius", &T::clear_radius, "m", "kept free around start and goal, [0, 10]")};
         } else if constexpr (std::is_same_v<T, CorridorParams>) {
           const char* s = "plus_corridors";
-          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x"), bind(p, s, "size_y", &T::size_y, "m", "extent along y"),
-                  bind(p, s, "width", &T::width, "m", "corridor width"),
-                  bind(p, s, "crossings", &T::crossings, "-", "number of crossing corridors"),
-                  bind(p, s, "wall_height", &T::wall_height, "m", "wall height")};
+          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x, [6, 200]"), bind(p, s, "size_y", &T::size_y, "m", "extent along y, [6, 200]"),
+                  bind(p, s, "width", &T::width, "m", "corridor width, [0.5, 10]"),
+                  bind(p, s, "crossings", &T::crossings, "-", "number of crossing corridors, [1, 20]"),
+                  bind(p, s, "wall_height", &T::wall_height, "m", "wall height, [0.1, 10]")};
         } else if constexpr (std::is_same_v<T, FourBlockParams>) {
           const char* s = "four_block_loop";
-          return {bind(p, s, "width", &T::width, "m", "corridor width"), bind(p, s, "wall_height", &T::wall_height, "m", "block height")};
+          return {bind(p, s, "width", &T::width, "m", "corridor width, [0.8, 5]"), bind(p, s, "wall_height", &T::wall_height, "m", "block height, [0.1, 10]")};
         } else if constexpr (std::is_same_v<T, SpiralParams>) {
           const char* s = "spiral_maze";
-          return {bind(p, s, "size", &T::size, "m", "side of the maze"), bind(p, s, "corridor", &T::corridor, "m", "corridor width"),
-                  bind(p, s, "wall_thickness", &T::wall_thickness, "m", "wall thickness"),
-                  bind(p, s, "wall_height", &T::wall_height, "m", "wall height")};
+          return {bind(p, s, "size", &T::size, "m", "side of the maze, [8, 200]"), bind(p, s, "corridor", &T::corridor, "m", "corridor width, [0.8, 10]"),
+                  bind(p, s, "wall_thickness", &T::wall_thickness, "m", "wall thickness, [0.1, 2]"),
+                  bind(p, s, "wall_height", &T::wall_height, "m", "wall height, [0.1, 10]")};
         } else {
           const char* s = "glass_loop";
-          return {bind(p, s, "width", &T::width, "m", "corridor width"),
-                  bind(p, s, "wall_thickness", &T::wall_thickness, "m", "glass wall thickness"),
-                  bind(p, s, "wall_height", &T::wall_height, "m", "wall height")};
+          return {bind(p, s, "width", &T::width, "m", "corridor width, [0.8, 5]"),
+                  bind(p, s, "wall_thickness", &T::wall_thickness, "m", "glass wall thickness, [0.1, 1]"),
+                  bind(p, s, "wall_height", &T::wall_height, "m", "wall height, [0.1, 10]")};
         }
       },
       params);
