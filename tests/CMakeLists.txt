@@ -39,6 +39,7 @@ clfnav_add_test(map local_map clfnav::map)
 clfnav_add_test(worlds worlds clfnav::worlds)
 clfnav_add_test(io formats clfnav::io PNG::PNG)
 clfnav_add_test(io scenario clfnav::io)
+clfnav_add_test(planning planner clfnav::planning)
 
 if(CLFNAV_BUILD_APPS)
   add_test(NAME cli_steer

@@ -1,0 +1,184 @@
+#pragma once
+/// @file
+/// The anytime omnidirectional CLF-RRT* (paper Sec. IV, Algorithms 1-3) with
+/// traversability costs and the warm start of Sec. VI-E.
+///
+/// Nodes are poses; Extend and Steer follow the CLF closed loop (commands
+/// held for rollout_step, exact arcs) towards a position; the heading of a
+/// node is the one its incoming trajectory arrives with. Nearest and the near
+/// sets use d = ell (optionally FoV-penalised) through an exact spatial index.
+/// ChooseParent and ReWire evaluate candidates in order of a lower bound of
+/// their cost and stop when the bound cannot win, which leaves the result
+/// unchanged. A rewire changes the rewired node's heading, so its subtree is
+/// re-steered from the new poses and committed only if every re-steered edge
+/// is collision-free and no descendant's cost grows (costs never increase,
+/// and every descendant's cost is propagated).
+
+#include <clfnav/clf/clf.hpp>
+#include <clfnav/clf/rollout.hpp>
+#include <clfnav/core/random.hpp>
+#include <clfnav/core/robot.hpp>
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/planning/node_index.hpp>
+#include <clfnav/planning/params.hpp>
+#include <clfnav/planning/tree.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace clfnav::planning {
+
+/// Outcome of a planning call; never converted to bool.
+enum class PlanStatus {
+  kExact,          ///< a path reaches the goal within goal_tolerance.
+  kApproximate,    ///< no path reaches the goal; the path to the closest reachable node.
+  kNoSolution,     ///< the tree never got closer to the goal than the start.
+  kInvalidStart,   ///< start not finite, outside the local map or in collision.
+  kInvalidGoal,    ///< goal not finite, outside the local map or in collision.
+  kCancelled,      ///< cancelled before any path reached the goal.
+};
+
+/// "exact", "approximate", "no_solution", "invalid_start", "invalid_goal", "cancelled".
+[[nodiscard]] std::string_view to_string(PlanStatus s) noexcept;
+
+/// When solve() stops: whichever comes first.
+struct StopCondition {
+  double time_budget{std::numeric_limits<double>::infinity()};  ///< [s] wall time.
+  std::size_t max_iterations{std::numeric_limits<std::size_t>::max()};
+  double cost_threshold{-std::numeric_limits<double>::infinity()};  ///< stop once an exact path costs at most this.
+  const std::atomic<bool>* cancel{nullptr};  ///< stop when set (thread-safe).
+};
+
+/// An immutable planning result.
+struct Plan {
+  PlanStatus status{PlanStatus::kNoSolution};
+  std::string reason;                 ///< empty for kExact; else why, for a person.
+  std::vector<Pose2> wayposes;        ///< root, ..., last node (the robot steers to each position in turn).
+  std::vector<Pose2> trajectory;      ///< the dense CLF trajectory through the wayposes.
+  double cost{0.0};
+  double distance_cost{0.0};
+  double traversability_cost{0.0};
+  std::size_t iterations{0};
+  std::size_t tree_size{0};
+  double time_to_first_solution{std::numeric_limits<double>::quiet_NaN()};  ///< [s] NaN if none.
+  std::vector<std::pair<double, double>> cost_history;  ///< ([s] since the solve started, cost) per improvement.
+  Vec2 goal{};
+};
+
+/// The planner. Not thread-safe except latest(), which any thread may call.
+class ClfRrtStar {
+ public:
+  /// Throws ParameterError for invalid parameters.
+  ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf, const RobotParams& robot);
+
+  /// Starts a new problem on @p local (which must outlive every solve) from
+  /// @p start to @p goal with a fresh tree; returns kInvalidStart /
+  /// kInvalidGoal (with reason()) or kExact meaning "ready".
+  PlanStatus reset(const map::LocalMap& local, const Pose2& start, Vec2 goal, std::uint64_t seed);
+
+  /// Warm start (Sec. VI-E): a new tree rooted at @p robot that keeps the
+  /// previous best path from its first unreached waypose
+  /// (@p first_unreached, an index into previous.wayposes, >= 1) as a branch:
+  /// that waypose's position stays fixed, later ones follow. The rest of the
+  /// old tree is dropped. If the new map blocks the branch, the tree starts
+  /// afresh (warm_started() is false). Returns as reset().
+  PlanStatus warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal, std::uint64_t seed,
+                        const Plan& previous, std::size_t first_unreached);
+
+  /// Grows the tree until @p stop; publishes every improved path at once.
+  Plan solve(const StopCondition& stop);
+
+  /// The latest published plan (nullptr before the first), without waiting.
+  [[nodiscard]] std::shared_ptr<const Plan> latest() const noexcept { return published_.load(); }
+
+  [[nodiscard]] const Tree& tree() const noexcept { return tree_; }
+  [[nodiscard]] const std::string& reason() const noexcept { return reason_; }
+  [[nodiscard]] bool warm_started() const noexcept { return warm_started_; }
+  [[nodiscard]] std::size_t iterations() const noexcept { return iterations_; }
+  [[nodiscard]] const PlannerParams& params() const noexcept { return params_; }
+
+  /// Checks the tree invariants: costs add up along edges, no cycles, every
+  /// edge starts at its parent and ends at its child, and is collision-free.
+  /// Returns the first violation, or nothing.
+  [[nodiscard]] std::optional<std::string> check_invariants() const;
+
+  /// The near-set size bound L(m) in ell units for a tree of @p m nodes.
+  [[nodiscard]] double near_radius(std::size_t m) const noexcept;
+
+ private:
+  struct Edge {
+    std::vector<Pose2> samples;
+    double distance{0.0};
+    double traversability{0.0};
+    [[nodiscard]] double cost() const noexcept { return distance + traversability; }
+  };
+
+  PlanStatus validate_endpoints(const Pose2& start, Vec2 goal);
+  PlanStatus remember(PlanStatus status);
+  void start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed);
+  void iterate();
+  Vec2 sample();
+  [[nodiscard]] double distance(const Pose2& from, Vec2 to) const noexcept;
+  /// Rolls out from @p from to @p to; false when it collides or (when
+  /// @p must_reach) stops short of the steer tolerance.
+  bool connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out);
+  bool collision_free(std::span<const Pose2> samples) const noexcept;
+  double edge_distance(std::span<const Pose2> samples, const Pose2& from, Vec2 to) const noexcept;
+  double line_traversability(std::span<const Pose2> samples) const noexcept;
+  double node_traversability(Vec2 p) const noexcept;
+  NodeId insert(NodeId parent, Edge& edge);
+  void rewire(NodeId from, NodeId target);
+  void update_best();
+  void publish(double elapsed);
+  Plan make_plan(NodeId last, PlanStatus status, std::string reason) const;
+
+  PlannerParams params_;
+  clf::ClfParams clf_;
+  RobotParams robot_;
+  clf::RolloutParams steer_params_;
+  const map::LocalMap* local_{nullptr};
+  Vec2 goal_{};
+  Rng rng_{0};
+  Tree tree_;
+  NodeIndex index_;
+  std::vector<NodeId> goal_nodes_;
+  NodeId best_goal_node_{kNoNode};
+  NodeId closest_node_{kNoNode};
+  double published_cost_{std::numeric_limits<double>::infinity()};
+  std::size_t iterations_{0};
+  double first_solution_time_{std::numeric_limits<double>::quiet_NaN()};
+  std::vector<std::pair<double, double>> history_;
+  std::string reason_;
+  bool ready_{false};
+  PlanStatus last_status_{PlanStatus::kInvalidStart};
+  bool warm_started_{false};
+  std::atomic<std::shared_ptr<const Plan>> published_;
+  // Scratch reused across iterations.
+  clf::Rollout rollout_;
+  Edge edge_a_, edge_b_;
+  std::vector<std::pair<double, NodeId>> candidates_;
+  std::chrono::steady_clock::time_point solve_start_;
+  double elapsed_offset_{0.0};
+};
+
+/// The traversability T of a trajectory (paper Sec. IV-B-3) as a line
+/// integral of the local map's cost integrand over arc length: the polyline
+/// through @p samples is resampled every half cell and integrated by the
+/// trapezoid rule, so T does not depend on the rollout's step. Unknown
+/// (NaN) integrand values count as 0.
+[[nodiscard]] double traversability_integral(const map::LocalMap& local, std::span<const Pose2> samples) noexcept;
+
+/// The point where the segment from @p from to @p goal leaves @p local,
+/// pulled @p margin metres inside (the goal itself when it is inside).
+[[nodiscard]] Vec2 clip_goal_to_local_map(const map::LocalMap& local, Vec2 from, Vec2 goal,
+                                          double margin);
+
+}  // namespace clfnav::planning

@@ -1,0 +1,527 @@
+#include <clfnav/core/angle.hpp>
+#include <clfnav/planning/planner.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+namespace clfnav::planning {
+
+ValidationError PlannerParams::validate() const {
+  const auto probability = [](std::string_view f, double v) { return require_in_range(f, v, 0.0, 1.0); };
+  if (auto e = probability("PlannerParams.goal_bias", goal_bias)) return e;
+  if (auto e = probability("PlannerParams.gaussian_probability", gaussian_probability)) return e;
+  if (auto e = probability("PlannerParams.sector_probability", sector_probability)) return e;
+  if (goal_bias + gaussian_probability + sector_probability > 1.0 + 1e-12) {
+    return "PlannerParams.goal_bias + gaussian_probability + sector_probability = " +
+           format_value(goal_bias + gaussian_probability + sector_probability) + " is invalid: must be <= 1";
+  }
+  if (auto e = require_in_range("PlannerParams.gaussian_sigma", gaussian_sigma, 1e-6, 10.0)) return e;
+  if (auto e = require_in_range("PlannerParams.sector_half_angle", sector_half_angle, 1e-6, kPi)) return e;
+  if (auto e = require_in_range("PlannerParams.kappa", kappa, 1e-6, 20.0)) return e;
+  if (auto e = require_in_range("PlannerParams.steer_tolerance", steer_tolerance, 1e-6, 0.5)) return e;
+  if (auto e = require_in_range("PlannerParams.goal_tolerance", goal_tolerance, 1e-6, 5.0)) return e;
+  if (auto e = require_in_range("PlannerParams.rollout_step", rollout_step, 1e-4, 1.0)) return e;
+  if (auto e = require_in_range("PlannerParams.rollout_sample", rollout_sample, 1e-4, rollout_step)) return e;
+  if (auto e = require_in_range("PlannerParams.max_steer_length", max_steer_length, 1e-3, 50.0)) return e;
+  if (auto e = require_positive("PlannerParams.eta", eta)) return e;
+  if (auto e = require_in_range("PlannerParams.xi", xi, 1.0, 100.0)) return e;
+  if (auto e = require_positive("PlannerParams.max_near_ell", max_near_ell)) return e;
+  if (!(traversability_gap > 0.0)) {
+    return "PlannerParams.traversability_gap = " + format_value(traversability_gap) + " is invalid: must be > 0";
+  }
+  if (auto e = require_non_negative("PlannerParams.k_t", k_t)) return e;
+  if (auto e = require_non_negative("PlannerParams.fov_penalty", fov_penalty)) return e;
+  if (max_rewire_subtree < 1) return std::string("PlannerParams.max_rewire_subtree = 0 is invalid: must be >= 1");
+  if (max_nodes < 2) {
+    return "PlannerParams.max_nodes = " + std::to_string(max_nodes) + " is invalid: must be >= 2";
+  }
+  if (auto e = require_in_range("PlannerParams.index_cell", index_cell, 1e-3, 10.0)) return e;
+  return std::nullopt;
+}
+
+std::string_view to_string(PlanStatus s) noexcept {
+  switch (s) {
+    case PlanStatus::kExact: return "exact";
+    case PlanStatus::kApproximate: return "approximate";
+    case PlanStatus::kNoSolution: return "no_solution";
+    case PlanStatus::kInvalidStart: return "invalid_start";
+    case PlanStatus::kInvalidGoal: return "invalid_goal";
+    case PlanStatus::kCancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf, const RobotParams& robot)
+    : params_(params), clf_(clf), robot_(robot) {
+  throw_if_invalid(params.validate());
+  throw_if_invalid(clf.validate());
+  throw_if_invalid(robot.validate());
+  steer_params_.dt = params.rollout_sample;
+  steer_params_.tolerance = params.steer_tolerance;
+  steer_params_.mode = clf::CommandMode::kPiecewiseConstant;
+  steer_params_.step_duration = params.rollout_step;
+  steer_params_.max_steps = 1'000'000;
+  throw_if_invalid(steer_params_.validate());
+}
+
+double ClfRrtStar::near_radius(std::size_t m) const noexcept {
+  if (m < 2) return params_.max_near_ell;
+  const double md = static_cast<double>(m);
+  return std::min(params_.max_near_ell, params_.eta * std::pow(std::log(md) / md, 1.0 / params_.xi));
+}
+
+double ClfRrtStar::distance(const Pose2& from, Vec2 to) const noexcept {
+  const clf::PolarState s = clf::polar_state(from, to);
+  return params_.fov_penalty > 0.0 ? clf::fov_penalized_distance(s, clf_, params_.fov_penalty)
+                                   : clf::lyapunov(s, clf_);
+}
+
+double ClfRrtStar::node_traversability(Vec2 p) const noexcept {
+  const float c = local_->cost_at(p);
+  return std::isfinite(c) ? static_cast<double>(c) : 0.0;
+}
+
+PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
+  ready_ = false;
+  const double r = robot_.footprint_radius;
+  if (!start.is_finite()) {
+    reason_ = "start pose is not finite";
+    return PlanStatus::kInvalidStart;
+  }
+  if (!local_->geometry().contains(start.position())) {
+    reason_ = "start (" + format_value(start.x) + ", " + format_value(start.y) + ") is outside the local map";
+    return PlanStatus::kInvalidStart;
+  }
+  if (!local_->is_free(start.position(), r)) {
+    reason_ = "start (" + format_value(start.x) + ", " + format_value(start.y) + ") is in collision (clearance " +
+              format_value(local_->clearance_at(start.position())) + " m, footprint " + format_value(r) + " m)";
+    return PlanStatus::kInvalidStart;
+  }
+  if (!goal.is_finite()) {
+    reason_ = "goal is not finite";
+    return PlanStatus::kInvalidGoal;
+  }
+  if (!local_->geometry().contains(goal)) {
+    reason_ = "goal (" + format_value(goal.x) + ", " + format_value(goal.y) + ") is outside the local map";
+    return PlanStatus::kInvalidGoal;
+  }
+  if (!local_->is_free(goal, r)) {
+    reason_ = "goal (" + format_value(goal.x) + ", " + format_value(goal.y) + ") is in collision (clearance " +
+              format_value(local_->clearance_at(goal)) + " m, footprint " + format_value(r) + " m)";
+    return PlanStatus::kInvalidGoal;
+  }
+  reason_.clear();
+  ready_ = true;
+  return PlanStatus::kExact;
+}
+
+PlanStatus ClfRrtStar::remember(PlanStatus status) {
+  last_status_ = ready_ ? PlanStatus::kExact : status;
+  return status;
+}
+
+void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
+  goal_ = goal;
+  rng_ = Rng(seed);
+  const map::GridGeometry& g = local_->geometry();
+  tree_.add_root({start.x, start.y, wrap_angle(start.theta)}, node_traversability(start.position()));
+  index_.reset(g.origin, {g.origin.x + g.size_x(), g.origin.y + g.size_y()}, params_.index_cell);
+  index_.insert(0, start.position());
+  goal_nodes_.clear();
+  best_goal_node_ = kNoNode;
+  closest_node_ = 0;
+  published_cost_ = std::numeric_limits<double>::infinity();
+  iterations_ = 0;
+  first_solution_time_ = std::numeric_limits<double>::quiet_NaN();
+  history_.clear();
+  warm_started_ = false;
+  elapsed_offset_ = 0.0;
+  if ((start.position() - goal).norm() <= params_.goal_tolerance) goal_nodes_.push_back(0);
+  update_best();
+}
+
+PlanStatus ClfRrtStar::reset(const map::LocalMap& local, const Pose2& start, Vec2 goal, std::uint64_t seed) {
+  local_ = &local;
+  const PlanStatus status = remember(validate_endpoints(start, goal));
+  if (!ready_) return status;
+  start_tree(start, goal, seed);
+  return status;
+}
+
+PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal,
+                                  std::uint64_t seed, const Plan& previous, std::size_t first_unreached) {
+  local_ = &local;
+  const PlanStatus status = remember(validate_endpoints(robot, goal));
+  if (!ready_) return status;
+  start_tree(robot, goal, seed);
+  if (first_unreached < 1 || first_unreached >= previous.wayposes.size()) return status;
+  NodeId parent = 0;
+  for (std::size_t i = first_unreached; i < previous.wayposes.size(); ++i) {
+    if (!connect(tree_.node(parent).pose, previous.wayposes[i].position(), params_.max_steer_length, true, edge_a_)) {
+      // The map now blocks the kept branch: discard it and start afresh.
+      start_tree(robot, goal, seed);
+      return status;
+    }
+    parent = insert(parent, edge_a_);
+  }
+  warm_started_ = true;
+  update_best();
+  return status;
+}
+
+bool ClfRrtStar::collision_free(std::span<const Pose2> samples) const noexcept {
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
+  const double r = robot_.footprint_radius + half_diagonal;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    // Every point between two samples is within half their spacing of one.
+    double spacing = 0.0;
+    if (i > 0) spacing = std::max(spacing, (samples[i].position() - samples[i - 1].position()).norm());
+    if (i + 1 < samples.size()) spacing = std::max(spacing, (samples[i + 1].position() - samples[i].position()).norm());
+    if (!(static_cast<double>(local_->clearance_at(samples[i].position())) > r + 0.5 * spacing)) return false;
+  }
+  return true;
+}
+
+double ClfRrtStar::line_traversability(std::span<const Pose2> samples) const noexcept {
+  return traversability_integral(*local_, samples);
+}
+
+double ClfRrtStar::edge_distance(std::span<const Pose2> samples, const Pose2& from, Vec2 to) const noexcept {
+  if (params_.metric == EdgeCostMetric::kLyapunov) return clf::lyapunov(from, to, clf_);
+  double length = 0.0;
+  for (std::size_t i = 1; i < samples.size(); ++i) length += (samples[i].position() - samples[i - 1].position()).norm();
+  return length;
+}
+
+bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out) {
+  clf::RolloutParams rp = steer_params_;
+  rp.max_length = max_length;
+  clf::rollout_into(from, to, clf_, rp, rollout_);
+  if (must_reach && rollout_.end != clf::RolloutEnd::kReachedTarget) return false;
+  out.samples.clear();
+  for (const auto& s : rollout_.samples) out.samples.push_back(s.pose);
+  if (out.samples.size() < 2) return false;
+  // Steer ends exactly at the target (paper Sec. IV-B-7): snap the last
+  // sample, which is within steer_tolerance of it.
+  if (rollout_.end == clf::RolloutEnd::kReachedTarget) {
+    out.samples.back().x = to.x;
+    out.samples.back().y = to.y;
+  }
+  if (!collision_free(out.samples)) return false;
+  out.distance = edge_distance(out.samples, from, out.samples.back().position());
+  out.traversability = params_.k_t * line_traversability(out.samples);
+  return true;
+}
+
+NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
+  const Vec2 p = edge.samples.back().position();
+  const NodeId id = tree_.add_node(parent, edge.samples, edge.distance, edge.traversability, node_traversability(p));
+  index_.insert(id, p);
+  if ((p - goal_).norm() <= params_.goal_tolerance) goal_nodes_.push_back(id);
+  if ((p - goal_).norm() < (tree_.node(closest_node_).pose.position() - goal_).norm()) closest_node_ = id;
+  return id;
+}
+
+Vec2 ClfRrtStar::sample() {
+  const map::GridGeometry& g = local_->geometry();
+  const Vec2 root = tree_.node(0).pose.position();
+  const double u = rng_.uniform01();
+  Vec2 p;
+  if (u < params_.goal_bias) {
+    p = goal_;
+  } else if (u < params_.goal_bias + params_.gaussian_probability) {
+    Vec2 center = goal_;
+    if (best_goal_node_ != kNoNode) {
+      // Around a random node of the best path.
+      const auto path = tree_.path_to(best_goal_node_);
+      center = tree_.node(path[rng_.uniform_index(path.size())]).pose.position();
+    }
+    p = {rng_.normal(center.x, params_.gaussian_sigma), rng_.normal(center.y, params_.gaussian_sigma)};
+  } else if (u < params_.goal_bias + params_.gaussian_probability + params_.sector_probability) {
+    const Vec2 d = goal_ - root;
+    const double bearing = std::atan2(d.y, d.x) + rng_.uniform(-params_.sector_half_angle, params_.sector_half_angle);
+    const double radius = rng_.uniform(0.0, d.norm() + 1.0);
+    p = root + radius * Vec2{std::cos(bearing), std::sin(bearing)};
+  } else {
+    p = {rng_.uniform(g.origin.x, g.origin.x + g.size_x()), rng_.uniform(g.origin.y, g.origin.y + g.size_y())};
+  }
+  const double eps = 1e-6;
+  return {std::clamp(p.x, g.origin.x + eps, g.origin.x + g.size_x() - eps),
+          std::clamp(p.y, g.origin.y + eps, g.origin.y + g.size_y() - eps)};
+}
+
+void ClfRrtStar::iterate() {
+  if (tree_.size() >= params_.max_nodes) return;
+  const Vec2 target = sample();
+  if (!map::is_walkable(local_->class_at(target))) return;
+  const auto position_of = [this](NodeId id) { return tree_.node(id).pose.position(); };
+  const NodeId nearest = index_.nearest(
+      target, [&](NodeId id) { return distance(tree_.node(id).pose, target); }, position_of);
+  // Extend(kappa).
+  if (!connect(tree_.node(nearest).pose, target, params_.kappa, false, edge_a_)) return;
+  const Vec2 p_new = edge_a_.samples.back().position();
+  if ((p_new - tree_.node(nearest).pose.position()).norm() < 1e-3) return;
+  const double t_new = node_traversability(p_new);
+  const double L = near_radius(tree_.size());
+  const double search = std::sqrt(2.0 * L);
+  const auto lower_bound = [this](Vec2 a, Vec2 b) {
+    const double r = (a - b).norm();
+    return params_.metric == EdgeCostMetric::kLyapunov ? 0.5 * r * r : r;
+  };
+  // ChooseParent (Algorithm 2) over the near-to set, best lower bound first.
+  candidates_.clear();
+  index_.within(p_new, search, position_of, [&](NodeId id) {
+    if (id == nearest) return;
+    const Node& n = tree_.node(id);
+    if (distance(n.pose, p_new) > L) return;
+    if (std::abs(n.node_traversability - t_new) > params_.traversability_gap) return;
+    candidates_.emplace_back(n.cost + lower_bound(n.pose.position(), p_new), id);
+  });
+  std::sort(candidates_.begin(), candidates_.end());
+  NodeId parent = nearest;
+  double best = tree_.node(nearest).cost + edge_a_.cost();
+  for (const auto& [bound, id] : candidates_) {
+    if (bound >= best) break;
+    if (!connect(tree_.node(id).pose, p_new, params_.max_steer_length, true, edge_b_)) continue;
+    const double c = tree_.node(id).cost + edge_b_.cost();
+    if (c < best) {
+      best = c;
+      parent = id;
+      std::swap(edge_a_, edge_b_);
+    }
+  }
+  const NodeId added = insert(parent, edge_a_);
+  // ReWire (Algorithm 3) over the near-from set, skipping the new node's ancestors.
+  candidates_.clear();
+  const Pose2 pose_new = tree_.node(added).pose;
+  const double cost_new = tree_.node(added).cost;
+  index_.within(p_new, search, position_of, [&](NodeId id) {
+    if (id == added || id == parent || id == 0) return;
+    const Node& n = tree_.node(id);
+    if (distance(pose_new, n.pose.position()) > L) return;
+    if (std::abs(n.node_traversability - t_new) > params_.traversability_gap) return;
+    if (cost_new + lower_bound(p_new, n.pose.position()) >= n.cost) return;
+    candidates_.emplace_back(n.cost, id);
+  });
+  if (!candidates_.empty()) {
+    std::vector<NodeId> ancestors = tree_.path_to(added);
+    std::sort(ancestors.begin(), ancestors.end());
+    for (const auto& [unused, id] : candidates_) {
+      if (std::binary_search(ancestors.begin(), ancestors.end(), id)) continue;
+      rewire(added, id);
+    }
+  }
+  update_best();
+}
+
+void ClfRrtStar::rewire(NodeId from, NodeId target) {
+  Edge edge;
+  if (!connect(tree_.node(from).pose, tree_.node(target).pose.position(), params_.max_steer_length, true, edge)) return;
+  const double new_cost = tree_.node(from).cost + edge.cost();
+  if (!(new_cost < tree_.node(target).cost)) return;
+  // The target's heading changes with its new incoming edge: re-steer its
+  // subtree from the new poses and commit only if all of it stays feasible
+  // and no descendant gets more expensive.
+  struct Pending {
+    NodeId id;
+    NodeId parent;
+    Edge edge;
+    double cost;
+  };
+  std::vector<Pending> pending;
+  pending.push_back({target, from, std::move(edge), new_cost});
+  for (std::size_t i = 0; i < pending.size(); ++i) {
+    for (NodeId child : tree_.node(pending[i].id).children) {
+      if (pending.size() >= params_.max_rewire_subtree) return;
+      Edge e;
+      const Pose2 start = pending[i].edge.samples.back();
+      if (!connect(start, tree_.node(child).pose.position(), params_.max_steer_length, true, e)) return;
+      const double c = pending[i].cost + e.cost();
+      if (c > tree_.node(child).cost + 1e-9) return;
+      pending.push_back({child, pending[i].id, std::move(e), c});
+    }
+  }
+  for (Pending& p : pending) {
+    const Vec2 old_position = tree_.node(p.id).pose.position();
+    tree_.set_edge(p.id, p.parent, p.edge.samples, p.edge.distance, p.edge.traversability);
+    index_.move(p.id, old_position, tree_.node(p.id).pose.position());
+  }
+}
+
+void ClfRrtStar::update_best() {
+  NodeId best = kNoNode;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (NodeId id : goal_nodes_) {
+    const Node& n = tree_.node(id);
+    if ((n.pose.position() - goal_).norm() > params_.goal_tolerance) continue;
+    if (n.cost < best_cost || (n.cost == best_cost && id < best)) {
+      best_cost = n.cost;
+      best = id;
+    }
+  }
+  best_goal_node_ = best;
+}
+
+Plan ClfRrtStar::make_plan(NodeId last, PlanStatus status, std::string reason) const {
+  Plan plan;
+  plan.status = status;
+  plan.reason = std::move(reason);
+  plan.iterations = iterations_;
+  plan.tree_size = tree_.size();
+  plan.time_to_first_solution = first_solution_time_;
+  plan.cost_history = history_;
+  plan.goal = goal_;
+  if (last == kNoNode || tree_.empty()) return plan;
+  const std::vector<NodeId> path = tree_.path_to(last);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Node& n = tree_.node(path[i]);
+    plan.wayposes.push_back(n.pose);
+    if (i == 0) {
+      plan.trajectory.push_back(n.pose);
+      continue;
+    }
+    const auto edge = tree_.edge(path[i]);
+    plan.trajectory.insert(plan.trajectory.end(), edge.begin() + 1, edge.end());
+    plan.distance_cost += n.edge_distance;
+    plan.traversability_cost += n.edge_traversability;
+  }
+  plan.cost = tree_.node(last).cost;
+  return plan;
+}
+
+void ClfRrtStar::publish(double elapsed) {
+  if (best_goal_node_ == kNoNode) return;
+  const double cost = tree_.node(best_goal_node_).cost;
+  if (!(cost < published_cost_)) return;
+  published_cost_ = cost;
+  if (std::isnan(first_solution_time_)) first_solution_time_ = elapsed;
+  history_.emplace_back(elapsed, cost);
+  published_.store(std::make_shared<const Plan>(make_plan(best_goal_node_, PlanStatus::kExact, "")));
+}
+
+Plan ClfRrtStar::solve(const StopCondition& stop) {
+  if (!ready_ || local_ == nullptr) {
+    Plan plan;
+    plan.status = last_status_;
+    plan.reason = reason_.empty() ? "no problem set: call reset() first" : reason_;
+    return plan;
+  }
+  solve_start_ = std::chrono::steady_clock::now();
+  const auto elapsed = [this] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start_).count();
+  };
+  publish(0.0);
+  bool cancelled = false;
+  for (std::size_t i = 0; i < stop.max_iterations; ++i) {
+    if (stop.cancel != nullptr && stop.cancel->load(std::memory_order_relaxed)) {
+      cancelled = true;
+      break;
+    }
+    if ((i & 15U) == 0 && elapsed() >= stop.time_budget) break;
+    if (best_goal_node_ != kNoNode && tree_.node(best_goal_node_).cost <= stop.cost_threshold) break;
+    iterate();
+    ++iterations_;
+    if (best_goal_node_ != kNoNode && tree_.node(best_goal_node_).cost < published_cost_) publish(elapsed());
+  }
+  tree_.compact();
+  Plan plan;
+  if (best_goal_node_ != kNoNode) {
+    plan = make_plan(best_goal_node_, PlanStatus::kExact, "");
+  } else {
+    const double d_root = (tree_.node(0).pose.position() - goal_).norm();
+    const double d_close = (tree_.node(closest_node_).pose.position() - goal_).norm();
+    if (cancelled) {
+      plan = make_plan(closest_node_, PlanStatus::kCancelled,
+                       "cancelled after " + std::to_string(iterations_) + " iterations before reaching the goal");
+    } else if (closest_node_ != 0 && d_close < d_root) {
+      plan = make_plan(closest_node_, PlanStatus::kApproximate,
+                       "no path reached the goal within " + format_value(params_.goal_tolerance) +
+                           " m; the closest reachable node is " + format_value(d_close) + " m from it after " +
+                           std::to_string(iterations_) + " iterations");
+    } else {
+      plan = make_plan(0, PlanStatus::kNoSolution,
+                       "no node got closer to the goal than the start after " + std::to_string(iterations_) +
+                           " iterations");
+    }
+  }
+  published_.store(std::make_shared<const Plan>(plan));
+  return plan;
+}
+
+std::optional<std::string> ClfRrtStar::check_invariants() const {
+  const std::size_t n = tree_.size();
+  for (std::size_t i = 1; i < n; ++i) {
+    const auto id = static_cast<NodeId>(i);
+    const Node& node = tree_.node(id);
+    if (node.parent < 0 || static_cast<std::size_t>(node.parent) >= n) return "node " + std::to_string(i) + " has no valid parent";
+    const Node& parent = tree_.node(node.parent);
+    const double expected = parent.cost + node.edge_cost();
+    if (std::abs(node.cost - expected) > 1e-9 * (1.0 + std::abs(expected))) {
+      return "node " + std::to_string(i) + ": cost " + format_value(node.cost) + " != parent cost + edge cost " +
+             format_value(expected);
+    }
+    if (std::find(parent.children.begin(), parent.children.end(), id) == parent.children.end()) {
+      return "node " + std::to_string(i) + " is missing from its parent's children";
+    }
+    // Walk up: a cycle would never reach the root.
+    std::size_t steps = 0;
+    for (NodeId a = id; a != 0; a = tree_.node(a).parent) {
+      if (++steps > n) return "node " + std::to_string(i) + " is on a cycle";
+    }
+    const auto edge = tree_.edge(id);
+    if (edge.size() < 2) return "node " + std::to_string(i) + " has an empty edge";
+    if ((edge.front().position() - parent.pose.position()).norm() > 1e-9 ||
+        std::abs(angle_difference(edge.front().theta, parent.pose.theta)) > 1e-9) {
+      return "edge of node " + std::to_string(i) + " does not start at its parent's pose";
+    }
+    if ((edge.back().position() - node.pose.position()).norm() > params_.steer_tolerance) {
+      return "edge of node " + std::to_string(i) + " does not end at its position";
+    }
+    if (!collision_free(edge)) return "edge of node " + std::to_string(i) + " is in collision";
+  }
+  return std::nullopt;
+}
+
+double traversability_integral(const map::LocalMap& local, std::span<const Pose2> samples) noexcept {
+  const double h = 0.5 * local.geometry().resolution;
+  const auto integrand = [&local](Vec2 p) {
+    const float c = local.cost_at(p);
+    return std::isfinite(c) ? static_cast<double>(c) : 0.0;
+  };
+  double total = 0.0;
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    const Vec2 a = samples[i - 1].position();
+    const Vec2 b = samples[i].position();
+    const double len = (b - a).norm();
+    if (len <= 0.0) continue;
+    const int n = std::max(1, static_cast<int>(std::ceil(len / h)));
+    double previous = integrand(a);
+    for (int k = 1; k <= n; ++k) {
+      const double current = integrand(a + (static_cast<double>(k) / n) * (b - a));
+      total += 0.5 * (previous + current) * len / n;
+      previous = current;
+    }
+  }
+  return total;
+}
+
+Vec2 clip_goal_to_local_map(const map::LocalMap& local, Vec2 from, Vec2 goal, double margin) {
+  const map::GridGeometry& g = local.geometry();
+  const double x0 = g.origin.x + margin;
+  const double y0 = g.origin.y + margin;
+  const double x1 = g.origin.x + g.size_x() - margin;
+  const double y1 = g.origin.y + g.size_y() - margin;
+  if (goal.x >= x0 && goal.x <= x1 && goal.y >= y0 && goal.y <= y1) return goal;
+  // Largest t in [0, 1] with from + t (goal - from) inside the shrunk square.
+  const Vec2 d = goal - from;
+  double t = 1.0;
+  if (d.x > 0) t = std::min(t, (x1 - from.x) / d.x);
+  if (d.x < 0) t = std::min(t, (x0 - from.x) / d.x);
+  if (d.y > 0) t = std::min(t, (y1 - from.y) / d.y);
+  if (d.y < 0) t = std::min(t, (y0 - from.y) / d.y);
+  t = std::clamp(t, 0.0, 1.0);
+  return from + t * d;
+}
+
+}  // namespace clfnav::planning

@@ -1,0 +1,316 @@
+#include <clfnav/core/random.hpp>
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/planning/planner.hpp>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+namespace clfnav::planning {
+namespace {
+
+/// A 12 x 12 m flat floor at 0.05 m with a wall segment and a box.
+map::GridMap scene(bool wall = true) {
+  map::GridMap m({0.05, {-6.0, -6.0}, 240, 240});
+  const map::LayerId e = m.add_layer(map::layers::kElevation, 0.0f);
+  (void)e;
+  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
+  const map::GridGeometry& g = m.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Vec2 c = g.center({x, y});
+      const bool in_wall = wall && c.x > -0.2 && c.x < 0.2 && c.y > -2.0 && c.y < 2.5;
+      const bool in_box = c.x > 1.5 && c.x < 2.2 && c.y > -3.0 && c.y < -2.2;
+      if (in_wall || in_box) m.at(o, {x, y}) = 1.0f;
+    }
+  }
+  return m;
+}
+
+struct Fixture {
+  map::GridMap global = scene();
+  map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
+  PlannerParams params;
+  ClfRrtStar planner{params, clf::ClfParams{}, RobotParams{}};
+};
+
+StopCondition iterations(std::size_t n) {
+  StopCondition s;
+  s.max_iterations = n;
+  return s;
+}
+
+TEST(PlannerParams, Validation) {
+  PlannerParams p;
+  EXPECT_FALSE(p.validate());
+  p.kappa = 0.0;
+  EXPECT_NE(p.validate()->find("PlannerParams.kappa = 0"), std::string::npos);
+  p = {};
+  p.goal_bias = 0.6;
+  p.gaussian_probability = 0.6;
+  EXPECT_NE(p.validate()->find("must be <= 1"), std::string::npos);
+  EXPECT_THROW((ClfRrtStar{p, clf::ClfParams{}, RobotParams{}}), ParameterError);
+}
+
+TEST(Planner, InvalidStartAndGoalHaveReasons) {
+  Fixture f;
+  EXPECT_EQ(f.planner.reset(f.local, {0.0, 0.0, 0.0}, {3.0, 0.0}, 1), PlanStatus::kInvalidStart);
+  EXPECT_NE(f.planner.reason().find("in collision"), std::string::npos);
+  const Plan p = f.planner.solve(iterations(10));
+  EXPECT_EQ(p.status, PlanStatus::kInvalidStart);
+  EXPECT_FALSE(p.reason.empty());
+  EXPECT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {1.8, -2.6}, 1), PlanStatus::kInvalidGoal);
+  EXPECT_NE(f.planner.reason().find("goal (1.8, -2.6) is in collision"), std::string::npos);
+  EXPECT_EQ(f.planner.solve(iterations(10)).status, PlanStatus::kInvalidGoal);
+  EXPECT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {30.0, 0.0}, 1), PlanStatus::kInvalidGoal);
+  EXPECT_NE(f.planner.reason().find("outside the local map"), std::string::npos);
+  EXPECT_EQ(f.planner.reset(f.local, {NAN, 0.0, 0.0}, {3.0, 0.0}, 1), PlanStatus::kInvalidStart);
+  EXPECT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {NAN, 0.0}, 1), PlanStatus::kInvalidGoal);
+}
+
+TEST(Planner, FindsAnExactPathAroundTheWall) {
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
+  const Plan p = f.planner.solve(iterations(3000));
+  ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
+  EXPECT_TRUE(p.reason.empty());
+  EXPECT_EQ(p.wayposes.front(), (Pose2{-3.0, 0.0, 0.0}));
+  EXPECT_LE((p.wayposes.back().position() - Vec2{3.0, 0.5}).norm(), f.params.goal_tolerance);
+  EXPECT_NEAR(p.cost, p.distance_cost + p.traversability_cost, 1e-9);
+  EXPECT_GT(p.distance_cost, 6.0);  // longer than the straight line through the wall
+  // The dense trajectory is collision-free for the footprint and continuous.
+  for (std::size_t i = 0; i < p.trajectory.size(); ++i) {
+    ASSERT_TRUE(f.local.is_free(p.trajectory[i].position(), 0.2)) << "sample " << i;
+    if (i > 0) {
+      ASSERT_LT((p.trajectory[i].position() - p.trajectory[i - 1].position()).norm(), 0.2);
+    }
+  }
+  EXPECT_FALSE(std::isnan(p.time_to_first_solution));
+  EXPECT_FALSE(f.planner.check_invariants()) << *f.planner.check_invariants();
+  // The published snapshot is the same path.
+  const auto latest = f.planner.latest();
+  ASSERT_TRUE(latest);
+  EXPECT_EQ(latest->cost, p.cost);
+}
+
+TEST(Planner, TreeInvariantsHoldAfterEveryIteration) {
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, -1.0, 0.5}, {3.0, 1.5}, 11), PlanStatus::kExact);
+  for (int i = 0; i < 600; ++i) {
+    (void)f.planner.solve(iterations(1));
+    const auto violation = f.planner.check_invariants();
+    ASSERT_FALSE(violation) << "after iteration " << i << ": " << *violation;
+  }
+  EXPECT_GT(f.planner.tree().size(), 100u);
+}
+
+TEST(Planner, AnytimeCostNeverIncreases) {
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 3), PlanStatus::kExact);
+  double previous = std::numeric_limits<double>::infinity();
+  for (int round = 0; round < 10; ++round) {
+    const Plan p = f.planner.solve(iterations(300));
+    if (p.status == PlanStatus::kExact) {
+      EXPECT_LE(p.cost, previous + 1e-12);
+      previous = p.cost;
+    }
+  }
+  ASSERT_TRUE(std::isfinite(previous));
+  const auto history = f.planner.latest()->cost_history;
+  for (std::size_t i = 1; i < history.size(); ++i) {
+    EXPECT_LT(history[i].second, history[i - 1].second);
+  }
+}
+
+TEST(Planner, SameSeedSameTree) {
+  Fixture a;
+  Fixture b;
+  Fixture c;
+  ASSERT_EQ(a.planner.reset(a.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 5), PlanStatus::kExact);
+  ASSERT_EQ(b.planner.reset(b.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 5), PlanStatus::kExact);
+  ASSERT_EQ(c.planner.reset(c.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 6), PlanStatus::kExact);
+  (void)a.planner.solve(iterations(1500));
+  (void)b.planner.solve(iterations(1500));
+  (void)c.planner.solve(iterations(1500));
+  EXPECT_EQ(a.planner.tree().hash(), b.planner.tree().hash());
+  EXPECT_NE(a.planner.tree().hash(), c.planner.tree().hash());
+}
+
+TEST(Planner, EnclosedGoalGivesAnApproximatePath) {
+  map::GridMap m = scene(false);
+  const map::LayerId o = m.layer_id(map::layers::kObstacle);
+  const map::GridGeometry& g = m.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const double r = (g.center({x, y}) - Vec2{2.5, 0.0}).norm();
+      if (r > 0.8 && r < 1.0) m.at(o, {x, y}) = 1.0f;  // a closed ring around the goal
+    }
+  }
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {0.0, 0.0, 0.0});
+  ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
+  ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, 2), PlanStatus::kExact);
+  const Plan p = planner.solve(iterations(1500));
+  EXPECT_EQ(p.status, PlanStatus::kApproximate);
+  EXPECT_NE(p.reason.find("closest reachable node"), std::string::npos);
+  EXPECT_FALSE(p.wayposes.empty());
+}
+
+TEST(Planner, CancelStopsBeforeASolution) {
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 3), PlanStatus::kExact);
+  std::atomic<bool> cancel{true};
+  StopCondition stop;
+  stop.cancel = &cancel;
+  const Plan p = f.planner.solve(stop);
+  EXPECT_EQ(p.status, PlanStatus::kCancelled);
+  EXPECT_NE(p.reason.find("cancelled"), std::string::npos);
+}
+
+TEST(Planner, SnapshotsCanBeTakenFromAnotherThreadWhileSolving) {
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 9), PlanStatus::kExact);
+  std::atomic<bool> done{false};
+  std::size_t seen = 0;
+  std::thread reader([&] {
+    double last = std::numeric_limits<double>::infinity();
+    while (!done.load()) {
+      if (const auto p = f.planner.latest()) {
+        if (p->status == PlanStatus::kExact) {
+          EXPECT_LE(p->cost, last);
+          last = p->cost;
+          ++seen;
+        }
+      }
+    }
+  });
+  (void)f.planner.solve(iterations(3000));
+  done = true;
+  reader.join();
+  EXPECT_GT(seen, 0u);
+}
+
+TEST(Planner, WarmStartKeepsTheFirstUnreachedWayposeFixed) {
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  Plan previous = f.planner.solve(iterations(3000));
+  ASSERT_EQ(previous.status, PlanStatus::kExact);
+  ASSERT_GE(previous.wayposes.size(), 3u);
+  const Vec2 kept = previous.wayposes[1].position();
+  // Three cycles: the robot moves a little towards the first waypose each time.
+  Pose2 robot = previous.wayposes[0];
+  for (int cycle = 0; cycle < 3; ++cycle) {
+    const Vec2 step = 0.2 * (kept - robot.position());
+    robot = {robot.x + step.x, robot.y + step.y, robot.theta};
+    ASSERT_EQ(f.planner.warm_start(f.local, robot, {3.0, 0.5}, 10 + cycle, previous, 1), PlanStatus::kExact);
+    EXPECT_TRUE(f.planner.warm_started());
+    const Plan next = f.planner.solve(iterations(300));
+    ASSERT_EQ(next.status, PlanStatus::kExact);
+    ASSERT_GE(next.wayposes.size(), 2u);
+    EXPECT_EQ(next.wayposes[1].position(), kept) << "cycle " << cycle;
+    EXPECT_FALSE(f.planner.check_invariants());
+    previous = next;
+  }
+}
+
+TEST(Planner, WarmStartDiscardsABlockedBranch) {
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  const Plan previous = f.planner.solve(iterations(3000));
+  ASSERT_EQ(previous.status, PlanStatus::kExact);
+  // The map now has an obstacle on the previous path's first edge.
+  map::GridMap changed = scene();
+  const Vec2 blocked = previous.trajectory[previous.trajectory.size() / 4].position();
+  const map::LayerId o = changed.layer_id(map::layers::kObstacle);
+  const map::GridGeometry& g = changed.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      if ((g.center({x, y}) - blocked).norm() < 0.3) changed.at(o, {x, y}) = 1.0f;
+    }
+  }
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(changed, {0.0, 0.0, 0.0});
+  ASSERT_EQ(f.planner.warm_start(local, previous.wayposes[0], {3.0, 0.5}, 5, previous, 1), PlanStatus::kExact);
+  EXPECT_FALSE(f.planner.warm_started());
+  EXPECT_EQ(f.planner.tree().size(), 1u);
+}
+
+TEST(Traversability, LineIntegralDoesNotDependOnTheSampling) {
+  // A sloped floor (elevation 0.2 x): the cost integrand grows linearly in x.
+  map::GridMap m({0.05, {-6.0, -6.0}, 240, 240});
+  const map::LayerId e = m.add_layer(map::layers::kElevation);
+  const map::GridGeometry& g = m.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) m.at(e, {x, y}) = static_cast<float>(0.2 * g.center({x, y}).x);
+  }
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {0.0, 0.0, 0.0});
+  // The same quarter circle sampled coarsely and finely.
+  const auto arc = [](int n) {
+    std::vector<Pose2> poses;
+    for (int i = 0; i <= n; ++i) {
+      const double a = 0.5 * kPi * i / n;
+      poses.push_back({-2.0 + 3.0 * std::sin(a), -3.0 + 3.0 * (1.0 - std::cos(a)), a});
+    }
+    return poses;
+  };
+  const double coarse = traversability_integral(local, arc(40));
+  const double fine = traversability_integral(local, arc(2000));
+  EXPECT_NEAR(coarse, fine, 0.01 * fine);
+  // On a straight line the integral is the mean integrand times the length.
+  const std::vector<Pose2> line{{-3.0, 0.0, 0.0}, {3.0, 0.0, 0.0}};
+  double mean = 0.0;
+  for (int i = 0; i <= 600; ++i) mean += local.cost_at({-3.0 + 0.01 * i, 0.0}) / 601.0;
+  EXPECT_NEAR(traversability_integral(local, line), 6.0 * mean, 0.02 * 6.0 * mean);
+  const std::vector<Pose2> split{{-3.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, {3.0, 0.0, 0.0}};
+  EXPECT_NEAR(traversability_integral(local, split), traversability_integral(local, line), 1e-3);
+}
+
+TEST(NodeIndex, NearestMatchesBruteForceOnRandomTrees) {
+  Rng rng(81);
+  const clf::ClfParams clf;
+  for (int trial = 0; trial < 40; ++trial) {
+    NodeIndex index;
+    index.reset({-4.0, -4.0}, {4.0, 4.0}, rng.uniform(0.1, 1.5));
+    std::vector<Pose2> poses;
+    const std::size_t n = 1 + rng.uniform_index(2000);
+    for (std::size_t i = 0; i < n; ++i) {
+      poses.push_back({rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-kPi, kPi)});
+      index.insert(static_cast<NodeId>(i), poses.back().position());
+    }
+    const auto position_of = [&](NodeId id) { return poses[static_cast<std::size_t>(id)].position(); };
+    for (int q = 0; q < 50; ++q) {
+      const Vec2 query{rng.uniform(-5, 5), rng.uniform(-5, 5)};
+      const auto ell = [&](NodeId id) { return clf::lyapunov(poses[static_cast<std::size_t>(id)], query, clf); };
+      NodeId brute = 0;
+      for (std::size_t i = 1; i < n; ++i) {
+        if (ell(static_cast<NodeId>(i)) < ell(brute)) brute = static_cast<NodeId>(i);
+      }
+      ASSERT_EQ(index.nearest(query, ell, position_of), brute) << "trial " << trial << " query " << q;
+      // within() returns exactly the nodes in the disc.
+      const double radius = rng.uniform(0.0, 2.0);
+      std::vector<NodeId> found;
+      index.within(query, radius, position_of, [&](NodeId id) { found.push_back(id); });
+      std::size_t expected = 0;
+      for (std::size_t i = 0; i < n; ++i) expected += (poses[i].position() - query).norm() <= radius ? 1 : 0;
+      ASSERT_EQ(found.size(), expected);
+    }
+  }
+}
+
+TEST(Planner, NearRadiusShrinksWithTheTree) {
+  const ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
+  EXPECT_GT(planner.near_radius(100), planner.near_radius(10000));
+  EXPECT_LE(planner.near_radius(2), PlannerParams{}.max_near_ell);
+}
+
+TEST(ClipGoal, PullsAFarGoalOntoTheLocalMapBorder) {
+  Fixture f;
+  const Vec2 inside = clip_goal_to_local_map(f.local, {0.0, 0.0}, {1.0, 1.0}, 0.3);
+  EXPECT_EQ(inside, (Vec2{1.0, 1.0}));
+  const Vec2 far = clip_goal_to_local_map(f.local, {0.0, 0.0}, {100.0, 0.0}, 0.3);
+  const map::GridGeometry& g = f.local.geometry();
+  EXPECT_NEAR(far.x, g.origin.x + g.size_x() - 0.3, 1e-9);
+  EXPECT_NEAR(far.y, 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace clfnav::planning
