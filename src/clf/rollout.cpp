@@ -16,6 +16,9 @@ ValidationError RolloutParams::validate() const {
   }
   if (max_steps < 1) return std::string("RolloutParams.max_steps = 0 is invalid: must be >= 1");
   if (auto e = require_in_range("RolloutParams.step_duration", step_duration, 1e-6, 10.0)) return e;
+  if (!(max_step_length > 0.0)) {
+    return "RolloutParams.max_step_length = " + format_value(max_step_length) + " is invalid: must be > 0";
+  }
   return std::nullopt;
 }
 
@@ -59,14 +62,19 @@ FlowState rk4_step(const FlowState& s, double h, Vec2 p_WT, const ClfParams& par
 }
 
 RolloutSample make_sample(double t, double length, const Pose2& pose, const BodyCommand& command,
-                          Vec2 p_WT, const ClfParams& params) noexcept {
+                          Vec2 p_WT, const ClfParams& params, bool annotate) noexcept {
   RolloutSample sample;
   sample.t = t;
   sample.length = length;
   sample.pose = pose;
   sample.command = command;
-  sample.polar = polar_state(pose, p_WT);
-  sample.lyapunov = lyapunov(sample.polar, params);
+  if (annotate) {
+    sample.polar = polar_state(pose, p_WT);
+    sample.lyapunov = lyapunov(sample.polar, params);
+  } else {
+    sample.polar = {(p_WT - pose.position()).norm(), std::numeric_limits<double>::quiet_NaN()};
+    sample.lyapunov = std::numeric_limits<double>::quiet_NaN();
+  }
   return sample;
 }
 
@@ -91,7 +99,7 @@ void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_para
     t += h;
     const Pose2 pose{s.x, s.y, wrap_angle(s.theta)};
     out.samples.push_back(
-        make_sample(t, s.length, pose, clf_command(pose, p_WT, clf_params), p_WT, clf_params));
+        make_sample(t, s.length, pose, clf_command(pose, p_WT, clf_params), p_WT, clf_params, params.annotate));
     if (out.samples.back().polar.r <= params.tolerance) {
       out.end = RolloutEnd::kReachedTarget;
       return;
@@ -106,9 +114,6 @@ void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_para
 
 void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
                        const RolloutParams& params, Rollout& out) {
-  const auto substeps =
-      static_cast<std::size_t>(std::max(1.0, std::ceil(params.step_duration / params.dt - 1e-9)));
-  const double h = params.step_duration / static_cast<double>(substeps);
   Pose2 step_start = start;
   double t = 0.0;
   double length = 0.0;
@@ -118,6 +123,10 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
     const BodyCommand held = clf_command(step_start, p_WT, clf_params);
     out.samples.back().command = held;
     const double speed = held.speed();
+    double step_time = params.step_duration;
+    if (speed * step_time > params.max_step_length) step_time = params.max_step_length / speed;
+    const auto substeps = static_cast<std::size_t>(std::max(1.0, std::ceil(step_time / params.dt - 1e-9)));
+    const double h = step_time / static_cast<double>(substeps);
     for (std::size_t k = 1; k <= substeps && taken < params.max_steps; ++k, ++taken) {
       double elapsed = h * static_cast<double>(k);
       bool at_cap = false;
@@ -128,7 +137,7 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
       const Pose2 pose = integrate_constant_command(step_start, held, elapsed);
       const double step_length = at_cap ? params.max_length : length + speed * h;
       const double t_sample = at_cap ? t + elapsed : t + h * static_cast<double>(k);
-      out.samples.push_back(make_sample(t_sample, step_length, pose, held, p_WT, clf_params));
+      out.samples.push_back(make_sample(t_sample, step_length, pose, held, p_WT, clf_params, params.annotate));
       length = step_length;
       if (out.samples.back().polar.r <= params.tolerance) {
         out.end = RolloutEnd::kReachedTarget;
@@ -139,7 +148,7 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
         return;
       }
     }
-    t += params.step_duration;
+    t += step_time;
     step_start = out.samples.back().pose;
   }
   out.end = RolloutEnd::kStepCap;
@@ -152,7 +161,7 @@ void rollout_into(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
   out.samples.clear();
   const Pose2 start{start_WB.x, start_WB.y, wrap_angle(start_WB.theta)};
   out.samples.push_back(
-      make_sample(0.0, 0.0, start, clf_command(start, p_WT, clf_params), p_WT, clf_params));
+      make_sample(0.0, 0.0, start, clf_command(start, p_WT, clf_params), p_WT, clf_params, params.annotate));
   if (!start_WB.is_finite() || !p_WT.is_finite()) {
     out.samples.back().command = {};
     out.end = RolloutEnd::kInvalidInput;

@@ -22,24 +22,6 @@ ValidationError GridGeometry::validate() const {
   return std::nullopt;
 }
 
-CellIndex GridGeometry::cell_of(Vec2 p_W) const noexcept {
-  // A position within 1e-9 of a cell of a boundary counts as on it, so that
-  // decimal coordinates such as origin + 0.1 m land where users expect.
-  constexpr double kSnap = 1e-9;
-  const double fx = std::floor((p_W.x - origin.x) / resolution + kSnap);
-  const double fy = std::floor((p_W.y - origin.y) / resolution + kSnap);
-  // Positions beyond int range (or NaN) map to a cell outside any grid.
-  constexpr double kLimit = 1e9;
-  if (!(std::abs(fx) < kLimit) || !(std::abs(fy) < kLimit)) return {-1, -1};
-  return {static_cast<int>(fx), static_cast<int>(fy)};
-}
-
-std::optional<CellIndex> GridGeometry::cell_at(Vec2 p_W) const noexcept {
-  const CellIndex c = cell_of(p_W);
-  if (!contains(c)) return std::nullopt;
-  return c;
-}
-
 GridMap::GridMap(const GridGeometry& geometry) : geometry_(geometry) {
   throw_if_invalid(geometry.validate());
 }

@@ -22,6 +22,7 @@ ValidationError PlannerParams::validate() const {
   if (auto e = require_in_range("PlannerParams.steer_tolerance", steer_tolerance, 1e-6, 0.5)) return e;
   if (auto e = require_in_range("PlannerParams.goal_tolerance", goal_tolerance, 1e-6, 5.0)) return e;
   if (auto e = require_in_range("PlannerParams.rollout_step", rollout_step, 1e-4, 1.0)) return e;
+  if (auto e = require_in_range("PlannerParams.rollout_step_length", rollout_step_length, 1e-4, 1.0)) return e;
   if (auto e = require_in_range("PlannerParams.rollout_sample", rollout_sample, 1e-4, rollout_step)) return e;
   if (auto e = require_in_range("PlannerParams.max_steer_length", max_steer_length, 1e-3, 50.0)) return e;
   if (auto e = require_positive("PlannerParams.eta", eta)) return e;
@@ -62,6 +63,8 @@ ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf, c
   steer_params_.mode = clf::CommandMode::kPiecewiseConstant;
   steer_params_.step_duration = params.rollout_step;
   steer_params_.max_steps = 1'000'000;
+  steer_params_.annotate = false;
+  steer_params_.max_step_length = params.rollout_step_length;
   throw_if_invalid(steer_params_.validate());
 }
 
@@ -137,6 +140,7 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   history_.clear();
   warm_started_ = false;
   elapsed_offset_ = 0.0;
+  stats_ = {};
   if ((start.position() - goal).norm() <= params_.goal_tolerance) goal_nodes_.push_back(0);
   update_best();
 }
@@ -194,9 +198,11 @@ double ClfRrtStar::edge_distance(std::span<const Pose2> samples, const Pose2& fr
   return length;
 }
 
-bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out) {
+bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out,
+                         double max_cost) {
   clf::RolloutParams rp = steer_params_;
   rp.max_length = max_length;
+  ++stats_.rollouts;
   clf::rollout_into(from, to, clf_, rp, rollout_);
   if (must_reach && rollout_.end != clf::RolloutEnd::kReachedTarget) return false;
   out.samples.clear();
@@ -208,8 +214,9 @@ bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool mus
     out.samples.back().x = to.x;
     out.samples.back().y = to.y;
   }
-  if (!collision_free(out.samples)) return false;
   out.distance = edge_distance(out.samples, from, out.samples.back().position());
+  if (!(out.distance < max_cost)) return false;
+  if (!collision_free(out.samples)) return false;
   out.traversability = params_.k_t * line_traversability(out.samples);
   return true;
 }
@@ -254,12 +261,18 @@ Vec2 ClfRrtStar::sample() {
 void ClfRrtStar::iterate() {
   if (tree_.size() >= params_.max_nodes) return;
   const Vec2 target = sample();
-  if (!map::is_walkable(local_->class_at(target))) return;
+  if (!map::is_walkable(local_->class_at(target))) {
+    ++stats_.samples_rejected;
+    return;
+  }
   const auto position_of = [this](NodeId id) { return tree_.node(id).pose.position(); };
   const NodeId nearest = index_.nearest(
       target, [&](NodeId id) { return distance(tree_.node(id).pose, target); }, position_of);
   // Extend(kappa).
-  if (!connect(tree_.node(nearest).pose, target, params_.kappa, false, edge_a_)) return;
+  if (!connect(tree_.node(nearest).pose, target, params_.kappa, false, edge_a_)) {
+    ++stats_.extends_blocked;
+    return;
+  }
   const Vec2 p_new = edge_a_.samples.back().position();
   if ((p_new - tree_.node(nearest).pose.position()).norm() < 1e-3) return;
   const double t_new = node_traversability(p_new);
@@ -283,7 +296,10 @@ void ClfRrtStar::iterate() {
   double best = tree_.node(nearest).cost + edge_a_.cost();
   for (const auto& [bound, id] : candidates_) {
     if (bound >= best) break;
-    if (!connect(tree_.node(id).pose, p_new, params_.max_steer_length, true, edge_b_)) continue;
+    ++stats_.parent_steers;
+    if (!connect(tree_.node(id).pose, p_new, params_.max_steer_length, true, edge_b_, best - tree_.node(id).cost)) {
+      continue;
+    }
     const double c = tree_.node(id).cost + edge_b_.cost();
     if (c < best) {
       best = c;
@@ -317,7 +333,11 @@ void ClfRrtStar::iterate() {
 
 void ClfRrtStar::rewire(NodeId from, NodeId target) {
   Edge edge;
-  if (!connect(tree_.node(from).pose, tree_.node(target).pose.position(), params_.max_steer_length, true, edge)) return;
+  ++stats_.rewire_steers;
+  if (!connect(tree_.node(from).pose, tree_.node(target).pose.position(), params_.max_steer_length, true, edge,
+               tree_.node(target).cost - tree_.node(from).cost)) {
+    return;
+  }
   const double new_cost = tree_.node(from).cost + edge.cost();
   if (!(new_cost < tree_.node(target).cost)) return;
   // The target's heading changes with its new incoming edge: re-steer its
@@ -342,6 +362,8 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
       pending.push_back({child, pending[i].id, std::move(e), c});
     }
   }
+  ++stats_.rewires;
+  stats_.resteered += pending.size() - 1;
   for (Pending& p : pending) {
     const Vec2 old_position = tree_.node(p.id).pose.position();
     tree_.set_edge(p.id, p.parent, p.edge.samples, p.edge.distance, p.edge.traversability);
@@ -484,7 +506,7 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
 }
 
 double traversability_integral(const map::LocalMap& local, std::span<const Pose2> samples) noexcept {
-  const double h = 0.5 * local.geometry().resolution;
+  const double h = local.geometry().resolution;
   const auto integrand = [&local](Vec2 p) {
     const float c = local.cost_at(p);
     return std::isfinite(c) ? static_cast<double>(c) : 0.0;

@@ -34,6 +34,8 @@ struct RolloutParams {
   std::size_t max_steps{200000};  ///< cap on integration steps, >= 1.
   CommandMode mode{CommandMode::kContinuous};  ///< continuous or piecewise constant.
   double step_duration{0.3};  ///< [s] tau, the hold time in kPiecewiseConstant mode, (0, 10].
+  double max_step_length{std::numeric_limits<double>::infinity()};  ///< [m] piecewise mode: a step also ends after this much path (planner edges), > 0.
+  bool annotate{true};        ///< fill every sample's delta and ell (false: only polar.r, for speed).
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -56,8 +58,8 @@ struct RolloutSample {
   double length{0.0};     ///< [m] path length travelled since the start.
   Pose2 pose;             ///< world-frame pose.
   BodyCommand command;    ///< command applied from this instant on (held value in piecewise mode).
-  PolarState polar;       ///< (r, delta) of the target from this pose.
-  double lyapunov{0.0};   ///< ell at this pose [m^2].
+  PolarState polar;       ///< (r, delta) of the target from this pose (delta NaN unless annotated).
+  double lyapunov{0.0};   ///< ell at this pose [m^2] (NaN unless annotated).
 };
 
 /// A sampled closed-loop curve from a start pose towards a target position.

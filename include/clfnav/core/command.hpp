@@ -16,7 +16,7 @@ struct BodyCommand {
   [[nodiscard]] bool is_finite() const noexcept {
     return std::isfinite(v_x) && std::isfinite(v_y) && std::isfinite(yaw_rate);
   }
-  [[nodiscard]] double speed() const noexcept { return std::hypot(v_x, v_y); }
+  [[nodiscard]] double speed() const noexcept { return std::sqrt(v_x * v_x + v_y * v_y); }
   friend constexpr bool operator==(const BodyCommand&, const BodyCommand&) noexcept = default;
 };
 

@@ -17,7 +17,9 @@ struct Vec2 {
   friend constexpr Vec2 operator-(Vec2 a, Vec2 b) noexcept { return {a.x - b.x, a.y - b.y}; }
   friend constexpr Vec2 operator*(double s, Vec2 a) noexcept { return {s * a.x, s * a.y}; }
   friend constexpr bool operator==(Vec2 a, Vec2 b) noexcept = default;
-  [[nodiscard]] double norm() const noexcept { return std::hypot(x, y); }
+  /// Euclidean length (sqrt(x^2 + y^2): fast, and exact enough for
+  /// coordinates below 1e150 m; std::hypot guards overflow at 10x the cost).
+  [[nodiscard]] double norm() const noexcept { return std::sqrt(x * x + y * y); }
   [[nodiscard]] constexpr double squared_norm() const noexcept { return x * x + y * y; }
   [[nodiscard]] bool is_finite() const noexcept { return std::isfinite(x) && std::isfinite(y); }
 };

@@ -50,9 +50,23 @@ struct GridGeometry {
   /// The cell whose square holds @p p_W (floor, with positions within 1e-9
   /// cell below a boundary snapped onto it), whether or not it is inside the grid.
   /// Non-finite or astronomically far positions give a cell outside every grid.
-  [[nodiscard]] CellIndex cell_of(Vec2 p_W) const noexcept;
+  [[nodiscard]] CellIndex cell_of(Vec2 p_W) const noexcept {
+    // A position within 1e-9 of a cell of a boundary counts as on it, so that
+    // decimal coordinates such as origin + 0.1 m land where users expect.
+    constexpr double kSnap = 1e-9;
+    const double fx = std::floor((p_W.x - origin.x) / resolution + kSnap);
+    const double fy = std::floor((p_W.y - origin.y) / resolution + kSnap);
+    // Positions beyond int range (or NaN) map to a cell outside any grid.
+    constexpr double kLimit = 1e9;
+    if (!(std::abs(fx) < kLimit) || !(std::abs(fy) < kLimit)) return {-1, -1};
+    return {static_cast<int>(fx), static_cast<int>(fy)};
+  }
   /// The cell holding @p p_W, or nothing when it lies outside the grid.
-  [[nodiscard]] std::optional<CellIndex> cell_at(Vec2 p_W) const noexcept;
+  [[nodiscard]] std::optional<CellIndex> cell_at(Vec2 p_W) const noexcept {
+    const CellIndex c = cell_of(p_W);
+    if (!contains(c)) return std::nullopt;
+    return c;
+  }
   /// World position of the centre of cell @p c.
   [[nodiscard]] Vec2 center(CellIndex c) const noexcept {
     return {origin.x + (c.x + 0.5) * resolution, origin.y + (c.y + 0.5) * resolution};

@@ -28,13 +28,14 @@ struct PlannerParams {
   double kappa{1.5};                 ///< [m] path-length cap of Extend, (0, 20].
   double steer_tolerance{0.03};      ///< [m] Steer ends this close to the target position, (0, 0.5].
   double goal_tolerance{0.3};        ///< [m] a node this close to the goal reaches it, (0, 5].
-  double rollout_step{0.1};          ///< [s] the closed loop holds each command this long (exact arcs), (0, 1].
-  double rollout_sample{0.05};       ///< [s] spacing of trajectory samples, (0, rollout_step].
+  double rollout_step{0.5};          ///< [s] the closed loop holds each command at most this long (exact arcs), (0, 1].
+  double rollout_step_length{0.1};   ///< [m] ... and at most this much path, (0, 1].
+  double rollout_sample{0.5};        ///< [s] largest time between trajectory samples, (0, rollout_step].
   double max_steer_length{6.0};      ///< [m] Steer gives up after this path length, (0, 50].
   // Near sets (Sec. IV-B-5): L(m) = eta (log m / m)^(1/xi) in ell units.
-  double eta{4.0};                   ///< [m^2] near-set constant, > 0.
+  double eta{2.0};                   ///< [m^2] near-set constant, > 0.
   double xi{3.0};                    ///< dimension of the space, >= 1.
-  double max_near_ell{2.0};          ///< [m^2] cap of L(m) for small trees, > 0.
+  double max_near_ell{1.0};          ///< [m^2] cap of L(m) for small trees, > 0.
   double traversability_gap{std::numeric_limits<double>::infinity()};  ///< T_k: largest |T(n) - T(n_i)| between near nodes, > 0.
   // Costs (Sec. IV-B-3, IV-B-4).
   double k_t{0.5};                   ///< [1] weight of traversability in c = d + k_t T, >= 0.

@@ -3,8 +3,9 @@
 /// The anytime omnidirectional CLF-RRT* (paper Sec. IV, Algorithms 1-3) with
 /// traversability costs and the warm start of Sec. VI-E.
 ///
-/// Nodes are poses; Extend and Steer follow the CLF closed loop (commands
-/// held for rollout_step, exact arcs) towards a position; the heading of a
+/// Nodes are poses; Extend and Steer follow the CLF closed loop (each command
+/// held for rollout_step or rollout_step_length, whichever ends first; exact
+/// arcs) towards a position; the heading of a
 /// node is the one its incoming trajectory arrives with. Nearest and the near
 /// sets use d = ell (optionally FoV-penalised) through an exact spatial index.
 /// ChooseParent and ReWire evaluate candidates in order of a lower bound of
@@ -73,6 +74,17 @@ struct Plan {
   Vec2 goal{};
 };
 
+/// Work counters of a planner since its last reset (what bounds the speed).
+struct PlannerStats {
+  std::size_t rollouts{0};          ///< closed-loop rollouts (Extend + Steer).
+  std::size_t samples_rejected{0};  ///< samples on blocked cells.
+  std::size_t extends_blocked{0};   ///< Extend trajectories in collision.
+  std::size_t parent_steers{0};     ///< ChooseParent steers (after lower-bound pruning).
+  std::size_t rewire_steers{0};     ///< ReWire steers (after lower-bound pruning).
+  std::size_t rewires{0};           ///< committed rewires.
+  std::size_t resteered{0};         ///< descendant edges re-steered by committed rewires.
+};
+
 /// The planner. Not thread-safe except latest(), which any thread may call.
 class ClfRrtStar {
  public:
@@ -104,6 +116,7 @@ class ClfRrtStar {
   [[nodiscard]] bool warm_started() const noexcept { return warm_started_; }
   [[nodiscard]] std::size_t iterations() const noexcept { return iterations_; }
   [[nodiscard]] const PlannerParams& params() const noexcept { return params_; }
+  [[nodiscard]] const PlannerStats& stats() const noexcept { return stats_; }
 
   /// Checks the tree invariants: costs add up along edges, no cycles, every
   /// edge starts at its parent and ends at its child, and is collision-free.
@@ -127,9 +140,12 @@ class ClfRrtStar {
   void iterate();
   Vec2 sample();
   [[nodiscard]] double distance(const Pose2& from, Vec2 to) const noexcept;
-  /// Rolls out from @p from to @p to; false when it collides or (when
-  /// @p must_reach) stops short of the steer tolerance.
-  bool connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out);
+  /// Rolls out from @p from to @p to; false when it collides, (when
+  /// @p must_reach) stops short of the steer tolerance, or when its distance
+  /// part alone reaches @p max_cost (checked before the costlier collision
+  /// test and line integral).
+  bool connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out,
+               double max_cost = std::numeric_limits<double>::infinity());
   bool collision_free(std::span<const Pose2> samples) const noexcept;
   double edge_distance(std::span<const Pose2> samples, const Pose2& from, Vec2 to) const noexcept;
   double line_traversability(std::span<const Pose2> samples) const noexcept;
@@ -157,6 +173,7 @@ class ClfRrtStar {
   double first_solution_time_{std::numeric_limits<double>::quiet_NaN()};
   std::vector<std::pair<double, double>> history_;
   std::string reason_;
+  PlannerStats stats_;
   bool ready_{false};
   PlanStatus last_status_{PlanStatus::kInvalidStart};
   bool warm_started_{false};
@@ -171,7 +188,7 @@ class ClfRrtStar {
 
 /// The traversability T of a trajectory (paper Sec. IV-B-3) as a line
 /// integral of the local map's cost integrand over arc length: the polyline
-/// through @p samples is resampled every half cell and integrated by the
+/// through @p samples is resampled every cell and integrated by the
 /// trapezoid rule, so T does not depend on the rollout's step. Unknown
 /// (NaN) integrand values count as 0.
 [[nodiscard]] double traversability_integral(const map::LocalMap& local, std::span<const Pose2> samples) noexcept;
