@@ -42,7 +42,7 @@ clfnav_add_module(sim DEPENDS clfnav_clf)
 clfnav_add_module(map DEPENDS clfnav_core)
 clfnav_add_module(worlds DEPENDS clfnav_map)
 clfnav_add_module(planning DEPENDS clfnav_clf clfnav_map)
-clfnav_add_module(io DEPENDS clfnav_map clfnav_worlds clfnav_clf clfnav_sim PRIVATE_DEPENDS yaml-cpp PNG::PNG)
+clfnav_add_module(io DEPENDS clfnav_map clfnav_worlds clfnav_clf clfnav_sim clfnav_planning PRIVATE_DEPENDS yaml-cpp PNG::PNG)
 clfnav_add_module(viz DEPENDS clfnav_core PRIVATE_DEPENDS PkgConfig::CAIRO)
 
 # The umbrella target users link: clfnav::clfnav.

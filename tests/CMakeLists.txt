@@ -51,6 +51,10 @@ if(CLFNAV_BUILD_APPS)
             -DSOURCE=${PROJECT_SOURCE_DIR} -DSHARED=${CLFNAV_SHARED_DATA_DIR}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/map_cli_test.cmake)
   set_tests_properties(cli_map PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
+  add_test(NAME cli_plan
+    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plan
+            -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/plan_cli_test.cmake)
+  set_tests_properties(cli_plan PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
 endif()
 
 # Installs the tree into a scratch prefix and builds a consumer project

@@ -13,6 +13,7 @@
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_command.hpp"
+#include "clfnav/plan_command.hpp"
 #include "clfnav/steer_command.hpp"
 
 int main(int argc, char** argv) {
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   std::function<int()> run_steer = add_steer_command(app);
   std::function<int()> run_map = add_map_command(app);
   std::function<int()> run_schema = add_schema_command(app);
+  std::function<int()> run_plan = add_plan_command(app);
 
   try {
     app.parse(argc, argv);
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("steer")) return run_steer();
     if (app.got_subcommand("map")) return run_map();
     if (app.got_subcommand("schema")) return run_schema();
+    if (app.got_subcommand("plan")) return run_plan();
     std::fprintf(stderr, "clfnav: error: no verb given (try --help)\n");
     return kExitUsage;
   } catch (const UsageError& e) {

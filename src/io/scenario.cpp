@@ -140,6 +140,58 @@ Binding bind(T& target, std::string_view struct_name, std::string key, bool T::*
           [&target, member](const YAML::Node& n) { target.*member = as_bool(n); }};
 }
 
+template <class T>
+Binding bind(T& target, std::string_view struct_name, std::string key, std::size_t T::*member,
+             std::string unit, std::string doc) {
+  const T defaults{};
+  return {key, std::move(unit), std::move(doc), std::to_string(defaults.*member),
+          std::string(struct_name) + "." + key, [&target, member](const YAML::Node& n) {
+            const int v = as_int(n);
+            if (v < 0) throw ValueError{"must be >= 0"};
+            target.*member = static_cast<std::size_t>(v);
+          }};
+}
+
+std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
+  using P = planning::PlannerParams;
+  const char* s = "PlannerParams";
+  std::vector<Binding> b{
+      bind(p, s, "goal_bias", &P::goal_bias, "1", "probability of sampling the goal, [0, 1]"),
+      bind(p, s, "gaussian_probability", &P::gaussian_probability, "1", "probability of a Gaussian sample around the best path (or goal), [0, 1]"),
+      bind(p, s, "gaussian_sigma", &P::gaussian_sigma, "m", "std dev of Gaussian samples, (0, 10]"),
+      bind(p, s, "sector_probability", &P::sector_probability, "1", "probability of a sample in the sector towards the goal, [0, 1]"),
+      bind(p, s, "sector_half_angle", &P::sector_half_angle, "rad", "half-angle of that sector, (0, pi]"),
+      bind(p, s, "kappa", &P::kappa, "m", "path-length cap of Extend, (0, 20]"),
+      bind(p, s, "steer_tolerance", &P::steer_tolerance, "m", "Steer ends this close to its target, (0, 0.5]"),
+      bind(p, s, "goal_tolerance", &P::goal_tolerance, "m", "a node this close to the goal reaches it, (0, 5]"),
+      bind(p, s, "rollout_step", &P::rollout_step, "s", "longest hold of one command in an edge, (0, 1]"),
+      bind(p, s, "rollout_step_length", &P::rollout_step_length, "m", "longest path of one held command, (0, 1]"),
+      bind(p, s, "rollout_sample", &P::rollout_sample, "s", "longest time between trajectory samples, (0, rollout_step]"),
+      bind(p, s, "max_steer_length", &P::max_steer_length, "m", "Steer gives up after this path length, (0, 50]"),
+      bind(p, s, "eta", &P::eta, "m^2", "near-set constant of L(m) = eta (log m / m)^(1/xi), > 0"),
+      bind(p, s, "xi", &P::xi, "1", "dimension in L(m), [1, 100]"),
+      bind(p, s, "max_near_ell", &P::max_near_ell, "m^2", "cap of L(m), > 0"),
+      bind(p, s, "traversability_gap", &P::traversability_gap, "m", "T_k: largest traversability difference of near nodes (inf: off), > 0"),
+      bind(p, s, "k_t", &P::k_t, "1", "weight of traversability in c = d + k_t T, >= 0"),
+      bind(p, s, "lateral_weight", &P::lateral_weight, "1", "lateral walking costs this many times forward walking, [1, 100]"),
+      bind(p, s, "fov_penalty", &P::fov_penalty, "m^2/rad", "k_delta of the FoV-penalised distance (0: plain ell), >= 0"),
+      bind(p, s, "max_rewire_subtree", &P::max_rewire_subtree, "-", "rewires re-steer at most this many descendants, >= 1"),
+      bind(p, s, "max_nodes", &P::max_nodes, "-", "tree size cap, >= 2"),
+      bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]")};
+  b.push_back({"metric", "-", "distance part of edge costs: arc_length (trajectory length) or lyapunov (ell, as printed in the paper)",
+               "arc_length", "PlannerParams.metric", [&p](const YAML::Node& n) {
+                 const std::string text = scalar_text(n);
+                 if (text == "arc_length") {
+                   p.metric = planning::EdgeCostMetric::kArcLength;
+                 } else if (text == "lyapunov") {
+                   p.metric = planning::EdgeCostMetric::kLyapunov;
+                 } else {
+                   throw ValueError{"'" + text + "' is not arc_length or lyapunov"};
+                 }
+               }});
+  return b;
+}
+
 std::vector<Binding> clf_bindings(clf::ClfParams& p) {
   const char* s = "ClfParams";
   return {bind(p, s, "alpha", &clf::ClfParams::alpha, "1", "yaw penalty in J = v_y^2 + alpha omega^2, > 0"),
@@ -395,7 +447,7 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
   s.source = std::string(name);
   s.name = std::filesystem::path(std::string(name)).stem().string();
   static const char* const kKeys[] = {"name", "world", "start", "goal", "goals", "problem", "mission",
-                                      "seed", "time_limit", "clf", "robot", "map"};
+                                      "seed", "time_limit", "clf", "robot", "map", "planner"};
   for (const auto& entry : root) {
     const std::string key = entry.first.Scalar();
     if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
@@ -475,6 +527,10 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
     parser.check(s.map.validate(), "map", root["map"]);
     s.max_elevation_set = static_cast<bool>(root["map"]["max_elevation"]);
   }
+  if (root["planner"]) {
+    parser.apply_section(root["planner"], "planner", planner_bindings(s.planner));
+    parser.check(s.planner.validate(), "planner", root["planner"]);
+  }
   return s;
 }
 
@@ -494,8 +550,10 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
     bindings = robot_bindings(s.alip, s.robot);
   } else if (section == "map") {
     bindings = map_bindings(s.map);
+  } else if (section == "planner") {
+    bindings = planner_bindings(s.planner);
   } else {
-    fail(dotted_key, "unknown section '" + section + "' (known: clf, robot, map)");
+    fail(dotted_key, "unknown section '" + section + "' (known: clf, robot, map, planner)");
   }
   const auto it = std::find_if(bindings.begin(), bindings.end(), [&](const Binding& b) { return b.key == key; });
   if (it == bindings.end()) fail(dotted_key, "unknown key '" + key + "' in section '" + section + "'");
@@ -505,7 +563,8 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
     fail(dotted_key, e.message);
   }
   if (key == "max_elevation") s.max_elevation_set = true;
-  for (const ValidationError& e : {s.clf.validate(), s.alip.validate(), s.robot.validate(), s.map.validate()}) {
+  for (const ValidationError& e :
+       {s.clf.validate(), s.alip.validate(), s.robot.validate(), s.map.validate(), s.planner.validate()}) {
     if (e) fail(dotted_key, *e);
   }
 }
@@ -619,7 +678,7 @@ std::string scenario_schema_markdown() {
         "| `mission` | text | go_to_goal | go_to_goal, waypoints, turn_left, turn_right, return_to_start |\n"
         "| `seed` | integer | 1 | seed of every random choice of the run |\n"
         "| `time_limit` | number | 600 | simulated-time limit of a run [s], (0, 1e6] |\n"
-        "| `clf`, `robot`, `map` | mapping | defaults | parameter overrides (below) |\n\n"
+        "| `clf`, `robot`, `map`, `planner` | mapping | defaults | parameter overrides (below) |\n\n"
         "## `world`\n\n"
         "Either `generator` (one of ";
   bool first = true;
@@ -654,6 +713,8 @@ std::string scenario_schema_markdown() {
   table("`robot`", robot_bindings(a, r));
   map::LocalMapParams m;
   table("`map`", map_bindings(m));
+  planning::PlannerParams pl;
+  table("`planner` (CLF-RRT*, paper Sec. IV)", planner_bindings(pl));
   return md.str();
 }
 

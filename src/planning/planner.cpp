@@ -33,6 +33,7 @@ ValidationError PlannerParams::validate() const {
   }
   if (auto e = require_non_negative("PlannerParams.k_t", k_t)) return e;
   if (auto e = require_non_negative("PlannerParams.fov_penalty", fov_penalty)) return e;
+  if (auto e = require_in_range("PlannerParams.lateral_weight", lateral_weight, 1.0, 100.0)) return e;
   if (max_rewire_subtree < 1) return std::string("PlannerParams.max_rewire_subtree = 0 is invalid: must be >= 1");
   if (max_nodes < 2) {
     return "PlannerParams.max_nodes = " + std::to_string(max_nodes) + " is invalid: must be >= 2";
@@ -139,6 +140,7 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   first_solution_time_ = std::numeric_limits<double>::quiet_NaN();
   history_.clear();
   warm_started_ = false;
+  anchored_ = false;
   elapsed_offset_ = 0.0;
   stats_ = {};
   if ((start.position() - goal).norm() <= params_.goal_tolerance) goal_nodes_.push_back(0);
@@ -169,7 +171,10 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
     }
     parent = insert(parent, edge_a_);
   }
+  // Every new path goes through the first unreached waypose: the root keeps
+  // it as its only child, so the robot's current target does not jump.
   warm_started_ = true;
+  anchored_ = true;
   update_best();
   return status;
 }
@@ -191,10 +196,15 @@ double ClfRrtStar::line_traversability(std::span<const Pose2> samples) const noe
   return traversability_integral(*local_, samples);
 }
 
-double ClfRrtStar::edge_distance(std::span<const Pose2> samples, const Pose2& from, Vec2 to) const noexcept {
+double ClfRrtStar::edge_distance(const Pose2& from, Vec2 to) const noexcept {
   if (params_.metric == EdgeCostMetric::kLyapunov) return clf::lyapunov(from, to, clf_);
+  // Effort-weighted length: each command is held until the next sample.
+  const double w2 = params_.lateral_weight * params_.lateral_weight;
   double length = 0.0;
-  for (std::size_t i = 1; i < samples.size(); ++i) length += (samples[i].position() - samples[i - 1].position()).norm();
+  for (std::size_t i = 1; i < rollout_.samples.size(); ++i) {
+    const BodyCommand& u = rollout_.samples[i - 1].command;
+    length += (rollout_.samples[i].t - rollout_.samples[i - 1].t) * std::sqrt(u.v_x * u.v_x + w2 * u.v_y * u.v_y);
+  }
   return length;
 }
 
@@ -210,11 +220,16 @@ bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool mus
   if (out.samples.size() < 2) return false;
   // Steer ends exactly at the target (paper Sec. IV-B-7): snap the last
   // sample, which is within steer_tolerance of it.
+  double snap = 0.0;
   if (rollout_.end == clf::RolloutEnd::kReachedTarget) {
+    snap = (to - out.samples.back().position()).norm();
     out.samples.back().x = to.x;
     out.samples.back().y = to.y;
   }
-  out.distance = edge_distance(out.samples, from, out.samples.back().position());
+  // The snapped piece is charged at the lateral rate, so that chains of
+  // short edges gain nothing from it.
+  out.distance = edge_distance(from, out.samples.back().position()) +
+                 (params_.metric == EdgeCostMetric::kArcLength ? params_.lateral_weight * snap : 0.0);
   if (!(out.distance < max_cost)) return false;
   if (!collision_free(out.samples)) return false;
   out.traversability = params_.k_t * line_traversability(out.samples);
@@ -267,7 +282,12 @@ void ClfRrtStar::iterate() {
   }
   const auto position_of = [this](NodeId id) { return tree_.node(id).pose.position(); };
   const NodeId nearest = index_.nearest(
-      target, [&](NodeId id) { return distance(tree_.node(id).pose, target); }, position_of);
+      target,
+      [&](NodeId id) {
+        return anchored_ && id == 0 ? std::numeric_limits<double>::infinity() : distance(tree_.node(id).pose, target);
+      },
+      position_of);
+  if (nearest == kNoNode || (anchored_ && nearest == 0)) return;
   // Extend(kappa).
   if (!connect(tree_.node(nearest).pose, target, params_.kappa, false, edge_a_)) {
     ++stats_.extends_blocked;
@@ -285,7 +305,7 @@ void ClfRrtStar::iterate() {
   // ChooseParent (Algorithm 2) over the near-to set, best lower bound first.
   candidates_.clear();
   index_.within(p_new, search, position_of, [&](NodeId id) {
-    if (id == nearest) return;
+    if (id == nearest || (anchored_ && id == 0)) return;
     const Node& n = tree_.node(id);
     if (distance(n.pose, p_new) > L) return;
     if (std::abs(n.node_traversability - t_new) > params_.traversability_gap) return;
@@ -501,6 +521,16 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
       return "edge of node " + std::to_string(i) + " does not end at its position";
     }
     if (!collision_free(edge)) return "edge of node " + std::to_string(i) + " is in collision";
+    if (params_.metric == EdgeCostMetric::kArcLength) {
+      // The effort-weighted length can never be shorter than the path.
+      double chord = 0.0;
+      for (std::size_t k = 1; k < edge.size(); ++k) chord += (edge[k].position() - edge[k - 1].position()).norm();
+      if (node.edge_distance < chord - 1e-9) {
+        return "edge of node " + std::to_string(i) + ": distance " + format_value(node.edge_distance) +
+               " is shorter than its path " + format_value(chord);
+      }
+    }
+    if (node.edge_traversability < 0.0) return "edge of node " + std::to_string(i) + " has a negative traversability";
   }
   return std::nullopt;
 }

@@ -10,6 +10,7 @@
 #include <clfnav/core/robot.hpp>
 #include <clfnav/io/map_formats.hpp>
 #include <clfnav/map/local_map.hpp>
+#include <clfnav/planning/params.hpp>
 #include <clfnav/sim/alip.hpp>
 #include <clfnav/worlds/worlds.hpp>
 
@@ -72,6 +73,7 @@ struct Scenario {
   sim::AlipParams alip;
   RobotParams robot;
   map::LocalMapParams map;
+  planning::PlannerParams planner;
   bool max_elevation_set{false};  ///< map.max_elevation given explicitly.
 };
 
@@ -83,7 +85,7 @@ struct Scenario {
 /// Reads and parses a scenario file.
 [[nodiscard]] Scenario load_scenario(const std::string& path);
 
-/// Sets one parameter "section.key" (e.g. "clf.alpha", "map.side") from
+/// Sets one parameter "section.key" (e.g. "clf.alpha", "planner.kappa") from
 /// text, as the CLI's --set does; throws FormatError naming the key.
 void apply_override(Scenario& scenario, std::string_view dotted_key, std::string_view value);
 

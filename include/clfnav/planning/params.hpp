@@ -12,7 +12,7 @@ namespace clfnav::planning {
 
 /// What the distance part of an edge cost measures.
 enum class EdgeCostMetric {
-  kArcLength,  ///< length [m] of the CLF trajectory (default): additive, so RRT* converges to short paths.
+  kArcLength,  ///< effort-weighted length [m] of the CLF trajectory, integral of sqrt(v_x^2 + (w v_y)^2) dt with w = lateral_weight (default): additive, so RRT* converges to short, mostly forward paths.
   kLyapunov,   ///< ell from the parent pose to the child position, as the paper prints c = d + k_t T.
 };
 
@@ -40,6 +40,7 @@ struct PlannerParams {
   // Costs (Sec. IV-B-3, IV-B-4).
   double k_t{0.5};                   ///< [1] weight of traversability in c = d + k_t T, >= 0.
   EdgeCostMetric metric{EdgeCostMetric::kArcLength};  ///< distance part of edge costs.
+  double lateral_weight{2.0};        ///< [1] w: lateral walking costs w times forward walking (Sec. III-A: it takes more effort), >= 1.
   double fov_penalty{0.0};           ///< [m^2/rad] k_delta of the FoV-penalised distance for nearest/near (0: plain ell), >= 0.
   // Rewiring and limits.
   std::size_t max_rewire_subtree{256};  ///< rewires re-steer at most this many descendants, >= 1.

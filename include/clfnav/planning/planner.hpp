@@ -99,8 +99,9 @@ class ClfRrtStar {
   /// Warm start (Sec. VI-E): a new tree rooted at @p robot that keeps the
   /// previous best path from its first unreached waypose
   /// (@p first_unreached, an index into previous.wayposes, >= 1) as a branch:
-  /// that waypose's position stays fixed, later ones follow. The rest of the
-  /// old tree is dropped. If the new map blocks the branch, the tree starts
+  /// that waypose's position stays fixed, later ones follow, and every new
+  /// path passes through it (the root keeps it as its only child). The rest
+  /// of the old tree is dropped. If the new map blocks the branch, the tree starts
   /// afresh (warm_started() is false). Returns as reset().
   PlanStatus warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal, std::uint64_t seed,
                         const Plan& previous, std::size_t first_unreached);
@@ -119,7 +120,8 @@ class ClfRrtStar {
   [[nodiscard]] const PlannerStats& stats() const noexcept { return stats_; }
 
   /// Checks the tree invariants: costs add up along edges, no cycles, every
-  /// edge starts at its parent and ends at its child, and is collision-free.
+  /// edge starts at its parent and ends at its child, is collision-free, and
+  /// (arc-length metric) costs at least its path length.
   /// Returns the first violation, or nothing.
   [[nodiscard]] std::optional<std::string> check_invariants() const;
 
@@ -147,7 +149,8 @@ class ClfRrtStar {
   bool connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out,
                double max_cost = std::numeric_limits<double>::infinity());
   bool collision_free(std::span<const Pose2> samples) const noexcept;
-  double edge_distance(std::span<const Pose2> samples, const Pose2& from, Vec2 to) const noexcept;
+  /// Distance part of the edge just rolled out (in rollout_) from @p from to @p to.
+  double edge_distance(const Pose2& from, Vec2 to) const noexcept;
   double line_traversability(std::span<const Pose2> samples) const noexcept;
   double node_traversability(Vec2 p) const noexcept;
   NodeId insert(NodeId parent, Edge& edge);
@@ -177,6 +180,7 @@ class ClfRrtStar {
   bool ready_{false};
   PlanStatus last_status_{PlanStatus::kInvalidStart};
   bool warm_started_{false};
+  bool anchored_{false};  ///< warm-started: the root's only child is the kept waypose.
   std::atomic<std::shared_ptr<const Plan>> published_;
   // Scratch reused across iterations.
   clf::Rollout rollout_;

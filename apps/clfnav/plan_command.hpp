@@ -1,0 +1,15 @@
+#pragma once
+// `clfnav plan`: one CLF-RRT* planning cycle on a scenario's local map.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace clfnav::app {
+
+/// Exit status when the planner produced no plan (no solution, invalid start or goal).
+inline constexpr int kExitNoPlan = 3;
+
+std::function<int()> add_plan_command(CLI::App& app);
+
+}  // namespace clfnav::app
