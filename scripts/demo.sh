@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds clfnav and runs the demo: the paper's
-# Fig. 5 and Fig. 6 closed-loop families as PNG files (paths printed).
+# Fig. 5 and Fig. 6 closed-loop families, the Wave Field's map layers and a
+# CLF-RRT* plan in the cluttered lab, as PNG files (paths printed).
 # Usage: bash scripts/demo.sh [output-dir]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,3 +17,7 @@ cmake --build "$build" --parallel --target clfnav_cli
 "$build/apps/clfnav" steer --pose -6,-3,2.5 --target 0,0 --model alip \
   --csv "$out/steer_alip.csv" --png "$out/steer_alip.png" 2>/dev/null
 echo "$out/steer_alip.png"
+"$build/apps/clfnav" map "$root/scenarios/wave_field.yaml" --png "$out/wave_field_map.png" --pose 5,10,0
+"$build/apps/clfnav" plan "$root/scenarios/indoor_cluttered_a.yaml" --iterations 20000 \
+  --png "$out/plan_indoor.png" --json "$out/plan_indoor.json" >/dev/null
+echo "$out/plan_indoor.png"

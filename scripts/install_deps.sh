@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libyaml-cpp-dev libnanoflann-dev libpng-dev libcairo2-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
 )
 
 missing=()

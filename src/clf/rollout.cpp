@@ -78,6 +78,20 @@ RolloutSample make_sample(double t, double length, const Pose2& pose, const Body
   return sample;
 }
 
+/// Sets out.end and returns true when the last sample reached the target or
+/// the path-length cap.
+bool ended(Rollout& out, const RolloutParams& params, bool at_cap) noexcept {
+  if (out.samples.back().polar.r <= params.tolerance) {
+    out.end = RolloutEnd::kReachedTarget;
+    return true;
+  }
+  if (at_cap) {
+    out.end = RolloutEnd::kMaxLength;
+    return true;
+  }
+  return false;
+}
+
 void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
                         const RolloutParams& params, Rollout& out) {
   FlowState s{start.x, start.y, start.theta, 0.0};
@@ -100,14 +114,7 @@ void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_para
     const Pose2 pose{s.x, s.y, wrap_angle(s.theta)};
     out.samples.push_back(
         make_sample(t, s.length, pose, clf_command(pose, p_WT, clf_params), p_WT, clf_params, params.annotate));
-    if (out.samples.back().polar.r <= params.tolerance) {
-      out.end = RolloutEnd::kReachedTarget;
-      return;
-    }
-    if (at_cap) {
-      out.end = RolloutEnd::kMaxLength;
-      return;
-    }
+    if (ended(out, params, at_cap)) return;
   }
   out.end = RolloutEnd::kStepCap;
 }
@@ -139,14 +146,7 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
       const double t_sample = at_cap ? t + elapsed : t + h * static_cast<double>(k);
       out.samples.push_back(make_sample(t_sample, step_length, pose, held, p_WT, clf_params, params.annotate));
       length = step_length;
-      if (out.samples.back().polar.r <= params.tolerance) {
-        out.end = RolloutEnd::kReachedTarget;
-        return;
-      }
-      if (at_cap) {
-        out.end = RolloutEnd::kMaxLength;
-        return;
-      }
+      if (ended(out, params, at_cap)) return;
     }
     t += step_time;
     step_start = out.samples.back().pose;

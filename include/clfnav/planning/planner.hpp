@@ -18,6 +18,7 @@
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/clf/rollout.hpp>
 #include <clfnav/core/random.hpp>
+#include <clfnav/core/snapshot.hpp>
 #include <clfnav/core/robot.hpp>
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/node_index.hpp>
@@ -181,7 +182,7 @@ class ClfRrtStar {
   PlanStatus last_status_{PlanStatus::kInvalidStart};
   bool warm_started_{false};
   bool anchored_{false};  ///< warm-started: the root's only child is the kept waypose.
-  std::atomic<std::shared_ptr<const Plan>> published_;
+  Snapshot<Plan> published_;
   // Scratch reused across iterations.
   clf::Rollout rollout_;
   Edge edge_a_, edge_b_;
