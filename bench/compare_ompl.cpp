@@ -27,6 +27,9 @@
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace {
 
 using namespace clfnav;
@@ -47,6 +50,7 @@ struct Problem {
 struct Run {
   std::vector<std::pair<double, double>> history;  // (s, path length)
   double iterations_per_second{0.0};
+  bool crashed{false};  ///< the planner aborted (OMPL 1.5's Dubins asserts on some inputs)
 };
 
 Problem make_problem(const std::string& scenario) {
@@ -123,6 +127,45 @@ Run run_ompl(const Problem& p, std::uint64_t seed, double budget, bool reeds_she
   return run;
 }
 
+/// Runs OMPL in a child process so that an assertion in OMPL (seen with
+/// its Dubins space) counts as a failed run instead of ending the benchmark.
+Run run_ompl_isolated(const Problem& p, std::uint64_t seed, double budget, bool reeds_shepp) {
+  int fd[2];
+  if (pipe(fd) != 0) return run_ompl(p, seed, budget, reeds_shepp);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    const Run run = run_ompl(p, seed, budget, reeds_shepp);
+    const std::size_t n = run.history.size();
+    [[maybe_unused]] ssize_t w = write(fd[1], &run.iterations_per_second, sizeof(double));
+    w = write(fd[1], &n, sizeof(n));
+    for (const auto& [t, c] : run.history) {
+      w = write(fd[1], &t, sizeof(double));
+      w = write(fd[1], &c, sizeof(double));
+    }
+    close(fd[1]);
+    _exit(0);
+  }
+  close(fd[1]);
+  Run run;
+  std::size_t n = 0;
+  bool ok = read(fd[0], &run.iterations_per_second, sizeof(double)) == sizeof(double) &&
+            read(fd[0], &n, sizeof(n)) == sizeof(n);
+  for (std::size_t i = 0; ok && i < n; ++i) {
+    double t = 0.0, c = 0.0;
+    ok = read(fd[0], &t, sizeof(double)) == sizeof(double) && read(fd[0], &c, sizeof(double)) == sizeof(double);
+    if (ok) run.history.emplace_back(t, c);
+  }
+  close(fd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    run = Run{};
+    run.crashed = true;
+  }
+  return run;
+}
+
 double cost_at(const Run& run, double t) {
   double c = std::numeric_limits<double>::quiet_NaN();
   for (const auto& [time, cost] : run.history) {
@@ -177,9 +220,11 @@ int main(int argc, char** argv) {
       std::vector<double> first, rate;
       std::vector<std::vector<double>> at(std::size(kCheckpoints));
       int success = 0;
+      int crashes = 0;
       for (int s = 0; s < seeds; ++s) {
         const auto seed = static_cast<std::uint64_t>(s + 1);
-        const Run run = k == 0 ? run_ours(p, seed, budget) : run_ompl(p, seed, budget, k == 1);
+        const Run run = k == 0 ? run_ours(p, seed, budget) : run_ompl_isolated(p, seed, budget, k == 1);
+        crashes += run.crashed ? 1 : 0;
         if (!run.history.empty()) {
           ++success;
           first.push_back(1e3 * run.history.front().first);
@@ -189,12 +234,14 @@ int main(int argc, char** argv) {
       }
       const auto fq = quartiles(first);
       const auto rq = quartiles(rate);
-      std::printf("| %s | %s | %d/%d | %.2f [%.2f, %.2f] | %.0f [%.0f, %.0f] |", planners[k], p.name.c_str(), success,
-                  seeds, fq.median, fq.q1, fq.q3, rq.median, rq.q1, rq.q3);
+      const std::string crash_note = crashes > 0 ? " (" + std::to_string(crashes) + " aborted)" : "";
+      std::printf("| %s | %s | %d/%d%s | %.2f [%.2f, %.2f] | %.0f [%.0f, %.0f] |", planners[k], p.name.c_str(),
+                  success, seeds, crash_note.c_str(), fq.median, fq.q1, fq.q3, rq.median, rq.q1, rq.q3);
       nlohmann::json row;
       row["planner"] = planners[k];
       row["problem"] = p.name;
       row["success"] = success;
+      row["aborted"] = crashes;
       row["time_to_first_solution_ms"] = {fq.q1, fq.median, fq.q3};
       row["iterations_per_second"] = {rq.q1, rq.median, rq.q3};
       for (std::size_t c = 0; c < std::size(kCheckpoints); ++c) {

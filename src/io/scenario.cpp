@@ -168,7 +168,7 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
       bind(p, s, "rollout_step_length", &P::rollout_step_length, "m", "longest path of one held command, (0, 1]"),
       bind(p, s, "rollout_sample", &P::rollout_sample, "s", "longest time between trajectory samples, (0, rollout_step]"),
       bind(p, s, "max_steer_length", &P::max_steer_length, "m", "Steer gives up after this path length, (0, 50]"),
-      bind(p, s, "eta", &P::eta, "m^2", "near-set constant of L(m) = eta (log m / m)^(1/xi), > 0"),
+      bind(p, s, "eta", &P::eta, "m^2", "near-set constant of L(m) = eta (log m / m)^(2/xi) (ell is a squared distance), > 0"),
       bind(p, s, "xi", &P::xi, "1", "dimension in L(m), [1, 100]"),
       bind(p, s, "max_near_ell", &P::max_near_ell, "m^2", "cap of L(m), > 0"),
       bind(p, s, "traversability_gap", &P::traversability_gap, "m", "T_k: largest traversability difference of near nodes (inf: off), > 0"),

@@ -72,7 +72,7 @@ ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf, c
 double ClfRrtStar::near_radius(std::size_t m) const noexcept {
   if (m < 2) return params_.max_near_ell;
   const double md = static_cast<double>(m);
-  return std::min(params_.max_near_ell, params_.eta * std::pow(std::log(md) / md, 1.0 / params_.xi));
+  return std::min(params_.max_near_ell, params_.eta * std::pow(std::log(md) / md, 2.0 / params_.xi));
 }
 
 double ClfRrtStar::distance(const Pose2& from, Vec2 to) const noexcept {
@@ -240,9 +240,24 @@ NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
   const Vec2 p = edge.samples.back().position();
   const NodeId id = tree_.add_node(parent, edge.samples, edge.distance, edge.traversability, node_traversability(p));
   index_.insert(id, p);
-  if ((p - goal_).norm() <= params_.goal_tolerance) goal_nodes_.push_back(id);
+  if ((p - goal_).norm() <= params_.goal_tolerance) {
+    goal_nodes_.push_back(id);
+    consider_goal(id);
+  }
   if ((p - goal_).norm() < (tree_.node(closest_node_).pose.position() - goal_).norm()) closest_node_ = id;
   return id;
+}
+
+void ClfRrtStar::consider_goal(NodeId id) {
+  // Costs in the tree never increase and node positions never move (steered
+  // edges end exactly at their targets), so the best goal node can be kept
+  // incrementally.
+  const Node& n = tree_.node(id);
+  if ((n.pose.position() - goal_).norm() > params_.goal_tolerance) return;
+  if (best_goal_node_ == kNoNode || n.cost < tree_.node(best_goal_node_).cost ||
+      (n.cost == tree_.node(best_goal_node_).cost && id < best_goal_node_)) {
+    best_goal_node_ = id;
+  }
 }
 
 Vec2 ClfRrtStar::sample() {
@@ -348,7 +363,6 @@ void ClfRrtStar::iterate() {
       rewire(added, id);
     }
   }
-  update_best();
 }
 
 void ClfRrtStar::rewire(NodeId from, NodeId target) {
@@ -388,6 +402,7 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
     const Vec2 old_position = tree_.node(p.id).pose.position();
     tree_.set_edge(p.id, p.parent, p.edge.samples, p.edge.distance, p.edge.traversability);
     index_.move(p.id, old_position, tree_.node(p.id).pose.position());
+    consider_goal(p.id);
   }
 }
 

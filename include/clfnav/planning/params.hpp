@@ -32,8 +32,10 @@ struct PlannerParams {
   double rollout_step_length{0.1};   ///< [m] ... and at most this much path, (0, 1].
   double rollout_sample{0.5};        ///< [s] largest time between trajectory samples, (0, rollout_step].
   double max_steer_length{6.0};      ///< [m] Steer gives up after this path length, (0, 50].
-  // Near sets (Sec. IV-B-5): L(m) = eta (log m / m)^(1/xi) in ell units.
-  double eta{2.0};                   ///< [m^2] near-set constant, > 0.
+  // Near sets (Sec. IV-B-5): L(m) = eta (log m / m)^(2/xi) in ell units. The
+  // paper's L = eta (log m / m)^(1/xi) is a radius; ell is a squared distance,
+  // so the radius enters squared, which keeps the near sets at O(log m) nodes.
+  double eta{10.0};                  ///< [m^2] near-set constant, > 0.
   double xi{3.0};                    ///< dimension of the space, >= 1.
   double max_near_ell{1.0};          ///< [m^2] cap of L(m) for small trees, > 0.
   double traversability_gap{std::numeric_limits<double>::infinity()};  ///< T_k: largest |T(n) - T(n_i)| between near nodes, > 0.

@@ -126,7 +126,8 @@ class ClfRrtStar {
   /// Returns the first violation, or nothing.
   [[nodiscard]] std::optional<std::string> check_invariants() const;
 
-  /// The near-set size bound L(m) in ell units for a tree of @p m nodes.
+  /// The near-set bound L(m) = min(max_near_ell, eta (ln m / m)^(2/xi)) in
+  /// ell units for a tree of @p m nodes.
   [[nodiscard]] double near_radius(std::size_t m) const noexcept;
 
  private:
@@ -157,6 +158,7 @@ class ClfRrtStar {
   NodeId insert(NodeId parent, Edge& edge);
   void rewire(NodeId from, NodeId target);
   void update_best();
+  void consider_goal(NodeId id);
   void publish(double elapsed);
   Plan make_plan(NodeId last, PlanStatus status, std::string reason) const;
 
