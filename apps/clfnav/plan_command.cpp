@@ -54,14 +54,15 @@ void draw_plan(const std::string& path, const map::LocalMap& local, const planni
                const planning::Plan& plan, const Pose2& start, Vec2 goal, const std::string& title) {
   const map::GridMap m = local.to_grid_map();
   viz::Canvas canvas(1000, 900);
-  viz::Axes axes = draw_map_layer(canvas, {0, 0, 1000, 900}, m, MapLayer::kObstacle, title);
+  // The traversability integrand as background; blocked cells are grey.
+  viz::Axes axes = draw_map_layer(canvas, {0, 0, 1000, 900}, m, MapLayer::kCost, title);
   // The whole tree, as its real curved edges.
   const planning::Tree& tree = planner.tree();
   std::vector<Vec2> points;
   for (std::size_t i = 1; i < tree.size(); ++i) {
     points.clear();
     for (const Pose2& p : tree.edge(static_cast<planning::NodeId>(i))) points.push_back(p.position());
-    axes.line(points, {0.25, 0.55, 0.85, 0.45}, 0.8);
+    axes.line(points, {0.45, 0.85, 1.0, 0.55}, 0.8);
   }
   if (!plan.wayposes.empty()) {
     viz::draw_posed_path(axes, plan.trajectory, {0.85, 0.1, 0.1}, 1e9, 0.0, 3.0);
@@ -73,7 +74,7 @@ void draw_plan(const std::string& path, const map::LocalMap& local, const planni
   axes.dot(start.position(), 6.0, {0.1, 0.6, 0.1});
   axes.arrow(start.position(), start.theta, 0.6, {0.1, 0.6, 0.1}, 2.5);
   axes.cross(goal, 14.0, {0.9, 0.5, 0.0}, 3.0);
-  axes.legend({{"tree edges", {0.25, 0.55, 0.85}}, {"best path, wayposes", {0.85, 0.1, 0.1}},
+  axes.legend({{"tree edges", {0.45, 0.85, 1.0}}, {"best path, wayposes", {0.85, 0.1, 0.1}},
                {"start", {0.1, 0.6, 0.1}}, {"goal", {0.9, 0.5, 0.0}}});
   axes.finish();
   canvas.save_png(path);

@@ -113,43 +113,36 @@ struct Binding {
   std::function<void(const YAML::Node&)> set;
 };
 
-template <class T>
-Binding bind(T& target, std::string_view struct_name, std::string key, double T::*member,
-             std::string unit, std::string doc) {
-  const T defaults{};
-  return {key, std::move(unit), std::move(doc), format_value(defaults.*member),
-          std::string(struct_name) + "." + key,
-          [&target, member](const YAML::Node& n) { target.*member = as_real(n); }};
+/// How each parameter type is read and how its default is printed.
+template <class V>
+V parse_value(const YAML::Node& n);
+template <>
+double parse_value<double>(const YAML::Node& n) { return as_real(n); }
+template <>
+int parse_value<int>(const YAML::Node& n) { return as_int(n); }
+template <>
+bool parse_value<bool>(const YAML::Node& n) { return as_bool(n); }
+template <>
+std::size_t parse_value<std::size_t>(const YAML::Node& n) {
+  const int v = as_int(n);
+  if (v < 0) throw ValueError{"must be >= 0"};
+  return static_cast<std::size_t>(v);
 }
 
-template <class T>
-Binding bind(T& target, std::string_view struct_name, std::string key, int T::*member,
-             std::string unit, std::string doc) {
-  const T defaults{};
-  return {key, std::move(unit), std::move(doc), std::to_string(defaults.*member),
-          std::string(struct_name) + "." + key,
-          [&target, member](const YAML::Node& n) { target.*member = as_int(n); }};
-}
+std::string default_text(double v) { return format_value(v); }
+std::string default_text(int v) { return std::to_string(v); }
+std::string default_text(bool v) { return v ? "true" : "false"; }
+std::string default_text(std::size_t v) { return std::to_string(v); }
 
-template <class T>
-Binding bind(T& target, std::string_view struct_name, std::string key, bool T::*member,
-             std::string unit, std::string doc) {
+/// Binds field @p member of @p target under @p key; the default printed in
+/// the docs is the one of a default-constructed T.
+template <class T, class V>
+Binding bind(T& target, std::string_view struct_name, std::string key, V T::*member, std::string unit,
+             std::string doc) {
   const T defaults{};
-  return {key, std::move(unit), std::move(doc), defaults.*member ? "true" : "false",
+  return {key, std::move(unit), std::move(doc), default_text(defaults.*member),
           std::string(struct_name) + "." + key,
-          [&target, member](const YAML::Node& n) { target.*member = as_bool(n); }};
-}
-
-template <class T>
-Binding bind(T& target, std::string_view struct_name, std::string key, std::size_t T::*member,
-             std::string unit, std::string doc) {
-  const T defaults{};
-  return {key, std::move(unit), std::move(doc), std::to_string(defaults.*member),
-          std::string(struct_name) + "." + key, [&target, member](const YAML::Node& n) {
-            const int v = as_int(n);
-            if (v < 0) throw ValueError{"must be >= 0"};
-            target.*member = static_cast<std::size_t>(v);
-          }};
+          [&target, member](const YAML::Node& n) { target.*member = parse_value<V>(n); }};
 }
 
 std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
