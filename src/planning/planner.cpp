@@ -141,7 +141,6 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   history_.clear();
   warm_started_ = false;
   anchored_ = false;
-  elapsed_offset_ = 0.0;
   stats_ = {};
   if ((start.position() - goal).norm() <= params_.goal_tolerance) goal_nodes_.push_back(0);
   update_best();

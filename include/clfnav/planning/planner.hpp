@@ -70,8 +70,8 @@ struct Plan {
   double traversability_cost{0.0};
   std::size_t iterations{0};
   std::size_t tree_size{0};
-  double time_to_first_solution{std::numeric_limits<double>::quiet_NaN()};  ///< [s] NaN if none.
-  std::vector<std::pair<double, double>> cost_history;  ///< ([s] since the solve started, cost) per improvement.
+  double time_to_first_solution{std::numeric_limits<double>::quiet_NaN()};  ///< [s] since the start of the solve() that found it; NaN if none.
+  std::vector<std::pair<double, double>> cost_history;  ///< ([s] since the start of the solve() that found it, cost) per improvement since reset().
   Vec2 goal{};
 };
 
@@ -190,7 +190,6 @@ class ClfRrtStar {
   Edge edge_a_, edge_b_;
   std::vector<std::pair<double, NodeId>> candidates_;
   std::chrono::steady_clock::time_point solve_start_;
-  double elapsed_offset_{0.0};
 };
 
 /// The traversability T of a trajectory (paper Sec. IV-B-3) as a line
