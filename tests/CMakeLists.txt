@@ -41,6 +41,7 @@ clfnav_add_test(worlds worlds clfnav::worlds)
 clfnav_add_test(io formats clfnav::io PNG::PNG)
 clfnav_add_test(io scenario clfnav::io)
 clfnav_add_test(planning planner clfnav::planning)
+clfnav_add_test(reactive controller clfnav::reactive)
 
 if(CLFNAV_BUILD_APPS)
   add_test(NAME cli_steer

@@ -1,0 +1,82 @@
+#pragma once
+/// @file
+/// The reactive loop of the paper's Sec. V-C: from the instantaneous pose,
+/// the CLF law towards the current waypose of the latest plan (not path
+/// tracking), at 300 Hz. Turns in place first when the waypose is outside
+/// the field of view (Remark III.2), scales the whole command only when it
+/// exceeds a limit, and stops on a stale pose or a missing plan.
+
+#include <clfnav/clf/clf.hpp>
+#include <clfnav/core/command.hpp>
+#include <clfnav/core/pose.hpp>
+#include <clfnav/core/robot.hpp>
+#include <clfnav/core/validate.hpp>
+#include <clfnav/planning/planner.hpp>
+
+#include <cstddef>
+#include <memory>
+#include <string_view>
+
+namespace clfnav::reactive {
+
+/// Parameters of the reactive loop.
+struct ReactiveParams {
+  double rate{300.0};                ///< [Hz] tick rate (the runner's), [1, 10000].
+  double waypose_tolerance{0.4};     ///< [m] advance to the next waypose within this distance, (0, 5].
+  double behind_angle{2.6};          ///< [rad] ... or when the waypose lies this far behind (|delta|, about 150 deg), (pi/2, pi].
+  double goal_tolerance{0.15};       ///< [m] stop within this distance of the plan's last waypose, (0, 5].
+  double fov_hysteresis{0.17};       ///< [rad] resume walking once |delta| is this far inside the FoV, [0, 1].
+  double max_pose_age{0.1};          ///< [s] older poses give a stop command (watchdog), > 0.
+  double max_plan_age{3.0};          ///< [s] plans older than this give a stop command, > 0.
+
+  /// Empty when valid; otherwise names the field and value.
+  [[nodiscard]] ValidationError validate() const;
+};
+
+/// What the robot is told to do.
+enum class Behavior {
+  kWalk,         ///< the CLF command towards the current waypose.
+  kTurnInPlace,  ///< the waypose is outside the field of view: turn first.
+  kStop,         ///< zero velocity (arrived, stale pose, no plan).
+};
+[[nodiscard]] std::string_view to_string(Behavior b) noexcept;
+
+/// Why the controller stops, when it does.
+enum class StopCause { kNone, kArrived, kStalePose, kNoPlan, kStalePlan, kInvalidPose };
+[[nodiscard]] std::string_view to_string(StopCause c) noexcept;
+
+/// The result of one tick.
+struct ReactiveOutput {
+  BodyCommand command;           ///< body-frame command, finite, within the robot's limits.
+  Behavior behavior{Behavior::kStop};
+  StopCause stop_cause{StopCause::kNoPlan};
+  std::size_t waypose_index{0};  ///< index into plan->wayposes of the current target.
+  Vec2 target{};                 ///< current target position.
+};
+
+/// One controller per robot; tick() is allocation-free and noexcept.
+class ReactiveController {
+ public:
+  /// Throws ParameterError for invalid parameters.
+  ReactiveController(const ReactiveParams& params, const clf::ClfParams& clf, const RobotParams& robot);
+
+  /// The command for @p pose_W measured at @p pose_time, at time @p now [s],
+  /// towards @p plan (published at @p plan_time; may be null).
+  ReactiveOutput tick(const Pose2& pose_W, double pose_time, double now,
+                      const std::shared_ptr<const planning::Plan>& plan, double plan_time) noexcept;
+
+  /// Scales @p u down uniformly when any component exceeds its limit.
+  [[nodiscard]] BodyCommand saturate(const BodyCommand& u) const noexcept;
+
+  [[nodiscard]] const ReactiveParams& params() const noexcept { return params_; }
+
+ private:
+  ReactiveParams params_;
+  clf::ClfParams clf_;
+  RobotParams robot_;
+  const planning::Plan* plan_{nullptr};  ///< identity of the plan the index refers to.
+  std::size_t index_{1};
+  bool turning_{false};
+};
+
+}  // namespace clfnav::reactive

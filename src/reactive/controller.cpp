@@ -1,0 +1,109 @@
+#include <clfnav/core/angle.hpp>
+#include <clfnav/reactive/controller.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace clfnav::reactive {
+
+ValidationError ReactiveParams::validate() const {
+  if (auto e = require_in_range("ReactiveParams.rate", rate, 1.0, 10000.0)) return e;
+  if (auto e = require_in_range("ReactiveParams.waypose_tolerance", waypose_tolerance, 1e-6, 5.0)) return e;
+  if (auto e = require_in_range("ReactiveParams.behind_angle", behind_angle, kPi / 2 + 1e-9, kPi)) return e;
+  if (auto e = require_in_range("ReactiveParams.goal_tolerance", goal_tolerance, 1e-6, 5.0)) return e;
+  if (auto e = require_in_range("ReactiveParams.fov_hysteresis", fov_hysteresis, 0.0, 1.0)) return e;
+  if (auto e = require_positive("ReactiveParams.max_pose_age", max_pose_age)) return e;
+  if (auto e = require_positive("ReactiveParams.max_plan_age", max_plan_age)) return e;
+  return std::nullopt;
+}
+
+std::string_view to_string(Behavior b) noexcept {
+  switch (b) {
+    case Behavior::kWalk: return "walk";
+    case Behavior::kTurnInPlace: return "turn_in_place";
+    case Behavior::kStop: return "stop";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(StopCause c) noexcept {
+  switch (c) {
+    case StopCause::kNone: return "none";
+    case StopCause::kArrived: return "arrived";
+    case StopCause::kStalePose: return "stale_pose";
+    case StopCause::kNoPlan: return "no_plan";
+    case StopCause::kStalePlan: return "stale_plan";
+    case StopCause::kInvalidPose: return "invalid_pose";
+  }
+  return "unknown";
+}
+
+ReactiveController::ReactiveController(const ReactiveParams& params, const clf::ClfParams& clf,
+                                       const RobotParams& robot)
+    : params_(params), clf_(clf), robot_(robot) {
+  throw_if_invalid(params.validate());
+  throw_if_invalid(clf.validate());
+  throw_if_invalid(robot.validate());
+}
+
+BodyCommand ReactiveController::saturate(const BodyCommand& u) const noexcept {
+  if (!u.is_finite()) return {};
+  const double ratio = std::max({std::abs(u.v_x) / robot_.max_forward_speed, std::abs(u.v_y) / robot_.max_lateral_speed,
+                                 std::abs(u.yaw_rate) / robot_.max_yaw_rate});
+  if (!(ratio > 1.0)) return u;
+  return {u.v_x / ratio, u.v_y / ratio, u.yaw_rate / ratio};
+}
+
+ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, double now,
+                                        const std::shared_ptr<const planning::Plan>& plan,
+                                        double plan_time) noexcept {
+  ReactiveOutput out;
+  const auto stop = [&out](StopCause cause) {
+    out.command = {};
+    out.behavior = Behavior::kStop;
+    out.stop_cause = cause;
+    return out;
+  };
+  if (!pose.is_finite() || !std::isfinite(pose_time) || !std::isfinite(now)) return stop(StopCause::kInvalidPose);
+  if (now - pose_time > params_.max_pose_age) return stop(StopCause::kStalePose);
+  if (!plan || plan->wayposes.size() < 2) return stop(StopCause::kNoPlan);
+  if (now - plan_time > params_.max_plan_age) return stop(StopCause::kStalePlan);
+  const auto& w = plan->wayposes;
+  if (plan.get() != plan_) {
+    // A new plan: its waypose 0 is where the robot was when it was planned.
+    plan_ = plan.get();
+    index_ = 1;
+  }
+  // Advance past wayposes that are reached or fall behind.
+  while (index_ + 1 < w.size()) {
+    const clf::PolarState s = clf::polar_state(pose, w[index_].position());
+    if (s.r <= params_.waypose_tolerance || std::abs(s.delta) >= params_.behind_angle) {
+      ++index_;
+    } else {
+      break;
+    }
+  }
+  index_ = std::min(index_, w.size() - 1);
+  out.waypose_index = index_;
+  out.target = w[index_].position();
+  const clf::PolarState s = clf::polar_state(pose, out.target);
+  if (index_ + 1 == w.size() && s.r <= params_.goal_tolerance) {
+    out.waypose_index = index_;
+    return stop(StopCause::kArrived);
+  }
+  // Field of view (Remark III.2): turn in place until well inside it.
+  const double fov = clf::fov_half_angle(clf_);
+  if (std::abs(s.delta) > fov) turning_ = true;
+  if (turning_ && std::abs(s.delta) < fov - params_.fov_hysteresis) turning_ = false;
+  out.stop_cause = StopCause::kNone;
+  if (turning_) {
+    out.behavior = Behavior::kTurnInPlace;
+    out.command = {0.0, 0.0, std::copysign(robot_.turn_in_place_rate, s.delta)};
+    return out;
+  }
+  out.behavior = Behavior::kWalk;
+  out.command = saturate(clf::clf_command(s, clf_));
+  return out;
+}
+
+}  // namespace clfnav::reactive

@@ -1,0 +1,122 @@
+#include <clfnav/core/angle.hpp>
+#include <clfnav/core/kinematics.hpp>
+#include <clfnav/core/random.hpp>
+#include <clfnav/reactive/controller.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+namespace clfnav::reactive {
+namespace {
+
+std::shared_ptr<const planning::Plan> plan_of(std::vector<Pose2> wayposes) {
+  auto p = std::make_shared<planning::Plan>();
+  p->status = planning::PlanStatus::kExact;
+  p->wayposes = std::move(wayposes);
+  p->goal = p->wayposes.back().position();
+  return p;
+}
+
+ReactiveController controller() { return {ReactiveParams{}, clf::ClfParams{}, RobotParams{}}; }
+
+TEST(ReactiveParams, Validation) {
+  ReactiveParams p;
+  EXPECT_FALSE(p.validate());
+  p.max_pose_age = 0.0;
+  EXPECT_NE(p.validate()->find("ReactiveParams.max_pose_age = 0"), std::string::npos);
+  EXPECT_THROW((ReactiveController{p, clf::ClfParams{}, RobotParams{}}), ParameterError);
+}
+
+TEST(Saturation, ScalesTheWholeCommandOnlyWhenALimitIsExceeded) {
+  const ReactiveController c = controller();
+  const BodyCommand small{0.3, 0.1, 0.2};
+  EXPECT_EQ(c.saturate(small), small);
+  const BodyCommand big{1.4, 0.1, 0.2};  // v_x twice its 0.7 m/s limit
+  const BodyCommand s = c.saturate(big);
+  EXPECT_NEAR(s.v_x, 0.7, 1e-12);
+  EXPECT_NEAR(s.v_y, 0.05, 1e-12);
+  EXPECT_NEAR(s.yaw_rate, 0.1, 1e-12);
+  const BodyCommand lateral = c.saturate({0.1, -0.6, 0.0});  // three times 0.2 m/s
+  EXPECT_NEAR(lateral.v_y, -0.2, 1e-12);
+  EXPECT_NEAR(lateral.v_x, 0.1 / 3.0, 1e-12);
+  EXPECT_EQ(c.saturate({NAN, 0.0, 0.0}), BodyCommand{});
+}
+
+TEST(Controller, WatchdogStopsOnStalePoseMissingOrStalePlan) {
+  ReactiveController c = controller();
+  const auto plan = plan_of({{0, 0, 0}, {2, 0, 0}});
+  EXPECT_EQ(c.tick({0, 0, 0}, 0.0, 0.5, plan, 0.0).stop_cause, StopCause::kStalePose);
+  EXPECT_EQ(c.tick({0, 0, 0}, 1.0, 1.0, nullptr, 0.0).stop_cause, StopCause::kNoPlan);
+  EXPECT_EQ(c.tick({0, 0, 0}, 10.0, 10.0, plan, 0.0).stop_cause, StopCause::kStalePlan);
+  const ReactiveOutput nan = c.tick({NAN, 0, 0}, 1.0, 1.0, plan, 1.0);
+  EXPECT_EQ(nan.stop_cause, StopCause::kInvalidPose);
+  EXPECT_EQ(nan.command, BodyCommand{});
+  const ReactiveOutput ok = c.tick({0, 0, 0}, 1.0, 1.0, plan, 1.0);
+  EXPECT_EQ(ok.behavior, Behavior::kWalk);
+  EXPECT_GT(ok.command.v_x, 0.0);
+}
+
+TEST(Controller, TurnsInPlaceTowardsATargetBehindThenWalks) {
+  ReactiveController c = controller();
+  const auto plan = plan_of({{0, 0, 0}, {0.0, 3.0, 0}});  // target to the left, delta = +90 deg
+  Pose2 pose{0, 0, 0};
+  ReactiveOutput out = c.tick(pose, 0.0, 0.0, plan, 0.0);
+  ASSERT_EQ(out.behavior, Behavior::kTurnInPlace);
+  EXPECT_EQ(out.command.v_x, 0.0);
+  EXPECT_GT(out.command.yaw_rate, 0.0);  // counter-clockwise, towards the target
+  // Integrate the turn until it walks.
+  double t = 0.0;
+  while (out.behavior == Behavior::kTurnInPlace && t < 20.0) {
+    pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+    t += 1.0 / 300.0;
+    out = c.tick(pose, t, t, plan, t);
+  }
+  ASSERT_EQ(out.behavior, Behavior::kWalk);
+  // It walks once |delta| is inside the FoV by the hysteresis.
+  const double delta = clf::polar_state(pose, {0.0, 3.0}).delta;
+  EXPECT_LT(std::abs(delta), clf::fov_half_angle(clf::ClfParams{}) - ReactiveParams{}.fov_hysteresis + 0.01);
+}
+
+// The closed loop under 300 Hz ticks with the robot's true kinematics
+// reaches the last waypose through every intermediate one, within limits.
+TEST(Controller, ClosedLoopVisitsTheWayposesAndArrives) {
+  ReactiveController c = controller();
+  const auto plan = plan_of({{0, 0, 0}, {2.0, 0.5, 0}, {3.5, 2.0, 0}, {3.0, 4.0, 0}});
+  Pose2 pose{0, 0, 0.2};
+  const RobotParams limits;
+  std::size_t last_index = 1;
+  double t = 0.0;
+  ReactiveOutput out;
+  for (int k = 0; k < 300 * 120; ++k) {
+    out = c.tick(pose, t, t, plan, t);  // a planner republishing every cycle
+    ASSERT_TRUE(out.command.is_finite());
+    ASSERT_LE(std::abs(out.command.v_x), limits.max_forward_speed + 1e-12);
+    ASSERT_LE(std::abs(out.command.v_y), limits.max_lateral_speed + 1e-12);
+    ASSERT_LE(std::abs(out.command.yaw_rate), limits.max_yaw_rate + 1e-12);
+    ASSERT_GE(out.waypose_index, last_index);  // never goes back
+    last_index = out.waypose_index;
+    if (out.stop_cause == StopCause::kArrived) break;
+    pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+    t += 1.0 / 300.0;
+  }
+  EXPECT_EQ(out.stop_cause, StopCause::kArrived);
+  EXPECT_LE((pose.position() - Vec2{3.0, 4.0}).norm(), ReactiveParams{}.goal_tolerance);
+  EXPECT_EQ(out.waypose_index, 3u);
+}
+
+TEST(Controller, NeverEmitsNaNOnRandomInputs) {
+  ReactiveController c = controller();
+  Rng rng(91);
+  for (int i = 0; i < 20000; ++i) {
+    std::vector<Pose2> w;
+    const auto n = 2 + rng.uniform_index(5);
+    for (std::size_t k = 0; k < n; ++k) w.push_back({rng.uniform(-1e3, 1e3), rng.uniform(-1e3, 1e3), rng.uniform(-4, 4)});
+    const Pose2 pose{rng.uniform(-1e3, 1e3), rng.uniform(-1e3, 1e3), rng.uniform(-10, 10)};
+    const ReactiveOutput out = c.tick(pose, 0.0, 0.0, plan_of(w), 0.0);
+    ASSERT_TRUE(out.command.is_finite());
+  }
+}
+
+}  // namespace
+}  // namespace clfnav::reactive
