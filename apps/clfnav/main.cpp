@@ -14,6 +14,7 @@
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_command.hpp"
 #include "clfnav/plan_command.hpp"
+#include "clfnav/simulate_command.hpp"
 #include "clfnav/steer_command.hpp"
 
 int main(int argc, char** argv) {
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   std::function<int()> run_map = add_map_command(app);
   std::function<int()> run_schema = add_schema_command(app);
   std::function<int()> run_plan = add_plan_command(app);
+  std::function<int()> run_simulate = add_simulate_command(app);
 
   try {
     app.parse(argc, argv);
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("map")) return run_map();
     if (app.got_subcommand("schema")) return run_schema();
     if (app.got_subcommand("plan")) return run_plan();
+    if (app.got_subcommand("simulate")) return run_simulate();
     std::fprintf(stderr, "clfnav: error: no verb given (try --help)\n");
     return kExitUsage;
   } catch (const UsageError& e) {

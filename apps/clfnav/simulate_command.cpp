@@ -1,0 +1,208 @@
+#include "clfnav/simulate_command.hpp"
+
+#include <clfnav/io/scenario.hpp>
+#include <clfnav/system/lockstep.hpp>
+#include <clfnav/viz/path.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "clfnav/cli_util.hpp"
+#include "clfnav/map_render.hpp"
+#include "clfnav/plan_command.hpp"
+
+namespace clfnav::app {
+namespace {
+
+struct SimulateOptions {
+  std::string scenario;
+  std::string out{"."};
+  std::string seed;
+  std::vector<std::string> overrides;
+};
+
+std::pair<double, double> median_p99(std::vector<double> v) {
+  if (v.empty()) return {0.0, 0.0};
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
+  return {at(0.5), at(0.99)};
+}
+
+void write_summary(const std::string& path, const io::Scenario& s, const system::SimResult& r, double wall,
+                   std::uint64_t seed) {
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["seed"] = seed;
+  j["reached_goal"] = r.reached_goal;
+  j["mission_completed"] = r.mission_completed;
+  j["status"] = r.status;
+  j["reason"] = r.reason;
+  j["sim_time_s"] = r.sim_time;
+  j["wall_time_s"] = wall;
+  j["distance_travelled_m"] = r.distance_travelled;
+  j["collisions"] = r.collisions;
+  j["min_clearance_m"] = std::isfinite(r.min_clearance) ? nlohmann::json(r.min_clearance) : nlohmann::json(nullptr);
+  j["goals_reached"] = r.goals_reached;
+  j["planner_cycles"] = r.cycles.size();
+  std::vector<double> cycle_ms;
+  for (const auto& c : r.cycles) cycle_ms.push_back(c.wall_ms);
+  const auto [cm, c99] = median_p99(cycle_ms);
+  j["planner_cycle_ms"] = {{"median", cm}, {"p99", c99}};
+  j["reactive_ticks"] = r.commands.size();
+  const auto [tm, t99] = median_p99(r.tick_us);
+  j["reactive_tick_us"] = {{"median", tm}, {"p99", t99}};
+  j["max_abs_dvx"] = r.max_abs_dvx;
+  j["max_abs_dvy"] = r.max_abs_dvy;
+  j["max_abs_dyaw_rate"] = r.max_abs_dyaw_rate;
+  j["waypose_switch_jumps"] = r.waypose_switch_jumps;
+  j["stop_and_go_events"] = r.stop_and_go_events;
+  std::ofstream(path) << j.dump(2) << "\n";
+}
+
+void write_csvs(const std::string& dir, const system::SimResult& r) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> traj(std::fopen((dir + "/trajectory.csv").c_str(), "w"), &std::fclose);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> cmds(std::fopen((dir + "/commands.csv").c_str(), "w"), &std::fclose);
+  if (!traj || !cmds) throw std::runtime_error(fmt::format("cannot write CSV files in '{}'", dir));
+  fmt::print(traj.get(), "t,x,y,z,theta,goal_x,goal_y\n");
+  for (const auto& s : r.trajectory) {
+    fmt::print(traj.get(), "{:.4f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", s.t, s.pose.x, s.pose.y, s.z,
+               s.pose.theta, s.planner_goal.x, s.planner_goal.y);
+  }
+  fmt::print(cmds.get(), "t,vx,vy,yaw_rate,state\n");
+  for (const auto& s : r.commands) {
+    fmt::print(cmds.get(), "{:.4f},{:.6f},{:.6f},{:.6f},{}\n", s.t, s.command.v_x, s.command.v_y, s.command.yaw_rate,
+               reactive::to_string(s.behavior));
+  }
+}
+
+void draw_run(const std::string& path, const map::GridMap& truth, const io::LoadedWorld& world,
+              const system::SimResult& r, const std::string& title) {
+  const map::GridGeometry& g = truth.geometry();
+  const double aspect = g.size_y() / g.size_x();
+  const int w = 1200;
+  const int h = static_cast<int>(std::clamp((w - 150) * aspect + 90.0, 300.0, 1500.0));
+  viz::Canvas canvas(w, h);
+  viz::Axes axes = draw_map_layer(canvas, {0, 0, static_cast<double>(w), static_cast<double>(h)}, truth,
+                                  MapLayer::kCost, title);
+  // About ten local-map squares along the run.
+  const std::size_t every = std::max<std::size_t>(1, r.cycles.size() / 10);
+  for (std::size_t i = 0; i < r.cycles.size(); i += every) {
+    const map::GridGeometry& l = r.cycles[i].local;
+    const Vec2 lo = l.origin;
+    const std::vector<Vec2> sq{lo, lo + Vec2{l.size_x(), 0}, lo + Vec2{l.size_x(), l.size_y()}, lo + Vec2{0, l.size_y()}};
+    axes.polygon(sq, {0.3, 0.6, 1.0, 0.7}, 1.2);
+  }
+  std::vector<Vec2> points;
+  for (const auto& e : r.last_tree) axes.line(e, {0.45, 0.85, 1.0, 0.45}, 0.7);
+  if (r.last_plan) {
+    points.clear();
+    for (const Pose2& p : r.last_plan->trajectory) points.push_back(p.position());
+    axes.line(points, {1.0, 0.6, 0.0}, 2.0);
+  }
+  std::vector<Pose2> poses;
+  for (const auto& s : r.trajectory) poses.push_back(s.pose);
+  viz::draw_posed_path(axes, poses, {0.85, 0.1, 0.1}, 2.0, 0.5, 2.5);
+  for (const Vec2& s : r.subgoals) axes.dot(s, 3.0, {0.1, 0.8, 0.2});
+  axes.dot(world.start.position(), 6.0, {0.1, 0.6, 0.1});
+  for (std::size_t i = 0; i < world.goals.size(); ++i) axes.cross(world.goals[i], 14.0, {0.95, 0.3, 0.0}, 3.0);
+  axes.legend({{"true path (heading arrows)", {0.85, 0.1, 0.1}}, {"last plan", {1.0, 0.6, 0.0}},
+               {"last tree", {0.45, 0.85, 1.0}}, {"local maps along the run", {0.3, 0.6, 1.0}},
+               {"sub-goals", {0.1, 0.8, 0.2}}, {"goals", {0.95, 0.3, 0.0}}});
+  axes.finish();
+  canvas.save_png(path);
+}
+
+void draw_commands(const std::string& path, const system::SimResult& r, const RobotParams& limits) {
+  viz::Canvas canvas(1200, 900);
+  const char* names[] = {"v_x [m/s]", "v_y [m/s]", "yaw rate [rad/s]"};
+  const double bounds[] = {limits.max_forward_speed, limits.max_lateral_speed, limits.max_yaw_rate};
+  const double t_end = r.commands.empty() ? 1.0 : std::max(1.0, r.commands.back().t);
+  for (int k = 0; k < 3; ++k) {
+    viz::Axes axes = canvas.axes({0, 300.0 * k, 1200, 300}, {0.0, t_end, -1.1 * bounds[k], 1.1 * bounds[k]},
+                                 {.equal_aspect = false, .title = k == 0 ? "commands (paper Fig. 11)" : "",
+                                  .x_label = "t [s]", .y_label = names[k]});
+    axes.grid();
+    std::vector<Vec2> pts;
+    pts.reserve(r.commands.size());
+    for (const auto& c : r.commands) {
+      pts.push_back({c.t, k == 0 ? c.command.v_x : k == 1 ? c.command.v_y : c.command.yaw_rate});
+    }
+    axes.line(pts, viz::palette(static_cast<std::size_t>(k)), 1.2);
+    axes.finish();
+  }
+  canvas.save_png(path);
+}
+
+int run_simulate(const SimulateOptions& o) {
+  io::Scenario scenario = io::load_scenario(o.scenario);
+  for (const std::string& kv : o.overrides) {
+    const std::size_t eq = kv.find('=');
+    if (eq == std::string::npos) throw UsageError(fmt::format("--set: '{}' must be KEY=VALUE", kv));
+    io::apply_override(scenario, kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  if (scenario.mission == io::Mission::kTurnLeft || scenario.mission == io::Mission::kTurnRight) {
+    throw UsageError(fmt::format("{}: mission {} is not supported by clfnav simulate yet (intersection "
+                                 "detection is pending); use go_to_goal, waypoints or return_to_start",
+                                 o.scenario, io::to_string(scenario.mission)));
+  }
+  std::uint64_t seed = scenario.seed;
+  if (!o.seed.empty()) {
+    const double s = parse_number("--seed", o.seed);
+    if (s < 0 || s != std::floor(s) || s > 9e15) throw UsageError(fmt::format("--seed: '{}' must be a non-negative integer", o.seed));
+    seed = static_cast<std::uint64_t>(s);
+  }
+  const io::LoadedWorld world = io::load_world(scenario);
+  system::SimConfig config;
+  config.world = &world.map;
+  config.start = world.start;
+  config.goals = world.goals;
+  config.return_to_start = scenario.mission == io::Mission::kReturnToStart;
+  config.seed = seed;
+  config.clf = scenario.clf;
+  config.robot = scenario.robot;
+  config.alip = scenario.alip;
+  config.map = world.map_params;
+  config.planner = scenario.planner;
+  config.system.time_limit = scenario.time_limit;
+  ensure_directory(o.out);
+  const auto t0 = std::chrono::steady_clock::now();
+  const system::SimResult r = system::run_lockstep(config);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_summary(o.out + "/summary.json", scenario, r, wall, seed);
+  write_csvs(o.out, r);
+  map::GridMap truth = world.map;
+  map::compute_derived_layers(truth, config.map.terrain);
+  draw_run(o.out + "/run.png", truth, world, r,
+           fmt::format("{}: {} in {:.1f} s, {:.1f} m, {} collisions", scenario.name, r.status, r.sim_time,
+                       r.distance_travelled, r.collisions));
+  draw_commands(o.out + "/commands.png", r, config.robot);
+  std::printf("%s\n%s\n", (o.out + "/run.png").c_str(), (o.out + "/commands.png").c_str());
+  if (r.status != "completed") {
+    std::fprintf(stderr, "clfnav simulate: %s: %s\n", r.status.c_str(), r.reason.c_str());
+    return kExitNoPlan;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> add_simulate_command(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Run the reactive planning system (5 Hz planner, 300 Hz CLF loop) with the ALIP biped on a "
+                  "scenario in lockstep simulated time; writes summary.json, trajectory.csv, commands.csv, run.png "
+                  "and commands.png. Exit 3 when the mission does not complete.");
+  cmd->add_option("scenario", o->scenario, "Scenario YAML")->required();
+  cmd->add_option("--out", o->out, "Output directory (default .)")->type_name("DIR");
+  cmd->add_option("--seed", o->seed, "Seed (default: the scenario's)")->type_name("N");
+  cmd->add_option("--set", o->overrides, "Override a parameter, e.g. --set planner.kappa=1.0 (repeatable)")->type_name("KEY=VALUE");
+  return [o] { return run_simulate(*o); };
+}
+
+}  // namespace clfnav::app

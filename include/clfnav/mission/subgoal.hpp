@@ -1,0 +1,58 @@
+#pragma once
+/// @file
+/// The sub-goal finder of the paper's Sec. V-B-3: when the final goal lies
+/// outside the local map, candidates on an arc of radius R around the robot
+/// are scored by cost-to-come (distance plus traversability along the
+/// straight segment from the robot) plus cost-to-goal (distance to the final
+/// goal); the cheapest free, visible candidate becomes the planner's goal,
+/// with hysteresis so that the choice does not flip between cycles.
+
+#include <clfnav/core/angle.hpp>
+#include <clfnav/core/pose.hpp>
+#include <clfnav/core/validate.hpp>
+#include <clfnav/map/local_map.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace clfnav::mission {
+
+/// Parameters of the sub-goal finder.
+struct SubgoalParams {
+  double radius{3.0};        ///< [m] arc radius R (kept inside the local map), (0, 10].
+  double step{0.035};        ///< [rad] spacing of the candidates (about 2 deg), (0, 1].
+  double half_view{kPi};     ///< [rad] candidates within +-this of the goal bearing, (0, pi].
+  double k_traversability{1.0};  ///< [1] weight of the straight-line traversability in the cost-to-come, >= 0.
+  double hysteresis{0.5};    ///< [m] keep the previous sub-goal unless a candidate is cheaper by this, >= 0.
+  double margin{0.1};        ///< [m] extra clearance beyond the footprint, >= 0.
+
+  [[nodiscard]] ValidationError validate() const;
+};
+
+/// One scored candidate.
+struct Candidate {
+  Vec2 position;
+  double bearing{0.0};  ///< [rad] world-frame bearing from the robot.
+  bool usable{false};   ///< free for the footprint and visible from the robot.
+  double cost{0.0};     ///< cost-to-come + cost-to-goal (when usable).
+};
+
+/// The finder's choice for one planning cycle.
+struct Subgoal {
+  Vec2 goal;                        ///< what the planner should aim at.
+  bool is_final{false};             ///< the final goal itself (inside the local map).
+  std::vector<Candidate> candidates;///< the arc, for drawing (empty when is_final).
+};
+
+/// Picks the planner's goal for this cycle. Returns nothing when the final
+/// goal is outside the local map and no candidate is usable.
+[[nodiscard]] std::optional<Subgoal> find_subgoal(const map::LocalMap& local, const Pose2& robot,
+                                                  Vec2 final_goal, double footprint,
+                                                  const SubgoalParams& params,
+                                                  std::optional<Vec2> previous);
+
+/// True when the straight segment from @p a to @p b keeps the footprint free
+/// (sampled every half cell).
+[[nodiscard]] bool segment_free(const map::LocalMap& local, Vec2 a, Vec2 b, double footprint) noexcept;
+
+}  // namespace clfnav::mission

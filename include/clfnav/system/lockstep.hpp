@@ -1,0 +1,110 @@
+#pragma once
+/// @file
+/// The reactive planning system of the paper's Sec. V in lockstep simulated
+/// time: planning cycles (default 5 Hz: local map, goal or sub-goal, warm-started
+/// CLF-RRT* for an iteration budget), reactive ticks (default 300 Hz: the CLF law
+/// towards the current waypose) and the ALIP biped (commands read at each
+/// touchdown), all scheduled on one clock, so a run is reproducible from its seed.
+/// Only the local map reaches the planner; collisions are measured on the
+/// robot's true trajectory against the true world.
+
+#include <clfnav/clf/clf.hpp>
+#include <clfnav/core/robot.hpp>
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/mission/subgoal.hpp>
+#include <clfnav/planning/planner.hpp>
+#include <clfnav/reactive/controller.hpp>
+#include <clfnav/sim/alip.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace clfnav::system {
+
+/// Parameters of the system and of the simulation around it.
+struct SystemParams {
+  double planner_rate{5.0};            ///< [Hz] planning cycles, (0, 100].
+  std::size_t planner_iterations{150}; ///< CLF-RRT* iterations per cycle (lockstep), >= 1.
+  bool warm_start{true};               ///< keep the previous path between cycles (Sec. VI-E).
+  double goal_tolerance{0.5};          ///< [m] a mission goal is reached this close, (0, 5].
+  double time_limit{600.0};            ///< [s] simulated-time limit, (0, 1e6].
+  double no_progress_time{40.0};       ///< [s] fail when the goal got no 0.25 m closer for this long, > 0.
+  double pose_noise{0.0};              ///< [m] std dev of the pose estimate per axis (heading: this / 1 m rad), >= 0.
+  double stop_speed{0.05};             ///< [m/s] below this while the goal is > 1 m away a stop-and-go event starts, > 0.
+
+  [[nodiscard]] ValidationError validate() const;
+};
+
+/// Everything a run needs.
+struct SimConfig {
+  const map::GridMap* world{nullptr};  ///< the true global map (must have "elevation").
+  Pose2 start;
+  std::vector<Vec2> goals;             ///< in order.
+  bool return_to_start{false};         ///< append the start as the last goal.
+  std::uint64_t seed{1};
+  clf::ClfParams clf;
+  RobotParams robot;
+  sim::AlipParams alip;
+  map::LocalMapParams map;
+  planning::PlannerParams planner;
+  reactive::ReactiveParams reactive;
+  mission::SubgoalParams subgoal;
+  SystemParams system;
+};
+
+struct TrajectorySample {
+  double t{0.0};
+  Pose2 pose;          ///< true pose.
+  double z{0.0};       ///< [m] ground elevation under the robot (NaN when unknown).
+  Vec2 planner_goal;   ///< the goal of the planning cycle in force.
+};
+
+struct CommandSample {
+  double t{0.0};
+  BodyCommand command;
+  reactive::Behavior behavior{reactive::Behavior::kStop};
+  std::size_t waypose_index{0};
+};
+
+struct CycleRecord {
+  double t{0.0};
+  Pose2 pose;            ///< pose estimate the cycle planned from.
+  map::GridGeometry local;
+  Vec2 goal;
+  bool subgoal{false};
+  planning::PlanStatus status{planning::PlanStatus::kNoSolution};
+  double wall_ms{0.0};
+};
+
+/// The outcome and the record of a run.
+struct SimResult {
+  bool reached_goal{false};        ///< the final goal was reached.
+  bool mission_completed{false};   ///< every goal was reached in order.
+  std::string status;              ///< "completed", "failed", "timeout" or "invalid".
+  std::string reason;              ///< for a person; empty when completed.
+  double sim_time{0.0};
+  double distance_travelled{0.0};
+  std::size_t collisions{0};       ///< entries of the true footprint into blocked cells.
+  double min_clearance{0.0};       ///< [m] smallest clearance minus footprint along the true path.
+  std::size_t goals_reached{0};
+  std::vector<TrajectorySample> trajectory;  ///< at every reactive tick / 10.
+  std::vector<CommandSample> commands;       ///< every reactive tick.
+  std::vector<CycleRecord> cycles;
+  std::vector<double> tick_us;               ///< wall time of each reactive tick.
+  std::shared_ptr<const planning::Plan> last_plan;
+  std::vector<std::vector<Vec2>> last_tree;  ///< edges of the last planning cycle's tree.
+  std::vector<Vec2> subgoals;                ///< sub-goals chosen, in order.
+  // Smoothness (largest change between consecutive commands) and walk-and-stop.
+  double max_abs_dvx{0.0}, max_abs_dvy{0.0}, max_abs_dyaw_rate{0.0};
+  std::vector<double> waypose_switch_jumps;  ///< |command change| at each waypose switch.
+  std::size_t stop_and_go_events{0};
+};
+
+/// Runs the system in lockstep simulated time. Throws ParameterError for
+/// invalid parameters; bad starts and goals end the run with status
+/// "invalid" and a reason.
+[[nodiscard]] SimResult run_lockstep(const SimConfig& config);
+
+}  // namespace clfnav::system

@@ -1,0 +1,81 @@
+#include <clfnav/core/angle.hpp>
+#include <clfnav/mission/subgoal.hpp>
+#include <clfnav/planning/planner.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace clfnav::mission {
+
+ValidationError SubgoalParams::validate() const {
+  if (auto e = require_in_range("SubgoalParams.radius", radius, 1e-3, 10.0)) return e;
+  if (auto e = require_in_range("SubgoalParams.step", step, 1e-4, 1.0)) return e;
+  if (auto e = require_in_range("SubgoalParams.half_view", half_view, 1e-3, kPi + 1e-6)) return e;
+  if (auto e = require_non_negative("SubgoalParams.k_traversability", k_traversability)) return e;
+  if (auto e = require_non_negative("SubgoalParams.hysteresis", hysteresis)) return e;
+  if (auto e = require_non_negative("SubgoalParams.margin", margin)) return e;
+  return std::nullopt;
+}
+
+bool segment_free(const map::LocalMap& local, Vec2 a, Vec2 b, double footprint) noexcept {
+  const double h = 0.5 * local.geometry().resolution;
+  const double len = (b - a).norm();
+  const int n = std::max(1, static_cast<int>(std::ceil(len / h)));
+  for (int k = 0; k <= n; ++k) {
+    if (!local.is_free(a + (static_cast<double>(k) / n) * (b - a), footprint)) return false;
+  }
+  return true;
+}
+
+namespace {
+
+double candidate_cost(const map::LocalMap& local, Vec2 from, Vec2 at, Vec2 final_goal, const SubgoalParams& p) {
+  const std::vector<Pose2> segment{{from.x, from.y, 0.0}, {at.x, at.y, 0.0}};
+  return (at - from).norm() + p.k_traversability * planning::traversability_integral(local, segment) +
+         (final_goal - at).norm();
+}
+
+}  // namespace
+
+std::optional<Subgoal> find_subgoal(const map::LocalMap& local, const Pose2& robot, Vec2 final_goal,
+                                    double footprint, const SubgoalParams& params,
+                                    std::optional<Vec2> previous) {
+  const map::GridGeometry& g = local.geometry();
+  const Vec2 p = robot.position();
+  const double clearance = footprint + params.margin;
+  if (g.contains(final_goal)) {
+    // The final goal is in view: it is the goal (the planner judges it).
+    return Subgoal{final_goal, true, {}};
+  }
+  // Keep the arc inside the local map.
+  const double half_side = 0.5 * std::min(g.size_x(), g.size_y());
+  const double radius = std::min(params.radius, half_side - clearance - g.resolution);
+  if (!(radius > 0.0)) return std::nullopt;
+  const Vec2 d = final_goal - p;
+  const double heading = std::atan2(d.y, d.x);
+  Subgoal out{{}, false, {}};
+  const int n = static_cast<int>(std::floor(params.half_view / params.step));
+  const Candidate* best = nullptr;
+  for (int k = -n; k <= n; ++k) {
+    Candidate c;
+    c.bearing = wrap_angle(heading + k * params.step);
+    c.position = p + radius * Vec2{std::cos(c.bearing), std::sin(c.bearing)};
+    c.usable = local.is_free(c.position, clearance) && segment_free(local, p, c.position, footprint);
+    if (c.usable) c.cost = candidate_cost(local, p, c.position, final_goal, params);
+    out.candidates.push_back(c);
+  }
+  for (const Candidate& c : out.candidates) {
+    if (c.usable && (best == nullptr || c.cost < best->cost)) best = &c;
+  }
+  if (best == nullptr) return std::nullopt;
+  out.goal = best->position;
+  if (previous && local.is_free(*previous, clearance) && segment_free(local, p, *previous, footprint) &&
+      (*previous - p).norm() > 0.5 * radius) {
+    // Hysteresis: stay with the previous branch unless clearly worse.
+    const double kept = candidate_cost(local, p, *previous, final_goal, params);
+    if (kept <= best->cost + params.hysteresis) out.goal = *previous;
+  }
+  return out;
+}
+
+}  // namespace clfnav::mission

@@ -1,0 +1,86 @@
+#include <clfnav/system/lockstep.hpp>
+#include <gtest/gtest.h>
+
+namespace clfnav::system {
+namespace {
+
+/// 14 x 10 m flat floor with a box between start and goal.
+map::GridMap world() {
+  map::GridMap m({0.05, {0.0, 0.0}, 280, 200});
+  m.add_layer(map::layers::kElevation, 0.0f);
+  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
+  const map::GridGeometry& g = m.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Vec2 c = g.center({x, y});
+      if (c.x > 5.0 && c.x < 6.0 && c.y > 3.5 && c.y < 6.5) m.at(o, {x, y}) = 1.0f;
+    }
+  }
+  return m;
+}
+
+SimConfig config(const map::GridMap& w) {
+  SimConfig c;
+  c.world = &w;
+  c.start = {2.0, 5.0, 0.0};
+  c.goals = {{11.0, 5.0}};
+  c.system.time_limit = 200.0;
+  c.seed = 3;
+  return c;
+}
+
+TEST(Lockstep, ReachesTheGoalAroundTheBoxWithoutCollisions) {
+  const map::GridMap w = world();
+  const SimResult r = run_lockstep(config(w));
+  EXPECT_EQ(r.status, "completed") << r.reason;
+  EXPECT_TRUE(r.reached_goal);
+  EXPECT_EQ(r.collisions, 0u);
+  EXPECT_GT(r.min_clearance, 0.0);
+  EXPECT_GT(r.distance_travelled, 9.0);
+  EXPECT_GT(r.cycles.size(), 10u);
+  // 300 Hz ticks and 5 Hz planning cycles on one clock: 60 ticks per cycle.
+  EXPECT_NEAR(static_cast<double>(r.commands.size()), 60.0 * static_cast<double>(r.cycles.size()), 60.0);
+  for (const auto& c : r.commands) ASSERT_TRUE(c.command.is_finite());
+}
+
+TEST(Lockstep, SameSeedSameRun) {
+  const map::GridMap w = world();
+  const SimResult a = run_lockstep(config(w));
+  const SimResult b = run_lockstep(config(w));
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  EXPECT_EQ(a.trajectory.back().pose, b.trajectory.back().pose);
+  EXPECT_EQ(a.sim_time, b.sim_time);
+}
+
+TEST(Lockstep, InvalidStartOrGoalEndsWithAReason) {
+  const map::GridMap w = world();
+  SimConfig c = config(w);
+  c.start = {5.5, 5.0, 0.0};  // inside the box
+  const SimResult r = run_lockstep(c);
+  EXPECT_EQ(r.status, "invalid");
+  EXPECT_NE(r.reason.find("in collision"), std::string::npos);
+  c = config(w);
+  c.goals = {{50.0, 5.0}};
+  EXPECT_NE(run_lockstep(c).reason.find("outside the world"), std::string::npos);
+}
+
+TEST(Lockstep, UnreachableGoalFailsWithinTheTimeLimit) {
+  map::GridMap w = world();
+  const map::LayerId o = w.layer_id(map::layers::kObstacle);
+  const map::GridGeometry& g = w.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const double r = (g.center({x, y}) - Vec2{11.0, 5.0}).norm();
+      if (r > 1.0 && r < 1.3) w.at(o, {x, y}) = 1.0f;  // a closed ring around the goal
+    }
+  }
+  SimConfig c = config(w);
+  c.system.no_progress_time = 15.0;
+  const SimResult r = run_lockstep(c);
+  EXPECT_NE(r.status, "completed");
+  EXPECT_FALSE(r.reason.empty());
+  EXPECT_EQ(r.collisions, 0u);
+}
+
+}  // namespace
+}  // namespace clfnav::system
