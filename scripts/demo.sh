@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds clfnav and runs the demo: the paper's
-# Fig. 5 and Fig. 6 closed-loop families, the Wave Field's map layers and a
-# CLF-RRT* plan in the cluttered lab, as PNG files (paths printed).
+# Fig. 5 and Fig. 6 closed-loop families, the Wave Field's map layers, a
+# CLF-RRT* plan in the cluttered lab, and a simulated walk across the Wave
+# Field (run.png, commands.png), as PNG files (paths printed).
 # Usage: bash scripts/demo.sh [output-dir]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,3 +22,5 @@ echo "$out/steer_alip.png"
 "$build/apps/clfnav" plan "$root/scenarios/indoor_cluttered_a.yaml" --iterations 20000 \
   --png "$out/plan_indoor.png" --json "$out/plan_indoor.json" >/dev/null
 echo "$out/plan_indoor.png"
+# The reactive planning system walking the ALIP biped across the Wave Field.
+"$build/apps/clfnav" simulate "$root/scenarios/wave_field.yaml" --out "$out/wave_field_run"

@@ -59,6 +59,10 @@ if(CLFNAV_BUILD_APPS)
     COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plan
             -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/plan_cli_test.cmake)
   set_tests_properties(cli_plan PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
+  add_test(NAME cli_simulate
+    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_simulate
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/simulate_cli_test.cmake)
+  set_tests_properties(cli_simulate PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}" TIMEOUT 900)
 endif()
 
 # Installs the tree into a scratch prefix and builds a consumer project

@@ -1,0 +1,42 @@
+# End-to-end check of `clfnav simulate` on a small cluttered room.
+# Run with -DCLFNAV=<clfnav> -DWORK=<scratch>.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
+
+file(WRITE ${WORK}/room.yaml "world:\n  generator: indoor_lab\n  params: {size_x: 9, size_y: 6, boxes: 4, holes: 1}\nseed: 5\ntime_limit: 200\n")
+expect_ok(simulate ${WORK}/room.yaml --out ${WORK}/out)
+foreach(f summary.json trajectory.csv commands.csv run.png commands.png)
+  if(NOT EXISTS ${WORK}/out/${f})
+    message(FATAL_ERROR "simulate did not write ${f}")
+  endif()
+endforeach()
+file(READ ${WORK}/out/summary.json s)
+foreach(field reached_goal mission_completed status reason sim_time_s wall_time_s distance_travelled_m collisions
+              min_clearance_m planner_cycles planner_cycle_ms reactive_ticks reactive_tick_us max_abs_dvx
+              max_abs_dvy max_abs_dyaw_rate waypose_switch_jumps stop_and_go_events)
+  string(JSON type ERROR_VARIABLE missing TYPE "${s}" ${field})
+  if(missing)
+    message(FATAL_ERROR "summary.json lacks '${field}'")
+  endif()
+endforeach()
+string(JSON status GET "${s}" status)
+string(JSON collisions GET "${s}" collisions)
+if(NOT status STREQUAL "completed" OR NOT collisions EQUAL 0)
+  message(FATAL_ERROR "room run: ${s}")
+endif()
+file(STRINGS ${WORK}/out/commands.csv header LIMIT_COUNT 1)
+if(NOT header STREQUAL "t,vx,vy,yaw_rate,state")
+  message(FATAL_ERROR "commands.csv header: ${header}")
+endif()
+
+# Faults: a goal inside an obstacle, and an unsupported mission.
+file(WRITE ${WORK}/bad_goal.yaml "world:\n  generator: four_block_loop\nstart: [-10, 0, 0]\ngoal: [-10, 2]\n")
+execute_process(COMMAND ${CLFNAV} simulate ${WORK}/bad_goal.yaml --out ${WORK}/bad RESULT_VARIABLE rc ERROR_VARIABLE err)
+file(READ ${WORK}/bad/summary.json bad)
+string(JSON status GET "${bad}" status)
+if(NOT rc EQUAL 3 OR NOT status STREQUAL "invalid" OR NOT err MATCHES "in collision")
+  message(FATAL_ERROR "bad goal: rc ${rc}, ${status}, ${err}")
+endif()
+expect_usage_error("turn_left is not supported" simulate ${CMAKE_CURRENT_LIST_DIR}/../../scenarios/plus_corridors_turn_left.yaml --out ${WORK}/t)
+message(STATUS "simulate CLI checks passed")
