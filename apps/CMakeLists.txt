@@ -9,7 +9,8 @@ add_executable(clfnav_cli
   clfnav/map_command.cpp
   clfnav/map_render.cpp
   clfnav/plan_command.cpp
-  clfnav/simulate_command.cpp)
+  clfnav/simulate_command.cpp
+  clfnav/scenario_options.cpp)
 set_target_properties(clfnav_cli PROPERTIES OUTPUT_NAME clfnav)
 target_include_directories(clfnav_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(clfnav_cli PRIVATE clfnav::clfnav CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -14,6 +14,7 @@
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_render.hpp"
+#include "clfnav/scenario_options.hpp"
 
 namespace clfnav::app {
 namespace {
@@ -85,11 +86,7 @@ int run_plan(const PlanOptions& o) {
     throw UsageError("--time-budget and --iterations: give one, not both");
   }
   io::Scenario scenario = io::load_scenario(o.scenario);
-  for (const std::string& kv : o.overrides) {
-    const std::size_t eq = kv.find('=');
-    if (eq == std::string::npos) throw UsageError(fmt::format("--set: '{}' must be KEY=VALUE", kv));
-    io::apply_override(scenario, kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  apply_overrides(scenario, o.overrides);
   planning::StopCondition stop;
   if (!o.iterations.empty()) {
     const double n = parse_number("--iterations", o.iterations);
@@ -99,12 +96,7 @@ int run_plan(const PlanOptions& o) {
     stop.time_budget = o.time_budget.empty() ? 0.5 : parse_number("--time-budget", o.time_budget);
     require_positive_option("--time-budget", stop.time_budget);
   }
-  std::uint64_t seed = scenario.seed;
-  if (!o.seed.empty()) {
-    const double s = parse_number("--seed", o.seed);
-    if (s < 0 || s != std::floor(s) || s > 9e15) throw UsageError(fmt::format("--seed: '{}' must be a non-negative integer", o.seed));
-    seed = static_cast<std::uint64_t>(s);
-  }
+  const std::uint64_t seed = parse_seed(o.seed, scenario.seed);
   const io::LoadedWorld world = io::load_world(scenario);
   const map::LocalMap local = map::LocalMapBuilder(world.map_params).build(world.map, world.start);
   planning::ClfRrtStar planner(scenario.planner, scenario.clf, scenario.robot);

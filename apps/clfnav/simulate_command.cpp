@@ -15,6 +15,7 @@
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_render.hpp"
+#include "clfnav/scenario_options.hpp"
 #include "clfnav/plan_command.hpp"
 
 namespace clfnav::app {
@@ -141,22 +142,13 @@ void draw_commands(const std::string& path, const system::SimResult& r, const Ro
 
 int run_simulate(const SimulateOptions& o) {
   io::Scenario scenario = io::load_scenario(o.scenario);
-  for (const std::string& kv : o.overrides) {
-    const std::size_t eq = kv.find('=');
-    if (eq == std::string::npos) throw UsageError(fmt::format("--set: '{}' must be KEY=VALUE", kv));
-    io::apply_override(scenario, kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  apply_overrides(scenario, o.overrides);
   if (scenario.mission == io::Mission::kTurnLeft || scenario.mission == io::Mission::kTurnRight) {
     throw UsageError(fmt::format("{}: mission {} is not supported by clfnav simulate yet (intersection "
                                  "detection is pending); use go_to_goal, waypoints or return_to_start",
                                  o.scenario, io::to_string(scenario.mission)));
   }
-  std::uint64_t seed = scenario.seed;
-  if (!o.seed.empty()) {
-    const double s = parse_number("--seed", o.seed);
-    if (s < 0 || s != std::floor(s) || s > 9e15) throw UsageError(fmt::format("--seed: '{}' must be a non-negative integer", o.seed));
-    seed = static_cast<std::uint64_t>(s);
-  }
+  const std::uint64_t seed = parse_seed(o.seed, scenario.seed);
   const io::LoadedWorld world = io::load_world(scenario);
   system::SimConfig config;
   config.world = &world.map;
