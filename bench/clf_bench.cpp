@@ -1,11 +1,12 @@
 // Benchmarks of the CLF law (target: <= 100 ns per command evaluation) and
 // of closed-loop rollouts (the unit of work of an RRT* edge).
+#include <vector>
+
 #include <benchmark/benchmark.h>
+
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/clf/rollout.hpp>
 #include <clfnav/core/random.hpp>
-
-#include <vector>
 
 namespace {
 

@@ -4,9 +4,17 @@
 // (ours with k_t = 0 and lateral_weight = 1) so that costs compare.
 //
 // Usage: compare_ompl [--seeds N] [--budget S] [--json FILE]
-#include <clfnav/io/scenario.hpp>
-#include <clfnav/planning/planner.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
 
+#include <nlohmann/json.hpp>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/DubinsStateSpace.h>
@@ -15,20 +23,11 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
-
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <map>
-#include <nlohmann/json.hpp>
-#include <string>
-#include <vector>
-
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <clfnav/io/scenario.hpp>
+#include <clfnav/planning/planner.hpp>
 
 namespace {
 
@@ -54,12 +53,18 @@ struct Run {
 };
 
 Problem make_problem(const std::string& scenario) {
-  const io::Scenario s = io::load_scenario(std::string(CLFNAV_SOURCE_DIR) + "/scenarios/" + scenario);
+  const io::Scenario s =
+      io::load_scenario(std::string(CLFNAV_SOURCE_DIR) + "/scenarios/" + scenario);
   const io::LoadedWorld w = io::load_world(s);
   map::LocalMapParams mp = w.map_params;
   mp.side = 8.0;
-  Problem p{s.name, map::LocalMapBuilder(mp).build(w.map, w.start), w.start, {}, s.robot.footprint_radius};
-  p.goal = planning::clip_goal_to_local_map(p.local, w.start.position(), w.goals.front(), p.footprint + 0.1);
+  Problem p{s.name,
+            map::LocalMapBuilder(mp).build(w.map, w.start),
+            w.start,
+            {},
+            s.robot.footprint_radius};
+  p.goal = planning::clip_goal_to_local_map(p.local, w.start.position(), w.goals.front(),
+                                            p.footprint + 0.1);
   return p;
 }
 
@@ -76,7 +81,8 @@ Run run_ours(const Problem& p, std::uint64_t seed, double budget) {
   stop.time_budget = budget;
   const auto t0 = std::chrono::steady_clock::now();
   const planning::Plan plan = planner.solve(stop);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   run.history = plan.cost_history;
   run.iterations_per_second = static_cast<double>(plan.iterations) / elapsed;
   return run;
@@ -85,8 +91,9 @@ Run run_ours(const Problem& p, std::uint64_t seed, double budget) {
 Run run_ompl(const Problem& p, std::uint64_t seed, double budget, bool reeds_shepp) {
   ompl::RNG::setSeed(seed == 0 ? 1 : static_cast<std::uint_fast32_t>(seed));
   constexpr double kTurningRadius = 0.5;
-  ob::StateSpacePtr space = reeds_shepp ? ob::StateSpacePtr(std::make_shared<ob::ReedsSheppStateSpace>(kTurningRadius))
-                                        : ob::StateSpacePtr(std::make_shared<ob::DubinsStateSpace>(kTurningRadius, true));
+  ob::StateSpacePtr space =
+      reeds_shepp ? ob::StateSpacePtr(std::make_shared<ob::ReedsSheppStateSpace>(kTurningRadius))
+                  : ob::StateSpacePtr(std::make_shared<ob::DubinsStateSpace>(kTurningRadius, true));
   const map::GridGeometry& g = p.local.geometry();
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, g.origin.x);
@@ -111,18 +118,23 @@ Run run_ompl(const Problem& p, std::uint64_t seed, double budget, bool reeds_she
   ss.setStartAndGoalStates(start, goal, 0.3);
   auto planner = std::make_shared<og::RRTstar>(ss.getSpaceInformation());
   ss.setPlanner(planner);
-  ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(ss.getSpaceInformation()));
+  ss.setOptimizationObjective(
+      std::make_shared<ob::PathLengthOptimizationObjective>(ss.getSpaceInformation()));
   Run run;
   const auto t0 = std::chrono::steady_clock::now();
   ss.getProblemDefinition()->setIntermediateSolutionCallback(
       [&run, t0](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (run.history.empty() || cost.value() < run.history.back().second) run.history.emplace_back(t, cost.value());
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (run.history.empty() || cost.value() < run.history.back().second)
+          run.history.emplace_back(t, cost.value());
       });
   ss.setup();
   const ob::PlannerStatus status = ss.solve(budget);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (status != ob::PlannerStatus::EXACT_SOLUTION) run.history.clear();  // approximate does not count
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (status != ob::PlannerStatus::EXACT_SOLUTION)
+    run.history.clear();  // approximate does not count
   run.iterations_per_second = planner->numIterations() / elapsed;
   return run;
 }
@@ -153,7 +165,8 @@ Run run_ompl_isolated(const Problem& p, std::uint64_t seed, double budget, bool 
             read(fd[0], &n, sizeof(n)) == sizeof(n);
   for (std::size_t i = 0; ok && i < n; ++i) {
     double t = 0.0, c = 0.0;
-    ok = read(fd[0], &t, sizeof(double)) == sizeof(double) && read(fd[0], &c, sizeof(double)) == sizeof(double);
+    ok = read(fd[0], &t, sizeof(double)) == sizeof(double) &&
+         read(fd[0], &c, sizeof(double)) == sizeof(double);
     if (ok) run.history.emplace_back(t, c);
   }
   close(fd[0]);
@@ -183,7 +196,9 @@ Quartiles quartiles(std::vector<double> v) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
   if (v.empty()) return {NAN, NAN, NAN, 0};
   std::sort(v.begin(), v.end());
-  const auto at = [&](double q) { return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))]; };
+  const auto at = [&](double q) {
+    return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
+  };
   return {at(0.25), at(0.5), at(0.75), v.size()};
 }
 
@@ -194,18 +209,22 @@ int main(int argc, char** argv) {
   double budget = 1.0;
   std::string json_path;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--seeds") == 0 && i + 1 < argc) seeds = std::atoi(argv[++i]);
-    else if (std::strcmp(argv[i], "--budget") == 0 && i + 1 < argc) budget = std::atof(argv[++i]);
-    else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc) json_path = argv[++i];
+    if (std::strcmp(argv[i], "--seeds") == 0 && i + 1 < argc)
+      seeds = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--budget") == 0 && i + 1 < argc)
+      budget = std::atof(argv[++i]);
+    else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc)
+      json_path = argv[++i];
     else {
       std::fprintf(stderr, "usage: compare_ompl [--seeds N] [--budget S] [--json FILE]\n");
       return 2;
     }
   }
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  const std::vector<std::string> scenarios{"indoor_cluttered_a.yaml", "indoor_cluttered_b.yaml",
+  const std::vector<std::string> scenarios{"indoor_cluttered_a.yaml",   "indoor_cluttered_b.yaml",
                                            "outdoor_undulating_1.yaml", "wave_field.yaml",
-                                           "glass_loop.yaml", "four_block_loop.yaml", "berlin_street.yaml"};
+                                           "glass_loop.yaml",           "four_block_loop.yaml",
+                                           "berlin_street.yaml"};
   std::vector<Problem> problems;
   for (const auto& s : scenarios) problems.push_back(make_problem(s));
   const char* planners[] = {"clfnav CLF-RRT*", "OMPL RRT* Reeds-Shepp", "OMPL RRT* Dubins"};
@@ -213,7 +232,9 @@ int main(int argc, char** argv) {
   out["seeds"] = seeds;
   out["budget_s"] = budget;
   out["checkpoints_s"] = kCheckpoints;
-  std::printf("| planner | problem | success | first solution [ms] | iterations/s | cost@20ms | cost@50ms | cost@200ms | cost@1000ms |\n");
+  std::printf(
+      "| planner | problem | success | first solution [ms] | iterations/s | cost@20ms | cost@50ms "
+      "| cost@200ms | cost@1000ms |\n");
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (int k = 0; k < 3; ++k) {
     for (const Problem& p : problems) {
@@ -223,20 +244,24 @@ int main(int argc, char** argv) {
       int crashes = 0;
       for (int s = 0; s < seeds; ++s) {
         const auto seed = static_cast<std::uint64_t>(s + 1);
-        const Run run = k == 0 ? run_ours(p, seed, budget) : run_ompl_isolated(p, seed, budget, k == 1);
+        const Run run =
+            k == 0 ? run_ours(p, seed, budget) : run_ompl_isolated(p, seed, budget, k == 1);
         crashes += run.crashed ? 1 : 0;
         if (!run.history.empty()) {
           ++success;
           first.push_back(1e3 * run.history.front().first);
         }
         rate.push_back(run.iterations_per_second);
-        for (std::size_t c = 0; c < std::size(kCheckpoints); ++c) at[c].push_back(cost_at(run, kCheckpoints[c]));
+        for (std::size_t c = 0; c < std::size(kCheckpoints); ++c)
+          at[c].push_back(cost_at(run, kCheckpoints[c]));
       }
       const auto fq = quartiles(first);
       const auto rq = quartiles(rate);
-      const std::string crash_note = crashes > 0 ? " (" + std::to_string(crashes) + " aborted)" : "";
-      std::printf("| %s | %s | %d/%d%s | %.2f [%.2f, %.2f] | %.0f [%.0f, %.0f] |", planners[k], p.name.c_str(),
-                  success, seeds, crash_note.c_str(), fq.median, fq.q1, fq.q3, rq.median, rq.q1, rq.q3);
+      const std::string crash_note =
+          crashes > 0 ? " (" + std::to_string(crashes) + " aborted)" : "";
+      std::printf("| %s | %s | %d/%d%s | %.2f [%.2f, %.2f] | %.0f [%.0f, %.0f] |", planners[k],
+                  p.name.c_str(), success, seeds, crash_note.c_str(), fq.median, fq.q1, fq.q3,
+                  rq.median, rq.q1, rq.q3);
       nlohmann::json row;
       row["planner"] = planners[k];
       row["problem"] = p.name;
@@ -247,7 +272,8 @@ int main(int argc, char** argv) {
       for (std::size_t c = 0; c < std::size(kCheckpoints); ++c) {
         const auto q = quartiles(at[c]);
         std::printf(" %.2f [%.2f, %.2f] (%zu) |", q.median, q.q1, q.q3, q.count);
-        row["cost_at_" + std::to_string(static_cast<int>(kCheckpoints[c] * 1000)) + "ms"] = {q.q1, q.median, q.q3, q.count};
+        row["cost_at_" + std::to_string(static_cast<int>(kCheckpoints[c] * 1000)) + "ms"] = {
+            q.q1, q.median, q.q3, q.count};
       }
       std::printf("\n");
       std::fflush(stdout);

@@ -1,10 +1,11 @@
 // Local-map construction (target: <= 1 ms for 8 m x 8 m at 0.05 m with all
 // layers) and its parts.
+#include <cmath>
+
 #include <benchmark/benchmark.h>
+
 #include <clfnav/core/random.hpp>
 #include <clfnav/map/local_map.hpp>
-
-#include <cmath>
 
 namespace {
 
@@ -19,7 +20,8 @@ GridMap noisy_terrain() {
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
       const Vec2 c = g.center({x, y});
-      float v = static_cast<float>(0.5 * std::sin(0.6 * c.x) * std::cos(0.4 * c.y) + rng.uniform(-0.1, 0.1));
+      float v = static_cast<float>(0.5 * std::sin(0.6 * c.x) * std::cos(0.4 * c.y) +
+                                   rng.uniform(-0.1, 0.1));
       if (rng.bernoulli(0.01)) v = std::numeric_limits<float>::quiet_NaN();
       m.at(e, {x, y}) = v;
     }
@@ -41,7 +43,11 @@ void BM_LocalMapBuild(benchmark::State& state) {
   }
   state.counters["cells"] = static_cast<double>(local.geometry().cell_count());
 }
-BENCHMARK(BM_LocalMapBuild)->Args({8, 0})->Args({8, 1})->Args({20, 0})->ArgNames({"side_m", "glass"})
+BENCHMARK(BM_LocalMapBuild)
+    ->Args({8, 0})
+    ->Args({8, 1})
+    ->Args({20, 0})
+    ->ArgNames({"side_m", "glass"})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_ClearanceTransform(benchmark::State& state) {
@@ -59,7 +65,6 @@ BENCHMARK(BM_ClearanceTransform)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-
 namespace {
 
 /// The stages of a local-map build, one by one, on the same 8 m crop.
@@ -73,11 +78,22 @@ void BM_LocalMapStage(benchmark::State& state) {
   const std::vector<float> no_obstacles;
   for (auto _ : state) {
     switch (state.range(0)) {
-      case 0: smooth_elevation(g, local.raw_elevation(), p.smoothing_radius, p.min_known_fraction, out); break;
-      case 1: compute_slope(g, local.elevation(), p.smoothing_radius, out); break;
-      case 2: classify_cells(g, local.raw_elevation(), local.elevation(), local.slope(), no_obstacles, p, classes); break;
-      case 3: clearance_transform(g, local.classes(), out); break;
-      default: traversability_cost(g, local.elevation(), local.slope(), local.classes(), 0.0, p, out); break;
+      case 0:
+        smooth_elevation(g, local.raw_elevation(), p.smoothing_radius, p.min_known_fraction, out);
+        break;
+      case 1:
+        compute_slope(g, local.elevation(), p.smoothing_radius, out);
+        break;
+      case 2:
+        classify_cells(g, local.raw_elevation(), local.elevation(), local.slope(), no_obstacles, p,
+                       classes);
+        break;
+      case 3:
+        clearance_transform(g, local.classes(), out);
+        break;
+      default:
+        traversability_cost(g, local.elevation(), local.slope(), local.classes(), 0.0, p, out);
+        break;
     }
     benchmark::DoNotOptimize(out.data());
     benchmark::DoNotOptimize(classes.data());

@@ -1,11 +1,12 @@
 // CLF-RRT* throughput on 8 m local maps of the scenario suite, and the cost
 // of one iteration as the tree grows (1k, 10k, 100k nodes).
-#include <benchmark/benchmark.h>
-#include <clfnav/io/scenario.hpp>
-#include <clfnav/planning/planner.hpp>
-
 #include <memory>
 #include <string>
+
+#include <benchmark/benchmark.h>
+
+#include <clfnav/io/scenario.hpp>
+#include <clfnav/planning/planner.hpp>
 
 namespace {
 
@@ -18,7 +19,8 @@ struct Problem {
 };
 
 Problem problem(const std::string& scenario) {
-  const io::Scenario s = io::load_scenario(std::string(CLFNAV_SOURCE_DIR) + "/scenarios/" + scenario);
+  const io::Scenario s =
+      io::load_scenario(std::string(CLFNAV_SOURCE_DIR) + "/scenarios/" + scenario);
   const io::LoadedWorld w = io::load_world(s);
   map::LocalMapParams mp = w.map_params;
   mp.side = 8.0;
@@ -53,8 +55,10 @@ void BM_PlannerIterations(benchmark::State& state, const char* scenario) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 2000);
   report(state, planner);
 }
-BENCHMARK_CAPTURE(BM_PlannerIterations, indoor, "indoor_cluttered_a.yaml")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlannerIterations, outdoor, "outdoor_undulating_2.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlannerIterations, indoor, "indoor_cluttered_a.yaml")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlannerIterations, outdoor, "outdoor_undulating_2.yaml")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PlannerIterations, wave, "wave_field.yaml")->Unit(benchmark::kMillisecond);
 
 /// The cost of one more iteration on a tree grown to range(0) nodes.
@@ -74,7 +78,12 @@ void BM_IterationAtTreeSize(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 200);
   report(state, planner);
 }
-BENCHMARK(BM_IterationAtTreeSize)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_IterationAtTreeSize)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 

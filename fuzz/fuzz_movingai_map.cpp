@@ -1,11 +1,11 @@
 // libFuzzer target: parse_movingai_map must reject any input with a FormatError or parse
 // it, never crash, hang or read out of bounds.
-#include <clfnav/io/map_formats.hpp>
-
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
+
+#include <clfnav/io/map_formats.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   [[maybe_unused]] const std::string_view text(reinterpret_cast<const char*>(data), size);

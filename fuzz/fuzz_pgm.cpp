@@ -1,11 +1,11 @@
 // libFuzzer target: decode_pgm must reject any input with a FormatError or parse
 // it, never crash, hang or read out of bounds.
-#include <clfnav/io/image.hpp>
-
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
+
+#include <clfnav/io/image.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   [[maybe_unused]] const std::string_view text(reinterpret_cast<const char*>(data), size);

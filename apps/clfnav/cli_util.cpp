@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+
 #include <fmt/format.h>
 
 namespace clfnav::app {
@@ -28,17 +29,19 @@ std::vector<double> parse_numbers(std::string_view option, std::string_view text
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string_view part =
-        text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    const std::string_view part = text.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     if (part.empty() || values.size() == count) {
-      throw UsageError(fmt::format("{}: '{}' must be {} comma-separated numbers", option, text, count));
+      throw UsageError(
+          fmt::format("{}: '{}' must be {} comma-separated numbers", option, text, count));
     }
     values.push_back(parse_number(option, part));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
   if (values.size() != count) {
-    throw UsageError(fmt::format("{}: '{}' must be {} comma-separated numbers", option, text, count));
+    throw UsageError(
+        fmt::format("{}: '{}' must be {} comma-separated numbers", option, text, count));
   }
   return values;
 }
@@ -53,7 +56,8 @@ void ensure_directory(const std::string& path) {
   std::error_code error;
   std::filesystem::create_directories(path, error);
   if (error) {
-    throw std::runtime_error(fmt::format("cannot create directory '{}': {}", path, error.message()));
+    throw std::runtime_error(
+        fmt::format("cannot create directory '{}': {}", path, error.message()));
   }
 }
 

@@ -1,15 +1,16 @@
 // The clfnav command-line tool. Each verb lives in its own file; main()
 // owns argv, the exit status and the one-line error reporting.
 
-#include <CLI/CLI.hpp>
-#include <clfnav/core/validate.hpp>
-#include <clfnav/io/image.hpp>
-#include <fmt/format.h>
-
 #include <cstdio>
 #include <exception>
 #include <functional>
 #include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <clfnav/core/validate.hpp>
+#include <clfnav/io/image.hpp>
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_command.hpp"

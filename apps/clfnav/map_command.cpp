@@ -1,14 +1,15 @@
 #include "clfnav/map_command.hpp"
 
-#include <clfnav/io/scenario.hpp>
-#include <clfnav/map/local_map.hpp>
-#include <fmt/format.h>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include <clfnav/io/scenario.hpp>
+#include <clfnav/map/local_map.hpp>
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_render.hpp"
@@ -37,16 +38,19 @@ void draw_overlays(viz::Axes& axes, const io::MapInput& in, const std::optional<
   }
   for (std::size_t i = 0; i < in.goals.size(); ++i) {
     axes.cross(in.goals[i], 12.0, {0.85, 0.1, 0.1}, 2.5);
-    axes.label(in.goals[i], in.goals.size() == 1 ? "goal" : fmt::format("goal {}", i + 1), {0.85, 0.1, 0.1});
+    axes.label(in.goals[i], in.goals.size() == 1 ? "goal" : fmt::format("goal {}", i + 1),
+               {0.85, 0.1, 0.1});
   }
   if (pose) {
     // The local-map square, aligned with the grid as LocalMapBuilder crops it.
     const map::GridGeometry& g = in.map.geometry();
     const int n = std::max(1, static_cast<int>(std::lround(in.map_params.side / g.resolution)));
     const map::CellIndex c = g.cell_of(pose->position());
-    const Vec2 lo{g.origin.x + (c.x - n / 2) * g.resolution, g.origin.y + (c.y - n / 2) * g.resolution};
+    const Vec2 lo{g.origin.x + (c.x - n / 2) * g.resolution,
+                  g.origin.y + (c.y - n / 2) * g.resolution};
     const double side = n * g.resolution;
-    const std::vector<Vec2> square{lo, lo + Vec2{side, 0.0}, lo + Vec2{side, side}, lo + Vec2{0.0, side}};
+    const std::vector<Vec2> square{lo, lo + Vec2{side, 0.0}, lo + Vec2{side, side},
+                                   lo + Vec2{0.0, side}};
     axes.polygon(square, {0.1, 0.4, 0.95}, 2.5);
     axes.arrow(pose->position(), pose->theta, 0.8, {0.1, 0.4, 0.95}, 2.5);
   }
@@ -55,7 +59,9 @@ void draw_overlays(viz::Axes& axes, const io::MapInput& in, const std::optional<
 int run_map(const MapOptions& o) {
   io::MapFileOptions file;
   const auto format = io::parse_map_format(o.format);
-  if (!format) throw UsageError(fmt::format("--format: '{}' is invalid: must be auto, ros, heightmap, movingai or csv", o.format));
+  if (!format)
+    throw UsageError(fmt::format(
+        "--format: '{}' is invalid: must be auto, ros, heightmap, movingai or csv", o.format));
   file.format = *format;
   file.resolution = parse_number("--resolution", o.resolution);
   require_positive_option("--resolution", file.resolution);
@@ -76,7 +82,9 @@ int run_map(const MapOptions& o) {
       if (to_string(l) == o.layer) layers = {l};
     }
     if (layers.empty()) {
-      throw UsageError(fmt::format("--layer: '{}' is invalid: must be elevation, slope, obstacle, clearance, cost or all", o.layer));
+      throw UsageError(fmt::format(
+          "--layer: '{}' is invalid: must be elevation, slope, obstacle, clearance, cost or all",
+          o.layer));
     }
   }
   if (o.png.empty() && !o.info) throw UsageError("--png or --info: give at least one");
@@ -123,15 +131,21 @@ int run_map(const MapOptions& o) {
     // Panels sized so that the map keeps its aspect ratio.
     const double aspect = g.size_y() / g.size_x();
     const int panel_w = layers.size() == 1 ? 1100 : 700;
-    const int panel_h = static_cast<int>(std::clamp((panel_w - 150) * aspect + 80.0, 250.0, 1400.0));
+    const int panel_h =
+        static_cast<int>(std::clamp((panel_w - 150) * aspect + 80.0, 250.0, 1400.0));
     const int cols = layers.size() == 1 ? 1 : 2;
     const int rows = static_cast<int>((layers.size() + cols - 1) / cols);
     viz::Canvas canvas(cols * panel_w, rows * panel_h + 36);
-    canvas.text(16.0, 24.0, fmt::format("{} ({}: {} x {} cells at {:g} m)", o.input, in.kind, g.width, g.height, g.resolution), 15.0);
+    canvas.text(16.0, 24.0,
+                fmt::format("{} ({}: {} x {} cells at {:g} m)", o.input, in.kind, g.width, g.height,
+                            g.resolution),
+                15.0);
     for (std::size_t i = 0; i < layers.size(); ++i) {
-      const viz::PixelRect rect{static_cast<double>((i % cols) * panel_w), 36.0 + static_cast<double>((i / cols) * panel_h),
+      const viz::PixelRect rect{static_cast<double>((i % cols) * panel_w),
+                                36.0 + static_cast<double>((i / cols) * panel_h),
                                 static_cast<double>(panel_w), static_cast<double>(panel_h)};
-      viz::Axes axes = draw_map_layer(canvas, rect, in.map, layers[i], std::string(to_string(layers[i])));
+      viz::Axes axes =
+          draw_map_layer(canvas, rect, in.map, layers[i], std::string(to_string(layers[i])));
       draw_overlays(axes, in, pose);
       axes.finish();
     }
@@ -146,23 +160,43 @@ int run_map(const MapOptions& o) {
 std::function<int()> add_map_command(CLI::App& app) {
   auto o = std::make_shared<MapOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "map", "Draw the layers of a map (scenario YAML, ROS map YAML, Moving AI .map, heightmap PNG/PGM or CSV grid) "
-             "with a colour bar, a 1 m grid and the start and goal, or print its statistics as JSON.");
+      "map",
+      "Draw the layers of a map (scenario YAML, ROS map YAML, Moving AI .map, heightmap PNG/PGM or "
+      "CSV grid) "
+      "with a colour bar, a 1 m grid and the start and goal, or print its statistics as JSON.");
   cmd->add_option("input", o->input, "Scenario or map file")->required();
   cmd->add_option("--png", o->png, "Write the picture to FILE (PNG)")->type_name("FILE");
-  cmd->add_option("--layer", o->layer, "elevation, slope, obstacle, clearance, cost or all (default all)")->type_name("LAYER");
-  cmd->add_option("--pose", o->pose, "Also draw the local-map square around X,Y,THETA [m, m, rad]")->type_name("X,Y,THETA");
-  cmd->add_flag("--info", o->info, "Print JSON: size, resolution, origin, layers, counts of free/obstacle/unknown cells");
-  cmd->add_option("--format", o->format, "auto, ros, heightmap, movingai or csv (default auto: by extension)")->type_name("FMT");
-  cmd->add_option("--resolution", o->resolution, "Cell size of .map, heightmap and CSV inputs [m/cell] (default 0.05)")->type_name("M");
-  cmd->add_option("--origin", o->origin, "Lower-left corner of .map, heightmap and CSV inputs [m, m] (default 0,0)")->type_name("X,Y");
-  cmd->add_option("--height-scale", o->height_scale, "Heightmaps: elevation of the brightest value [m] (default 1)")->type_name("M");
-  cmd->add_option("--height-offset", o->height_offset, "Heightmaps: elevation of value 0 [m] (default 0)")->type_name("M");
-  return [o] { return run_map(*o); };
+  cmd->add_option("--layer", o->layer,
+                  "elevation, slope, obstacle, clearance, cost or all (default all)")
+      ->type_name("LAYER");
+  cmd->add_option("--pose", o->pose, "Also draw the local-map square around X,Y,THETA [m, m, rad]")
+      ->type_name("X,Y,THETA");
+  cmd->add_flag(
+      "--info", o->info,
+      "Print JSON: size, resolution, origin, layers, counts of free/obstacle/unknown cells");
+  cmd->add_option("--format", o->format,
+                  "auto, ros, heightmap, movingai or csv (default auto: by extension)")
+      ->type_name("FMT");
+  cmd->add_option("--resolution", o->resolution,
+                  "Cell size of .map, heightmap and CSV inputs [m/cell] (default 0.05)")
+      ->type_name("M");
+  cmd->add_option("--origin", o->origin,
+                  "Lower-left corner of .map, heightmap and CSV inputs [m, m] (default 0,0)")
+      ->type_name("X,Y");
+  cmd->add_option("--height-scale", o->height_scale,
+                  "Heightmaps: elevation of the brightest value [m] (default 1)")
+      ->type_name("M");
+  cmd->add_option("--height-offset", o->height_offset,
+                  "Heightmaps: elevation of value 0 [m] (default 0)")
+      ->type_name("M");
+  return [o] {
+    return run_map(*o);
+  };
 }
 
 std::function<int()> add_schema_command(CLI::App& app) {
-  app.add_subcommand("schema", "Print the scenario-file reference (Markdown; docs/scenario.md is its output)");
+  app.add_subcommand(
+      "schema", "Print the scenario-file reference (Markdown; docs/scenario.md is its output)");
   return [] {
     std::cout << io::scenario_schema_markdown();
     return kExitOk;

@@ -2,9 +2,9 @@
 // `clfnav map`: draws map layers and prints map statistics; `clfnav schema`
 // prints the scenario file reference.
 
-#include <CLI/CLI.hpp>
-
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace clfnav::app {
 

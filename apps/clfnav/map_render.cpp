@@ -1,26 +1,32 @@
 #include "clfnav/map_render.hpp"
 
-#include <clfnav/map/terrain.hpp>
-
 #include <algorithm>
 #include <cmath>
+
+#include <clfnav/map/terrain.hpp>
 
 namespace clfnav::app {
 
 std::string_view to_string(MapLayer layer) noexcept {
   switch (layer) {
-    case MapLayer::kElevation: return "elevation";
-    case MapLayer::kSlope: return "slope";
-    case MapLayer::kObstacle: return "obstacle";
-    case MapLayer::kClearance: return "clearance";
-    case MapLayer::kCost: return "cost";
+    case MapLayer::kElevation:
+      return "elevation";
+    case MapLayer::kSlope:
+      return "slope";
+    case MapLayer::kObstacle:
+      return "obstacle";
+    case MapLayer::kClearance:
+      return "clearance";
+    case MapLayer::kCost:
+      return "cost";
   }
   return "unknown";
 }
 
 const std::vector<MapLayer>& all_map_layers() {
-  static const std::vector<MapLayer> kAll{MapLayer::kElevation, MapLayer::kSlope, MapLayer::kObstacle,
-                                          MapLayer::kClearance, MapLayer::kCost};
+  static const std::vector<MapLayer> kAll{MapLayer::kElevation, MapLayer::kSlope,
+                                          MapLayer::kObstacle, MapLayer::kClearance,
+                                          MapLayer::kCost};
   return kAll;
 }
 
@@ -28,12 +34,18 @@ namespace {
 
 viz::Color class_color(map::CellClass c) {
   switch (c) {
-    case map::CellClass::kFree: return {1.0, 1.0, 1.0};
-    case map::CellClass::kUnknown: return {0.98, 0.92, 0.62};
-    case map::CellClass::kObstacle: return {0.12, 0.12, 0.12};
-    case map::CellClass::kHole: return {0.60, 0.10, 0.10};
-    case map::CellClass::kShadow: return {0.55, 0.45, 0.80};
-    case map::CellClass::kOutside: return {0.70, 0.70, 0.70};
+    case map::CellClass::kFree:
+      return {1.0, 1.0, 1.0};
+    case map::CellClass::kUnknown:
+      return {0.98, 0.92, 0.62};
+    case map::CellClass::kObstacle:
+      return {0.12, 0.12, 0.12};
+    case map::CellClass::kHole:
+      return {0.60, 0.10, 0.10};
+    case map::CellClass::kShadow:
+      return {0.55, 0.45, 0.80};
+    case map::CellClass::kOutside:
+      return {0.70, 0.70, 0.70};
   }
   return {1.0, 0.0, 1.0};
 }
@@ -46,7 +58,10 @@ std::pair<double, double> value_range(std::span<const float> values, bool from_z
   }
   if (finite.empty()) return {0.0, 1.0};
   std::sort(finite.begin(), finite.end());
-  const auto pick = [&](double q) { return static_cast<double>(finite[static_cast<std::size_t>(q * static_cast<double>(finite.size() - 1))]); };
+  const auto pick = [&](double q) {
+    return static_cast<double>(
+        finite[static_cast<std::size_t>(q * static_cast<double>(finite.size() - 1))]);
+  };
   double lo = from_zero ? 0.0 : pick(0.0);
   double hi = pick(from_zero ? 0.98 : 1.0);
   if (!(hi > lo)) hi = lo + 1.0;
@@ -55,20 +70,23 @@ std::pair<double, double> value_range(std::span<const float> values, bool from_z
 
 }  // namespace
 
-viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& m, MapLayer layer,
-                         const std::string& title, double grid_spacing) {
+viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& m,
+                         MapLayer layer, const std::string& title, double grid_spacing) {
   const map::GridGeometry& g = m.geometry();
-  const viz::Bounds extent{g.origin.x, g.origin.x + g.size_x(), g.origin.y, g.origin.y + g.size_y()};
+  const viz::Bounds extent{g.origin.x, g.origin.x + g.size_x(), g.origin.y,
+                           g.origin.y + g.size_y()};
   constexpr double kBar = 80.0;
   viz::PixelRect plot = rect;
   plot.width -= kBar;
   viz::Axes axes = canvas.axes(plot, extent, {.equal_aspect = true, .title = title});
-  const viz::PixelRect bar{rect.left + rect.width - kBar + 6.0, rect.top + 30.0, kBar - 10.0, rect.height - 80.0};
+  const viz::PixelRect bar{rect.left + rect.width - kBar + 6.0, rect.top + 30.0, kBar - 10.0,
+                           rect.height - 80.0};
   if (layer == MapLayer::kObstacle) {
     const auto classes = m.layer(m.layer_id("class"));
     viz::ColorRaster raster{g.width, g.height, {}};
     raster.pixels.reserve(classes.size());
-    for (float v : classes) raster.pixels.push_back(class_color(static_cast<map::CellClass>(static_cast<int>(v))));
+    for (float v : classes)
+      raster.pixels.push_back(class_color(static_cast<map::CellClass>(static_cast<int>(v))));
     axes.image(raster, extent);
     double y = bar.top + 10.0;
     for (auto c : {map::CellClass::kFree, map::CellClass::kUnknown, map::CellClass::kObstacle,
@@ -78,8 +96,8 @@ viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::Gr
       y += 20.0;
     }
   } else {
-    const char* name = layer == MapLayer::kElevation ? "elevation"
-                       : layer == MapLayer::kSlope   ? "slope"
+    const char* name = layer == MapLayer::kElevation   ? "elevation"
+                       : layer == MapLayer::kSlope     ? "slope"
                        : layer == MapLayer::kClearance ? "clearance"
                                                        : "cost";
     // Cost and slope are drawn on walkable cells only; blocked cells take the
@@ -98,7 +116,10 @@ viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::Gr
                                                              : viz::Colormap::kViridis;
     const auto [lo, hi] = value_range(values, layer != MapLayer::kElevation);
     axes.image(viz::colorize(values, g.width, g.height, cmap, lo, hi), extent);
-    const char* unit = layer == MapLayer::kElevation ? "[m]" : layer == MapLayer::kSlope ? "[1]" : layer == MapLayer::kClearance ? "[m]" : "[m]";
+    const char* unit = layer == MapLayer::kElevation   ? "[m]"
+                       : layer == MapLayer::kSlope     ? "[1]"
+                       : layer == MapLayer::kClearance ? "[m]"
+                                                       : "[m]";
     canvas.colorbar(bar, cmap, lo, hi, std::string(to_string(layer)) + " " + unit);
   }
   // A 1 m grid, or coarser when cells of 1 m would be under 6 pixels.

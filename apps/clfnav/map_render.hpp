@@ -1,12 +1,12 @@
 #pragma once
 // Drawing of grid-map layers (shared by the verbs that show maps).
 
-#include <clfnav/map/grid.hpp>
-#include <clfnav/viz/canvas.hpp>
-
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <clfnav/map/grid.hpp>
+#include <clfnav/viz/canvas.hpp>
 
 namespace clfnav::app {
 

@@ -1,16 +1,17 @@
 #include "clfnav/plan_command.hpp"
 
-#include <clfnav/io/scenario.hpp>
-#include <clfnav/planning/planner.hpp>
-#include <clfnav/viz/path.hpp>
-#include <fmt/format.h>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
+
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include <clfnav/io/scenario.hpp>
+#include <clfnav/planning/planner.hpp>
+#include <clfnav/viz/path.hpp>
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_render.hpp"
@@ -38,8 +39,9 @@ nlohmann::json plan_json(const planning::Plan& plan, std::uint64_t seed) {
   j["traversability_cost"] = plan.traversability_cost;
   j["iterations"] = plan.iterations;
   j["tree_size"] = plan.tree_size;
-  j["time_to_first_solution_s"] = std::isnan(plan.time_to_first_solution) ? nlohmann::json(nullptr)
-                                                                          : nlohmann::json(plan.time_to_first_solution);
+  j["time_to_first_solution_s"] = std::isnan(plan.time_to_first_solution)
+                                      ? nlohmann::json(nullptr)
+                                      : nlohmann::json(plan.time_to_first_solution);
   nlohmann::json history = nlohmann::json::array();
   for (const auto& [t, c] : plan.cost_history) history.push_back({t, c});
   j["cost_history"] = history;
@@ -51,8 +53,9 @@ nlohmann::json plan_json(const planning::Plan& plan, std::uint64_t seed) {
   return j;
 }
 
-void draw_plan(const std::string& path, const map::LocalMap& local, const planning::ClfRrtStar& planner,
-               const planning::Plan& plan, const Pose2& start, Vec2 goal, const std::string& title) {
+void draw_plan(const std::string& path, const map::LocalMap& local,
+               const planning::ClfRrtStar& planner, const planning::Plan& plan, const Pose2& start,
+               Vec2 goal, const std::string& title) {
   const map::GridMap m = local.to_grid_map();
   viz::Canvas canvas(1000, 900);
   // The traversability integrand as background; blocked cells are grey.
@@ -62,7 +65,8 @@ void draw_plan(const std::string& path, const map::LocalMap& local, const planni
   std::vector<Vec2> points;
   for (std::size_t i = 1; i < tree.size(); ++i) {
     points.clear();
-    for (const Pose2& p : tree.edge(static_cast<planning::NodeId>(i))) points.push_back(p.position());
+    for (const Pose2& p : tree.edge(static_cast<planning::NodeId>(i)))
+      points.push_back(p.position());
     axes.line(points, {0.45, 0.85, 1.0, 0.55}, 0.8);
   }
   if (!plan.wayposes.empty()) {
@@ -75,8 +79,10 @@ void draw_plan(const std::string& path, const map::LocalMap& local, const planni
   axes.dot(start.position(), 6.0, {0.1, 0.6, 0.1});
   axes.arrow(start.position(), start.theta, 0.6, {0.1, 0.6, 0.1}, 2.5);
   axes.cross(goal, 14.0, {0.9, 0.5, 0.0}, 3.0);
-  axes.legend({{"tree edges", {0.45, 0.85, 1.0}}, {"best path, wayposes", {0.85, 0.1, 0.1}},
-               {"start", {0.1, 0.6, 0.1}}, {"goal", {0.9, 0.5, 0.0}}});
+  axes.legend({{"tree edges", {0.45, 0.85, 1.0}},
+               {"best path, wayposes", {0.85, 0.1, 0.1}},
+               {"start", {0.1, 0.6, 0.1}},
+               {"goal", {0.9, 0.5, 0.0}}});
   axes.finish();
   canvas.save_png(path);
 }
@@ -90,7 +96,9 @@ int run_plan(const PlanOptions& o) {
   planning::StopCondition stop;
   if (!o.iterations.empty()) {
     const double n = parse_number("--iterations", o.iterations);
-    if (n < 1 || n != std::floor(n) || n > 1e9) throw UsageError(fmt::format("--iterations: '{}' must be an integer in [1, 1e9]", o.iterations));
+    if (n < 1 || n != std::floor(n) || n > 1e9)
+      throw UsageError(
+          fmt::format("--iterations: '{}' must be an integer in [1, 1e9]", o.iterations));
     stop.max_iterations = static_cast<std::size_t>(n);
   } else {
     stop.time_budget = o.time_budget.empty() ? 0.5 : parse_number("--time-budget", o.time_budget);
@@ -105,7 +113,8 @@ int run_plan(const PlanOptions& o) {
                                                      scenario.robot.footprint_radius + 0.1);
   planning::Plan plan;
   const planning::PlanStatus ready = planner.reset(local, world.start, goal, seed);
-  plan = ready == planning::PlanStatus::kExact ? planner.solve(stop) : planner.solve(planning::StopCondition{});
+  plan = ready == planning::PlanStatus::kExact ? planner.solve(stop)
+                                               : planner.solve(planning::StopCondition{});
   const nlohmann::json j = plan_json(plan, seed);
   if (o.json.empty()) {
     std::cout << j.dump(2) << "\n";
@@ -115,18 +124,20 @@ int run_plan(const PlanOptions& o) {
     file << j.dump(2) << "\n";
   }
   if (!o.png.empty()) {
-    draw_plan(o.png, local, planner, plan, world.start, goal,
-              fmt::format("{}: {} ({} iterations, {} nodes, cost {:.2f})", scenario.name,
-                          planning::to_string(plan.status), plan.iterations, plan.tree_size, plan.cost));
+    draw_plan(
+        o.png, local, planner, plan, world.start, goal,
+        fmt::format("{}: {} ({} iterations, {} nodes, cost {:.2f})", scenario.name,
+                    planning::to_string(plan.status), plan.iterations, plan.tree_size, plan.cost));
   }
   switch (plan.status) {
-    case planning::PlanStatus::kExact: return kExitOk;
+    case planning::PlanStatus::kExact:
+      return kExitOk;
     case planning::PlanStatus::kApproximate:
       std::fprintf(stderr, "clfnav plan: approximate: %s\n", plan.reason.c_str());
       return kExitOk;
     default:
-      std::fprintf(stderr, "clfnav plan: %s: %s\n", std::string(planning::to_string(plan.status)).c_str(),
-                   plan.reason.c_str());
+      std::fprintf(stderr, "clfnav plan: %s: %s\n",
+                   std::string(planning::to_string(plan.status)).c_str(), plan.reason.c_str());
       return kExitNoPlan;
   }
 }
@@ -135,17 +146,28 @@ int run_plan(const PlanOptions& o) {
 
 std::function<int()> add_plan_command(CLI::App& app) {
   auto o = std::make_shared<PlanOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "plan", "Plan once with the anytime CLF-RRT* (paper Sec. IV) in the local map around the scenario's start, "
-              "towards its goal (or where the goal direction leaves the local map). Exit 3 when there is no plan.");
+  CLI::App* cmd = app.add_subcommand("plan",
+                                     "Plan once with the anytime CLF-RRT* (paper Sec. IV) in the "
+                                     "local map around the scenario's start, "
+                                     "towards its goal (or where the goal direction leaves the "
+                                     "local map). Exit 3 when there is no plan.");
   cmd->add_option("scenario", o->scenario, "Scenario YAML")->required();
-  cmd->add_option("--time-budget", o->time_budget, "Wall-time budget [s] (default 0.5)")->type_name("S");
-  cmd->add_option("--iterations", o->iterations, "Iteration budget instead (deterministic)")->type_name("N");
+  cmd->add_option("--time-budget", o->time_budget, "Wall-time budget [s] (default 0.5)")
+      ->type_name("S");
+  cmd->add_option("--iterations", o->iterations, "Iteration budget instead (deterministic)")
+      ->type_name("N");
   cmd->add_option("--seed", o->seed, "Planner seed (default: the scenario's)")->type_name("N");
-  cmd->add_option("--json", o->json, "Write the result JSON to FILE (default stdout)")->type_name("FILE");
-  cmd->add_option("--png", o->png, "Draw the local map, the tree, the path and the wayposes to FILE")->type_name("FILE");
-  cmd->add_option("--set", o->overrides, "Override a parameter, e.g. --set planner.kappa=1.0 (repeatable)")->type_name("KEY=VALUE");
-  return [o] { return run_plan(*o); };
+  cmd->add_option("--json", o->json, "Write the result JSON to FILE (default stdout)")
+      ->type_name("FILE");
+  cmd->add_option("--png", o->png,
+                  "Draw the local map, the tree, the path and the wayposes to FILE")
+      ->type_name("FILE");
+  cmd->add_option("--set", o->overrides,
+                  "Override a parameter, e.g. --set planner.kappa=1.0 (repeatable)")
+      ->type_name("KEY=VALUE");
+  return [o] {
+    return run_plan(*o);
+  };
 }
 
 }  // namespace clfnav::app

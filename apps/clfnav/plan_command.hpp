@@ -1,9 +1,9 @@
 #pragma once
 // `clfnav plan`: one CLF-RRT* planning cycle on a scenario's local map.
 
-#include <CLI/CLI.hpp>
-
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace clfnav::app {
 

@@ -1,8 +1,8 @@
 #include "clfnav/scenario_options.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
+
+#include <fmt/format.h>
 
 #include "clfnav/cli_util.hpp"
 

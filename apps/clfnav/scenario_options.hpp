@@ -1,11 +1,11 @@
 #pragma once
 // Options shared by the verbs that run a scenario: --set overrides and --seed.
 
-#include <clfnav/io/scenario.hpp>
-
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include <clfnav/io/scenario.hpp>
 
 namespace clfnav::app {
 

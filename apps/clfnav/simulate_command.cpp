@@ -1,22 +1,23 @@
 #include "clfnav/simulate_command.hpp"
 
-#include <clfnav/io/scenario.hpp>
-#include <clfnav/system/lockstep.hpp>
-#include <clfnav/viz/path.hpp>
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
+
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+
+#include <clfnav/io/scenario.hpp>
+#include <clfnav/system/lockstep.hpp>
+#include <clfnav/viz/path.hpp>
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_render.hpp"
-#include "clfnav/scenario_options.hpp"
 #include "clfnav/plan_command.hpp"
+#include "clfnav/scenario_options.hpp"
 
 namespace clfnav::app {
 namespace {
@@ -31,12 +32,14 @@ struct SimulateOptions {
 std::pair<double, double> median_p99(std::vector<double> v) {
   if (v.empty()) return {0.0, 0.0};
   std::sort(v.begin(), v.end());
-  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
+  const auto at = [&](double q) {
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+  };
   return {at(0.5), at(0.99)};
 }
 
-void write_summary(const std::string& path, const io::Scenario& s, const system::SimResult& r, double wall,
-                   std::uint64_t seed) {
+void write_summary(const std::string& path, const io::Scenario& s, const system::SimResult& r,
+                   double wall, std::uint64_t seed) {
   nlohmann::json j;
   j["scenario"] = s.name;
   j["seed"] = seed;
@@ -48,7 +51,8 @@ void write_summary(const std::string& path, const io::Scenario& s, const system:
   j["wall_time_s"] = wall;
   j["distance_travelled_m"] = r.distance_travelled;
   j["collisions"] = r.collisions;
-  j["min_clearance_m"] = std::isfinite(r.min_clearance) ? nlohmann::json(r.min_clearance) : nlohmann::json(nullptr);
+  j["min_clearance_m"] =
+      std::isfinite(r.min_clearance) ? nlohmann::json(r.min_clearance) : nlohmann::json(nullptr);
   j["goals_reached"] = r.goals_reached;
   j["planner_cycles"] = r.cycles.size();
   std::vector<double> cycle_ms;
@@ -67,18 +71,20 @@ void write_summary(const std::string& path, const io::Scenario& s, const system:
 }
 
 void write_csvs(const std::string& dir, const system::SimResult& r) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> traj(std::fopen((dir + "/trajectory.csv").c_str(), "w"), &std::fclose);
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> cmds(std::fopen((dir + "/commands.csv").c_str(), "w"), &std::fclose);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> traj(
+      std::fopen((dir + "/trajectory.csv").c_str(), "w"), &std::fclose);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> cmds(
+      std::fopen((dir + "/commands.csv").c_str(), "w"), &std::fclose);
   if (!traj || !cmds) throw std::runtime_error(fmt::format("cannot write CSV files in '{}'", dir));
   fmt::print(traj.get(), "t,x,y,z,theta,goal_x,goal_y\n");
   for (const auto& s : r.trajectory) {
-    fmt::print(traj.get(), "{:.4f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", s.t, s.pose.x, s.pose.y, s.z,
-               s.pose.theta, s.planner_goal.x, s.planner_goal.y);
+    fmt::print(traj.get(), "{:.4f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", s.t, s.pose.x,
+               s.pose.y, s.z, s.pose.theta, s.planner_goal.x, s.planner_goal.y);
   }
   fmt::print(cmds.get(), "t,vx,vy,yaw_rate,state\n");
   for (const auto& s : r.commands) {
-    fmt::print(cmds.get(), "{:.4f},{:.6f},{:.6f},{:.6f},{}\n", s.t, s.command.v_x, s.command.v_y, s.command.yaw_rate,
-               reactive::to_string(s.behavior));
+    fmt::print(cmds.get(), "{:.4f},{:.6f},{:.6f},{:.6f},{}\n", s.t, s.command.v_x, s.command.v_y,
+               s.command.yaw_rate, reactive::to_string(s.behavior));
   }
 }
 
@@ -89,14 +95,15 @@ void draw_run(const std::string& path, const map::GridMap& truth, const io::Load
   const int w = 1200;
   const int h = static_cast<int>(std::clamp((w - 150) * aspect + 90.0, 300.0, 1500.0));
   viz::Canvas canvas(w, h);
-  viz::Axes axes = draw_map_layer(canvas, {0, 0, static_cast<double>(w), static_cast<double>(h)}, truth,
-                                  MapLayer::kCost, title);
+  viz::Axes axes = draw_map_layer(canvas, {0, 0, static_cast<double>(w), static_cast<double>(h)},
+                                  truth, MapLayer::kCost, title);
   // About ten local-map squares along the run.
   const std::size_t every = std::max<std::size_t>(1, r.cycles.size() / 10);
   for (std::size_t i = 0; i < r.cycles.size(); i += every) {
     const map::GridGeometry& l = r.cycles[i].local;
     const Vec2 lo = l.origin;
-    const std::vector<Vec2> sq{lo, lo + Vec2{l.size_x(), 0}, lo + Vec2{l.size_x(), l.size_y()}, lo + Vec2{0, l.size_y()}};
+    const std::vector<Vec2> sq{lo, lo + Vec2{l.size_x(), 0}, lo + Vec2{l.size_x(), l.size_y()},
+                               lo + Vec2{0, l.size_y()}};
     axes.polygon(sq, {0.3, 0.6, 1.0, 0.7}, 1.2);
   }
   std::vector<Vec2> points;
@@ -111,10 +118,14 @@ void draw_run(const std::string& path, const map::GridMap& truth, const io::Load
   viz::draw_posed_path(axes, poses, {0.85, 0.1, 0.1}, 2.0, 0.5, 2.5);
   for (const Vec2& s : r.subgoals) axes.dot(s, 3.0, {0.1, 0.8, 0.2});
   axes.dot(world.start.position(), 6.0, {0.1, 0.6, 0.1});
-  for (std::size_t i = 0; i < world.goals.size(); ++i) axes.cross(world.goals[i], 14.0, {0.95, 0.3, 0.0}, 3.0);
-  axes.legend({{"true path (heading arrows)", {0.85, 0.1, 0.1}}, {"last plan", {1.0, 0.6, 0.0}},
-               {"last tree", {0.45, 0.85, 1.0}}, {"local maps along the run", {0.3, 0.6, 1.0}},
-               {"sub-goals", {0.1, 0.8, 0.2}}, {"goals", {0.95, 0.3, 0.0}}});
+  for (std::size_t i = 0; i < world.goals.size(); ++i)
+    axes.cross(world.goals[i], 14.0, {0.95, 0.3, 0.0}, 3.0);
+  axes.legend({{"true path (heading arrows)", {0.85, 0.1, 0.1}},
+               {"last plan", {1.0, 0.6, 0.0}},
+               {"last tree", {0.45, 0.85, 1.0}},
+               {"local maps along the run", {0.3, 0.6, 1.0}},
+               {"sub-goals", {0.1, 0.8, 0.2}},
+               {"goals", {0.95, 0.3, 0.0}}});
   axes.finish();
   canvas.save_png(path);
 }
@@ -125,9 +136,12 @@ void draw_commands(const std::string& path, const system::SimResult& r, const Ro
   const double bounds[] = {limits.max_forward_speed, limits.max_lateral_speed, limits.max_yaw_rate};
   const double t_end = r.commands.empty() ? 1.0 : std::max(1.0, r.commands.back().t);
   for (int k = 0; k < 3; ++k) {
-    viz::Axes axes = canvas.axes({0, 300.0 * k, 1200, 300}, {0.0, t_end, -1.1 * bounds[k], 1.1 * bounds[k]},
-                                 {.equal_aspect = false, .title = k == 0 ? "commands (paper Fig. 11)" : "",
-                                  .x_label = "t [s]", .y_label = names[k]});
+    viz::Axes axes =
+        canvas.axes({0, 300.0 * k, 1200, 300}, {0.0, t_end, -1.1 * bounds[k], 1.1 * bounds[k]},
+                    {.equal_aspect = false,
+                     .title = k == 0 ? "commands (paper Fig. 11)" : "",
+                     .x_label = "t [s]",
+                     .y_label = names[k]});
     axes.grid();
     std::vector<Vec2> pts;
     pts.reserve(r.commands.size());
@@ -144,9 +158,10 @@ int run_simulate(const SimulateOptions& o) {
   io::Scenario scenario = io::load_scenario(o.scenario);
   apply_overrides(scenario, o.overrides);
   if (scenario.mission == io::Mission::kTurnLeft || scenario.mission == io::Mission::kTurnRight) {
-    throw UsageError(fmt::format("{}: mission {} is not supported by clfnav simulate yet (intersection "
-                                 "detection is pending); use go_to_goal, waypoints or return_to_start",
-                                 o.scenario, io::to_string(scenario.mission)));
+    throw UsageError(
+        fmt::format("{}: mission {} is not supported by clfnav simulate yet (intersection "
+                    "detection is pending); use go_to_goal, waypoints or return_to_start",
+                    o.scenario, io::to_string(scenario.mission)));
   }
   const std::uint64_t seed = parse_seed(o.seed, scenario.seed);
   const io::LoadedWorld world = io::load_world(scenario);
@@ -171,8 +186,8 @@ int run_simulate(const SimulateOptions& o) {
   map::GridMap truth = world.map;
   map::compute_derived_layers(truth, config.map.terrain);
   draw_run(o.out + "/run.png", truth, world, r,
-           fmt::format("{}: {} in {:.1f} s, {:.1f} m, {} collisions", scenario.name, r.status, r.sim_time,
-                       r.distance_travelled, r.collisions));
+           fmt::format("{}: {} in {:.1f} s, {:.1f} m, {} collisions", scenario.name, r.status,
+                       r.sim_time, r.distance_travelled, r.collisions));
   draw_commands(o.out + "/commands.png", r, config.robot);
   std::printf("%s\n%s\n", (o.out + "/run.png").c_str(), (o.out + "/commands.png").c_str());
   if (r.status != "completed") {
@@ -187,14 +202,20 @@ int run_simulate(const SimulateOptions& o) {
 std::function<int()> add_simulate_command(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "simulate", "Run the reactive planning system (5 Hz planner, 300 Hz CLF loop) with the ALIP biped on a "
-                  "scenario in lockstep simulated time; writes summary.json, trajectory.csv, commands.csv, run.png "
-                  "and commands.png. Exit 3 when the mission does not complete.");
+      "simulate",
+      "Run the reactive planning system (5 Hz planner, 300 Hz CLF loop) with the ALIP biped on a "
+      "scenario in lockstep simulated time; writes summary.json, trajectory.csv, commands.csv, "
+      "run.png "
+      "and commands.png. Exit 3 when the mission does not complete.");
   cmd->add_option("scenario", o->scenario, "Scenario YAML")->required();
   cmd->add_option("--out", o->out, "Output directory (default .)")->type_name("DIR");
   cmd->add_option("--seed", o->seed, "Seed (default: the scenario's)")->type_name("N");
-  cmd->add_option("--set", o->overrides, "Override a parameter, e.g. --set planner.kappa=1.0 (repeatable)")->type_name("KEY=VALUE");
-  return [o] { return run_simulate(*o); };
+  cmd->add_option("--set", o->overrides,
+                  "Override a parameter, e.g. --set planner.kappa=1.0 (repeatable)")
+      ->type_name("KEY=VALUE");
+  return [o] {
+    return run_simulate(*o);
+  };
 }
 
 }  // namespace clfnav::app

@@ -2,9 +2,9 @@
 // `clfnav simulate`: the reactive planning system with the ALIP biped in
 // lockstep simulated time on a scenario.
 
-#include <CLI/CLI.hpp>
-
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace clfnav::app {
 

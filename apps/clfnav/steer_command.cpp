@@ -1,19 +1,20 @@
 #include "clfnav/steer_command.hpp"
 
-#include <clfnav/clf/clf.hpp>
-#include <clfnav/clf/rollout.hpp>
-#include <clfnav/core/angle.hpp>
-#include <clfnav/sim/alip_rollout.hpp>
-#include <clfnav/viz/canvas.hpp>
-#include <clfnav/viz/path.hpp>
-#include <fmt/format.h>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
+
+#include <clfnav/clf/clf.hpp>
+#include <clfnav/clf/rollout.hpp>
+#include <clfnav/core/angle.hpp>
+#include <clfnav/sim/alip_rollout.hpp>
+#include <clfnav/viz/canvas.hpp>
+#include <clfnav/viz/path.hpp>
 
 #include "clfnav/cli_util.hpp"
 
@@ -75,21 +76,24 @@ SteerSetup parse_setup(const SteerOptions& o) {
   } else if (o.model == "alip") {
     s.model = Model::kAlip;
   } else {
-    throw UsageError(fmt::format("--model: '{}' is invalid: must be kinematic, stepped or alip", o.model));
+    throw UsageError(
+        fmt::format("--model: '{}' is invalid: must be kinematic, stepped or alip", o.model));
   }
   s.rollout.dt = positive("--dt", o.dt);
-  if (s.rollout.dt > 1.0) throw UsageError(fmt::format("--dt: {} is invalid: must be <= 1 s", s.rollout.dt));
+  if (s.rollout.dt > 1.0)
+    throw UsageError(fmt::format("--dt: {} is invalid: must be <= 1 s", s.rollout.dt));
   s.rollout.tolerance = positive("--tolerance", o.tolerance);
   s.rollout.step_duration = positive("--step-duration", o.step_duration);
   s.alip.step_duration = s.rollout.step_duration;
   if (o.max_length != "inf") s.rollout.max_length = positive("--max-length", o.max_length);
   const double max_steps = positive("--max-steps", o.max_steps);
   if (max_steps != std::floor(max_steps) || max_steps > 1e8) {
-    throw UsageError(fmt::format("--max-steps: '{}' is invalid: must be an integer in [1, 1e8]", o.max_steps));
+    throw UsageError(
+        fmt::format("--max-steps: '{}' is invalid: must be an integer in [1, 1e8]", o.max_steps));
   }
   s.rollout.max_steps = static_cast<std::size_t>(max_steps);
-  s.rollout.mode =
-      s.model == Model::kStepped ? clf::CommandMode::kPiecewiseConstant : clf::CommandMode::kContinuous;
+  s.rollout.mode = s.model == Model::kStepped ? clf::CommandMode::kPiecewiseConstant
+                                              : clf::CommandMode::kContinuous;
   throw_if_invalid(s.clf.validate());
   throw_if_invalid(s.rollout.validate());
   throw_if_invalid(s.alip.validate());
@@ -112,8 +116,8 @@ void write_csv(std::FILE* file, const clf::Rollout& r) {
   fmt::print(file, "t,x,y,theta,vx,vy,yaw_rate,r,delta,lyapunov\n");
   for (const auto& s : r.samples) {
     fmt::print(file, "{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", s.t,
-               s.pose.x, s.pose.y, s.pose.theta, s.command.v_x, s.command.v_y,
-               s.command.yaw_rate, s.polar.r, s.polar.delta, s.lyapunov);
+               s.pose.x, s.pose.y, s.pose.theta, s.command.v_x, s.command.v_y, s.command.yaw_rate,
+               s.polar.r, s.polar.delta, s.lyapunov);
   }
 }
 
@@ -156,9 +160,10 @@ std::string figure_5(const SteerSetup& setup, const std::string& out_dir) {
   const double alphas[] = {1.0, 10.0, 100.0};
   constexpr int kPanel = 560;
   viz::Canvas canvas(3 * kPanel, kPanel + 40);
-  canvas.text(20.0, 26.0,
-              "Fig. 5: CLF closed loops from delta0 = 60 deg; light / medium / heavy yaw penalty alpha",
-              17.0);
+  canvas.text(
+      20.0, 26.0,
+      "Fig. 5: CLF closed loops from delta0 = 60 deg; light / medium / heavy yaw penalty alpha",
+      17.0);
   const Vec2 target{0.0, 0.0};
   for (int i = 0; i < 3; ++i) {
     const double d = distances[i];
@@ -167,8 +172,8 @@ std::string figure_5(const SteerSetup& setup, const std::string& out_dir) {
     for (std::size_t a = 0; a < 3; ++a) {
       SteerSetup s = setup;
       s.clf.alpha = alphas[a];
-      curves.push_back({run_model(s, start, target), fmt::format("alpha = {:g}", alphas[a]),
-                        viz::palette(a)});
+      curves.push_back(
+          {run_model(s, start, target), fmt::format("alpha = {:g}", alphas[a]), viz::palette(a)});
     }
     draw_panel(canvas, {static_cast<double>(i * kPanel), 40.0, kPanel, kPanel}, curves, target,
                fmt::format("r0 = {:g} sqrt(2) m", d));
@@ -220,7 +225,8 @@ int run_steer(const SteerOptions& o) {
   if (o.csv.empty()) {
     write_csv(stdout, result);
   } else {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(o.csv.c_str(), "w"), &std::fclose);
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(o.csv.c_str(), "w"),
+                                                         &std::fclose);
     if (!file) throw std::runtime_error(fmt::format("cannot write CSV '{}'", o.csv));
     write_csv(file.get(), result);
   }
@@ -251,30 +257,52 @@ std::function<int()> add_steer_command(CLI::App& app) {
       "CSV (header t,x,y,theta,vx,vy,yaw_rate,r,delta,lyapunov; world-frame pose, body-frame "
       "commands, REP-103 yaw rate), or draw the paper's Fig. 5 / Fig. 6 families.");
   auto& o = *options;
-  cmd->add_option("--pose", o.pose, "Start pose X,Y,THETA in the world frame [m, m, rad]")->type_name("X,Y,THETA");
-  cmd->add_option("--target", o.target, "Target position X,Y in the world frame [m, m]")->type_name("X,Y");
-  cmd->add_option("--alpha", o.alpha, "Yaw penalty alpha in J = v_y^2 + alpha omega^2, > 0 (default 10)")->type_name("A");
-  cmd->add_option("--beta", o.beta, "Angular scale beta; FoV is +-pi/(2 beta), > 0 (default 1.2)")->type_name("B");
-  cmd->add_option("--gamma", o.gamma, "Heading weight gamma in ell [m], > 0 (default 1)")->type_name("G");
+  cmd->add_option("--pose", o.pose, "Start pose X,Y,THETA in the world frame [m, m, rad]")
+      ->type_name("X,Y,THETA");
+  cmd->add_option("--target", o.target, "Target position X,Y in the world frame [m, m]")
+      ->type_name("X,Y");
+  cmd->add_option("--alpha", o.alpha,
+                  "Yaw penalty alpha in J = v_y^2 + alpha omega^2, > 0 (default 10)")
+      ->type_name("A");
+  cmd->add_option("--beta", o.beta, "Angular scale beta; FoV is +-pi/(2 beta), > 0 (default 1.2)")
+      ->type_name("B");
+  cmd->add_option("--gamma", o.gamma, "Heading weight gamma in ell [m], > 0 (default 1)")
+      ->type_name("G");
   cmd->add_option("--kr1", o.kr1, "Radial gain k_r1 [m/s], > 0 (default 1)")->type_name("K");
-  cmd->add_option("--kr2", o.kr2, "Radial half-speed distance k_r2 [m], > 0 (default 5)")->type_name("K");
-  cmd->add_option("--kd1", o.kd1, "Angular gain k_delta1 [rad/s], > 0 (default 0.1)")->type_name("K");
-  cmd->add_option("--kd2", o.kd2, "Angular half-gain distance k_delta2 [m], > 0 (default 10)")->type_name("K");
+  cmd->add_option("--kr2", o.kr2, "Radial half-speed distance k_r2 [m], > 0 (default 5)")
+      ->type_name("K");
+  cmd->add_option("--kd1", o.kd1, "Angular gain k_delta1 [rad/s], > 0 (default 0.1)")
+      ->type_name("K");
+  cmd->add_option("--kd2", o.kd2, "Angular half-gain distance k_delta2 [m], > 0 (default 10)")
+      ->type_name("K");
   cmd->add_option("--model", o.model,
                   "Robot model: kinematic (continuous command, RK4), stepped (command held for "
                   "each step of --step-duration, exact kinematics) or alip (ALIP biped, g = 9.81 "
                   "m/s^2, H = 0.8 m) (default kinematic)")
       ->type_name("MODEL");
-  cmd->add_option("--dt", o.dt, "Integration and sample step [s], (0, 1] (default 0.02)")->type_name("S");
-  cmd->add_option("--tolerance", o.tolerance, "Stop within this distance of the target [m], > 0 (default 0.05)")->type_name("M");
-  cmd->add_option("--step-duration", o.step_duration, "Step duration tau for stepped and alip [s], (0, 5] (default 0.3)")->type_name("S");
-  cmd->add_option("--max-length", o.max_length, "Stop after this path length kappa [m], > 0 (default inf)")->type_name("M");
-  cmd->add_option("--max-steps", o.max_steps, "Cap on integration steps / samples, >= 1 (default 200000)")->type_name("N");
+  cmd->add_option("--dt", o.dt, "Integration and sample step [s], (0, 1] (default 0.02)")
+      ->type_name("S");
+  cmd->add_option("--tolerance", o.tolerance,
+                  "Stop within this distance of the target [m], > 0 (default 0.05)")
+      ->type_name("M");
+  cmd->add_option("--step-duration", o.step_duration,
+                  "Step duration tau for stepped and alip [s], (0, 5] (default 0.3)")
+      ->type_name("S");
+  cmd->add_option("--max-length", o.max_length,
+                  "Stop after this path length kappa [m], > 0 (default inf)")
+      ->type_name("M");
+  cmd->add_option("--max-steps", o.max_steps,
+                  "Cap on integration steps / samples, >= 1 (default 200000)")
+      ->type_name("N");
   cmd->add_option("--csv", o.csv, "Write the CSV to FILE instead of stdout")->type_name("FILE");
-  cmd->add_option("--png", o.png, "Also draw the path with heading arrows to FILE (PNG)")->type_name("FILE");
-  cmd->add_option("--figure", o.figure, "Draw the paper's figure 5 or 6 instead (into --out)")->type_name("5|6");
+  cmd->add_option("--png", o.png, "Also draw the path with heading arrows to FILE (PNG)")
+      ->type_name("FILE");
+  cmd->add_option("--figure", o.figure, "Draw the paper's figure 5 or 6 instead (into --out)")
+      ->type_name("5|6");
   cmd->add_option("--out", o.out, "Directory for --figure output (default .)")->type_name("DIR");
-  return [options] { return run_steer(*options); };
+  return [options] {
+    return run_steer(*options);
+  };
 }
 
 }  // namespace clfnav::app

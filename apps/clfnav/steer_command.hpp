@@ -2,9 +2,9 @@
 // `clfnav steer`: closed-loop CLF rollouts from a pose to a target, and the
 // paper's Fig. 5 and Fig. 6 families.
 
-#include <CLI/CLI.hpp>
-
 #include <functional>
+
+#include <CLI/CLI.hpp>
 
 namespace clfnav::app {
 

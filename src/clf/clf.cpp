@@ -1,8 +1,8 @@
-#include <clfnav/clf/clf.hpp>
-#include <clfnav/core/angle.hpp>
-
 #include <algorithm>
 #include <cmath>
+
+#include <clfnav/clf/clf.hpp>
+#include <clfnav/core/angle.hpp>
 
 namespace clfnav::clf {
 
@@ -35,7 +35,9 @@ double lyapunov(const Pose2& pose_WB, Vec2 p_WT, const ClfParams& params) noexce
   return lyapunov(polar_state(pose_WB, p_WT), params);
 }
 
-double fov_half_angle(const ClfParams& params) noexcept { return kPi / (2.0 * params.beta); }
+double fov_half_angle(const ClfParams& params) noexcept {
+  return kPi / (2.0 * params.beta);
+}
 
 bool in_field_of_view(double delta, const ClfParams& params) noexcept {
   return std::abs(delta) <= fov_half_angle(params);
@@ -49,9 +51,9 @@ double fov_penalized_distance(const PolarState& state, const ClfParams& params,
 
 PolarFeedback polar_feedback(const PolarState& state, const ClfParams& params) noexcept {
   const double r = state.r;
-  return {params.k_r1 * r / (params.k_r2 + r),
-          -(2.0 / params.beta) * params.k_delta1 * (r / (params.k_delta2 + r)) *
-              std::sin(2.0 * params.beta * state.delta)};
+  return {params.k_r1 * r / (params.k_r2 + r), -(2.0 / params.beta) * params.k_delta1 *
+                                                   (r / (params.k_delta2 + r)) *
+                                                   std::sin(2.0 * params.beta * state.delta)};
 }
 
 namespace {
@@ -63,9 +65,10 @@ ClfControl closed_form(double r, double c, double s, const PolarFeedback& feedba
   const double v_d = feedback.v_delta;
   const double denominator = alpha + r * r * c * c;
   ClfControl control;
-  control.omega = r * c * (r * v_d * c - v_r * s) / denominator;                         // eq. CLFOmega
-  control.v_y = alpha * (v_r * s - r * v_d * c) / denominator;                           // eq. CLFVxVy
-  control.v_x = (v_r * c * r * r + alpha * v_d * s * r + alpha * v_r * c) / denominator;  // eq. CLFVxVy
+  control.omega = r * c * (r * v_d * c - v_r * s) / denominator;  // eq. CLFOmega
+  control.v_y = alpha * (v_r * s - r * v_d * c) / denominator;    // eq. CLFVxVy
+  control.v_x =
+      (v_r * c * r * r + alpha * v_d * s * r + alpha * v_r * c) / denominator;  // eq. CLFVxVy
   return control;
 }
 

@@ -1,9 +1,9 @@
+#include <algorithm>
+#include <cmath>
+
 #include <clfnav/clf/rollout.hpp>
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/kinematics.hpp>
-
-#include <algorithm>
-#include <cmath>
 
 namespace clfnav::clf {
 
@@ -17,17 +17,22 @@ ValidationError RolloutParams::validate() const {
   if (max_steps < 1) return std::string("RolloutParams.max_steps = 0 is invalid: must be >= 1");
   if (auto e = require_in_range("RolloutParams.step_duration", step_duration, 1e-6, 10.0)) return e;
   if (!(max_step_length > 0.0)) {
-    return "RolloutParams.max_step_length = " + format_value(max_step_length) + " is invalid: must be > 0";
+    return "RolloutParams.max_step_length = " + format_value(max_step_length) +
+           " is invalid: must be > 0";
   }
   return std::nullopt;
 }
 
 std::string_view to_string(RolloutEnd end) noexcept {
   switch (end) {
-    case RolloutEnd::kReachedTarget: return "reached_target";
-    case RolloutEnd::kMaxLength: return "max_length";
-    case RolloutEnd::kStepCap: return "step_cap";
-    case RolloutEnd::kInvalidInput: return "invalid_input";
+    case RolloutEnd::kReachedTarget:
+      return "reached_target";
+    case RolloutEnd::kMaxLength:
+      return "max_length";
+    case RolloutEnd::kStepCap:
+      return "step_cap";
+    case RolloutEnd::kInvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }
@@ -112,8 +117,8 @@ void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_para
     s = next;
     t += h;
     const Pose2 pose{s.x, s.y, wrap_angle(s.theta)};
-    out.samples.push_back(
-        make_sample(t, s.length, pose, clf_command(pose, p_WT, clf_params), p_WT, clf_params, params.annotate));
+    out.samples.push_back(make_sample(t, s.length, pose, clf_command(pose, p_WT, clf_params), p_WT,
+                                      clf_params, params.annotate));
     if (ended(out, params, at_cap)) return;
   }
   out.end = RolloutEnd::kStepCap;
@@ -132,7 +137,8 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
     const double speed = held.speed();
     double step_time = params.step_duration;
     if (speed * step_time > params.max_step_length) step_time = params.max_step_length / speed;
-    const auto substeps = static_cast<std::size_t>(std::max(1.0, std::ceil(step_time / params.dt - 1e-9)));
+    const auto substeps =
+        static_cast<std::size_t>(std::max(1.0, std::ceil(step_time / params.dt - 1e-9)));
     const double h = step_time / static_cast<double>(substeps);
     for (std::size_t k = 1; k <= substeps && taken < params.max_steps; ++k, ++taken) {
       double elapsed = h * static_cast<double>(k);
@@ -144,7 +150,8 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
       const Pose2 pose = integrate_constant_command(step_start, held, elapsed);
       const double step_length = at_cap ? params.max_length : length + speed * h;
       const double t_sample = at_cap ? t + elapsed : t + h * static_cast<double>(k);
-      out.samples.push_back(make_sample(t_sample, step_length, pose, held, p_WT, clf_params, params.annotate));
+      out.samples.push_back(
+          make_sample(t_sample, step_length, pose, held, p_WT, clf_params, params.annotate));
       length = step_length;
       if (ended(out, params, at_cap)) return;
     }
@@ -160,8 +167,8 @@ void rollout_into(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
                   const RolloutParams& params, Rollout& out) {
   out.samples.clear();
   const Pose2 start{start_WB.x, start_WB.y, wrap_angle(start_WB.theta)};
-  out.samples.push_back(
-      make_sample(0.0, 0.0, start, clf_command(start, p_WT, clf_params), p_WT, clf_params, params.annotate));
+  out.samples.push_back(make_sample(0.0, 0.0, start, clf_command(start, p_WT, clf_params), p_WT,
+                                    clf_params, params.annotate));
   if (!start_WB.is_finite() || !p_WT.is_finite()) {
     out.samples.back().command = {};
     out.end = RolloutEnd::kInvalidInput;

@@ -1,6 +1,6 @@
-#include <clfnav/core/angle.hpp>
-
 #include <cmath>
+
+#include <clfnav/core/angle.hpp>
 
 namespace clfnav {
 
@@ -22,6 +22,8 @@ double wrap_angle(double angle) noexcept {
   return wrapped;
 }
 
-double angle_difference(double to, double from) noexcept { return wrap_angle(to - from); }
+double angle_difference(double to, double from) noexcept {
+  return wrap_angle(to - from);
+}
 
 }  // namespace clfnav

@@ -1,6 +1,6 @@
-#include <clfnav/core/random.hpp>
-
 #include <cmath>
+
+#include <clfnav/core/random.hpp>
 
 namespace clfnav {
 namespace {
@@ -85,6 +85,8 @@ double Rng::normal(double mean, double stddev) noexcept {
   return mean + stddev * u * factor;
 }
 
-bool Rng::bernoulli(double p) noexcept { return uniform01() < p; }
+bool Rng::bernoulli(double p) noexcept {
+  return uniform01() < p;
+}
 
 }  // namespace clfnav

@@ -1,7 +1,7 @@
-#include <clfnav/core/validate.hpp>
-
 #include <charconv>
 #include <cmath>
+
+#include <clfnav/core/validate.hpp>
 
 namespace clfnav {
 
@@ -34,7 +34,8 @@ ValidationError require_non_negative(std::string_view field, double value) {
 
 ValidationError require_in_range(std::string_view field, double value, double lo, double hi) {
   if (std::isfinite(value) && value >= lo && value <= hi) return std::nullopt;
-  return make_error(field, value, "finite and in [" + format_value(lo) + ", " + format_value(hi) + "]");
+  return make_error(field, value,
+                    "finite and in [" + format_value(lo) + ", " + format_value(hi) + "]");
 }
 
 ValidationError require_finite(std::string_view field, double value) {

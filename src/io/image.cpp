@@ -1,13 +1,13 @@
-#include <clfnav/io/image.hpp>
-
-#include <png.h>
-
 #include <cerrno>
 #include <csetjmp>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <memory>
+
+#include <png.h>
+
+#include <clfnav/io/image.hpp>
 
 namespace clfnav::io {
 
@@ -19,9 +19,9 @@ void fail(std::string_view name, std::string_view problem) {
 }
 
 double Image::color_mean(int x, int y) const noexcept {
-  const std::size_t base =
-      (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) *
-      static_cast<std::size_t>(channels);
+  const std::size_t base = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                            static_cast<std::size_t>(x)) *
+                           static_cast<std::size_t>(channels);
   const int colors = channels >= 3 ? 3 : 1;
   double sum = 0.0;
   for (int c = 0; c < colors; ++c) sum += samples[base + static_cast<std::size_t>(c)];
@@ -30,9 +30,9 @@ double Image::color_mean(int x, int y) const noexcept {
 
 double Image::alpha(int x, int y) const noexcept {
   if (!has_alpha()) return 1.0;
-  const std::size_t base =
-      (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) *
-      static_cast<std::size_t>(channels);
+  const std::size_t base = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                            static_cast<std::size_t>(x)) *
+                           static_cast<std::size_t>(channels);
   return samples[base + static_cast<std::size_t>(channels - 1)] / static_cast<double>(max_value);
 }
 
@@ -83,9 +83,11 @@ Image decode_pgm(std::span<const std::uint8_t> bytes, std::string_view name) {
   const long maxval = r.number("maxval");
   if (width < 1 || height < 1) fail(name, "width and height must be at least 1");
   if (static_cast<std::size_t>(width) * static_cast<std::size_t>(height) > kMaxImagePixels) {
-    fail(name, "image of " + std::to_string(width) + " x " + std::to_string(height) + " pixels is too large");
+    fail(name, "image of " + std::to_string(width) + " x " + std::to_string(height) +
+                   " pixels is too large");
   }
-  if (maxval < 1 || maxval > 65535) fail(name, "maxval " + std::to_string(maxval) + " is not in [1, 65535]");
+  if (maxval < 1 || maxval > 65535)
+    fail(name, "maxval " + std::to_string(maxval) + " is not in [1, 65535]");
   Image img;
   img.width = static_cast<int>(width);
   img.height = static_cast<int>(height);
@@ -144,7 +146,8 @@ void png_read_fn(png_structp png, png_bytep out, png_size_t length) {
 }  // namespace
 
 Image decode_png(std::span<const std::uint8_t> bytes, std::string_view name) {
-  if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0) fail(name, "not a PNG file (bad signature)");
+  if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0)
+    fail(name, "not a PNG file (bad signature)");
   // Everything libpng's longjmp may interrupt lives on the heap, behind a
   // pointer that is not modified after setjmp, so no automatic object has an
   // indeterminate value when the error branch runs.
@@ -158,7 +161,8 @@ Image decode_png(std::span<const std::uint8_t> bytes, std::string_view name) {
   };
   const auto state = std::make_unique<State>();
   state->ctx.bytes = bytes;
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &state->ctx, png_error_fn, png_warning_fn);
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, &state->ctx, png_error_fn, png_warning_fn);
   if (png == nullptr) fail(name, "cannot initialise libpng");
   png_infop info = png_create_info_struct(png);
   if (info == nullptr) {
@@ -199,7 +203,8 @@ Image decode_png(std::span<const std::uint8_t> bytes, std::string_view name) {
   if (!state->ok) fail(name, std::string("invalid PNG: ") + state->ctx.error);
   Image img = std::move(state->img);
   const std::vector<std::uint8_t>& raw = state->raw;
-  const std::size_t count = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) *
+  const std::size_t count = static_cast<std::size_t>(img.width) *
+                            static_cast<std::size_t>(img.height) *
                             static_cast<std::size_t>(img.channels);
   img.samples.resize(count);
   if (img.max_value == 65535) {
@@ -214,7 +219,8 @@ Image decode_png(std::span<const std::uint8_t> bytes, std::string_view name) {
 
 Image decode_image(std::span<const std::uint8_t> bytes, std::string_view name) {
   if (bytes.size() >= 8 && png_sig_cmp(bytes.data(), 0, 8) == 0) return decode_png(bytes, name);
-  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2')) return decode_pgm(bytes, name);
+  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2'))
+    return decode_pgm(bytes, name);
   fail(name, "unknown image format (expected PNG or PGM)");
 }
 

@@ -1,11 +1,11 @@
-#include <clfnav/io/map_formats.hpp>
-
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+
+#include <yaml-cpp/yaml.h>
+
+#include <clfnav/io/map_formats.hpp>
 
 namespace clfnav::io {
 namespace {
@@ -20,14 +20,16 @@ std::string at_line(const YAML::Node& node) {
 double yaml_number(const YAML::Node& node, std::string_view key, std::string_view name) {
   try {
     const double v = node.as<double>();
-    if (!std::isfinite(v)) fail(name, "'" + std::string(key) + "' must be a finite number" + at_line(node));
+    if (!std::isfinite(v))
+      fail(name, "'" + std::string(key) + "' must be a finite number" + at_line(node));
     return v;
   } catch (const YAML::Exception&) {
     fail(name, "'" + std::string(key) + "' must be a number" + at_line(node));
   }
 }
 
-map::GridMap empty_grid(int width, int height, double resolution, Vec2 origin, std::string_view name) {
+map::GridMap empty_grid(int width, int height, double resolution, Vec2 origin,
+                        std::string_view name) {
   map::GridGeometry g{resolution, origin, width, height};
   if (auto error = g.validate()) fail(name, *error);
   return map::GridMap(g);
@@ -44,8 +46,8 @@ RosMapMetadata parse_ros_map_yaml(std::string_view text, std::string_view name) 
   }
   if (!root.IsMap()) fail(name, "a map_server YAML must be a mapping of keys");
   RosMapMetadata meta;
-  static const char* const kKnown[] = {"image", "resolution", "origin", "negate", "occupied_thresh",
-                                       "free_thresh", "mode"};
+  static const char* const kKnown[] = {"image",           "resolution",  "origin", "negate",
+                                       "occupied_thresh", "free_thresh", "mode"};
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>("");
     if (std::find(std::begin(kKnown), std::end(kKnown), key) == std::end(kKnown)) {
@@ -62,12 +64,14 @@ RosMapMetadata parse_ros_map_yaml(std::string_view text, std::string_view name) 
   }
   if (meta.image.empty()) fail(name, "'image' must not be empty");
   meta.resolution = yaml_number(root["resolution"], "resolution", name);
-  if (!(meta.resolution > 0.0)) fail(name, "'resolution' must be > 0" + at_line(root["resolution"]));
+  if (!(meta.resolution > 0.0))
+    fail(name, "'resolution' must be > 0" + at_line(root["resolution"]));
   const YAML::Node origin = root["origin"];
   if (!origin.IsSequence() || origin.size() != 3) {
     fail(name, "'origin' must be a list [x, y, yaw]" + at_line(origin));
   }
-  meta.origin = {yaml_number(origin[0], "origin[0]", name), yaml_number(origin[1], "origin[1]", name)};
+  meta.origin = {yaml_number(origin[0], "origin[0]", name),
+                 yaml_number(origin[1], "origin[1]", name)};
   meta.origin_yaw = yaml_number(origin[2], "origin[2]", name);
   if (std::abs(meta.origin_yaw) > 1e-9) {
     fail(name, "origin yaw " + std::to_string(meta.origin_yaw) +
@@ -75,24 +79,29 @@ RosMapMetadata parse_ros_map_yaml(std::string_view text, std::string_view name) 
   }
   if (root["negate"]) {
     const double negate = yaml_number(root["negate"], "negate", name);
-    if (negate != 0.0 && negate != 1.0) fail(name, "'negate' must be 0 or 1" + at_line(root["negate"]));
+    if (negate != 0.0 && negate != 1.0)
+      fail(name, "'negate' must be 0 or 1" + at_line(root["negate"]));
     meta.negate = negate == 1.0;
   }
-  if (root["occupied_thresh"]) meta.occupied_thresh = yaml_number(root["occupied_thresh"], "occupied_thresh", name);
+  if (root["occupied_thresh"])
+    meta.occupied_thresh = yaml_number(root["occupied_thresh"], "occupied_thresh", name);
   if (root["free_thresh"]) meta.free_thresh = yaml_number(root["free_thresh"], "free_thresh", name);
-  if (!(meta.free_thresh >= 0.0 && meta.free_thresh < meta.occupied_thresh && meta.occupied_thresh <= 1.0)) {
+  if (!(meta.free_thresh >= 0.0 && meta.free_thresh < meta.occupied_thresh &&
+        meta.occupied_thresh <= 1.0)) {
     fail(name, "thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1");
   }
   if (root["mode"]) {
     meta.mode = root["mode"].as<std::string>("");
     if (meta.mode != "trinary" && meta.mode != "scale" && meta.mode != "raw") {
-      fail(name, "'mode' must be trinary, scale or raw, not '" + meta.mode + "'" + at_line(root["mode"]));
+      fail(name,
+           "'mode' must be trinary, scale or raw, not '" + meta.mode + "'" + at_line(root["mode"]));
     }
   }
   return meta;
 }
 
-map::GridMap ros_map_from_image(const RosMapMetadata& meta, const Image& image, std::string_view name) {
+map::GridMap ros_map_from_image(const RosMapMetadata& meta, const Image& image,
+                                std::string_view name) {
   map::GridMap m = empty_grid(image.width, image.height, meta.resolution, meta.origin, name);
   const map::LayerId occupancy = m.add_layer("occupancy");
   const map::LayerId elevation = m.add_layer(map::layers::kElevation);
@@ -137,13 +146,16 @@ map::GridMap ros_map_from_image(const RosMapMetadata& meta, const Image& image, 
 map::GridMap load_ros_map(const std::string& yaml_path) {
   const RosMapMetadata meta = parse_ros_map_yaml(read_text_file(yaml_path), yaml_path);
   std::filesystem::path image_path(meta.image);
-  if (image_path.is_relative()) image_path = std::filesystem::path(yaml_path).parent_path() / image_path;
+  if (image_path.is_relative())
+    image_path = std::filesystem::path(yaml_path).parent_path() / image_path;
   const std::string image_name = image_path.string();
   return ros_map_from_image(meta, decode_image(read_file(image_name), image_name), image_name);
 }
 
-map::GridMap heightmap_from_image(const Image& image, const HeightmapOptions& options, std::string_view name) {
-  if (!(options.resolution > 0.0) || !std::isfinite(options.resolution)) fail(name, "resolution must be > 0");
+map::GridMap heightmap_from_image(const Image& image, const HeightmapOptions& options,
+                                  std::string_view name) {
+  if (!(options.resolution > 0.0) || !std::isfinite(options.resolution))
+    fail(name, "resolution must be > 0");
   if (!std::isfinite(options.height_scale) || !std::isfinite(options.height_offset)) {
     fail(name, "height scale and offset must be finite");
   }
@@ -155,14 +167,16 @@ map::GridMap heightmap_from_image(const Image& image, const HeightmapOptions& op
       m.at(elevation, c) = image.alpha(x, row) <= 0.0
                                ? kNan
                                : static_cast<float>(options.height_offset +
-                                                    options.height_scale * image.color_mean(x, row) / image.max_value);
+                                                    options.height_scale *
+                                                        image.color_mean(x, row) / image.max_value);
     }
   }
   return m;
 }
 
 bool MovingAiMap::passable(int x, int y) const noexcept {
-  const char c = cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
+  const char c = cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                       static_cast<std::size_t>(x)];
   return c == '.' || c == 'G' || c == 'S';
 }
 
@@ -208,7 +222,9 @@ bool parse_double(std::string_view s, double& out) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(out);
 }
 
-std::string line_ref(std::size_t index) { return "line " + std::to_string(index + 1) + ": "; }
+std::string line_ref(std::size_t index) {
+  return "line " + std::to_string(index + 1) + ": ";
+}
 
 }  // namespace
 
@@ -217,7 +233,8 @@ MovingAiMap parse_movingai_map(std::string_view text, std::string_view name) {
   if (lines.size() < 4) fail(name, "truncated header (expected type, height, width and map lines)");
   const auto t0 = tokens(lines[0]);
   if (t0.size() != 2 || t0[0] != "type") fail(name, line_ref(0) + "expected 'type octile'");
-  if (t0[1] != "octile") fail(name, line_ref(0) + "unsupported map type '" + std::string(t0[1]) + "'");
+  if (t0[1] != "octile")
+    fail(name, line_ref(0) + "unsupported map type '" + std::string(t0[1]) + "'");
   MovingAiMap m;
   for (std::size_t i = 1; i <= 2; ++i) {
     const auto t = tokens(lines[i]);
@@ -234,12 +251,14 @@ MovingAiMap parse_movingai_map(std::string_view text, std::string_view name) {
     }
   }
   if (m.width == 0 || m.height == 0) fail(name, "header must give both height and width");
-  if (tokens(lines[3]) != std::vector<std::string_view>{"map"}) fail(name, line_ref(3) + "expected 'map'");
+  if (tokens(lines[3]) != std::vector<std::string_view>{"map"})
+    fail(name, line_ref(3) + "expected 'map'");
   if (static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) > kMaxImagePixels) {
     fail(name, "map is too large");
   }
   if (lines.size() - 4 != static_cast<std::size_t>(m.height)) {
-    fail(name, "expected " + std::to_string(m.height) + " map rows, found " + std::to_string(lines.size() - 4));
+    fail(name, "expected " + std::to_string(m.height) + " map rows, found " +
+                   std::to_string(lines.size() - 4));
   }
   m.cells.reserve(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height));
   for (int y = 0; y < m.height; ++y) {
@@ -250,7 +269,8 @@ MovingAiMap parse_movingai_map(std::string_view text, std::string_view name) {
     }
     for (char c : row) {
       if (std::string_view(".GS@OTW").find(c) == std::string_view::npos) {
-        fail(name, line_ref(4 + static_cast<std::size_t>(y)) + "unknown terrain character '" + std::string(1, c) + "'");
+        fail(name, line_ref(4 + static_cast<std::size_t>(y)) + "unknown terrain character '" +
+                       std::string(1, c) + "'");
       }
       m.cells.push_back(c);
     }
@@ -265,7 +285,8 @@ std::vector<MovingAiProblem> parse_movingai_scen(std::string_view text, std::str
   const auto header = tokens(lines[0]);
   if (!header.empty() && header[0] == "version") {
     double version = 0.0;
-    if (header.size() != 2 || !parse_double(header[1], version) || (version != 1.0 && version != 0.0)) {
+    if (header.size() != 2 || !parse_double(header[1], version) ||
+        (version != 1.0 && version != 0.0)) {
       fail(name, line_ref(0) + "unsupported scenario version");
     }
     first = 1;
@@ -279,17 +300,20 @@ std::vector<MovingAiProblem> parse_movingai_scen(std::string_view text, std::str
     const std::string_view line = lines[i];
     while (true) {
       const std::size_t tab = line.find('\t', start);
-      f.push_back(line.substr(start, tab == std::string_view::npos ? std::string_view::npos : tab - start));
+      f.push_back(
+          line.substr(start, tab == std::string_view::npos ? std::string_view::npos : tab - start));
       if (tab == std::string_view::npos) break;
       start = tab + 1;
     }
     if (f.size() != 9) f = tokens(line);
-    if (f.size() != 9) fail(name, line_ref(i) + "expected 9 fields, found " + std::to_string(f.size()));
+    if (f.size() != 9)
+      fail(name, line_ref(i) + "expected 9 fields, found " + std::to_string(f.size()));
     MovingAiProblem p;
     p.map = std::string(f[1]);
-    if (!parse_int(f[0], p.bucket) || !parse_int(f[2], p.map_width) || !parse_int(f[3], p.map_height) ||
-        !parse_int(f[4], p.start_x) || !parse_int(f[5], p.start_y) || !parse_int(f[6], p.goal_x) ||
-        !parse_int(f[7], p.goal_y) || !parse_double(f[8], p.optimal_length)) {
+    if (!parse_int(f[0], p.bucket) || !parse_int(f[2], p.map_width) ||
+        !parse_int(f[3], p.map_height) || !parse_int(f[4], p.start_x) ||
+        !parse_int(f[5], p.start_y) || !parse_int(f[6], p.goal_x) || !parse_int(f[7], p.goal_y) ||
+        !parse_double(f[8], p.optimal_length)) {
       fail(name, line_ref(i) + "malformed number");
     }
     if (p.map_width < 1 || p.map_height < 1 || p.start_x < 0 || p.start_y < 0 || p.goal_x < 0 ||
@@ -320,7 +344,8 @@ Vec2 movingai_cell_center(int x, int y, int map_height, double resolution, Vec2 
   return {origin.x + (x + 0.5) * resolution, origin.y + (map_height - 1 - y + 0.5) * resolution};
 }
 
-map::GridMap parse_csv_grid(std::string_view text, std::string_view name, double resolution, Vec2 origin) {
+map::GridMap parse_csv_grid(std::string_view text, std::string_view name, double resolution,
+                            Vec2 origin) {
   std::vector<std::vector<float>> rows;
   const auto lines = split_lines(text);
   for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -330,9 +355,12 @@ map::GridMap parse_csv_grid(std::string_view text, std::string_view name, double
     std::size_t start = 0;
     while (true) {
       const std::size_t comma = line.find(',', start);
-      std::string_view field = line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
-      while (!field.empty() && (field.front() == ' ' || field.front() == '\t')) field.remove_prefix(1);
-      while (!field.empty() && (field.back() == ' ' || field.back() == '\t')) field.remove_suffix(1);
+      std::string_view field = line.substr(
+          start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+      while (!field.empty() && (field.front() == ' ' || field.front() == '\t'))
+        field.remove_prefix(1);
+      while (!field.empty() && (field.back() == ' ' || field.back() == '\t'))
+        field.remove_suffix(1);
       double v = 0.0;
       if (field.empty() || field == "nan" || field == "NaN" || field == "NAN") {
         row.push_back(kNan);
@@ -345,15 +373,16 @@ map::GridMap parse_csv_grid(std::string_view text, std::string_view name, double
       start = comma + 1;
     }
     if (!rows.empty() && row.size() != rows.front().size()) {
-      fail(name, line_ref(i) + "expected " + std::to_string(rows.front().size()) + " values, found " +
-                     std::to_string(row.size()));
+      fail(name, line_ref(i) + "expected " + std::to_string(rows.front().size()) +
+                     " values, found " + std::to_string(row.size()));
     }
     rows.push_back(std::move(row));
     if (rows.size() * rows.front().size() > kMaxImagePixels) fail(name, "grid is too large");
   }
   if (rows.empty()) fail(name, "no data rows");
   if (!(resolution > 0.0)) fail(name, "resolution must be > 0");
-  map::GridMap m = empty_grid(static_cast<int>(rows.front().size()), static_cast<int>(rows.size()), resolution, origin, name);
+  map::GridMap m = empty_grid(static_cast<int>(rows.front().size()), static_cast<int>(rows.size()),
+                              resolution, origin, name);
   const map::LayerId elevation = m.add_layer(map::layers::kElevation);
   const int h = static_cast<int>(rows.size());
   for (int r = 0; r < h; ++r) {
@@ -377,7 +406,8 @@ map::GridMap load_map_file(const std::string& path, const MapFileOptions& option
   MapFormat format = options.format;
   if (format == MapFormat::kAuto) {
     std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".yaml" || ext == ".yml") {
       format = MapFormat::kRos;
     } else if (ext == ".map") {
@@ -392,14 +422,19 @@ map::GridMap load_map_file(const std::string& path, const MapFileOptions& option
     }
   }
   switch (format) {
-    case MapFormat::kRos: return load_ros_map(path);
+    case MapFormat::kRos:
+      return load_ros_map(path);
     case MapFormat::kMovingAi:
-      return movingai_to_grid(parse_movingai_map(read_text_file(path), path), options.resolution, options.origin);
-    case MapFormat::kCsv: return parse_csv_grid(read_text_file(path), path, options.resolution, options.origin);
+      return movingai_to_grid(parse_movingai_map(read_text_file(path), path), options.resolution,
+                              options.origin);
+    case MapFormat::kCsv:
+      return parse_csv_grid(read_text_file(path), path, options.resolution, options.origin);
     case MapFormat::kHeightmap:
-      return heightmap_from_image(decode_image(read_file(path), path),
-                                  {options.resolution, options.origin, options.height_scale, options.height_offset}, path);
-    case MapFormat::kAuto: break;
+      return heightmap_from_image(
+          decode_image(read_file(path), path),
+          {options.resolution, options.origin, options.height_scale, options.height_offset}, path);
+    case MapFormat::kAuto:
+      break;
   }
   fail(path, "no loader for this format");
 }

@@ -1,7 +1,3 @@
-#include <clfnav/io/scenario.hpp>
-
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -10,22 +6,31 @@
 #include <map>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
+#include <clfnav/io/scenario.hpp>
+
 namespace clfnav::io {
 
 std::string_view to_string(Mission m) noexcept {
   switch (m) {
-    case Mission::kGoToGoal: return "go_to_goal";
-    case Mission::kWaypoints: return "waypoints";
-    case Mission::kTurnLeft: return "turn_left";
-    case Mission::kTurnRight: return "turn_right";
-    case Mission::kReturnToStart: return "return_to_start";
+    case Mission::kGoToGoal:
+      return "go_to_goal";
+    case Mission::kWaypoints:
+      return "waypoints";
+    case Mission::kTurnLeft:
+      return "turn_left";
+    case Mission::kTurnRight:
+      return "turn_right";
+    case Mission::kReturnToStart:
+      return "return_to_start";
   }
   return "unknown";
 }
 
 std::optional<Mission> parse_mission(std::string_view text) noexcept {
-  for (Mission m : {Mission::kGoToGoal, Mission::kWaypoints, Mission::kTurnLeft, Mission::kTurnRight,
-                    Mission::kReturnToStart}) {
+  for (Mission m : {Mission::kGoToGoal, Mission::kWaypoints, Mission::kTurnLeft,
+                    Mission::kTurnRight, Mission::kReturnToStart}) {
     if (to_string(m) == text) return m;
   }
   return std::nullopt;
@@ -42,12 +47,14 @@ std::optional<double> parse_real(std::string_view s) {
   if (s == "inf" || s == ".inf" || s == "+inf" || s == ".Inf" || s == "Infinity") {
     return std::numeric_limits<double>::infinity();
   }
-  if (s == "-inf" || s == "-.inf" || s == "-Infinity") return -std::numeric_limits<double>::infinity();
+  if (s == "-inf" || s == "-.inf" || s == "-Infinity")
+    return -std::numeric_limits<double>::infinity();
   double v = 0.0;
   const char* begin = s.data();
   if (!s.empty() && *begin == '+') ++begin;
   const auto r = std::from_chars(begin, s.data() + s.size(), v);
-  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || std::isnan(v)) return std::nullopt;
+  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || std::isnan(v))
+    return std::nullopt;
   return v;
 }
 
@@ -117,11 +124,17 @@ struct Binding {
 template <class V>
 V parse_value(const YAML::Node& n);
 template <>
-double parse_value<double>(const YAML::Node& n) { return as_real(n); }
+double parse_value<double>(const YAML::Node& n) {
+  return as_real(n);
+}
 template <>
-int parse_value<int>(const YAML::Node& n) { return as_int(n); }
+int parse_value<int>(const YAML::Node& n) {
+  return as_int(n);
+}
 template <>
-bool parse_value<bool>(const YAML::Node& n) { return as_bool(n); }
+bool parse_value<bool>(const YAML::Node& n) {
+  return as_bool(n);
+}
 template <>
 std::size_t parse_value<std::size_t>(const YAML::Node& n) {
   const int v = as_int(n);
@@ -129,20 +142,33 @@ std::size_t parse_value<std::size_t>(const YAML::Node& n) {
   return static_cast<std::size_t>(v);
 }
 
-std::string default_text(double v) { return format_value(v); }
-std::string default_text(int v) { return std::to_string(v); }
-std::string default_text(bool v) { return v ? "true" : "false"; }
-std::string default_text(std::size_t v) { return std::to_string(v); }
+std::string default_text(double v) {
+  return format_value(v);
+}
+std::string default_text(int v) {
+  return std::to_string(v);
+}
+std::string default_text(bool v) {
+  return v ? "true" : "false";
+}
+std::string default_text(std::size_t v) {
+  return std::to_string(v);
+}
 
 /// Binds field @p member of @p target under @p key; the default printed in
 /// the docs is the one of a default-constructed T.
 template <class T, class V>
-Binding bind(T& target, std::string_view struct_name, std::string key, V T::*member, std::string unit,
-             std::string doc) {
+Binding bind(T& target, std::string_view struct_name, std::string key, V T::*member,
+             std::string unit, std::string doc) {
   const T defaults{};
-  return {key, std::move(unit), std::move(doc), default_text(defaults.*member),
+  return {key,
+          std::move(unit),
+          std::move(doc),
+          default_text(defaults.*member),
           std::string(struct_name) + "." + key,
-          [&target, member](const YAML::Node& n) { target.*member = parse_value<V>(n); }};
+          [&target, member](const YAML::Node& n) {
+            target.*member = parse_value<V>(n);
+          }};
 }
 
 std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
@@ -150,28 +176,44 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
   const char* s = "PlannerParams";
   std::vector<Binding> b{
       bind(p, s, "goal_bias", &P::goal_bias, "1", "probability of sampling the goal, [0, 1]"),
-      bind(p, s, "gaussian_probability", &P::gaussian_probability, "1", "probability of a Gaussian sample around the best path (or goal), [0, 1]"),
+      bind(p, s, "gaussian_probability", &P::gaussian_probability, "1",
+           "probability of a Gaussian sample around the best path (or goal), [0, 1]"),
       bind(p, s, "gaussian_sigma", &P::gaussian_sigma, "m", "std dev of Gaussian samples, (0, 10]"),
-      bind(p, s, "sector_probability", &P::sector_probability, "1", "probability of a sample in the sector towards the goal, [0, 1]"),
-      bind(p, s, "sector_half_angle", &P::sector_half_angle, "rad", "half-angle of that sector, (0, pi]"),
+      bind(p, s, "sector_probability", &P::sector_probability, "1",
+           "probability of a sample in the sector towards the goal, [0, 1]"),
+      bind(p, s, "sector_half_angle", &P::sector_half_angle, "rad",
+           "half-angle of that sector, (0, pi]"),
       bind(p, s, "kappa", &P::kappa, "m", "path-length cap of Extend, (0, 20]"),
-      bind(p, s, "steer_tolerance", &P::steer_tolerance, "m", "Steer ends this close to its target, (0, 0.5]"),
-      bind(p, s, "goal_tolerance", &P::goal_tolerance, "m", "a node this close to the goal reaches it, (0, 5]"),
-      bind(p, s, "rollout_step", &P::rollout_step, "s", "longest hold of one command in an edge, (0, 1]"),
-      bind(p, s, "rollout_step_length", &P::rollout_step_length, "m", "longest path of one held command, (0, 1]"),
-      bind(p, s, "rollout_sample", &P::rollout_sample, "s", "longest time between trajectory samples, (0, rollout_step]"),
-      bind(p, s, "max_steer_length", &P::max_steer_length, "m", "Steer gives up after this path length, (0, 50]"),
-      bind(p, s, "eta", &P::eta, "m^2", "near-set constant of L(m) = eta (log m / m)^(2/xi) (ell is a squared distance), > 0"),
+      bind(p, s, "steer_tolerance", &P::steer_tolerance, "m",
+           "Steer ends this close to its target, (0, 0.5]"),
+      bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
+           "a node this close to the goal reaches it, (0, 5]"),
+      bind(p, s, "rollout_step", &P::rollout_step, "s",
+           "longest hold of one command in an edge, (0, 1]"),
+      bind(p, s, "rollout_step_length", &P::rollout_step_length, "m",
+           "longest path of one held command, (0, 1]"),
+      bind(p, s, "rollout_sample", &P::rollout_sample, "s",
+           "longest time between trajectory samples, (0, rollout_step]"),
+      bind(p, s, "max_steer_length", &P::max_steer_length, "m",
+           "Steer gives up after this path length, (0, 50]"),
+      bind(p, s, "eta", &P::eta, "m^2",
+           "near-set constant of L(m) = eta (log m / m)^(2/xi) (ell is a squared distance), > 0"),
       bind(p, s, "xi", &P::xi, "1", "dimension in L(m), [1, 100]"),
       bind(p, s, "max_near_ell", &P::max_near_ell, "m^2", "cap of L(m), > 0"),
-      bind(p, s, "traversability_gap", &P::traversability_gap, "m", "T_k: largest traversability difference of near nodes (inf: off), > 0"),
+      bind(p, s, "traversability_gap", &P::traversability_gap, "m",
+           "T_k: largest traversability difference of near nodes (inf: off), > 0"),
       bind(p, s, "k_t", &P::k_t, "1", "weight of traversability in c = d + k_t T, >= 0"),
-      bind(p, s, "lateral_weight", &P::lateral_weight, "1", "lateral walking costs this many times forward walking, [1, 100]"),
-      bind(p, s, "fov_penalty", &P::fov_penalty, "m^2/rad", "k_delta of the FoV-penalised distance (0: plain ell), >= 0"),
-      bind(p, s, "max_rewire_subtree", &P::max_rewire_subtree, "-", "rewires re-steer at most this many descendants, >= 1"),
+      bind(p, s, "lateral_weight", &P::lateral_weight, "1",
+           "lateral walking costs this many times forward walking, [1, 100]"),
+      bind(p, s, "fov_penalty", &P::fov_penalty, "m^2/rad",
+           "k_delta of the FoV-penalised distance (0: plain ell), >= 0"),
+      bind(p, s, "max_rewire_subtree", &P::max_rewire_subtree, "-",
+           "rewires re-steer at most this many descendants, >= 1"),
       bind(p, s, "max_nodes", &P::max_nodes, "-", "tree size cap, >= 2"),
       bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]")};
-  b.push_back({"metric", "-", "distance part of edge costs: arc_length (trajectory length) or lyapunov (ell, as printed in the paper)",
+  b.push_back({"metric", "-",
+               "distance part of edge costs: arc_length (trajectory length) or lyapunov (ell, as "
+               "printed in the paper)",
                "arc_length", "PlannerParams.metric", [&p](const YAML::Node& n) {
                  const std::string text = scalar_text(n);
                  if (text == "arc_length") {
@@ -187,46 +229,70 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
 
 std::vector<Binding> clf_bindings(clf::ClfParams& p) {
   const char* s = "ClfParams";
-  return {bind(p, s, "alpha", &clf::ClfParams::alpha, "1", "yaw penalty in J = v_y^2 + alpha omega^2, > 0"),
-          bind(p, s, "beta", &clf::ClfParams::beta, "1", "angular scale; field of view +-pi/(2 beta), > 0"),
-          bind(p, s, "gamma", &clf::ClfParams::gamma, "m", "heading weight in ell, > 0"),
-          bind(p, s, "k_r1", &clf::ClfParams::k_r1, "m/s", "asymptotic radial speed, > 0"),
-          bind(p, s, "k_r2", &clf::ClfParams::k_r2, "m", "distance of half radial speed, > 0"),
-          bind(p, s, "k_delta1", &clf::ClfParams::k_delta1, "rad/s", "angular feedback gain, > 0"),
-          bind(p, s, "k_delta2", &clf::ClfParams::k_delta2, "m", "distance of half angular gain, > 0")};
+  return {
+      bind(p, s, "alpha", &clf::ClfParams::alpha, "1",
+           "yaw penalty in J = v_y^2 + alpha omega^2, > 0"),
+      bind(p, s, "beta", &clf::ClfParams::beta, "1",
+           "angular scale; field of view +-pi/(2 beta), > 0"),
+      bind(p, s, "gamma", &clf::ClfParams::gamma, "m", "heading weight in ell, > 0"),
+      bind(p, s, "k_r1", &clf::ClfParams::k_r1, "m/s", "asymptotic radial speed, > 0"),
+      bind(p, s, "k_r2", &clf::ClfParams::k_r2, "m", "distance of half radial speed, > 0"),
+      bind(p, s, "k_delta1", &clf::ClfParams::k_delta1, "rad/s", "angular feedback gain, > 0"),
+      bind(p, s, "k_delta2", &clf::ClfParams::k_delta2, "m", "distance of half angular gain, > 0")};
 }
 
 std::vector<Binding> robot_bindings(sim::AlipParams& a, RobotParams& r) {
   const char* sa = "AlipParams";
   const char* sr = "RobotParams";
-  return {bind(r, sr, "footprint_radius", &RobotParams::footprint_radius, "m", "disc checked against obstacles, [0, 2]"),
-          bind(r, sr, "max_forward_speed", &RobotParams::max_forward_speed, "m/s", "largest |v_x|, (0, 5]"),
-          bind(r, sr, "max_lateral_speed", &RobotParams::max_lateral_speed, "m/s", "largest |v_y|, (0, 5]"),
-          bind(r, sr, "max_yaw_rate", &RobotParams::max_yaw_rate, "rad/s", "largest |yaw rate|, (0, 10]"),
-          bind(r, sr, "turn_in_place_rate", &RobotParams::turn_in_place_rate, "rad/s", "yaw rate of turning in place, (0, max_yaw_rate]"),
-          bind(a, sa, "gravity", &sim::AlipParams::gravity, "m/s^2", "g of the ALIP model, (0, 100]"),
-          bind(a, sa, "com_height", &sim::AlipParams::com_height, "m", "centre-of-mass height H, (0, 10]"),
-          bind(a, sa, "step_duration", &sim::AlipParams::step_duration, "s", "nominal step time tau, (0, 5]"),
-          bind(a, sa, "step_time_jitter", &sim::AlipParams::step_time_jitter, "s", "uniform +-jitter of each step's duration, [0, tau/2]"),
-          bind(a, sa, "foot_placement_noise", &sim::AlipParams::foot_placement_noise, "m", "std dev of the foot error per axis, [0, 1]")};
+  return {
+      bind(r, sr, "footprint_radius", &RobotParams::footprint_radius, "m",
+           "disc checked against obstacles, [0, 2]"),
+      bind(r, sr, "max_forward_speed", &RobotParams::max_forward_speed, "m/s",
+           "largest |v_x|, (0, 5]"),
+      bind(r, sr, "max_lateral_speed", &RobotParams::max_lateral_speed, "m/s",
+           "largest |v_y|, (0, 5]"),
+      bind(r, sr, "max_yaw_rate", &RobotParams::max_yaw_rate, "rad/s",
+           "largest |yaw rate|, (0, 10]"),
+      bind(r, sr, "turn_in_place_rate", &RobotParams::turn_in_place_rate, "rad/s",
+           "yaw rate of turning in place, (0, max_yaw_rate]"),
+      bind(a, sa, "gravity", &sim::AlipParams::gravity, "m/s^2", "g of the ALIP model, (0, 100]"),
+      bind(a, sa, "com_height", &sim::AlipParams::com_height, "m",
+           "centre-of-mass height H, (0, 10]"),
+      bind(a, sa, "step_duration", &sim::AlipParams::step_duration, "s",
+           "nominal step time tau, (0, 5]"),
+      bind(a, sa, "step_time_jitter", &sim::AlipParams::step_time_jitter, "s",
+           "uniform +-jitter of each step's duration, [0, tau/2]"),
+      bind(a, sa, "foot_placement_noise", &sim::AlipParams::foot_placement_noise, "m",
+           "std dev of the foot error per axis, [0, 1]")};
 }
 
 std::vector<Binding> map_bindings(map::LocalMapParams& m) {
   const char* sl = "LocalMapParams";
   const char* st = "TerrainParams";
   map::TerrainParams& t = m.terrain;
-  return {bind(m, sl, "side", &map::LocalMapParams::side, "m", "side of the robot-centric local map, (0, 20]"),
-          bind(m, sl, "glass_wall_cleanup", &map::LocalMapParams::glass_wall_cleanup, "-", "shadow cells behind obstacles seen from the robot"),
-          bind(t, st, "smoothing_radius", &map::TerrainParams::smoothing_radius, "m", "radius of the elevation smoothing disc, [0, 2]"),
-          bind(t, st, "min_known_fraction", &map::TerrainParams::min_known_fraction, "1", "fraction of known disc cells for a cell to stay known, [0, 1]"),
-          bind(t, st, "max_slope", &map::TerrainParams::max_slope, "1", "steeper cells are obstacles (rise over run), > 0"),
-          bind(t, st, "max_step_height", &map::TerrainParams::max_step_height, "m", "larger jumps to a neighbour are obstacles, > 0"),
-          bind(t, st, "max_elevation", &map::TerrainParams::max_elevation, "m", "higher cells are obstacles (inf: off; indoor worlds recommend one)"),
-          bind(t, st, "min_hole_radius", &map::TerrainParams::min_hole_radius, "m", "unknown regions at least this wide are holes, [0, 10]"),
-          bind(t, st, "k_s", &map::TerrainParams::k_s, "m", "weight of slope in the traversability integrand, >= 0"),
+  return {bind(m, sl, "side", &map::LocalMapParams::side, "m",
+               "side of the robot-centric local map, (0, 20]"),
+          bind(m, sl, "glass_wall_cleanup", &map::LocalMapParams::glass_wall_cleanup, "-",
+               "shadow cells behind obstacles seen from the robot"),
+          bind(t, st, "smoothing_radius", &map::TerrainParams::smoothing_radius, "m",
+               "radius of the elevation smoothing disc, [0, 2]"),
+          bind(t, st, "min_known_fraction", &map::TerrainParams::min_known_fraction, "1",
+               "fraction of known disc cells for a cell to stay known, [0, 1]"),
+          bind(t, st, "max_slope", &map::TerrainParams::max_slope, "1",
+               "steeper cells are obstacles (rise over run), > 0"),
+          bind(t, st, "max_step_height", &map::TerrainParams::max_step_height, "m",
+               "larger jumps to a neighbour are obstacles, > 0"),
+          bind(t, st, "max_elevation", &map::TerrainParams::max_elevation, "m",
+               "higher cells are obstacles (inf: off; indoor worlds recommend one)"),
+          bind(t, st, "min_hole_radius", &map::TerrainParams::min_hole_radius, "m",
+               "unknown regions at least this wide are holes, [0, 10]"),
+          bind(t, st, "k_s", &map::TerrainParams::k_s, "m",
+               "weight of slope in the traversability integrand, >= 0"),
           bind(t, st, "k_r", &map::TerrainParams::k_r, "1", "weight of |C_e - z_r|, >= 0"),
-          bind(t, st, "unknown_cost", &map::TerrainParams::unknown_cost, "m", "added cost of cells of unknown raw elevation, >= 0"),
-          bind(t, st, "blocked_cost", &map::TerrainParams::blocked_cost, "m", "cost shown on blocked cells, >= 0")};
+          bind(t, st, "unknown_cost", &map::TerrainParams::unknown_cost, "m",
+               "added cost of cells of unknown raw elevation, >= 0"),
+          bind(t, st, "blocked_cost", &map::TerrainParams::blocked_cost, "m",
+               "cost shown on blocked cells, >= 0")};
 }
 
 std::vector<Binding> generator_bindings(GeneratorParams& params) {
@@ -236,47 +302,64 @@ std::vector<Binding> generator_bindings(GeneratorParams& params) {
         using T = std::decay_t<decltype(p)>;
         if constexpr (std::is_same_v<T, WaveFieldParams>) {
           const char* s = "wave_field";
-          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x, [2, 200]"), bind(p, s, "size_y", &T::size_y, "m", "extent along y, [2, 200]"),
-                  bind(p, s, "amplitude", &T::amplitude, "m", "valley-to-crest height of the humps, [0, 5]"),
-                  bind(p, s, "wavelength", &T::wavelength, "m", "crest-to-crest distance, [0.5, 100]"),
-                  bind(p, s, "ripple", &T::ripple, "m", "valley-to-crest height of the orthogonal ripple, [0, 2]"),
-                  bind(p, s, "ripple_wavelength", &T::ripple_wavelength, "m", "ripple wavelength, [0.5, 100]"),
-                  bind(p, s, "noise", &T::noise, "m", "half-width of uniform noise, [0, 0.5]")};
+          return {
+              bind(p, s, "size_x", &T::size_x, "m", "extent along x, [2, 200]"),
+              bind(p, s, "size_y", &T::size_y, "m", "extent along y, [2, 200]"),
+              bind(p, s, "amplitude", &T::amplitude, "m",
+                   "valley-to-crest height of the humps, [0, 5]"),
+              bind(p, s, "wavelength", &T::wavelength, "m", "crest-to-crest distance, [0.5, 100]"),
+              bind(p, s, "ripple", &T::ripple, "m",
+                   "valley-to-crest height of the orthogonal ripple, [0, 2]"),
+              bind(p, s, "ripple_wavelength", &T::ripple_wavelength, "m",
+                   "ripple wavelength, [0.5, 100]"),
+              bind(p, s, "noise", &T::noise, "m", "half-width of uniform noise, [0, 0.5]")};
         } else if constexpr (std::is_same_v<T, OutdoorParams>) {
           const char* s = "outdoor";
-          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x, [2, 200]"), bind(p, s, "size_y", &T::size_y, "m", "extent along y, [2, 200]"),
+          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x, [2, 200]"),
+                  bind(p, s, "size_y", &T::size_y, "m", "extent along y, [2, 200]"),
                   bind(p, s, "humps", &T::humps, "-", "number of Gaussian humps, [0, 1000]"),
                   bind(p, s, "hump_height", &T::hump_height, "m", "largest hump peak, [0, 5]"),
-                  bind(p, s, "hump_sigma", &T::hump_sigma, "m", "largest hump standard deviation, [0.1, 20]"),
+                  bind(p, s, "hump_sigma", &T::hump_sigma, "m",
+                       "largest hump standard deviation, [0.1, 20]"),
                   bind(p, s, "rocks", &T::rocks, "-", "narrow 0.6 m rocks (obstacles), [0, 1000]"),
-                  bind(p, s, "unknown_fraction", &T::unknown_fraction, "1", "fraction of unknown cells, [0, 0.5]"),
-                  bind(p, s, "unknown_patches", &T::unknown_patches, "1/m^2", "unknown discs (radius 0.05-0.3 m) per square metre, [0, 10]"),
+                  bind(p, s, "unknown_fraction", &T::unknown_fraction, "1",
+                       "fraction of unknown cells, [0, 0.5]"),
+                  bind(p, s, "unknown_patches", &T::unknown_patches, "1/m^2",
+                       "unknown discs (radius 0.05-0.3 m) per square metre, [0, 10]"),
                   bind(p, s, "noise", &T::noise, "m", "half-width of uniform noise, [0, 0.5]")};
         } else if constexpr (std::is_same_v<T, IndoorParams>) {
           const char* s = "indoor_lab";
-          return {bind(p, s, "size_x", &T::size_x, "m", "room extent along x, [4, 200]"), bind(p, s, "size_y", &T::size_y, "m", "room extent along y, [4, 200]"),
-                  bind(p, s, "boxes", &T::boxes, "-", "number of boxes, [0, 1000]"), bind(p, s, "box_height", &T::box_height, "m", "box height, [0.05, 5]"),
+          return {bind(p, s, "size_x", &T::size_x, "m", "room extent along x, [4, 200]"),
+                  bind(p, s, "size_y", &T::size_y, "m", "room extent along y, [4, 200]"),
+                  bind(p, s, "boxes", &T::boxes, "-", "number of boxes, [0, 1000]"),
+                  bind(p, s, "box_height", &T::box_height, "m", "box height, [0.05, 5]"),
                   bind(p, s, "holes", &T::holes, "-", "number of unknown pits, [0, 1000]"),
                   bind(p, s, "wall_height", &T::wall_height, "m", "outer wall height, [0.1, 10]"),
-                  bind(p, s, "clear_radius", &T::clear_radius, "m", "kept free around start and goal, [0, 10]")};
+                  bind(p, s, "clear_radius", &T::clear_radius, "m",
+                       "kept free around start and goal, [0, 10]")};
         } else if constexpr (std::is_same_v<T, CorridorParams>) {
           const char* s = "plus_corridors";
-          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x, [6, 200]"), bind(p, s, "size_y", &T::size_y, "m", "extent along y, [6, 200]"),
-                  bind(p, s, "width", &T::width, "m", "corridor width, [0.5, 10]"),
-                  bind(p, s, "crossings", &T::crossings, "-", "number of crossing corridors, [1, 20]"),
-                  bind(p, s, "wall_height", &T::wall_height, "m", "wall height, [0.1, 10]")};
+          return {
+              bind(p, s, "size_x", &T::size_x, "m", "extent along x, [6, 200]"),
+              bind(p, s, "size_y", &T::size_y, "m", "extent along y, [6, 200]"),
+              bind(p, s, "width", &T::width, "m", "corridor width, [0.5, 10]"),
+              bind(p, s, "crossings", &T::crossings, "-", "number of crossing corridors, [1, 20]"),
+              bind(p, s, "wall_height", &T::wall_height, "m", "wall height, [0.1, 10]")};
         } else if constexpr (std::is_same_v<T, FourBlockParams>) {
           const char* s = "four_block_loop";
-          return {bind(p, s, "width", &T::width, "m", "corridor width, [0.8, 5]"), bind(p, s, "wall_height", &T::wall_height, "m", "block height, [0.1, 10]")};
+          return {bind(p, s, "width", &T::width, "m", "corridor width, [0.8, 5]"),
+                  bind(p, s, "wall_height", &T::wall_height, "m", "block height, [0.1, 10]")};
         } else if constexpr (std::is_same_v<T, SpiralParams>) {
           const char* s = "spiral_maze";
-          return {bind(p, s, "size", &T::size, "m", "side of the maze, [8, 200]"), bind(p, s, "corridor", &T::corridor, "m", "corridor width, [0.8, 10]"),
+          return {bind(p, s, "size", &T::size, "m", "side of the maze, [8, 200]"),
+                  bind(p, s, "corridor", &T::corridor, "m", "corridor width, [0.8, 10]"),
                   bind(p, s, "wall_thickness", &T::wall_thickness, "m", "wall thickness, [0.1, 2]"),
                   bind(p, s, "wall_height", &T::wall_height, "m", "wall height, [0.1, 10]")};
         } else {
           const char* s = "glass_loop";
           return {bind(p, s, "width", &T::width, "m", "corridor width, [0.8, 5]"),
-                  bind(p, s, "wall_thickness", &T::wall_thickness, "m", "glass wall thickness, [0.1, 1]"),
+                  bind(p, s, "wall_thickness", &T::wall_thickness, "m",
+                       "glass wall thickness, [0.1, 1]"),
                   bind(p, s, "wall_height", &T::wall_height, "m", "wall height, [0.1, 10]")};
         }
       },
@@ -297,9 +380,11 @@ std::optional<GeneratorParams> generator_defaults(std::string_view name) {
 /// Parses one file, remembering where each key was for error messages.
 class Parser {
  public:
-  Parser(std::string_view name, std::string base_dir) : name_(name), base_dir_(std::move(base_dir)) {}
+  Parser(std::string_view name, std::string base_dir)
+      : name_(name), base_dir_(std::move(base_dir)) {}
 
-  [[noreturn]] void error(const YAML::Node& node, std::string_view key, std::string_view problem) const {
+  [[noreturn]] void error(const YAML::Node& node, std::string_view key,
+                          std::string_view problem) const {
     std::string where(name_);
     const YAML::Mark mark = node.Mark();
     if (mark.line >= 0) where += ":" + std::to_string(mark.line + 1);
@@ -317,11 +402,13 @@ class Parser {
   }
 
   /// Applies a mapping of parameters to bindings; records where each was set.
-  void apply_section(const YAML::Node& node, std::string_view section, const std::vector<Binding>& bindings) {
+  void apply_section(const YAML::Node& node, std::string_view section,
+                     const std::vector<Binding>& bindings) {
     if (!node.IsMap()) error(node, section, "expected a mapping of parameters");
     for (const auto& entry : node) {
       const std::string key = entry.first.Scalar();
-      const auto it = std::find_if(bindings.begin(), bindings.end(), [&](const Binding& b) { return b.key == key; });
+      const auto it = std::find_if(bindings.begin(), bindings.end(),
+                                   [&](const Binding& b) { return b.key == key; });
       const std::string full = std::string(section) + "." + key;
       if (it == bindings.end()) {
         std::string known;
@@ -334,7 +421,8 @@ class Parser {
   }
 
   /// Turns a validate() message into an error at the key that set the field.
-  void check(const ValidationError& e, std::string_view section_fallback, const YAML::Node& fallback) {
+  void check(const ValidationError& e, std::string_view section_fallback,
+             const YAML::Node& fallback) {
     if (!e) return;
     const std::string field = e->substr(0, e->find(' '));
     const auto it = where_.find(field);
@@ -360,8 +448,9 @@ void parse_world(Parser& parser, const YAML::Node& node, WorldSpec& world) {
   if (!node.IsMap()) parser.error(node, "world", "expected a mapping");
   const bool has_generator = static_cast<bool>(node["generator"]);
   const bool has_file = static_cast<bool>(node["file"]);
-  if (has_generator == has_file) parser.error(node, "world", "give exactly one of 'generator' or 'file'");
-  static const char* const kKeys[] = {"generator", "params", "resolution", "seed",         "file",
+  if (has_generator == has_file)
+    parser.error(node, "world", "give exactly one of 'generator' or 'file'");
+  static const char* const kKeys[] = {"generator", "params", "resolution",   "seed",         "file",
                                       "format",    "origin", "height_scale", "height_offset"};
   for (const auto& entry : node) {
     const std::string key = entry.first.Scalar();
@@ -369,32 +458,41 @@ void parse_world(Parser& parser, const YAML::Node& node, WorldSpec& world) {
       parser.error(entry.first, "world." + key, "unknown key");
     }
     const bool generator_only = key == "generator" || key == "params";
-    const bool file_only = key == "file" || key == "format" || key == "origin" || key == "height_scale" || key == "height_offset";
+    const bool file_only = key == "file" || key == "format" || key == "origin" ||
+                           key == "height_scale" || key == "height_offset";
     if ((generator_only && !has_generator) || (file_only && !has_file)) {
-      parser.error(entry.first, "world." + key, has_file ? "not used with a map file" : "not used with a generator");
+      parser.error(entry.first, "world." + key,
+                   has_file ? "not used with a map file" : "not used with a generator");
     }
   }
   if (has_generator) {
-    parser.guarded(node["generator"], "world.generator", [&] { world.generator = scalar_text(node["generator"]); });
+    parser.guarded(node["generator"], "world.generator",
+                   [&] { world.generator = scalar_text(node["generator"]); });
     const auto defaults = generator_defaults(world.generator);
     if (!defaults) {
       std::string known;
-      for (auto n : worlds::generator_names()) known += (known.empty() ? "" : ", ") + std::string(n);
-      parser.error(node["generator"], "world.generator", "unknown generator '" + world.generator + "' (known: " + known + ")");
+      for (auto n : worlds::generator_names())
+        known += (known.empty() ? "" : ", ") + std::string(n);
+      parser.error(node["generator"], "world.generator",
+                   "unknown generator '" + world.generator + "' (known: " + known + ")");
     }
     world.generator_params = *defaults;
     if (node["params"]) {
       const std::vector<Binding> b = generator_bindings(world.generator_params);
       parser.apply_section(node["params"], "world.params", b);
-      std::visit([&](const auto& p) { parser.check(p.validate(), "world.params", node["params"]); }, world.generator_params);
+      std::visit([&](const auto& p) { parser.check(p.validate(), "world.params", node["params"]); },
+                 world.generator_params);
     }
   } else {
-    parser.guarded(node["file"], "world.file", [&] { world.file = parser.resolve(scalar_text(node["file"])); });
+    parser.guarded(node["file"], "world.file",
+                   [&] { world.file = parser.resolve(scalar_text(node["file"])); });
     if (node["format"]) {
       std::string text;
       parser.guarded(node["format"], "world.format", [&] { text = scalar_text(node["format"]); });
       const auto f = parse_map_format(text);
-      if (!f) parser.error(node["format"], "world.format", "'" + text + "' is not auto, ros, heightmap, movingai or csv");
+      if (!f)
+        parser.error(node["format"], "world.format",
+                     "'" + text + "' is not auto, ros, heightmap, movingai or csv");
       world.file_options.format = *f;
     }
     if (node["origin"]) {
@@ -408,12 +506,14 @@ void parse_world(Parser& parser, const YAML::Node& node, WorldSpec& world) {
       double v = 0.0;
       parser.guarded(node[key], std::string("world.") + key, [&] { v = as_real(node[key]); });
       if (!std::isfinite(v)) parser.error(node[key], std::string("world.") + key, "must be finite");
-      (std::string_view(key) == "height_scale" ? world.file_options.height_scale : world.file_options.height_offset) = v;
+      (std::string_view(key) == "height_scale" ? world.file_options.height_scale
+                                               : world.file_options.height_offset) = v;
     }
   }
   if (node["resolution"]) {
     double r = 0.0;
-    parser.guarded(node["resolution"], "world.resolution", [&] { r = as_real(node["resolution"]); });
+    parser.guarded(node["resolution"], "world.resolution",
+                   [&] { r = as_real(node["resolution"]); });
     world.common.resolution = r;
     world.file_options.resolution = r;
     if (has_generator) {
@@ -422,7 +522,8 @@ void parse_world(Parser& parser, const YAML::Node& node, WorldSpec& world) {
       parser.error(node["resolution"], "world.resolution", "must be in (0, 100]");
     }
   }
-  if (node["seed"]) parser.guarded(node["seed"], "world.seed", [&] { world.seed = as_seed(node["seed"]); });
+  if (node["seed"])
+    parser.guarded(node["seed"], "world.seed", [&] { world.seed = as_seed(node["seed"]); });
 }
 
 }  // namespace
@@ -439,8 +540,9 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
   Scenario s;
   s.source = std::string(name);
   s.name = std::filesystem::path(std::string(name)).stem().string();
-  static const char* const kKeys[] = {"name", "world", "start", "goal", "goals", "problem", "mission",
-                                      "seed", "time_limit", "clf", "robot", "map", "planner"};
+  static const char* const kKeys[] = {"name",    "world",   "start",  "goal",       "goals",
+                                      "problem", "mission", "seed",   "time_limit", "clf",
+                                      "robot",   "map",     "planner"};
   for (const auto& entry : root) {
     const std::string key = entry.first.Scalar();
     if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
@@ -450,7 +552,8 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
     }
   }
   if (!root["world"]) parser.error(root, "world", "missing: every scenario needs a world");
-  if (root["name"]) parser.guarded(root["name"], "name", [&] { s.name = scalar_text(root["name"]); });
+  if (root["name"])
+    parser.guarded(root["name"], "name", [&] { s.name = scalar_text(root["name"]); });
   parse_world(parser, root["world"], s.world);
   if (root["start"]) {
     parser.guarded(root["start"], "start", [&] {
@@ -458,7 +561,8 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
       s.start = Pose2{v[0], v[1], v[2]};
     });
   }
-  if (root["goal"] && root["goals"]) parser.error(root["goals"], "goals", "give 'goal' or 'goals', not both");
+  if (root["goal"] && root["goals"])
+    parser.error(root["goals"], "goals", "give 'goal' or 'goals', not both");
   if (root["goal"]) {
     parser.guarded(root["goal"], "goal", [&] {
       const auto v = as_reals(root["goal"], 2);
@@ -467,7 +571,8 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
   }
   if (root["goals"]) {
     const YAML::Node goals = root["goals"];
-    if (!goals.IsSequence() || goals.size() == 0) parser.error(goals, "goals", "expected a non-empty list of [x, y]");
+    if (!goals.IsSequence() || goals.size() == 0)
+      parser.error(goals, "goals", "expected a non-empty list of [x, y]");
     for (const auto& g : goals) {
       parser.guarded(g, "goals", [&] {
         const auto v = as_reals(g, 2);
@@ -480,31 +585,38 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
     if (!p.IsMap() || !p["scen"]) parser.error(p, "problem", "expected {scen: FILE, index: N}");
     for (const auto& entry : p) {
       const std::string key = entry.first.Scalar();
-      if (key != "scen" && key != "index") parser.error(entry.first, "problem." + key, "unknown key");
+      if (key != "scen" && key != "index")
+        parser.error(entry.first, "problem." + key, "unknown key");
     }
     ProblemSpec spec;
-    parser.guarded(p["scen"], "problem.scen", [&] { spec.scen = parser.resolve(scalar_text(p["scen"])); });
+    parser.guarded(p["scen"], "problem.scen",
+                   [&] { spec.scen = parser.resolve(scalar_text(p["scen"])); });
     if (p["index"]) {
       parser.guarded(p["index"], "problem.index", [&] { spec.index = as_int(p["index"]); });
       if (spec.index < 0) parser.error(p["index"], "problem.index", "must be >= 0");
     }
-    if (s.start || !s.goals.empty()) parser.error(p, "problem", "give a problem or start/goal, not both");
+    if (s.start || !s.goals.empty())
+      parser.error(p, "problem", "give a problem or start/goal, not both");
     s.problem = spec;
   }
   if (root["mission"]) {
     std::string mission_text;
-    parser.guarded(root["mission"], "mission", [&] { mission_text = scalar_text(root["mission"]); });
+    parser.guarded(root["mission"], "mission",
+                   [&] { mission_text = scalar_text(root["mission"]); });
     const auto m = parse_mission(mission_text);
     if (!m) {
       parser.error(root["mission"], "mission",
-                   "'" + mission_text + "' is not go_to_goal, waypoints, turn_left, turn_right or return_to_start");
+                   "'" + mission_text +
+                       "' is not go_to_goal, waypoints, turn_left, turn_right or return_to_start");
     }
     s.mission = *m;
   }
   if (root["seed"]) parser.guarded(root["seed"], "seed", [&] { s.seed = as_seed(root["seed"]); });
   if (root["time_limit"]) {
-    parser.guarded(root["time_limit"], "time_limit", [&] { s.time_limit = as_real(root["time_limit"]); });
-    if (!(s.time_limit > 0.0 && s.time_limit <= 1e6)) parser.error(root["time_limit"], "time_limit", "must be in (0, 1e6] s");
+    parser.guarded(root["time_limit"], "time_limit",
+                   [&] { s.time_limit = as_real(root["time_limit"]); });
+    if (!(s.time_limit > 0.0 && s.time_limit <= 1e6))
+      parser.error(root["time_limit"], "time_limit", "must be in (0, 1e6] s");
   }
   if (root["clf"]) {
     parser.apply_section(root["clf"], "clf", clf_bindings(s.clf));
@@ -548,16 +660,18 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
   } else {
     fail(dotted_key, "unknown section '" + section + "' (known: clf, robot, map, planner)");
   }
-  const auto it = std::find_if(bindings.begin(), bindings.end(), [&](const Binding& b) { return b.key == key; });
-  if (it == bindings.end()) fail(dotted_key, "unknown key '" + key + "' in section '" + section + "'");
+  const auto it = std::find_if(bindings.begin(), bindings.end(),
+                               [&](const Binding& b) { return b.key == key; });
+  if (it == bindings.end())
+    fail(dotted_key, "unknown key '" + key + "' in section '" + section + "'");
   try {
     it->set(YAML::Node(std::string(value)));
   } catch (const ValueError& e) {
     fail(dotted_key, e.message);
   }
   if (key == "max_elevation") s.max_elevation_set = true;
-  for (const ValidationError& e :
-       {s.clf.validate(), s.alip.validate(), s.robot.validate(), s.map.validate(), s.planner.validate()}) {
+  for (const ValidationError& e : {s.clf.validate(), s.alip.validate(), s.robot.validate(),
+                                   s.map.validate(), s.planner.validate()}) {
     if (e) fail(dotted_key, *e);
   }
 }
@@ -571,13 +685,20 @@ LoadedWorld load_world(const Scenario& s) {
     worlds::World w = std::visit(
         [&](const auto& p) -> worlds::World {
           using T = std::decay_t<decltype(p)>;
-          if constexpr (std::is_same_v<T, worlds::WaveFieldParams>) return worlds::wave_field(p, s.world.common, seed);
-          else if constexpr (std::is_same_v<T, worlds::OutdoorParams>) return worlds::outdoor(p, s.world.common, seed);
-          else if constexpr (std::is_same_v<T, worlds::IndoorParams>) return worlds::indoor_lab(p, s.world.common, seed);
-          else if constexpr (std::is_same_v<T, worlds::CorridorParams>) return worlds::plus_corridors(p, s.world.common, seed);
-          else if constexpr (std::is_same_v<T, worlds::FourBlockParams>) return worlds::four_block_loop(p, s.world.common, seed);
-          else if constexpr (std::is_same_v<T, worlds::SpiralParams>) return worlds::spiral_maze(p, s.world.common, seed);
-          else return worlds::glass_loop(p, s.world.common, seed);
+          if constexpr (std::is_same_v<T, worlds::WaveFieldParams>)
+            return worlds::wave_field(p, s.world.common, seed);
+          else if constexpr (std::is_same_v<T, worlds::OutdoorParams>)
+            return worlds::outdoor(p, s.world.common, seed);
+          else if constexpr (std::is_same_v<T, worlds::IndoorParams>)
+            return worlds::indoor_lab(p, s.world.common, seed);
+          else if constexpr (std::is_same_v<T, worlds::CorridorParams>)
+            return worlds::plus_corridors(p, s.world.common, seed);
+          else if constexpr (std::is_same_v<T, worlds::FourBlockParams>)
+            return worlds::four_block_loop(p, s.world.common, seed);
+          else if constexpr (std::is_same_v<T, worlds::SpiralParams>)
+            return worlds::spiral_maze(p, s.world.common, seed);
+          else
+            return worlds::glass_loop(p, s.world.common, seed);
         },
         s.world.generator_params);
     if (!start) start = w.start;
@@ -596,8 +717,9 @@ LoadedWorld load_world(const Scenario& s) {
     const MovingAiProblem& p = problems[static_cast<std::size_t>(s.problem->index)];
     const map::GridGeometry& g = out.map.geometry();
     if (p.map_width != g.width || p.map_height != g.height) {
-      fail(s.source, "problem is for a " + std::to_string(p.map_width) + " x " + std::to_string(p.map_height) +
-                         " map, the world is " + std::to_string(g.width) + " x " + std::to_string(g.height));
+      fail(s.source, "problem is for a " + std::to_string(p.map_width) + " x " +
+                         std::to_string(p.map_height) + " map, the world is " +
+                         std::to_string(g.width) + " x " + std::to_string(g.height));
     }
     const Vec2 a = movingai_cell_center(p.start_x, p.start_y, p.map_height, g.resolution, g.origin);
     const Vec2 b = movingai_cell_center(p.goal_x, p.goal_y, p.map_height, g.resolution, g.origin);
@@ -606,11 +728,14 @@ LoadedWorld load_world(const Scenario& s) {
   }
   if (!start) fail(s.source, "start: missing (a map-file world needs 'start' or 'problem')");
   if (!start->is_finite()) fail(s.source, "start: must be finite");
-  if (!out.map.geometry().contains(start->position())) fail(s.source, "start: lies outside the map");
+  if (!out.map.geometry().contains(start->position()))
+    fail(s.source, "start: lies outside the map");
   const bool needs_goal = s.mission != Mission::kTurnLeft && s.mission != Mission::kTurnRight;
-  if (needs_goal && goals.empty()) fail(s.source, "goal: missing (mission " + std::string(to_string(s.mission)) + " needs one)");
+  if (needs_goal && goals.empty())
+    fail(s.source, "goal: missing (mission " + std::string(to_string(s.mission)) + " needs one)");
   if (s.mission == Mission::kGoToGoal && goals.size() > 1) {
-    fail(s.source, "goals: mission go_to_goal takes one goal, found " + std::to_string(goals.size()) + " (use waypoints)");
+    fail(s.source, "goals: mission go_to_goal takes one goal, found " +
+                       std::to_string(goals.size()) + " (use waypoints)");
   }
   for (const Vec2& g : goals) {
     if (!g.is_finite()) fail(s.source, "goal: must be finite");
@@ -622,7 +747,8 @@ LoadedWorld load_world(const Scenario& s) {
 
 MapInput load_map_input(const std::string& path, const MapFileOptions& options) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".yaml" || ext == ".yml") {
     const std::string text = read_text_file(path);
     YAML::Node root;
@@ -632,7 +758,8 @@ MapInput load_map_input(const std::string& path, const MapFileOptions& options) 
       fail(path + ":" + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
     }
     if (root.IsMap() && root["world"]) {
-      const Scenario s = parse_scenario(text, path, std::filesystem::path(path).parent_path().string());
+      const Scenario s =
+          parse_scenario(text, path, std::filesystem::path(path).parent_path().string());
       LoadedWorld w = load_world(s);
       return {"scenario", std::move(w.map), w.start, std::move(w.goals), w.map_params};
     }
@@ -641,9 +768,12 @@ MapInput load_map_input(const std::string& path, const MapFileOptions& options) 
   }
   MapFileOptions o = options;
   if (o.format == MapFormat::kAuto) {
-    if (ext == ".map") o.format = MapFormat::kMovingAi;
-    else if (ext == ".csv") o.format = MapFormat::kCsv;
-    else if (ext == ".png" || ext == ".pgm") o.format = MapFormat::kHeightmap;
+    if (ext == ".map")
+      o.format = MapFormat::kMovingAi;
+    else if (ext == ".csv")
+      o.format = MapFormat::kCsv;
+    else if (ext == ".png" || ext == ".pgm")
+      o.format = MapFormat::kHeightmap;
   }
   const char* kind = o.format == MapFormat::kMovingAi ? "movingai"
                      : o.format == MapFormat::kCsv    ? "csv"
@@ -667,11 +797,14 @@ std::string scenario_schema_markdown() {
         "| `start` | [x, y, theta] | generator's | start pose [m, m, rad] |\n"
         "| `goal` | [x, y] | generator's | the goal position [m] |\n"
         "| `goals` | [[x, y], ...] | generator's | goals in order (waypoints, loops) |\n"
-        "| `problem` | {scen: FILE, index: N} | none | start and goal from a Moving AI .scen line (0-based) |\n"
-        "| `mission` | text | go_to_goal | go_to_goal, waypoints, turn_left, turn_right, return_to_start |\n"
+        "| `problem` | {scen: FILE, index: N} | none | start and goal from a Moving AI .scen line "
+        "(0-based) |\n"
+        "| `mission` | text | go_to_goal | go_to_goal, waypoints, turn_left, turn_right, "
+        "return_to_start |\n"
         "| `seed` | integer | 1 | seed of every random choice of the run |\n"
         "| `time_limit` | number | 600 | simulated-time limit of a run [s], (0, 1e6] |\n"
-        "| `clf`, `robot`, `map`, `planner` | mapping | defaults | parameter overrides (below) |\n\n"
+        "| `clf`, `robot`, `map`, `planner` | mapping | defaults | parameter overrides (below) "
+        "|\n\n"
         "## `world`\n\n"
         "Either `generator` (one of ";
   bool first = true;
@@ -680,17 +813,23 @@ std::string scenario_schema_markdown() {
     first = false;
   }
   md << ") with optional `params`, `resolution` [m/cell] (default 0.05, [0.01, 1]) and `seed`\n"
-        "(default: the scenario seed); or `file` with optional `format` (auto, ros, heightmap, movingai,\n"
-        "csv; auto picks by extension), `resolution` [m/cell] (heightmap, movingai, csv; default 0.05),\n"
-        "`origin` [x, y] of the lower-left corner [m] (default [0, 0]), `height_scale` [m] (elevation of\n"
+        "(default: the scenario seed); or `file` with optional `format` (auto, ros, heightmap, "
+        "movingai,\n"
+        "csv; auto picks by extension), `resolution` [m/cell] (heightmap, movingai, csv; default "
+        "0.05),\n"
+        "`origin` [x, y] of the lower-left corner [m] (default [0, 0]), `height_scale` [m] "
+        "(elevation of\n"
         "the brightest heightmap value above `height_offset`, default 1) and `height_offset` [m]\n"
         "(default 0). ROS maps take resolution and origin from their own YAML.\n\n"
-        "Indoor generators recommend an obstacle height (`map.max_elevation`) that makes their boxes\n"
-        "and walls obstacles as a whole; it applies unless the scenario sets `map.max_elevation`.\n\n";
+        "Indoor generators recommend an obstacle height (`map.max_elevation`) that makes their "
+        "boxes\n"
+        "and walls obstacles as a whole; it applies unless the scenario sets "
+        "`map.max_elevation`.\n\n";
   const auto table = [&](const std::string& title, const std::vector<Binding>& bindings) {
     md << "### " << title << "\n\n| key | unit | default | meaning |\n| --- | --- | --- | --- |\n";
     for (const Binding& b : bindings) {
-      md << "| `" << b.key << "` | " << b.unit << " | " << b.default_text << " | " << b.doc << " |\n";
+      md << "| `" << b.key << "` | " << b.unit << " | " << b.default_text << " | " << b.doc
+         << " |\n";
     }
     md << "\n";
   };

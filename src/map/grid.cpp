@@ -1,6 +1,6 @@
-#include <clfnav/map/grid.hpp>
-
 #include <stdexcept>
+
+#include <clfnav/map/grid.hpp>
 
 namespace clfnav::map {
 
@@ -47,8 +47,8 @@ LayerId GridMap::layer_id(std::string_view name) const {
   if (auto id = find_layer(name)) return *id;
   std::string known;
   for (const auto& n : names_) known += (known.empty() ? "" : ", ") + n;
-  throw std::out_of_range("GridMap: no layer '" + std::string(name) + "' (layers: " +
-                          (known.empty() ? "none" : known) + ")");
+  throw std::out_of_range("GridMap: no layer '" + std::string(name) +
+                          "' (layers: " + (known.empty() ? "none" : known) + ")");
 }
 
 LayerId GridMap::ensure_layer(std::string_view name, float fill) {

@@ -1,9 +1,9 @@
-#include <clfnav/map/local_map.hpp>
-#include <clfnav/map/raycast.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/map/raycast.hpp>
 
 namespace clfnav::map {
 
@@ -117,7 +117,8 @@ void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap
   g.origin = {gg.origin.x + first.x * gg.resolution, gg.origin.y + first.y * gg.resolution};
   out.pose_ = pose_W;
   const std::size_t cells = g.cell_count();
-  for (auto* v : {&out.raw_, &out.smoothed_, &out.slope_, &out.explicit_, &out.clearance_, &out.cost_}) {
+  for (auto* v :
+       {&out.raw_, &out.smoothed_, &out.slope_, &out.explicit_, &out.clearance_, &out.cost_}) {
     v->resize(cells);
   }
   out.classes_.resize(cells);
@@ -130,7 +131,8 @@ void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap
     const int gy = first.y + y;
     for (int x = 0; x < n; ++x) {
       const CellIndex gc{first.x + x, gy};
-      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x);
+      const std::size_t i =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x);
       if (gg.contains(gc)) {
         const std::size_t j = gg.linear(gc);
         out.raw_[i] = elevation[j];
@@ -147,7 +149,8 @@ void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap
   classify_cells(g, out.raw_, out.smoothed_, out.slope_, out.explicit_, tp, out.classes_);
   for (int y = 0; y < n; ++y) {
     for (int x = 0; x < n; ++x) {
-      if (!gg.contains(CellIndex{first.x + x, first.y + y})) out.classes_[g.linear({x, y})] = CellClass::kOutside;
+      if (!gg.contains(CellIndex{first.x + x, first.y + y}))
+        out.classes_[g.linear({x, y})] = CellClass::kOutside;
     }
   }
   const CellIndex robot_local{robot_global.x - first.x, robot_global.y - first.y};
@@ -180,9 +183,10 @@ void compute_derived_layers(GridMap& map, const TerrainParams& params, double z_
   std::vector<CellClass> classes(g.cell_count());
   std::span<const float> obstacle;
   if (obstacle_id) obstacle = map.layer(*obstacle_id);
-  classify_cells(g, map.layer(elevation_id), map.layer(smoothed), map.layer(slope), obstacle, params,
-                 classes);
-  for (std::size_t i = 0; i < classes.size(); ++i) map.layer(cls)[i] = static_cast<float>(classes[i]);
+  classify_cells(g, map.layer(elevation_id), map.layer(smoothed), map.layer(slope), obstacle,
+                 params, classes);
+  for (std::size_t i = 0; i < classes.size(); ++i)
+    map.layer(cls)[i] = static_cast<float>(classes[i]);
   clearance_transform(g, classes, map.layer(clearance));
   traversability_cost(g, map.layer(smoothed), map.layer(slope), classes, z_robot, params,
                       map.layer(cost));

@@ -2,7 +2,8 @@
 
 namespace clfnav::map {
 
-std::size_t glass_wall_cleanup(const GridGeometry& g, CellIndex robot, std::span<CellClass> classes) {
+std::size_t glass_wall_cleanup(const GridGeometry& g, CellIndex robot,
+                               std::span<CellClass> classes) {
   if (!g.contains(robot)) return 0;
   std::size_t shadowed = 0;
   const auto cast = [&](CellIndex border) {

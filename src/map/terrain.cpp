@@ -1,20 +1,23 @@
-#include <clfnav/map/terrain.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include <clfnav/map/terrain.hpp>
+
 namespace clfnav::map {
 
 ValidationError TerrainParams::validate() const {
-  if (auto e = require_in_range("TerrainParams.smoothing_radius", smoothing_radius, 0.0, 2.0)) return e;
-  if (auto e = require_in_range("TerrainParams.min_known_fraction", min_known_fraction, 0.0, 1.0)) return e;
+  if (auto e = require_in_range("TerrainParams.smoothing_radius", smoothing_radius, 0.0, 2.0))
+    return e;
+  if (auto e = require_in_range("TerrainParams.min_known_fraction", min_known_fraction, 0.0, 1.0))
+    return e;
   if (auto e = require_positive("TerrainParams.max_slope", max_slope)) return e;
   if (auto e = require_positive("TerrainParams.max_step_height", max_step_height)) return e;
   if (std::isnan(max_elevation)) {
     return std::string("TerrainParams.max_elevation = nan is invalid: must be a number (inf: off)");
   }
-  if (auto e = require_in_range("TerrainParams.min_hole_radius", min_hole_radius, 0.0, 10.0)) return e;
+  if (auto e = require_in_range("TerrainParams.min_hole_radius", min_hole_radius, 0.0, 10.0))
+    return e;
   if (auto e = require_non_negative("TerrainParams.k_s", k_s)) return e;
   if (auto e = require_non_negative("TerrainParams.k_r", k_r)) return e;
   if (auto e = require_non_negative("TerrainParams.unknown_cost", unknown_cost)) return e;
@@ -24,12 +27,18 @@ ValidationError TerrainParams::validate() const {
 
 std::string_view to_string(CellClass c) noexcept {
   switch (c) {
-    case CellClass::kFree: return "free";
-    case CellClass::kUnknown: return "unknown";
-    case CellClass::kObstacle: return "obstacle";
-    case CellClass::kHole: return "hole";
-    case CellClass::kShadow: return "shadow";
-    case CellClass::kOutside: return "outside";
+    case CellClass::kFree:
+      return "free";
+    case CellClass::kUnknown:
+      return "unknown";
+    case CellClass::kObstacle:
+      return "obstacle";
+    case CellClass::kHole:
+      return "hole";
+    case CellClass::kShadow:
+      return "shadow";
+    case CellClass::kOutside:
+      return "outside";
   }
   return "invalid";
 }
@@ -74,14 +83,17 @@ void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double 
         const int x0 = std::max(x - hw, 0);
         const int x1 = std::min(x + hw, w - 1) + 1;
         const std::size_t base = static_cast<std::size_t>(y + dy) * stride;
-        total_sum += sum[base + static_cast<std::size_t>(x1)] - sum[base + static_cast<std::size_t>(x0)];
-        total_known += known[base + static_cast<std::size_t>(x1)] - known[base + static_cast<std::size_t>(x0)];
+        total_sum +=
+            sum[base + static_cast<std::size_t>(x1)] - sum[base + static_cast<std::size_t>(x0)];
+        total_known +=
+            known[base + static_cast<std::size_t>(x1)] - known[base + static_cast<std::size_t>(x0)];
         total += x1 - x0;
       }
       const bool enough =
           total_known > 0 && static_cast<double>(total_known) >= min_known_fraction * total;
       out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] =
-          enough ? static_cast<float>(total_sum / total_known) : std::numeric_limits<float>::quiet_NaN();
+          enough ? static_cast<float>(total_sum / total_known)
+                 : std::numeric_limits<float>::quiet_NaN();
     }
   }
 }
@@ -299,7 +311,8 @@ void distance_to_sites(const GridGeometry& g, std::span<const std::uint8_t> is_s
   constexpr float kFar = 1e15f;
   for (int y = 0; y < h; ++y) {
     float* row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
-    const std::uint8_t* site = is_site.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    const std::uint8_t* site =
+        is_site.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
     const float* below = y > 0 ? row - w : nullptr;
     for (int x = 0; x < w; ++x) {
       row[x] = site[x] != 0 ? 0.0f : (below != nullptr ? std::min(below[x] + 1.0f, kFar) : kFar);
@@ -352,8 +365,8 @@ void traversability_cost(const GridGeometry& g, std::span<const float> smoothed,
       out[i] = static_cast<float>(params.unknown_cost);
       continue;
     }
-    double cost = (e - static_cast<double>(reference)) + params.k_s * static_cast<double>(slope[i]) +
-                  params.k_r * std::abs(e - z_robot);
+    double cost = (e - static_cast<double>(reference)) +
+                  params.k_s * static_cast<double>(slope[i]) + params.k_r * std::abs(e - z_robot);
     if (c == CellClass::kUnknown) cost += params.unknown_cost;
     out[i] = static_cast<float>(cost);
   }

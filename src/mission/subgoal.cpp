@@ -1,9 +1,9 @@
+#include <algorithm>
+#include <cmath>
+
 #include <clfnav/core/angle.hpp>
 #include <clfnav/mission/subgoal.hpp>
 #include <clfnav/planning/planner.hpp>
-
-#include <algorithm>
-#include <cmath>
 
 namespace clfnav::mission {
 
@@ -29,9 +29,11 @@ bool segment_free(const map::LocalMap& local, Vec2 a, Vec2 b, double footprint) 
 
 namespace {
 
-double candidate_cost(const map::LocalMap& local, Vec2 from, Vec2 at, Vec2 final_goal, const SubgoalParams& p) {
+double candidate_cost(const map::LocalMap& local, Vec2 from, Vec2 at, Vec2 final_goal,
+                      const SubgoalParams& p) {
   const std::vector<Pose2> segment{{from.x, from.y, 0.0}, {at.x, at.y, 0.0}};
-  return (at - from).norm() + p.k_traversability * planning::traversability_integral(local, segment) +
+  return (at - from).norm() +
+         p.k_traversability * planning::traversability_integral(local, segment) +
          (final_goal - at).norm();
 }
 
@@ -60,7 +62,8 @@ std::optional<Subgoal> find_subgoal(const map::LocalMap& local, const Pose2& rob
     Candidate c;
     c.bearing = wrap_angle(heading + k * params.step);
     c.position = p + radius * Vec2{std::cos(c.bearing), std::sin(c.bearing)};
-    c.usable = local.is_free(c.position, clearance) && segment_free(local, p, c.position, footprint);
+    c.usable =
+        local.is_free(c.position, clearance) && segment_free(local, p, c.position, footprint);
     if (c.usable) c.cost = candidate_cost(local, p, c.position, final_goal, params);
     out.candidates.push_back(c);
   }
@@ -69,8 +72,8 @@ std::optional<Subgoal> find_subgoal(const map::LocalMap& local, const Pose2& rob
   }
   if (best == nullptr) return std::nullopt;
   out.goal = best->position;
-  if (previous && local.is_free(*previous, clearance) && segment_free(local, p, *previous, footprint) &&
-      (*previous - p).norm() > 0.5 * radius) {
+  if (previous && local.is_free(*previous, clearance) &&
+      segment_free(local, p, *previous, footprint) && (*previous - p).norm() > 0.5 * radius) {
     // Hysteresis: stay with the previous branch unless clearly worse.
     const double kept = candidate_cost(local, p, *previous, final_goal, params);
     if (kept <= best->cost + params.hysteresis) out.goal = *previous;

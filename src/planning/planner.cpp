@@ -1,40 +1,54 @@
-#include <clfnav/core/angle.hpp>
-#include <clfnav/planning/planner.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <deque>
 
+#include <clfnav/core/angle.hpp>
+#include <clfnav/planning/planner.hpp>
+
 namespace clfnav::planning {
 
 ValidationError PlannerParams::validate() const {
-  const auto probability = [](std::string_view f, double v) { return require_in_range(f, v, 0.0, 1.0); };
+  const auto probability = [](std::string_view f, double v) {
+    return require_in_range(f, v, 0.0, 1.0);
+  };
   if (auto e = probability("PlannerParams.goal_bias", goal_bias)) return e;
   if (auto e = probability("PlannerParams.gaussian_probability", gaussian_probability)) return e;
   if (auto e = probability("PlannerParams.sector_probability", sector_probability)) return e;
   if (goal_bias + gaussian_probability + sector_probability > 1.0 + 1e-12) {
     return "PlannerParams.goal_bias + gaussian_probability + sector_probability = " +
-           format_value(goal_bias + gaussian_probability + sector_probability) + " is invalid: must be <= 1";
+           format_value(goal_bias + gaussian_probability + sector_probability) +
+           " is invalid: must be <= 1";
   }
-  if (auto e = require_in_range("PlannerParams.gaussian_sigma", gaussian_sigma, 1e-6, 10.0)) return e;
-  if (auto e = require_in_range("PlannerParams.sector_half_angle", sector_half_angle, 1e-6, kPi)) return e;
+  if (auto e = require_in_range("PlannerParams.gaussian_sigma", gaussian_sigma, 1e-6, 10.0))
+    return e;
+  if (auto e = require_in_range("PlannerParams.sector_half_angle", sector_half_angle, 1e-6, kPi))
+    return e;
   if (auto e = require_in_range("PlannerParams.kappa", kappa, 1e-6, 20.0)) return e;
-  if (auto e = require_in_range("PlannerParams.steer_tolerance", steer_tolerance, 1e-6, 0.5)) return e;
-  if (auto e = require_in_range("PlannerParams.goal_tolerance", goal_tolerance, 1e-6, 5.0)) return e;
+  if (auto e = require_in_range("PlannerParams.steer_tolerance", steer_tolerance, 1e-6, 0.5))
+    return e;
+  if (auto e = require_in_range("PlannerParams.goal_tolerance", goal_tolerance, 1e-6, 5.0))
+    return e;
   if (auto e = require_in_range("PlannerParams.rollout_step", rollout_step, 1e-4, 1.0)) return e;
-  if (auto e = require_in_range("PlannerParams.rollout_step_length", rollout_step_length, 1e-4, 1.0)) return e;
-  if (auto e = require_in_range("PlannerParams.rollout_sample", rollout_sample, 1e-4, rollout_step)) return e;
-  if (auto e = require_in_range("PlannerParams.max_steer_length", max_steer_length, 1e-3, 50.0)) return e;
+  if (auto e =
+          require_in_range("PlannerParams.rollout_step_length", rollout_step_length, 1e-4, 1.0))
+    return e;
+  if (auto e = require_in_range("PlannerParams.rollout_sample", rollout_sample, 1e-4, rollout_step))
+    return e;
+  if (auto e = require_in_range("PlannerParams.max_steer_length", max_steer_length, 1e-3, 50.0))
+    return e;
   if (auto e = require_positive("PlannerParams.eta", eta)) return e;
   if (auto e = require_in_range("PlannerParams.xi", xi, 1.0, 100.0)) return e;
   if (auto e = require_positive("PlannerParams.max_near_ell", max_near_ell)) return e;
   if (!(traversability_gap > 0.0)) {
-    return "PlannerParams.traversability_gap = " + format_value(traversability_gap) + " is invalid: must be > 0";
+    return "PlannerParams.traversability_gap = " + format_value(traversability_gap) +
+           " is invalid: must be > 0";
   }
   if (auto e = require_non_negative("PlannerParams.k_t", k_t)) return e;
   if (auto e = require_non_negative("PlannerParams.fov_penalty", fov_penalty)) return e;
-  if (auto e = require_in_range("PlannerParams.lateral_weight", lateral_weight, 1.0, 100.0)) return e;
-  if (max_rewire_subtree < 1) return std::string("PlannerParams.max_rewire_subtree = 0 is invalid: must be >= 1");
+  if (auto e = require_in_range("PlannerParams.lateral_weight", lateral_weight, 1.0, 100.0))
+    return e;
+  if (max_rewire_subtree < 1)
+    return std::string("PlannerParams.max_rewire_subtree = 0 is invalid: must be >= 1");
   if (max_nodes < 2) {
     return "PlannerParams.max_nodes = " + std::to_string(max_nodes) + " is invalid: must be >= 2";
   }
@@ -44,17 +58,24 @@ ValidationError PlannerParams::validate() const {
 
 std::string_view to_string(PlanStatus s) noexcept {
   switch (s) {
-    case PlanStatus::kExact: return "exact";
-    case PlanStatus::kApproximate: return "approximate";
-    case PlanStatus::kNoSolution: return "no_solution";
-    case PlanStatus::kInvalidStart: return "invalid_start";
-    case PlanStatus::kInvalidGoal: return "invalid_goal";
-    case PlanStatus::kCancelled: return "cancelled";
+    case PlanStatus::kExact:
+      return "exact";
+    case PlanStatus::kApproximate:
+      return "approximate";
+    case PlanStatus::kNoSolution:
+      return "no_solution";
+    case PlanStatus::kInvalidStart:
+      return "invalid_start";
+    case PlanStatus::kInvalidGoal:
+      return "invalid_goal";
+    case PlanStatus::kCancelled:
+      return "cancelled";
   }
   return "unknown";
 }
 
-ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf, const RobotParams& robot)
+ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf,
+                       const RobotParams& robot)
     : params_(params), clf_(clf), robot_(robot) {
   throw_if_invalid(params.validate());
   throw_if_invalid(clf.validate());
@@ -72,7 +93,8 @@ ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf, c
 double ClfRrtStar::near_radius(std::size_t m) const noexcept {
   if (m < 2) return params_.max_near_ell;
   const double md = static_cast<double>(m);
-  return std::min(params_.max_near_ell, params_.eta * std::pow(std::log(md) / md, 2.0 / params_.xi));
+  return std::min(params_.max_near_ell,
+                  params_.eta * std::pow(std::log(md) / md, 2.0 / params_.xi));
 }
 
 double ClfRrtStar::distance(const Pose2& from, Vec2 to) const noexcept {
@@ -94,12 +116,15 @@ PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
     return PlanStatus::kInvalidStart;
   }
   if (!local_->geometry().contains(start.position())) {
-    reason_ = "start (" + format_value(start.x) + ", " + format_value(start.y) + ") is outside the local map";
+    reason_ = "start (" + format_value(start.x) + ", " + format_value(start.y) +
+              ") is outside the local map";
     return PlanStatus::kInvalidStart;
   }
   if (!local_->is_free(start.position(), r)) {
-    reason_ = "start (" + format_value(start.x) + ", " + format_value(start.y) + ") is in collision (clearance " +
-              format_value(local_->clearance_at(start.position())) + " m, footprint " + format_value(r) + " m)";
+    reason_ = "start (" + format_value(start.x) + ", " + format_value(start.y) +
+              ") is in collision (clearance " +
+              format_value(local_->clearance_at(start.position())) + " m, footprint " +
+              format_value(r) + " m)";
     return PlanStatus::kInvalidStart;
   }
   if (!goal.is_finite()) {
@@ -107,12 +132,14 @@ PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
     return PlanStatus::kInvalidGoal;
   }
   if (!local_->geometry().contains(goal)) {
-    reason_ = "goal (" + format_value(goal.x) + ", " + format_value(goal.y) + ") is outside the local map";
+    reason_ = "goal (" + format_value(goal.x) + ", " + format_value(goal.y) +
+              ") is outside the local map";
     return PlanStatus::kInvalidGoal;
   }
   if (!local_->is_free(goal, r)) {
-    reason_ = "goal (" + format_value(goal.x) + ", " + format_value(goal.y) + ") is in collision (clearance " +
-              format_value(local_->clearance_at(goal)) + " m, footprint " + format_value(r) + " m)";
+    reason_ = "goal (" + format_value(goal.x) + ", " + format_value(goal.y) +
+              ") is in collision (clearance " + format_value(local_->clearance_at(goal)) +
+              " m, footprint " + format_value(r) + " m)";
     return PlanStatus::kInvalidGoal;
   }
   reason_.clear();
@@ -129,7 +156,8 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   goal_ = goal;
   rng_ = Rng(seed);
   const map::GridGeometry& g = local_->geometry();
-  tree_.add_root({start.x, start.y, wrap_angle(start.theta)}, node_traversability(start.position()));
+  tree_.add_root({start.x, start.y, wrap_angle(start.theta)},
+                 node_traversability(start.position()));
   index_.reset(g.origin, {g.origin.x + g.size_x(), g.origin.y + g.size_y()}, params_.index_cell);
   index_.insert(0, start.position());
   goal_nodes_.clear();
@@ -146,7 +174,8 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   update_best();
 }
 
-PlanStatus ClfRrtStar::reset(const map::LocalMap& local, const Pose2& start, Vec2 goal, std::uint64_t seed) {
+PlanStatus ClfRrtStar::reset(const map::LocalMap& local, const Pose2& start, Vec2 goal,
+                             std::uint64_t seed) {
   local_ = &local;
   const PlanStatus status = remember(validate_endpoints(start, goal));
   if (!ready_) return status;
@@ -155,7 +184,8 @@ PlanStatus ClfRrtStar::reset(const map::LocalMap& local, const Pose2& start, Vec
 }
 
 PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal,
-                                  std::uint64_t seed, const Plan& previous, std::size_t first_unreached) {
+                                  std::uint64_t seed, const Plan& previous,
+                                  std::size_t first_unreached) {
   local_ = &local;
   const PlanStatus status = remember(validate_endpoints(robot, goal));
   if (!ready_) return status;
@@ -163,7 +193,8 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   if (first_unreached < 1 || first_unreached >= previous.wayposes.size()) return status;
   NodeId parent = 0;
   for (std::size_t i = first_unreached; i < previous.wayposes.size(); ++i) {
-    if (!connect(tree_.node(parent).pose, previous.wayposes[i].position(), params_.max_steer_length, true, edge_a_)) {
+    if (!connect(tree_.node(parent).pose, previous.wayposes[i].position(), params_.max_steer_length,
+                 true, edge_a_)) {
       // The map now blocks the kept branch: discard it and start afresh.
       start_tree(robot, goal, seed);
       return status;
@@ -184,9 +215,12 @@ bool ClfRrtStar::collision_free(std::span<const Pose2> samples) const noexcept {
   for (std::size_t i = 0; i < samples.size(); ++i) {
     // Every point between two samples is within half their spacing of one.
     double spacing = 0.0;
-    if (i > 0) spacing = std::max(spacing, (samples[i].position() - samples[i - 1].position()).norm());
-    if (i + 1 < samples.size()) spacing = std::max(spacing, (samples[i + 1].position() - samples[i].position()).norm());
-    if (!(static_cast<double>(local_->clearance_at(samples[i].position())) > r + 0.5 * spacing)) return false;
+    if (i > 0)
+      spacing = std::max(spacing, (samples[i].position() - samples[i - 1].position()).norm());
+    if (i + 1 < samples.size())
+      spacing = std::max(spacing, (samples[i + 1].position() - samples[i].position()).norm());
+    if (!(static_cast<double>(local_->clearance_at(samples[i].position())) > r + 0.5 * spacing))
+      return false;
   }
   return true;
 }
@@ -202,7 +236,8 @@ double ClfRrtStar::edge_distance(const Pose2& from, Vec2 to) const noexcept {
   double length = 0.0;
   for (std::size_t i = 1; i < rollout_.samples.size(); ++i) {
     const BodyCommand& u = rollout_.samples[i - 1].command;
-    length += (rollout_.samples[i].t - rollout_.samples[i - 1].t) * std::sqrt(u.v_x * u.v_x + w2 * u.v_y * u.v_y);
+    length += (rollout_.samples[i].t - rollout_.samples[i - 1].t) *
+              std::sqrt(u.v_x * u.v_x + w2 * u.v_y * u.v_y);
   }
   return length;
 }
@@ -227,8 +262,9 @@ bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool mus
   }
   // The snapped piece is charged at the lateral rate, so that chains of
   // short edges gain nothing from it.
-  out.distance = edge_distance(from, out.samples.back().position()) +
-                 (params_.metric == EdgeCostMetric::kArcLength ? params_.lateral_weight * snap : 0.0);
+  out.distance =
+      edge_distance(from, out.samples.back().position()) +
+      (params_.metric == EdgeCostMetric::kArcLength ? params_.lateral_weight * snap : 0.0);
   if (!(out.distance < max_cost)) return false;
   if (!collision_free(out.samples)) return false;
   out.traversability = params_.k_t * line_traversability(out.samples);
@@ -237,13 +273,15 @@ bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool mus
 
 NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
   const Vec2 p = edge.samples.back().position();
-  const NodeId id = tree_.add_node(parent, edge.samples, edge.distance, edge.traversability, node_traversability(p));
+  const NodeId id = tree_.add_node(parent, edge.samples, edge.distance, edge.traversability,
+                                   node_traversability(p));
   index_.insert(id, p);
   if ((p - goal_).norm() <= params_.goal_tolerance) {
     goal_nodes_.push_back(id);
     consider_goal(id);
   }
-  if ((p - goal_).norm() < (tree_.node(closest_node_).pose.position() - goal_).norm()) closest_node_ = id;
+  if ((p - goal_).norm() < (tree_.node(closest_node_).pose.position() - goal_).norm())
+    closest_node_ = id;
   return id;
 }
 
@@ -273,14 +311,17 @@ Vec2 ClfRrtStar::sample() {
       const auto path = tree_.path_to(best_goal_node_);
       center = tree_.node(path[rng_.uniform_index(path.size())]).pose.position();
     }
-    p = {rng_.normal(center.x, params_.gaussian_sigma), rng_.normal(center.y, params_.gaussian_sigma)};
+    p = {rng_.normal(center.x, params_.gaussian_sigma),
+         rng_.normal(center.y, params_.gaussian_sigma)};
   } else if (u < params_.goal_bias + params_.gaussian_probability + params_.sector_probability) {
     const Vec2 d = goal_ - root;
-    const double bearing = std::atan2(d.y, d.x) + rng_.uniform(-params_.sector_half_angle, params_.sector_half_angle);
+    const double bearing =
+        std::atan2(d.y, d.x) + rng_.uniform(-params_.sector_half_angle, params_.sector_half_angle);
     const double radius = rng_.uniform(0.0, d.norm() + 1.0);
     p = root + radius * Vec2{std::cos(bearing), std::sin(bearing)};
   } else {
-    p = {rng_.uniform(g.origin.x, g.origin.x + g.size_x()), rng_.uniform(g.origin.y, g.origin.y + g.size_y())};
+    p = {rng_.uniform(g.origin.x, g.origin.x + g.size_x()),
+         rng_.uniform(g.origin.y, g.origin.y + g.size_y())};
   }
   const double eps = 1e-6;
   return {std::clamp(p.x, g.origin.x + eps, g.origin.x + g.size_x() - eps),
@@ -294,11 +335,14 @@ void ClfRrtStar::iterate() {
     ++stats_.samples_rejected;
     return;
   }
-  const auto position_of = [this](NodeId id) { return tree_.node(id).pose.position(); };
+  const auto position_of = [this](NodeId id) {
+    return tree_.node(id).pose.position();
+  };
   const NodeId nearest = index_.nearest(
       target,
       [&](NodeId id) {
-        return anchored_ && id == 0 ? std::numeric_limits<double>::infinity() : distance(tree_.node(id).pose, target);
+        return anchored_ && id == 0 ? std::numeric_limits<double>::infinity()
+                                    : distance(tree_.node(id).pose, target);
       },
       position_of);
   if (nearest == kNoNode || (anchored_ && nearest == 0)) return;
@@ -331,7 +375,8 @@ void ClfRrtStar::iterate() {
   for (const auto& [bound, id] : candidates_) {
     if (bound >= best) break;
     ++stats_.parent_steers;
-    if (!connect(tree_.node(id).pose, p_new, params_.max_steer_length, true, edge_b_, best - tree_.node(id).cost)) {
+    if (!connect(tree_.node(id).pose, p_new, params_.max_steer_length, true, edge_b_,
+                 best - tree_.node(id).cost)) {
       continue;
     }
     const double c = tree_.node(id).cost + edge_b_.cost();
@@ -367,8 +412,8 @@ void ClfRrtStar::iterate() {
 void ClfRrtStar::rewire(NodeId from, NodeId target) {
   Edge edge;
   ++stats_.rewire_steers;
-  if (!connect(tree_.node(from).pose, tree_.node(target).pose.position(), params_.max_steer_length, true, edge,
-               tree_.node(target).cost - tree_.node(from).cost)) {
+  if (!connect(tree_.node(from).pose, tree_.node(target).pose.position(), params_.max_steer_length,
+               true, edge, tree_.node(target).cost - tree_.node(from).cost)) {
     return;
   }
   const double new_cost = tree_.node(from).cost + edge.cost();
@@ -389,7 +434,8 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
       if (pending.size() >= params_.max_rewire_subtree) return;
       Edge e;
       const Pose2 start = pending[i].edge.samples.back();
-      if (!connect(start, tree_.node(child).pose.position(), params_.max_steer_length, true, e)) return;
+      if (!connect(start, tree_.node(child).pose.position(), params_.max_steer_length, true, e))
+        return;
       const double c = pending[i].cost + e.cost();
       if (c > tree_.node(child).cost + 1e-9) return;
       pending.push_back({child, pending[i].id, std::move(e), c});
@@ -453,7 +499,8 @@ void ClfRrtStar::publish(double elapsed) {
   published_cost_ = cost;
   if (std::isnan(first_solution_time_)) first_solution_time_ = elapsed;
   history_.emplace_back(elapsed, cost);
-  published_.store(std::make_shared<const Plan>(make_plan(best_goal_node_, PlanStatus::kExact, "")));
+  published_.store(
+      std::make_shared<const Plan>(make_plan(best_goal_node_, PlanStatus::kExact, "")));
 }
 
 Plan ClfRrtStar::solve(const StopCondition& stop) {
@@ -475,10 +522,12 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
       break;
     }
     if ((i & 15U) == 0 && elapsed() >= stop.time_budget) break;
-    if (best_goal_node_ != kNoNode && tree_.node(best_goal_node_).cost <= stop.cost_threshold) break;
+    if (best_goal_node_ != kNoNode && tree_.node(best_goal_node_).cost <= stop.cost_threshold)
+      break;
     iterate();
     ++iterations_;
-    if (best_goal_node_ != kNoNode && tree_.node(best_goal_node_).cost < published_cost_) publish(elapsed());
+    if (best_goal_node_ != kNoNode && tree_.node(best_goal_node_).cost < published_cost_)
+      publish(elapsed());
   }
   tree_.compact();
   Plan plan;
@@ -489,16 +538,17 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
     const double d_close = (tree_.node(closest_node_).pose.position() - goal_).norm();
     if (cancelled) {
       plan = make_plan(closest_node_, PlanStatus::kCancelled,
-                       "cancelled after " + std::to_string(iterations_) + " iterations before reaching the goal");
+                       "cancelled after " + std::to_string(iterations_) +
+                           " iterations before reaching the goal");
     } else if (closest_node_ != 0 && d_close < d_root) {
       plan = make_plan(closest_node_, PlanStatus::kApproximate,
                        "no path reached the goal within " + format_value(params_.goal_tolerance) +
-                           " m; the closest reachable node is " + format_value(d_close) + " m from it after " +
-                           std::to_string(iterations_) + " iterations");
+                           " m; the closest reachable node is " + format_value(d_close) +
+                           " m from it after " + std::to_string(iterations_) + " iterations");
     } else {
       plan = make_plan(0, PlanStatus::kNoSolution,
-                       "no node got closer to the goal than the start after " + std::to_string(iterations_) +
-                           " iterations");
+                       "no node got closer to the goal than the start after " +
+                           std::to_string(iterations_) + " iterations");
     }
   }
   published_.store(std::make_shared<const Plan>(plan));
@@ -510,12 +560,13 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
   for (std::size_t i = 1; i < n; ++i) {
     const auto id = static_cast<NodeId>(i);
     const Node& node = tree_.node(id);
-    if (node.parent < 0 || static_cast<std::size_t>(node.parent) >= n) return "node " + std::to_string(i) + " has no valid parent";
+    if (node.parent < 0 || static_cast<std::size_t>(node.parent) >= n)
+      return "node " + std::to_string(i) + " has no valid parent";
     const Node& parent = tree_.node(node.parent);
     const double expected = parent.cost + node.edge_cost();
     if (std::abs(node.cost - expected) > 1e-9 * (1.0 + std::abs(expected))) {
-      return "node " + std::to_string(i) + ": cost " + format_value(node.cost) + " != parent cost + edge cost " +
-             format_value(expected);
+      return "node " + std::to_string(i) + ": cost " + format_value(node.cost) +
+             " != parent cost + edge cost " + format_value(expected);
     }
     if (std::find(parent.children.begin(), parent.children.end(), id) == parent.children.end()) {
       return "node " + std::to_string(i) + " is missing from its parent's children";
@@ -538,18 +589,22 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
     if (params_.metric == EdgeCostMetric::kArcLength) {
       // The effort-weighted length can never be shorter than the path.
       double chord = 0.0;
-      for (std::size_t k = 1; k < edge.size(); ++k) chord += (edge[k].position() - edge[k - 1].position()).norm();
+      for (std::size_t k = 1; k < edge.size(); ++k)
+        chord += (edge[k].position() - edge[k - 1].position()).norm();
       if (node.edge_distance < chord - 1e-9) {
-        return "edge of node " + std::to_string(i) + ": distance " + format_value(node.edge_distance) +
-               " is shorter than its path " + format_value(chord);
+        return "edge of node " + std::to_string(i) + ": distance " +
+               format_value(node.edge_distance) + " is shorter than its path " +
+               format_value(chord);
       }
     }
-    if (node.edge_traversability < 0.0) return "edge of node " + std::to_string(i) + " has a negative traversability";
+    if (node.edge_traversability < 0.0)
+      return "edge of node " + std::to_string(i) + " has a negative traversability";
   }
   return std::nullopt;
 }
 
-double traversability_integral(const map::LocalMap& local, std::span<const Pose2> samples) noexcept {
+double traversability_integral(const map::LocalMap& local,
+                               std::span<const Pose2> samples) noexcept {
   const double h = local.geometry().resolution;
   const auto integrand = [&local](Vec2 p) {
     const float c = local.cost_at(p);

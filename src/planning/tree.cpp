@@ -1,7 +1,7 @@
-#include <clfnav/planning/tree.hpp>
-
 #include <algorithm>
 #include <cstring>
+
+#include <clfnav/planning/tree.hpp>
 
 namespace clfnav::planning {
 

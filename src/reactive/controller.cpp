@@ -1,17 +1,21 @@
-#include <clfnav/core/angle.hpp>
-#include <clfnav/reactive/controller.hpp>
-
 #include <algorithm>
 #include <cmath>
+
+#include <clfnav/core/angle.hpp>
+#include <clfnav/reactive/controller.hpp>
 
 namespace clfnav::reactive {
 
 ValidationError ReactiveParams::validate() const {
   if (auto e = require_in_range("ReactiveParams.rate", rate, 1.0, 10000.0)) return e;
-  if (auto e = require_in_range("ReactiveParams.waypose_tolerance", waypose_tolerance, 1e-6, 5.0)) return e;
-  if (auto e = require_in_range("ReactiveParams.behind_angle", behind_angle, kPi / 2 + 1e-9, kPi)) return e;
-  if (auto e = require_in_range("ReactiveParams.goal_tolerance", goal_tolerance, 1e-6, 5.0)) return e;
-  if (auto e = require_in_range("ReactiveParams.fov_hysteresis", fov_hysteresis, 0.0, 1.0)) return e;
+  if (auto e = require_in_range("ReactiveParams.waypose_tolerance", waypose_tolerance, 1e-6, 5.0))
+    return e;
+  if (auto e = require_in_range("ReactiveParams.behind_angle", behind_angle, kPi / 2 + 1e-9, kPi))
+    return e;
+  if (auto e = require_in_range("ReactiveParams.goal_tolerance", goal_tolerance, 1e-6, 5.0))
+    return e;
+  if (auto e = require_in_range("ReactiveParams.fov_hysteresis", fov_hysteresis, 0.0, 1.0))
+    return e;
   if (auto e = require_positive("ReactiveParams.max_pose_age", max_pose_age)) return e;
   if (auto e = require_positive("ReactiveParams.max_plan_age", max_plan_age)) return e;
   return std::nullopt;
@@ -19,21 +23,30 @@ ValidationError ReactiveParams::validate() const {
 
 std::string_view to_string(Behavior b) noexcept {
   switch (b) {
-    case Behavior::kWalk: return "walk";
-    case Behavior::kTurnInPlace: return "turn_in_place";
-    case Behavior::kStop: return "stop";
+    case Behavior::kWalk:
+      return "walk";
+    case Behavior::kTurnInPlace:
+      return "turn_in_place";
+    case Behavior::kStop:
+      return "stop";
   }
   return "unknown";
 }
 
 std::string_view to_string(StopCause c) noexcept {
   switch (c) {
-    case StopCause::kNone: return "none";
-    case StopCause::kArrived: return "arrived";
-    case StopCause::kStalePose: return "stale_pose";
-    case StopCause::kNoPlan: return "no_plan";
-    case StopCause::kStalePlan: return "stale_plan";
-    case StopCause::kInvalidPose: return "invalid_pose";
+    case StopCause::kNone:
+      return "none";
+    case StopCause::kArrived:
+      return "arrived";
+    case StopCause::kStalePose:
+      return "stale_pose";
+    case StopCause::kNoPlan:
+      return "no_plan";
+    case StopCause::kStalePlan:
+      return "stale_plan";
+    case StopCause::kInvalidPose:
+      return "invalid_pose";
   }
   return "unknown";
 }
@@ -48,7 +61,8 @@ ReactiveController::ReactiveController(const ReactiveParams& params, const clf::
 
 BodyCommand ReactiveController::saturate(const BodyCommand& u) const noexcept {
   if (!u.is_finite()) return {};
-  const double ratio = std::max({std::abs(u.v_x) / robot_.max_forward_speed, std::abs(u.v_y) / robot_.max_lateral_speed,
+  const double ratio = std::max({std::abs(u.v_x) / robot_.max_forward_speed,
+                                 std::abs(u.v_y) / robot_.max_lateral_speed,
                                  std::abs(u.yaw_rate) / robot_.max_yaw_rate});
   if (!(ratio > 1.0)) return u;
   return {u.v_x / ratio, u.v_y / ratio, u.yaw_rate / ratio};
@@ -64,7 +78,8 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     out.stop_cause = cause;
     return out;
   };
-  if (!pose.is_finite() || !std::isfinite(pose_time) || !std::isfinite(now)) return stop(StopCause::kInvalidPose);
+  if (!pose.is_finite() || !std::isfinite(pose_time) || !std::isfinite(now))
+    return stop(StopCause::kInvalidPose);
   if (now - pose_time > params_.max_pose_age) return stop(StopCause::kStalePose);
   if (!plan || plan->wayposes.size() < 2) return stop(StopCause::kNoPlan);
   if (now - plan_time > params_.max_plan_age) return stop(StopCause::kStalePlan);

@@ -1,9 +1,9 @@
-#include <clfnav/core/angle.hpp>
-#include <clfnav/sim/alip.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
+
+#include <clfnav/core/angle.hpp>
+#include <clfnav/sim/alip.hpp>
 
 namespace clfnav::sim {
 
@@ -15,13 +15,16 @@ ValidationError AlipParams::validate() const {
                                 0.5 * step_duration)) {
     return e;
   }
-  if (auto e = require_in_range("AlipParams.foot_placement_noise", foot_placement_noise, 0.0, 1.0)) {
+  if (auto e =
+          require_in_range("AlipParams.foot_placement_noise", foot_placement_noise, 0.0, 1.0)) {
     return e;
   }
   return std::nullopt;
 }
 
-double AlipParams::rho() const noexcept { return std::sqrt(gravity / com_height); }
+double AlipParams::rho() const noexcept {
+  return std::sqrt(gravity / com_height);
+}
 
 AlipAxis alip_flow(const AlipAxis& state, double foot, double rho, double duration) noexcept {
   const double xi = rho * duration;

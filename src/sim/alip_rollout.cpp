@@ -1,7 +1,7 @@
-#include <clfnav/sim/alip_rollout.hpp>
-
 #include <algorithm>
 #include <cmath>
+
+#include <clfnav/sim/alip_rollout.hpp>
 
 namespace clfnav::sim {
 
@@ -53,8 +53,8 @@ clf::Rollout alip_rollout(const Pose2& start_WB, Vec2 p_WT, const clf::ClfParams
         static_cast<std::size_t>(std::max(1.0, std::ceil(step.duration / params.dt - 1e-9)));
     Vec2 previous = step.start.pose.position();
     for (std::size_t k = 1; k <= substeps; ++k) {
-      const AlipState s =
-          step.at(step.start.t + step.duration * static_cast<double>(k) / static_cast<double>(substeps));
+      const AlipState s = step.at(step.start.t + step.duration * static_cast<double>(k) /
+                                                     static_cast<double>(substeps));
       length += (s.pose.position() - previous).norm();
       previous = s.pose.position();
       out.samples.push_back(make_sample(s, length, command));

@@ -1,17 +1,18 @@
-#include <clfnav/core/angle.hpp>
-#include <clfnav/core/random.hpp>
-#include <clfnav/system/lockstep.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
+#include <clfnav/core/angle.hpp>
+#include <clfnav/core/random.hpp>
+#include <clfnav/system/lockstep.hpp>
+
 namespace clfnav::system {
 
 ValidationError SystemParams::validate() const {
   if (auto e = require_in_range("SystemParams.planner_rate", planner_rate, 1e-3, 100.0)) return e;
-  if (planner_iterations < 1) return std::string("SystemParams.planner_iterations = 0 is invalid: must be >= 1");
+  if (planner_iterations < 1)
+    return std::string("SystemParams.planner_iterations = 0 is invalid: must be >= 1");
   if (auto e = require_in_range("SystemParams.goal_tolerance", goal_tolerance, 1e-3, 5.0)) return e;
   if (auto e = require_in_range("SystemParams.time_limit", time_limit, 1e-3, 1e6)) return e;
   if (auto e = require_positive("SystemParams.no_progress_time", no_progress_time)) return e;
@@ -66,12 +67,15 @@ SimResult run_lockstep(const SimConfig& c) {
   if (!c.start.is_finite()) return invalid("start pose is not finite");
   if (!tg.contains(c.start.position())) return invalid("start lies outside the world");
   if (!(clearance_at(c.start.position()) > 0.0)) {
-    return invalid("start (" + format_value(c.start.x) + ", " + format_value(c.start.y) + ") is in collision");
+    return invalid("start (" + format_value(c.start.x) + ", " + format_value(c.start.y) +
+                   ") is in collision");
   }
   if (goals.empty()) return invalid("no goal");
   for (const Vec2& g : goals) {
     if (!g.is_finite()) return invalid("a goal is not finite");
-    if (!tg.contains(g)) return invalid("goal (" + format_value(g.x) + ", " + format_value(g.y) + ") lies outside the world");
+    if (!tg.contains(g))
+      return invalid("goal (" + format_value(g.x) + ", " + format_value(g.y) +
+                     ") lies outside the world");
     if (!(clearance_at(g) > 0.0)) {
       return invalid("goal (" + format_value(g.x) + ", " + format_value(g.y) + ") is in collision");
     }
@@ -127,29 +131,35 @@ SimResult run_lockstep(const SimConfig& c) {
       cycle.pose = estimate;
       builder.build(*c.world, estimate, local);
       cycle.local = local.geometry();
-      const auto sub = mission::find_subgoal(local, estimate, goals[goal_index], footprint, c.subgoal, previous_subgoal);
+      const auto sub = mission::find_subgoal(local, estimate, goals[goal_index], footprint,
+                                             c.subgoal, previous_subgoal);
       if (sub) {
         planner_goal = sub->goal;
         cycle.goal = sub->goal;
         cycle.subgoal = !sub->is_final;
         if (!sub->is_final) {
-          if (!previous_subgoal || (*previous_subgoal - sub->goal).norm() > 1e-9) r.subgoals.push_back(sub->goal);
+          if (!previous_subgoal || (*previous_subgoal - sub->goal).norm() > 1e-9)
+            r.subgoals.push_back(sub->goal);
           previous_subgoal = sub->goal;
         } else {
           previous_subgoal.reset();
         }
         const std::uint64_t seed = root.derive(100 + cycle_index).seed();
-        const bool keep = c.system.warm_start && plan && plan->status == planning::PlanStatus::kExact &&
+        const bool keep = c.system.warm_start && plan &&
+                          plan->status == planning::PlanStatus::kExact &&
                           (plan->goal - sub->goal).norm() < 1e-6 && last_out.waypose_index >= 1 &&
                           last_out.waypose_index < plan->wayposes.size();
         const planning::PlanStatus ready =
-            keep ? planner.warm_start(local, estimate, sub->goal, seed, *plan, last_out.waypose_index)
+            keep ? planner.warm_start(local, estimate, sub->goal, seed, *plan,
+                                      last_out.waypose_index)
                  : planner.reset(local, estimate, sub->goal, seed);
         planning::StopCondition stop;
         stop.max_iterations = c.system.planner_iterations;
-        const planning::Plan p = ready == planning::PlanStatus::kExact ? planner.solve(stop) : planner.solve({});
+        const planning::Plan p =
+            ready == planning::PlanStatus::kExact ? planner.solve(stop) : planner.solve({});
         cycle.status = p.status;
-        if ((p.status == planning::PlanStatus::kExact || p.status == planning::PlanStatus::kApproximate) &&
+        if ((p.status == planning::PlanStatus::kExact ||
+             p.status == planning::PlanStatus::kApproximate) &&
             p.wayposes.size() >= 2) {
           plan = std::make_shared<const planning::Plan>(p);
           plan_time = t;
@@ -167,8 +177,10 @@ SimResult run_lockstep(const SimConfig& c) {
       const BodyCommand& prev = r.commands.back().command;
       r.max_abs_dvx = std::max(r.max_abs_dvx, std::abs(out.command.v_x - prev.v_x));
       r.max_abs_dvy = std::max(r.max_abs_dvy, std::abs(out.command.v_y - prev.v_y));
-      r.max_abs_dyaw_rate = std::max(r.max_abs_dyaw_rate, std::abs(out.command.yaw_rate - prev.yaw_rate));
-      const bool switched = out.target != last_out.target && last_out.behavior != reactive::Behavior::kStop &&
+      r.max_abs_dyaw_rate =
+          std::max(r.max_abs_dyaw_rate, std::abs(out.command.yaw_rate - prev.yaw_rate));
+      const bool switched = out.target != last_out.target &&
+                            last_out.behavior != reactive::Behavior::kStop &&
                             out.behavior != reactive::Behavior::kStop;
       if (switched) {
         const double dvx = out.command.v_x - prev.v_x;
@@ -197,7 +209,9 @@ SimResult run_lockstep(const SimConfig& c) {
     }
     if (k % 10 == 0) {
       const auto cell = tg.cell_at(true_pose.position());
-      r.trajectory.push_back({t, true_pose, cell ? static_cast<double>(elevation[tg.linear(*cell)]) : NAN, planner_goal});
+      r.trajectory.push_back({t, true_pose,
+                              cell ? static_cast<double>(elevation[tg.linear(*cell)]) : NAN,
+                              planner_goal});
     }
     r.sim_time = t;
 
@@ -220,10 +234,11 @@ SimResult run_lockstep(const SimConfig& c) {
       last_progress_time = t;
     } else if (t - last_progress_time > c.system.no_progress_time) {
       r.status = "failed";
-      r.reason = "no progress towards goal " + std::to_string(goal_index + 1) + " (" + format_value(goals[goal_index].x) +
-                 ", " + format_value(goals[goal_index].y) + ") for " + format_value(c.system.no_progress_time) +
-                 " s; last planner status " +
-                 std::string(r.cycles.empty() ? "none" : planning::to_string(r.cycles.back().status));
+      r.reason =
+          "no progress towards goal " + std::to_string(goal_index + 1) + " (" +
+          format_value(goals[goal_index].x) + ", " + format_value(goals[goal_index].y) + ") for " +
+          format_value(c.system.no_progress_time) + " s; last planner status " +
+          std::string(r.cycles.empty() ? "none" : planning::to_string(r.cycles.back().status));
       break;
     }
   }
@@ -235,7 +250,8 @@ SimResult run_lockstep(const SimConfig& c) {
   r.last_plan = plan;
   for (std::size_t i = 1; i < planner.tree().size(); ++i) {
     std::vector<Vec2> edge;
-    for (const Pose2& p : planner.tree().edge(static_cast<planning::NodeId>(i))) edge.push_back(p.position());
+    for (const Pose2& p : planner.tree().edge(static_cast<planning::NodeId>(i)))
+      edge.push_back(p.position());
     r.last_tree.push_back(std::move(edge));
   }
   return r;

@@ -1,11 +1,11 @@
-#include <clfnav/viz/canvas.hpp>
-
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+
+#include <cairo.h>
+
+#include <clfnav/viz/canvas.hpp>
 
 namespace clfnav::viz {
 
@@ -23,7 +23,9 @@ constexpr double kMarginRight = 14.0;
 constexpr double kMarginTop = 30.0;
 constexpr double kMarginBottom = 44.0;
 
-void set_color(cairo_t* cr, Color c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
+void set_color(cairo_t* cr, Color c) {
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a);
+}
 
 /// A "nice" tick spacing (1, 2 or 5 times a power of ten) giving about
 /// @p target ticks over @p span.
@@ -50,35 +52,30 @@ void show_text(cairo_t* cr, double x, double y, std::string_view text, double si
   cairo_set_font_size(cr, size);
   cairo_text_extents_t extents;
   cairo_text_extents(cr, s.c_str(), &extents);
-  cairo_move_to(cr, x - align_x * extents.width - extents.x_bearing,
-                y + align_y * extents.height);
+  cairo_move_to(cr, x - align_x * extents.width - extents.x_bearing, y + align_y * extents.height);
   cairo_show_text(cr, s.c_str());
 }
 
 }  // namespace
 
 Color palette(std::size_t index) noexcept {
-  static constexpr Color kColors[] = {
-      {0.12, 0.47, 0.71}, {0.84, 0.15, 0.16}, {0.17, 0.63, 0.17}, {1.00, 0.50, 0.05},
-      {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50},
-      {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
+  static constexpr Color kColors[] = {{0.12, 0.47, 0.71}, {0.84, 0.15, 0.16}, {0.17, 0.63, 0.17},
+                                      {1.00, 0.50, 0.05}, {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29},
+                                      {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50}, {0.74, 0.74, 0.13},
+                                      {0.09, 0.75, 0.81}};
   return kColors[index % (sizeof(kColors) / sizeof(kColors[0]))];
 }
 
 Color colormap(Colormap map, double t) noexcept {
   // Control points sampled from matplotlib's viridis and magma.
-  static constexpr Color kViridis[] = {{0.267, 0.005, 0.329}, {0.283, 0.141, 0.458},
-                                       {0.254, 0.265, 0.530}, {0.207, 0.372, 0.553},
-                                       {0.164, 0.471, 0.558}, {0.128, 0.567, 0.551},
-                                       {0.135, 0.659, 0.518}, {0.267, 0.749, 0.441},
-                                       {0.478, 0.821, 0.318}, {0.741, 0.873, 0.150},
-                                       {0.993, 0.906, 0.144}};
-  static constexpr Color kMagma[] = {{0.001, 0.000, 0.014}, {0.078, 0.054, 0.211},
-                                     {0.232, 0.060, 0.438}, {0.390, 0.100, 0.502},
-                                     {0.550, 0.161, 0.506}, {0.716, 0.215, 0.475},
-                                     {0.868, 0.288, 0.409}, {0.967, 0.439, 0.360},
-                                     {0.994, 0.624, 0.427}, {0.995, 0.812, 0.573},
-                                     {0.987, 0.991, 0.750}};
+  static constexpr Color kViridis[] = {
+      {0.267, 0.005, 0.329}, {0.283, 0.141, 0.458}, {0.254, 0.265, 0.530}, {0.207, 0.372, 0.553},
+      {0.164, 0.471, 0.558}, {0.128, 0.567, 0.551}, {0.135, 0.659, 0.518}, {0.267, 0.749, 0.441},
+      {0.478, 0.821, 0.318}, {0.741, 0.873, 0.150}, {0.993, 0.906, 0.144}};
+  static constexpr Color kMagma[] = {
+      {0.001, 0.000, 0.014}, {0.078, 0.054, 0.211}, {0.232, 0.060, 0.438}, {0.390, 0.100, 0.502},
+      {0.550, 0.161, 0.506}, {0.716, 0.215, 0.475}, {0.868, 0.288, 0.409}, {0.967, 0.439, 0.360},
+      {0.994, 0.624, 0.427}, {0.995, 0.812, 0.573}, {0.987, 0.991, 0.750}};
   if (!(t >= 0.0)) t = 0.0;
   if (t > 1.0) t = 1.0;
   if (map == Colormap::kGray) return {t, t, t};
@@ -91,14 +88,15 @@ Color colormap(Colormap map, double t) noexcept {
   return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b)};
 }
 
-ColorRaster colorize(std::span<const float> values, int width, int height, Colormap map,
-                     double lo, double hi, Color unknown) {
+ColorRaster colorize(std::span<const float> values, int width, int height, Colormap map, double lo,
+                     double hi, Color unknown) {
   ColorRaster raster{width, height, {}};
   raster.pixels.resize(values.size());
   const double span = hi > lo ? hi - lo : 1.0;
   for (std::size_t i = 0; i < values.size(); ++i) {
     const float v = values[i];
-    raster.pixels[i] = std::isnan(v) ? unknown : colormap(map, (static_cast<double>(v) - lo) / span);
+    raster.pixels[i] =
+        std::isnan(v) ? unknown : colormap(map, (static_cast<double>(v) - lo) / span);
   }
   return raster;
 }
@@ -122,7 +120,8 @@ Bounds Bounds::including(Vec2 p) const noexcept {
 Canvas::Canvas(int width_px, int height_px) : impl_(std::make_unique<Impl>()) {
   if (width_px < 16 || height_px < 16 || width_px > 16384 || height_px > 16384) {
     throw std::invalid_argument("Canvas: size " + std::to_string(width_px) + " x " +
-                                std::to_string(height_px) + " px is invalid: each must be in [16, 16384]");
+                                std::to_string(height_px) +
+                                " px is invalid: each must be in [16, 16384]");
   }
   impl_->width = width_px;
   impl_->height = height_px;
@@ -137,8 +136,12 @@ Canvas::~Canvas() {
   cairo_surface_destroy(impl_->surface);
 }
 
-int Canvas::width() const noexcept { return impl_->width; }
-int Canvas::height() const noexcept { return impl_->height; }
+int Canvas::width() const noexcept {
+  return impl_->width;
+}
+int Canvas::height() const noexcept {
+  return impl_->height;
+}
 
 Axes Canvas::axes(PixelRect rect, Bounds bounds, AxesStyle style) {
   return Axes(*this, rect, bounds, std::move(style));
@@ -331,7 +334,8 @@ void Axes::label(Vec2 at, std::string_view text, Color color, double dx_px, doub
 
 void Axes::image(const ColorRaster& raster, const Bounds& extent) {
   if (raster.width <= 0 || raster.height <= 0 ||
-      raster.pixels.size() != static_cast<std::size_t>(raster.width) * static_cast<std::size_t>(raster.height)) {
+      raster.pixels.size() !=
+          static_cast<std::size_t>(raster.width) * static_cast<std::size_t>(raster.height)) {
     throw std::invalid_argument("Axes::image: raster size does not match its pixels");
   }
   cairo_surface_t* surface =
@@ -345,11 +349,13 @@ void Axes::image(const ColorRaster& raster, const Bounds& extent) {
   for (int y = 0; y < raster.height; ++y) {
     // Image row 0 is the top: data row height - 1.
     auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    const std::size_t src_row = static_cast<std::size_t>(raster.height - 1 - y) * static_cast<std::size_t>(raster.width);
+    const std::size_t src_row =
+        static_cast<std::size_t>(raster.height - 1 - y) * static_cast<std::size_t>(raster.width);
     for (int x = 0; x < raster.width; ++x) {
       const Color c = raster.pixels[src_row + static_cast<std::size_t>(x)];
       const std::uint32_t a = channel(c.a);
-      row[x] = (a << 24U) | ((channel(c.r * c.a)) << 16U) | ((channel(c.g * c.a)) << 8U) | channel(c.b * c.a);
+      row[x] = (a << 24U) | ((channel(c.r * c.a)) << 16U) | ((channel(c.g * c.a)) << 8U) |
+               channel(c.b * c.a);
     }
   }
   cairo_surface_mark_dirty(surface);
@@ -358,7 +364,8 @@ void Axes::image(const ColorRaster& raster, const Bounds& extent) {
   const Vec2 top_left = to_pixel({extent.x_min, extent.y_max});
   const Vec2 bottom_right = to_pixel({extent.x_max, extent.y_min});
   cairo_translate(cr, top_left.x, top_left.y);
-  cairo_scale(cr, (bottom_right.x - top_left.x) / raster.width, (bottom_right.y - top_left.y) / raster.height);
+  cairo_scale(cr, (bottom_right.x - top_left.x) / raster.width,
+              (bottom_right.y - top_left.y) / raster.height);
   cairo_set_source_surface(cr, surface, 0.0, 0.0);
   cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
   cairo_paint(cr);

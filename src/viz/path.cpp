@@ -1,6 +1,6 @@
-#include <clfnav/viz/path.hpp>
-
 #include <vector>
+
+#include <clfnav/viz/path.hpp>
 
 namespace clfnav::viz {
 

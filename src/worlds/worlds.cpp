@@ -1,9 +1,9 @@
+#include <algorithm>
+#include <cmath>
+
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/random.hpp>
 #include <clfnav/worlds/worlds.hpp>
-
-#include <algorithm>
-#include <cmath>
 
 namespace clfnav::worlds {
 namespace {
@@ -150,8 +150,10 @@ ValidationError GlassLoopParams::validate() const {
 World wave_field(const WaveFieldParams& p, const CommonParams& c, std::uint64_t seed) {
   throw_if_invalid(p.validate());
   throw_if_invalid(c.validate());
-  World w{"wave_field", make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
-          {1.0, 0.5 * p.size_y, 0.0}, {{p.size_x - 1.0, 0.5 * p.size_y}}};
+  World w{"wave_field",
+          make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
+          {1.0, 0.5 * p.size_y, 0.0},
+          {{p.size_x - 1.0, 0.5 * p.size_y}}};
   Rng rng(seed);
   const map::LayerId e = w.map.layer_id(map::layers::kElevation);
   const map::GridGeometry& g = w.map.geometry();
@@ -170,8 +172,10 @@ World wave_field(const WaveFieldParams& p, const CommonParams& c, std::uint64_t 
 World outdoor(const OutdoorParams& p, const CommonParams& c, std::uint64_t seed) {
   throw_if_invalid(p.validate());
   throw_if_invalid(c.validate());
-  World w{"outdoor", make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
-          {2.0, 2.0, kPi / 4.0}, {{p.size_x - 2.0, p.size_y - 2.0}}};
+  World w{"outdoor",
+          make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
+          {2.0, 2.0, kPi / 4.0},
+          {{p.size_x - 2.0, p.size_y - 2.0}}};
   Rng rng(seed);
   struct Hump {
     Vec2 center;
@@ -181,7 +185,8 @@ World outdoor(const OutdoorParams& p, const CommonParams& c, std::uint64_t seed)
   for (int i = 0; i < p.humps; ++i) {
     const double sign = rng.bernoulli(0.75) ? 1.0 : -1.0;
     humps.push_back({{rng.uniform(0, p.size_x), rng.uniform(0, p.size_y)},
-                     sign * p.hump_height * rng.uniform(0.3, 1.0), p.hump_sigma * rng.uniform(0.4, 1.0)});
+                     sign * p.hump_height * rng.uniform(0.3, 1.0),
+                     p.hump_sigma * rng.uniform(0.4, 1.0)});
   }
   const Vec2 keep[] = {w.start.position(), w.goals.front()};
   for (int i = 0; i < p.rocks; ++i) {
@@ -199,7 +204,8 @@ World outdoor(const OutdoorParams& p, const CommonParams& c, std::uint64_t seed)
       double h = 0.0;
       for (const Hump& hump : humps) {
         const double d2 = (q - hump.center).squared_norm();
-        if (d2 < 16.0 * hump.sigma * hump.sigma) h += hump.height * std::exp(-0.5 * d2 / (hump.sigma * hump.sigma));
+        if (d2 < 16.0 * hump.sigma * hump.sigma)
+          h += hump.height * std::exp(-0.5 * d2 / (hump.sigma * hump.sigma));
       }
       w.map.at(e, {x, y}) = static_cast<float>(h + rng.uniform(-p.noise, p.noise));
     }
@@ -223,8 +229,10 @@ World outdoor(const OutdoorParams& p, const CommonParams& c, std::uint64_t seed)
 World indoor_lab(const IndoorParams& p, const CommonParams& c, std::uint64_t seed) {
   throw_if_invalid(p.validate());
   throw_if_invalid(c.validate());
-  World w{"indoor_lab", make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
-          {1.5, 1.5, 0.0}, {{p.size_x - 1.5, p.size_y - 1.5}}};
+  World w{"indoor_lab",
+          make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
+          {1.5, 1.5, 0.0},
+          {{p.size_x - 1.5, p.size_y - 1.5}}};
   w.recommended_max_elevation = 0.5 * p.box_height;
   Rng rng(seed);
   const auto wall = static_cast<float>(p.wall_height);
@@ -252,7 +260,8 @@ World indoor_lab(const IndoorParams& p, const CommonParams& c, std::uint64_t see
     Vec2 at;
     int tries = 0;
     do {
-      at = {rng.uniform(kWall + r, p.size_x - kWall - r), rng.uniform(kWall + r, p.size_y - kWall - r)};
+      at = {rng.uniform(kWall + r, p.size_x - kWall - r),
+            rng.uniform(kWall + r, p.size_y - kWall - r)};
     } while (near_keep(at, r) && ++tries < 100);
     if (tries < 100) fill_disc(w.map, at, r, kNan);
   }
@@ -265,10 +274,12 @@ World plus_corridors(const CorridorParams& p, const CommonParams& c, std::uint64
   const double mid_y = 0.5 * p.size_y;
   World w{"plus_corridors",
           make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, static_cast<float>(p.wall_height)),
-          {1.5, mid_y, 0.0}, {{p.size_x - 1.5, mid_y}}};
+          {1.5, mid_y, 0.0},
+          {{p.size_x - 1.5, mid_y}}};
   w.recommended_max_elevation = 0.5 * p.wall_height;
   const double margin = 0.5;
-  carve(w.map, {margin + 0.5 * p.width, mid_y}, {p.size_x - margin - 0.5 * p.width, mid_y}, p.width);
+  carve(w.map, {margin + 0.5 * p.width, mid_y}, {p.size_x - margin - 0.5 * p.width, mid_y},
+        p.width);
   for (int i = 0; i < p.crossings; ++i) {
     const double x = p.size_x * (i + 1) / (p.crossings + 1);
     carve(w.map, {x, margin + 0.5 * p.width}, {x, p.size_y - margin - 0.5 * p.width}, p.width);
@@ -299,7 +310,8 @@ World spiral_maze(const SpiralParams& p, const CommonParams& c, std::uint64_t) {
   throw_if_invalid(c.validate());
   World w{"spiral_maze",
           make_map({0.0, 0.0}, p.size, p.size, c.resolution, static_cast<float>(p.wall_height)),
-          {}, {}};
+          {},
+          {}};
   w.recommended_max_elevation = 0.5 * p.wall_height;
   // A square spiral of corridor centre lines, shrinking by one pitch
   // (corridor + wall) every two legs.
@@ -311,10 +323,22 @@ World spiral_maze(const SpiralParams& p, const CommonParams& c, std::uint64_t) {
     const Vec2 last = path.back();
     Vec2 next = last;
     switch (leg % 4) {
-      case 0: next.x = hi_x; break;
-      case 1: next.y = hi_y; break;
-      case 2: next.x = lo_x; lo_y += pitch; break;
-      case 3: next.y = lo_y; lo_x += pitch; hi_x -= pitch; hi_y -= pitch; break;
+      case 0:
+        next.x = hi_x;
+        break;
+      case 1:
+        next.y = hi_y;
+        break;
+      case 2:
+        next.x = lo_x;
+        lo_y += pitch;
+        break;
+      case 3:
+        next.y = lo_y;
+        lo_x += pitch;
+        hi_x -= pitch;
+        hi_y -= pitch;
+        break;
     }
     if ((next - last).norm() < p.corridor) break;
     carve(w.map, last, next, p.corridor);
@@ -348,14 +372,15 @@ World glass_loop(const GlassLoopParams& p, const CommonParams& c, std::uint64_t)
   ring({inner, inner}, {kSizeX - inner, kSizeY - inner});
   const double lane = kMargin + t + 0.5 * p.width;
   w.start = {lane, lane, 0.0};
-  w.goals = {{kSizeX - lane, lane}, {kSizeX - lane, kSizeY - lane}, {lane, kSizeY - lane}, {lane, lane}};
+  w.goals = {
+      {kSizeX - lane, lane}, {kSizeX - lane, kSizeY - lane}, {lane, kSizeY - lane}, {lane, lane}};
   return w;
 }
 
 const std::vector<std::string_view>& generator_names() {
-  static const std::vector<std::string_view> kNames{"wave_field",      "outdoor",     "indoor_lab",
-                                                    "plus_corridors",  "four_block_loop",
-                                                    "spiral_maze",     "glass_loop"};
+  static const std::vector<std::string_view> kNames{
+      "wave_field",      "outdoor",     "indoor_lab", "plus_corridors",
+      "four_block_loop", "spiral_maze", "glass_loop"};
   return kNames;
 }
 

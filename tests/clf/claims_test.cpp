@@ -1,13 +1,14 @@
 // The paper's claims about the CLF (Section III), checked as seeded
 // property tests and as measurements of the Fig. 5 / Fig. 6 closed loops.
+#include <cmath>
+#include <iostream>
+
+#include <gtest/gtest.h>
+
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/clf/rollout.hpp>
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/random.hpp>
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <iostream>
 
 namespace clfnav::clf {
 namespace {
@@ -41,8 +42,8 @@ TEST(PaperClaims, LyapunovStrictlyDecreasesAlongClosedLoops) {
     for (std::size_t i = 1; i < out.samples.size(); ++i) {
       ASSERT_LT(out.samples[i].lyapunov, out.samples[i - 1].lyapunov)
           << "trial " << trial << " sample " << i << " start (" << start.x << ", " << start.y
-          << ", " << start.theta << ") target (" << target.x << ", " << target.y
-          << ") alpha " << p.alpha << " beta " << p.beta;
+          << ", " << start.theta << ") target (" << target.x << ", " << target.y << ") alpha "
+          << p.alpha << " beta " << p.beta;
     }
   }
 }
@@ -55,10 +56,9 @@ TEST(PaperClaims, LyapunovRateIsNegativeForPositiveR) {
     const PolarState s{std::exp(rng.uniform(-8.0, 6.0)), rng.uniform(-kPi, kPi)};
     const PolarFeedback f = polar_feedback(s, p);
     const double rate = lyapunov_rate(s, f, p);
-    const double expected =
-        -p.k_r1 * s.r * s.r / (p.k_r2 + s.r) -
-        p.k_delta1 * p.gamma * p.gamma * s.r / (p.k_delta2 + s.r) *
-            std::pow(std::sin(2.0 * p.beta * s.delta), 2);
+    const double expected = -p.k_r1 * s.r * s.r / (p.k_r2 + s.r) -
+                            p.k_delta1 * p.gamma * p.gamma * s.r / (p.k_delta2 + s.r) *
+                                std::pow(std::sin(2.0 * p.beta * s.delta), 2);
     ASSERT_LT(rate, 0.0) << "r " << s.r << " delta " << s.delta;
     ASSERT_NEAR(rate, expected, 1e-12 * (1.0 + std::abs(expected)));
     // And the realised command produces exactly these polar rates.
@@ -215,8 +215,8 @@ TEST(PaperClaims, Fig5FarTargetAlignsUnlessYawIsExpensive) {
 // quickly and forward walking dominates.
 TEST(PaperClaims, Fig6SmallHeadingErrorsAlignQuickly) {
   for (double delta0_deg : {-35.0, -20.0, -10.0, 10.0, 20.0, 35.0}) {
-    const Rollout r = rollout({-15.0, 0.0, deg_to_rad(-delta0_deg)}, {0.0, 0.0}, ClfParams{},
-                              RolloutParams{});
+    const Rollout r =
+        rollout({-15.0, 0.0, deg_to_rad(-delta0_deg)}, {0.0, 0.0}, ClfParams{}, RolloutParams{});
     ASSERT_EQ(r.end, RolloutEnd::kReachedTarget);
     const LoopShape m = shape_of(r);
     std::cout << "fig6 delta0=" << delta0_deg << " align=" << m.align_length << "/"

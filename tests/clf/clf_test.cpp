@@ -1,11 +1,12 @@
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/kinematics.hpp>
 #include <clfnav/core/random.hpp>
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <limits>
 
 namespace clfnav::clf {
 namespace {
@@ -151,8 +152,8 @@ TEST(SignConvention, WorldKinematicsReproducePolarRates) {
 
 TEST(ClfCommand, DefinedEverywhere) {
   const ClfParams p;
-  const double deltas[] = {0.0, kPi, -kPi, std::nextafter(kPi, 0.0), kPi / 2.0, -kPi / 2.0,
-                           fov_half_angle(p)};
+  const double deltas[] = {
+      0.0, kPi, -kPi, std::nextafter(kPi, 0.0), kPi / 2.0, -kPi / 2.0, fov_half_angle(p)};
   const double radii[] = {0.0, 1e-300, 1e-12, 1e-3, 1.0, 1e3, 1e12, 1e150, kMaxRange};
   for (double r : radii) {
     for (double d : deltas) {

@@ -1,10 +1,11 @@
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
 #include <clfnav/clf/rollout.hpp>
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/kinematics.hpp>
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <limits>
 
 namespace clfnav::clf {
 namespace {

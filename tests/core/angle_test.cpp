@@ -1,9 +1,10 @@
-#include <clfnav/core/angle.hpp>
-#include <clfnav/core/random.hpp>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/angle.hpp>
+#include <clfnav/core/random.hpp>
 
 namespace clfnav {
 namespace {

@@ -1,9 +1,10 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/kinematics.hpp>
 #include <clfnav/core/random.hpp>
-#include <gtest/gtest.h>
-
-#include <cmath>
 
 namespace clfnav {
 namespace {

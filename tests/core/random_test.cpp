@@ -1,10 +1,11 @@
-#include <clfnav/core/random.hpp>
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/random.hpp>
 
 namespace clfnav {
 namespace {

@@ -1,9 +1,10 @@
-#include <clfnav/core/snapshot.hpp>
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/snapshot.hpp>
 
 namespace clfnav {
 namespace {

@@ -1,7 +1,8 @@
-#include <clfnav/core/validate.hpp>
+#include <limits>
+
 #include <gtest/gtest.h>
 
-#include <limits>
+#include <clfnav/core/validate.hpp>
 
 namespace clfnav {
 namespace {

@@ -1,25 +1,30 @@
-#include <clfnav/io/map_formats.hpp>
-#include <gtest/gtest.h>
-#include <png.h>
-
 #include <cmath>
 #include <cstdio>
-#include <functional>
-#include <limits>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <queue>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <clfnav/io/map_formats.hpp>
 
 namespace clfnav::io {
 namespace {
 
 const std::string kShared = CLFNAV_SHARED_DATA_DIR;
 
-bool have_shared() { return std::filesystem::exists(kShared + "/ros_maps/turtlebot3_world.yaml"); }
+bool have_shared() {
+  return std::filesystem::exists(kShared + "/ros_maps/turtlebot3_world.yaml");
+}
 
-std::vector<std::uint8_t> bytes_of(std::string_view s) { return {s.begin(), s.end()}; }
+std::vector<std::uint8_t> bytes_of(std::string_view s) {
+  return {s.begin(), s.end()};
+}
 
 /// Encodes a PNG with libpng (test-only writer, independent of the reader).
 std::vector<std::uint8_t> encode_png(int w, int h, int color_type, int depth,
@@ -34,11 +39,14 @@ std::vector<std::uint8_t> encode_png(int w, int h, int color_type, int depth,
         v->insert(v->end(), data, data + n);
       },
       nullptr);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), depth, color_type,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), depth,
+               color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  const int channels = color_type == PNG_COLOR_TYPE_GRAY ? 1 : color_type == PNG_COLOR_TYPE_GRAY_ALPHA ? 2
-                       : color_type == PNG_COLOR_TYPE_RGB ? 3 : 4;
+  const int channels = color_type == PNG_COLOR_TYPE_GRAY         ? 1
+                       : color_type == PNG_COLOR_TYPE_GRAY_ALPHA ? 2
+                       : color_type == PNG_COLOR_TYPE_RGB        ? 3
+                                                                 : 4;
   const int bytes = depth == 16 ? 2 : 1;
   std::vector<std::uint8_t> row(static_cast<std::size_t>(w * channels * bytes));
   for (int y = 0; y < h; ++y) {
@@ -69,7 +77,8 @@ std::string expect_format_error(const std::function<void()>& f) {
 }
 
 TEST(Pgm, BinaryAsciiAndSixteenBit) {
-  const std::string p5 = std::string("P5\n# comment\n3 2\n255\n") + std::string("\x00\x10\x20\x30\x40\xff", 6);
+  const std::string p5 =
+      std::string("P5\n# comment\n3 2\n255\n") + std::string("\x00\x10\x20\x30\x40\xff", 6);
   const Image a = decode_pgm(bytes_of(p5), "a.pgm");
   EXPECT_EQ(a.width, 3);
   EXPECT_EQ(a.height, 2);
@@ -85,16 +94,35 @@ TEST(Pgm, BinaryAsciiAndSixteenBit) {
 }
 
 TEST(Pgm, BadFilesNameTheFileAndProblem) {
-  EXPECT_NE(expect_format_error([] { (void)decode_pgm(bytes_of("P6 1 1 255\n\x01"), "x.pgm"); }).find("x.pgm: not a PGM"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)decode_pgm(bytes_of("P5 4 4 255\n\x01\x02"), "t.pgm"); }).find("t.pgm: truncated"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)decode_pgm(bytes_of("P5 0 4 255\n"), "z.pgm"); }).find("at least 1"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)decode_pgm(bytes_of("P5 1 1 70000\n\x01"), "m.pgm"); }).find("maxval"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)decode_pgm(bytes_of("P2 1 1 10\n11\n"), "v.pgm"); }).find("exceeds maxval"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)decode_pgm(bytes_of("P5 9999999999 1 255\n"), "l.pgm"); }).find("too large"), std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_pgm(bytes_of("P6 1 1 255\n\x01"), "x.pgm");
+            }).find("x.pgm: not a PGM"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_pgm(bytes_of("P5 4 4 255\n\x01\x02"), "t.pgm");
+            }).find("t.pgm: truncated"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_pgm(bytes_of("P5 0 4 255\n"), "z.pgm");
+            }).find("at least 1"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_pgm(bytes_of("P5 1 1 70000\n\x01"), "m.pgm");
+            }).find("maxval"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_pgm(bytes_of("P2 1 1 10\n11\n"), "v.pgm");
+            }).find("exceeds maxval"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_pgm(bytes_of("P5 9999999999 1 255\n"), "l.pgm");
+            }).find("too large"),
+            std::string::npos);
 }
 
 TEST(Png, ColourTypesAndDepths) {
-  const Image g8 = decode_png(encode_png(2, 2, PNG_COLOR_TYPE_GRAY, 8, {0, 100, 200, 255}), "g8.png");
+  const Image g8 =
+      decode_png(encode_png(2, 2, PNG_COLOR_TYPE_GRAY, 8, {0, 100, 200, 255}), "g8.png");
   EXPECT_EQ(g8.channels, 1);
   EXPECT_EQ(g8.samples[2], 200);
   const Image g16 = decode_png(encode_png(2, 1, PNG_COLOR_TYPE_GRAY, 16, {1000, 65535}), "g16.png");
@@ -108,29 +136,68 @@ TEST(Png, ColourTypesAndDepths) {
 }
 
 TEST(Png, BadFiles) {
-  EXPECT_NE(expect_format_error([] { (void)decode_png(bytes_of("not a png at all"), "n.png"); }).find("n.png: not a PNG"), std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_png(bytes_of("not a png at all"), "n.png");
+            }).find("n.png: not a PNG"),
+            std::string::npos);
   auto good = encode_png(4, 4, PNG_COLOR_TYPE_GRAY, 8, std::vector<std::uint16_t>(16, 7));
   good.resize(good.size() / 2);
-  EXPECT_NE(expect_format_error([&] { (void)decode_png(good, "half.png"); }).find("half.png: invalid PNG"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)decode_image(bytes_of("GIF89a"), "g.gif"); }).find("unknown image format"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)read_file("/nonexistent/file.pgm"); }).find("/nonexistent/file.pgm: cannot open"), std::string::npos);
+  EXPECT_NE(expect_format_error([&] {
+              (void)decode_png(good, "half.png");
+            }).find("half.png: invalid PNG"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_image(bytes_of("GIF89a"), "g.gif");
+            }).find("unknown image format"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)read_file("/nonexistent/file.pgm");
+            }).find("/nonexistent/file.pgm: cannot open"),
+            std::string::npos);
 }
 
 TEST(RosMap, YamlKeysAndErrors) {
   const RosMapMetadata m = parse_ros_map_yaml(
-      "image: a.pgm\nresolution: 0.1\norigin: [-1.0, 2.0, 0.0]\nnegate: 1\noccupied_thresh: 0.7\nfree_thresh: 0.2\nmode: scale\n", "m.yaml");
+      "image: a.pgm\nresolution: 0.1\norigin: [-1.0, 2.0, 0.0]\nnegate: 1\noccupied_thresh: "
+      "0.7\nfree_thresh: 0.2\nmode: scale\n",
+      "m.yaml");
   EXPECT_EQ(m.image, "a.pgm");
   EXPECT_EQ(m.resolution, 0.1);
   EXPECT_EQ(m.origin, (Vec2{-1.0, 2.0}));
   EXPECT_TRUE(m.negate);
   EXPECT_EQ(m.mode, "scale");
-  EXPECT_NE(expect_format_error([] { (void)parse_ros_map_yaml("image: a.pgm\norigin: [0,0,0]\n", "m.yaml"); }).find("missing required key 'resolution'"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_ros_map_yaml("image: a.pgm\nresolution: -1\norigin: [0,0,0]\n", "m.yaml"); }).find("'resolution' must be > 0 (line 2)"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0]\ncolour: 3\n", "m.yaml"); }).find("unknown key 'colour' (line 4)"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0.5]\n", "m.yaml"); }).find("not supported"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_ros_map_yaml("image: a.pgm\nresolution: abc\norigin: [0,0,0]\n", "m.yaml"); }).find("must be a number"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_ros_map_yaml("image: [\n", "m.yaml"); }).find("invalid YAML"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_ros_map_yaml("image: a\nresolution: 1\norigin: [0,0,0]\nfree_thresh: 0.9\n", "m.yaml"); }).find("thresholds"), std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_ros_map_yaml("image: a.pgm\norigin: [0,0,0]\n", "m.yaml");
+            }).find("missing required key 'resolution'"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_ros_map_yaml("image: a.pgm\nresolution: -1\norigin: [0,0,0]\n", "m.yaml");
+            }).find("'resolution' must be > 0 (line 2)"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0]\ncolour: 3\n",
+                                       "m.yaml");
+            }).find("unknown key 'colour' (line 4)"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0.5]\n",
+                                       "m.yaml");
+            }).find("not supported"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_ros_map_yaml("image: a.pgm\nresolution: abc\norigin: [0,0,0]\n",
+                                       "m.yaml");
+            }).find("must be a number"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_ros_map_yaml("image: [\n", "m.yaml");
+            }).find("invalid YAML"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_ros_map_yaml(
+                  "image: a\nresolution: 1\norigin: [0,0,0]\nfree_thresh: 0.9\n", "m.yaml");
+            }).find("thresholds"),
+            std::string::npos);
 }
 
 // map_server's rule: p = (255 - value) / 255 (after negate); occupied when
@@ -215,12 +282,16 @@ TEST(RosMap, RealTurtlebot3Map) {
 }
 
 TEST(Heightmap, ScaleOffsetAndTransparency) {
-  const Image img = decode_png(encode_png(2, 1, PNG_COLOR_TYPE_GRAY_ALPHA, 16, {65535, 65535, 0, 0}), "h.png");
+  const Image img =
+      decode_png(encode_png(2, 1, PNG_COLOR_TYPE_GRAY_ALPHA, 16, {65535, 65535, 0, 0}), "h.png");
   const map::GridMap m = heightmap_from_image(img, {0.1, {1.0, 2.0}, 3.0, -1.0}, "h.png");
   const auto e = m.layer(m.layer_id("elevation"));
-  EXPECT_NEAR(e[0], 2.0, 1e-6);  // -1 + 3 * 1
+  EXPECT_NEAR(e[0], 2.0, 1e-6);   // -1 + 3 * 1
   EXPECT_TRUE(std::isnan(e[1]));  // alpha 0
-  EXPECT_NE(expect_format_error([&] { (void)heightmap_from_image(img, {-0.1, {}, 1.0, 0.0}, "h.png"); }).find("resolution"), std::string::npos);
+  EXPECT_NE(expect_format_error([&] {
+              (void)heightmap_from_image(img, {-0.1, {}, 1.0, 0.0}, "h.png");
+            }).find("resolution"),
+            std::string::npos);
 }
 
 const char* kSmallMap =
@@ -246,15 +317,40 @@ TEST(MovingAi, ParsesAndConvertsWithTopRowLast) {
 }
 
 TEST(MovingAi, BadMapsAndScenarios) {
-  EXPECT_NE(expect_format_error([] { (void)parse_movingai_map("type octile\nheight 3\n", "a.map"); }).find("a.map: truncated"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_movingai_map("type hex\nheight 1\nwidth 1\nmap\n.\n", "b.map"); }).find("unsupported map type"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_movingai_map("type octile\nheight 2\nwidth 2\nmap\n..\n", "c.map"); }).find("expected 2 map rows, found 1"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_movingai_map("type octile\nheight 1\nwidth 2\nmap\n.\n", "d.map"); }).find("line 5: expected 2 characters"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_movingai_map("type octile\nheight 1\nwidth 2\nmap\n.x\n", "e.map"); }).find("unknown terrain character 'x'"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_movingai_scen("version 1\n0\tm.map\t4\t3\t0\t0\t9\t0\t3.0\n", "s.scen"); }).find("line 2: start or goal outside"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_movingai_scen("version 1\n0\tm.map\t4\n", "s.scen"); }).find("expected 9 fields"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_movingai_scen("version 1\n", "s.scen"); }).find("no problems"), std::string::npos);
-  const auto p = parse_movingai_scen("version 1\n2\tm.map\t4\t3\t0\t0\t3\t2\t3.82842712\n", "s.scen");
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_movingai_map("type octile\nheight 3\n", "a.map");
+            }).find("a.map: truncated"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_movingai_map("type hex\nheight 1\nwidth 1\nmap\n.\n", "b.map");
+            }).find("unsupported map type"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_movingai_map("type octile\nheight 2\nwidth 2\nmap\n..\n", "c.map");
+            }).find("expected 2 map rows, found 1"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_movingai_map("type octile\nheight 1\nwidth 2\nmap\n.\n", "d.map");
+            }).find("line 5: expected 2 characters"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_movingai_map("type octile\nheight 1\nwidth 2\nmap\n.x\n", "e.map");
+            }).find("unknown terrain character 'x'"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_movingai_scen("version 1\n0\tm.map\t4\t3\t0\t0\t9\t0\t3.0\n", "s.scen");
+            }).find("line 2: start or goal outside"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_movingai_scen("version 1\n0\tm.map\t4\n", "s.scen");
+            }).find("expected 9 fields"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_movingai_scen("version 1\n", "s.scen");
+            }).find("no problems"),
+            std::string::npos);
+  const auto p =
+      parse_movingai_scen("version 1\n2\tm.map\t4\t3\t0\t0\t3\t2\t3.82842712\n", "s.scen");
   ASSERT_EQ(p.size(), 1u);
   EXPECT_EQ(p[0].goal_x, 3);
   EXPECT_NEAR(p[0].optimal_length, 3.82842712, 1e-9);
@@ -264,7 +360,8 @@ TEST(MovingAi, BadMapsAndScenarios) {
 /// AI benchmarks define it, by Dijkstra on the parsed map.
 double octile_distance(const MovingAiMap& m, int sx, int sy, int gx, int gy) {
   const int w = m.width;
-  std::vector<double> dist(static_cast<std::size_t>(w * m.height), std::numeric_limits<double>::infinity());
+  std::vector<double> dist(static_cast<std::size_t>(w * m.height),
+                           std::numeric_limits<double>::infinity());
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   dist[static_cast<std::size_t>(sy * w + sx)] = 0.0;
@@ -310,7 +407,8 @@ TEST(MovingAi, RealBerlinMapMatchesItsBenchmarkLengths) {
   // The published optimal lengths, recomputed on our parse (every 31st problem).
   for (std::size_t i = 0; i < problems.size(); i += 31) {
     const auto& p = problems[i];
-    EXPECT_NEAR(octile_distance(m, p.start_x, p.start_y, p.goal_x, p.goal_y), p.optimal_length, 1e-4)
+    EXPECT_NEAR(octile_distance(m, p.start_x, p.start_y, p.goal_x, p.goal_y), p.optimal_length,
+                1e-4)
         << "problem " << i;
   }
 }
@@ -324,10 +422,22 @@ TEST(Csv, ParsesRowsUnknownsAndErrors) {
   EXPECT_EQ(m.at(e, {2, 0}), 6.0f);
   EXPECT_TRUE(std::isnan(m.at(e, {2, 1})));
   EXPECT_TRUE(std::isnan(m.at(e, {1, 0})));
-  EXPECT_NE(expect_format_error([] { (void)parse_csv_grid("1,2\n3\n", "r.csv", 1.0, {}); }).find("r.csv: line 2: expected 2 values, found 1"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_csv_grid("1,abc\n", "n.csv", 1.0, {}); }).find("'abc' is not a number"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_csv_grid("# only\n", "e.csv", 1.0, {}); }).find("no data rows"), std::string::npos);
-  EXPECT_NE(expect_format_error([] { (void)parse_csv_grid("1\n", "z.csv", -1.0, {}); }).find("resolution"), std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_csv_grid("1,2\n3\n", "r.csv", 1.0, {});
+            }).find("r.csv: line 2: expected 2 values, found 1"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_csv_grid("1,abc\n", "n.csv", 1.0, {});
+            }).find("'abc' is not a number"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_csv_grid("# only\n", "e.csv", 1.0, {});
+            }).find("no data rows"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_csv_grid("1\n", "z.csv", -1.0, {});
+            }).find("resolution"),
+            std::string::npos);
 }
 
 TEST(LoadMapFile, ByExtensionAndErrors) {
@@ -340,8 +450,14 @@ TEST(LoadMapFile, ByExtensionAndErrors) {
   o.resolution = 0.25;
   EXPECT_EQ(load_map_file(dir + "/g.csv", o).geometry().width, 2);
   EXPECT_EQ(load_map_file(dir + "/s.map", o).geometry().height, 3);
-  EXPECT_NE(expect_format_error([&] { (void)load_map_file(dir + "/x.bmp", o); }).find("cannot tell the map format"), std::string::npos);
-  EXPECT_NE(expect_format_error([&] { (void)load_map_file(dir + "/missing.csv", o); }).find("cannot open"), std::string::npos);
+  EXPECT_NE(expect_format_error([&] {
+              (void)load_map_file(dir + "/x.bmp", o);
+            }).find("cannot tell the map format"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([&] {
+              (void)load_map_file(dir + "/missing.csv", o);
+            }).find("cannot open"),
+            std::string::npos);
   EXPECT_EQ(parse_map_format("movingai"), MapFormat::kMovingAi);
   EXPECT_FALSE(parse_map_format("bmp"));
 }

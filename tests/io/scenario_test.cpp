@@ -1,10 +1,11 @@
-#include <clfnav/io/scenario.hpp>
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/io/scenario.hpp>
 
 namespace clfnav::io {
 namespace {
@@ -38,7 +39,8 @@ time_limit: 120
 clf: {alpha: 20, beta: 1.5}
 robot: {footprint_radius: 0.3, step_duration: 0.4}
 map: {side: 10, glass_wall_cleanup: true, max_slope: 0.8}
-)", "demo.yaml", "");
+)",
+                                    "demo.yaml", "");
   EXPECT_EQ(s.name, "demo");
   EXPECT_EQ(s.world.generator, "indoor_lab");
   EXPECT_EQ(s.world.common.resolution, 0.1);
@@ -64,25 +66,56 @@ map: {side: 10, glass_wall_cleanup: true, max_slope: 0.8}
 }
 
 TEST(Scenario, ErrorsNameTheKeyAndLine) {
-  EXPECT_NE(error_of("world: {generator: wave_field}\nspeed: 3\n").find("s.yaml:2: speed: unknown key"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\nclf:\n  alpha: -1\n").find("s.yaml:3: clf.alpha: ClfParams.alpha = -1 is invalid"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\nclf:\n  alfa: 2\n").find("s.yaml:3: clf.alfa: unknown key (known: alpha"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\nmap:\n  side: abc\n").find("s.yaml:3: map.side: 'abc' is not a number"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\nmap:\n  side: 50\n").find("s.yaml:3: map.side: LocalMapParams.side = 50"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\nrobot:\n  step_duration: 0.2\n  step_time_jitter: 0.15\n").find("s.yaml:4: robot.step_time_jitter"), std::string::npos);
-  EXPECT_NE(error_of("world:\n  generator: wave_field\n  params: {amplitude: -2}\n").find("s.yaml:3: world.params.amplitude: wave_field.amplitude = -2"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: lava}\n").find("unknown generator 'lava' (known: wave_field"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field, file: a.map}\n").find("exactly one of"), std::string::npos);
-  EXPECT_NE(error_of("world: {file: a.map, params: {x: 1}}\n").find("world.params: not used with a map file"), std::string::npos);
+  EXPECT_NE(
+      error_of("world: {generator: wave_field}\nspeed: 3\n").find("s.yaml:2: speed: unknown key"),
+      std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nclf:\n  alpha: -1\n")
+                .find("s.yaml:3: clf.alpha: ClfParams.alpha = -1 is invalid"),
+            std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nclf:\n  alfa: 2\n")
+                .find("s.yaml:3: clf.alfa: unknown key (known: alpha"),
+            std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nmap:\n  side: abc\n")
+                .find("s.yaml:3: map.side: 'abc' is not a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nmap:\n  side: 50\n")
+                .find("s.yaml:3: map.side: LocalMapParams.side = 50"),
+            std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nrobot:\n  step_duration: 0.2\n  "
+                     "step_time_jitter: 0.15\n")
+                .find("s.yaml:4: robot.step_time_jitter"),
+            std::string::npos);
+  EXPECT_NE(error_of("world:\n  generator: wave_field\n  params: {amplitude: -2}\n")
+                .find("s.yaml:3: world.params.amplitude: wave_field.amplitude = -2"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("world: {generator: lava}\n").find("unknown generator 'lava' (known: wave_field"),
+      std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field, file: a.map}\n").find("exactly one of"),
+            std::string::npos);
+  EXPECT_NE(error_of("world: {file: a.map, params: {x: 1}}\n")
+                .find("world.params: not used with a map file"),
+            std::string::npos);
   EXPECT_NE(error_of("seed: 3\n").find("world: missing"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\nstart: [1, 2]\n").find("s.yaml:2: start: expected a list of 3 numbers"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\nstart: [1, 2, .nan]\n").find("start"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\nmission: dance\n").find("mission: 'dance' is not go_to_goal"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\nseed: -1\n").find("seed: '-1' is not a non-negative integer"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\ntime_limit: 0\n").find("time_limit: must be in (0, 1e6]"), std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nstart: [1, 2]\n")
+                .find("s.yaml:2: start: expected a list of 3 numbers"),
+            std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nstart: [1, 2, .nan]\n").find("start"),
+            std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nmission: dance\n")
+                .find("mission: 'dance' is not go_to_goal"),
+            std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\nseed: -1\n")
+                .find("seed: '-1' is not a non-negative integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("world: {generator: wave_field}\ntime_limit: 0\n")
+                .find("time_limit: must be in (0, 1e6]"),
+            std::string::npos);
   EXPECT_NE(error_of("world: {generator: wave_field\n").find("invalid YAML"), std::string::npos);
   EXPECT_NE(error_of("- 1\n- 2\n").find("must be a mapping"), std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\ngoal: [1, 1]\ngoals: [[2, 2]]\n").find("not both"), std::string::npos);
+  EXPECT_NE(
+      error_of("world: {generator: wave_field}\ngoal: [1, 1]\ngoals: [[2, 2]]\n").find("not both"),
+      std::string::npos);
 }
 
 TEST(Scenario, LoadWorldChecksStartGoalAndMission) {
@@ -94,9 +127,15 @@ TEST(Scenario, LoadWorldChecksStartGoalAndMission) {
     }
     return std::string();
   };
-  EXPECT_NE(load_error("world: {generator: wave_field}\nstart: [100, 0, 0]\n").find("start: lies outside the map"), std::string::npos);
-  EXPECT_NE(load_error("world: {generator: wave_field}\ngoals: [[1, 1], [2, 2]]\n").find("go_to_goal takes one goal"), std::string::npos);
-  EXPECT_NE(load_error("world: {file: nowhere.csv}\nstart: [0, 0, 0]\n").find("nowhere.csv: cannot open"), std::string::npos);
+  EXPECT_NE(load_error("world: {generator: wave_field}\nstart: [100, 0, 0]\n")
+                .find("start: lies outside the map"),
+            std::string::npos);
+  EXPECT_NE(load_error("world: {generator: wave_field}\ngoals: [[1, 1], [2, 2]]\n")
+                .find("go_to_goal takes one goal"),
+            std::string::npos);
+  EXPECT_NE(
+      load_error("world: {file: nowhere.csv}\nstart: [0, 0, 0]\n").find("nowhere.csv: cannot open"),
+      std::string::npos);
   EXPECT_EQ(load_error("world: {generator: plus_corridors}\nmission: turn_left\n"), "");
 }
 
@@ -130,7 +169,8 @@ TEST(Scenario, EveryShippedScenarioLoads) {
 }
 
 TEST(Scenario, RealMovingAiProblemGivesStartAndGoal) {
-  if (!std::filesystem::exists(kShared + "/movingai/Berlin_0_256.map")) GTEST_SKIP() << "no shared data";
+  if (!std::filesystem::exists(kShared + "/movingai/Berlin_0_256.map"))
+    GTEST_SKIP() << "no shared data";
   const Scenario s = load_scenario(kSource + "/scenarios/berlin_street.yaml");
   const LoadedWorld w = load_world(s);
   ASSERT_EQ(w.goals.size(), 1u);

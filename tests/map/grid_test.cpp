@@ -1,14 +1,17 @@
-#include <clfnav/core/random.hpp>
-#include <clfnav/map/grid.hpp>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/random.hpp>
+#include <clfnav/map/grid.hpp>
 
 namespace clfnav::map {
 namespace {
 
-GridGeometry geometry() { return {0.1, {-1.0, 2.0}, 40, 30}; }
+GridGeometry geometry() {
+  return {0.1, {-1.0, 2.0}, 40, 30};
+}
 
 TEST(GridGeometry, Validation) {
   EXPECT_FALSE(geometry().validate());

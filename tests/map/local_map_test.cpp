@@ -1,9 +1,10 @@
-#include <clfnav/core/random.hpp>
-#include <clfnav/map/local_map.hpp>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/random.hpp>
+#include <clfnav/map/local_map.hpp>
 
 namespace clfnav::map {
 namespace {

@@ -1,10 +1,11 @@
-#include <clfnav/core/random.hpp>
-#include <clfnav/map/raycast.hpp>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/random.hpp>
+#include <clfnav/map/raycast.hpp>
 
 namespace clfnav::map {
 namespace {
@@ -21,8 +22,10 @@ std::vector<CellIndex> line(CellIndex a, CellIndex b) {
 TEST(Bresenham, PropertiesOnRandomSegments) {
   Rng rng(61);
   for (int trial = 0; trial < 5000; ++trial) {
-    const CellIndex a{static_cast<int>(rng.uniform_index(61)) - 30, static_cast<int>(rng.uniform_index(61)) - 30};
-    const CellIndex b{static_cast<int>(rng.uniform_index(61)) - 30, static_cast<int>(rng.uniform_index(61)) - 30};
+    const CellIndex a{static_cast<int>(rng.uniform_index(61)) - 30,
+                      static_cast<int>(rng.uniform_index(61)) - 30};
+    const CellIndex b{static_cast<int>(rng.uniform_index(61)) - 30,
+                      static_cast<int>(rng.uniform_index(61)) - 30};
     const auto cells = line(a, b);
     ASSERT_EQ(cells.front(), a);
     ASSERT_EQ(cells.back(), b);
@@ -87,12 +90,17 @@ std::vector<CellClass> naive_cleanup(const GridGeometry& g, CellIndex robot,
 TEST(GlassWallCleanup, MatchesNaivePerCellReference) {
   Rng rng(62);
   for (int trial = 0; trial < 25; ++trial) {
-    const GridGeometry g{0.1, {0, 0}, 8 + static_cast<int>(rng.uniform_index(25)),
+    const GridGeometry g{0.1,
+                         {0, 0},
+                         8 + static_cast<int>(rng.uniform_index(25)),
                          8 + static_cast<int>(rng.uniform_index(25))};
     std::vector<CellClass> classes(g.cell_count(), CellClass::kFree);
     for (auto& c : classes) {
       const double u = rng.uniform01();
-      c = u < 0.06 ? CellClass::kObstacle : u < 0.09 ? CellClass::kHole : u < 0.12 ? CellClass::kUnknown : CellClass::kFree;
+      c = u < 0.06   ? CellClass::kObstacle
+          : u < 0.09 ? CellClass::kHole
+          : u < 0.12 ? CellClass::kUnknown
+                     : CellClass::kFree;
     }
     const CellIndex robot{static_cast<int>(rng.uniform_index(g.width)),
                           static_cast<int>(rng.uniform_index(g.height))};

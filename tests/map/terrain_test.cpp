@@ -1,10 +1,11 @@
-#include <clfnav/core/random.hpp>
-#include <clfnav/map/terrain.hpp>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/random.hpp>
+#include <clfnav/map/terrain.hpp>
 
 namespace clfnav::map {
 namespace {
@@ -177,13 +178,17 @@ std::vector<float> naive_clearance(const GridGeometry& g, const std::vector<Cell
 TEST(Clearance, MatchesBruteForceOnRandomMaps) {
   Rng rng(53);
   for (int trial = 0; trial < 30; ++trial) {
-    const GridGeometry g{0.05, {0, 0}, 5 + static_cast<int>(rng.uniform_index(40)),
+    const GridGeometry g{0.05,
+                         {0, 0},
+                         5 + static_cast<int>(rng.uniform_index(40)),
                          5 + static_cast<int>(rng.uniform_index(40))};
     std::vector<CellClass> classes(g.cell_count(), CellClass::kFree);
     const double density = rng.uniform(0.0, 0.2);
     for (auto& c : classes) {
-      if (rng.bernoulli(density)) c = rng.bernoulli(0.5) ? CellClass::kObstacle : CellClass::kHole;
-      else if (rng.bernoulli(0.1)) c = CellClass::kUnknown;
+      if (rng.bernoulli(density))
+        c = rng.bernoulli(0.5) ? CellClass::kObstacle : CellClass::kHole;
+      else if (rng.bernoulli(0.1))
+        c = CellClass::kUnknown;
     }
     std::vector<float> out(g.cell_count());
     clearance_transform(g, classes, out);

@@ -1,7 +1,8 @@
-#include <clfnav/mission/subgoal.hpp>
+#include <cmath>
+
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <clfnav/mission/subgoal.hpp>
 
 namespace clfnav::mission {
 namespace {

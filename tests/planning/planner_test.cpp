@@ -1,11 +1,12 @@
-#include <clfnav/core/random.hpp>
-#include <clfnav/map/local_map.hpp>
-#include <clfnav/planning/planner.hpp>
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <cmath>
 #include <thread>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/random.hpp>
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/planning/planner.hpp>
 
 namespace clfnav::planning {
 namespace {
@@ -202,7 +203,8 @@ TEST(Planner, WarmStartKeepsTheFirstUnreachedWayposeFixed) {
   for (int cycle = 0; cycle < 3; ++cycle) {
     const Vec2 step = 0.2 * (kept - robot.position());
     robot = {robot.x + step.x, robot.y + step.y, robot.theta};
-    ASSERT_EQ(f.planner.warm_start(f.local, robot, {3.0, 0.5}, 10 + cycle, previous, 1), PlanStatus::kExact);
+    ASSERT_EQ(f.planner.warm_start(f.local, robot, {3.0, 0.5}, 10 + cycle, previous, 1),
+              PlanStatus::kExact);
     EXPECT_TRUE(f.planner.warm_started());
     const Plan next = f.planner.solve(iterations(300));
     ASSERT_EQ(next.status, PlanStatus::kExact);
@@ -228,8 +230,10 @@ TEST(Planner, WarmStartDiscardsABlockedBranch) {
       if ((g.center({x, y}) - blocked).norm() < 0.3) changed.at(o, {x, y}) = 1.0f;
     }
   }
-  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(changed, {0.0, 0.0, 0.0});
-  ASSERT_EQ(f.planner.warm_start(local, previous.wayposes[0], {3.0, 0.5}, 5, previous, 1), PlanStatus::kExact);
+  const map::LocalMap local =
+      map::LocalMapBuilder(map::LocalMapParams{}).build(changed, {0.0, 0.0, 0.0});
+  ASSERT_EQ(f.planner.warm_start(local, previous.wayposes[0], {3.0, 0.5}, 5, previous, 1),
+            PlanStatus::kExact);
   EXPECT_FALSE(f.planner.warm_started());
   EXPECT_EQ(f.planner.tree().size(), 1u);
 }
@@ -240,7 +244,8 @@ TEST(Traversability, LineIntegralDoesNotDependOnTheSampling) {
   const map::LayerId e = m.add_layer(map::layers::kElevation);
   const map::GridGeometry& g = m.geometry();
   for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) m.at(e, {x, y}) = static_cast<float>(0.2 * g.center({x, y}).x);
+    for (int x = 0; x < g.width; ++x)
+      m.at(e, {x, y}) = static_cast<float>(0.2 * g.center({x, y}).x);
   }
   const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {0.0, 0.0, 0.0});
   // The same quarter circle sampled coarsely and finely.
@@ -260,7 +265,8 @@ TEST(Traversability, LineIntegralDoesNotDependOnTheSampling) {
   double mean = 0.0;
   for (int i = 0; i <= 600; ++i) mean += local.cost_at({-3.0 + 0.01 * i, 0.0}) / 601.0;
   EXPECT_NEAR(traversability_integral(local, line), 6.0 * mean, 0.02 * 6.0 * mean);
-  const std::vector<Pose2> split{{-3.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, {3.0, 0.0, 0.0}};
+  const std::vector<Pose2> split{
+      {-3.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, {3.0, 0.0, 0.0}};
   EXPECT_NEAR(traversability_integral(local, split), traversability_integral(local, line), 1e-3);
 }
 
@@ -276,21 +282,27 @@ TEST(NodeIndex, NearestMatchesBruteForceOnRandomTrees) {
       poses.push_back({rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-kPi, kPi)});
       index.insert(static_cast<NodeId>(i), poses.back().position());
     }
-    const auto position_of = [&](NodeId id) { return poses[static_cast<std::size_t>(id)].position(); };
+    const auto position_of = [&](NodeId id) {
+      return poses[static_cast<std::size_t>(id)].position();
+    };
     for (int q = 0; q < 50; ++q) {
       const Vec2 query{rng.uniform(-5, 5), rng.uniform(-5, 5)};
-      const auto ell = [&](NodeId id) { return clf::lyapunov(poses[static_cast<std::size_t>(id)], query, clf); };
+      const auto ell = [&](NodeId id) {
+        return clf::lyapunov(poses[static_cast<std::size_t>(id)], query, clf);
+      };
       NodeId brute = 0;
       for (std::size_t i = 1; i < n; ++i) {
         if (ell(static_cast<NodeId>(i)) < ell(brute)) brute = static_cast<NodeId>(i);
       }
-      ASSERT_EQ(index.nearest(query, ell, position_of), brute) << "trial " << trial << " query " << q;
+      ASSERT_EQ(index.nearest(query, ell, position_of), brute)
+          << "trial " << trial << " query " << q;
       // within() returns exactly the nodes in the disc.
       const double radius = rng.uniform(0.0, 2.0);
       std::vector<NodeId> found;
       index.within(query, radius, position_of, [&](NodeId id) { found.push_back(id); });
       std::size_t expected = 0;
-      for (std::size_t i = 0; i < n; ++i) expected += (poses[i].position() - query).norm() <= radius ? 1 : 0;
+      for (std::size_t i = 0; i < n; ++i)
+        expected += (poses[i].position() - query).norm() <= radius ? 1 : 0;
       ASSERT_EQ(found.size(), expected);
     }
   }

@@ -1,11 +1,12 @@
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/kinematics.hpp>
 #include <clfnav/core/random.hpp>
 #include <clfnav/reactive/controller.hpp>
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <memory>
 
 namespace clfnav::reactive {
 namespace {
@@ -18,7 +19,9 @@ std::shared_ptr<const planning::Plan> plan_of(std::vector<Pose2> wayposes) {
   return p;
 }
 
-ReactiveController controller() { return {ReactiveParams{}, clf::ClfParams{}, RobotParams{}}; }
+ReactiveController controller() {
+  return {ReactiveParams{}, clf::ClfParams{}, RobotParams{}};
+}
 
 TEST(ReactiveParams, Validation) {
   ReactiveParams p;
@@ -75,7 +78,8 @@ TEST(Controller, TurnsInPlaceTowardsATargetBehindThenWalks) {
   ASSERT_EQ(out.behavior, Behavior::kWalk);
   // It walks once |delta| is inside the FoV by the hysteresis.
   const double delta = clf::polar_state(pose, {0.0, 3.0}).delta;
-  EXPECT_LT(std::abs(delta), clf::fov_half_angle(clf::ClfParams{}) - ReactiveParams{}.fov_hysteresis + 0.01);
+  EXPECT_LT(std::abs(delta),
+            clf::fov_half_angle(clf::ClfParams{}) - ReactiveParams{}.fov_hysteresis + 0.01);
 }
 
 // The closed loop under 300 Hz ticks with the robot's true kinematics
@@ -111,7 +115,8 @@ TEST(Controller, NeverEmitsNaNOnRandomInputs) {
   for (int i = 0; i < 20000; ++i) {
     std::vector<Pose2> w;
     const auto n = 2 + rng.uniform_index(5);
-    for (std::size_t k = 0; k < n; ++k) w.push_back({rng.uniform(-1e3, 1e3), rng.uniform(-1e3, 1e3), rng.uniform(-4, 4)});
+    for (std::size_t k = 0; k < n; ++k)
+      w.push_back({rng.uniform(-1e3, 1e3), rng.uniform(-1e3, 1e3), rng.uniform(-4, 4)});
     const Pose2 pose{rng.uniform(-1e3, 1e3), rng.uniform(-1e3, 1e3), rng.uniform(-10, 10)};
     const ReactiveOutput out = c.tick(pose, 0.0, 0.0, plan_of(w), 0.0);
     ASSERT_TRUE(out.command.is_finite());

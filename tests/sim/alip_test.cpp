@@ -1,12 +1,13 @@
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/random.hpp>
 #include <clfnav/sim/alip.hpp>
 #include <clfnav/sim/alip_rollout.hpp>
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <limits>
 
 namespace clfnav::sim {
 namespace {
@@ -41,7 +42,8 @@ TEST(AlipFlow, EqualsAnalyticSolution) {
     const double rho = rng.uniform(1.0, 6.0);
     const double t = rng.uniform(0.0, 0.6);
     const AlipAxis e = alip_flow(s, p, rho, t);
-    const double x = p + (s.position - p) * std::cosh(rho * t) + s.velocity / rho * std::sinh(rho * t);
+    const double x =
+        p + (s.position - p) * std::cosh(rho * t) + s.velocity / rho * std::sinh(rho * t);
     const double v = (s.position - p) * rho * std::sinh(rho * t) + s.velocity * std::cosh(rho * t);
     ASSERT_NEAR(e.position, x, 1e-9);
     ASSERT_NEAR(e.velocity, v, 1e-9);
@@ -61,7 +63,9 @@ TEST(AlipFlow, EqualsNumericIntegration) {
     constexpr int kSteps = 3000;
     const double h = tau / kSteps;
     for (int k = 0; k < kSteps; ++k) {
-      const auto acc = [&](double xx) { return rho * rho * (xx - p); };
+      const auto acc = [&](double xx) {
+        return rho * rho * (xx - p);
+      };
       const double k1x = v, k1v = acc(x);
       const double k2x = v + 0.5 * h * k1v, k2v = acc(x + 0.5 * h * k1x);
       const double k3x = v + 0.5 * h * k2v, k3v = acc(x + 0.5 * h * k2x);
@@ -82,8 +86,10 @@ TEST(AlipFlow, MatchesTheMatrixFormOfTheRemark) {
   const AlipAxis s{0.3, -0.2};
   const double p = 0.1;
   const AlipAxis e = alip_flow(s, p, rho, tau);
-  EXPECT_NEAR(e.position, std::cosh(xi) * 0.3 + std::sinh(xi) / rho * -0.2 + (1 - std::cosh(xi)) * p, 1e-15);
-  EXPECT_NEAR(e.velocity, rho * std::sinh(xi) * 0.3 + std::cosh(xi) * -0.2 - rho * std::sinh(xi) * p, 1e-15);
+  EXPECT_NEAR(e.position,
+              std::cosh(xi) * 0.3 + std::sinh(xi) / rho * -0.2 + (1 - std::cosh(xi)) * p, 1e-15);
+  EXPECT_NEAR(e.velocity,
+              rho * std::sinh(xi) * 0.3 + std::cosh(xi) * -0.2 - rho * std::sinh(xi) * p, 1e-15);
 }
 
 TEST(AlipRobot, ReachesCommandedVelocityAtTheEndOfEachStep) {

@@ -1,5 +1,6 @@
-#include <clfnav/system/lockstep.hpp>
 #include <gtest/gtest.h>
+
+#include <clfnav/system/lockstep.hpp>
 
 namespace clfnav::system {
 namespace {
@@ -39,7 +40,8 @@ TEST(Lockstep, ReachesTheGoalAroundTheBoxWithoutCollisions) {
   EXPECT_GT(r.distance_travelled, 9.0);
   EXPECT_GT(r.cycles.size(), 10u);
   // 300 Hz ticks and 5 Hz planning cycles on one clock: 60 ticks per cycle.
-  EXPECT_NEAR(static_cast<double>(r.commands.size()), 60.0 * static_cast<double>(r.cycles.size()), 60.0);
+  EXPECT_NEAR(static_cast<double>(r.commands.size()), 60.0 * static_cast<double>(r.cycles.size()),
+              60.0);
   for (const auto& c : r.commands) ASSERT_TRUE(c.command.is_finite());
 }
 

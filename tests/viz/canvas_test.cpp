@@ -1,12 +1,13 @@
-#include <clfnav/viz/canvas.hpp>
-#include <clfnav/viz/path.hpp>
-#include <gtest/gtest.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/viz/canvas.hpp>
+#include <clfnav/viz/path.hpp>
 
 namespace clfnav::viz {
 namespace {

@@ -1,14 +1,15 @@
-#include <clfnav/map/local_map.hpp>
-#include <clfnav/worlds/worlds.hpp>
-#include <gtest/gtest.h>
-
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <algorithm>
 #include <deque>
 #include <functional>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/worlds/worlds.hpp>
 
 namespace clfnav::worlds {
 namespace {
@@ -28,13 +29,33 @@ using Generator = std::function<World(std::uint64_t)>;
 
 std::vector<std::pair<std::string, Generator>> all_generators() {
   const CommonParams c;
-  return {{"wave_field", [c](std::uint64_t s) { return wave_field({}, c, s); }},
-          {"outdoor", [c](std::uint64_t s) { return outdoor({}, c, s); }},
-          {"indoor_lab", [c](std::uint64_t s) { return indoor_lab({}, c, s); }},
-          {"plus_corridors", [c](std::uint64_t s) { return plus_corridors({}, c, s); }},
-          {"four_block_loop", [c](std::uint64_t s) { return four_block_loop({}, c, s); }},
-          {"spiral_maze", [c](std::uint64_t s) { return spiral_maze({}, c, s); }},
-          {"glass_loop", [c](std::uint64_t s) { return glass_loop({}, c, s); }}};
+  return {{"wave_field",
+           [c](std::uint64_t s) {
+             return wave_field({}, c, s);
+           }},
+          {"outdoor",
+           [c](std::uint64_t s) {
+             return outdoor({}, c, s);
+           }},
+          {"indoor_lab",
+           [c](std::uint64_t s) {
+             return indoor_lab({}, c, s);
+           }},
+          {"plus_corridors",
+           [c](std::uint64_t s) {
+             return plus_corridors({}, c, s);
+           }},
+          {"four_block_loop",
+           [c](std::uint64_t s) {
+             return four_block_loop({}, c, s);
+           }},
+          {"spiral_maze",
+           [c](std::uint64_t s) {
+             return spiral_maze({}, c, s);
+           }},
+          {"glass_loop", [c](std::uint64_t s) {
+             return glass_loop({}, c, s);
+           }}};
 }
 
 /// Derived layers with the world's recommended obstacle height.
@@ -112,7 +133,8 @@ TEST(Worlds, WaveFieldHasItsHeightsAndNoObstacles) {
   const auto [lo, hi] = std::minmax_element(e.begin(), e.end());
   EXPECT_NEAR(*hi - *lo, 1.5 + 0.25, 0.1);
   const map::GridMap m = derived(w);
-  for (float c : m.layer(m.layer_id("class"))) ASSERT_EQ(c, static_cast<float>(map::CellClass::kFree));
+  for (float c : m.layer(m.layer_id("class")))
+    ASSERT_EQ(c, static_cast<float>(map::CellClass::kFree));
 }
 
 TEST(Worlds, IndoorBoxesAndWallsAreWholeObstacles) {
@@ -131,7 +153,8 @@ TEST(Worlds, IndoorBoxesAndWallsAreWholeObstacles) {
     }
     if (std::isnan(raw[i])) {
       ++hole_cells;
-      ASSERT_FALSE(map::is_walkable(static_cast<map::CellClass>(static_cast<int>(cls[i])))) << "cell " << i;
+      ASSERT_FALSE(map::is_walkable(static_cast<map::CellClass>(static_cast<int>(cls[i]))))
+          << "cell " << i;
     }
   }
   EXPECT_GT(box_cells, 10000u);  // 40 boxes of 0.16-1.44 m^2 plus walls
@@ -148,7 +171,8 @@ TEST(Worlds, OutdoorHasUnknownsAndRocks) {
   EXPECT_LT(fraction, 0.15);
   const map::GridMap m = derived(w);
   std::size_t obstacles = 0;
-  for (float c : m.layer(m.layer_id("class"))) obstacles += c == static_cast<float>(map::CellClass::kObstacle) ? 1 : 0;
+  for (float c : m.layer(m.layer_id("class")))
+    obstacles += c == static_cast<float>(map::CellClass::kObstacle) ? 1 : 0;
   EXPECT_GT(obstacles, 100u);  // the rocks
 }
 

@@ -24,13 +24,14 @@ namespace clfnav::clf {
 
 /// Parameters of the CLF and its feedback; defaults are the paper's Table I.
 struct ClfParams {
-  double alpha{10.0};    ///< [s^2 m^2/rad^2 ~ 1] yaw penalty in J = v_y^2 + alpha omega^2 (eq. optimization), > 0.
-  double beta{1.2};      ///< [1] angular scale; field of view is +-pi/(2 beta), > 0.
-  double gamma{1.0};     ///< [m] weight of the heading term in ell (eq. CLFDistance), > 0.
-  double k_r1{1.0};      ///< [m/s] asymptotic radial speed of v_r (eq. NewCLFConditions1), > 0.
-  double k_r2{5.0};      ///< [m] distance at which v_r reaches half of k_r1, > 0.
-  double k_delta1{0.1};  ///< [rad/s] gain of the angular feedback v_delta, > 0.
-  double k_delta2{10.0}; ///< [m] distance at which v_delta reaches half of its gain, > 0.
+  double alpha{10.0};     ///< [s^2 m^2/rad^2 ~ 1] yaw penalty in J = v_y^2 + alpha omega^2 (eq.
+                          ///< optimization), > 0.
+  double beta{1.2};       ///< [1] angular scale; field of view is +-pi/(2 beta), > 0.
+  double gamma{1.0};      ///< [m] weight of the heading term in ell (eq. CLFDistance), > 0.
+  double k_r1{1.0};       ///< [m/s] asymptotic radial speed of v_r (eq. NewCLFConditions1), > 0.
+  double k_r2{5.0};       ///< [m] distance at which v_r reaches half of k_r1, > 0.
+  double k_delta1{0.1};   ///< [rad/s] gain of the angular feedback v_delta, > 0.
+  double k_delta2{10.0};  ///< [m] distance at which v_delta reaches half of its gain, > 0.
 
   /// Empty when every field is finite and > 0; else names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -76,7 +77,8 @@ struct PolarFeedback {
 
 /// The feedback of eq. NewCLFConditions1:
 /// v_r = k_r1 r / (k_r2 + r), v_delta = -(2/beta) k_delta1 r / (k_delta2 + r) sin(2 beta delta).
-[[nodiscard]] PolarFeedback polar_feedback(const PolarState& state, const ClfParams& params) noexcept;
+[[nodiscard]] PolarFeedback polar_feedback(const PolarState& state,
+                                           const ClfParams& params) noexcept;
 
 /// The paper's control variables: body velocities and omega, the rate that
 /// rotation adds to delta (omega = -yaw_rate).

@@ -8,15 +8,15 @@
 /// are integrated, never the polar model, so the sign convention of the
 /// command is exercised by every rollout.
 
-#include <clfnav/clf/clf.hpp>
-#include <clfnav/core/command.hpp>
-#include <clfnav/core/pose.hpp>
-#include <clfnav/core/validate.hpp>
-
 #include <cstddef>
 #include <limits>
 #include <string_view>
 #include <vector>
+
+#include <clfnav/clf/clf.hpp>
+#include <clfnav/core/command.hpp>
+#include <clfnav/core/pose.hpp>
+#include <clfnav/core/validate.hpp>
 
 namespace clfnav::clf {
 
@@ -30,12 +30,15 @@ enum class CommandMode {
 struct RolloutParams {
   double dt{0.02};         ///< [s] RK4 step, and sample spacing in both modes, (0, 1].
   double tolerance{0.05};  ///< [m] stop once r <= tolerance, > 0.
-  double max_length{std::numeric_limits<double>::infinity()};  ///< [m] kappa: path-length cap, > 0 (inf: none).
-  std::size_t max_steps{200000};  ///< cap on integration steps, >= 1.
-  CommandMode mode{CommandMode::kContinuous};  ///< continuous or piecewise constant.
+  double max_length{
+      std::numeric_limits<double>::infinity()};  ///< [m] kappa: path-length cap, > 0 (inf: none).
+  std::size_t max_steps{200000};                 ///< cap on integration steps, >= 1.
+  CommandMode mode{CommandMode::kContinuous};    ///< continuous or piecewise constant.
   double step_duration{0.3};  ///< [s] tau, the hold time in kPiecewiseConstant mode, (0, 10].
-  double max_step_length{std::numeric_limits<double>::infinity()};  ///< [m] piecewise mode: a step also ends after this much path (planner edges), > 0.
-  bool annotate{true};        ///< fill every sample's delta and ell (false: only polar.r, for speed).
+  double max_step_length{
+      std::numeric_limits<double>::infinity()};  ///< [m] piecewise mode: a step also ends after
+                                                 ///< this much path (planner edges), > 0.
+  bool annotate{true};  ///< fill every sample's delta and ell (false: only polar.r, for speed).
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -54,12 +57,12 @@ enum class RolloutEnd {
 
 /// One sample of a rollout.
 struct RolloutSample {
-  double t{0.0};          ///< [s] time since the start.
-  double length{0.0};     ///< [m] path length travelled since the start.
-  Pose2 pose;             ///< world-frame pose.
-  BodyCommand command;    ///< command applied from this instant on (held value in piecewise mode).
-  PolarState polar;       ///< (r, delta) of the target from this pose (delta NaN unless annotated).
-  double lyapunov{0.0};   ///< ell at this pose [m^2] (NaN unless annotated).
+  double t{0.0};         ///< [s] time since the start.
+  double length{0.0};    ///< [m] path length travelled since the start.
+  Pose2 pose;            ///< world-frame pose.
+  BodyCommand command;   ///< command applied from this instant on (held value in piecewise mode).
+  PolarState polar;      ///< (r, delta) of the target from this pose (delta NaN unless annotated).
+  double lyapunov{0.0};  ///< ell at this pose [m^2] (NaN unless annotated).
 };
 
 /// A sampled closed-loop curve from a start pose towards a target position.

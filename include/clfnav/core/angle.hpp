@@ -19,9 +19,13 @@ inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 [[nodiscard]] double angle_difference(double to, double from) noexcept;
 
 /// Converts degrees to radians.
-[[nodiscard]] constexpr double deg_to_rad(double degrees) noexcept { return degrees * kPi / 180.0; }
+[[nodiscard]] constexpr double deg_to_rad(double degrees) noexcept {
+  return degrees * kPi / 180.0;
+}
 
 /// Converts radians to degrees.
-[[nodiscard]] constexpr double rad_to_deg(double radians) noexcept { return radians * 180.0 / kPi; }
+[[nodiscard]] constexpr double rad_to_deg(double radians) noexcept {
+  return radians * 180.0 / kPi;
+}
 
 }  // namespace clfnav

@@ -9,11 +9,12 @@ namespace clfnav {
 
 /// The robot's footprint and command limits.
 struct RobotParams {
-  double footprint_radius{0.2};    ///< [m] radius of the disc checked against obstacles, [0, 2].
-  double max_forward_speed{0.7};   ///< [m/s] largest |v_x|, (0, 5].
-  double max_lateral_speed{0.2};   ///< [m/s] largest |v_y|, (0, 5].
-  double max_yaw_rate{0.5};        ///< [rad/s] largest |yaw_rate|, (0, 10].
-  double turn_in_place_rate{0.35}; ///< [rad/s] yaw rate when turning in place (about 20 deg/s), (0, max_yaw_rate].
+  double footprint_radius{0.2};   ///< [m] radius of the disc checked against obstacles, [0, 2].
+  double max_forward_speed{0.7};  ///< [m/s] largest |v_x|, (0, 5].
+  double max_lateral_speed{0.2};  ///< [m/s] largest |v_y|, (0, 5].
+  double max_yaw_rate{0.5};       ///< [rad/s] largest |yaw_rate|, (0, 10].
+  double turn_in_place_rate{
+      0.35};  ///< [rad/s] yaw rate when turning in place (about 20 deg/s), (0, max_yaw_rate].
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

@@ -25,8 +25,8 @@ class FormatError : public std::runtime_error {
 struct Image {
   int width{0};
   int height{0};
-  int channels{1};       ///< 1 gray, 2 gray+alpha, 3 RGB, 4 RGBA.
-  int max_value{255};    ///< 255 or 65535 (or a PGM maxval).
+  int channels{1};                     ///< 1 gray, 2 gray+alpha, 3 RGB, 4 RGBA.
+  int max_value{255};                  ///< 255 or 65535 (or a PGM maxval).
   std::vector<std::uint16_t> samples;  ///< width * height * channels.
 
   [[nodiscard]] bool has_alpha() const noexcept { return channels == 2 || channels == 4; }

@@ -6,14 +6,14 @@
 /// grid's last row y = height - 1. Every bad file gives a FormatError naming
 /// the file and the problem.
 
-#include <clfnav/core/pose.hpp>
-#include <clfnav/io/image.hpp>
-#include <clfnav/map/grid.hpp>
-
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <clfnav/core/pose.hpp>
+#include <clfnav/io/image.hpp>
+#include <clfnav/map/grid.hpp>
 
 namespace clfnav::io {
 
@@ -21,10 +21,10 @@ namespace clfnav::io {
 
 /// The YAML of a ROS map_server map.
 struct RosMapMetadata {
-  std::string image;           ///< image path, relative to the YAML's folder unless absolute.
-  double resolution{0.0};      ///< [m/pixel].
-  Vec2 origin;                 ///< [m] world position of the lower-left pixel's corner.
-  double origin_yaw{0.0};      ///< [rad] must be 0 (rotated maps are rejected).
+  std::string image;       ///< image path, relative to the YAML's folder unless absolute.
+  double resolution{0.0};  ///< [m/pixel].
+  Vec2 origin;             ///< [m] world position of the lower-left pixel's corner.
+  double origin_yaw{0.0};  ///< [rad] must be 0 (rotated maps are rejected).
   bool negate{false};
   double occupied_thresh{0.65};
   double free_thresh{0.196};
@@ -85,7 +85,8 @@ struct MovingAiProblem {
 /// Elevation 0 everywhere, "obstacle" 1 on blocked cells.
 [[nodiscard]] map::GridMap movingai_to_grid(const MovingAiMap& m, double resolution, Vec2 origin);
 /// World centre of Moving AI cell (x, y) (y counted from the top line).
-[[nodiscard]] Vec2 movingai_cell_center(int x, int y, int map_height, double resolution, Vec2 origin);
+[[nodiscard]] Vec2 movingai_cell_center(int x, int y, int map_height, double resolution,
+                                        Vec2 origin);
 
 // ---------------------------------------------------------------- CSV grids
 
@@ -103,7 +104,8 @@ enum class MapFormat { kAuto, kRos, kHeightmap, kMovingAi, kCsv };
 /// Options of load_map_file (resolution and origin are ignored by ROS maps,
 /// whose YAML carries them).
 struct MapFileOptions {
-  MapFormat format{MapFormat::kAuto};  ///< kAuto: by extension (.yaml/.yml ROS, .map Moving AI, .csv, .png/.pgm heightmap).
+  MapFormat format{MapFormat::kAuto};  ///< kAuto: by extension (.yaml/.yml ROS, .map Moving AI,
+                                       ///< .csv, .png/.pgm heightmap).
   double resolution{0.05};             ///< [m/cell].
   Vec2 origin;                         ///< [m].
   double height_scale{1.0};            ///< [m] heightmaps only.

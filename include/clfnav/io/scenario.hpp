@@ -5,6 +5,13 @@
 /// every parameter's unit and default, is docs/scenario.md, generated from the
 /// same field tables that parse the files (scenario_schema_markdown()).
 
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/robot.hpp>
@@ -13,13 +20,6 @@
 #include <clfnav/planning/params.hpp>
 #include <clfnav/sim/alip.hpp>
 #include <clfnav/worlds/worlds.hpp>
-
-#include <cstdint>
-#include <optional>
-#include <string>
-#include <string_view>
-#include <variant>
-#include <vector>
 
 namespace clfnav::io {
 
@@ -44,12 +44,12 @@ using GeneratorParams =
 
 /// Where the world comes from: a generator or a map file.
 struct WorldSpec {
-  std::string generator;             ///< generator name, or empty for a file.
-  GeneratorParams generator_params;  ///< parameters of that generator.
-  worlds::CommonParams common;       ///< resolution of generated worlds.
-  std::string file;                  ///< map file (resolved against the scenario's folder).
-  MapFileOptions file_options;       ///< format, resolution, origin, height scale/offset.
-  std::optional<std::uint64_t> seed; ///< world seed (default: the scenario seed).
+  std::string generator;              ///< generator name, or empty for a file.
+  GeneratorParams generator_params;   ///< parameters of that generator.
+  worlds::CommonParams common;        ///< resolution of generated worlds.
+  std::string file;                   ///< map file (resolved against the scenario's folder).
+  MapFileOptions file_options;        ///< format, resolution, origin, height scale/offset.
+  std::optional<std::uint64_t> seed;  ///< world seed (default: the scenario seed).
 };
 
 /// A Moving AI problem picked from a .scen file as start and goal.
@@ -60,15 +60,15 @@ struct ProblemSpec {
 
 /// A parsed scenario file.
 struct Scenario {
-  std::string name;      ///< "name" key, else the file stem.
-  std::string source;    ///< file the scenario came from.
+  std::string name;    ///< "name" key, else the file stem.
+  std::string source;  ///< file the scenario came from.
   WorldSpec world;
-  std::optional<Pose2> start;     ///< when absent, the generator's or the problem's.
-  std::vector<Vec2> goals;        ///< when empty, the generator's or the problem's.
+  std::optional<Pose2> start;  ///< when absent, the generator's or the problem's.
+  std::vector<Vec2> goals;     ///< when empty, the generator's or the problem's.
   std::optional<ProblemSpec> problem;
   Mission mission{Mission::kGoToGoal};
-  std::uint64_t seed{1};          ///< drives every random choice of the run.
-  double time_limit{600.0};       ///< [s] simulated-time limit of a run, (0, 1e6].
+  std::uint64_t seed{1};     ///< drives every random choice of the run.
+  double time_limit{600.0};  ///< [s] simulated-time limit of a run, (0, 1e6].
   clf::ClfParams clf;
   sim::AlipParams alip;
   RobotParams robot;
@@ -94,7 +94,8 @@ struct LoadedWorld {
   map::GridMap map;
   Pose2 start;
   std::vector<Vec2> goals;
-  map::LocalMapParams map_params;  ///< the scenario's, with the world's recommended obstacle height applied.
+  map::LocalMapParams
+      map_params;  ///< the scenario's, with the world's recommended obstacle height applied.
 };
 
 /// Generates or loads the world and resolves start and goals. Throws
@@ -105,7 +106,7 @@ struct LoadedWorld {
 /// Any input that holds a map: a scenario, a ROS map YAML, a Moving AI map,
 /// a heightmap or a CSV grid, loaded.
 struct MapInput {
-  std::string kind;                ///< "scenario", "ros", "movingai", "heightmap" or "csv".
+  std::string kind;  ///< "scenario", "ros", "movingai", "heightmap" or "csv".
   map::GridMap map;
   std::optional<Pose2> start;      ///< scenarios only.
   std::vector<Vec2> goals;         ///< scenarios only.

@@ -9,9 +9,6 @@
 /// world +y (so image row 0, the top, is y = height - 1). Storage is
 /// row-major: linear index = y * width + x.
 
-#include <clfnav/core/pose.hpp>
-#include <clfnav/core/validate.hpp>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +18,9 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <clfnav/core/pose.hpp>
+#include <clfnav/core/validate.hpp>
 
 namespace clfnav::map {
 
@@ -34,9 +34,9 @@ struct CellIndex {
 /// Size, resolution and placement of a grid in the world frame.
 struct GridGeometry {
   double resolution{0.05};  ///< [m/cell], (0, 100].
-  Vec2 origin{};            ///< [m] world position of the outer corner of cell (0, 0) (min x, min y).
-  int width{0};             ///< cells along x, >= 1.
-  int height{0};            ///< cells along y, >= 1.
+  Vec2 origin{};  ///< [m] world position of the outer corner of cell (0, 0) (min x, min y).
+  int width{0};   ///< cells along x, >= 1.
+  int height{0};  ///< cells along y, >= 1.
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -95,7 +95,8 @@ struct LayerId {
 /// Standard layer names.
 namespace layers {
 inline constexpr std::string_view kElevation = "elevation";  ///< [m] NaN: unknown.
-inline constexpr std::string_view kObstacle = "obstacle";    ///< 1: explicit obstacle, 0: none, NaN: unknown.
+inline constexpr std::string_view kObstacle =
+    "obstacle";  ///< 1: explicit obstacle, 0: none, NaN: unknown.
 }  // namespace layers
 
 /// A grid geometry with named float layers of one value per cell.
@@ -115,11 +116,15 @@ class GridMap {
   [[nodiscard]] LayerId layer_id(std::string_view name) const;
   /// The layer called @p name, added (filled with @p fill) if missing.
   LayerId ensure_layer(std::string_view name, float fill = std::numeric_limits<float>::quiet_NaN());
-  [[nodiscard]] bool has_layer(std::string_view name) const noexcept { return find_layer(name).has_value(); }
+  [[nodiscard]] bool has_layer(std::string_view name) const noexcept {
+    return find_layer(name).has_value();
+  }
 
   [[nodiscard]] std::span<float> layer(LayerId id) noexcept { return data_[id.index]; }
   [[nodiscard]] std::span<const float> layer(LayerId id) const noexcept { return data_[id.index]; }
-  [[nodiscard]] float& at(LayerId id, CellIndex c) noexcept { return data_[id.index][geometry_.linear(c)]; }
+  [[nodiscard]] float& at(LayerId id, CellIndex c) noexcept {
+    return data_[id.index][geometry_.linear(c)];
+  }
   [[nodiscard]] float at(LayerId id, CellIndex c) const noexcept {
     return data_[id.index][geometry_.linear(c)];
   }

@@ -4,21 +4,21 @@
 /// global map around the robot with all derived layers. Only the local map
 /// reaches the planner. Hot loops read its layers as plain arrays.
 
+#include <optional>
+#include <vector>
+
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/validate.hpp>
 #include <clfnav/map/grid.hpp>
 #include <clfnav/map/terrain.hpp>
 
-#include <optional>
-#include <vector>
-
 namespace clfnav::map {
 
 /// Parameters of the local map.
 struct LocalMapParams {
-  double side{8.0};               ///< [m] side of the square, (0, 20] (paper: 8 m in simulation).
-  bool glass_wall_cleanup{false}; ///< cast rays from the robot and shadow cells behind obstacles.
-  TerrainParams terrain;          ///< derived-layer parameters.
+  double side{8.0};                ///< [m] side of the square, (0, 20] (paper: 8 m in simulation).
+  bool glass_wall_cleanup{false};  ///< cast rays from the robot and shadow cells behind obstacles.
+  TerrainParams terrain;           ///< derived-layer parameters.
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

@@ -4,11 +4,11 @@
 /// Sec. V-B-1 / VI-D: cells that lie behind an obstacle as seen from the
 /// robot are not walkable, however free the map says they are.
 
-#include <clfnav/map/grid.hpp>
-#include <clfnav/map/terrain.hpp>
-
 #include <cstdlib>
 #include <span>
+
+#include <clfnav/map/grid.hpp>
+#include <clfnav/map/terrain.hpp>
 
 namespace clfnav::map {
 
@@ -43,6 +43,7 @@ void bresenham_line(CellIndex a, CellIndex b, Visit&& visit) {
 /// through it is blocked before it. The robot's own cell never blocks. Total
 /// work is proportional to the number of cells. Does nothing when @p robot is
 /// outside the grid. Returns the number of cells shadowed.
-std::size_t glass_wall_cleanup(const GridGeometry& g, CellIndex robot, std::span<CellClass> classes);
+std::size_t glass_wall_cleanup(const GridGeometry& g, CellIndex robot,
+                               std::span<CellClass> classes);
 
 }  // namespace clfnav::map

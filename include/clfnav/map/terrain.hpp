@@ -8,28 +8,35 @@
 ///  - clearance: exact Euclidean distance to the nearest blocked cell;
 ///  - traversability integrand: C_e + k_s C_s + k_r |C_e - z_r| (+ unknown cost).
 
-#include <clfnav/core/validate.hpp>
-#include <clfnav/map/grid.hpp>
-
 #include <cstdint>
 #include <limits>
 #include <span>
 #include <string_view>
 
+#include <clfnav/core/validate.hpp>
+#include <clfnav/map/grid.hpp>
+
 namespace clfnav::map {
 
 /// Parameters of the derived layers.
 struct TerrainParams {
-  double smoothing_radius{0.1};    ///< [m] radius of the smoothing disc, [0, 2].
-  double min_known_fraction{0.2};  ///< [1] a cell stays known when at least this fraction of its disc is known, [0, 1].
-  double max_slope{1.0};           ///< [1] rise over run (over +-smoothing_radius); steeper cells are obstacles, > 0.
-  double max_step_height{0.3};     ///< [m] a raw height jump to a neighbour above this is an obstacle, > 0.
-  double max_elevation{std::numeric_limits<double>::infinity()};  ///< [m] absolute elevation above which a cell is an obstacle (inf: off).
-  double min_hole_radius{0.25};    ///< [m] unknown regions (after smoothing) this wide or wider are holes; smaller ones are walkable unknowns, [0, 10].
-  double k_s{1.0};                 ///< [m] weight of the slope C_s in the traversability integrand, >= 0.
-  double k_r{1.0};                 ///< [1] weight of the height relative to the robot |C_e - z_r|, >= 0.
-  double unknown_cost{2.0};        ///< [m] cost added on walkable cells whose raw elevation is unknown, >= 0.
-  double blocked_cost{10.0};       ///< [m] cost value stored on blocked cells (display only), >= 0.
+  double smoothing_radius{0.1};  ///< [m] radius of the smoothing disc, [0, 2].
+  double min_known_fraction{
+      0.2};  ///< [1] a cell stays known when at least this fraction of its disc is known, [0, 1].
+  double max_slope{
+      1.0};  ///< [1] rise over run (over +-smoothing_radius); steeper cells are obstacles, > 0.
+  double max_step_height{
+      0.3};  ///< [m] a raw height jump to a neighbour above this is an obstacle, > 0.
+  double max_elevation{
+      std::numeric_limits<double>::infinity()};  ///< [m] absolute elevation above which a cell is
+                                                 ///< an obstacle (inf: off).
+  double min_hole_radius{0.25};  ///< [m] unknown regions (after smoothing) this wide or wider are
+                                 ///< holes; smaller ones are walkable unknowns, [0, 10].
+  double k_s{1.0};  ///< [m] weight of the slope C_s in the traversability integrand, >= 0.
+  double k_r{1.0};  ///< [1] weight of the height relative to the robot |C_e - z_r|, >= 0.
+  double unknown_cost{
+      2.0};  ///< [m] cost added on walkable cells whose raw elevation is unknown, >= 0.
+  double blocked_cost{10.0};  ///< [m] cost value stored on blocked cells (display only), >= 0.
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -38,11 +45,13 @@ struct TerrainParams {
 /// What a cell is, for walking.
 enum class CellClass : std::uint8_t {
   kFree = 0,      ///< known and walkable.
-  kUnknown = 1,   ///< raw elevation unknown, but filled in by smoothing or in a patch narrower than min_hole_radius; walkable at a cost.
+  kUnknown = 1,   ///< raw elevation unknown, but filled in by smoothing or in a patch narrower than
+                  ///< min_hole_radius; walkable at a cost.
   kObstacle = 2,  ///< explicit obstacle, too steep, too high or a step too tall.
-  kHole = 3,      ///< in an unknown region (after smoothing) at least min_hole_radius wide (an unknown pit): not walkable.
-  kShadow = 4,    ///< behind an obstacle from the robot (glass-wall cleanup): not walkable.
-  kOutside = 5,   ///< outside the source map: not walkable.
+  kHole = 3,  ///< in an unknown region (after smoothing) at least min_hole_radius wide (an unknown
+              ///< pit): not walkable.
+  kShadow = 4,   ///< behind an obstacle from the robot (glass-wall cleanup): not walkable.
+  kOutside = 5,  ///< outside the source map: not walkable.
 };
 
 /// Free and unknown-but-smoothed cells are walkable; the rest block.
@@ -50,7 +59,9 @@ enum class CellClass : std::uint8_t {
   return c == CellClass::kFree || c == CellClass::kUnknown;
 }
 /// Only obstacles stop the sensor's rays in the glass-wall cleanup.
-[[nodiscard]] constexpr bool blocks_view(CellClass c) noexcept { return c == CellClass::kObstacle; }
+[[nodiscard]] constexpr bool blocks_view(CellClass c) noexcept {
+  return c == CellClass::kObstacle;
+}
 
 /// "free", "unknown", "obstacle", "hole", "shadow", "outside".
 [[nodiscard]] std::string_view to_string(CellClass c) noexcept;

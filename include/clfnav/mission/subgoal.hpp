@@ -7,24 +7,26 @@
 /// goal); the cheapest free, visible candidate becomes the planner's goal,
 /// with hysteresis so that the choice does not flip between cycles.
 
+#include <optional>
+#include <vector>
+
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/validate.hpp>
 #include <clfnav/map/local_map.hpp>
 
-#include <optional>
-#include <vector>
-
 namespace clfnav::mission {
 
 /// Parameters of the sub-goal finder.
 struct SubgoalParams {
-  double radius{3.0};        ///< [m] arc radius R (kept inside the local map), (0, 10].
-  double step{0.035};        ///< [rad] spacing of the candidates (about 2 deg), (0, 1].
-  double half_view{kPi};     ///< [rad] candidates within +-this of the goal bearing, (0, pi].
-  double k_traversability{1.0};  ///< [1] weight of the straight-line traversability in the cost-to-come, >= 0.
-  double hysteresis{0.5};    ///< [m] keep the previous sub-goal unless a candidate is cheaper by this, >= 0.
-  double margin{0.1};        ///< [m] extra clearance beyond the footprint, >= 0.
+  double radius{3.0};     ///< [m] arc radius R (kept inside the local map), (0, 10].
+  double step{0.035};     ///< [rad] spacing of the candidates (about 2 deg), (0, 1].
+  double half_view{kPi};  ///< [rad] candidates within +-this of the goal bearing, (0, pi].
+  double k_traversability{
+      1.0};  ///< [1] weight of the straight-line traversability in the cost-to-come, >= 0.
+  double hysteresis{
+      0.5};  ///< [m] keep the previous sub-goal unless a candidate is cheaper by this, >= 0.
+  double margin{0.1};  ///< [m] extra clearance beyond the footprint, >= 0.
 
   [[nodiscard]] ValidationError validate() const;
 };
@@ -39,9 +41,9 @@ struct Candidate {
 
 /// The finder's choice for one planning cycle.
 struct Subgoal {
-  Vec2 goal;                        ///< what the planner should aim at.
-  bool is_final{false};             ///< the final goal itself (inside the local map).
-  std::vector<Candidate> candidates;///< the arc, for drawing (empty when is_final).
+  Vec2 goal;                          ///< what the planner should aim at.
+  bool is_final{false};               ///< the final goal itself (inside the local map).
+  std::vector<Candidate> candidates;  ///< the arc, for drawing (empty when is_final).
 };
 
 /// Picks the planner's goal for this cycle. Returns nothing when the final
@@ -53,6 +55,7 @@ struct Subgoal {
 
 /// True when the straight segment from @p a to @p b keeps the footprint free
 /// (sampled every half cell).
-[[nodiscard]] bool segment_free(const map::LocalMap& local, Vec2 a, Vec2 b, double footprint) noexcept;
+[[nodiscard]] bool segment_free(const map::LocalMap& local, Vec2 a, Vec2 b,
+                                double footprint) noexcept;
 
 }  // namespace clfnav::mission

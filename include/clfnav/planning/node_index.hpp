@@ -5,13 +5,13 @@
 /// d >= r^2 / 2 (ell and the FoV-penalised distance both satisfy it, since
 /// r^2/2 <= ell <= (r^2 + gamma^2)/2), and all nodes within a radius.
 
-#include <clfnav/core/pose.hpp>
-#include <clfnav/planning/tree.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include <clfnav/core/pose.hpp>
+#include <clfnav/planning/tree.hpp>
 
 namespace clfnav::planning {
 
@@ -47,7 +47,8 @@ class NodeIndex {
     return std::clamp(static_cast<int>(std::floor((y - lo_.y) / cell_)), 0, ny_ - 1);
   }
   [[nodiscard]] const std::vector<NodeId>& bucket(int bx, int by) const noexcept {
-    return buckets_[static_cast<std::size_t>(by) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(bx)];
+    return buckets_[static_cast<std::size_t>(by) * static_cast<std::size_t>(nx_) +
+                    static_cast<std::size_t>(bx)];
   }
 
   Vec2 lo_{};

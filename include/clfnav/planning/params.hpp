@@ -2,52 +2,63 @@
 /// @file
 /// Parameters of the omnidirectional CLF-RRT* (paper Sec. IV, Algorithms 1-3).
 
-#include <clfnav/core/angle.hpp>
-#include <clfnav/core/validate.hpp>
-
 #include <cstddef>
 #include <limits>
+
+#include <clfnav/core/angle.hpp>
+#include <clfnav/core/validate.hpp>
 
 namespace clfnav::planning {
 
 /// What the distance part of an edge cost measures.
 enum class EdgeCostMetric {
-  kArcLength,  ///< effort-weighted length [m] of the CLF trajectory, integral of sqrt(v_x^2 + (w v_y)^2) dt with w = lateral_weight (default): additive, so RRT* converges to short, mostly forward paths.
-  kLyapunov,   ///< ell from the parent pose to the child position, as the paper prints c = d + k_t T.
+  kArcLength,  ///< effort-weighted length [m] of the CLF trajectory, integral of sqrt(v_x^2 + (w
+               ///< v_y)^2) dt with w = lateral_weight (default): additive, so RRT* converges to
+               ///< short, mostly forward paths.
+  kLyapunov,   ///< ell from the parent pose to the child position, as the paper prints c = d + k_t
+               ///< T.
 };
 
 /// Parameters of the planner; every length in metres, every ell in m^2.
 struct PlannerParams {
   // Sampling (Sec. IV-B-1), all seeded.
-  double goal_bias{0.15};            ///< probability of sampling the goal, [0, 1].
-  double gaussian_probability{0.25}; ///< probability of a Gaussian sample around the best path (or the goal), [0, 1].
-  double gaussian_sigma{0.5};        ///< [m] standard deviation of Gaussian samples, (0, 10].
-  double sector_probability{0.4};    ///< probability of a sample in the sector towards the goal, [0, 1].
-  double sector_half_angle{kPi / 4}; ///< [rad] half-angle of that sector around the start-goal bearing, (0, pi].
+  double goal_bias{0.15};  ///< probability of sampling the goal, [0, 1].
+  double gaussian_probability{
+      0.25};  ///< probability of a Gaussian sample around the best path (or the goal), [0, 1].
+  double gaussian_sigma{0.5};  ///< [m] standard deviation of Gaussian samples, (0, 10].
+  double sector_probability{
+      0.4};  ///< probability of a sample in the sector towards the goal, [0, 1].
+  double sector_half_angle{
+      kPi / 4};  ///< [rad] half-angle of that sector around the start-goal bearing, (0, pi].
   // Extension and steering (Sec. IV-B-7).
-  double kappa{1.5};                 ///< [m] path-length cap of Extend, (0, 20].
-  double steer_tolerance{0.03};      ///< [m] Steer ends this close to the target position, (0, 0.5].
-  double goal_tolerance{0.3};        ///< [m] a node this close to the goal reaches it, (0, 5].
-  double rollout_step{0.5};          ///< [s] the closed loop holds each command at most this long (exact arcs), (0, 1].
-  double rollout_step_length{0.1};   ///< [m] ... and at most this much path, (0, 1].
-  double rollout_sample{0.5};        ///< [s] largest time between trajectory samples, (0, rollout_step].
-  double max_steer_length{6.0};      ///< [m] Steer gives up after this path length, (0, 50].
+  double kappa{1.5};             ///< [m] path-length cap of Extend, (0, 20].
+  double steer_tolerance{0.03};  ///< [m] Steer ends this close to the target position, (0, 0.5].
+  double goal_tolerance{0.3};    ///< [m] a node this close to the goal reaches it, (0, 5].
+  double rollout_step{
+      0.5};  ///< [s] the closed loop holds each command at most this long (exact arcs), (0, 1].
+  double rollout_step_length{0.1};  ///< [m] ... and at most this much path, (0, 1].
+  double rollout_sample{0.5};  ///< [s] largest time between trajectory samples, (0, rollout_step].
+  double max_steer_length{6.0};  ///< [m] Steer gives up after this path length, (0, 50].
   // Near sets (Sec. IV-B-5): L(m) = eta (log m / m)^(2/xi) in ell units. The
   // paper's L = eta (log m / m)^(1/xi) is a radius; ell is a squared distance,
   // so the radius enters squared, which keeps the near sets at O(log m) nodes.
-  double eta{10.0};                  ///< [m^2] near-set constant, > 0.
-  double xi{3.0};                    ///< dimension of the space, >= 1.
-  double max_near_ell{1.0};          ///< [m^2] cap of L(m) for small trees, > 0.
-  double traversability_gap{std::numeric_limits<double>::infinity()};  ///< T_k: largest |T(n) - T(n_i)| between near nodes, > 0.
+  double eta{10.0};          ///< [m^2] near-set constant, > 0.
+  double xi{3.0};            ///< dimension of the space, >= 1.
+  double max_near_ell{1.0};  ///< [m^2] cap of L(m) for small trees, > 0.
+  double traversability_gap{
+      std::numeric_limits<double>::infinity()};  ///< T_k: largest |T(n) - T(n_i)| between near
+                                                 ///< nodes, > 0.
   // Costs (Sec. IV-B-3, IV-B-4).
-  double k_t{0.5};                   ///< [1] weight of traversability in c = d + k_t T, >= 0.
+  double k_t{0.5};  ///< [1] weight of traversability in c = d + k_t T, >= 0.
   EdgeCostMetric metric{EdgeCostMetric::kArcLength};  ///< distance part of edge costs.
-  double lateral_weight{2.0};        ///< [1] w: lateral walking costs w times forward walking (Sec. III-A: it takes more effort), >= 1.
-  double fov_penalty{0.0};           ///< [m^2/rad] k_delta of the FoV-penalised distance for nearest/near (0: plain ell), >= 0.
+  double lateral_weight{2.0};  ///< [1] w: lateral walking costs w times forward walking (Sec.
+                               ///< III-A: it takes more effort), >= 1.
+  double fov_penalty{0.0};     ///< [m^2/rad] k_delta of the FoV-penalised distance for nearest/near
+                               ///< (0: plain ell), >= 0.
   // Rewiring and limits.
   std::size_t max_rewire_subtree{256};  ///< rewires re-steer at most this many descendants, >= 1.
-  std::size_t max_nodes{200000};     ///< tree size cap, >= 2.
-  double index_cell{0.4};            ///< [m] bucket size of the spatial index, (0, 10].
+  std::size_t max_nodes{200000};        ///< tree size cap, >= 2.
+  double index_cell{0.4};               ///< [m] bucket size of the spatial index, (0, 10].
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

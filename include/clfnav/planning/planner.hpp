@@ -15,16 +15,6 @@
 /// is collision-free and no descendant's cost grows (costs never increase,
 /// and every descendant's cost is propagated).
 
-#include <clfnav/clf/clf.hpp>
-#include <clfnav/clf/rollout.hpp>
-#include <clfnav/core/random.hpp>
-#include <clfnav/core/snapshot.hpp>
-#include <clfnav/core/robot.hpp>
-#include <clfnav/map/local_map.hpp>
-#include <clfnav/planning/node_index.hpp>
-#include <clfnav/planning/params.hpp>
-#include <clfnav/planning/tree.hpp>
-
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -36,16 +26,26 @@
 #include <utility>
 #include <vector>
 
+#include <clfnav/clf/clf.hpp>
+#include <clfnav/clf/rollout.hpp>
+#include <clfnav/core/random.hpp>
+#include <clfnav/core/robot.hpp>
+#include <clfnav/core/snapshot.hpp>
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/planning/node_index.hpp>
+#include <clfnav/planning/params.hpp>
+#include <clfnav/planning/tree.hpp>
+
 namespace clfnav::planning {
 
 /// Outcome of a planning call; never converted to bool.
 enum class PlanStatus {
-  kExact,          ///< a path reaches the goal within goal_tolerance.
-  kApproximate,    ///< no path reaches the goal; the path to the closest reachable node.
-  kNoSolution,     ///< the tree never got closer to the goal than the start.
-  kInvalidStart,   ///< start not finite, outside the local map or in collision.
-  kInvalidGoal,    ///< goal not finite, outside the local map or in collision.
-  kCancelled,      ///< cancelled before any path reached the goal.
+  kExact,         ///< a path reaches the goal within goal_tolerance.
+  kApproximate,   ///< no path reaches the goal; the path to the closest reachable node.
+  kNoSolution,    ///< the tree never got closer to the goal than the start.
+  kInvalidStart,  ///< start not finite, outside the local map or in collision.
+  kInvalidGoal,   ///< goal not finite, outside the local map or in collision.
+  kCancelled,     ///< cancelled before any path reached the goal.
 };
 
 /// "exact", "approximate", "no_solution", "invalid_start", "invalid_goal", "cancelled".
@@ -55,23 +55,29 @@ enum class PlanStatus {
 struct StopCondition {
   double time_budget{std::numeric_limits<double>::infinity()};  ///< [s] wall time.
   std::size_t max_iterations{std::numeric_limits<std::size_t>::max()};
-  double cost_threshold{-std::numeric_limits<double>::infinity()};  ///< stop once an exact path costs at most this.
-  const std::atomic<bool>* cancel{nullptr};  ///< stop when set (thread-safe).
+  double cost_threshold{
+      -std::numeric_limits<double>::infinity()};  ///< stop once an exact path costs at most this.
+  const std::atomic<bool>* cancel{nullptr};       ///< stop when set (thread-safe).
 };
 
 /// An immutable planning result.
 struct Plan {
   PlanStatus status{PlanStatus::kNoSolution};
-  std::string reason;                 ///< empty for kExact; else why, for a person.
-  std::vector<Pose2> wayposes;        ///< root, ..., last node (the robot steers to each position in turn).
-  std::vector<Pose2> trajectory;      ///< the dense CLF trajectory through the wayposes.
+  std::string reason;  ///< empty for kExact; else why, for a person.
+  std::vector<Pose2>
+      wayposes;  ///< root, ..., last node (the robot steers to each position in turn).
+  std::vector<Pose2> trajectory;  ///< the dense CLF trajectory through the wayposes.
   double cost{0.0};
   double distance_cost{0.0};
   double traversability_cost{0.0};
   std::size_t iterations{0};
   std::size_t tree_size{0};
-  double time_to_first_solution{std::numeric_limits<double>::quiet_NaN()};  ///< [s] since the start of the solve() that found it; NaN if none.
-  std::vector<std::pair<double, double>> cost_history;  ///< ([s] since the start of the solve() that found it, cost) per improvement since reset().
+  double time_to_first_solution{
+      std::numeric_limits<double>::quiet_NaN()};  ///< [s] since the start of the solve() that found
+                                                  ///< it; NaN if none.
+  std::vector<std::pair<double, double>>
+      cost_history;  ///< ([s] since the start of the solve() that found it, cost) per improvement
+                     ///< since reset().
   Vec2 goal{};
 };
 
@@ -104,8 +110,8 @@ class ClfRrtStar {
   /// path passes through it (the root keeps it as its only child). The rest
   /// of the old tree is dropped. If the new map blocks the branch, the tree starts
   /// afresh (warm_started() is false). Returns as reset().
-  PlanStatus warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal, std::uint64_t seed,
-                        const Plan& previous, std::size_t first_unreached);
+  PlanStatus warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal,
+                        std::uint64_t seed, const Plan& previous, std::size_t first_unreached);
 
   /// Grows the tree until @p stop; publishes every improved path at once.
   Plan solve(const StopCondition& stop);
@@ -197,7 +203,8 @@ class ClfRrtStar {
 /// through @p samples is resampled every cell and integrated by the
 /// trapezoid rule, so T does not depend on the rollout's step. Unknown
 /// (NaN) integrand values count as 0.
-[[nodiscard]] double traversability_integral(const map::LocalMap& local, std::span<const Pose2> samples) noexcept;
+[[nodiscard]] double traversability_integral(const map::LocalMap& local,
+                                             std::span<const Pose2> samples) noexcept;
 
 /// The point where the segment from @p from to @p goal leaves @p local,
 /// pulled @p margin metres inside (the goal itself when it is inside).

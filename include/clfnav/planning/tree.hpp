@@ -3,11 +3,11 @@
 /// The CLF-RRT* tree: nodes are poses, edges are cached CLF trajectories
 /// with their cost split into distance and traversability parts.
 
-#include <clfnav/core/pose.hpp>
-
 #include <cstdint>
 #include <span>
 #include <vector>
+
+#include <clfnav/core/pose.hpp>
 
 namespace clfnav::planning {
 
@@ -17,12 +17,13 @@ inline constexpr NodeId kNoNode = -1;
 
 /// A tree node and the edge from its parent.
 struct Node {
-  Pose2 pose;                     ///< where the robot is at this node (heading from the incoming edge).
-  NodeId parent{kNoNode};         ///< kNoNode for the root.
-  double cost{0.0};               ///< cost from the root.
-  double edge_distance{0.0};      ///< distance part d of the incoming edge's cost.
-  double edge_traversability{0.0};///< traversability part k_t T of the incoming edge's cost.
-  double node_traversability{0.0};///< the traversability integrand at the node's cell (near-set test).
+  Pose2 pose;                 ///< where the robot is at this node (heading from the incoming edge).
+  NodeId parent{kNoNode};     ///< kNoNode for the root.
+  double cost{0.0};           ///< cost from the root.
+  double edge_distance{0.0};  ///< distance part d of the incoming edge's cost.
+  double edge_traversability{0.0};  ///< traversability part k_t T of the incoming edge's cost.
+  double node_traversability{
+      0.0};  ///< the traversability integrand at the node's cell (near-set test).
   std::uint32_t trajectory_begin{0};  ///< first sample of the incoming edge in Tree::samples().
   std::uint32_t trajectory_size{0};   ///< number of samples of the incoming edge (0 for the root).
   std::vector<NodeId> children;
@@ -46,7 +47,9 @@ class Tree {
 
   [[nodiscard]] std::size_t size() const noexcept { return nodes_.size(); }
   [[nodiscard]] bool empty() const noexcept { return nodes_.empty(); }
-  [[nodiscard]] const Node& node(NodeId id) const noexcept { return nodes_[static_cast<std::size_t>(id)]; }
+  [[nodiscard]] const Node& node(NodeId id) const noexcept {
+    return nodes_[static_cast<std::size_t>(id)];
+  }
   [[nodiscard]] Node& node(NodeId id) noexcept { return nodes_[static_cast<std::size_t>(id)]; }
   [[nodiscard]] const std::vector<Node>& nodes() const noexcept { return nodes_; }
   /// The samples of the incoming edge of @p id.

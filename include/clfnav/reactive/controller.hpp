@@ -6,6 +6,10 @@
 /// the field of view (Remark III.2), scales the whole command only when it
 /// exceeds a limit, and stops on a stale pose or a missing plan.
 
+#include <cstddef>
+#include <memory>
+#include <string_view>
+
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/core/command.hpp>
 #include <clfnav/core/pose.hpp>
@@ -13,21 +17,20 @@
 #include <clfnav/core/validate.hpp>
 #include <clfnav/planning/planner.hpp>
 
-#include <cstddef>
-#include <memory>
-#include <string_view>
-
 namespace clfnav::reactive {
 
 /// Parameters of the reactive loop.
 struct ReactiveParams {
-  double rate{300.0};                ///< [Hz] tick rate (the runner's), [1, 10000].
-  double waypose_tolerance{0.4};     ///< [m] advance to the next waypose within this distance, (0, 5].
-  double behind_angle{2.6};          ///< [rad] ... or when the waypose lies this far behind (|delta|, about 150 deg), (pi/2, pi].
-  double goal_tolerance{0.15};       ///< [m] stop within this distance of the plan's last waypose, (0, 5].
-  double fov_hysteresis{0.17};       ///< [rad] resume walking once |delta| is this far inside the FoV, [0, 1].
-  double max_pose_age{0.1};          ///< [s] older poses give a stop command (watchdog), > 0.
-  double max_plan_age{3.0};          ///< [s] plans older than this give a stop command, > 0.
+  double rate{300.0};             ///< [Hz] tick rate (the runner's), [1, 10000].
+  double waypose_tolerance{0.4};  ///< [m] advance to the next waypose within this distance, (0, 5].
+  double behind_angle{2.6};  ///< [rad] ... or when the waypose lies this far behind (|delta|, about
+                             ///< 150 deg), (pi/2, pi].
+  double goal_tolerance{
+      0.15};  ///< [m] stop within this distance of the plan's last waypose, (0, 5].
+  double fov_hysteresis{
+      0.17};  ///< [rad] resume walking once |delta| is this far inside the FoV, [0, 1].
+  double max_pose_age{0.1};  ///< [s] older poses give a stop command (watchdog), > 0.
+  double max_plan_age{3.0};  ///< [s] plans older than this give a stop command, > 0.
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -47,7 +50,7 @@ enum class StopCause { kNone, kArrived, kStalePose, kNoPlan, kStalePlan, kInvali
 
 /// The result of one tick.
 struct ReactiveOutput {
-  BodyCommand command;           ///< body-frame command, finite, within the robot's limits.
+  BodyCommand command;  ///< body-frame command, finite, within the robot's limits.
   Behavior behavior{Behavior::kStop};
   StopCause stop_cause{StopCause::kNoPlan};
   std::size_t waypose_index{0};  ///< index into plan->wayposes of the current target.
@@ -58,7 +61,8 @@ struct ReactiveOutput {
 class ReactiveController {
  public:
   /// Throws ParameterError for invalid parameters.
-  ReactiveController(const ReactiveParams& params, const clf::ClfParams& clf, const RobotParams& robot);
+  ReactiveController(const ReactiveParams& params, const clf::ClfParams& clf,
+                     const RobotParams& robot);
 
   /// The command for @p pose_W measured at @p pose_time, at time @p now [s],
   /// towards @p plan (published at @p plan_time; may be null).

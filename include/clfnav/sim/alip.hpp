@@ -8,22 +8,22 @@
 /// the exact solution of xddot = rho^2 (x - p). Commands are read once at
 /// the start of each step and held for the whole step.
 
+#include <cstdint>
+
 #include <clfnav/core/command.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/random.hpp>
 #include <clfnav/core/validate.hpp>
 
-#include <cstdint>
-
 namespace clfnav::sim {
 
 /// Parameters of the ALIP robot.
 struct AlipParams {
-  double gravity{9.81};             ///< [m/s^2] g, (0, 100].
-  double com_height{0.8};           ///< [m] H, centre-of-mass height, (0, 10].
-  double step_duration{0.3};        ///< [s] tau, nominal swing time, (0, 5].
-  double step_time_jitter{0.0};     ///< [s] each step lasts tau + U(-j, j); [0, tau/2]. 0: off.
-  double foot_placement_noise{0.0}; ///< [m] std dev of the foot error per axis, [0, 1]. 0: off.
+  double gravity{9.81};              ///< [m/s^2] g, (0, 100].
+  double com_height{0.8};            ///< [m] H, centre-of-mass height, (0, 10].
+  double step_duration{0.3};         ///< [s] tau, nominal swing time, (0, 5].
+  double step_time_jitter{0.0};      ///< [s] each step lasts tau + U(-j, j); [0, tau/2]. 0: off.
+  double foot_placement_noise{0.0};  ///< [m] std dev of the foot error per axis, [0, 1]. 0: off.
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -49,18 +49,18 @@ struct AlipAxis {
 
 /// The robot's state at one instant.
 struct AlipState {
-  double t{0.0};     ///< [s] simulated time.
-  Pose2 pose;        ///< world-frame CoM position and heading.
-  Vec2 velocity_W;   ///< [m/s] world-frame CoM velocity.
+  double t{0.0};    ///< [s] simulated time.
+  Pose2 pose;       ///< world-frame CoM position and heading.
+  Vec2 velocity_W;  ///< [m/s] world-frame CoM velocity.
 };
 
 /// One step: what the robot decided at its start, and how it unfolds.
 struct AlipStep {
-  AlipState start;        ///< state at touchdown, when the command was read.
-  BodyCommand command;    ///< the command held for the whole step.
-  Vec2 foot_W;            ///< [m] stance foot position (world frame), including placement noise.
-  double duration{0.0};   ///< [s] actual duration, including jitter.
-  double rho{1.0};        ///< [1/s] sqrt(g/H) of the robot that took the step.
+  AlipState start;       ///< state at touchdown, when the command was read.
+  BodyCommand command;   ///< the command held for the whole step.
+  Vec2 foot_W;           ///< [m] stance foot position (world frame), including placement noise.
+  double duration{0.0};  ///< [s] actual duration, including jitter.
+  double rho{1.0};       ///< [1/s] sqrt(g/H) of the robot that took the step.
 
   /// The state at time @p t [s], clamped to [start.t, start.t + duration].
   [[nodiscard]] AlipState at(double t) const noexcept;

@@ -8,6 +8,11 @@
 /// Only the local map reaches the planner; collisions are measured on the
 /// robot's true trajectory against the true world.
 
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/core/robot.hpp>
 #include <clfnav/map/local_map.hpp>
@@ -16,23 +21,21 @@
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/sim/alip.hpp>
 
-#include <cstdint>
-#include <memory>
-#include <string>
-#include <vector>
-
 namespace clfnav::system {
 
 /// Parameters of the system and of the simulation around it.
 struct SystemParams {
-  double planner_rate{5.0};            ///< [Hz] planning cycles, (0, 100].
-  std::size_t planner_iterations{150}; ///< CLF-RRT* iterations per cycle (lockstep), >= 1.
-  bool warm_start{true};               ///< keep the previous path between cycles (Sec. VI-E).
-  double goal_tolerance{0.5};          ///< [m] a mission goal is reached this close, (0, 5].
-  double time_limit{600.0};            ///< [s] simulated-time limit, (0, 1e6].
-  double no_progress_time{40.0};       ///< [s] fail when the goal got no 0.25 m closer for this long, > 0.
-  double pose_noise{0.0};              ///< [m] std dev of the pose estimate per axis (heading: this / 1 m rad), >= 0.
-  double stop_speed{0.05};             ///< [m/s] below this while the goal is > 1 m away a stop-and-go event starts, > 0.
+  double planner_rate{5.0};             ///< [Hz] planning cycles, (0, 100].
+  std::size_t planner_iterations{150};  ///< CLF-RRT* iterations per cycle (lockstep), >= 1.
+  bool warm_start{true};                ///< keep the previous path between cycles (Sec. VI-E).
+  double goal_tolerance{0.5};           ///< [m] a mission goal is reached this close, (0, 5].
+  double time_limit{600.0};             ///< [s] simulated-time limit, (0, 1e6].
+  double no_progress_time{
+      40.0};  ///< [s] fail when the goal got no 0.25 m closer for this long, > 0.
+  double pose_noise{
+      0.0};  ///< [m] std dev of the pose estimate per axis (heading: this / 1 m rad), >= 0.
+  double stop_speed{
+      0.05};  ///< [m/s] below this while the goal is > 1 m away a stop-and-go event starts, > 0.
 
   [[nodiscard]] ValidationError validate() const;
 };
@@ -41,8 +44,8 @@ struct SystemParams {
 struct SimConfig {
   const map::GridMap* world{nullptr};  ///< the true global map (must have "elevation").
   Pose2 start;
-  std::vector<Vec2> goals;             ///< in order.
-  bool return_to_start{false};         ///< append the start as the last goal.
+  std::vector<Vec2> goals;      ///< in order.
+  bool return_to_start{false};  ///< append the start as the last goal.
   std::uint64_t seed{1};
   clf::ClfParams clf;
   RobotParams robot;
@@ -56,9 +59,9 @@ struct SimConfig {
 
 struct TrajectorySample {
   double t{0.0};
-  Pose2 pose;          ///< true pose.
-  double z{0.0};       ///< [m] ground elevation under the robot (NaN when unknown).
-  Vec2 planner_goal;   ///< the goal of the planning cycle in force.
+  Pose2 pose;         ///< true pose.
+  double z{0.0};      ///< [m] ground elevation under the robot (NaN when unknown).
+  Vec2 planner_goal;  ///< the goal of the planning cycle in force.
 };
 
 struct CommandSample {
@@ -70,7 +73,7 @@ struct CommandSample {
 
 struct CycleRecord {
   double t{0.0};
-  Pose2 pose;            ///< pose estimate the cycle planned from.
+  Pose2 pose;  ///< pose estimate the cycle planned from.
   map::GridGeometry local;
   Vec2 goal;
   bool subgoal{false};
@@ -80,19 +83,19 @@ struct CycleRecord {
 
 /// The outcome and the record of a run.
 struct SimResult {
-  bool reached_goal{false};        ///< the final goal was reached.
-  bool mission_completed{false};   ///< every goal was reached in order.
-  std::string status;              ///< "completed", "failed", "timeout" or "invalid".
-  std::string reason;              ///< for a person; empty when completed.
+  bool reached_goal{false};       ///< the final goal was reached.
+  bool mission_completed{false};  ///< every goal was reached in order.
+  std::string status;             ///< "completed", "failed", "timeout" or "invalid".
+  std::string reason;             ///< for a person; empty when completed.
   double sim_time{0.0};
   double distance_travelled{0.0};
-  std::size_t collisions{0};       ///< entries of the true footprint into blocked cells.
-  double min_clearance{0.0};       ///< [m] smallest clearance minus footprint along the true path.
+  std::size_t collisions{0};  ///< entries of the true footprint into blocked cells.
+  double min_clearance{0.0};  ///< [m] smallest clearance minus footprint along the true path.
   std::size_t goals_reached{0};
   std::vector<TrajectorySample> trajectory;  ///< at every reactive tick / 10.
   std::vector<CommandSample> commands;       ///< every reactive tick.
   std::vector<CycleRecord> cycles;
-  std::vector<double> tick_us;               ///< wall time of each reactive tick.
+  std::vector<double> tick_us;  ///< wall time of each reactive tick.
   std::shared_ptr<const planning::Plan> last_plan;
   std::vector<std::vector<Vec2>> last_tree;  ///< edges of the last planning cycle's tree.
   std::vector<Vec2> subgoals;                ///< sub-goals chosen, in order.

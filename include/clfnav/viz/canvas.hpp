@@ -4,13 +4,13 @@
 /// a world rectangle [m] (or any two quantities) onto a pixel rectangle of
 /// it, with ticks, a grid and labels. Cairo stays out of this header.
 
-#include <clfnav/core/pose.hpp>
-
 #include <memory>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <clfnav/core/pose.hpp>
 
 namespace clfnav::viz {
 
@@ -73,8 +73,8 @@ struct PixelRect {
 
 /// How an Axes maps data to pixels.
 struct AxesStyle {
-  bool equal_aspect{true};   ///< one data unit is as long on x as on y (maps, paths).
-  std::string title;         ///< drawn above the axes.
+  bool equal_aspect{true};  ///< one data unit is as long on x as on y (maps, paths).
+  std::string title;        ///< drawn above the axes.
   std::string x_label{"x [m]"};
   std::string y_label{"y [m]"};
 };

@@ -2,10 +2,10 @@
 /// @file
 /// Drawing helpers for paths of poses (closed-loop rollouts, plans).
 
+#include <span>
+
 #include <clfnav/core/pose.hpp>
 #include <clfnav/viz/canvas.hpp>
-
-#include <span>
 
 namespace clfnav::viz {
 

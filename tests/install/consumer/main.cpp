@@ -1,10 +1,10 @@
 // Uses the installed headers and libraries of every module.
+#include <cstdio>
+
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/clf/rollout.hpp>
 #include <clfnav/sim/alip.hpp>
 #include <clfnav/viz/canvas.hpp>
-
-#include <cstdio>
 
 int main() {
   const clfnav::clf::ClfParams params;
