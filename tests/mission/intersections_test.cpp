@@ -1,0 +1,105 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/angle.hpp>
+#include <clfnav/core/random.hpp>
+#include <clfnav/mission/intersections.hpp>
+#include <clfnav/worlds/worlds.hpp>
+
+namespace clfnav::mission {
+namespace {
+
+TEST(SingleLinkage, MatchesANaiveAgglomeration) {
+  Rng rng(101);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<Vec2> pts;
+    for (int i = 0; i < 40; ++i) pts.push_back({rng.uniform(0, 5), rng.uniform(0, 5)});
+    const double cut = rng.uniform(0.2, 1.0);
+    const auto label = single_linkage(pts, cut);
+    // Naive agglomeration: merge the two closest clusters while their
+    // single-linkage distance is within the cut.
+    std::vector<std::vector<std::size_t>> clusters;
+    for (std::size_t i = 0; i < pts.size(); ++i) clusters.push_back({i});
+    while (true) {
+      double best = 1e18;
+      std::size_t a = 0, b = 0;
+      for (std::size_t i = 0; i < clusters.size(); ++i) {
+        for (std::size_t j = i + 1; j < clusters.size(); ++j) {
+          for (std::size_t p : clusters[i]) {
+            for (std::size_t q : clusters[j]) {
+              const double d = (pts[p] - pts[q]).norm();
+              if (d < best) {
+                best = d;
+                a = i;
+                b = j;
+              }
+            }
+          }
+        }
+      }
+      if (clusters.size() < 2 || best > cut) break;
+      clusters[a].insert(clusters[a].end(), clusters[b].begin(), clusters[b].end());
+      clusters.erase(clusters.begin() + static_cast<std::ptrdiff_t>(b));
+    }
+    for (const auto& c : clusters) {
+      for (std::size_t p : c) ASSERT_EQ(label[p], label[c.front()]) << "trial " << trial;
+    }
+    std::size_t distinct = 0;
+    for (std::size_t i = 0; i < label.size(); ++i) distinct = std::max(distinct, label[i] + 1);
+    ASSERT_EQ(distinct, clusters.size()) << "trial " << trial;
+  }
+}
+
+std::size_t branches_at(const map::GridMap& world, Vec2 p, double max_elevation) {
+  map::LocalMapParams lp;
+  lp.side = 9.0;
+  lp.terrain.max_elevation = max_elevation;
+  const map::LocalMap local = map::LocalMapBuilder(lp).build(world, {p.x, p.y, 0.0});
+  return detect_branches(local, p, 0.2, BranchParams{}).size();
+}
+
+// Hand-counted branches of the "+" corridors (crossings at x = 10 and 20
+// along the corridor y = 10 of a 30 x 20 m map).
+TEST(Branches, PlusCorridors) {
+  const worlds::World w = worlds::plus_corridors({}, {}, 0);
+  const double h = w.recommended_max_elevation;
+  EXPECT_EQ(branches_at(w.map, {10.0, 10.0}, h), 4u);  // a crossing
+  EXPECT_EQ(branches_at(w.map, {20.0, 10.0}, h), 4u);
+  EXPECT_EQ(branches_at(w.map, {15.0, 10.0}, h), 2u);  // a straight corridor
+  EXPECT_EQ(branches_at(w.map, {10.0, 5.0}, h), 2u);
+}
+
+// The four-block scene: a central cross, T junctions on the perimeter, and corners.
+TEST(Branches, FourBlockLoop) {
+  const worlds::World w = worlds::four_block_loop({}, {}, 0);
+  const double h = w.recommended_max_elevation;
+  EXPECT_EQ(branches_at(w.map, {-7.0, 4.5}, h), 4u);   // centre cross
+  EXPECT_EQ(branches_at(w.map, {-7.0, 0.0}, h), 3u);   // T on the bottom corridor
+  EXPECT_EQ(branches_at(w.map, {0.0, 4.5}, h), 3u);    // T on the right corridor
+  EXPECT_EQ(branches_at(w.map, {0.0, 0.0}, h), 2u);    // a corner
+  EXPECT_EQ(branches_at(w.map, {-10.5, 0.0}, h), 2u);  // a corridor
+}
+
+TEST(Branches, TurnChoiceAtACrossing) {
+  const worlds::World w = worlds::plus_corridors({}, {}, 0);
+  map::LocalMapParams lp;
+  lp.side = 9.0;
+  lp.terrain.max_elevation = w.recommended_max_elevation;
+  const map::LocalMap local = map::LocalMapBuilder(lp).build(w.map, {10.0, 10.0, 0.0});
+  const auto branches = detect_branches(local, {10.0, 10.0}, 0.2, BranchParams{});
+  ASSERT_EQ(branches.size(), 4u);
+  // Heading +x: left is +y (bearing +90 deg), right is -y.
+  const auto left = choose_turn(branches, 0.0, true);
+  const auto right = choose_turn(branches, 0.0, false);
+  ASSERT_TRUE(left && right);
+  EXPECT_NEAR(left->bearing, kPi / 2, 0.1);
+  EXPECT_NEAR(right->bearing, -kPi / 2, 0.1);
+  // Coming down the vertical corridor (heading -y), a left turn goes +x.
+  const auto from_north = choose_turn(branches, -kPi / 2, true);
+  ASSERT_TRUE(from_north);
+  EXPECT_NEAR(from_north->bearing, 0.0, 0.1);
+}
+
+}  // namespace
+}  // namespace clfnav::mission
