@@ -17,6 +17,7 @@
 #include "clfnav/plan_command.hpp"
 #include "clfnav/simulate_command.hpp"
 #include "clfnav/steer_command.hpp"
+#include "clfnav/suite_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace clfnav::app;
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   std::function<int()> run_schema = add_schema_command(app);
   std::function<int()> run_plan = add_plan_command(app);
   std::function<int()> run_simulate = add_simulate_command(app);
+  std::function<int()> run_suite = add_suite_command(app);
 
   try {
     app.parse(argc, argv);
@@ -54,6 +56,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("schema")) return run_schema();
     if (app.got_subcommand("plan")) return run_plan();
     if (app.got_subcommand("simulate")) return run_simulate();
+    if (app.got_subcommand("suite")) return run_suite();
     std::fprintf(stderr, "clfnav: error: no verb given (try --help)\n");
     return kExitUsage;
   } catch (const UsageError& e) {

@@ -154,16 +154,20 @@ void draw_commands(const std::string& path, const system::SimResult& r, const Ro
   canvas.save_png(path);
 }
 
-int run_simulate(const SimulateOptions& o) {
-  io::Scenario scenario = io::load_scenario(o.scenario);
-  apply_overrides(scenario, o.overrides);
+}  // namespace
+
+SimulationOutcome simulate_scenario(const std::string& scenario_path, const std::string& seed_text,
+                                    const std::vector<std::string>& overrides,
+                                    const std::string& out_dir) {
+  io::Scenario scenario = io::load_scenario(scenario_path);
+  apply_overrides(scenario, overrides);
   if (scenario.mission == io::Mission::kTurnLeft || scenario.mission == io::Mission::kTurnRight) {
     throw UsageError(
-        fmt::format("{}: mission {} is not supported by clfnav simulate yet (intersection "
-                    "detection is pending); use go_to_goal, waypoints or return_to_start",
-                    o.scenario, io::to_string(scenario.mission)));
+        fmt::format("{}: mission {} is not supported by clfnav simulate yet (turn missions are "
+                    "pending); use go_to_goal, waypoints or return_to_start",
+                    scenario_path, io::to_string(scenario.mission)));
   }
-  const std::uint64_t seed = parse_seed(o.seed, scenario.seed);
+  const std::uint64_t seed = parse_seed(seed_text, scenario.seed);
   const io::LoadedWorld world = io::load_world(scenario);
   system::SimConfig config;
   config.world = &world.map;
@@ -177,21 +181,30 @@ int run_simulate(const SimulateOptions& o) {
   config.map = world.map_params;
   config.planner = scenario.planner;
   config.system.time_limit = scenario.time_limit;
-  ensure_directory(o.out);
+  ensure_directory(out_dir);
   const auto t0 = std::chrono::steady_clock::now();
-  const system::SimResult r = system::run_lockstep(config);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_summary(o.out + "/summary.json", scenario, r, wall, seed);
-  write_csvs(o.out, r);
+  SimulationOutcome outcome{scenario.name, seed, system::run_lockstep(config), 0.0};
+  outcome.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const system::SimResult& r = outcome.result;
+  write_summary(out_dir + "/summary.json", scenario, r, outcome.wall_time, seed);
+  write_csvs(out_dir, r);
   map::GridMap truth = world.map;
   map::compute_derived_layers(truth, config.map.terrain);
-  draw_run(o.out + "/run.png", truth, world, r,
+  draw_run(out_dir + "/run.png", truth, world, r,
            fmt::format("{}: {} in {:.1f} s, {:.1f} m, {} collisions", scenario.name, r.status,
                        r.sim_time, r.distance_travelled, r.collisions));
-  draw_commands(o.out + "/commands.png", r, config.robot);
+  draw_commands(out_dir + "/commands.png", r, config.robot);
+  return outcome;
+}
+
+namespace {
+
+int run_simulate(const SimulateOptions& o) {
+  const SimulationOutcome outcome = simulate_scenario(o.scenario, o.seed, o.overrides, o.out);
   std::printf("%s\n%s\n", (o.out + "/run.png").c_str(), (o.out + "/commands.png").c_str());
-  if (r.status != "completed") {
-    std::fprintf(stderr, "clfnav simulate: %s: %s\n", r.status.c_str(), r.reason.c_str());
+  if (outcome.result.status != "completed") {
+    std::fprintf(stderr, "clfnav simulate: %s: %s\n", outcome.result.status.c_str(),
+                 outcome.result.reason.c_str());
     return kExitNoPlan;
   }
   return kExitOk;

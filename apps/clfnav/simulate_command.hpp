@@ -1,12 +1,34 @@
 #pragma once
 // `clfnav simulate`: the reactive planning system with the ALIP biped in
-// lockstep simulated time on a scenario.
+// lockstep simulated time on a scenario; `clfnav suite`: every scenario of a
+// folder, in parallel.
 
+#include <cstdint>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include <clfnav/system/lockstep.hpp>
+
 namespace clfnav::app {
+
+/// One simulated scenario run.
+struct SimulationOutcome {
+  std::string name;
+  std::uint64_t seed{0};
+  system::SimResult result;
+  double wall_time{0.0};  ///< [s]
+};
+
+/// Loads @p scenario_path, applies @p overrides and @p seed_text (empty: the
+/// scenario's seed), runs it in lockstep and writes summary.json,
+/// trajectory.csv, commands.csv, run.png and commands.png into @p out_dir.
+/// Throws UsageError / FormatError for bad input (including turn missions).
+SimulationOutcome simulate_scenario(const std::string& scenario_path, const std::string& seed_text,
+                                    const std::vector<std::string>& overrides,
+                                    const std::string& out_dir);
 
 std::function<int()> add_simulate_command(CLI::App& app);
 

@@ -1,0 +1,168 @@
+#include "clfnav/suite_command.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <clfnav/io/scenario.hpp>
+
+#include "clfnav/cli_util.hpp"
+#include "clfnav/plan_command.hpp"
+#include "clfnav/simulate_command.hpp"
+
+namespace clfnav::app {
+namespace {
+
+struct SuiteOptions {
+  std::string dir;
+  std::string out{"suite_out"};
+  std::string jobs{"2"};
+  std::string seeds{"1"};
+};
+
+struct Row {
+  std::string scenario;
+  std::uint64_t seed{0};
+  std::string status;
+  std::string reason;
+  double sim_time{0.0}, wall_time{0.0}, distance{0.0}, min_clearance{NAN};
+  std::size_t collisions{0}, goals_reached{0};
+};
+
+int run_suite(const SuiteOptions& o) {
+  const double jobs_d = parse_number("--jobs", o.jobs);
+  const double seeds_d = parse_number("--seeds", o.seeds);
+  if (jobs_d < 1 || jobs_d > 64 || jobs_d != std::floor(jobs_d))
+    throw UsageError(fmt::format("--jobs: '{}' must be an integer in [1, 64]", o.jobs));
+  if (seeds_d < 1 || seeds_d > 1000 || seeds_d != std::floor(seeds_d))
+    throw UsageError(fmt::format("--seeds: '{}' must be an integer in [1, 1000]", o.seeds));
+  std::vector<std::string> scenarios;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(o.dir, error)) {
+    if (entry.path().extension() == ".yaml") scenarios.push_back(entry.path().string());
+  }
+  if (error)
+    throw UsageError(fmt::format("{}: cannot read the folder: {}", o.dir, error.message()));
+  if (scenarios.empty()) throw UsageError(fmt::format("{}: no .yaml scenarios", o.dir));
+  std::sort(scenarios.begin(), scenarios.end());
+  const auto seeds = static_cast<std::size_t>(seeds_d);
+  std::vector<Row> rows(scenarios.size() * seeds);
+  ensure_directory(o.out);
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> done{0};
+  std::mutex print;
+  const bool terminal = isatty(2) != 0;
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < rows.size(); i = next++) {
+      const std::string& path = scenarios[i / seeds];
+      const std::size_t k = i % seeds;
+      Row& row = rows[i];
+      row.scenario = std::filesystem::path(path).stem().string();
+      try {
+        const io::Scenario s = io::load_scenario(path);
+        row.seed = s.seed + k;
+        const SimulationOutcome out =
+            simulate_scenario(path, std::to_string(row.seed), {},
+                              fmt::format("{}/{}_seed{}", o.out, row.scenario, row.seed));
+        const auto& r = out.result;
+        row.status = r.status;
+        row.reason = r.reason;
+        row.sim_time = r.sim_time;
+        row.wall_time = out.wall_time;
+        row.distance = r.distance_travelled;
+        row.min_clearance = r.min_clearance;
+        row.collisions = r.collisions;
+        row.goals_reached = r.goals_reached;
+      } catch (const UsageError& e) {
+        row.status = "unsupported";
+        row.reason = e.what();
+      } catch (const std::exception& e) {
+        row.status = "error";
+        row.reason = e.what();
+      }
+      const std::size_t n = ++done;
+      if (terminal) {
+        const std::lock_guard<std::mutex> lock(print);
+        std::fprintf(stderr, "\r[%zu/%zu] %-40s", n, rows.size(), row.scenario.c_str());
+        std::fflush(stderr);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t j = 0; j < static_cast<std::size_t>(jobs_d); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (terminal) std::fprintf(stderr, "\n");
+
+  nlohmann::json j;
+  std::size_t supported = 0, completed = 0, collisions = 0;
+  std::string md =
+      "| scenario | seed | status | sim time [s] | wall time [s] | distance [m] | collisions | min "
+      "clearance [m] |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const Row& r : rows) {
+    nlohmann::json row;
+    row["scenario"] = r.scenario;
+    row["seed"] = r.seed;
+    row["status"] = r.status;
+    row["reason"] = r.reason;
+    row["sim_time_s"] = r.sim_time;
+    row["wall_time_s"] = r.wall_time;
+    row["distance_travelled_m"] = r.distance;
+    row["collisions"] = r.collisions;
+    row["min_clearance_m"] =
+        std::isfinite(r.min_clearance) ? nlohmann::json(r.min_clearance) : nlohmann::json(nullptr);
+    row["goals_reached"] = r.goals_reached;
+    j["runs"].push_back(row);
+    if (r.status != "unsupported") ++supported;
+    if (r.status == "completed") ++completed;
+    collisions += r.collisions;
+    md += fmt::format(
+        "| {} | {} | {} | {:.1f} | {:.2f} | {:.1f} | {} | {} |\n", r.scenario, r.seed,
+        r.status == "completed" || r.reason.empty() ? r.status : r.status + ": " + r.reason,
+        r.sim_time, r.wall_time, r.distance, r.collisions,
+        std::isfinite(r.min_clearance) ? fmt::format("{:.2f}", r.min_clearance) : "-");
+  }
+  j["supported_runs"] = supported;
+  j["completed_runs"] = completed;
+  j["collisions"] = collisions;
+  j["success_rate"] =
+      supported == 0 ? 0.0 : static_cast<double>(completed) / static_cast<double>(supported);
+  std::ofstream(o.out + "/suite.json") << j.dump(2) << "\n";
+  std::ofstream(o.out + "/suite.md") << md;
+  std::printf("%s\n%s\n%zu of %zu supported runs completed, %zu collisions\n",
+              (o.out + "/suite.json").c_str(), (o.out + "/suite.md").c_str(), completed, supported,
+              collisions);
+  return completed == supported && collisions == 0 ? kExitOk : kExitNoPlan;
+}
+
+}  // namespace
+
+std::function<int()> add_suite_command(CLI::App& app) {
+  auto o = std::make_shared<SuiteOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "suite",
+      "Simulate every scenario of a folder for several seeds in parallel; writes suite.json, "
+      "suite.md and "
+      "each run's outputs. Exit 3 unless every supported run completes without collisions.");
+  cmd->add_option("dir", o->dir, "Folder of scenario YAML files")->required();
+  cmd->add_option("--out", o->out, "Output folder (default suite_out)")->type_name("DIR");
+  cmd->add_option("--jobs", o->jobs, "Parallel runs (default 2)")->type_name("N");
+  cmd->add_option("--seeds", o->seeds, "Seeds per scenario: its seed, seed + 1, ... (default 1)")
+      ->type_name("K");
+  return [o] {
+    return run_suite(*o);
+  };
+}
+
+}  // namespace clfnav::app
