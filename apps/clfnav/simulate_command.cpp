@@ -161,12 +161,6 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
                                     const std::string& out_dir) {
   io::Scenario scenario = io::load_scenario(scenario_path);
   apply_overrides(scenario, overrides);
-  if (scenario.mission == io::Mission::kTurnLeft || scenario.mission == io::Mission::kTurnRight) {
-    throw UsageError(
-        fmt::format("{}: mission {} is not supported by clfnav simulate yet (turn missions are "
-                    "pending); use go_to_goal, waypoints or return_to_start",
-                    scenario_path, io::to_string(scenario.mission)));
-  }
   const std::uint64_t seed = parse_seed(seed_text, scenario.seed);
   const io::LoadedWorld world = io::load_world(scenario);
   system::SimConfig config;
@@ -174,6 +168,16 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
   config.start = world.start;
   config.goals = world.goals;
   config.return_to_start = scenario.mission == io::Mission::kReturnToStart;
+  if (scenario.mission == io::Mission::kTurnLeft || scenario.mission == io::Mission::kTurnRight) {
+    config.turning = scenario.mission == io::Mission::kTurnLeft ? system::Turning::kLeft
+                                                                : system::Turning::kRight;
+    if (world.goals.empty()) {
+      throw UsageError(
+          fmt::format("{}: mission {} needs checkpoint goals (goal or goals) to know "
+                      "when it is complete",
+                      scenario_path, io::to_string(scenario.mission)));
+    }
+  }
   config.seed = seed;
   config.clf = scenario.clf;
   config.robot = scenario.robot;

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/random.hpp>
@@ -38,6 +39,51 @@ SimResult invalid(std::string reason) {
 
 }  // namespace
 
+namespace {
+
+/// The planner's goal in a turn mission: keep the branch committed to at the
+/// last intersection until within 1 m of it; at a new intersection (three or
+/// more branches, 2.5 m past the last decision) commit to the left-most
+/// (right-most) branch; elsewhere follow the branch closest to the direction
+/// of travel @p travel (an omnidirectional robot's heading need not be it)
+/// that is not the way back.
+std::optional<mission::Subgoal> turn_goal(const map::LocalMap& local, const Pose2& pose,
+                                          double travel, double footprint, const SimConfig& c,
+                                          std::optional<Vec2>& committed,
+                                          std::optional<Vec2>& last_decision,
+                                          std::vector<Vec2>& turns) {
+  const Vec2 p = pose.position();
+  if (committed && ((*committed - p).norm() < 1.0 || !local.is_free(*committed, footprint))) {
+    committed.reset();
+  }
+  if (committed) return mission::Subgoal{*committed, false, {}};
+  const auto branches = mission::detect_branches(local, p, footprint, c.branches);
+  if (branches.empty()) return std::nullopt;
+  const bool fresh = !last_decision || (*last_decision - p).norm() > 2.5;
+  if (branches.size() >= 3 && fresh) {
+    if (const auto turn = mission::choose_turn(branches, travel, c.turning == Turning::kLeft)) {
+      committed = turn->representative;
+      last_decision = p;
+      turns.push_back(p);
+      return mission::Subgoal{turn->representative, false, {}};
+    }
+  }
+  // Follow the corridor: the branch closest to the heading, not the way back.
+  const mission::Branch* ahead = nullptr;
+  double best = kTwoPi;
+  for (const auto& b : branches) {
+    const double e = std::abs(angle_difference(b.bearing, travel));
+    if (e < best && e < deg_to_rad(120.0)) {
+      best = e;
+      ahead = &b;
+    }
+  }
+  if (ahead == nullptr) return std::nullopt;
+  return mission::Subgoal{ahead->representative, false, {}};
+}
+
+}  // namespace
+
 SimResult run_lockstep(const SimConfig& c) {
   throw_if_invalid(c.system.validate());
   throw_if_invalid(c.clf.validate());
@@ -47,6 +93,7 @@ SimResult run_lockstep(const SimConfig& c) {
   throw_if_invalid(c.planner.validate());
   throw_if_invalid(c.reactive.validate());
   throw_if_invalid(c.subgoal.validate());
+  throw_if_invalid(c.branches.validate());
   if (c.world == nullptr) throw ParameterError("SimConfig.world is not set");
 
   // The true world, for collisions: the same derived layers the robot's maps use.
@@ -106,6 +153,10 @@ SimResult run_lockstep(const SimConfig& c) {
   double best_distance = std::numeric_limits<double>::infinity();
   double last_progress_time = 0.0;
   std::size_t cycle_index = 0;
+  // Turn missions: the branch target the robot committed to at the last
+  // intersection, and where that decision was taken.
+  std::optional<Vec2> committed_turn;
+  std::optional<Vec2> last_decision;
   Vec2 previous_position = c.start.position();
   robot.step(command);  // the first step starts at rest
 
@@ -131,8 +182,25 @@ SimResult run_lockstep(const SimConfig& c) {
       cycle.pose = estimate;
       builder.build(*c.world, estimate, local);
       cycle.local = local.geometry();
-      const auto sub = mission::find_subgoal(local, estimate, goals[goal_index], footprint,
-                                             c.subgoal, previous_subgoal);
+      std::optional<mission::Subgoal> sub;
+      if (c.turning == Turning::kNone) {
+        sub = mission::find_subgoal(local, estimate, goals[goal_index], footprint, c.subgoal,
+                                    previous_subgoal);
+      } else {
+        // Direction of travel: from where the robot was 1 m of path ago.
+        double travel = estimate.theta;
+        double along = 0.0;
+        for (std::size_t i = r.trajectory.size(); i-- > 1;) {
+          along += (r.trajectory[i].pose.position() - r.trajectory[i - 1].pose.position()).norm();
+          if (along >= 1.0) {
+            const Vec2 d = estimate.position() - r.trajectory[i - 1].pose.position();
+            travel = std::atan2(d.y, d.x);
+            break;
+          }
+        }
+        sub = turn_goal(local, estimate, travel, footprint, c, committed_turn, last_decision,
+                        r.turns);
+      }
       if (sub) {
         planner_goal = sub->goal;
         cycle.goal = sub->goal;
@@ -217,7 +285,11 @@ SimResult run_lockstep(const SimConfig& c) {
 
     // Mission progress.
     const double d_goal = (true_pose.position() - goals[goal_index]).norm();
-    if (d_goal <= c.system.goal_tolerance) {
+    // Checkpoints of turn missions are passed, not aimed at: a corridor's
+    // half-width counts.
+    const double tolerance = c.turning == Turning::kNone ? c.system.goal_tolerance
+                                                         : std::max(c.system.goal_tolerance, 1.0);
+    if (d_goal <= tolerance) {
       ++goal_index;
       ++r.goals_reached;
       best_distance = std::numeric_limits<double>::infinity();

@@ -38,13 +38,17 @@ string(JSON status GET "${bad}" status)
 if(NOT rc EQUAL 3 OR NOT status STREQUAL "invalid" OR NOT err MATCHES "in collision")
   message(FATAL_ERROR "bad goal: rc ${rc}, ${status}, ${err}")
 endif()
-expect_usage_error("turn_left is not supported" simulate ${CMAKE_CURRENT_LIST_DIR}/../../scenarios/plus_corridors_turn_left.yaml --out ${WORK}/t)
+file(WRITE ${WORK}/flat.csv "0,0,0,0\n0,0,0,0\n0,0,0,0\n0,0,0,0\n")
+file(WRITE ${WORK}/turn_no_goal.yaml "world: {file: flat.csv, resolution: 1}\nstart: [1, 1, 0]\nmission: turn_left\n")
+expect_usage_error("needs checkpoint goals" simulate ${WORK}/turn_no_goal.yaml --out ${WORK}/t)
 message(STATUS "simulate CLI checks passed")
 
-# `clfnav suite` over a folder: one room (two seeds) and one unsupported mission.
+# `clfnav suite` over a folder: one room (two seeds) and one run it cannot start
+# (a turn mission without checkpoints), which is reported, not counted.
 file(MAKE_DIRECTORY ${WORK}/suite_in)
 file(COPY ${WORK}/room.yaml DESTINATION ${WORK}/suite_in)
-file(WRITE ${WORK}/suite_in/turns.yaml "world: {generator: plus_corridors}\nmission: turn_left\n")
+file(COPY ${WORK}/flat.csv DESTINATION ${WORK}/suite_in)
+file(COPY ${WORK}/turn_no_goal.yaml DESTINATION ${WORK}/suite_in)
 expect_ok(suite ${WORK}/suite_in --out ${WORK}/suite_out --jobs 2 --seeds 2)
 file(READ ${WORK}/suite_out/suite.json suite)
 string(JSON runs LENGTH "${suite}" runs)

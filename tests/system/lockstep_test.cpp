@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <clfnav/system/lockstep.hpp>
+#include <clfnav/worlds/worlds.hpp>
 
 namespace clfnav::system {
 namespace {
@@ -82,6 +83,33 @@ TEST(Lockstep, UnreachableGoalFailsWithinTheTimeLimit) {
   EXPECT_NE(r.status, "completed");
   EXPECT_FALSE(r.reason.empty());
   EXPECT_EQ(r.collisions, 0u);
+}
+
+}  // namespace
+}  // namespace clfnav::system
+
+namespace clfnav::system {
+namespace {
+
+// Turn left at every intersection of the four blocks: left at the T, left at
+// the central cross, left at the far T, round the corner and back (the
+// checkpoints only tell when the loop is complete).
+TEST(Lockstep, TurnLeftMissionLoopsAroundABlock) {
+  const worlds::World w = worlds::four_block_loop({}, {}, 0);
+  SimConfig c;
+  c.world = &w.map;
+  c.start = {-10.0, 0.0, 0.0};
+  c.goals = {{-7.0, 4.5}, {-14.0, 4.5}, {-14.0, 0.0}, {-10.0, 0.0}};
+  c.turning = Turning::kLeft;
+  c.map.side = 9.0;
+  c.map.terrain.max_elevation = w.recommended_max_elevation;
+  c.system.time_limit = 600.0;
+  c.seed = 35;
+  const SimResult r = run_lockstep(c);
+  EXPECT_EQ(r.status, "completed") << r.reason;
+  EXPECT_EQ(r.goals_reached, 4u);
+  EXPECT_EQ(r.collisions, 0u);
+  EXPECT_GE(r.turns.size(), 3u);
 }
 
 }  // namespace

@@ -16,7 +16,8 @@ namespace clfnav::mission {
 
 /// Parameters of the branch detection.
 struct BranchParams {
-  double radius{2.5};  ///< [m] ring radius (kept inside the local map), (0, 10].
+  double radius{1.8};  ///< [m] ring radius (kept inside the local map): about a corridor width, so
+                       ///< that side branches show only near their intersection, (0, 10].
   double step{0.035};  ///< [rad] spacing of the ring candidates (about 2 deg), (0, 1].
   double link_distance{
       0.25};  ///< [m] single-linkage cut: candidates closer than this join a cluster, > 0.

@@ -16,6 +16,7 @@
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/core/robot.hpp>
 #include <clfnav/map/local_map.hpp>
+#include <clfnav/mission/intersections.hpp>
 #include <clfnav/mission/subgoal.hpp>
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/reactive/controller.hpp>
@@ -40,12 +41,17 @@ struct SystemParams {
   [[nodiscard]] ValidationError validate() const;
 };
 
+/// Turn missions (Sec. VI-E): which way to turn at every intersection.
+enum class Turning { kNone, kLeft, kRight };
+
 /// Everything a run needs.
 struct SimConfig {
   const map::GridMap* world{nullptr};  ///< the true global map (must have "elevation").
   Pose2 start;
-  std::vector<Vec2> goals;      ///< in order.
+  std::vector<Vec2> goals;      ///< in order (checkpoints of turn missions).
   bool return_to_start{false};  ///< append the start as the last goal.
+  Turning turning{
+      Turning::kNone};  ///< turn missions pick the planner goal from the branches around the robot.
   std::uint64_t seed{1};
   clf::ClfParams clf;
   RobotParams robot;
@@ -54,6 +60,7 @@ struct SimConfig {
   planning::PlannerParams planner;
   reactive::ReactiveParams reactive;
   mission::SubgoalParams subgoal;
+  mission::BranchParams branches;
   SystemParams system;
 };
 
@@ -99,6 +106,7 @@ struct SimResult {
   std::shared_ptr<const planning::Plan> last_plan;
   std::vector<std::vector<Vec2>> last_tree;  ///< edges of the last planning cycle's tree.
   std::vector<Vec2> subgoals;                ///< sub-goals chosen, in order.
+  std::vector<Vec2> turns;                   ///< turn missions: where the robot decided to turn.
   // Smoothness (largest change between consecutive commands) and walk-and-stop.
   double max_abs_dvx{0.0}, max_abs_dvy{0.0}, max_abs_dyaw_rate{0.0};
   std::vector<double> waypose_switch_jumps;  ///< |command change| at each waypose switch.
