@@ -25,3 +25,13 @@ function(expect_usage_error needle)
   endif()
 endfunction()
 
+
+# expect_json_fields(<json text> <what> field...): every field is present.
+function(expect_json_fields json what)
+  foreach(field ${ARGN})
+    string(JSON type ERROR_VARIABLE missing TYPE "${json}" ${field})
+    if(missing)
+      message(FATAL_ERROR "${what} lacks '${field}': ${json}")
+    endif()
+  endforeach()
+endfunction()

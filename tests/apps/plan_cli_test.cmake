@@ -8,13 +8,8 @@ include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 expect_ok(plan ${SOURCE}/scenarios/indoor_cluttered_a.yaml --iterations 1500 --seed 3
           --json ${WORK}/a.json --png ${WORK}/a.png)
 file(READ ${WORK}/a.json a)
-foreach(field status reason cost distance_cost traversability_cost iterations tree_size
-              time_to_first_solution_s cost_history wayposes seed)
-  string(JSON type ERROR_VARIABLE missing TYPE "${a}" ${field})
-  if(missing)
-    message(FATAL_ERROR "plan JSON lacks '${field}': ${a}")
-  endif()
-endforeach()
+expect_json_fields("${a}" "plan JSON" status reason cost distance_cost traversability_cost iterations
+                   tree_size time_to_first_solution_s cost_history wayposes seed)
 string(JSON status GET "${a}" status)
 string(JSON iterations GET "${a}" iterations)
 string(JSON n_wayposes LENGTH "${a}" wayposes)

@@ -12,14 +12,10 @@ foreach(f summary.json trajectory.csv commands.csv run.png commands.png)
   endif()
 endforeach()
 file(READ ${WORK}/out/summary.json s)
-foreach(field reached_goal mission_completed status reason sim_time_s wall_time_s distance_travelled_m collisions
-              min_clearance_m planner_cycles planner_cycle_ms reactive_ticks reactive_tick_us max_abs_dvx
-              max_abs_dvy max_abs_dyaw_rate waypose_switch_jumps stop_and_go_events)
-  string(JSON type ERROR_VARIABLE missing TYPE "${s}" ${field})
-  if(missing)
-    message(FATAL_ERROR "summary.json lacks '${field}'")
-  endif()
-endforeach()
+expect_json_fields("${s}" "summary.json" reached_goal mission_completed status reason sim_time_s wall_time_s
+                   distance_travelled_m collisions min_clearance_m planner_cycles planner_cycle_ms reactive_ticks
+                   reactive_tick_us max_abs_dvx max_abs_dvy max_abs_dyaw_rate waypose_switch_jumps
+                   stop_and_go_events)
 string(JSON status GET "${s}" status)
 string(JSON collisions GET "${s}" collisions)
 if(NOT status STREQUAL "completed" OR NOT collisions EQUAL 0)
