@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "clfnav: anytime CLF reactive planning for bipedal and omnidirectional robots.\n"
       "Units are SI (m, s, rad); frames follow REP-103 (x forward, y left, yaw CCW).\n"
-      "Exit status: 0 success, 1 runtime failure, 2 bad usage.",
+      "Exit status: 0 success, 1 runtime failure, 2 bad usage or bad input file, 3 no plan or\n"
+      "mission not completed.",
       "clfnav"};
   app.require_subcommand(1, 1);
   app.set_help_all_flag("--help-all", "Describe every verb and option");
