@@ -66,23 +66,6 @@ FlowState rk4_step(const FlowState& s, double h, Vec2 p_WT, const ClfParams& par
           s.length + h / 6.0 * (k1.length + 2.0 * k2.length + 2.0 * k3.length + k4.length)};
 }
 
-RolloutSample make_sample(double t, double length, const Pose2& pose, const BodyCommand& command,
-                          Vec2 p_WT, const ClfParams& params, bool annotate) noexcept {
-  RolloutSample sample;
-  sample.t = t;
-  sample.length = length;
-  sample.pose = pose;
-  sample.command = command;
-  if (annotate) {
-    sample.polar = polar_state(pose, p_WT);
-    sample.lyapunov = lyapunov(sample.polar, params);
-  } else {
-    sample.polar = {(p_WT - pose.position()).norm(), std::numeric_limits<double>::quiet_NaN()};
-    sample.lyapunov = std::numeric_limits<double>::quiet_NaN();
-  }
-  return sample;
-}
-
 /// Sets out.end and returns true when the last sample reached the target or
 /// the path-length cap.
 bool ended(Rollout& out, const RolloutParams& params, bool at_cap) noexcept {
@@ -117,8 +100,8 @@ void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_para
     s = next;
     t += h;
     const Pose2 pose{s.x, s.y, wrap_angle(s.theta)};
-    out.samples.push_back(make_sample(t, s.length, pose, clf_command(pose, p_WT, clf_params), p_WT,
-                                      clf_params, params.annotate));
+    out.samples.push_back(make_rollout_sample(
+        t, s.length, pose, clf_command(pose, p_WT, clf_params), p_WT, clf_params, params.annotate));
     if (ended(out, params, at_cap)) return;
   }
   out.end = RolloutEnd::kStepCap;
@@ -150,8 +133,8 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
       const Pose2 pose = integrate_constant_command(step_start, held, elapsed);
       const double step_length = at_cap ? params.max_length : length + speed * h;
       const double t_sample = at_cap ? t + elapsed : t + h * static_cast<double>(k);
-      out.samples.push_back(
-          make_sample(t_sample, step_length, pose, held, p_WT, clf_params, params.annotate));
+      out.samples.push_back(make_rollout_sample(t_sample, step_length, pose, held, p_WT, clf_params,
+                                                params.annotate));
       length = step_length;
       if (ended(out, params, at_cap)) return;
     }
@@ -163,12 +146,30 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
 
 }  // namespace
 
+RolloutSample make_rollout_sample(double t, double length, const Pose2& pose,
+                                  const BodyCommand& command, Vec2 p_WT, const ClfParams& params,
+                                  bool annotate) noexcept {
+  RolloutSample sample;
+  sample.t = t;
+  sample.length = length;
+  sample.pose = pose;
+  sample.command = command;
+  if (annotate) {
+    sample.polar = polar_state(pose, p_WT);
+    sample.lyapunov = lyapunov(sample.polar, params);
+  } else {
+    sample.polar = {(p_WT - pose.position()).norm(), std::numeric_limits<double>::quiet_NaN()};
+    sample.lyapunov = std::numeric_limits<double>::quiet_NaN();
+  }
+  return sample;
+}
+
 void rollout_into(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
                   const RolloutParams& params, Rollout& out) {
   out.samples.clear();
   const Pose2 start{start_WB.x, start_WB.y, wrap_angle(start_WB.theta)};
-  out.samples.push_back(make_sample(0.0, 0.0, start, clf_command(start, p_WT, clf_params), p_WT,
-                                    clf_params, params.annotate));
+  out.samples.push_back(make_rollout_sample(0.0, 0.0, start, clf_command(start, p_WT, clf_params),
+                                            p_WT, clf_params, params.annotate));
   if (!start_WB.is_finite() || !p_WT.is_finite()) {
     out.samples.back().command = {};
     out.end = RolloutEnd::kInvalidInput;

@@ -103,9 +103,16 @@ double ClfRrtStar::distance(const Pose2& from, Vec2 to) const noexcept {
                                    : clf::lyapunov(s, clf_);
 }
 
-double ClfRrtStar::node_traversability(Vec2 p) const noexcept {
-  const float c = local_->cost_at(p);
+namespace {
+/// The traversability integrand at @p p; unknown (NaN) or outside counts 0.
+double cost_integrand(const map::LocalMap& local, Vec2 p) noexcept {
+  const float c = local.cost_at(p);
   return std::isfinite(c) ? static_cast<double>(c) : 0.0;
+}
+}  // namespace
+
+double ClfRrtStar::node_traversability(Vec2 p) const noexcept {
+  return cost_integrand(*local_, p);
 }
 
 PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
@@ -607,8 +614,7 @@ double traversability_integral(const map::LocalMap& local,
                                std::span<const Pose2> samples) noexcept {
   const double h = local.geometry().resolution;
   const auto integrand = [&local](Vec2 p) {
-    const float c = local.cost_at(p);
-    return std::isfinite(c) ? static_cast<double>(c) : 0.0;
+    return cost_integrand(local, p);
   };
   double total = 0.0;
   for (std::size_t i = 1; i < samples.size(); ++i) {

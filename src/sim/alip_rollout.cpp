@@ -13,14 +13,7 @@ clf::Rollout alip_rollout(const Pose2& start_WB, Vec2 p_WT, const clf::ClfParams
   throw_if_invalid(alip.validate());
   clf::Rollout out;
   auto make_sample = [&](const AlipState& s, double length, const BodyCommand& command) {
-    clf::RolloutSample sample;
-    sample.t = s.t;
-    sample.length = length;
-    sample.pose = s.pose;
-    sample.command = command;
-    sample.polar = clf::polar_state(s.pose, p_WT);
-    sample.lyapunov = clf::lyapunov(sample.polar, clf_params);
-    return sample;
+    return clf::make_rollout_sample(s.t, length, s.pose, command, p_WT, clf_params, true);
   };
   if (!start_WB.is_finite() || !p_WT.is_finite()) {
     clf::RolloutSample sample;

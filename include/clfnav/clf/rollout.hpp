@@ -78,6 +78,13 @@ struct Rollout {
   [[nodiscard]] const Pose2& end_pose() const { return samples.back().pose; }
 };
 
+/// A sample at pose @p pose (time @p t [s], path length @p length [m]) with
+/// the command applied from it; with @p annotate, the polar state and ell of
+/// target @p p_WT, else only polar.r (delta and ell NaN).
+[[nodiscard]] RolloutSample make_rollout_sample(double t, double length, const Pose2& pose,
+                                                const BodyCommand& command, Vec2 p_WT,
+                                                const ClfParams& params, bool annotate) noexcept;
+
 /// Rolls out the closed loop from @p start_WB towards @p p_WT. The params are
 /// validated (throws ParameterError naming the field). Non-finite inputs end
 /// with RolloutEnd::kInvalidInput instead of throwing.
