@@ -21,6 +21,7 @@
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/sim/alip.hpp>
+#include <clfnav/system/components.hpp>
 
 namespace clfnav::system {
 
@@ -78,16 +79,6 @@ struct CommandSample {
   std::size_t waypose_index{0};
 };
 
-struct CycleRecord {
-  double t{0.0};
-  Pose2 pose;  ///< pose estimate the cycle planned from.
-  map::GridGeometry local;
-  Vec2 goal;
-  bool subgoal{false};
-  planning::PlanStatus status{planning::PlanStatus::kNoSolution};
-  double wall_ms{0.0};
-};
-
 /// The outcome and the record of a run.
 struct SimResult {
   bool reached_goal{false};       ///< the final goal was reached.
@@ -117,5 +108,8 @@ struct SimResult {
 /// invalid parameters; bad starts and goals end the run with status
 /// "invalid" and a reason.
 [[nodiscard]] SimResult run_lockstep(const SimConfig& config);
+
+/// The edges of @p tree as polylines (for drawing).
+[[nodiscard]] std::vector<std::vector<Vec2>> tree_edges(const planning::Tree& tree);
 
 }  // namespace clfnav::system

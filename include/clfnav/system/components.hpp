@@ -1,0 +1,165 @@
+#pragma once
+/// @file
+/// The parts of the reactive planning system (paper Sec. V) that the lockstep
+/// runner and the real-time runner share, each free of threads and clocks:
+/// - PlanningCycle: one planning-loop cycle (Sec. V-B): crop the local map
+///   around the pose estimate, pick this cycle's goal (the final goal inside
+///   the local map, else the sub-goal finder's, or a branch in turn missions,
+///   Sec. V-B-3), and run the warm-started anytime CLF-RRT* (Alg. 1) for the
+///   cycle's budget;
+/// - MissionProgress: which goal the mission is at, and when it has failed
+///   for lack of progress;
+/// - RunMetrics: smoothness of the command stream (largest change between
+///   consecutive commands, the jump at each waypose switch), walk-and-stop
+///   events (Sec. VI-E) and, on the true trajectory, distance, clearance and
+///   collisions.
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/mission/intersections.hpp>
+#include <clfnav/mission/subgoal.hpp>
+#include <clfnav/planning/planner.hpp>
+#include <clfnav/reactive/controller.hpp>
+
+namespace clfnav::system {
+
+struct SimConfig;
+struct SimResult;
+
+/// What one planning cycle did.
+struct CycleRecord {
+  double t{0.0};
+  Pose2 pose;  ///< pose estimate the cycle planned from.
+  map::GridGeometry local;
+  Vec2 goal;
+  bool subgoal{false};
+  planning::PlanStatus status{planning::PlanStatus::kNoSolution};
+  double wall_ms{0.0};
+};
+
+/// The planning loop's state between cycles.
+class PlanningCycle {
+ public:
+  /// @p config must outlive the object; throws ParameterError for invalid parameters.
+  explicit PlanningCycle(const SimConfig& config);
+
+  /// One cycle at time @p t from the pose estimate @p estimate, towards
+  /// mission goal @p goal. @p previous is the plan the reactive loop follows
+  /// (may be null) and @p waypose_index its current target there; with warm
+  /// start on, the path up to that waypose is kept (Sec. VI-E). @p seed seeds
+  /// this cycle's sampling. Returns the new plan, or null when the cycle
+  /// produced none worth following (the record says why).
+  std::shared_ptr<const planning::Plan> run(double t, const Pose2& estimate, Vec2 goal,
+                                            const std::shared_ptr<const planning::Plan>& previous,
+                                            std::size_t waypose_index,
+                                            const planning::StopCondition& stop,
+                                            std::uint64_t seed, CycleRecord& record);
+
+  /// Forget the sub-goal held for hysteresis (a mission goal was reached).
+  void goal_reached() noexcept { previous_subgoal_.reset(); }
+
+  [[nodiscard]] const planning::ClfRrtStar& planner() const noexcept { return planner_; }
+  /// Sub-goals chosen, in order.
+  [[nodiscard]] const std::vector<Vec2>& subgoals() const noexcept { return subgoals_; }
+  /// Turn missions: where the robot decided to turn.
+  [[nodiscard]] const std::vector<Vec2>& turns() const noexcept { return turns_; }
+  /// The last cycle's planner goal (the first mission goal before any cycle).
+  [[nodiscard]] Vec2 planner_goal() const noexcept { return planner_goal_; }
+
+ private:
+  /// Direction of travel: from where the robot was 1 m of path ago.
+  double travel_direction(const Pose2& estimate);
+  std::optional<mission::Subgoal> turn_goal(const Pose2& pose, double travel);
+
+  const SimConfig& c_;
+  planning::ClfRrtStar planner_;
+  map::LocalMapBuilder builder_;
+  map::LocalMap local_;
+  std::optional<Vec2> previous_subgoal_;
+  std::optional<Vec2> committed_turn_;  ///< branch target committed to at the last intersection.
+  std::optional<Vec2> last_decision_;   ///< where that decision was taken.
+  std::deque<Vec2> history_;            ///< recent cycle positions, newest last.
+  std::vector<Vec2> subgoals_;
+  std::vector<Vec2> turns_;
+  Vec2 planner_goal_;
+};
+
+/// Goals in order, with the no-progress watchdog of the mission FSM.
+class MissionProgress {
+ public:
+  enum class Event { kNone, kGoalReached, kCompleted, kFailed };
+
+  /// @p goals non-empty; checkpoints of turn missions count as reached
+  /// within max(tolerance, 1 m) (a corridor's half-width).
+  MissionProgress(std::vector<Vec2> goals, double tolerance, double no_progress_time,
+                  bool checkpoints);
+
+  /// Update with the robot's position at time @p t.
+  Event update(double t, Vec2 position);
+
+  [[nodiscard]] std::size_t goal_index() const noexcept { return index_; }
+  [[nodiscard]] const std::vector<Vec2>& goals() const noexcept { return goals_; }
+  [[nodiscard]] Vec2 current_goal() const noexcept {
+    return goals_[std::min(index_, goals_.size() - 1)];
+  }
+  /// Why the mission failed (after kFailed); @p last_status is appended.
+  [[nodiscard]] std::string failure_reason(std::string_view last_status) const;
+
+ private:
+  std::vector<Vec2> goals_;
+  double tolerance_;
+  double no_progress_time_;
+  std::size_t index_{0};
+  double best_distance_;
+  double last_progress_time_{0.0};
+};
+
+/// Measures of a run; fills the matching fields of SimResult.
+class RunMetrics {
+ public:
+  /// @p stop_speed as SystemParams::stop_speed; walk-and-stop counts only
+  /// while the robot is more than 1 m from @p final_goal.
+  RunMetrics(double stop_speed, Vec2 final_goal, Vec2 start);
+
+  /// Every reactive tick's output at time @p t, with the robot at @p position.
+  void command(double t, const reactive::ReactiveOutput& out, Vec2 position);
+  /// The robot's true position and its clearance (minus footprint) there.
+  void truth(Vec2 position, double clearance);
+
+  /// Copies the measures into @p r.
+  void write(SimResult& r) const;
+
+ private:
+  double stop_speed_;
+  Vec2 final_goal_;
+  Vec2 previous_position_;
+  std::optional<reactive::ReactiveOutput> last_;
+  bool slow_{false};
+  bool in_collision_{false};
+  double distance_{0.0};
+  double min_clearance_;
+  std::size_t collisions_{0};
+  double max_dvx_{0.0}, max_dvy_{0.0}, max_dw_{0.0};
+  std::vector<double> switch_jumps_;
+  std::size_t stop_and_go_{0};
+};
+
+/// Checks the start and goals of @p c against @p truth (with derived layers);
+/// returns a reason for a person when the run cannot start.
+[[nodiscard]] std::optional<std::string> check_mission(const SimConfig& c,
+                                                       const map::GridMap& truth,
+                                                       const std::vector<Vec2>& goals);
+
+/// The mission's goals: c.goals, plus the start when returning to it.
+[[nodiscard]] std::vector<Vec2> mission_goals(const SimConfig& c);
+
+/// Throws ParameterError when any parameter set of @p c is invalid.
+void validate_config(const SimConfig& c);
+
+}  // namespace clfnav::system

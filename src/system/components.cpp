@@ -1,0 +1,254 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <clfnav/core/angle.hpp>
+#include <clfnav/system/components.hpp>
+#include <clfnav/system/lockstep.hpp>
+
+namespace clfnav::system {
+
+void validate_config(const SimConfig& c) {
+  throw_if_invalid(c.system.validate());
+  throw_if_invalid(c.clf.validate());
+  throw_if_invalid(c.robot.validate());
+  throw_if_invalid(c.alip.validate());
+  throw_if_invalid(c.map.validate());
+  throw_if_invalid(c.planner.validate());
+  throw_if_invalid(c.reactive.validate());
+  throw_if_invalid(c.subgoal.validate());
+  throw_if_invalid(c.branches.validate());
+  if (c.world == nullptr) throw ParameterError("SimConfig.world is not set");
+}
+
+std::vector<Vec2> mission_goals(const SimConfig& c) {
+  std::vector<Vec2> goals = c.goals;
+  if (c.return_to_start) goals.push_back(c.start.position());
+  return goals;
+}
+
+std::optional<std::string> check_mission(const SimConfig& c, const map::GridMap& truth,
+                                         const std::vector<Vec2>& goals) {
+  const map::GridGeometry& tg = truth.geometry();
+  const auto clearance = truth.layer(truth.layer_id("clearance"));
+  const auto free_at = [&](Vec2 p) {
+    const auto cell = tg.cell_at(p);
+    return cell &&
+           static_cast<double>(clearance[tg.linear(*cell)]) - c.robot.footprint_radius > 0.0;
+  };
+  const auto where = [](Vec2 p) {
+    return "(" + format_value(p.x) + ", " + format_value(p.y) + ")";
+  };
+  if (!c.start.is_finite()) return "start pose is not finite";
+  if (!tg.contains(c.start.position())) return "start lies outside the world";
+  if (!free_at(c.start.position())) return "start " + where(c.start.position()) + " is in collision";
+  if (goals.empty()) return "no goal";
+  for (const Vec2& g : goals) {
+    if (!g.is_finite()) return "a goal is not finite";
+    if (!tg.contains(g)) return "goal " + where(g) + " lies outside the world";
+    if (!free_at(g)) return "goal " + where(g) + " is in collision";
+  }
+  return std::nullopt;
+}
+
+// --- PlanningCycle ---------------------------------------------------------
+
+PlanningCycle::PlanningCycle(const SimConfig& config)
+    : c_(config),
+      planner_(config.planner, config.clf, config.robot),
+      builder_(config.map),
+      planner_goal_(config.goals.empty() ? config.start.position() : config.goals.front()) {}
+
+double PlanningCycle::travel_direction(const Pose2& estimate) {
+  const Vec2 p = estimate.position();
+  if (history_.empty() || (history_.back() - p).norm() > 0.05) history_.push_back(p);
+  double along = 0.0;
+  for (std::size_t i = history_.size(); i-- > 1;) {
+    along += (history_[i] - history_[i - 1]).norm();
+    if (along >= 1.0) {
+      history_.erase(history_.begin(), history_.begin() + static_cast<std::ptrdiff_t>(i - 1));
+      const Vec2 d = p - history_.front();
+      return std::atan2(d.y, d.x);
+    }
+  }
+  return estimate.theta;
+}
+
+/// The planner's goal in a turn mission: keep the branch committed to at the
+/// last intersection until within 1 m of it; at a new intersection (three or
+/// more branches, 2.5 m past the last decision) commit to the left-most
+/// (right-most) branch; elsewhere follow the branch closest to the direction
+/// of travel @p travel (an omnidirectional robot's heading need not be it)
+/// that is not the way back.
+std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, double travel) {
+  const double footprint = c_.robot.footprint_radius;
+  const Vec2 p = pose.position();
+  if (committed_turn_ &&
+      ((*committed_turn_ - p).norm() < 1.0 || !local_.is_free(*committed_turn_, footprint))) {
+    committed_turn_.reset();
+  }
+  if (committed_turn_) return mission::Subgoal{*committed_turn_, false, {}};
+  const auto branches = mission::detect_branches(local_, p, footprint, c_.branches);
+  if (branches.empty()) return std::nullopt;
+  const bool fresh = !last_decision_ || (*last_decision_ - p).norm() > 2.5;
+  if (branches.size() >= 3 && fresh) {
+    if (const auto turn = mission::choose_turn(branches, travel, c_.turning == Turning::kLeft)) {
+      committed_turn_ = turn->representative;
+      last_decision_ = p;
+      turns_.push_back(p);
+      return mission::Subgoal{turn->representative, false, {}};
+    }
+  }
+  // Follow the corridor: the branch closest to the heading, not the way back.
+  const mission::Branch* ahead = nullptr;
+  double best = kTwoPi;
+  for (const auto& b : branches) {
+    const double e = std::abs(angle_difference(b.bearing, travel));
+    if (e < best && e < deg_to_rad(120.0)) {
+      best = e;
+      ahead = &b;
+    }
+  }
+  if (ahead == nullptr) return std::nullopt;
+  return mission::Subgoal{ahead->representative, false, {}};
+}
+
+std::shared_ptr<const planning::Plan> PlanningCycle::run(
+    double t, const Pose2& estimate, Vec2 goal,
+    const std::shared_ptr<const planning::Plan>& previous, std::size_t waypose_index,
+    const planning::StopCondition& stop, std::uint64_t seed, CycleRecord& cycle) {
+  const auto t0 = std::chrono::steady_clock::now();
+  cycle = CycleRecord{};
+  cycle.t = t;
+  cycle.pose = estimate;
+  builder_.build(*c_.world, estimate, local_);
+  cycle.local = local_.geometry();
+  const double travel = travel_direction(estimate);
+  std::optional<mission::Subgoal> sub;
+  if (c_.turning == Turning::kNone) {
+    sub = mission::find_subgoal(local_, estimate, goal, c_.robot.footprint_radius, c_.subgoal,
+                                previous_subgoal_);
+  } else {
+    sub = turn_goal(estimate, travel);
+  }
+  std::shared_ptr<const planning::Plan> result;
+  if (sub) {
+    planner_goal_ = sub->goal;
+    cycle.goal = sub->goal;
+    cycle.subgoal = !sub->is_final;
+    if (!sub->is_final) {
+      if (!previous_subgoal_ || (*previous_subgoal_ - sub->goal).norm() > 1e-9)
+        subgoals_.push_back(sub->goal);
+      previous_subgoal_ = sub->goal;
+    } else {
+      previous_subgoal_.reset();
+    }
+    const bool keep = c_.system.warm_start && previous &&
+                      previous->status == planning::PlanStatus::kExact &&
+                      (previous->goal - sub->goal).norm() < 1e-6 && waypose_index >= 1 &&
+                      waypose_index < previous->wayposes.size();
+    const planning::PlanStatus ready =
+        keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)
+             : planner_.reset(local_, estimate, sub->goal, seed);
+    const planning::Plan p = ready == planning::PlanStatus::kExact ? planner_.solve(stop)
+                                                                    : planner_.solve({});
+    cycle.status = p.status;
+    if ((p.status == planning::PlanStatus::kExact ||
+         p.status == planning::PlanStatus::kApproximate) &&
+        p.wayposes.size() >= 2) {
+      result = std::make_shared<const planning::Plan>(p);
+    }
+  }
+  cycle.wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+// --- MissionProgress -------------------------------------------------------
+
+MissionProgress::MissionProgress(std::vector<Vec2> goals, double tolerance,
+                                 double no_progress_time, bool checkpoints)
+    : goals_(std::move(goals)),
+      tolerance_(checkpoints ? std::max(tolerance, 1.0) : tolerance),
+      no_progress_time_(no_progress_time),
+      best_distance_(std::numeric_limits<double>::infinity()) {
+  if (goals_.empty()) throw ParameterError("MissionProgress: no goal");
+}
+
+MissionProgress::Event MissionProgress::update(double t, Vec2 position) {
+  if (index_ >= goals_.size()) return Event::kCompleted;
+  const double d = (position - goals_[index_]).norm();
+  if (d <= tolerance_) {
+    ++index_;
+    best_distance_ = std::numeric_limits<double>::infinity();
+    last_progress_time_ = t;
+    return index_ == goals_.size() ? Event::kCompleted : Event::kGoalReached;
+  }
+  if (d < best_distance_ - 0.25) {
+    best_distance_ = d;
+    last_progress_time_ = t;
+  } else if (t - last_progress_time_ > no_progress_time_) {
+    return Event::kFailed;
+  }
+  return Event::kNone;
+}
+
+std::string MissionProgress::failure_reason(std::string_view last_status) const {
+  const Vec2 g = current_goal();
+  return "no progress towards goal " + std::to_string(index_ + 1) + " (" + format_value(g.x) +
+         ", " + format_value(g.y) + ") for " + format_value(no_progress_time_) +
+         " s; last planner status " + std::string(last_status);
+}
+
+// --- RunMetrics ------------------------------------------------------------
+
+RunMetrics::RunMetrics(double stop_speed, Vec2 final_goal, Vec2 start)
+    : stop_speed_(stop_speed),
+      final_goal_(final_goal),
+      previous_position_(start),
+      min_clearance_(std::numeric_limits<double>::infinity()) {}
+
+void RunMetrics::command(double t, const reactive::ReactiveOutput& out, Vec2 position) {
+  if (last_) {
+    const BodyCommand& prev = last_->command;
+    const double dvx = out.command.v_x - prev.v_x;
+    const double dvy = out.command.v_y - prev.v_y;
+    const double dw = out.command.yaw_rate - prev.yaw_rate;
+    max_dvx_ = std::max(max_dvx_, std::abs(dvx));
+    max_dvy_ = std::max(max_dvy_, std::abs(dvy));
+    max_dw_ = std::max(max_dw_, std::abs(dw));
+    const bool switched = out.target != last_->target &&
+                          last_->behavior != reactive::Behavior::kStop &&
+                          out.behavior != reactive::Behavior::kStop;
+    if (switched) switch_jumps_.push_back(std::sqrt(dvx * dvx + dvy * dvy + dw * dw));
+  }
+  last_ = out;
+  const double speed = out.command.speed();
+  if (speed < stop_speed_ && (position - final_goal_).norm() > 1.0 && t > 1.0) slow_ = true;
+  if (slow_ && speed > 2.0 * stop_speed_) {
+    ++stop_and_go_;
+    slow_ = false;
+  }
+}
+
+void RunMetrics::truth(Vec2 position, double clearance) {
+  distance_ += (position - previous_position_).norm();
+  previous_position_ = position;
+  min_clearance_ = std::min(min_clearance_, clearance);
+  if (clearance <= 0.0 && !in_collision_) ++collisions_;
+  in_collision_ = clearance <= 0.0;
+}
+
+void RunMetrics::write(SimResult& r) const {
+  r.distance_travelled = distance_;
+  r.min_clearance = min_clearance_;
+  r.collisions = collisions_;
+  r.max_abs_dvx = max_dvx_;
+  r.max_abs_dvy = max_dvy_;
+  r.max_abs_dyaw_rate = max_dw_;
+  r.waypose_switch_jumps = switch_jumps_;
+  r.stop_and_go_events = stop_and_go_;
+}
+
+}  // namespace clfnav::system
