@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <clfnav/io/scenario.hpp>
+#include <clfnav/runtime/realtime.hpp>
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/viz/path.hpp>
 
@@ -27,6 +28,7 @@ struct SimulateOptions {
   std::string out{"."};
   std::string seed;
   std::vector<std::string> overrides;
+  RunOptions run;
 };
 
 std::pair<double, double> median_p99(std::vector<double> v) {
@@ -39,10 +41,11 @@ std::pair<double, double> median_p99(std::vector<double> v) {
 }
 
 void write_summary(const std::string& path, const io::Scenario& s, const system::SimResult& r,
-                   double wall, std::uint64_t seed) {
+                   double wall, std::uint64_t seed, const runtime::RealtimeStats* realtime) {
   nlohmann::json j;
   j["scenario"] = s.name;
   j["seed"] = seed;
+  j["mode"] = realtime != nullptr ? "realtime" : "lockstep";
   j["reached_goal"] = r.reached_goal;
   j["mission_completed"] = r.mission_completed;
   j["status"] = r.status;
@@ -62,6 +65,13 @@ void write_summary(const std::string& path, const io::Scenario& s, const system:
   j["reactive_ticks"] = r.commands.size();
   const auto [tm, t99] = median_p99(r.tick_us);
   j["reactive_tick_us"] = {{"median", tm}, {"p99", t99}};
+  if (realtime != nullptr) {
+    const auto [lm, l99] = median_p99(realtime->tick_lateness_us);
+    j["reactive_jitter_us"] = {{"median", lm}, {"p99", l99}};
+    const auto [pm, p99] = median_p99(realtime->tick_period_us);
+    j["reactive_period_us"] = {{"median", pm}, {"p99", p99}};
+    j["reactive_missed_deadlines"] = realtime->missed_deadlines;
+  }
   j["max_abs_dvx"] = r.max_abs_dvx;
   j["max_abs_dvy"] = r.max_abs_dvy;
   j["max_abs_dyaw_rate"] = r.max_abs_dyaw_rate;
@@ -158,7 +168,7 @@ void draw_commands(const std::string& path, const system::SimResult& r, const Ro
 
 SimulationOutcome simulate_scenario(const std::string& scenario_path, const std::string& seed_text,
                                     const std::vector<std::string>& overrides,
-                                    const std::string& out_dir) {
+                                    const std::string& out_dir, const RunOptions& options) {
   io::Scenario scenario = io::load_scenario(scenario_path);
   apply_overrides(scenario, overrides);
   const std::uint64_t seed = parse_seed(seed_text, scenario.seed);
@@ -184,13 +194,20 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
   config.alip = scenario.alip;
   config.map = world.map_params;
   config.planner = scenario.planner;
+  config.system = scenario.system;
   config.system.time_limit = scenario.time_limit;
+  config.reactive = scenario.reactive;
   ensure_directory(out_dir);
   const auto t0 = std::chrono::steady_clock::now();
-  SimulationOutcome outcome{scenario.name, seed, system::run_lockstep(config), 0.0};
+  runtime::RealtimeStats stats;
+  SimulationOutcome outcome{scenario.name, seed,
+                            options.realtime ? runtime::simulate_realtime(config, {}, stats)
+                                             : system::run_lockstep(config),
+                            0.0};
   outcome.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const system::SimResult& r = outcome.result;
-  write_summary(out_dir + "/summary.json", scenario, r, outcome.wall_time, seed);
+  write_summary(out_dir + "/summary.json", scenario, r, outcome.wall_time, seed,
+                options.realtime ? &stats : nullptr);
   write_csvs(out_dir, r);
   map::GridMap truth = world.map;
   map::compute_derived_layers(truth, config.map.terrain);
@@ -204,7 +221,8 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
 namespace {
 
 int run_simulate(const SimulateOptions& o) {
-  const SimulationOutcome outcome = simulate_scenario(o.scenario, o.seed, o.overrides, o.out);
+  const SimulationOutcome outcome =
+      simulate_scenario(o.scenario, o.seed, o.overrides, o.out, o.run);
   std::printf("%s\n%s\n", (o.out + "/run.png").c_str(), (o.out + "/commands.png").c_str());
   if (outcome.result.status != "completed") {
     std::fprintf(stderr, "clfnav simulate: %s: %s\n", outcome.result.status.c_str(),
@@ -221,7 +239,7 @@ std::function<int()> add_simulate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "simulate",
       "Run the reactive planning system (5 Hz planner, 300 Hz CLF loop) with the ALIP biped on a "
-      "scenario in lockstep simulated time; writes summary.json, trajectory.csv, commands.csv, "
+      "scenario in lockstep simulated time (or with --realtime, in wall time); writes summary.json, trajectory.csv, commands.csv, "
       "run.png "
       "and commands.png. Exit 3 when the mission does not complete.");
   cmd->add_option("scenario", o->scenario, "Scenario YAML")->required();
@@ -230,6 +248,10 @@ std::function<int()> add_simulate_command(CLI::App& app) {
   cmd->add_option("--set", o->overrides,
                   "Override a parameter, e.g. --set planner.kappa=1.0 (repeatable)")
       ->type_name("KEY=VALUE");
+  cmd->add_flag("--realtime", o->run.realtime,
+                "Run the planning and reactive loops as threads at their rates in wall time "
+                "against the simulated robot's own thread (summary.json adds the reactive "
+                "loop's jitter)");
   return [o] {
     return run_simulate(*o);
   };

@@ -22,13 +22,20 @@ struct SimulationOutcome {
   double wall_time{0.0};  ///< [s]
 };
 
+/// How a scenario is run.
+struct RunOptions {
+  bool realtime{false};  ///< threads at the configured rates in wall time (else lockstep).
+  bool animate{false};   ///< also write run.mp4 (cairo frames through ffmpeg).
+};
+
 /// Loads @p scenario_path, applies @p overrides and @p seed_text (empty: the
-/// scenario's seed), runs it in lockstep and writes summary.json,
-/// trajectory.csv, commands.csv, run.png and commands.png into @p out_dir.
-/// Throws UsageError / FormatError for bad input (including turn missions).
+/// scenario's seed), runs it (lockstep unless options.realtime) and writes
+/// summary.json, trajectory.csv, commands.csv, run.png and commands.png (and
+/// run.mp4 with options.animate) into @p out_dir. Throws UsageError /
+/// FormatError for bad input (including turn missions).
 SimulationOutcome simulate_scenario(const std::string& scenario_path, const std::string& seed_text,
                                     const std::vector<std::string>& overrides,
-                                    const std::string& out_dir);
+                                    const std::string& out_dir, const RunOptions& options = {});
 
 std::function<int()> add_simulate_command(CLI::App& app);
 

@@ -72,10 +72,11 @@ ClfControl closed_form(double r, double c, double s, const PolarFeedback& feedba
   return control;
 }
 
-/// The whole law from r, delta and its cosine and sine.
-BodyCommand command_from(double r, double delta, double c, double s,
-                         const ClfParams& params) noexcept {
-  const PolarFeedback feedback = polar_feedback(PolarState{r, delta}, params);
+/// The whole law from r, delta and its cosine and sine; v_r at @p rho >= r.
+BodyCommand command_from(double r, double delta, double c, double s, const ClfParams& params,
+                         double rho = 0.0) noexcept {
+  PolarFeedback feedback = polar_feedback(PolarState{r, delta}, params);
+  if (rho > r && rho <= kMaxRange) feedback.v_r = params.k_r1 * rho / (params.k_r2 + rho);
   const BodyCommand command = to_body_command(closed_form(r, c, s, feedback, params.alpha));
   return command.is_finite() ? command : BodyCommand{};
 }
@@ -110,6 +111,13 @@ double lyapunov_rate(const PolarState& state, const PolarFeedback& rates,
 
 BodyCommand clf_command(const PolarState& state, const ClfParams& params) noexcept {
   return command_from(state.r, state.delta, std::cos(state.delta), std::sin(state.delta), params);
+}
+
+BodyCommand clf_command(const PolarState& state, const ClfParams& params,
+                        double speed_range) noexcept {
+  if (state.r == 0.0) return {};
+  return command_from(state.r, state.delta, std::cos(state.delta), std::sin(state.delta), params,
+                      speed_range);
 }
 
 BodyCommand clf_command(const Pose2& pose_WB, Vec2 p_WT, const ClfParams& params) noexcept {

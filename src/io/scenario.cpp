@@ -171,6 +171,86 @@ Binding bind(T& target, std::string_view struct_name, std::string key, V T::*mem
           }};
 }
 
+/// Binds an enumeration @p target to the names in @p choices; the default
+/// printed in the docs is the name of its current value.
+template <class E>
+Binding bind_choice(E& target, std::string_view struct_name, std::string key, std::string doc,
+                    std::vector<std::pair<std::string, E>> choices) {
+  std::string names;
+  for (const auto& [name, value] : choices) names += (names.empty() ? "" : " or ") + name;
+  std::string current;
+  for (const auto& [name, value] : choices) {
+    if (value == target) current = name;
+  }
+  return {key,
+          "-",
+          std::move(doc),
+          current,
+          std::string(struct_name) + "." + key,
+          [&target, choices = std::move(choices), names](const YAML::Node& n) {
+            const std::string text = scalar_text(n);
+            for (const auto& [name, value] : choices) {
+              if (name == text) {
+                target = value;
+                return;
+              }
+            }
+            throw ValueError{"'" + text + "' is not " + names};
+          }};
+}
+
+std::vector<Binding> system_bindings(system::SystemParams& p) {
+  using P = system::SystemParams;
+  const char* s = "SystemParams";
+  return {bind(p, s, "planner_rate", &P::planner_rate, "Hz", "planning cycles per second, (0, 100]"),
+          bind(p, s, "planner_iterations", &P::planner_iterations, "-",
+               "CLF-RRT* iterations per cycle in lockstep runs (real time: 0.8 of the period), "
+               ">= 1"),
+          bind(p, s, "warm_start", &P::warm_start, "-",
+               "keep the path to the current waypose between cycles (Sec. VI-E)"),
+          bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
+               "a mission goal is reached this close, (0, 5]"),
+          bind(p, s, "no_progress_time", &P::no_progress_time, "s",
+               "fail when the goal got no 0.25 m closer for this long, > 0"),
+          bind(p, s, "pose_noise", &P::pose_noise, "m",
+               "std dev of the pose estimate per axis (heading: this / 1 m rad), >= 0"),
+          bind(p, s, "stop_speed", &P::stop_speed, "m/s",
+               "below this, > 1 m from the goal, a stop-and-go event starts, > 0")};
+}
+
+std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {
+  using P = reactive::ReactiveParams;
+  const char* s = "ReactiveParams";
+  std::vector<Binding> b{
+      bind_choice(p.tracker, s, "tracker",
+                  "clf (the CLF law towards the current waypose) or pure_pursuit (baseline)",
+                  {{"clf", reactive::Tracker::kClf},
+                   {"pure_pursuit", reactive::Tracker::kPurePursuit}}),
+      bind_choice(p.speed_range, s, "speed_range",
+                  "v_r from the path length left (remaining_path) or the distance to the "
+                  "waypose (waypose, as printed)",
+                  {{"remaining_path", reactive::SpeedRange::kRemainingPath},
+                   {"waypose", reactive::SpeedRange::kWaypose}})};
+  for (Binding& x :
+       std::vector<Binding>{
+           bind(p, s, "rate", &P::rate, "Hz", "reactive ticks per second, [1, 10000]"),
+           bind(p, s, "lookahead", &P::lookahead, "m", "pure pursuit's look-ahead, (0, 5]"),
+           bind(p, s, "waypose_tolerance", &P::waypose_tolerance, "m",
+                "advance to the next waypose within this distance, (0, 5]"),
+           bind(p, s, "behind_angle", &P::behind_angle, "rad",
+                "... or when it lies this far behind (abs(delta)), (pi/2, pi]"),
+           bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
+                "stop within this distance of the plan's last waypose, (0, 5]"),
+           bind(p, s, "fov_hysteresis", &P::fov_hysteresis, "rad",
+                "resume walking once abs(delta) is this far inside the FoV, [0, 1]"),
+           bind(p, s, "max_pose_age", &P::max_pose_age, "s",
+                "older poses give a stop command (watchdog), > 0"),
+           bind(p, s, "max_plan_age", &P::max_plan_age, "s",
+                "older plans give a stop command, > 0")})
+    b.push_back(std::move(x));
+  return b;
+}
+
 std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
   using P = planning::PlannerParams;
   const char* s = "PlannerParams";
@@ -211,19 +291,11 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
            "rewires re-steer at most this many descendants, >= 1"),
       bind(p, s, "max_nodes", &P::max_nodes, "-", "tree size cap, >= 2"),
       bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]")};
-  b.push_back({"metric", "-",
-               "distance part of edge costs: arc_length (trajectory length) or lyapunov (ell, as "
-               "printed in the paper)",
-               "arc_length", "PlannerParams.metric", [&p](const YAML::Node& n) {
-                 const std::string text = scalar_text(n);
-                 if (text == "arc_length") {
-                   p.metric = planning::EdgeCostMetric::kArcLength;
-                 } else if (text == "lyapunov") {
-                   p.metric = planning::EdgeCostMetric::kLyapunov;
-                 } else {
-                   throw ValueError{"'" + text + "' is not arc_length or lyapunov"};
-                 }
-               }});
+  b.push_back(bind_choice(p.metric, "PlannerParams", "metric",
+                          "distance part of edge costs: arc_length (trajectory length) or "
+                          "lyapunov (ell, as printed in the paper)",
+                          {{"arc_length", planning::EdgeCostMetric::kArcLength},
+                           {"lyapunov", planning::EdgeCostMetric::kLyapunov}}));
   return b;
 }
 
@@ -542,7 +614,8 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
   s.name = std::filesystem::path(std::string(name)).stem().string();
   static const char* const kKeys[] = {"name",    "world",   "start",  "goal",       "goals",
                                       "problem", "mission", "seed",   "time_limit", "clf",
-                                      "robot",   "map",     "planner"};
+                                      "robot",   "map",     "planner",    "system",
+                                      "reactive"};
   for (const auto& entry : root) {
     const std::string key = entry.first.Scalar();
     if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
@@ -636,6 +709,14 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
     parser.apply_section(root["planner"], "planner", planner_bindings(s.planner));
     parser.check(s.planner.validate(), "planner", root["planner"]);
   }
+  if (root["system"]) {
+    parser.apply_section(root["system"], "system", system_bindings(s.system));
+    parser.check(s.system.validate(), "system", root["system"]);
+  }
+  if (root["reactive"]) {
+    parser.apply_section(root["reactive"], "reactive", reactive_bindings(s.reactive));
+    parser.check(s.reactive.validate(), "reactive", root["reactive"]);
+  }
   return s;
 }
 
@@ -657,8 +738,13 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
     bindings = map_bindings(s.map);
   } else if (section == "planner") {
     bindings = planner_bindings(s.planner);
+  } else if (section == "system") {
+    bindings = system_bindings(s.system);
+  } else if (section == "reactive") {
+    bindings = reactive_bindings(s.reactive);
   } else {
-    fail(dotted_key, "unknown section '" + section + "' (known: clf, robot, map, planner)");
+    fail(dotted_key,
+         "unknown section '" + section + "' (known: clf, robot, map, planner, system, reactive)");
   }
   const auto it = std::find_if(bindings.begin(), bindings.end(),
                                [&](const Binding& b) { return b.key == key; });
@@ -671,7 +757,8 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
   }
   if (key == "max_elevation") s.max_elevation_set = true;
   for (const ValidationError& e : {s.clf.validate(), s.alip.validate(), s.robot.validate(),
-                                   s.map.validate(), s.planner.validate()}) {
+                                   s.map.validate(), s.planner.validate(), s.system.validate(),
+                                   s.reactive.validate()}) {
     if (e) fail(dotted_key, *e);
   }
 }
@@ -803,8 +890,8 @@ std::string scenario_schema_markdown() {
         "return_to_start |\n"
         "| `seed` | integer | 1 | seed of every random choice of the run |\n"
         "| `time_limit` | number | 600 | simulated-time limit of a run [s], (0, 1e6] |\n"
-        "| `clf`, `robot`, `map`, `planner` | mapping | defaults | parameter overrides (below) "
-        "|\n\n"
+        "| `clf`, `robot`, `map`, `planner`, `system`, `reactive` | mapping | defaults | parameter "
+        "overrides (below) |\n\n"
         "## `world`\n\n"
         "Either `generator` (one of ";
   bool first = true;
@@ -847,6 +934,10 @@ std::string scenario_schema_markdown() {
   table("`map`", map_bindings(m));
   planning::PlannerParams pl;
   table("`planner` (CLF-RRT*, paper Sec. IV)", planner_bindings(pl));
+  system::SystemParams sy;
+  table("`system` (the two loops, paper Sec. V)", system_bindings(sy));
+  reactive::ReactiveParams re;
+  table("`reactive` (the 300 Hz loop, paper Sec. V-C)", reactive_bindings(re));
   return md.str();
 }
 

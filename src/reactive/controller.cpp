@@ -2,11 +2,13 @@
 #include <cmath>
 
 #include <clfnav/core/angle.hpp>
+#include <clfnav/core/kinematics.hpp>
 #include <clfnav/reactive/controller.hpp>
 
 namespace clfnav::reactive {
 
 ValidationError ReactiveParams::validate() const {
+  if (auto e = require_in_range("ReactiveParams.lookahead", lookahead, 1e-3, 5.0)) return e;
   if (auto e = require_in_range("ReactiveParams.rate", rate, 1.0, 10000.0)) return e;
   if (auto e = require_in_range("ReactiveParams.waypose_tolerance", waypose_tolerance, 1e-6, 5.0))
     return e;
@@ -19,6 +21,26 @@ ValidationError ReactiveParams::validate() const {
   if (auto e = require_positive("ReactiveParams.max_pose_age", max_pose_age)) return e;
   if (auto e = require_positive("ReactiveParams.max_plan_age", max_plan_age)) return e;
   return std::nullopt;
+}
+
+std::string_view to_string(Tracker t) noexcept {
+  switch (t) {
+    case Tracker::kClf:
+      return "clf";
+    case Tracker::kPurePursuit:
+      return "pure_pursuit";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(SpeedRange s) noexcept {
+  switch (s) {
+    case SpeedRange::kWaypose:
+      return "waypose";
+    case SpeedRange::kRemainingPath:
+      return "remaining_path";
+  }
+  return "unknown";
 }
 
 std::string_view to_string(Behavior b) noexcept {
@@ -88,6 +110,7 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     // A new plan: its waypose 0 is where the robot was when it was planned.
     plan_ = plan.get();
     index_ = 1;
+    progress_ = 0;
   }
   // Advance past wayposes that are reached or fall behind.
   while (index_ + 1 < w.size()) {
@@ -116,9 +139,51 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     out.command = {0.0, 0.0, std::copysign(robot_.turn_in_place_rate, s.delta)};
     return out;
   }
+  // The path length left: to the current waypose, then along the wayposes.
+  double remaining = s.r;
+  for (std::size_t i = index_ + 1; i < w.size(); ++i)
+    remaining += (w[i].position() - w[i - 1].position()).norm();
+  const double range = params_.speed_range == SpeedRange::kRemainingPath ? remaining : s.r;
   out.behavior = Behavior::kWalk;
-  out.command = saturate(clf::clf_command(s, clf_));
+  out.command = params_.tracker == Tracker::kClf ? saturate(clf::clf_command(s, clf_, range))
+                                                 : pure_pursuit(pose, *plan, range);
   return out;
+}
+
+BodyCommand ReactiveController::pure_pursuit(const Pose2& pose, const planning::Plan& plan,
+                                             double speed_range) noexcept {
+  // The path: the dense trajectory, else the wayposes.
+  const std::vector<Pose2>& path = plan.trajectory.size() >= 2 ? plan.trajectory : plan.wayposes;
+  const Vec2 p = pose.position();
+  // Progress: the nearest sample within the next few metres (monotone).
+  double best = (path[std::min(progress_, path.size() - 1)].position() - p).norm();
+  double along = 0.0;
+  for (std::size_t i = progress_ + 1; i < path.size() && along < 3.0; ++i) {
+    along += (path[i].position() - path[i - 1].position()).norm();
+    const double d = (path[i].position() - p).norm();
+    if (d < best) {
+      best = d;
+      progress_ = i;
+    }
+  }
+  progress_ = std::min(progress_, path.size() - 1);
+  // The look-ahead point: the first sample at least lookahead away, else the end.
+  Vec2 target = path.back().position();
+  for (std::size_t i = progress_; i < path.size(); ++i) {
+    if ((path[i].position() - p).norm() >= params_.lookahead) {
+      target = path[i].position();
+      break;
+    }
+  }
+  const Vec2 t_B = to_body(pose, target);
+  const double l2 = t_B.x * t_B.x + t_B.y * t_B.y;
+  if (!(l2 > 1e-12)) return {};
+  // Same speed law as the CLF (v_r of eq. NewCLFConditions1 at the range),
+  // steering by the pure-pursuit curvature 2 y / L^2, no lateral walking.
+  const double v = clf_.k_r1 * speed_range / (clf_.k_r2 + speed_range);
+  const double curvature = 2.0 * t_B.y / l2;
+  if (!(t_B.x > 0.0)) return {0.0, 0.0, std::copysign(robot_.turn_in_place_rate, t_B.y)};
+  return saturate({v, 0.0, v * curvature});
 }
 
 }  // namespace clfnav::reactive

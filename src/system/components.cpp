@@ -28,15 +28,10 @@ std::vector<Vec2> mission_goals(const SimConfig& c) {
   return goals;
 }
 
-std::optional<std::string> check_mission(const SimConfig& c, const map::GridMap& truth,
+std::optional<std::string> check_mission(const SimConfig& c, const TrueWorld& truth,
                                          const std::vector<Vec2>& goals) {
-  const map::GridGeometry& tg = truth.geometry();
-  const auto clearance = truth.layer(truth.layer_id("clearance"));
-  const auto free_at = [&](Vec2 p) {
-    const auto cell = tg.cell_at(p);
-    return cell &&
-           static_cast<double>(clearance[tg.linear(*cell)]) - c.robot.footprint_radius > 0.0;
-  };
+  const map::GridGeometry& tg = truth.map().geometry();
+  const auto free_at = [&](Vec2 p) { return truth.clearance(p) > 0.0; };
   const auto where = [](Vec2 p) {
     return "(" + format_value(p.x) + ", " + format_value(p.y) + ")";
   };
@@ -201,15 +196,12 @@ std::string MissionProgress::failure_reason(std::string_view last_status) const 
          " s; last planner status " + std::string(last_status);
 }
 
-// --- RunMetrics ------------------------------------------------------------
+// --- metrics ---------------------------------------------------------------
 
-RunMetrics::RunMetrics(double stop_speed, Vec2 final_goal, Vec2 start)
-    : stop_speed_(stop_speed),
-      final_goal_(final_goal),
-      previous_position_(start),
-      min_clearance_(std::numeric_limits<double>::infinity()) {}
+CommandMetrics::CommandMetrics(double stop_speed, Vec2 final_goal)
+    : stop_speed_(stop_speed), final_goal_(final_goal) {}
 
-void RunMetrics::command(double t, const reactive::ReactiveOutput& out, Vec2 position) {
+void CommandMetrics::add(double t, const reactive::ReactiveOutput& out, Vec2 position) {
   if (last_) {
     const BodyCommand& prev = last_->command;
     const double dvx = out.command.v_x - prev.v_x;
@@ -232,7 +224,18 @@ void RunMetrics::command(double t, const reactive::ReactiveOutput& out, Vec2 pos
   }
 }
 
-void RunMetrics::truth(Vec2 position, double clearance) {
+void CommandMetrics::write(SimResult& r) const {
+  r.max_abs_dvx = max_dvx_;
+  r.max_abs_dvy = max_dvy_;
+  r.max_abs_dyaw_rate = max_dw_;
+  r.waypose_switch_jumps = switch_jumps_;
+  r.stop_and_go_events = stop_and_go_;
+}
+
+TruthMetrics::TruthMetrics(Vec2 start)
+    : previous_position_(start), min_clearance_(std::numeric_limits<double>::infinity()) {}
+
+void TruthMetrics::add(Vec2 position, double clearance) {
   distance_ += (position - previous_position_).norm();
   previous_position_ = position;
   min_clearance_ = std::min(min_clearance_, clearance);
@@ -240,15 +243,32 @@ void RunMetrics::truth(Vec2 position, double clearance) {
   in_collision_ = clearance <= 0.0;
 }
 
-void RunMetrics::write(SimResult& r) const {
+void TruthMetrics::write(SimResult& r) const {
   r.distance_travelled = distance_;
   r.min_clearance = min_clearance_;
   r.collisions = collisions_;
-  r.max_abs_dvx = max_dvx_;
-  r.max_abs_dvy = max_dvy_;
-  r.max_abs_dyaw_rate = max_dw_;
-  r.waypose_switch_jumps = switch_jumps_;
-  r.stop_and_go_events = stop_and_go_;
+}
+
+TrueWorld::TrueWorld(const map::GridMap& world, const map::TerrainParams& terrain,
+                     double footprint)
+    : truth_(world), footprint_(footprint) {
+  map::compute_derived_layers(truth_, terrain);
+  clearance_id_ = truth_.layer_id("clearance");
+  elevation_id_ = truth_.layer_id("elevation_smoothed");
+}
+
+double TrueWorld::clearance(Vec2 p) const noexcept {
+  const map::GridGeometry& g = truth_.geometry();
+  const auto cell = g.cell_at(p);
+  if (!cell) return -std::numeric_limits<double>::infinity();
+  return static_cast<double>(truth_.layer(clearance_id_)[g.linear(*cell)]) - footprint_;
+}
+
+double TrueWorld::elevation(Vec2 p) const noexcept {
+  const map::GridGeometry& g = truth_.geometry();
+  const auto cell = g.cell_at(p);
+  if (!cell) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(truth_.layer(elevation_id_)[g.linear(*cell)]);
 }
 
 }  // namespace clfnav::system

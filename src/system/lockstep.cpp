@@ -37,18 +37,7 @@ SimResult invalid(std::string reason) {
 SimResult run_lockstep(const SimConfig& c) {
   validate_config(c);
 
-  // The true world, for collisions: the same derived layers the robot's maps use.
-  map::GridMap truth = *c.world;
-  map::compute_derived_layers(truth, c.map.terrain);
-  const map::GridGeometry& tg = truth.geometry();
-  const auto true_clearance = truth.layer(truth.layer_id("clearance"));
-  const auto elevation = truth.layer(truth.layer_id("elevation_smoothed"));
-  const auto clearance_at = [&](Vec2 p) {
-    const auto cell = tg.cell_at(p);
-    return cell ? static_cast<double>(true_clearance[tg.linear(*cell)]) - c.robot.footprint_radius
-                : -std::numeric_limits<double>::infinity();
-  };
-
+  const TrueWorld truth(*c.world, c.map.terrain, c.robot.footprint_radius);
   const std::vector<Vec2> goals = mission_goals(c);
   if (auto why = check_mission(c, truth, goals)) return invalid(std::move(*why));
 
@@ -59,7 +48,8 @@ SimResult run_lockstep(const SimConfig& c) {
   reactive::ReactiveController controller(c.reactive, c.clf, c.robot);
   MissionProgress mission(goals, c.system.goal_tolerance, c.system.no_progress_time,
                           c.turning != Turning::kNone);
-  RunMetrics metrics(c.system.stop_speed, goals.back(), c.start.position());
+  CommandMetrics command_metrics(c.system.stop_speed, goals.back());
+  TruthMetrics truth_metrics(c.start.position());
 
   SimResult r;
   const double dt_tick = 1.0 / c.reactive.rate;
@@ -103,18 +93,16 @@ SimResult run_lockstep(const SimConfig& c) {
     const auto t0 = Clock::now();
     const reactive::ReactiveOutput out = controller.tick(estimate, t, t, plan, plan_time);
     r.tick_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-    metrics.command(t, out, true_pose.position());
+    command_metrics.add(t, out, true_pose.position());
     command = out.command;
     last_out = out;
     r.commands.push_back({t, out.command, out.behavior, out.waypose_index});
 
     // Measures on the true trajectory.
-    metrics.truth(true_pose.position(), clearance_at(true_pose.position()));
+    truth_metrics.add(true_pose.position(), truth.clearance(true_pose.position()));
     if (k % 10 == 0) {
-      const auto cell = tg.cell_at(true_pose.position());
-      r.trajectory.push_back({t, true_pose,
-                              cell ? static_cast<double>(elevation[tg.linear(*cell)]) : NAN,
-                              planning.planner_goal()});
+      r.trajectory.push_back(
+          {t, true_pose, truth.elevation(true_pose.position()), planning.planner_goal()});
     }
     r.sim_time = t;
 
@@ -139,7 +127,8 @@ SimResult run_lockstep(const SimConfig& c) {
     r.reason = "simulated-time limit of " + format_value(c.system.time_limit) + " s reached with " +
                std::to_string(r.goals_reached) + " of " + std::to_string(goals.size()) + " goals";
   }
-  metrics.write(r);
+  command_metrics.write(r);
+  truth_metrics.write(r);
   r.last_plan = plan;
   r.subgoals = planning.subgoals();
   r.turns = planning.turns();

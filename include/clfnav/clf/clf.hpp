@@ -130,4 +130,14 @@ struct ClfControl {
 /// The same from a polar state.
 [[nodiscard]] BodyCommand clf_command(const PolarState& state, const ClfParams& params) noexcept;
 
+/// The law with the radial speed shaped by @p speed_range [m] instead of r:
+/// v_r = k_r1 rho / (k_r2 + rho) with rho = max(@p speed_range, r), v_delta
+/// and eqs. CLFOmega / CLFVxVy as in clf_command. Any v_r > 0 keeps
+/// ell_dot = -r v_r + (beta gamma^2 / 2) sin(2 beta delta) v_delta < 0, so the
+/// law is still a CLF feedback; with rho the path length left to the goal,
+/// the speed no longer falls towards every waypose and jumps at the switch
+/// (the saw-tooth of a waypose-by-waypose CLF).
+[[nodiscard]] BodyCommand clf_command(const PolarState& state, const ClfParams& params,
+                                      double speed_range) noexcept;
+
 }  // namespace clfnav::clf

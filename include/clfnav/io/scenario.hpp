@@ -18,7 +18,9 @@
 #include <clfnav/io/map_formats.hpp>
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/params.hpp>
+#include <clfnav/reactive/controller.hpp>
 #include <clfnav/sim/alip.hpp>
+#include <clfnav/system/lockstep.hpp>
 #include <clfnav/worlds/worlds.hpp>
 
 namespace clfnav::io {
@@ -74,6 +76,8 @@ struct Scenario {
   RobotParams robot;
   map::LocalMapParams map;
   planning::PlannerParams planner;
+  system::SystemParams system;      ///< its time_limit is the top-level time_limit.
+  reactive::ReactiveParams reactive;
   bool max_elevation_set{false};  ///< map.max_elevation given explicitly.
 };
 

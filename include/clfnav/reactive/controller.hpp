@@ -19,8 +19,26 @@
 
 namespace clfnav::reactive {
 
+/// How the reactive loop follows a plan.
+enum class Tracker {
+  kClf,          ///< the paper's: the CLF law towards the current waypose (Sec. V-C).
+  kPurePursuit,  ///< baseline: pure pursuit of a look-ahead point on the plan's trajectory.
+};
+[[nodiscard]] std::string_view to_string(Tracker t) noexcept;
+
+/// What the radial speed v_r of the CLF law is computed from.
+enum class SpeedRange {
+  kWaypose,        ///< the distance to the current waypose (the paper's law as printed).
+  kRemainingPath,  ///< the path length left to the plan's end (no saw-tooth; clf_command).
+};
+[[nodiscard]] std::string_view to_string(SpeedRange s) noexcept;
+
 /// Parameters of the reactive loop.
 struct ReactiveParams {
+  Tracker tracker{Tracker::kClf};  ///< how plans are followed.
+  SpeedRange speed_range{
+      SpeedRange::kRemainingPath};  ///< v_r from the remaining path (or the waypose distance).
+  double lookahead{0.8};            ///< [m] pure pursuit's look-ahead distance, (0, 5].
   double rate{300.0};             ///< [Hz] tick rate (the runner's), [1, 10000].
   double waypose_tolerance{0.4};  ///< [m] advance to the next waypose within this distance, (0, 5].
   double behind_angle{2.6};  ///< [rad] ... or when the waypose lies this far behind (|delta|, about
@@ -78,8 +96,13 @@ class ReactiveController {
   ReactiveParams params_;
   clf::ClfParams clf_;
   RobotParams robot_;
+  /// Pure pursuit: the command towards the look-ahead point of @p plan.
+  [[nodiscard]] BodyCommand pure_pursuit(const Pose2& pose, const planning::Plan& plan,
+                                         double speed_range) noexcept;
+
   const planning::Plan* plan_{nullptr};  ///< identity of the plan the index refers to.
   std::size_t index_{1};
+  std::size_t progress_{0};  ///< pure pursuit: nearest trajectory sample so far.
   bool turning_{false};
 };
 

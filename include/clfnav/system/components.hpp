@@ -120,40 +120,66 @@ class MissionProgress {
   double last_progress_time_{0.0};
 };
 
-/// Measures of a run; fills the matching fields of SimResult.
-class RunMetrics {
+/// Measures of the command stream; fills the matching fields of SimResult.
+class CommandMetrics {
  public:
   /// @p stop_speed as SystemParams::stop_speed; walk-and-stop counts only
   /// while the robot is more than 1 m from @p final_goal.
-  RunMetrics(double stop_speed, Vec2 final_goal, Vec2 start);
+  CommandMetrics(double stop_speed, Vec2 final_goal);
 
   /// Every reactive tick's output at time @p t, with the robot at @p position.
-  void command(double t, const reactive::ReactiveOutput& out, Vec2 position);
-  /// The robot's true position and its clearance (minus footprint) there.
-  void truth(Vec2 position, double clearance);
-
+  void add(double t, const reactive::ReactiveOutput& out, Vec2 position);
   /// Copies the measures into @p r.
   void write(SimResult& r) const;
 
  private:
   double stop_speed_;
   Vec2 final_goal_;
-  Vec2 previous_position_;
   std::optional<reactive::ReactiveOutput> last_;
   bool slow_{false};
-  bool in_collision_{false};
-  double distance_{0.0};
-  double min_clearance_;
-  std::size_t collisions_{0};
   double max_dvx_{0.0}, max_dvy_{0.0}, max_dw_{0.0};
   std::vector<double> switch_jumps_;
   std::size_t stop_and_go_{0};
 };
 
-/// Checks the start and goals of @p c against @p truth (with derived layers);
-/// returns a reason for a person when the run cannot start.
-[[nodiscard]] std::optional<std::string> check_mission(const SimConfig& c,
-                                                       const map::GridMap& truth,
+/// Measures on the robot's true trajectory; fills the matching fields of SimResult.
+class TruthMetrics {
+ public:
+  explicit TruthMetrics(Vec2 start);
+  /// The robot's true position and the true clearance (minus footprint) there.
+  void add(Vec2 position, double clearance);
+  /// Copies the measures into @p r.
+  void write(SimResult& r) const;
+
+ private:
+  Vec2 previous_position_;
+  bool in_collision_{false};
+  double distance_{0.0};
+  double min_clearance_;
+  std::size_t collisions_{0};
+};
+
+/// The true world of a run, for collisions: the world with the derived
+/// layers the robot's maps use.
+class TrueWorld {
+ public:
+  TrueWorld(const map::GridMap& world, const map::TerrainParams& terrain, double footprint);
+  /// Clearance minus footprint at @p p (-inf outside the world).
+  [[nodiscard]] double clearance(Vec2 p) const noexcept;
+  /// Smoothed ground elevation at @p p (NaN where unknown or outside).
+  [[nodiscard]] double elevation(Vec2 p) const noexcept;
+  [[nodiscard]] const map::GridMap& map() const noexcept { return truth_; }
+
+ private:
+  map::GridMap truth_;
+  double footprint_;
+  map::LayerId clearance_id_;
+  map::LayerId elevation_id_;
+};
+
+/// Checks the start and goals of @p c against @p truth; returns a reason
+/// for a person when the run cannot start.
+[[nodiscard]] std::optional<std::string> check_mission(const SimConfig& c, const TrueWorld& truth,
                                                        const std::vector<Vec2>& goals);
 
 /// The mission's goals: c.goals, plus the start when returning to it.

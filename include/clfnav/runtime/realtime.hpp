@@ -1,0 +1,135 @@
+#pragma once
+/// @file
+/// The real-time runner of the reactive planning system (paper Sec. V): the
+/// planning loop (default 5 Hz, a wall-time budget per cycle) and the
+/// reactive loop (default 300 Hz) as two std::jthread loops at fixed rates
+/// (absolute deadlines, no drift), exchanging the plan as an immutable
+/// snapshot and the reactive loop's progress under a short lock. The loops
+/// talk to a robot through RobotLink: the simulated ALIP biped in its own
+/// thread (SimulatedRobot), or a UDP peer. The core library stays free of
+/// threads; this module owns them.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include <clfnav/core/random.hpp>
+#include <clfnav/sim/alip.hpp>
+#include <clfnav/system/components.hpp>
+#include <clfnav/system/lockstep.hpp>
+
+namespace clfnav::runtime {
+
+/// The runner's clock: seconds since an origin on std::chrono::steady_clock.
+class RunClock {
+ public:
+  RunClock() : origin_(std::chrono::steady_clock::now()) {}
+  explicit RunClock(std::chrono::steady_clock::time_point origin) : origin_(origin) {}
+  [[nodiscard]] double now() const noexcept { return seconds(std::chrono::steady_clock::now()); }
+  [[nodiscard]] double seconds(std::chrono::steady_clock::time_point t) const noexcept {
+    return std::chrono::duration<double>(t - origin_).count();
+  }
+  [[nodiscard]] std::chrono::steady_clock::time_point at(double t) const noexcept {
+    return origin_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(t));
+  }
+
+ private:
+  std::chrono::steady_clock::time_point origin_;
+};
+
+/// A pose estimate and when it was measured, on the RunClock.
+struct StampedPose {
+  Pose2 pose;
+  double t{0.0};
+};
+
+/// What the loops talk to. latest_pose() is called from the planning and the
+/// reactive thread, send() from the reactive thread: implementations must be
+/// thread-safe and must not block for long.
+class RobotLink {
+ public:
+  virtual ~RobotLink() = default;
+  /// The newest pose estimate, or nothing before the first one.
+  [[nodiscard]] virtual std::optional<StampedPose> latest_pose() = 0;
+  /// The reactive loop's command of time @p t.
+  virtual void send(const reactive::ReactiveOutput& out, double t) = 0;
+};
+
+/// The simulated ALIP biped behind a RobotLink (paper Sec. VI-A): its own
+/// thread advances the walk in wall time, reads the latest command at every
+/// touchdown, publishes noisy pose estimates and measures the true
+/// trajectory against the true world.
+class SimulatedRobot final : public RobotLink {
+ public:
+  /// @p config as for run_lockstep (its world, start, alip, seed, pose noise);
+  /// @p rate [Hz] of the simulation thread.
+  SimulatedRobot(const system::SimConfig& config, const system::TrueWorld& truth,
+                 const RunClock& clock, double rate = 500.0);
+  ~SimulatedRobot() override;
+  SimulatedRobot(const SimulatedRobot&) = delete;
+  SimulatedRobot& operator=(const SimulatedRobot&) = delete;
+
+  void start();
+  /// Stops and joins the thread; safe to call twice.
+  void stop();
+
+  std::optional<StampedPose> latest_pose() override;
+  void send(const reactive::ReactiveOutput& out, double t) override;
+
+  /// After stop(): the true trajectory and its measures.
+  void write(system::SimResult& r) const;
+
+ private:
+  void loop(const std::stop_token& token);
+
+  const system::SimConfig& c_;
+  const system::TrueWorld& truth_;
+  RunClock clock_;
+  double rate_;
+  sim::AlipRobot robot_;
+  Rng noise_;
+  std::mutex mutex_;  ///< guards command_ and pose_.
+  BodyCommand command_{};
+  std::optional<StampedPose> pose_;
+  system::TruthMetrics metrics_;
+  std::vector<system::TrajectorySample> trajectory_;
+  std::jthread thread_;
+};
+
+/// Timing of the real-time loops.
+struct RealtimeStats {
+  std::vector<double> tick_lateness_us;  ///< reactive tick start minus its deadline.
+  std::vector<double> tick_period_us;    ///< between consecutive tick starts.
+  std::size_t missed_deadlines{0};       ///< ticks that started a whole period late.
+};
+
+/// Options of the real-time runner.
+struct RealtimeOptions {
+  double planner_budget{0.8};  ///< fraction of the planning period given to CLF-RRT*, (0, 1].
+  /// When set, the run also stops once this is set (e.g. by a signal handler).
+  const std::atomic<bool>* cancel{nullptr};
+};
+
+/// Runs the planning and reactive loops in real time against @p robot until
+/// the mission completes or fails, c.system.time_limit passes, or
+/// options.cancel is set. Mission progress follows the pose estimates (all
+/// a real robot gives). @p truth supplies the goal checks. Throws
+/// ParameterError for invalid parameters; bad starts and goals give status
+/// "invalid".
+[[nodiscard]] system::SimResult run_realtime(const system::SimConfig& c,
+                                             const system::TrueWorld& truth, RobotLink& robot,
+                                             const RunClock& clock, const RealtimeOptions& options,
+                                             RealtimeStats& stats);
+
+/// The whole simulated run in real time: a SimulatedRobot and run_realtime.
+[[nodiscard]] system::SimResult simulate_realtime(const system::SimConfig& c,
+                                                  const RealtimeOptions& options,
+                                                  RealtimeStats& stats);
+
+}  // namespace clfnav::runtime

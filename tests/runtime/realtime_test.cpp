@@ -1,0 +1,124 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+
+#include <clfnav/runtime/realtime.hpp>
+
+namespace clfnav::runtime {
+namespace {
+
+/// 8 x 6 m flat floor with a small box beside the straight line.
+map::GridMap world() {
+  map::GridMap m({0.05, {0.0, 0.0}, 160, 120});
+  m.add_layer(map::layers::kElevation, 0.0f);
+  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
+  const map::GridGeometry& g = m.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Vec2 c = g.center({x, y});
+      if (c.x > 3.5 && c.x < 4.0 && c.y > 3.2 && c.y < 4.5) m.at(o, {x, y}) = 1.0f;
+    }
+  }
+  return m;
+}
+
+system::SimConfig config(const map::GridMap& w) {
+  system::SimConfig c;
+  c.world = &w;
+  c.start = {1.5, 3.0, 0.0};
+  c.goals = {{5.0, 3.0}};
+  c.clf.k_r2 = 1.0;  // walk briskly: the test runs in wall time
+  c.system.time_limit = 40.0;
+  c.seed = 5;
+  return c;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+TEST(Realtime, SimulatedRobotReachesTheGoalWithTheLoopsAtTheirRates) {
+  const map::GridMap w = world();
+  const system::SimConfig c = config(w);
+  RealtimeStats stats;
+  const system::SimResult r = simulate_realtime(c, {}, stats);
+  ASSERT_EQ(r.status, "completed") << r.reason;
+  EXPECT_EQ(r.collisions, 0u);
+  EXPECT_GT(r.distance_travelled, 3.0);
+  EXPECT_GT(r.cycles.size(), 3u);
+  EXPECT_FALSE(r.trajectory.empty());
+  // The reactive loop ran at 300 Hz: ticks and periods match the wall time.
+  const double expected_ticks = 300.0 * r.sim_time;
+  EXPECT_GT(static_cast<double>(r.commands.size()), 0.8 * expected_ticks);
+  EXPECT_LT(static_cast<double>(r.commands.size()), 1.05 * expected_ticks + 2.0);
+  EXPECT_NEAR(median(stats.tick_period_us), 1e6 / 300.0, 0.2 * 1e6 / 300.0);
+  ASSERT_EQ(stats.tick_lateness_us.size(), r.commands.size());
+  for (const auto& s : r.commands) ASSERT_TRUE(s.command.is_finite());
+  // Planning cycles at 5 Hz, each within its budget (plus map and sub-goal time).
+  EXPECT_NEAR(static_cast<double>(r.cycles.size()), 5.0 * r.sim_time, 0.3 * 5.0 * r.sim_time + 2);
+}
+
+/// A robot that gives a fresh pose until @p silent_after [s], then nothing new.
+class FadingRobot final : public RobotLink {
+ public:
+  FadingRobot(const RunClock& clock, Pose2 pose, double silent_after)
+      : clock_(clock), pose_(pose), silent_after_(silent_after) {}
+  std::optional<StampedPose> latest_pose() override {
+    const double t = clock_.now();
+    if (t < 0.0) return std::nullopt;
+    return StampedPose{pose_, std::min(t, silent_after_)};
+  }
+  void send(const reactive::ReactiveOutput& out, double t) override {
+    if (out.command.speed() > 0.0 || out.command.yaw_rate != 0.0) last_moving_ = t;
+  }
+  std::atomic<double> last_moving_{-1.0};
+
+ private:
+  RunClock clock_;
+  Pose2 pose_;
+  double silent_after_;
+};
+
+TEST(Realtime, SilentRobotGetsStopCommandsWithinThePoseAge) {
+  const map::GridMap w = world();
+  system::SimConfig c = config(w);
+  c.system.time_limit = 2.0;
+  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
+  const RunClock clock;
+  FadingRobot robot(clock, c.start, 0.8);
+  RealtimeStats stats;
+  const system::SimResult r = run_realtime(c, truth, robot, clock, {}, stats);
+  EXPECT_EQ(r.status, "timeout");
+  // The robot never moved, so every command after the pose went silent is a stop.
+  EXPECT_GT(robot.last_moving_.load(), 0.2) << "the loops never commanded motion";
+  EXPECT_LT(robot.last_moving_.load(), 0.8 + c.reactive.max_pose_age + 0.02);
+  std::size_t stale = 0;
+  for (const auto& s : r.commands) {
+    if (s.t > 0.8 + c.reactive.max_pose_age + 0.01) {
+      ASSERT_EQ(s.behavior, reactive::Behavior::kStop) << "at t = " << s.t;
+      ++stale;
+    }
+  }
+  EXPECT_GT(stale, 100u);
+}
+
+TEST(Realtime, CancelEndsTheRunAndInvalidGoalsAreRefused) {
+  const map::GridMap w = world();
+  system::SimConfig c = config(w);
+  std::atomic<bool> cancel{true};
+  RealtimeOptions options;
+  options.cancel = &cancel;
+  RealtimeStats stats;
+  const system::SimResult r = simulate_realtime(c, options, stats);
+  EXPECT_EQ(r.status, "cancelled");
+  EXPECT_LT(r.sim_time, 1.0);
+  c.goals = {{3.7, 4.0}};  // inside the box
+  EXPECT_EQ(simulate_realtime(c, {}, stats).status, "invalid");
+  options.planner_budget = 1.5;
+  EXPECT_THROW((void)simulate_realtime(config(w), options, stats), ParameterError);
+}
+
+}  // namespace
+}  // namespace clfnav::runtime
