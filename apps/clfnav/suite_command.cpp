@@ -29,6 +29,7 @@ struct SuiteOptions {
   std::string out{"suite_out"};
   std::string jobs{"2"};
   std::string seeds{"1"};
+  std::vector<std::string> overrides;
 };
 
 struct Row {
@@ -38,6 +39,8 @@ struct Row {
   std::string reason;
   double sim_time{0.0}, wall_time{0.0}, distance{0.0}, min_clearance{NAN};
   std::size_t collisions{0}, goals_reached{0};
+  double max_dvx{0.0}, max_dyaw_rate{0.0}, max_switch_jump{0.0}, mean_switch_jump{0.0};
+  std::size_t stop_and_go{0};
 };
 
 int run_suite(const SuiteOptions& o) {
@@ -73,7 +76,7 @@ int run_suite(const SuiteOptions& o) {
         const io::Scenario s = io::load_scenario(path);
         row.seed = s.seed + k;
         const SimulationOutcome out =
-            simulate_scenario(path, std::to_string(row.seed), {},
+            simulate_scenario(path, std::to_string(row.seed), o.overrides,
                               fmt::format("{}/{}_seed{}", o.out, row.scenario, row.seed));
         const auto& r = out.result;
         row.status = r.status;
@@ -84,6 +87,13 @@ int run_suite(const SuiteOptions& o) {
         row.min_clearance = r.min_clearance;
         row.collisions = r.collisions;
         row.goals_reached = r.goals_reached;
+        row.max_dvx = r.max_abs_dvx;
+        row.max_dyaw_rate = r.max_abs_dyaw_rate;
+        row.stop_and_go = r.stop_and_go_events;
+        for (double jump : r.waypose_switch_jumps) {
+          row.max_switch_jump = std::max(row.max_switch_jump, jump);
+          row.mean_switch_jump += jump / static_cast<double>(r.waypose_switch_jumps.size());
+        }
       } catch (const UsageError& e) {
         row.status = "unsupported";
         row.reason = e.what();
@@ -107,9 +117,10 @@ int run_suite(const SuiteOptions& o) {
   nlohmann::json j;
   std::size_t supported = 0, completed = 0, collisions = 0;
   std::string md =
-      "| scenario | seed | status | sim time [s] | wall time [s] | distance [m] | collisions | min "
-      "clearance [m] |\n"
-      "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      "| scenario | seed | status | sim time [s] | wall time [s] | x real time | distance [m] | "
+      "collisions | min clearance [m] | max abs dv_x [m/s] | max abs d yaw rate [rad/s] | "
+      "switch jump mean / max | stop-and-go |\n"
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const Row& r : rows) {
     nlohmann::json row;
     row["scenario"] = r.scenario;
@@ -123,15 +134,41 @@ int run_suite(const SuiteOptions& o) {
     row["min_clearance_m"] =
         std::isfinite(r.min_clearance) ? nlohmann::json(r.min_clearance) : nlohmann::json(nullptr);
     row["goals_reached"] = r.goals_reached;
+    row["max_abs_dvx"] = r.max_dvx;
+    row["max_abs_dyaw_rate"] = r.max_dyaw_rate;
+    row["waypose_switch_jump_mean"] = r.mean_switch_jump;
+    row["waypose_switch_jump_max"] = r.max_switch_jump;
+    row["stop_and_go_events"] = r.stop_and_go;
     j["runs"].push_back(row);
     if (r.status != "unsupported") ++supported;
     if (r.status == "completed") ++completed;
     collisions += r.collisions;
     md += fmt::format(
-        "| {} | {} | {} | {:.1f} | {:.2f} | {:.1f} | {} | {} |\n", r.scenario, r.seed,
+        "| {} | {} | {} | {:.1f} | {:.2f} | {:.0f} | {:.1f} | {} | {} | {:.3f} | {:.3f} | {:.3f} / "
+        "{:.3f} | {} |\n",
+        r.scenario, r.seed,
         r.status == "completed" || r.reason.empty() ? r.status : r.status + ": " + r.reason,
-        r.sim_time, r.wall_time, r.distance, r.collisions,
-        std::isfinite(r.min_clearance) ? fmt::format("{:.2f}", r.min_clearance) : "-");
+        r.sim_time, r.wall_time, r.wall_time > 0.0 ? r.sim_time / r.wall_time : 0.0, r.distance,
+        r.collisions,
+        std::isfinite(r.min_clearance) ? fmt::format("{:.2f}", r.min_clearance) : "-", r.max_dvx,
+        r.max_dyaw_rate, r.mean_switch_jump, r.max_switch_jump, r.stop_and_go);
+  }
+  // One line per scenario over its seeds.
+  md += "\n| scenario | runs | completed | mean time [s] | mean distance [m] | collisions | mean x "
+        "real time |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  for (std::size_t i = 0; i < rows.size(); i += seeds) {
+    std::size_t n_done = 0, n_coll = 0;
+    double time = 0.0, dist = 0.0, factor = 0.0;
+    for (std::size_t k = i; k < i + seeds; ++k) {
+      n_done += rows[k].status == "completed" ? 1 : 0;
+      n_coll += rows[k].collisions;
+      time += rows[k].sim_time / static_cast<double>(seeds);
+      dist += rows[k].distance / static_cast<double>(seeds);
+      factor += (rows[k].wall_time > 0.0 ? rows[k].sim_time / rows[k].wall_time : 0.0) /
+                static_cast<double>(seeds);
+    }
+    md += fmt::format("| {} | {} | {} | {:.1f} | {:.1f} | {} | {:.0f} |\n", rows[i].scenario, seeds,
+                      n_done, time, dist, n_coll, factor);
   }
   j["supported_runs"] = supported;
   j["completed_runs"] = completed;
@@ -158,6 +195,10 @@ std::function<int()> add_suite_command(CLI::App& app) {
   cmd->add_option("dir", o->dir, "Folder of scenario YAML files")->required();
   cmd->add_option("--out", o->out, "Output folder (default suite_out)")->type_name("DIR");
   cmd->add_option("--jobs", o->jobs, "Parallel runs (default 2)")->type_name("N");
+  cmd->add_option("--set", o->overrides,
+                  "Override a parameter in every run, e.g. --set reactive.tracker=pure_pursuit "
+                  "(repeatable)")
+      ->type_name("KEY=VALUE");
   cmd->add_option("--seeds", o->seeds, "Seeds per scenario: its seed, seed + 1, ... (default 1)")
       ->type_name("K");
   return [o] {

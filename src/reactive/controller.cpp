@@ -139,8 +139,9 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     out.command = {0.0, 0.0, std::copysign(robot_.turn_in_place_rate, s.delta)};
     return out;
   }
-  // The path length left: to the current waypose, then along the wayposes.
-  double remaining = s.r;
+  // The path length left: to the current waypose, along the wayposes, and
+  // on past a sub-goal.
+  double remaining = s.r + plan->continues_for;
   for (std::size_t i = index_ + 1; i < w.size(); ++i)
     remaining += (w[i].position() - w[i - 1].position()).norm();
   const double range = params_.speed_range == SpeedRange::kRemainingPath ? remaining : s.r;

@@ -152,7 +152,9 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     if ((p.status == planning::PlanStatus::kExact ||
          p.status == planning::PlanStatus::kApproximate) &&
         p.wayposes.size() >= 2) {
-      result = std::make_shared<const planning::Plan>(p);
+      auto published = std::make_shared<planning::Plan>(p);
+      if (!sub->is_final) published->continues_for = (goal - sub->goal).norm();
+      result = std::move(published);
     }
   }
   cycle.wall_ms =

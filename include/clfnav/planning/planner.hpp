@@ -67,6 +67,10 @@ struct Plan {
   std::vector<Pose2>
       wayposes;  ///< root, ..., last node (the robot steers to each position in turn).
   std::vector<Pose2> trajectory;  ///< the dense CLF trajectory through the wayposes.
+  /// [m] how far the mission goes on past this plan's goal (0: the goal is
+  /// final). Set by the system when the goal is a sub-goal, so the reactive
+  /// loop does not slow down towards it.
+  double continues_for{0.0};
   double cost{0.0};
   double distance_cost{0.0};
   double traversability_cost{0.0};
