@@ -10,6 +10,7 @@ packages=(
   libyaml-cpp-dev libnanoflann-dev libpng-dev libcairo2-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  ffmpeg
 )
 
 missing=()

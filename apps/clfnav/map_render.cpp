@@ -70,15 +70,26 @@ std::pair<double, double> value_range(std::span<const float> values, bool from_z
 
 }  // namespace
 
+namespace {
+constexpr double kBar = 80.0;  ///< [px] right of the map: colour bar or class legend.
+}  // namespace
+
+viz::Axes map_axes(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& m,
+                   const std::string& title) {
+  const map::GridGeometry& g = m.geometry();
+  const viz::Bounds extent{g.origin.x, g.origin.x + g.size_x(), g.origin.y,
+                           g.origin.y + g.size_y()};
+  viz::PixelRect plot = rect;
+  plot.width -= kBar;
+  return canvas.axes(plot, extent, {.equal_aspect = true, .title = title});
+}
+
 viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& m,
                          MapLayer layer, const std::string& title, double grid_spacing) {
   const map::GridGeometry& g = m.geometry();
   const viz::Bounds extent{g.origin.x, g.origin.x + g.size_x(), g.origin.y,
                            g.origin.y + g.size_y()};
-  constexpr double kBar = 80.0;
-  viz::PixelRect plot = rect;
-  plot.width -= kBar;
-  viz::Axes axes = canvas.axes(plot, extent, {.equal_aspect = true, .title = title});
+  viz::Axes axes = map_axes(canvas, rect, m, title);
   const viz::PixelRect bar{rect.left + rect.width - kBar + 6.0, rect.top + 30.0, kBar - 10.0,
                            rect.height - 80.0};
   if (layer == MapLayer::kObstacle) {

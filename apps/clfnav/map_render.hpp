@@ -17,6 +17,11 @@ enum class MapLayer { kElevation, kSlope, kObstacle, kClearance, kCost };
 [[nodiscard]] std::string_view to_string(MapLayer layer) noexcept;
 [[nodiscard]] const std::vector<MapLayer>& all_map_layers();
 
+/// The axes draw_map_layer() uses for @p map in @p rect, drawing nothing:
+/// overlays on a copy of a drawn map.
+viz::Axes map_axes(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& map,
+                   const std::string& title = "");
+
 /// Draws @p layer of @p map (which must hold the derived layers of
 /// map::compute_derived_layers) into @p rect with a colour bar (or a class
 /// legend) and a grid every @p grid_spacing metres; returns the axes for

@@ -15,6 +15,7 @@
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/viz/path.hpp>
 
+#include "clfnav/animate.hpp"
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_render.hpp"
 #include "clfnav/plan_command.hpp"
@@ -215,6 +216,10 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
            fmt::format("{}: {} in {:.1f} s, {:.1f} m, {} collisions", scenario.name, r.status,
                        r.sim_time, r.distance_travelled, r.collisions));
   draw_commands(out_dir + "/commands.png", r, config.robot);
+  if (options.animate) {
+    write_animation(out_dir + "/run.mp4", truth, world, r,
+                    fmt::format("{} ({})", scenario.name, options.realtime ? "real time" : "lockstep"));
+  }
   return outcome;
 }
 
@@ -224,6 +229,7 @@ int run_simulate(const SimulateOptions& o) {
   const SimulationOutcome outcome =
       simulate_scenario(o.scenario, o.seed, o.overrides, o.out, o.run);
   std::printf("%s\n%s\n", (o.out + "/run.png").c_str(), (o.out + "/commands.png").c_str());
+  if (o.run.animate) std::printf("%s\n", (o.out + "/run.mp4").c_str());
   if (outcome.result.status != "completed") {
     std::fprintf(stderr, "clfnav simulate: %s: %s\n", outcome.result.status.c_str(),
                  outcome.result.reason.c_str());
@@ -252,6 +258,9 @@ std::function<int()> add_simulate_command(CLI::App& app) {
                 "Run the planning and reactive loops as threads at their rates in wall time "
                 "against the simulated robot's own thread (summary.json adds the reactive "
                 "loop's jitter)");
+  cmd->add_flag("--animate", o->run.animate,
+                "Also write run.mp4: the run drawn with cairo every 0.25 s and encoded by ffmpeg "
+                "(libx264) at 20 frames per second");
   return [o] {
     return run_simulate(*o);
   };

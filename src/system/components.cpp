@@ -31,13 +31,16 @@ std::vector<Vec2> mission_goals(const SimConfig& c) {
 std::optional<std::string> check_mission(const SimConfig& c, const TrueWorld& truth,
                                          const std::vector<Vec2>& goals) {
   const map::GridGeometry& tg = truth.map().geometry();
-  const auto free_at = [&](Vec2 p) { return truth.clearance(p) > 0.0; };
+  const auto free_at = [&](Vec2 p) {
+    return truth.clearance(p) > 0.0;
+  };
   const auto where = [](Vec2 p) {
     return "(" + format_value(p.x) + ", " + format_value(p.y) + ")";
   };
   if (!c.start.is_finite()) return "start pose is not finite";
   if (!tg.contains(c.start.position())) return "start lies outside the world";
-  if (!free_at(c.start.position())) return "start " + where(c.start.position()) + " is in collision";
+  if (!free_at(c.start.position()))
+    return "start " + where(c.start.position()) + " is in collision";
   if (goals.empty()) return "no goal";
   for (const Vec2& g : goals) {
     if (!g.is_finite()) return "a goal is not finite";
@@ -146,8 +149,8 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     const planning::PlanStatus ready =
         keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)
              : planner_.reset(local_, estimate, sub->goal, seed);
-    const planning::Plan p = ready == planning::PlanStatus::kExact ? planner_.solve(stop)
-                                                                    : planner_.solve({});
+    const planning::Plan p =
+        ready == planning::PlanStatus::kExact ? planner_.solve(stop) : planner_.solve({});
     cycle.status = p.status;
     if ((p.status == planning::PlanStatus::kExact ||
          p.status == planning::PlanStatus::kApproximate) &&
@@ -164,9 +167,10 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
 
 // --- MissionProgress -------------------------------------------------------
 
-MissionProgress::MissionProgress(std::vector<Vec2> goals, double tolerance,
-                                 double no_progress_time, bool checkpoints)
+MissionProgress::MissionProgress(std::vector<Vec2> goals, double tolerance, double no_progress_time,
+                                 bool checkpoints)
     : goals_(std::move(goals)),
+      checkpoints_(checkpoints),
       tolerance_(checkpoints ? std::max(tolerance, 1.0) : tolerance),
       no_progress_time_(no_progress_time),
       best_distance_(std::numeric_limits<double>::infinity()) {
@@ -182,9 +186,14 @@ MissionProgress::Event MissionProgress::update(double t, Vec2 position) {
     last_progress_time_ = t;
     return index_ == goals_.size() ? Event::kCompleted : Event::kGoalReached;
   }
-  if (d < best_distance_ - 0.25) {
-    best_distance_ = d;
+  // Checkpoint missions walk corridors that may lead away from the next
+  // checkpoint first: walking on counts as progress there.
+  const bool walked =
+      checkpoints_ && (!progress_position_ || (position - *progress_position_).norm() > 1.0);
+  if (d < best_distance_ - 0.25 || walked) {
+    best_distance_ = std::min(best_distance_, d);
     last_progress_time_ = t;
+    progress_position_ = position;
   } else if (t - last_progress_time_ > no_progress_time_) {
     return Event::kFailed;
   }
@@ -251,8 +260,7 @@ void TruthMetrics::write(SimResult& r) const {
   r.collisions = collisions_;
 }
 
-TrueWorld::TrueWorld(const map::GridMap& world, const map::TerrainParams& terrain,
-                     double footprint)
+TrueWorld::TrueWorld(const map::GridMap& world, const map::TerrainParams& terrain, double footprint)
     : truth_(world), footprint_(footprint) {
   map::compute_derived_layers(truth_, terrain);
   clearance_id_ = truth_.layer_id("clearance");

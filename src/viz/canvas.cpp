@@ -198,6 +198,30 @@ void Canvas::save_png(const std::string& path) const {
   }
 }
 
+void Canvas::copy_from(const Canvas& other) {
+  if (other.width() != width() || other.height() != height()) {
+    throw std::invalid_argument("Canvas::copy_from: sizes differ");
+  }
+  cairo_surface_flush(other.impl_->surface);
+  cairo_save(impl_->cr);
+  cairo_set_source_surface(impl_->cr, other.impl_->surface, 0.0, 0.0);
+  cairo_set_operator(impl_->cr, CAIRO_OPERATOR_SOURCE);
+  cairo_paint(impl_->cr);
+  cairo_restore(impl_->cr);
+}
+
+bool Canvas::write_bgrx(std::FILE* out) const {
+  cairo_surface_flush(impl_->surface);
+  const unsigned char* data = cairo_image_surface_get_data(impl_->surface);
+  const int stride = cairo_image_surface_get_stride(impl_->surface);
+  const auto row = static_cast<std::size_t>(impl_->width) * 4;
+  for (int y = 0; y < impl_->height; ++y) {
+    if (std::fwrite(data + static_cast<std::ptrdiff_t>(y) * stride, 1, row, out) != row)
+      return false;
+  }
+  return true;
+}
+
 Axes::Axes(Canvas& canvas, PixelRect rect, Bounds bounds, AxesStyle style)
     : canvas_(&canvas), style_(std::move(style)) {
   rect_ = {rect.left + kMarginLeft, rect.top + kMarginTop,

@@ -95,8 +95,9 @@ class MissionProgress {
  public:
   enum class Event { kNone, kGoalReached, kCompleted, kFailed };
 
-  /// @p goals non-empty; checkpoints of turn missions count as reached
-  /// within max(tolerance, 1 m) (a corridor's half-width).
+  /// @p goals non-empty. Checkpoints of turn missions count as reached
+  /// within max(tolerance, 1 m) (a corridor's half-width), and there walking
+  /// 1 m on also counts as progress (a corridor may lead away first).
   MissionProgress(std::vector<Vec2> goals, double tolerance, double no_progress_time,
                   bool checkpoints);
 
@@ -113,11 +114,13 @@ class MissionProgress {
 
  private:
   std::vector<Vec2> goals_;
+  bool checkpoints_;
   double tolerance_;
   double no_progress_time_;
   std::size_t index_{0};
   double best_distance_;
   double last_progress_time_{0.0};
+  std::optional<Vec2> progress_position_;  ///< where the robot was at the last progress.
 };
 
 /// Measures of the command stream; fills the matching fields of SimResult.

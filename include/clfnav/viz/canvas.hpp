@@ -4,6 +4,7 @@
 /// a world rectangle [m] (or any two quantities) onto a pixel rectangle of
 /// it, with ticks, a grid and labels. Cairo stays out of this header.
 
+#include <cstdio>
 #include <memory>
 #include <span>
 #include <string>
@@ -151,6 +152,15 @@ class Canvas {
 
   /// Writes the canvas as PNG; throws std::runtime_error naming the path on failure.
   void save_png(const std::string& path) const;
+
+  /// Paints @p other (of the same size) over this canvas: a background drawn
+  /// once, reused for every frame of an animation. Throws
+  /// std::invalid_argument when the sizes differ.
+  void copy_from(const Canvas& other);
+
+  /// Writes the pixels as raw 8-bit BGRX rows, top row first (ffmpeg's
+  /// -f rawvideo -pix_fmt bgr0); returns false when the stream fails.
+  [[nodiscard]] bool write_bgrx(std::FILE* out) const;
 
  private:
   friend class Axes;

@@ -1,0 +1,20 @@
+#pragma once
+// `clfnav simulate --animate`: run.mp4, frames drawn with cairo and encoded
+// by ffmpeg (the robot, its true path so far, the local map and the goal of
+// the planning cycle in force).
+
+#include <string>
+
+#include <clfnav/io/scenario.hpp>
+#include <clfnav/system/lockstep.hpp>
+
+namespace clfnav::app {
+
+/// Writes @p path (MP4, H.264) of run @p r on @p truth: one frame per
+/// @p frame_dt seconds of the run, played at @p fps. Throws
+/// std::runtime_error when ffmpeg is missing or fails.
+void write_animation(const std::string& path, const map::GridMap& truth,
+                     const io::LoadedWorld& world, const system::SimResult& r,
+                     const std::string& title, double frame_dt = 0.25, int fps = 20);
+
+}  // namespace clfnav::app
