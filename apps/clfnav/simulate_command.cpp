@@ -63,6 +63,12 @@ void write_summary(const std::string& path, const io::Scenario& s, const system:
   for (const auto& c : r.cycles) cycle_ms.push_back(c.wall_ms);
   const auto [cm, c99] = median_p99(cycle_ms);
   j["planner_cycle_ms"] = {{"median", cm}, {"p99", c99}};
+  nlohmann::json statuses = nlohmann::json::object();
+  for (const auto& c : r.cycles) {
+    const std::string name(planning::to_string(c.status));
+    statuses[name] = statuses.value(name, 0) + 1;
+  }
+  j["planner_statuses"] = statuses;
   j["reactive_ticks"] = r.commands.size();
   const auto [tm, t99] = median_p99(r.tick_us);
   j["reactive_tick_us"] = {{"median", tm}, {"p99", t99}};

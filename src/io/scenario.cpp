@@ -290,7 +290,9 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
       bind(p, s, "max_rewire_subtree", &P::max_rewire_subtree, "-",
            "rewires re-steer at most this many descendants, >= 1"),
       bind(p, s, "max_nodes", &P::max_nodes, "-", "tree size cap, >= 2"),
-      bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]")};
+      bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]"),
+      bind(p, s, "clearance_margin", &P::clearance_margin, "m",
+           "edges keep this clearance beyond the footprint (at most what the start has), [0, 1]")};
   b.push_back(bind_choice(p.metric, "PlannerParams", "metric",
                           "distance part of edge costs: arc_length (trajectory length) or "
                           "lyapunov (ell, as printed in the paper)",

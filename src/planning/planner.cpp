@@ -53,6 +53,8 @@ ValidationError PlannerParams::validate() const {
     return "PlannerParams.max_nodes = " + std::to_string(max_nodes) + " is invalid: must be >= 2";
   }
   if (auto e = require_in_range("PlannerParams.index_cell", index_cell, 1e-3, 10.0)) return e;
+  if (auto e = require_in_range("PlannerParams.clearance_margin", clearance_margin, 0.0, 1.0))
+    return e;
   return std::nullopt;
 }
 
@@ -151,6 +153,9 @@ PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
   }
   reason_.clear();
   ready_ = true;
+  // Edges keep the margin, but need no more clearance than the start has
+  // (never less than the footprint): a robot close to an obstacle can leave.
+  required_cap_ = std::max(r, static_cast<double>(local_->clearance_at(start.position())) - 1e-3);
   return PlanStatus::kExact;
 }
 
@@ -218,7 +223,7 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
 
 bool ClfRrtStar::collision_free(std::span<const Pose2> samples) const noexcept {
   const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
-  const double r = robot_.footprint_radius + half_diagonal;
+  const double r = robot_.footprint_radius + half_diagonal + params_.clearance_margin;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     // Every point between two samples is within half their spacing of one.
     double spacing = 0.0;
@@ -226,7 +231,8 @@ bool ClfRrtStar::collision_free(std::span<const Pose2> samples) const noexcept {
       spacing = std::max(spacing, (samples[i].position() - samples[i - 1].position()).norm());
     if (i + 1 < samples.size())
       spacing = std::max(spacing, (samples[i + 1].position() - samples[i].position()).norm());
-    if (!(static_cast<double>(local_->clearance_at(samples[i].position())) > r + 0.5 * spacing))
+    const double required = std::min(r + 0.5 * spacing, required_cap_);
+    if (!(static_cast<double>(local_->clearance_at(samples[i].position())) > required))
       return false;
   }
   return true;

@@ -146,12 +146,25 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
                       previous->status == planning::PlanStatus::kExact &&
                       (previous->goal - sub->goal).norm() < 1e-6 && waypose_index >= 1 &&
                       waypose_index < previous->wayposes.size();
+    // A tree that found nothing yet keeps growing while the robot stands
+    // still at its root (anytime across cycles), instead of starting over.
+    const bool resume = !keep && unsolved_root_ &&
+                        (unsolved_root_->position() - estimate.position()).norm() < 0.15 &&
+                        std::abs(angle_difference(unsolved_root_->theta, estimate.theta)) < 0.15 &&
+                        (unsolved_goal_ - sub->goal).norm() < 1e-6;
     const planning::PlanStatus ready =
-        keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)
-             : planner_.reset(local_, estimate, sub->goal, seed);
+        resume ? planning::PlanStatus::kExact
+        : keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)
+               : planner_.reset(local_, estimate, sub->goal, seed);
     const planning::Plan p =
         ready == planning::PlanStatus::kExact ? planner_.solve(stop) : planner_.solve({});
     cycle.status = p.status;
+    if (p.status == planning::PlanStatus::kNoSolution) {
+      if (!resume) unsolved_root_ = estimate;
+      unsolved_goal_ = sub->goal;
+    } else {
+      unsolved_root_.reset();
+    }
     if ((p.status == planning::PlanStatus::kExact ||
          p.status == planning::PlanStatus::kApproximate) &&
         p.wayposes.size() >= 2) {

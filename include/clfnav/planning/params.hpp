@@ -59,6 +59,9 @@ struct PlannerParams {
   std::size_t max_rewire_subtree{256};  ///< rewires re-steer at most this many descendants, >= 1.
   std::size_t max_nodes{200000};        ///< tree size cap, >= 2.
   double index_cell{0.4};               ///< [m] bucket size of the spatial index, (0, 10].
+  /// [m] edges keep this much clearance beyond the footprint (a biped's
+  /// tracking error), but need no more than the start has, [0, 1].
+  double clearance_margin{0.1};
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

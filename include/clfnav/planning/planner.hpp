@@ -191,6 +191,7 @@ class ClfRrtStar {
   std::string reason_;
   PlannerStats stats_;
   bool ready_{false};
+  double required_cap_{0.0};  ///< [m] edges need at most the start's clearance.
   PlanStatus last_status_{PlanStatus::kInvalidStart};
   bool warm_started_{false};
   bool anchored_{false};  ///< warm-started: the root's only child is the kept waypose.

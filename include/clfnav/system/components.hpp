@@ -85,6 +85,8 @@ class PlanningCycle {
   std::optional<Vec2> committed_turn_;  ///< branch target committed to at the last intersection.
   std::optional<Vec2> last_decision_;   ///< where that decision was taken.
   std::deque<Vec2> history_;            ///< recent cycle positions, newest last.
+  std::optional<Pose2> unsolved_root_;  ///< root of a tree that has no solution yet.
+  Vec2 unsolved_goal_;
   std::vector<Vec2> subgoals_;
   std::vector<Vec2> turns_;
   Vec2 planner_goal_;
