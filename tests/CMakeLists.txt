@@ -45,6 +45,7 @@ clfnav_add_test(reactive controller clfnav::reactive)
 clfnav_add_test(mission subgoal clfnav::mission)
 clfnav_add_test(mission intersections clfnav::mission clfnav::worlds)
 clfnav_add_test(system lockstep clfnav::system clfnav::worlds)
+clfnav_add_test(system components clfnav::system)
 clfnav_add_test(runtime realtime clfnav::runtime)
 
 if(CLFNAV_BUILD_APPS)

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
-#include <sys/wait.h>
 
 #include <fmt/format.h>
+#include <sys/wait.h>
 
 #include <clfnav/viz/path.hpp>
 
@@ -55,8 +55,8 @@ void write_animation(const std::string& path, const map::GridMap& truth,
     if (!r.cycles.empty()) {
       const map::GridGeometry& l = r.cycles[cycle].local;
       const Vec2 lo = l.origin;
-      const std::vector<Vec2> square{lo, lo + Vec2{l.size_x(), 0}, lo + Vec2{l.size_x(), l.size_y()},
-                                     lo + Vec2{0, l.size_y()}};
+      const std::vector<Vec2> square{lo, lo + Vec2{l.size_x(), 0},
+                                     lo + Vec2{l.size_x(), l.size_y()}, lo + Vec2{0, l.size_y()}};
       axes.polygon(square, {0.3, 0.6, 1.0, 0.9}, 1.5);
       axes.cross(r.cycles[cycle].goal, 9.0, {0.1, 0.8, 0.2}, 2.5);
     }
@@ -69,10 +69,10 @@ void write_animation(const std::string& path, const map::GridMap& truth,
   }
   const int status = ::pclose(pipe);
   if (!ok || status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error(fmt::format(
-        "animation: ffmpeg failed writing '{}' (is ffmpeg with libx264 installed? "
-        "scripts/install_deps.sh installs it)",
-        path));
+    throw std::runtime_error(
+        fmt::format("animation: ffmpeg failed writing '{}' (is ffmpeg with libx264 installed? "
+                    "scripts/install_deps.sh installs it)",
+                    path));
   }
 }
 

@@ -153,28 +153,50 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
 
 BodyCommand ReactiveController::pure_pursuit(const Pose2& pose, const planning::Plan& plan,
                                              double speed_range) noexcept {
-  // The path: the dense trajectory, else the wayposes.
+  // The path: the dense trajectory, else the wayposes, as a polyline.
   const std::vector<Pose2>& path = plan.trajectory.size() >= 2 ? plan.trajectory : plan.wayposes;
   const Vec2 p = pose.position();
-  // Progress: the nearest sample within the next few metres (monotone).
-  double best = (path[std::min(progress_, path.size() - 1)].position() - p).norm();
+  const auto closest_on = [&](std::size_t i) {  // closest point of segment i -> i + 1
+    const Vec2 a = path[i].position();
+    const Vec2 d = path[i + 1].position() - a;
+    const double len2 = d.x * d.x + d.y * d.y;
+    const double u =
+        len2 > 0.0 ? std::clamp(((p.x - a.x) * d.x + (p.y - a.y) * d.y) / len2, 0.0, 1.0) : 0.0;
+    return a + u * d;
+  };
+  // Progress: the segment nearest the robot within the next 3 m (monotone).
+  progress_ = std::min(progress_, path.size() - 2);
+  double best = (closest_on(progress_) - p).norm();
   double along = 0.0;
-  for (std::size_t i = progress_ + 1; i < path.size() && along < 3.0; ++i) {
+  for (std::size_t i = progress_ + 1; i + 1 < path.size() && along < 3.0; ++i) {
     along += (path[i].position() - path[i - 1].position()).norm();
-    const double d = (path[i].position() - p).norm();
+    const double d = (closest_on(i) - p).norm();
     if (d < best) {
       best = d;
       progress_ = i;
     }
   }
-  progress_ = std::min(progress_, path.size() - 1);
-  // The look-ahead point: the first sample at least lookahead away, else the end.
+  // The look-ahead point: where the path beyond the robot's projection first
+  // leaves the circle of radius lookahead around the robot, else its end.
   Vec2 target = path.back().position();
-  for (std::size_t i = progress_; i < path.size(); ++i) {
-    if ((path[i].position() - p).norm() >= params_.lookahead) {
-      target = path[i].position();
+  Vec2 from = closest_on(progress_);
+  for (std::size_t i = progress_; i + 1 < path.size(); ++i) {
+    const Vec2 to = path[i + 1].position();
+    if ((to - p).norm() >= params_.lookahead) {
+      // Solve |from + u (to - from) - p| = lookahead for the largest u in [0, 1].
+      const Vec2 d = to - from;
+      const Vec2 f = from - p;
+      const double qa = d.x * d.x + d.y * d.y;
+      const double qb = 2.0 * (f.x * d.x + f.y * d.y);
+      const double qc = f.x * f.x + f.y * f.y - params_.lookahead * params_.lookahead;
+      const double disc = qb * qb - 4.0 * qa * qc;
+      const double u = qa > 0.0 && disc >= 0.0
+                           ? std::clamp((-qb + std::sqrt(disc)) / (2.0 * qa), 0.0, 1.0)
+                           : 1.0;
+      target = from + u * d;
       break;
     }
+    from = to;
   }
   const Vec2 t_B = to_body(pose, target);
   const double l2 = t_B.x * t_B.x + t_B.y * t_B.y;

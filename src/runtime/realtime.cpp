@@ -24,7 +24,9 @@ SimulatedRobot::SimulatedRobot(const system::SimConfig& config, const system::Tr
   robot_.step(BodyCommand{});  // the first step starts at rest, at t = 0
 }
 
-SimulatedRobot::~SimulatedRobot() { stop(); }
+SimulatedRobot::~SimulatedRobot() {
+  stop();
+}
 
 void SimulatedRobot::start() {
   thread_ = std::jthread([this](const std::stop_token& token) { loop(token); });
@@ -172,8 +174,8 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
   system::MissionProgress mission(goals, c.system.goal_tolerance, c.system.no_progress_time,
                                   c.turning != system::Turning::kNone);
   system::CommandMetrics command_metrics(c.system.stop_speed, goals.back());
-  const auto expected = static_cast<std::size_t>(
-      std::min(c.system.time_limit * c.reactive.rate + 16.0, 4.0e6));
+  const auto expected =
+      static_cast<std::size_t>(std::min(c.system.time_limit * c.reactive.rate + 16.0, 4.0e6));
   r.commands.reserve(expected);
   r.tick_us.reserve(expected);
   stats.tick_lateness_us.reserve(expected);
@@ -242,7 +244,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
     std::jthread planner_thread(planning_loop);
     std::jthread reactive_thread(reactive_loop);
     reactive_thread.join();  // returns once the reactive loop set done
-  }  // the planner thread is stopped and joined here
+  }                          // the planner thread is stopped and joined here
 
   r.goals_reached = mission.goal_index();
   if (r.status == "timeout") {
@@ -250,8 +252,8 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
                std::to_string(r.goals_reached) + " of " + std::to_string(goals.size()) + " goals";
   }
   if (r.status == "failed") {
-    r.reason = mission.failure_reason(cycles.empty() ? "none"
-                                                     : planning::to_string(cycles.back().status));
+    r.reason =
+        mission.failure_reason(cycles.empty() ? "none" : planning::to_string(cycles.back().status));
   }
   command_metrics.write(r);
   r.cycles = std::move(cycles);

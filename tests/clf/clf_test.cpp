@@ -231,3 +231,44 @@ TEST(ClfCommand, MirrorSymmetry) {
 
 }  // namespace
 }  // namespace clfnav::clf
+
+namespace clfnav::clf {
+namespace {
+
+// The speed-shaped law (v_r at rho = max(speed_range, r)) is still a CLF
+// feedback: the world kinematics give r_dot = -v_r(rho), delta_dot as the
+// unshaped law, and ell_dot < 0 away from the target.
+TEST(ShapedClfCommand, KeepsTheLyapunovDecreaseAndTheAngularRate) {
+  Rng rng(33);
+  const ClfParams p;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const Pose2 pose{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-kPi, kPi)};
+    const Vec2 target{rng.uniform(-5, 5), rng.uniform(-5, 5)};
+    const PolarState s0 = polar_state(pose, target);
+    if (s0.r < 0.5 || std::abs(s0.delta) > 3.0) continue;
+    const double rho = s0.r + rng.uniform(0.0, 20.0);
+    const BodyCommand u = clf_command(s0, p, rho);
+    ASSERT_TRUE(u.is_finite());
+    const double h = 1e-6;
+    const PolarState s1 = polar_state(integrate_constant_command(pose, u, h), target);
+    const double r_dot = (s1.r - s0.r) / h;
+    const double delta_dot = angle_difference(s1.delta, s0.delta) / h;
+    ASSERT_NEAR(r_dot, -p.k_r1 * rho / (p.k_r2 + rho), 1e-5) << "trial " << trial;
+    ASSERT_NEAR(delta_dot, polar_feedback(s0, p).v_delta, 1e-5) << "trial " << trial;
+    ASSERT_LT(lyapunov(s1, p), lyapunov(s0, p)) << "trial " << trial;
+  }
+}
+
+TEST(ShapedClfCommand, EqualsTheLawWhenTheRangeIsShortAndVanishesAtTheTarget) {
+  const ClfParams p;
+  const PolarState s{2.0, 0.4};
+  EXPECT_EQ(clf_command(s, p, 0.0), clf_command(s, p));
+  EXPECT_EQ(clf_command(s, p, 1.5), clf_command(s, p));
+  EXPECT_GT(clf_command(s, p, 10.0).v_x, clf_command(s, p).v_x);
+  EXPECT_EQ(clf_command(PolarState{0.0, 0.0}, p, 10.0), BodyCommand{});
+  EXPECT_TRUE(clf_command(s, p, 1e300).is_finite());
+  EXPECT_TRUE(clf_command(s, p, NAN).is_finite());
+}
+
+}  // namespace
+}  // namespace clfnav::clf

@@ -80,9 +80,10 @@ TEST(Planner, FindsAnExactPathAroundTheWall) {
   EXPECT_LE((p.wayposes.back().position() - Vec2{3.0, 0.5}).norm(), f.params.goal_tolerance);
   EXPECT_NEAR(p.cost, p.distance_cost + p.traversability_cost, 1e-9);
   EXPECT_GT(p.distance_cost, 6.0);  // longer than the straight line through the wall
-  // The dense trajectory is collision-free for the footprint and continuous.
+  // The dense trajectory keeps the footprint plus the margin clear, and is continuous.
   for (std::size_t i = 0; i < p.trajectory.size(); ++i) {
-    ASSERT_TRUE(f.local.is_free(p.trajectory[i].position(), 0.2)) << "sample " << i;
+    ASSERT_TRUE(f.local.is_free(p.trajectory[i].position(), 0.2 + f.params.clearance_margin))
+        << "sample " << i;
     if (i > 0) {
       ASSERT_LT((p.trajectory[i].position() - p.trajectory[i - 1].position()).norm(), 0.2);
     }
@@ -93,6 +94,27 @@ TEST(Planner, FindsAnExactPathAroundTheWall) {
   const auto latest = f.planner.latest();
   ASSERT_TRUE(latest);
   EXPECT_EQ(latest->cost, p.cost);
+}
+
+TEST(Planner, AStartInsideTheMarginCanLeaveButNotGetCloser) {
+  Fixture f;
+  // 0.25 m from the wall: free for the 0.2 m footprint, inside its 0.1 m margin.
+  const Pose2 start{-0.45, 0.0, kPi};
+  const double start_clearance = static_cast<double>(f.local.clearance_at(start.position()));
+  ASSERT_GT(start_clearance, 0.2);
+  ASSERT_LT(start_clearance, 0.2 + f.params.clearance_margin);
+  ASSERT_EQ(f.planner.reset(f.local, start, {-3.0, 1.0}, 5), PlanStatus::kExact);
+  const Plan p = f.planner.solve(iterations(2000));
+  ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
+  for (const Pose2& q : p.trajectory)
+    ASSERT_GE(static_cast<double>(f.local.clearance_at(q.position())), start_clearance - 1e-3);
+  // Even a margin wider than the free space around the start leaves the
+  // robot a way out: edges need at most the start's clearance.
+  PlannerParams wide;
+  wide.clearance_margin = 1.0;
+  ClfRrtStar planner(wide, clf::ClfParams{}, RobotParams{});
+  ASSERT_EQ(planner.reset(f.local, start, {-3.0, 1.0}, 5), PlanStatus::kExact);
+  EXPECT_EQ(planner.solve(iterations(500)).status, PlanStatus::kExact);
 }
 
 TEST(Planner, TreeInvariantsHoldAfterEveryIteration) {

@@ -84,8 +84,15 @@ TEST(Controller, TurnsInPlaceTowardsATargetBehindThenWalks) {
 
 // The closed loop under 300 Hz ticks with the robot's true kinematics
 // reaches the last waypose through every intermediate one, within limits.
-TEST(Controller, ClosedLoopVisitsTheWayposesAndArrives) {
-  ReactiveController c = controller();
+/// Closed loop with every tracker and speed law: visits the wayposes in
+/// order, within the limits, and arrives.
+class ClosedLoop : public ::testing::TestWithParam<std::pair<Tracker, SpeedRange>> {};
+
+TEST_P(ClosedLoop, VisitsTheWayposesAndArrives) {
+  ReactiveParams params;
+  params.tracker = GetParam().first;
+  params.speed_range = GetParam().second;
+  ReactiveController c(params, clf::ClfParams{}, RobotParams{});
   const auto plan = plan_of({{0, 0, 0}, {2.0, 0.5, 0}, {3.5, 2.0, 0}, {3.0, 4.0, 0}});
   Pose2 pose{0, 0, 0.2};
   const RobotParams limits;
@@ -98,6 +105,9 @@ TEST(Controller, ClosedLoopVisitsTheWayposesAndArrives) {
     ASSERT_LE(std::abs(out.command.v_x), limits.max_forward_speed + 1e-12);
     ASSERT_LE(std::abs(out.command.v_y), limits.max_lateral_speed + 1e-12);
     ASSERT_LE(std::abs(out.command.yaw_rate), limits.max_yaw_rate + 1e-12);
+    if (params.tracker == Tracker::kPurePursuit) {
+      ASSERT_EQ(out.command.v_y, 0.0);  // pure pursuit steers a unicycle
+    }
     ASSERT_GE(out.waypose_index, last_index);  // never goes back
     last_index = out.waypose_index;
     if (out.stop_cause == StopCause::kArrived) break;
@@ -107,6 +117,49 @@ TEST(Controller, ClosedLoopVisitsTheWayposesAndArrives) {
   EXPECT_EQ(out.stop_cause, StopCause::kArrived);
   EXPECT_LE((pose.position() - Vec2{3.0, 4.0}).norm(), ReactiveParams{}.goal_tolerance);
   EXPECT_EQ(out.waypose_index, 3u);
+}
+
+INSTANTIATE_TEST_SUITE_P(TrackersAndSpeedLaws, ClosedLoop,
+                         ::testing::Values(std::pair{Tracker::kClf, SpeedRange::kRemainingPath},
+                                           std::pair{Tracker::kClf, SpeedRange::kWaypose},
+                                           std::pair{Tracker::kPurePursuit,
+                                                     SpeedRange::kRemainingPath}),
+                         [](const auto& param_info) {
+                           return std::string(to_string(param_info.param.first)) + "_" +
+                                  std::string(to_string(param_info.param.second));
+                         });
+
+/// Largest change of v_x between consecutive 300 Hz ticks along a straight
+/// 8 m plan with a waypose every metre, over its first 6 m.
+double largest_speed_step(SpeedRange range, double continues_for) {
+  ReactiveParams params;
+  params.speed_range = range;
+  ReactiveController c(params, clf::ClfParams{}, RobotParams{});
+  std::vector<Pose2> w;
+  for (int i = 0; i <= 8; ++i) w.push_back({static_cast<double>(i), 0.0, 0.0});
+  auto plan = std::make_shared<planning::Plan>(*plan_of(w));
+  plan->continues_for = continues_for;
+  const std::shared_ptr<const planning::Plan> fixed = plan;
+  Pose2 pose{0, 0, 0};
+  double t = 0.0, previous = NAN, step = 0.0;
+  while (pose.x < 6.0) {
+    const ReactiveOutput out = c.tick(pose, t, t, fixed, t);
+    if (!std::isnan(previous)) step = std::max(step, std::abs(out.command.v_x - previous));
+    previous = out.command.v_x;
+    pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+    t += 1.0 / 300.0;
+  }
+  return step;
+}
+
+TEST(Controller, RemainingPathSpeedHasNoSawToothAtWayposes) {
+  // The law as printed slows towards every waypose and jumps at the switch
+  // (r goes from the 0.4 m tolerance to 1.4 m: v_r from 0.074 to 0.22 m/s).
+  EXPECT_GT(largest_speed_step(SpeedRange::kWaypose, 0.0), 0.1);
+  // From the path left, r changes by at most the triangle-inequality slack
+  // at a switch, so v_x changes little, with or without a path beyond.
+  EXPECT_LT(largest_speed_step(SpeedRange::kRemainingPath, 0.0), 0.01);
+  EXPECT_LT(largest_speed_step(SpeedRange::kRemainingPath, 20.0), 0.01);
 }
 
 TEST(Controller, NeverEmitsNaNOnRandomInputs) {

@@ -58,8 +58,8 @@ class PlanningCycle {
   std::shared_ptr<const planning::Plan> run(double t, const Pose2& estimate, Vec2 goal,
                                             const std::shared_ptr<const planning::Plan>& previous,
                                             std::size_t waypose_index,
-                                            const planning::StopCondition& stop,
-                                            std::uint64_t seed, CycleRecord& record);
+                                            const planning::StopCondition& stop, std::uint64_t seed,
+                                            CycleRecord& record);
 
   /// Forget the sub-goal held for hysteresis (a mission goal was reached).
   void goal_reached() noexcept { previous_subgoal_.reset(); }

@@ -1,0 +1,90 @@
+#include <gtest/gtest.h>
+
+#include <clfnav/system/components.hpp>
+#include <clfnav/system/lockstep.hpp>
+
+namespace clfnav::system {
+namespace {
+
+using Event = MissionProgress::Event;
+
+TEST(MissionProgress, ReachesGoalsInOrderAndCompletes) {
+  MissionProgress m({{5.0, 0.0}, {5.0, 5.0}}, 0.5, 10.0, false);
+  EXPECT_EQ(m.update(0.0, {0.0, 0.0}), Event::kNone);
+  EXPECT_EQ(m.update(1.0, {5.0, 5.0}), Event::kNone);  // the second goal does not count first
+  EXPECT_EQ(m.update(2.0, {4.7, 0.2}), Event::kGoalReached);
+  EXPECT_EQ(m.goal_index(), 1u);
+  EXPECT_EQ(m.current_goal(), (Vec2{5.0, 5.0}));
+  EXPECT_EQ(m.update(3.0, {5.0, 4.6}), Event::kCompleted);
+  EXPECT_THROW(MissionProgress({}, 0.5, 10.0, false), ParameterError);
+}
+
+TEST(MissionProgress, FailsWithoutProgressAndSaysWhy) {
+  MissionProgress m({{10.0, 0.0}}, 0.5, 5.0, false);
+  EXPECT_EQ(m.update(0.0, {0.0, 0.0}), Event::kNone);
+  EXPECT_EQ(m.update(4.0, {1.0, 0.0}), Event::kNone);  // 1 m closer: progress at t = 4
+  // Circling at the same distance is no progress.
+  EXPECT_EQ(m.update(8.0, {1.0, 0.1}), Event::kNone);
+  EXPECT_EQ(m.update(9.5, {1.1, 0.0}), Event::kFailed);
+  EXPECT_NE(m.failure_reason("no_solution")
+                .find("no progress towards goal 1 (10, 0) for 5 s; "
+                      "last planner status no_solution"),
+            std::string::npos);
+}
+
+TEST(MissionProgress, CheckpointsCountWalkingOnAndAWiderTolerance) {
+  // A corridor that leads away from the checkpoint first.
+  MissionProgress corridor({{0.0, 5.0}}, 0.5, 5.0, true);
+  MissionProgress plain({{0.0, 5.0}}, 0.5, 5.0, false);
+  for (int k = 0; k <= 20; ++k) {
+    const double t = k;
+    const Vec2 p{0.5 * t, 0.0};  // walking along x, never closer to (0, 5)
+    ASSERT_NE(corridor.update(t, p), Event::kFailed) << "t = " << t;
+    if (plain.update(t, p) == Event::kFailed) break;
+    ASSERT_LT(t, 20.0) << "the plain mission should have failed";
+  }
+  EXPECT_EQ(corridor.update(21.0, {0.0, 4.1}), Event::kCompleted);  // within 1 m
+}
+
+reactive::ReactiveOutput walking(double vx, Vec2 target) {
+  reactive::ReactiveOutput o;
+  o.command = {vx, 0.0, 0.0};
+  o.behavior = reactive::Behavior::kWalk;
+  o.stop_cause = reactive::StopCause::kNone;
+  o.target = target;
+  return o;
+}
+
+TEST(CommandMetrics, JumpsSwitchesAndStopAndGo) {
+  CommandMetrics m(0.05, {100.0, 0.0});
+  SimResult r;
+  m.add(0.0, walking(0.2, {1, 0}), {0, 0});
+  m.add(1.5, walking(0.3, {1, 0}), {0, 0});
+  m.add(2.0, walking(0.5, {2, 0}), {0, 0});      // a waypose switch with a 0.2 m/s jump
+  m.add(3.0, walking(0.01, {2, 0}), {0, 0});     // slow ...
+  m.add(4.0, walking(0.2, {2, 0}), {0, 0});      // ... and going again: one event
+  m.add(5.0, walking(0.01, {2, 0}), {99.5, 0});  // slowing at the goal is no event
+  m.add(6.0, walking(0.2, {2, 0}), {99.5, 0});
+  m.write(r);
+  EXPECT_NEAR(r.max_abs_dvx, 0.49, 1e-12);
+  ASSERT_EQ(r.waypose_switch_jumps.size(), 1u);
+  EXPECT_NEAR(r.waypose_switch_jumps[0], 0.2, 1e-12);
+  EXPECT_EQ(r.stop_and_go_events, 1u);
+}
+
+TEST(TruthMetrics, DistanceClearanceAndCollisionEntries) {
+  TruthMetrics m({0.0, 0.0});
+  m.add({3.0, 4.0}, 0.5);
+  m.add({3.0, 5.0}, -0.1);  // enters an obstacle
+  m.add({3.0, 6.0}, -0.2);  // still inside: the same collision
+  m.add({3.0, 7.0}, 0.3);
+  m.add({3.0, 8.0}, -0.05);  // a second entry
+  SimResult r;
+  m.write(r);
+  EXPECT_NEAR(r.distance_travelled, 9.0, 1e-12);
+  EXPECT_EQ(r.collisions, 2u);
+  EXPECT_NEAR(r.min_clearance, -0.2, 1e-12);
+}
+
+}  // namespace
+}  // namespace clfnav::system
