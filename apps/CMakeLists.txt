@@ -5,6 +5,7 @@ find_package(Threads REQUIRED)
 
 add_executable(clfnav_cli
   clfnav/main.cpp
+  clfnav/link_commands.cpp
   clfnav/animate.cpp
   clfnav/cli_util.cpp
   clfnav/steer_command.cpp

@@ -47,6 +47,7 @@ clfnav_add_test(mission intersections clfnav::mission clfnav::worlds)
 clfnav_add_test(system lockstep clfnav::system clfnav::worlds)
 clfnav_add_test(system components clfnav::system)
 clfnav_add_test(runtime realtime clfnav::runtime)
+clfnav_add_test(link wire clfnav::link)
 
 if(CLFNAV_BUILD_APPS)
   add_test(NAME cli_steer

@@ -13,6 +13,7 @@
 #include <clfnav/io/image.hpp>
 
 #include "clfnav/cli_util.hpp"
+#include "clfnav/link_commands.hpp"
 #include "clfnav/map_command.hpp"
 #include "clfnav/plan_command.hpp"
 #include "clfnav/simulate_command.hpp"
@@ -35,6 +36,8 @@ int main(int argc, char** argv) {
   std::function<int()> run_plan = add_plan_command(app);
   std::function<int()> run_simulate = add_simulate_command(app);
   std::function<int()> run_suite = add_suite_command(app);
+  std::function<int()> run_serve = add_serve_command(app);
+  std::function<int()> run_robot = add_robot_command(app);
 
   try {
     app.parse(argc, argv);
@@ -58,6 +61,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("plan")) return run_plan();
     if (app.got_subcommand("simulate")) return run_simulate();
     if (app.got_subcommand("suite")) return run_suite();
+    if (app.got_subcommand("serve")) return run_serve();
+    if (app.got_subcommand("robot")) return run_robot();
     std::fprintf(stderr, "clfnav: error: no verb given (try --help)\n");
     return kExitUsage;
   } catch (const UsageError& e) {

@@ -173,14 +173,17 @@ void draw_commands(const std::string& path, const system::SimResult& r, const Ro
 
 }  // namespace
 
-SimulationOutcome simulate_scenario(const std::string& scenario_path, const std::string& seed_text,
-                                    const std::vector<std::string>& overrides,
-                                    const std::string& out_dir, const RunOptions& options) {
-  io::Scenario scenario = io::load_scenario(scenario_path);
+std::unique_ptr<PreparedRun> prepare_run(const std::string& scenario_path,
+                                         const std::string& seed_text,
+                                         const std::vector<std::string>& overrides) {
+  auto run = std::make_unique<PreparedRun>();
+  io::Scenario& scenario = run->scenario;
+  scenario = io::load_scenario(scenario_path);
   apply_overrides(scenario, overrides);
-  const std::uint64_t seed = parse_seed(seed_text, scenario.seed);
-  const io::LoadedWorld world = io::load_world(scenario);
-  system::SimConfig config;
+  run->seed = parse_seed(seed_text, scenario.seed);
+  run->world = io::load_world(scenario);
+  const io::LoadedWorld& world = run->world;
+  system::SimConfig& config = run->config;
   config.world = &world.map;
   config.start = world.start;
   config.goals = world.goals;
@@ -195,7 +198,7 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
                       scenario_path, io::to_string(scenario.mission)));
     }
   }
-  config.seed = seed;
+  config.seed = run->seed;
   config.clf = scenario.clf;
   config.robot = scenario.robot;
   config.alip = scenario.alip;
@@ -204,6 +207,17 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
   config.system = scenario.system;
   config.system.time_limit = scenario.time_limit;
   config.reactive = scenario.reactive;
+  return run;
+}
+
+SimulationOutcome simulate_scenario(const std::string& scenario_path, const std::string& seed_text,
+                                    const std::vector<std::string>& overrides,
+                                    const std::string& out_dir, const RunOptions& options) {
+  const std::unique_ptr<PreparedRun> run = prepare_run(scenario_path, seed_text, overrides);
+  const io::Scenario& scenario = run->scenario;
+  const io::LoadedWorld& world = run->world;
+  const system::SimConfig& config = run->config;
+  const std::uint64_t seed = run->seed;
   ensure_directory(out_dir);
   const auto t0 = std::chrono::steady_clock::now();
   runtime::RealtimeStats stats;

@@ -5,11 +5,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include <clfnav/io/scenario.hpp>
 #include <clfnav/system/lockstep.hpp>
 
 namespace clfnav::app {
@@ -21,6 +23,21 @@ struct SimulationOutcome {
   system::SimResult result;
   double wall_time{0.0};  ///< [s]
 };
+
+/// A scenario ready to run: its world and the system's configuration
+/// (config.world points into world, so the object does not move).
+struct PreparedRun {
+  io::Scenario scenario;
+  io::LoadedWorld world{map::GridMap({0.05, {0, 0}, 1, 1}), {}, {}, {}};
+  system::SimConfig config;
+  std::uint64_t seed{0};
+};
+
+/// Loads @p scenario_path with @p overrides and @p seed_text (empty: the
+/// scenario's seed). Throws UsageError / FormatError for bad input.
+std::unique_ptr<PreparedRun> prepare_run(const std::string& scenario_path,
+                                         const std::string& seed_text,
+                                         const std::vector<std::string>& overrides);
 
 /// How a scenario is run.
 struct RunOptions {

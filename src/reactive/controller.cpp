@@ -124,6 +124,7 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   index_ = std::min(index_, w.size() - 1);
   out.waypose_index = index_;
   out.target = w[index_].position();
+  out.target_theta = w[index_].theta;
   const clf::PolarState s = clf::polar_state(pose, out.target);
   if (index_ + 1 == w.size() && s.r <= params_.goal_tolerance) {
     out.waypose_index = index_;

@@ -160,6 +160,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
       system::CycleRecord cycle;
       auto plan = planning.run(t, pose->pose, goals[goal_index], following, waypose, stop,
                                root.derive(100 + cycles.size()).seed(), cycle);
+      robot.planner_status(cycle.status);
       if (plan) {
         const std::lock_guard<std::mutex> lock(shared.mutex);
         shared.plan = std::move(plan);

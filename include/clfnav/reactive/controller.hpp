@@ -73,6 +73,7 @@ struct ReactiveOutput {
   StopCause stop_cause{StopCause::kNoPlan};
   std::size_t waypose_index{0};  ///< index into plan->wayposes of the current target.
   Vec2 target{};                 ///< current target position.
+  double target_theta{0.0};      ///< [rad] heading the plan arrives at the target with.
 };
 
 /// One controller per robot; tick() is allocation-free and noexcept.

@@ -59,6 +59,8 @@ class RobotLink {
   [[nodiscard]] virtual std::optional<StampedPose> latest_pose() = 0;
   /// The reactive loop's command of time @p t.
   virtual void send(const reactive::ReactiveOutput& out, double t) = 0;
+  /// The status of each planning cycle (planning thread); ignored by default.
+  virtual void planner_status(planning::PlanStatus /*status*/) {}
 };
 
 /// The simulated ALIP biped behind a RobotLink (paper Sec. VI-A): its own

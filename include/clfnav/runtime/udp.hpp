@@ -1,0 +1,99 @@
+#pragma once
+/// @file
+/// The UDP side of the wire format (link/wire.hpp): a small POSIX datagram
+/// socket, and UdpRobotLink, the RobotLink through which the real-time
+/// runner talks to a robot on the other end (paper Sec. VI-B/C: poses in,
+/// commands out). A receive thread validates every datagram (size, magic,
+/// version, CRC, finite values, plausible ranges, sequence moving forward),
+/// counts and drops bad ones, and stamps good ones with the local clock, so
+/// the reactive loop's watchdog turns a silent robot into stop commands.
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <string>
+#include <thread>
+
+#include <netinet/in.h>
+
+#include <clfnav/link/wire.hpp>
+#include <clfnav/runtime/realtime.hpp>
+
+namespace clfnav::runtime {
+
+/// An IPv4 address and port.
+struct Endpoint {
+  sockaddr_in address{};
+  [[nodiscard]] std::string to_string() const;
+};
+
+/// Parses "HOST:PORT" (dotted IPv4 or "localhost"; port 0-65535, 0: any).
+/// Throws std::invalid_argument with the reason.
+[[nodiscard]] Endpoint parse_endpoint(const std::string& text);
+
+/// A bound, non-blocking IPv4 UDP socket. Throws std::runtime_error naming
+/// the address when it cannot be opened or bound.
+class UdpSocket {
+ public:
+  explicit UdpSocket(const Endpoint& bind);
+  ~UdpSocket();
+  UdpSocket(const UdpSocket&) = delete;
+  UdpSocket& operator=(const UdpSocket&) = delete;
+
+  /// The address actually bound (the port is filled in when 0 was asked).
+  [[nodiscard]] Endpoint local() const;
+  /// Sends one datagram; false when the OS refused it (never throws).
+  bool send_to(const Endpoint& peer, std::span<const std::uint8_t> bytes) noexcept;
+  /// Waits up to @p timeout_s for a datagram; returns its size (0 when none;
+  /// datagrams longer than @p buffer are truncated and reported longer).
+  std::size_t receive(std::span<std::uint8_t> buffer, double timeout_s,
+                      Endpoint* from = nullptr) noexcept;
+
+ private:
+  int fd_{-1};
+};
+
+/// Options of UdpRobotLink.
+struct UdpLinkOptions {
+  double silence_timeout{0.25};  ///< [s] no valid state this long counts a timeout.
+};
+
+/// The robot behind UDP.
+class UdpRobotLink final : public RobotLink {
+ public:
+  /// Binds @p bind and sends commands to @p peer; timestamps on @p clock.
+  UdpRobotLink(const Endpoint& bind, const Endpoint& peer, const RunClock& clock,
+               UdpLinkOptions options = {});
+  ~UdpRobotLink() override;
+  UdpRobotLink(const UdpRobotLink&) = delete;
+  UdpRobotLink& operator=(const UdpRobotLink&) = delete;
+
+  std::optional<StampedPose> latest_pose() override;
+  void send(const reactive::ReactiveOutput& out, double t) override;
+  void planner_status(planning::PlanStatus status) override;
+
+  /// A consistent copy of the counters.
+  [[nodiscard]] link::LinkCounters counters() const;
+  [[nodiscard]] std::uint64_t commands_sent() const noexcept { return sent_.load(); }
+  [[nodiscard]] Endpoint local() const { return socket_.local(); }
+
+ private:
+  void receive_loop(const std::stop_token& token);
+
+  UdpSocket socket_;
+  Endpoint peer_;
+  RunClock clock_;
+  UdpLinkOptions options_;
+  mutable std::mutex mutex_;  ///< guards pose_, state_sequence_ and counters_.
+  std::optional<StampedPose> pose_;
+  std::uint32_t state_sequence_{0};
+  link::LinkCounters counters_;
+  std::atomic<std::uint8_t> planner_status_{0};
+  std::atomic<std::uint64_t> sent_{0};
+  std::uint32_t command_sequence_{0};  ///< reactive thread only.
+  std::jthread thread_;
+};
+
+}  // namespace clfnav::runtime

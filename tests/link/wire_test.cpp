@@ -1,0 +1,175 @@
+#include <cmath>
+#include <string_view>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/random.hpp>
+#include <clfnav/link/wire.hpp>
+
+namespace clfnav::link {
+namespace {
+
+StatePacket state() {
+  StatePacket s;
+  s.sequence = 7;
+  s.timestamp = 12.5;
+  s.x = 1.25;
+  s.y = -3.5;
+  s.z = 0.8;
+  s.set_yaw(0.7);
+  s.has_velocity = true;
+  s.v_x = 0.4;
+  s.v_y = -0.1;
+  s.yaw_rate = 0.2;
+  return s;
+}
+
+CommandPacket command() {
+  CommandPacket c;
+  c.sequence = 9;
+  c.timestamp = 3.25;
+  c.behavior = WireBehavior::kTurnInPlace;
+  c.planner_status = 1;
+  c.stop_cause = 0;
+  c.waypose_index = 4;
+  c.v_x = 0.0;
+  c.v_y = 0.0;
+  c.yaw_rate = -0.35;
+  c.torso_yaw = 1.5;
+  c.waypose_x = 2.0;
+  c.waypose_y = 3.0;
+  c.waypose_theta = -0.5;
+  c.state_sequence = 77;
+  return c;
+}
+
+TEST(Crc32, MatchesTheStandardCheckValue) {
+  const std::string_view check = "123456789";
+  const std::vector<std::uint8_t> bytes(check.begin(), check.end());
+  EXPECT_EQ(crc32(bytes), 0xCBF43926U);  // CRC-32/ISO-HDLC check value
+  EXPECT_EQ(crc32({}), 0U);
+}
+
+TEST(Wire, RoundTripsBothPacketsBitForBit) {
+  const auto s_bytes = encode(state());
+  ASSERT_EQ(s_bytes.size(), kStateSize);
+  // Magic "CLFN", version 1, type 1, little-endian.
+  EXPECT_EQ(std::string_view(reinterpret_cast<const char*>(s_bytes.data()), 4), "CLFN");
+  EXPECT_EQ(s_bytes[4], 1);
+  EXPECT_EQ(s_bytes[6], 1);
+  WireError e = WireError::kSize;
+  const auto s = decode_state(s_bytes, e);
+  ASSERT_TRUE(s) << to_string(e);
+  EXPECT_EQ(e, WireError::kNone);
+  EXPECT_EQ(s->sequence, 7u);
+  EXPECT_EQ(s->x, 1.25);
+  EXPECT_EQ(s->y, -3.5);
+  EXPECT_NEAR(s->yaw(), 0.7, 1e-12);
+  EXPECT_TRUE(s->has_velocity);
+  EXPECT_EQ(s->yaw_rate, 0.2);
+  EXPECT_EQ(encode(*s), s_bytes);
+
+  const auto c_bytes = encode(command());
+  ASSERT_EQ(c_bytes.size(), kCommandSize);
+  const auto c = decode_command(c_bytes, e);
+  ASSERT_TRUE(c) << to_string(e);
+  EXPECT_EQ(c->behavior, WireBehavior::kTurnInPlace);
+  EXPECT_EQ(c->yaw_rate, -0.35);
+  EXPECT_EQ(c->state_sequence, 77u);
+  EXPECT_EQ(encode(*c), c_bytes);
+}
+
+TEST(Wire, RefusesEachKindOfBadPacketWithItsCause) {
+  WireError e = WireError::kNone;
+  auto bytes = encode(state());
+  // Truncated, padded, empty.
+  EXPECT_FALSE(decode_state(std::span(bytes).first(kStateSize - 1), e));
+  EXPECT_EQ(e, WireError::kSize);
+  EXPECT_FALSE(decode_state({}, e));
+  EXPECT_EQ(e, WireError::kSize);
+  // A command where a state is expected.
+  EXPECT_FALSE(decode_state(encode(command()), e));
+  EXPECT_EQ(e, WireError::kType);
+  // Corrupted payload: the CRC catches it.
+  auto corrupt = bytes;
+  corrupt[40] ^= 0x10;
+  EXPECT_FALSE(decode_state(corrupt, e));
+  EXPECT_EQ(e, WireError::kChecksum);
+  auto magic = bytes;
+  magic[0] = 'X';
+  EXPECT_FALSE(decode_state(magic, e));
+  EXPECT_EQ(e, WireError::kBadMagic);
+  auto version = bytes;
+  version[4] = 2;
+  EXPECT_FALSE(decode_state(version, e));
+  EXPECT_EQ(e, WireError::kBadVersion);
+  // Well-framed but NaN, or implausible: refused after the CRC passes.
+  StatePacket nan = state();
+  nan.x = NAN;
+  EXPECT_FALSE(decode_state(encode(nan), e));
+  EXPECT_EQ(e, WireError::kNotFinite);
+  StatePacket far = state();
+  far.y = 1e9;
+  EXPECT_FALSE(decode_state(encode(far), e));
+  EXPECT_EQ(e, WireError::kImplausible);
+  StatePacket zero_q = state();
+  zero_q.qw = zero_q.qx = zero_q.qy = zero_q.qz = 0.0;
+  EXPECT_FALSE(decode_state(encode(zero_q), e));
+  EXPECT_EQ(e, WireError::kImplausible);
+  CommandPacket fast = command();
+  fast.v_x = 100.0;
+  EXPECT_FALSE(decode_command(encode(fast), e));
+  EXPECT_EQ(e, WireError::kImplausible);
+  auto behavior = encode(command());
+  behavior[kHeaderSize] = 9;  // no such behaviour; fix the CRC so only the value is wrong
+  const std::uint32_t crc = crc32(std::span(behavior).first(kCommandSize - 4));
+  for (int i = 0; i < 4; ++i)
+    behavior[kCommandSize - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  EXPECT_FALSE(decode_command(behavior, e));
+  EXPECT_EQ(e, WireError::kImplausible);
+}
+
+// Every single-bit error anywhere in a packet is detected (CRC-32 detects
+// all burst errors up to 32 bits).
+TEST(Wire, EverySingleBitFlipIsRefused) {
+  const auto bytes = encode(state());
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    for (int bit = 0; bit < 8; ++bit) {
+      auto flipped = bytes;
+      flipped[i] = static_cast<std::uint8_t>(flipped[i] ^ (1U << bit));
+      WireError e = WireError::kNone;
+      ASSERT_FALSE(decode_state(flipped, e)) << "byte " << i << " bit " << bit;
+    }
+  }
+}
+
+TEST(Wire, RandomBytesNeverDecode) {
+  Rng rng(5);
+  std::vector<std::uint8_t> junk(kStateSize);
+  for (int trial = 0; trial < 20000; ++trial) {
+    for (auto& b : junk) b = static_cast<std::uint8_t>(rng.uniform_index(256));
+    WireError e = WireError::kNone;
+    ASSERT_FALSE(decode_state(junk, e));
+    ASSERT_NE(e, WireError::kNone);
+  }
+}
+
+TEST(SequenceFilter, OnlyNewerPacketsPassAcrossTheWrap) {
+  SequenceFilter f;
+  EXPECT_TRUE(f.accept(10));
+  EXPECT_FALSE(f.accept(10));  // duplicate
+  EXPECT_FALSE(f.accept(9));   // reordered
+  EXPECT_TRUE(f.accept(12));   // a loss in between is fine
+  SequenceFilter w;
+  EXPECT_TRUE(w.accept(0xFFFFFFFEU));
+  EXPECT_TRUE(w.accept(0xFFFFFFFFU));
+  EXPECT_TRUE(w.accept(0U));  // wrapped: newer
+  EXPECT_TRUE(w.accept(3U));
+  EXPECT_FALSE(w.accept(0xFFFFFFFFU));
+  w.reset();  // after a timeout a restarted sender is accepted
+  EXPECT_TRUE(w.accept(1U));
+}
+
+}  // namespace
+}  // namespace clfnav::link
