@@ -12,7 +12,7 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_
 cmake --build "$build" --parallel
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-for target in pgm png ros_yaml movingai_map movingai_scen csv scenario; do
+for target in pgm png ros_yaml movingai_map movingai_scen csv scenario wire; do
   mkdir -p "$work/$target"
   cp "$root/fuzz/corpus/$target/"* "$work/$target/"
   echo "== fuzz_$target for ${seconds}s"

@@ -47,6 +47,7 @@ clfnav_add_test(mission intersections clfnav::mission clfnav::worlds)
 clfnav_add_test(system lockstep clfnav::system clfnav::worlds)
 clfnav_add_test(system components clfnav::system)
 clfnav_add_test(runtime realtime clfnav::runtime)
+clfnav_add_test(runtime udp clfnav::runtime)
 clfnav_add_test(link wire clfnav::link)
 
 if(CLFNAV_BUILD_APPS)
@@ -67,6 +68,10 @@ if(CLFNAV_BUILD_APPS)
     COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_simulate
             -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/simulate_cli_test.cmake)
   set_tests_properties(cli_simulate PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}" TIMEOUT 900)
+  add_test(NAME cli_serve_robot
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/serve_robot_test.sh $<TARGET_FILE:clfnav_cli>
+            ${PROJECT_SOURCE_DIR}/scenarios/turtlebot3_world.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_serve_robot)
+  set_tests_properties(cli_serve_robot PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}" TIMEOUT 400)
 endif()
 
 # Installs the tree into a scratch prefix and builds a consumer project

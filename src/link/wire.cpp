@@ -214,7 +214,7 @@ std::optional<StatePacket> decode_state(std::span<const std::uint8_t> bytes,
   p.qy = r.f64();
   p.qz = r.f64();
   const std::uint32_t flags = r.u32();
-  (void)r.u32();
+  const std::uint32_t reserved = r.u32();
   p.has_velocity = (flags & 1U) != 0;
   p.v_x = r.f64();
   p.v_y = r.f64();
@@ -224,7 +224,7 @@ std::optional<StatePacket> decode_state(std::span<const std::uint8_t> bytes,
     return std::nullopt;
   }
   const double qn = p.qw * p.qw + p.qx * p.qx + p.qy * p.qy + p.qz * p.qz;
-  if ((flags & ~1U) != 0 || std::abs(p.x) > kMaxPosition || std::abs(p.y) > kMaxPosition ||
+  if ((flags & ~1U) != 0 || reserved != 0 || std::abs(p.x) > kMaxPosition || std::abs(p.y) > kMaxPosition ||
       std::abs(p.z) > kMaxPosition || qn < 0.81 || qn > 1.21 || std::abs(p.v_x) > kMaxSpeed ||
       std::abs(p.v_y) > kMaxSpeed || std::abs(p.yaw_rate) > kMaxYawRate) {
     error = WireError::kImplausible;
@@ -243,7 +243,7 @@ std::optional<CommandPacket> decode_command(std::span<const std::uint8_t> bytes,
   const std::uint8_t behavior = r.u8();
   p.planner_status = r.u8();
   p.stop_cause = r.u8();
-  (void)r.u8();
+  std::uint32_t reserved = r.u8();
   p.waypose_index = r.u32();
   p.v_x = r.f64();
   p.v_y = r.f64();
@@ -253,12 +253,13 @@ std::optional<CommandPacket> decode_command(std::span<const std::uint8_t> bytes,
   p.waypose_y = r.f64();
   p.waypose_theta = r.f64();
   p.state_sequence = r.u32();
+  reserved |= r.u32();
   if (!finite({p.timestamp, p.v_x, p.v_y, p.yaw_rate, p.torso_yaw, p.waypose_x, p.waypose_y,
                p.waypose_theta})) {
     error = WireError::kNotFinite;
     return std::nullopt;
   }
-  if (behavior > 2 || std::abs(p.v_x) > kMaxSpeed || std::abs(p.v_y) > kMaxSpeed ||
+  if (behavior > 2 || reserved != 0 || std::abs(p.v_x) > kMaxSpeed || std::abs(p.v_y) > kMaxSpeed ||
       std::abs(p.yaw_rate) > kMaxYawRate || std::abs(p.waypose_x) > kMaxPosition ||
       std::abs(p.waypose_y) > kMaxPosition) {
     error = WireError::kImplausible;

@@ -1,4 +1,7 @@
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -153,6 +156,33 @@ TEST(Wire, RandomBytesNeverDecode) {
     ASSERT_FALSE(decode_state(junk, e));
     ASSERT_NE(e, WireError::kNone);
   }
+}
+
+std::vector<std::uint8_t> read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The fuzz seeds were written by an independent encoder (Python's struct and
+// zlib.crc32, see docs/wire.md): our decoder reads them field for field.
+TEST(Wire, DecodesPacketsFromAnIndependentEncoder) {
+  WireError e = WireError::kNone;
+  const auto s = decode_state(read_bytes(CLFNAV_SOURCE_DIR "/fuzz/corpus/wire/state.bin"), e);
+  ASSERT_TRUE(s) << to_string(e);
+  EXPECT_EQ(s->sequence, 7u);
+  EXPECT_EQ(s->timestamp, 12.5);
+  EXPECT_EQ(s->x, 1.25);
+  EXPECT_EQ(s->z, 0.8);
+  EXPECT_EQ(s->yaw(), 0.0);
+  EXPECT_TRUE(s->has_velocity);
+  EXPECT_EQ(s->v_y, -0.1);
+  const auto c = decode_command(read_bytes(CLFNAV_SOURCE_DIR "/fuzz/corpus/wire/command.bin"), e);
+  ASSERT_TRUE(c) << to_string(e);
+  EXPECT_EQ(c->behavior, WireBehavior::kWalk);
+  EXPECT_EQ(c->waypose_index, 4u);
+  EXPECT_EQ(c->v_x, 0.3);
+  EXPECT_EQ(c->waypose_theta, -0.5);
+  EXPECT_EQ(c->state_sequence, 77u);
 }
 
 TEST(SequenceFilter, OnlyNewerPacketsPassAcrossTheWrap) {

@@ -61,7 +61,7 @@ struct PlannerParams {
   double index_cell{0.4};               ///< [m] bucket size of the spatial index, (0, 10].
   /// [m] edges keep this much clearance beyond the footprint (a biped's
   /// tracking error), but need no more than the start has, [0, 1].
-  double clearance_margin{0.1};
+  double clearance_margin{0.15};
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
