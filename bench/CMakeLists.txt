@@ -25,3 +25,8 @@ if(ompl_FOUND OR OMPL_FOUND)
 else()
   message(STATUS "OMPL not found: bench/compare_ompl is not built")
 endif()
+
+add_executable(realtime_factor realtime_factor.cpp)
+target_link_libraries(realtime_factor PRIVATE clfnav::system clfnav::io)
+target_compile_definitions(realtime_factor PRIVATE CLFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+clfnav_set_warnings(realtime_factor)

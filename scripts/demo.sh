@@ -23,4 +23,4 @@ echo "$out/steer_alip.png"
   --png "$out/plan_indoor.png" --json "$out/plan_indoor.json" >/dev/null
 echo "$out/plan_indoor.png"
 # The reactive planning system walking the ALIP biped across the Wave Field.
-"$build/apps/clfnav" simulate "$root/scenarios/wave_field.yaml" --out "$out/wave_field_run"
+"$build/apps/clfnav" simulate "$root/scenarios/wave_field.yaml" --animate --out "$out/wave_field_run"

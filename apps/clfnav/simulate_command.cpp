@@ -182,31 +182,7 @@ std::unique_ptr<PreparedRun> prepare_run(const std::string& scenario_path,
   apply_overrides(scenario, overrides);
   run->seed = parse_seed(seed_text, scenario.seed);
   run->world = io::load_world(scenario);
-  const io::LoadedWorld& world = run->world;
-  system::SimConfig& config = run->config;
-  config.world = &world.map;
-  config.start = world.start;
-  config.goals = world.goals;
-  config.return_to_start = scenario.mission == io::Mission::kReturnToStart;
-  if (scenario.mission == io::Mission::kTurnLeft || scenario.mission == io::Mission::kTurnRight) {
-    config.turning = scenario.mission == io::Mission::kTurnLeft ? system::Turning::kLeft
-                                                                : system::Turning::kRight;
-    if (world.goals.empty()) {
-      throw UsageError(
-          fmt::format("{}: mission {} needs checkpoint goals (goal or goals) to know "
-                      "when it is complete",
-                      scenario_path, io::to_string(scenario.mission)));
-    }
-  }
-  config.seed = run->seed;
-  config.clf = scenario.clf;
-  config.robot = scenario.robot;
-  config.alip = scenario.alip;
-  config.map = world.map_params;
-  config.planner = scenario.planner;
-  config.system = scenario.system;
-  config.system.time_limit = scenario.time_limit;
-  config.reactive = scenario.reactive;
+  run->config = io::make_sim_config(scenario, run->world, run->seed);
   return run;
 }
 

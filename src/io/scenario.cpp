@@ -765,6 +765,33 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
   }
 }
 
+system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world,
+                                  std::uint64_t seed) {
+  system::SimConfig config;
+  config.world = &world.map;
+  config.start = world.start;
+  config.goals = world.goals;
+  config.return_to_start = s.mission == Mission::kReturnToStart;
+  if (s.mission == Mission::kTurnLeft || s.mission == Mission::kTurnRight) {
+    config.turning = s.mission == Mission::kTurnLeft ? system::Turning::kLeft
+                                                     : system::Turning::kRight;
+    if (world.goals.empty()) {
+      fail(s.source, "mission " + std::string(to_string(s.mission)) +
+                         " needs checkpoint goals (goal or goals) to know when it is complete");
+    }
+  }
+  config.seed = seed;
+  config.clf = s.clf;
+  config.robot = s.robot;
+  config.alip = s.alip;
+  config.map = world.map_params;
+  config.planner = s.planner;
+  config.system = s.system;
+  config.system.time_limit = s.time_limit;
+  config.reactive = s.reactive;
+  return config;
+}
+
 LoadedWorld load_world(const Scenario& s) {
   const std::uint64_t seed = s.world.seed.value_or(s.seed);
   LoadedWorld out{map::GridMap({0.05, {0, 0}, 1, 1}), {}, {}, s.map};

@@ -102,6 +102,12 @@ struct LoadedWorld {
       map_params;  ///< the scenario's, with the world's recommended obstacle height applied.
 };
 
+/// The system configuration of @p s on @p world (which must outlive it:
+/// config.world points at world.map). Throws FormatError when a turn
+/// mission has no checkpoint goals.
+[[nodiscard]] system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world,
+                                                std::uint64_t seed);
+
 /// Generates or loads the world and resolves start and goals. Throws
 /// FormatError when the start or a goal is missing, non-finite or outside the
 /// map, or the mission needs goals it does not have.

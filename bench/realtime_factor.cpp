@@ -1,0 +1,100 @@
+// How much faster than real time the lockstep system runs (paper Sec. V in
+// simulated time): for every scenario of a folder, the first S seconds of
+// the mission are simulated R times per planner budget, and the median
+// factor (simulated s per wall s) is printed with the share of wall time the
+// planning cycles took. Side by side in one run, as the budgets compete for
+// the same cores.
+//
+// Usage: realtime_factor [SCENARIO_DIR] [--seconds S] [--repeats R] [--iterations N,...]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <clfnav/io/scenario.hpp>
+#include <clfnav/system/lockstep.hpp>
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+std::vector<std::size_t> parse_list(const std::string& text) {
+  std::vector<std::size_t> out;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t comma = text.find(',', at);
+    out.push_back(std::stoul(text.substr(at, comma - at)));
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string dir = CLFNAV_SOURCE_DIR "/scenarios";
+  double seconds = 60.0;
+  int repeats = 3;
+  std::vector<std::size_t> budgets{150, 50};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--seconds" && i + 1 < argc) {
+      seconds = std::atof(argv[++i]);
+    } else if (a == "--repeats" && i + 1 < argc) {
+      repeats = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--iterations" && i + 1 < argc) {
+      budgets = parse_list(argv[++i]);
+    } else if (!a.empty() && a[0] != '-') {
+      dir = a;
+    } else {
+      std::fprintf(stderr,
+                   "usage: realtime_factor [DIR] [--seconds S] [--repeats R] [--iterations N,...]\n");
+      return 2;
+    }
+  }
+  if (!(seconds > 0.0) || budgets.empty()) {
+    std::fprintf(stderr, "realtime_factor: --seconds must be > 0 and --iterations non-empty\n");
+    return 2;
+  }
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  std::printf("| scenario |");
+  for (std::size_t b : budgets) std::printf(" x real time, %zu it/cycle | planner share |", b);
+  std::printf("\n| --- |");
+  for (std::size_t k = 0; k < budgets.size(); ++k) std::printf(" --- | --- |");
+  std::printf("\n");
+  for (const std::string& file : files) {
+    const clfnav::io::Scenario s = clfnav::io::load_scenario(file);
+    const clfnav::io::LoadedWorld world = clfnav::io::load_world(s);
+    std::printf("| %s |", s.name.c_str());
+    for (std::size_t budget : budgets) {
+      std::vector<double> factors, shares;
+      for (int r = 0; r < repeats; ++r) {
+        clfnav::system::SimConfig c = clfnav::io::make_sim_config(s, world, s.seed);
+        c.system.time_limit = std::min(seconds, s.time_limit);
+        c.system.planner_iterations = budget;
+        const auto t0 = std::chrono::steady_clock::now();
+        const clfnav::system::SimResult res = clfnav::system::run_lockstep(c);
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        double planning = 0.0;
+        for (const auto& cycle : res.cycles) planning += cycle.wall_ms / 1e3;
+        factors.push_back(res.sim_time / wall);
+        shares.push_back(planning / wall);
+      }
+      std::printf(" %.0f | %.0f %% |", median(factors), 100.0 * median(shares));
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+  return 0;
+}
