@@ -97,6 +97,9 @@ int run_suite(const SuiteOptions& o) {
       } catch (const UsageError& e) {
         row.status = "unsupported";
         row.reason = e.what();
+      } catch (const io::FormatError& e) {
+        row.status = "unsupported";
+        row.reason = e.what();
       } catch (const std::exception& e) {
         row.status = "error";
         row.reason = e.what();

@@ -5,8 +5,8 @@ file(MAKE_DIRECTORY ${WORK})
 include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 
 file(WRITE ${WORK}/room.yaml "world:\n  generator: indoor_lab\n  params: {size_x: 9, size_y: 6, boxes: 4, holes: 1}\nseed: 5\ntime_limit: 200\n")
-expect_ok(simulate ${WORK}/room.yaml --out ${WORK}/out)
-foreach(f summary.json trajectory.csv commands.csv run.png commands.png)
+expect_ok(simulate ${WORK}/room.yaml --out ${WORK}/out --animate)
+foreach(f summary.json trajectory.csv commands.csv run.png commands.png run.mp4)
   if(NOT EXISTS ${WORK}/out/${f})
     message(FATAL_ERROR "simulate did not write ${f}")
   endif()
@@ -38,6 +38,25 @@ file(WRITE ${WORK}/flat.csv "0,0,0,0\n0,0,0,0\n0,0,0,0\n0,0,0,0\n")
 file(WRITE ${WORK}/turn_no_goal.yaml "world: {file: flat.csv, resolution: 1}\nstart: [1, 1, 0]\nmission: turn_left\n")
 expect_usage_error("needs checkpoint goals" simulate ${WORK}/turn_no_goal.yaml --out ${WORK}/t)
 message(STATUS "simulate CLI checks passed")
+
+# Real time: threads at their rates in wall time, jitter in the summary.
+file(WRITE ${WORK}/small.yaml "world:\n  generator: indoor_lab\n  params: {size_x: 5, size_y: 4, boxes: 1, holes: 0}\nseed: 3\ntime_limit: 60\nclf: {k_r2: 1.0}\n")
+expect_ok(simulate ${WORK}/small.yaml --realtime --out ${WORK}/rt)
+file(READ ${WORK}/rt/summary.json rt)
+expect_json_fields("${rt}" "realtime summary.json" mode reactive_jitter_us reactive_period_us
+                   reactive_missed_deadlines planner_statuses)
+string(JSON mode GET "${rt}" mode)
+string(JSON status GET "${rt}" status)
+string(JSON period GET "${rt}" reactive_period_us median)
+if(NOT mode STREQUAL "realtime" OR NOT status STREQUAL "completed" OR period LESS 2500 OR period GREATER 4200)
+  message(FATAL_ERROR "realtime run: ${rt}")
+endif()
+message(STATUS "simulate --realtime checks passed")
+
+# serve / robot: bad addresses and options are usage errors.
+expect_usage_error("--bind" serve ${WORK}/room.yaml --bind nowhere)
+expect_usage_error("port" robot ${WORK}/room.yaml --peer 127.0.0.1:99999)
+expect_usage_error("--rate" robot ${WORK}/room.yaml --rate 0)
 
 # `clfnav suite` over a folder: one room (two seeds) and one run it cannot start
 # (a turn mission without checkpoints), which is reported, not counted.
