@@ -15,6 +15,8 @@ option(CLFNAV_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CLFNAV_BUILD_APPS "Build the clfnav command-line tool" ON)
 option(CLFNAV_WERROR "Treat warnings as errors" ON)
 option(CLFNAV_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang)" OFF)
+set(CLFNAV_BUILD_PYTHON AUTO CACHE STRING
+    "Build the pybind11 module: ON, OFF or AUTO (when pybind11 is found and no sanitizer is on)")
 set(CLFNAV_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (e.g. address,undefined)")
 
 include(GNUInstallDirs)
@@ -72,6 +74,25 @@ endif()
 
 if(CLFNAV_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+
+# Debian's interpreter has numpy and pytest; a python3 first on PATH may not.
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the bindings")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+if(CLFNAV_BUILD_PYTHON STREQUAL "AUTO")
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND AND NOT CLFNAV_SANITIZE)
+    set(CLFNAV_PYTHON_ENABLED ON)
+  else()
+    message(STATUS "Python bindings off (pybind11 not found, or a sanitizer build)")
+  endif()
+elseif(CLFNAV_BUILD_PYTHON)
+  set(CLFNAV_PYTHON_ENABLED ON)
+endif()
+if(CLFNAV_PYTHON_ENABLED)
+  add_subdirectory(python)
 endif()
 
 # Installation: headers, libraries and a relocatable CMake package.

@@ -11,6 +11,9 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   ffmpeg
+  pybind11-dev python3-dev python3-numpy python3-pytest
+  libroscpp-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev librosbag-dev
+  catkin python3-rosmaster python3-roslaunch python3-rosbag python3-rostopic rosout
 )
 
 missing=()
