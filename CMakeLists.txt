@@ -95,6 +95,27 @@ if(CLFNAV_PYTHON_ENABLED)
   add_subdirectory(python)
 endif()
 
+set(CLFNAV_BUILD_ROS AUTO CACHE STRING
+    "Build the ROS 1 node: ON, OFF or AUTO (when catkin's roscpp is found and no sanitizer is on)")
+if(NOT CLFNAV_BUILD_ROS STREQUAL "OFF" AND NOT (CLFNAV_BUILD_ROS STREQUAL "AUTO" AND CLFNAV_SANITIZE))
+  # catkin runs Python scripts: Debian's interpreter has its modules.
+  if(EXISTS /usr/bin/python3)
+    set(PYTHON_EXECUTABLE /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(CATKIN_ENABLE_TESTING OFF CACHE BOOL "catkin's own test targets (clfnav has its own)")
+  if(CLFNAV_BUILD_ROS STREQUAL "AUTO")
+    find_package(catkin QUIET COMPONENTS roscpp geometry_msgs nav_msgs visualization_msgs std_msgs)
+  else()
+    find_package(catkin REQUIRED COMPONENTS roscpp geometry_msgs nav_msgs visualization_msgs std_msgs)
+  endif()
+  if(catkin_FOUND)
+    add_subdirectory(ros)
+  else()
+    message(STATUS "ROS node off (catkin roscpp not found)")
+  endif()
+endif()
+
 # Installation: headers, libraries and a relocatable CMake package.
 install(DIRECTORY include/clfnav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 include(CMakePackageConfigHelpers)

@@ -14,6 +14,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   libroscpp-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev librosbag-dev
   catkin python3-rosmaster python3-roslaunch python3-rosbag python3-rostopic rosout
+  python3-geometry-msgs python3-nav-msgs python3-std-msgs
 )
 
 missing=()

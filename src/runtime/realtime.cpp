@@ -161,6 +161,9 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
       auto plan = planning.run(t, pose->pose, goals[goal_index], following, waypose, stop,
                                root.derive(100 + cycles.size()).seed(), cycle);
       robot.planner_status(cycle.status);
+      robot.cycle(cycle, plan,
+                  robot.wants_tree() ? system::tree_edges(planning.planner().tree())
+                                     : std::vector<std::vector<Vec2>>{});
       if (plan) {
         const std::lock_guard<std::mutex> lock(shared.mutex);
         shared.plan = std::move(plan);

@@ -61,6 +61,12 @@ class RobotLink {
   virtual void send(const reactive::ReactiveOutput& out, double t) = 0;
   /// The status of each planning cycle (planning thread); ignored by default.
   virtual void planner_status(planning::PlanStatus /*status*/) {}
+  /// Each planning cycle's record and new plan (null when none), and the
+  /// tree's edges when wants_tree() (planning thread); ignored by default.
+  virtual void cycle(const system::CycleRecord& /*record*/,
+                     const std::shared_ptr<const planning::Plan>& /*plan*/,
+                     const std::vector<std::vector<Vec2>>& /*tree*/) {}
+  [[nodiscard]] virtual bool wants_tree() const { return false; }
 };
 
 /// The simulated ALIP biped behind a RobotLink (paper Sec. VI-A): its own

@@ -1,0 +1,85 @@
+#pragma once
+// The ROS-free face of clfnav for the ROS 1 node (ros/node.cpp). ROS 1 message
+// headers do not compile as C++20, so the node is a C++17 target that sees
+// only this header: plain types, no clfnav headers. navigator.cpp (C++20)
+// runs clfnav's real-time runner (planning + reactive threads) behind it.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace clfnav_ros {
+
+/// A pose estimate [m, rad] and when it was measured [s, ROS time].
+struct Pose {
+  double x{0.0}, y{0.0}, z{0.0}, yaw{0.0};
+};
+
+/// A body-frame command and the reactive loop's behaviour (0 stop, 1 walk, 2 turn in place).
+struct Command {
+  double v_x{0.0}, v_y{0.0}, yaw_rate{0.0};
+  int behavior{0};
+};
+
+/// A map as rows of cells from the bottom row (y up), NaN elevation unknown.
+struct Grid {
+  double resolution{0.05};
+  double origin_x{0.0}, origin_y{0.0};
+  int width{0}, height{0};
+  std::vector<float> elevation;  ///< [m]
+  std::vector<float> obstacle;   ///< 1 obstacle, 0 free, NaN unknown (may be empty).
+};
+
+/// What the planner last did, for RViz.
+struct PlanView {
+  std::string status;                            ///< planning::PlanStatus name.
+  std::vector<std::array<double, 3>> trajectory;  ///< x, y, theta.
+  std::vector<std::array<double, 3>> wayposes;
+  std::vector<std::array<double, 2>> tree_segments;  ///< pairs of points (a LINE_LIST).
+  std::vector<std::array<double, 2>> subgoals;
+};
+
+/// Navigation with clfnav's planning and reactive loops in real time.
+class Navigator {
+ public:
+  /// @p params: "section.key" -> value, as scenario files and `clfnav --set`
+  /// (e.g. {"planner.kappa", "1.0"}); applied over the scenario file
+  /// @p scenario when not empty, else over the defaults. Throws
+  /// std::invalid_argument naming the key when one is unknown or invalid.
+  Navigator(const std::string& scenario,
+            const std::vector<std::pair<std::string, std::string>>& params);
+  ~Navigator();
+  Navigator(const Navigator&) = delete;
+  Navigator& operator=(const Navigator&) = delete;
+
+  /// The map missions plan in (latched: a new map restarts the mission).
+  void set_map(const Grid& grid);
+  /// The newest pose estimate (any thread).
+  void set_pose(const Pose& pose);
+  /// Starts a mission to (x, y) from the newest pose; replaces a running one.
+  /// Returns false (with @p why) when it cannot start.
+  bool set_goal(double x, double y, std::string& why);
+  /// Stops the running mission (stop commands follow).
+  void cancel();
+
+  /// Called from the reactive thread at the reactive rate with every command.
+  void on_command(std::function<void(const Command&)> callback);
+  /// Called when a mission ends, with its status and reason.
+  void on_finished(std::function<void(const std::string&, const std::string&)> callback);
+
+  /// The latest plan, tree and sub-goals (empty status before the first).
+  [[nodiscard]] PlanView plan_view() const;
+  /// The reactive rate [Hz] and planner rate [Hz] in use.
+  [[nodiscard]] double reactive_rate() const;
+  [[nodiscard]] double planner_rate() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace clfnav_ros

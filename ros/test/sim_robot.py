@@ -1,0 +1,96 @@
+#!/usr/bin/python3
+"""A small simulated omnidirectional robot for the clfnav_node integration
+test: publishes a latched map (8 x 6 m, a box in the middle) and odometry at
+100 Hz, integrates cmd_vel (body frame), sends a goal, and exits 0 once the
+robot is within 0.55 m of it (system.goal_tolerance 0.5 m) with a "completed" status and never inside the
+box; exits 1 on timeout or collision."""
+import math
+import sys
+
+import rospy
+from geometry_msgs.msg import PoseStamped, Twist
+from nav_msgs.msg import OccupancyGrid, Odometry
+from std_msgs.msg import String
+
+RES, W, H = 0.05, 160, 120
+GOAL = (6.5, 3.0)
+BOX = (3.6, 4.4, 2.2, 3.8)  # x0, x1, y0, y1
+
+
+def box_distance(x, y):
+    dx = max(BOX[0] - x, 0.0, x - BOX[1])
+    dy = max(BOX[2] - y, 0.0, y - BOX[3])
+    return math.hypot(dx, dy)
+
+
+def in_box(x, y, margin=0.0):
+    return BOX[0] - margin < x < BOX[1] + margin and BOX[2] - margin < y < BOX[3] + margin
+
+
+def main():
+    rospy.init_node("sim_robot")
+    grid = OccupancyGrid()
+    grid.header.frame_id = "map"
+    grid.info.resolution = RES
+    grid.info.width, grid.info.height = W, H
+    grid.info.origin.orientation.w = 1.0
+    grid.data = [100 if in_box((i % W + 0.5) * RES, (i // W + 0.5) * RES) else 0 for i in range(W * H)]
+    map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
+    odom_pub = rospy.Publisher("odom", Odometry, queue_size=10)
+    goal_pub = rospy.Publisher("goal", PoseStamped, queue_size=1, latch=True)
+    state = {"x": 1.0, "y": 3.0, "yaw": 0.0, "cmd": (0.0, 0.0, 0.0), "status": "", "cmds": 0}
+
+    def on_cmd(t):
+        state["cmd"] = (t.linear.x, t.linear.y, t.angular.z)
+        state["cmds"] += 1
+
+    def on_status(s):
+        state["status"] = s.data
+        rospy.loginfo("status: %s", s.data)
+
+    rospy.Subscriber("cmd_vel", Twist, on_cmd)
+    rospy.Subscriber("status", String, on_status)
+    map_pub.publish(grid)
+    rate, dt = rospy.Rate(100), 0.01
+    start = rospy.get_time()
+    goal_sent = False
+    collided = False
+    closest = float("inf")
+    while not rospy.is_shutdown():
+        vx, vy, w = state["cmd"]
+        c, s = math.cos(state["yaw"]), math.sin(state["yaw"])
+        state["x"] += (c * vx - s * vy) * dt
+        state["y"] += (s * vx + c * vy) * dt
+        state["yaw"] += w * dt
+        closest = min(closest, box_distance(state["x"], state["y"]))
+        collided |= closest < 0.2  # the footprint radius
+        odom = Odometry()
+        odom.header.stamp = rospy.Time.now()
+        odom.header.frame_id = "map"
+        odom.pose.pose.position.x, odom.pose.pose.position.y = state["x"], state["y"]
+        odom.pose.pose.orientation.z = math.sin(state["yaw"] / 2)
+        odom.pose.pose.orientation.w = math.cos(state["yaw"] / 2)
+        odom_pub.publish(odom)
+        elapsed = rospy.get_time() - start
+        if not goal_sent and elapsed > 2.0:
+            g = PoseStamped()
+            g.header.frame_id = "map"
+            g.pose.position.x, g.pose.position.y = GOAL
+            g.pose.orientation.w = 1.0
+            goal_pub.publish(g)
+            goal_sent = True
+        near = math.hypot(state["x"] - GOAL[0], state["y"] - GOAL[1]) < 0.55  # system.goal_tolerance 0.5
+        if near and state["status"].startswith("completed"):
+            print(f"reached the goal in {elapsed:.1f} s after {state['cmds']} commands; "
+                  f"closest approach to the box {closest:.3f} m, collided: {collided}")
+            return 1 if collided else 0
+        if elapsed > 90.0 or state["status"].startswith(("failed", "invalid", "timeout")):
+            print(f"FAIL at ({state['x']:.2f}, {state['y']:.2f}) after {elapsed:.1f} s: "
+                  f"status '{state['status']}', {state['cmds']} commands")
+            return 1
+        rate.sleep()
+    return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
