@@ -1,26 +1,18 @@
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <atomic>
 
+#include <gtest/gtest.h>
+
 #include <clfnav/runtime/realtime.hpp>
+
+#include "support/floor_world.hpp"
 
 namespace clfnav::runtime {
 namespace {
 
 /// 8 x 6 m flat floor with a small box beside the straight line.
 map::GridMap world() {
-  map::GridMap m({0.05, {0.0, 0.0}, 160, 120});
-  m.add_layer(map::layers::kElevation, 0.0f);
-  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
-  const map::GridGeometry& g = m.geometry();
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      const Vec2 c = g.center({x, y});
-      if (c.x > 3.5 && c.x < 4.0 && c.y > 3.2 && c.y < 4.5) m.at(o, {x, y}) = 1.0f;
-    }
-  }
-  return m;
+  return test::floor_world(8.0, 6.0, test::Box{3.5, 4.0, 3.2, 4.5});
 }
 
 system::SimConfig config(const map::GridMap& w) {

@@ -8,6 +8,8 @@
 #include <clfnav/core/random.hpp>
 #include <clfnav/runtime/udp.hpp>
 
+#include "support/floor_world.hpp"
+
 namespace clfnav::runtime {
 namespace {
 
@@ -83,10 +85,7 @@ TEST(UdpRobotLink, CountsAndDropsEveryBadPacket) {
 
 /// 8 x 6 m flat floor.
 map::GridMap floor_map() {
-  map::GridMap m({0.05, {0.0, 0.0}, 160, 120});
-  m.add_layer(map::layers::kElevation, 0.0f);
-  m.add_layer(map::layers::kObstacle, 0.0f);
-  return m;
+  return test::floor_world(8.0, 6.0);
 }
 
 // The whole serve side over loopback against a faulty robot: lossy,

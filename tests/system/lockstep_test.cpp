@@ -3,22 +3,14 @@
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/worlds/worlds.hpp>
 
+#include "support/floor_world.hpp"
+
 namespace clfnav::system {
 namespace {
 
 /// 14 x 10 m flat floor with a box between start and goal.
 map::GridMap world() {
-  map::GridMap m({0.05, {0.0, 0.0}, 280, 200});
-  m.add_layer(map::layers::kElevation, 0.0f);
-  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
-  const map::GridGeometry& g = m.geometry();
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      const Vec2 c = g.center({x, y});
-      if (c.x > 5.0 && c.x < 6.0 && c.y > 3.5 && c.y < 6.5) m.at(o, {x, y}) = 1.0f;
-    }
-  }
-  return m;
+  return test::floor_world(14.0, 10.0, test::Box{5.0, 6.0, 3.5, 6.5});
 }
 
 SimConfig config(const map::GridMap& w) {
