@@ -337,7 +337,11 @@ std::vector<Binding> robot_bindings(sim::AlipParams& a, RobotParams& r) {
       bind(a, sa, "step_time_jitter", &sim::AlipParams::step_time_jitter, "s",
            "uniform +-jitter of each step's duration, [0, tau/2]"),
       bind(a, sa, "foot_placement_noise", &sim::AlipParams::foot_placement_noise, "m",
-           "std dev of the foot error per axis, [0, 1]")};
+           "std dev of the foot error per axis, [0, 1]"),
+      bind(a, sa, "push_probability", &sim::AlipParams::push_probability, "1",
+           "probability that a step starts with a push (0: off), [0, 1]"),
+      bind(a, sa, "push_speed", &sim::AlipParams::push_speed, "m/s",
+           "velocity a push adds in a random direction, [0, 2]")};
 }
 
 std::vector<Binding> map_bindings(map::LocalMapParams& m) {

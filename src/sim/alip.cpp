@@ -19,6 +19,9 @@ ValidationError AlipParams::validate() const {
           require_in_range("AlipParams.foot_placement_noise", foot_placement_noise, 0.0, 1.0)) {
     return e;
   }
+  if (auto e = require_in_range("AlipParams.push_probability", push_probability, 0.0, 1.0))
+    return e;
+  if (auto e = require_in_range("AlipParams.push_speed", push_speed, 0.0, 2.0)) return e;
   return std::nullopt;
 }
 
@@ -83,6 +86,12 @@ const AlipStep& AlipRobot::step(const BodyCommand& command) noexcept {
   next.duration = tau;
   if (params_.step_time_jitter > 0.0) {
     next.duration += rng_.uniform(-params_.step_time_jitter, params_.step_time_jitter);
+  }
+  if (params_.push_probability > 0.0 && rng_.uniform(0.0, 1.0) < params_.push_probability) {
+    const double direction = rng_.uniform(-kPi, kPi);
+    next.push_W = {params_.push_speed * std::cos(direction),
+                   params_.push_speed * std::sin(direction)};
+    next.start.velocity_W = next.start.velocity_W + next.push_W;
   }
   last_step_ = next;
   state_ = last_step_.end();

@@ -154,6 +154,26 @@ TEST(AlipRobot, JitterAndNoiseAreReproducibleFromTheSeed) {
   EXPECT_TRUE(varied);
 }
 
+TEST(AlipRobot, PushesAddTheirVelocityAfterTheFootIsPlaced) {
+  AlipParams p;
+  p.push_probability = 1.0;
+  p.push_speed = 0.3;
+  AlipRobot pushed(p, {0.0, 0.0, 0.0}, 9);
+  AlipRobot again(p, {0.0, 0.0, 0.0}, 9);
+  AlipRobot calm(AlipParams{}, {0.0, 0.0, 0.0}, 9);
+  for (int k = 0; k < 20; ++k) {
+    const AlipStep& s = pushed.step({});
+    ASSERT_NEAR(s.push_W.norm(), 0.3, 1e-12);
+    ASSERT_EQ(again.step({}).end().pose, s.end().pose);  // same seed, same pushes
+    ASSERT_EQ(calm.step({}).push_W, Vec2{});
+  }
+  // Standing still under pushes the robot is moved; without them it stays.
+  EXPECT_GT(pushed.state().pose.position().norm(), 0.01);
+  EXPECT_EQ(calm.state().pose.position(), Vec2{});
+  p.push_speed = 3.0;
+  EXPECT_NE(p.validate()->find("AlipParams.push_speed = 3"), std::string::npos);
+}
+
 TEST(AlipRollout, ClfWalksTheBipedToTheTarget) {
   clf::RolloutParams rp;
   rp.tolerance = 0.1;

@@ -59,6 +59,24 @@ TEST(Lockstep, InvalidStartOrGoalEndsWithAReason) {
   EXPECT_NE(run_lockstep(c).reason.find("outside the world"), std::string::npos);
 }
 
+// Pose-estimate noise, foot-placement noise, step-time jitter and pushes:
+// the mission still completes without collisions (seeded, so reproducible).
+TEST(Lockstep, CompletesUnderNoiseJitterAndPushes) {
+  const map::GridMap w = world();
+  SimConfig c = config(w);
+  c.system.pose_noise = 0.02;
+  c.alip.foot_placement_noise = 0.01;
+  c.alip.step_time_jitter = 0.03;
+  c.alip.push_probability = 0.05;
+  c.alip.push_speed = 0.3;
+  for (std::uint64_t seed : {3u, 4u, 5u}) {
+    c.seed = seed;
+    const SimResult r = run_lockstep(c);
+    EXPECT_EQ(r.status, "completed") << "seed " << seed << ": " << r.reason;
+    EXPECT_EQ(r.collisions, 0u) << "seed " << seed;
+  }
+}
+
 TEST(Lockstep, UnreachableGoalFailsWithinTheTimeLimit) {
   map::GridMap w = world();
   const map::LayerId o = w.layer_id(map::layers::kObstacle);

@@ -24,6 +24,12 @@ struct AlipParams {
   double step_duration{0.3};         ///< [s] tau, nominal swing time, (0, 5].
   double step_time_jitter{0.0};      ///< [s] each step lasts tau + U(-j, j); [0, tau/2]. 0: off.
   double foot_placement_noise{0.0};  ///< [m] std dev of the foot error per axis, [0, 1]. 0: off.
+  /// Probability that a step starts with a push, [0, 1]. 0: off. A push adds
+  /// push_speed in a uniformly random world direction to the CoM velocity
+  /// just after touchdown, once the foot has been placed for the old
+  /// velocity, so the step unfolds off its plan.
+  double push_probability{0.0};
+  double push_speed{0.3};  ///< [m/s] size of a push, [0, 2].
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -60,6 +66,7 @@ struct AlipStep {
   BodyCommand command;   ///< the command held for the whole step.
   Vec2 foot_W;           ///< [m] stance foot position (world frame), including placement noise.
   double duration{0.0};  ///< [s] actual duration, including jitter.
+  Vec2 push_W{};         ///< [m/s] velocity a push added at the start of the step (0: none).
   double rho{1.0};       ///< [1/s] sqrt(g/H) of the robot that took the step.
 
   /// The state at time @p t [s], clamped to [start.t, start.t + duration].
