@@ -35,7 +35,13 @@ std::optional<std::string> check_mission(const SimConfig& c, const TrueWorld& tr
     return truth.clearance(p) > 0.0;
   };
   const auto where = [](Vec2 p) {
-    return "(" + format_value(p.x) + ", " + format_value(p.y) + ")";
+    // Appended piece by piece: g++ 12 -O3 warns (-Wrestrict) on "(" + std::string&&.
+    std::string text("(");
+    text += format_value(p.x);
+    text += ", ";
+    text += format_value(p.y);
+    text += ")";
+    return text;
   };
   if (!c.start.is_finite()) return "start pose is not finite";
   if (!tg.contains(c.start.position())) return "start lies outside the world";
