@@ -245,6 +245,10 @@ std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {
                 "resume walking once abs(delta) is this far inside the FoV, [0, 1]"),
            bind(p, s, "max_pose_age", &P::max_pose_age, "s",
                 "older poses give a stop command (watchdog), > 0"),
+           bind(p, s, "max_acceleration", &P::max_acceleration, "m/s^2",
+                "largest change rate of v_x, v_y while walking or turning (0: off), >= 0"),
+           bind(p, s, "max_yaw_acceleration", &P::max_yaw_acceleration, "rad/s^2",
+                "largest change rate of the yaw rate (0: off), >= 0"),
            bind(p, s, "max_plan_age", &P::max_plan_age, "s",
                 "older plans give a stop command, > 0")})
     b.push_back(std::move(x));

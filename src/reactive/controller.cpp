@@ -19,6 +19,9 @@ ValidationError ReactiveParams::validate() const {
   if (auto e = require_in_range("ReactiveParams.fov_hysteresis", fov_hysteresis, 0.0, 1.0))
     return e;
   if (auto e = require_positive("ReactiveParams.max_pose_age", max_pose_age)) return e;
+  if (auto e = require_non_negative("ReactiveParams.max_acceleration", max_acceleration)) return e;
+  if (auto e = require_non_negative("ReactiveParams.max_yaw_acceleration", max_yaw_acceleration))
+    return e;
   if (auto e = require_positive("ReactiveParams.max_plan_age", max_plan_age)) return e;
   return std::nullopt;
 }
@@ -94,10 +97,12 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
                                         const std::shared_ptr<const planning::Plan>& plan,
                                         double plan_time) noexcept {
   ReactiveOutput out;
-  const auto stop = [&out](StopCause cause) {
+  const auto stop = [&out, this](StopCause cause) {
     out.command = {};
     out.behavior = Behavior::kStop;
     out.stop_cause = cause;
+    previous_time_ = NAN;  // stops are immediate, and the next start ramps from rest
+    previous_ = {};
     return out;
   };
   if (!pose.is_finite() || !std::isfinite(pose_time) || !std::isfinite(now))
@@ -137,7 +142,7 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   out.stop_cause = StopCause::kNone;
   if (turning_) {
     out.behavior = Behavior::kTurnInPlace;
-    out.command = {0.0, 0.0, std::copysign(robot_.turn_in_place_rate, s.delta)};
+    out.command = ramp({0.0, 0.0, std::copysign(robot_.turn_in_place_rate, s.delta)}, now);
     return out;
   }
   // The path length left: to the current waypose, along the wayposes, and
@@ -147,8 +152,26 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     remaining += (w[i].position() - w[i - 1].position()).norm();
   const double range = params_.speed_range == SpeedRange::kRemainingPath ? remaining : s.r;
   out.behavior = Behavior::kWalk;
-  out.command = params_.tracker == Tracker::kClf ? saturate(clf::clf_command(s, clf_, range))
-                                                 : pure_pursuit(pose, *plan, range);
+  out.command = ramp(params_.tracker == Tracker::kClf ? saturate(clf::clf_command(s, clf_, range))
+                                                      : pure_pursuit(pose, *plan, range),
+                     now);
+  return out;
+}
+
+BodyCommand ReactiveController::ramp(const BodyCommand& u, double now) noexcept {
+  BodyCommand out = u;
+  // From rest (the start, or after a stop) the first step is one tick long.
+  const double dt = std::isnan(previous_time_) ? 1.0 / params_.rate
+                                               : std::clamp(now - previous_time_, 0.0, 0.1);
+  const auto limit = [dt](double target, double from, double rate) {
+    if (!(rate > 0.0)) return target;
+    return from + std::clamp(target - from, -rate * dt, rate * dt);
+  };
+  out.v_x = limit(u.v_x, previous_.v_x, params_.max_acceleration);
+  out.v_y = limit(u.v_y, previous_.v_y, params_.max_acceleration);
+  out.yaw_rate = limit(u.yaw_rate, previous_.yaw_rate, params_.max_yaw_acceleration);
+  previous_ = out;
+  previous_time_ = now;
   return out;
 }
 

@@ -162,6 +162,38 @@ TEST(Controller, RemainingPathSpeedHasNoSawToothAtWayposes) {
   EXPECT_LT(largest_speed_step(SpeedRange::kRemainingPath, 20.0), 0.01);
 }
 
+TEST(Controller, RampLimitsCommandChangesButNeverDelaysAStop) {
+  ReactiveParams params;
+  params.max_acceleration = 1.0;
+  params.max_yaw_acceleration = 2.0;
+  ReactiveController c(params, clf::ClfParams{}, RobotParams{});
+  // A zig-zag plan: the target jumps sideways at every switch.
+  const auto plan = plan_of({{0, 0, 0}, {1.0, 0.6, 0}, {2.0, -0.6, 0}, {3.0, 0.6, 0}, {4.0, 0, 0}});
+  const double dt = 1.0 / 300.0;
+  Pose2 pose{0, 0, 0};
+  BodyCommand previous{};
+  double t = 0.0;
+  ReactiveOutput out;
+  for (int k = 0; k < 300 * 60; ++k, t += dt) {
+    out = c.tick(pose, t, t, plan, t);
+    if (out.stop_cause == StopCause::kArrived) break;
+    ASSERT_LE(std::abs(out.command.v_x - previous.v_x), 1.0 * dt + 1e-12) << "tick " << k;
+    ASSERT_LE(std::abs(out.command.v_y - previous.v_y), 1.0 * dt + 1e-12) << "tick " << k;
+    ASSERT_LE(std::abs(out.command.yaw_rate - previous.yaw_rate), 2.0 * dt + 1e-12) << "tick " << k;
+    previous = out.command;
+    pose = integrate_constant_command(pose, out.command, dt);
+  }
+  EXPECT_EQ(out.stop_cause, StopCause::kArrived);
+  // A stale pose stops at once, whatever the speed was; walking again starts from rest.
+  ReactiveController d(params, clf::ClfParams{}, RobotParams{});
+  const auto straight = plan_of({{0, 0, 0}, {5.0, 0, 0}});
+  for (int k = 0; k < 300; ++k) (void)d.tick({0, 0, 0}, k * dt, k * dt, straight, k * dt);
+  EXPECT_GT(d.tick({0, 0, 0}, 1.0, 1.0, straight, 1.0).command.v_x, 0.3);
+  EXPECT_EQ(d.tick({0, 0, 0}, 0.0, 1.5, straight, 1.5).command, BodyCommand{});
+  EXPECT_LE(d.tick({0, 0, 0}, 1.6, 1.6, straight, 1.6).command.v_x, 1.0 * dt + 1e-12);
+  EXPECT_LE(d.tick({0, 0, 0}, 1.7, 1.7, straight, 1.7).command.v_x, 1.0 * dt + 0.1 + 1e-12);
+}
+
 TEST(Controller, NeverEmitsNaNOnRandomInputs) {
   ReactiveController c = controller();
   Rng rng(91);

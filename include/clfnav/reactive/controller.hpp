@@ -6,6 +6,7 @@
 /// the field of view (Remark III.2), scales the whole command only when it
 /// exceeds a limit, and stops on a stale pose or a missing plan.
 
+#include <cmath>
 #include <cstddef>
 #include <memory>
 #include <string_view>
@@ -39,7 +40,7 @@ struct ReactiveParams {
   SpeedRange speed_range{
       SpeedRange::kRemainingPath};  ///< v_r from the remaining path (or the waypose distance).
   double lookahead{0.8};            ///< [m] pure pursuit's look-ahead distance, (0, 5].
-  double rate{300.0};             ///< [Hz] tick rate (the runner's), [1, 10000].
+  double rate{300.0};               ///< [Hz] tick rate (the runner's), [1, 10000].
   double waypose_tolerance{0.4};  ///< [m] advance to the next waypose within this distance, (0, 5].
   double behind_angle{2.6};  ///< [rad] ... or when the waypose lies this far behind (|delta|, about
                              ///< 150 deg), (pi/2, pi].
@@ -48,7 +49,11 @@ struct ReactiveParams {
   double fov_hysteresis{
       0.17};  ///< [rad] resume walking once |delta| is this far inside the FoV, [0, 1].
   double max_pose_age{0.1};  ///< [s] older poses give a stop command (watchdog), > 0.
-  double max_plan_age{3.0};  ///< [s] plans older than this give a stop command, > 0.
+  /// [m/s^2] largest change rate of v_x and v_y between walking / turning
+  /// commands (0: off), >= 0. Stop commands are never ramped.
+  double max_acceleration{0.0};
+  double max_yaw_acceleration{0.0};  ///< [rad/s^2] the same for the yaw rate (0: off), >= 0.
+  double max_plan_age{3.0};          ///< [s] plans older than this give a stop command, > 0.
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -101,7 +106,13 @@ class ReactiveController {
   [[nodiscard]] BodyCommand pure_pursuit(const Pose2& pose, const planning::Plan& plan,
                                          double speed_range) noexcept;
 
+  /// Limits the change from the previous command to the accelerations and
+  /// remembers the result.
+  [[nodiscard]] BodyCommand ramp(const BodyCommand& u, double now) noexcept;
+
   const planning::Plan* plan_{nullptr};  ///< identity of the plan the index refers to.
+  BodyCommand previous_{};               ///< the last command sent ...
+  double previous_time_{NAN};            ///< ... and when (NaN: none, or a stop).
   std::size_t index_{1};
   std::size_t progress_{0};  ///< pure pursuit: nearest trajectory sample so far.
   bool turning_{false};
