@@ -212,6 +212,8 @@ std::vector<Binding> system_bindings(system::SystemParams& p) {
                "a mission goal is reached this close, (0, 5]"),
           bind(p, s, "no_progress_time", &P::no_progress_time, "s",
                "fail when the goal got no 0.25 m closer for this long, > 0"),
+          bind(p, s, "no_plan_time", &P::no_plan_time, "s",
+               "fail when no plan was published for this long, > 0"),
           bind(p, s, "pose_noise", &P::pose_noise, "m",
                "std dev of the pose estimate per axis (heading: this / 1 m rad), >= 0"),
           bind(p, s, "stop_speed", &P::stop_speed, "m/s",

@@ -176,7 +176,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
   // The reactive loop; it also keeps the mission's progress and ends the run.
   reactive::ReactiveController controller(c.reactive, c.clf, c.robot);
   system::MissionProgress mission(goals, c.system.goal_tolerance, c.system.no_progress_time,
-                                  c.turning != system::Turning::kNone);
+                                  c.turning != system::Turning::kNone, c.system.no_plan_time);
   system::CommandMetrics command_metrics(c.system.stop_speed, goals.back());
   const auto expected =
       static_cast<std::size_t>(std::min(c.system.time_limit * c.reactive.rate + 16.0, 4.0e6));
@@ -209,6 +209,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
         plan = shared.plan;
         plan_time = shared.plan_time;
       }
+      if (plan) mission.plan_published(plan_time);
       const StampedPose p =
           pose ? *pose : StampedPose{Pose2{}, -std::numeric_limits<double>::max()};
       const reactive::ReactiveOutput out = controller.tick(p.pose, p.t, t, plan, plan_time);

@@ -187,17 +187,22 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
 // --- MissionProgress -------------------------------------------------------
 
 MissionProgress::MissionProgress(std::vector<Vec2> goals, double tolerance, double no_progress_time,
-                                 bool checkpoints)
+                                 bool checkpoints, double no_plan_time)
     : goals_(std::move(goals)),
       checkpoints_(checkpoints),
       tolerance_(checkpoints ? std::max(tolerance, 1.0) : tolerance),
       no_progress_time_(no_progress_time),
-      best_distance_(std::numeric_limits<double>::infinity()) {
+      best_distance_(std::numeric_limits<double>::infinity()),
+      no_plan_time_(no_plan_time) {
   if (goals_.empty()) throw ParameterError("MissionProgress: no goal");
 }
 
 MissionProgress::Event MissionProgress::update(double t, Vec2 position) {
   if (index_ >= goals_.size()) return Event::kCompleted;
+  if (t - last_plan_ > no_plan_time_) {
+    no_plan_ = true;
+    return Event::kFailed;
+  }
   const double d = (position - goals_[index_]).norm();
   if (d <= tolerance_) {
     ++index_;
@@ -221,6 +226,11 @@ MissionProgress::Event MissionProgress::update(double t, Vec2 position) {
 
 std::string MissionProgress::failure_reason(std::string_view last_status) const {
   const Vec2 g = current_goal();
+  if (no_plan_) {
+    return "no plan for " + format_value(no_plan_time_) + " s towards goal " +
+           std::to_string(index_ + 1) + " (" + format_value(g.x) + ", " + format_value(g.y) +
+           "); last planner status " + std::string(last_status);
+  }
   return "no progress towards goal " + std::to_string(index_ + 1) + " (" + format_value(g.x) +
          ", " + format_value(g.y) + ") for " + format_value(no_progress_time_) +
          " s; last planner status " + std::string(last_status);

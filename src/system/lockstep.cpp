@@ -16,6 +16,7 @@ ValidationError SystemParams::validate() const {
   if (auto e = require_in_range("SystemParams.goal_tolerance", goal_tolerance, 1e-3, 5.0)) return e;
   if (auto e = require_in_range("SystemParams.time_limit", time_limit, 1e-3, 1e6)) return e;
   if (auto e = require_positive("SystemParams.no_progress_time", no_progress_time)) return e;
+  if (auto e = require_positive("SystemParams.no_plan_time", no_plan_time)) return e;
   if (auto e = require_non_negative("SystemParams.pose_noise", pose_noise)) return e;
   if (auto e = require_positive("SystemParams.stop_speed", stop_speed)) return e;
   return std::nullopt;
@@ -47,7 +48,7 @@ SimResult run_lockstep(const SimConfig& c) {
   PlanningCycle planning(c);
   reactive::ReactiveController controller(c.reactive, c.clf, c.robot);
   MissionProgress mission(goals, c.system.goal_tolerance, c.system.no_progress_time,
-                          c.turning != Turning::kNone);
+                          c.turning != Turning::kNone, c.system.no_plan_time);
   CommandMetrics command_metrics(c.system.stop_speed, goals.back());
   TruthMetrics truth_metrics(c.start.position());
 
@@ -85,6 +86,7 @@ SimResult run_lockstep(const SimConfig& c) {
       if (fresh) {
         plan = std::move(fresh);
         plan_time = t;
+        mission.plan_published(t);
       }
       r.cycles.push_back(cycle);
       ++cycle_index;

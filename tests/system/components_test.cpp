@@ -32,6 +32,16 @@ TEST(MissionProgress, FailsWithoutProgressAndSaysWhy) {
             std::string::npos);
 }
 
+TEST(MissionProgress, FailsWhenNoPlanArrivesForTheSetTime) {
+  MissionProgress m({{10.0, 0.0}}, 0.5, 100.0, false, 3.0);
+  EXPECT_EQ(m.update(0.0, {0.0, 0.0}), Event::kNone);
+  m.plan_published(2.0);
+  EXPECT_EQ(m.update(4.5, {0.5, 0.0}), Event::kNone);    // 2.5 s since the plan
+  EXPECT_EQ(m.update(5.5, {1.0, 0.0}), Event::kFailed);  // progress, but no plan for 3.5 s
+  EXPECT_NE(m.failure_reason("no_solution").find("no plan for 3 s towards goal 1 (10, 0)"),
+            std::string::npos);
+}
+
 TEST(MissionProgress, CheckpointsCountWalkingOnAndAWiderTolerance) {
   // A corridor that leads away from the checkpoint first.
   MissionProgress corridor({{0.0, 5.0}}, 0.5, 5.0, true);

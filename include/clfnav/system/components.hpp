@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -100,8 +101,12 @@ class MissionProgress {
   /// @p goals non-empty. Checkpoints of turn missions count as reached
   /// within max(tolerance, 1 m) (a corridor's half-width), and there walking
   /// 1 m on also counts as progress (a corridor may lead away first).
+  /// @p no_plan_time [s]: fail when no plan was published for this long.
   MissionProgress(std::vector<Vec2> goals, double tolerance, double no_progress_time,
-                  bool checkpoints);
+                  bool checkpoints, double no_plan_time = std::numeric_limits<double>::infinity());
+
+  /// A plan was published at time @p t.
+  void plan_published(double t) noexcept { last_plan_ = t; }
 
   /// Update with the robot's position at time @p t.
   Event update(double t, Vec2 position);
@@ -122,6 +127,9 @@ class MissionProgress {
   std::size_t index_{0};
   double best_distance_;
   double last_progress_time_{0.0};
+  double no_plan_time_;
+  double last_plan_{0.0};
+  bool no_plan_{false};                    ///< the failure was for lack of a plan.
   std::optional<Vec2> progress_position_;  ///< where the robot was at the last progress.
 };
 

@@ -34,6 +34,7 @@ struct SystemParams {
   double time_limit{600.0};             ///< [s] simulated-time limit, (0, 1e6].
   double no_progress_time{
       40.0};  ///< [s] fail when the goal got no 0.25 m closer for this long, > 0.
+  double no_plan_time{20.0};  ///< [s] fail when no plan was published for this long, > 0.
   double pose_noise{
       0.0};  ///< [m] std dev of the pose estimate per axis (heading: this / 1 m rad), >= 0.
   double stop_speed{
