@@ -134,6 +134,8 @@ INSTANTIATE_TEST_SUITE_P(TrackersAndSpeedLaws, ClosedLoop,
 double largest_speed_step(SpeedRange range, double continues_for) {
   ReactiveParams params;
   params.speed_range = range;
+  params.max_acceleration = 0.0;  // the law itself, without the command ramp
+  params.max_yaw_acceleration = 0.0;
   ReactiveController c(params, clf::ClfParams{}, RobotParams{});
   std::vector<Pose2> w;
   for (int i = 0; i <= 8; ++i) w.push_back({static_cast<double>(i), 0.0, 0.0});

@@ -51,8 +51,8 @@ struct ReactiveParams {
   double max_pose_age{0.1};  ///< [s] older poses give a stop command (watchdog), > 0.
   /// [m/s^2] largest change rate of v_x and v_y between walking / turning
   /// commands (0: off), >= 0. Stop commands are never ramped.
-  double max_acceleration{0.0};
-  double max_yaw_acceleration{0.0};  ///< [rad/s^2] the same for the yaw rate (0: off), >= 0.
+  double max_acceleration{1.0};
+  double max_yaw_acceleration{1.0};  ///< [rad/s^2] the same for the yaw rate (0: off), >= 0.
   double max_plan_age{3.0};          ///< [s] plans older than this give a stop command, > 0.
 
   /// Empty when valid; otherwise names the field and value.
