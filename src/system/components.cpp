@@ -199,6 +199,12 @@ MissionProgress::MissionProgress(std::vector<Vec2> goals, double tolerance, doub
 
 MissionProgress::Event MissionProgress::update(double t, Vec2 position) {
   if (index_ >= goals_.size()) return Event::kCompleted;
+  if (!started_) {
+    // The clocks start when the robot is first heard (a planner may wait for it).
+    started_ = true;
+    last_plan_ = std::max(last_plan_, t);
+    last_progress_time_ = t;
+  }
   if (t - last_plan_ > no_plan_time_) {
     no_plan_ = true;
     return Event::kFailed;

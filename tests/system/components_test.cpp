@@ -42,6 +42,14 @@ TEST(MissionProgress, FailsWhenNoPlanArrivesForTheSetTime) {
             std::string::npos);
 }
 
+TEST(MissionProgress, ClocksStartWhenTheRobotIsFirstHeard) {
+  // A planner that waited 60 s for its robot does not fail on the first pose.
+  MissionProgress m({{10.0, 0.0}}, 0.5, 5.0, false, 3.0);
+  EXPECT_EQ(m.update(60.0, {0.0, 0.0}), Event::kNone);
+  m.plan_published(60.5);
+  EXPECT_EQ(m.update(62.0, {1.0, 0.0}), Event::kNone);
+}
+
 TEST(MissionProgress, CheckpointsCountWalkingOnAndAWiderTolerance) {
   // A corridor that leads away from the checkpoint first.
   MissionProgress corridor({{0.0, 5.0}}, 0.5, 5.0, true);

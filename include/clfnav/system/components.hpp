@@ -130,6 +130,7 @@ class MissionProgress {
   double no_plan_time_;
   double last_plan_{0.0};
   bool no_plan_{false};                    ///< the failure was for lack of a plan.
+  bool started_{false};                    ///< update() was called.
   std::optional<Vec2> progress_position_;  ///< where the robot was at the last progress.
 };
 
