@@ -241,8 +241,7 @@ int run_robot(const LinkOptions& o) {
   j["link"] = counters_json(counters);
   write_json(o.out, "summary.json", j);
   std::printf("%s\n", j.dump().c_str());
-  if (status == "completed" || (status == "cancelled" && completed)) return kExitOk;
-  if (status == "cancelled") return kExitOk;
+  if (status == "completed" || status == "cancelled") return kExitOk;
   std::fprintf(stderr, "clfnav robot: %s with %zu of %zu goals\n", status.c_str(),
                mission.goal_index(), goals.size());
   return kExitNoPlan;
