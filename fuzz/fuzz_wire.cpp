@@ -17,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (e != WireError::kNone || !std::isfinite(s->x) || !std::isfinite(s->yaw())) std::abort();
     const auto again = encode(*s);
     if (size != again.size() || !std::equal(again.begin(), again.end(), data)) {
-      // Only the reserved word and unused flag bits may differ; both are refused when set.
+      // Reserved words and unused flag bits are refused when set, so a decoded
+      // packet re-encodes to exactly its bytes.
       std::abort();
     }
   } else if (e == WireError::kNone) {

@@ -219,6 +219,8 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
               .count());
       r.commands.push_back({t, out.command, out.behavior, out.waypose_index});
       const bool fresh = pose && t - pose->t <= c.reactive.max_pose_age && pose->pose.is_finite();
+      // Without a fresh pose the robot's position is unknown: count it as at the
+      // goal, so watchdog stops are not taken for walk-and-stop events.
       command_metrics.add(t, out, fresh ? p.pose.position() : goals.back());
       system::MissionProgress::Event event = system::MissionProgress::Event::kNone;
       if (fresh) event = mission.update(t, p.pose.position());
