@@ -7,6 +7,12 @@
 
 namespace clfnav::clf {
 
+namespace {
+bool params_fraction_ok(double f) noexcept {
+  return f >= 0.0 && f < 1.0;
+}
+}  // namespace
+
 ValidationError RolloutParams::validate() const {
   if (auto e = require_in_range("RolloutParams.dt", dt, 1e-9, 1.0)) return e;
   if (auto e = require_positive("RolloutParams.tolerance", tolerance)) return e;
@@ -20,6 +26,11 @@ ValidationError RolloutParams::validate() const {
     return "RolloutParams.max_step_length = " + format_value(max_step_length) +
            " is invalid: must be > 0";
   }
+  if (!(params_fraction_ok(min_step_fraction))) {
+    return "RolloutParams.min_step_fraction = " + format_value(min_step_fraction) +
+           " is invalid: must be in [0, 1)";
+  }
+  if (auto e = require_positive("RolloutParams.max_step_turn", max_step_turn)) return e;
   return std::nullopt;
 }
 
@@ -33,6 +44,8 @@ std::string_view to_string(RolloutEnd end) noexcept {
       return "step_cap";
     case RolloutEnd::kInvalidInput:
       return "invalid_input";
+    case RolloutEnd::kStopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -67,8 +80,13 @@ FlowState rk4_step(const FlowState& s, double h, Vec2 p_WT, const ClfParams& par
 }
 
 /// Sets out.end and returns true when the last sample reached the target or
-/// the path-length cap.
-bool ended(Rollout& out, const RolloutParams& params, bool at_cap) noexcept {
+/// the path-length cap, or the observer asks to stop.
+bool ended(Rollout& out, const RolloutParams& params, bool at_cap,
+           const RolloutObserver& keep_going) {
+  if (keep_going && !keep_going(out)) {
+    out.end = RolloutEnd::kStopped;
+    return true;
+  }
   if (out.samples.back().polar.r <= params.tolerance) {
     out.end = RolloutEnd::kReachedTarget;
     return true;
@@ -81,7 +99,8 @@ bool ended(Rollout& out, const RolloutParams& params, bool at_cap) noexcept {
 }
 
 void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
-                        const RolloutParams& params, Rollout& out) {
+                        const RolloutParams& params, Rollout& out,
+                        const RolloutObserver& keep_going) {
   FlowState s{start.x, start.y, start.theta, 0.0};
   double t = 0.0;
   for (std::size_t step = 0; step < params.max_steps; ++step) {
@@ -102,13 +121,30 @@ void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_para
     const Pose2 pose{s.x, s.y, wrap_angle(s.theta)};
     out.samples.push_back(make_rollout_sample(
         t, s.length, pose, clf_command(pose, p_WT, clf_params), p_WT, clf_params, params.annotate));
-    if (ended(out, params, at_cap)) return;
+    if (ended(out, params, at_cap, keep_going)) return;
   }
   out.end = RolloutEnd::kStepCap;
 }
 
+/// How long the command @p held, read at distance @p r from the target, is
+/// held: step_duration, stretched to cover min_step_fraction r while the turn
+/// stays within max_step_turn, and never more than max_step_length of path.
+double hold_time(const BodyCommand& held, double r, const RolloutParams& params) noexcept {
+  const double speed = held.speed();
+  double step_time = params.step_duration;
+  if (params.min_step_fraction > 0.0 && speed > 0.0) {
+    double stretched = params.min_step_fraction * r / speed;
+    const double turn_rate = std::abs(held.yaw_rate);
+    if (turn_rate * stretched > params.max_step_turn) stretched = params.max_step_turn / turn_rate;
+    step_time = std::max(step_time, stretched);
+  }
+  if (speed * step_time > params.max_step_length) step_time = params.max_step_length / speed;
+  return step_time;
+}
+
 void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
-                       const RolloutParams& params, Rollout& out) {
+                       const RolloutParams& params, Rollout& out,
+                       const RolloutObserver& keep_going) {
   Pose2 step_start = start;
   double t = 0.0;
   double length = 0.0;
@@ -118,8 +154,7 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
     const BodyCommand held = clf_command(step_start, p_WT, clf_params);
     out.samples.back().command = held;
     const double speed = held.speed();
-    double step_time = params.step_duration;
-    if (speed * step_time > params.max_step_length) step_time = params.max_step_length / speed;
+    const double step_time = hold_time(held, out.samples.back().polar.r, params);
     const auto substeps =
         static_cast<std::size_t>(std::max(1.0, std::ceil(step_time / params.dt - 1e-9)));
     const double h = step_time / static_cast<double>(substeps);
@@ -136,7 +171,7 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
       out.samples.push_back(make_rollout_sample(t_sample, step_length, pose, held, p_WT, clf_params,
                                                 params.annotate));
       length = step_length;
-      if (ended(out, params, at_cap)) return;
+      if (ended(out, params, at_cap, keep_going)) return;
     }
     t += step_time;
     step_start = out.samples.back().pose;
@@ -165,7 +200,7 @@ RolloutSample make_rollout_sample(double t, double length, const Pose2& pose,
 }
 
 void rollout_into(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
-                  const RolloutParams& params, Rollout& out) {
+                  const RolloutParams& params, Rollout& out, const RolloutObserver& keep_going) {
   out.samples.clear();
   const Pose2 start{start_WB.x, start_WB.y, wrap_angle(start_WB.theta)};
   out.samples.push_back(make_rollout_sample(0.0, 0.0, start, clf_command(start, p_WT, clf_params),
@@ -175,14 +210,11 @@ void rollout_into(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
     out.end = RolloutEnd::kInvalidInput;
     return;
   }
-  if (out.samples.back().polar.r <= params.tolerance) {
-    out.end = RolloutEnd::kReachedTarget;
-    return;
-  }
+  if (ended(out, params, false, keep_going)) return;
   if (params.mode == CommandMode::kContinuous) {
-    rollout_continuous(start, p_WT, clf_params, params, out);
+    rollout_continuous(start, p_WT, clf_params, params, out, keep_going);
   } else {
-    rollout_piecewise(start, p_WT, clf_params, params, out);
+    rollout_piecewise(start, p_WT, clf_params, params, out, keep_going);
   }
 }
 

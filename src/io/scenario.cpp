@@ -202,39 +202,44 @@ Binding bind_choice(E& target, std::string_view struct_name, std::string key, st
 std::vector<Binding> system_bindings(system::SystemParams& p) {
   using P = system::SystemParams;
   const char* s = "SystemParams";
-  return {bind(p, s, "planner_rate", &P::planner_rate, "Hz", "planning cycles per second, (0, 100]"),
-          bind(p, s, "planner_iterations", &P::planner_iterations, "-",
-               "CLF-RRT* iterations per cycle in lockstep runs (real time: 0.8 of the period), "
-               ">= 1"),
-          bind(p, s, "warm_start", &P::warm_start, "-",
-               "keep the path to the current waypose between cycles (Sec. VI-E)"),
-          bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
-               "a mission goal is reached this close, (0, 5]"),
-          bind(p, s, "no_progress_time", &P::no_progress_time, "s",
-               "fail when the goal got no 0.25 m closer for this long, > 0"),
-          bind(p, s, "no_plan_time", &P::no_plan_time, "s",
-               "fail when no plan was published for this long, > 0"),
-          bind(p, s, "pose_noise", &P::pose_noise, "m",
-               "std dev of the pose estimate per axis (heading: this / 1 m rad), >= 0"),
-          bind(p, s, "stop_speed", &P::stop_speed, "m/s",
-               "below this, > 1 m from the goal, a stop-and-go event starts, > 0")};
+  return {
+      bind(p, s, "planner_rate", &P::planner_rate, "Hz", "planning cycles per second, (0, 100]"),
+      bind(p, s, "planner_iterations", &P::planner_iterations, "-",
+           "CLF-RRT* iterations per cycle in lockstep runs (real time: 0.8 of the period), "
+           ">= 1"),
+      bind(p, s, "planner_stall_iterations", &P::planner_stall_iterations, "-",
+           "a cycle ends early once its path improved by less than planner_stall_fraction "
+           "for this many iterations (0: never)"),
+      bind(p, s, "planner_stall_fraction", &P::planner_stall_fraction, "1",
+           "relative improvement that counts for planner_stall_iterations, [0, 1)"),
+      bind(p, s, "warm_start", &P::warm_start, "-",
+           "keep the path to the current waypose between cycles (Sec. VI-E)"),
+      bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
+           "a mission goal is reached this close, (0, 5]"),
+      bind(p, s, "no_progress_time", &P::no_progress_time, "s",
+           "fail when the goal got no 0.25 m closer for this long, > 0"),
+      bind(p, s, "no_plan_time", &P::no_plan_time, "s",
+           "fail when no plan was published for this long, > 0"),
+      bind(p, s, "pose_noise", &P::pose_noise, "m",
+           "std dev of the pose estimate per axis (heading: this / 1 m rad), >= 0"),
+      bind(p, s, "stop_speed", &P::stop_speed, "m/s",
+           "below this, > 1 m from the goal, a stop-and-go event starts, > 0")};
 }
 
 std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {
   using P = reactive::ReactiveParams;
   const char* s = "ReactiveParams";
   std::vector<Binding> b{
-      bind_choice(p.tracker, s, "tracker",
-                  "clf (the CLF law towards the current waypose) or pure_pursuit (baseline)",
-                  {{"clf", reactive::Tracker::kClf},
-                   {"pure_pursuit", reactive::Tracker::kPurePursuit}}),
+      bind_choice(
+          p.tracker, s, "tracker",
+          "clf (the CLF law towards the current waypose) or pure_pursuit (baseline)",
+          {{"clf", reactive::Tracker::kClf}, {"pure_pursuit", reactive::Tracker::kPurePursuit}}),
       bind_choice(p.speed_range, s, "speed_range",
                   "v_r from the path length left (remaining_path) or the distance to the "
                   "waypose (waypose, as printed)",
                   {{"remaining_path", reactive::SpeedRange::kRemainingPath},
                    {"waypose", reactive::SpeedRange::kWaypose}})};
-  for (Binding& x :
-       std::vector<Binding>{
+  for (Binding& x : std::vector<Binding>{
            bind(p, s, "rate", &P::rate, "Hz", "reactive ticks per second, [1, 10000]"),
            bind(p, s, "lookahead", &P::lookahead, "m", "pure pursuit's look-ahead, (0, 5]"),
            bind(p, s, "waypose_tolerance", &P::waypose_tolerance, "m",
@@ -278,6 +283,11 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
            "longest hold of one command in an edge, (0, 1]"),
       bind(p, s, "rollout_step_length", &P::rollout_step_length, "m",
            "longest path of one held command, (0, 1]"),
+      bind(p, s, "rollout_tail_fraction", &P::rollout_tail_fraction, "1",
+           "near the target a held command covers at least this fraction of the distance left "
+           "(0: plain rollout_step), [0, 1)"),
+      bind(p, s, "rollout_step_turn", &P::rollout_step_turn, "rad",
+           "... while it turns at most this much, (0, pi]"),
       bind(p, s, "rollout_sample", &P::rollout_sample, "s",
            "longest time between trajectory samples, (0, rollout_step]"),
       bind(p, s, "max_steer_length", &P::max_steer_length, "m",
@@ -624,10 +634,9 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
   Scenario s;
   s.source = std::string(name);
   s.name = std::filesystem::path(std::string(name)).stem().string();
-  static const char* const kKeys[] = {"name",    "world",   "start",  "goal",       "goals",
-                                      "problem", "mission", "seed",   "time_limit", "clf",
-                                      "robot",   "map",     "planner",    "system",
-                                      "reactive"};
+  static const char* const kKeys[] = {"name",    "world",   "start",   "goal",       "goals",
+                                      "problem", "mission", "seed",    "time_limit", "clf",
+                                      "robot",   "map",     "planner", "system",     "reactive"};
   for (const auto& entry : root) {
     const std::string key = entry.first.Scalar();
     if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
@@ -768,23 +777,22 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
     fail(dotted_key, e.message);
   }
   if (key == "max_elevation") s.max_elevation_set = true;
-  for (const ValidationError& e : {s.clf.validate(), s.alip.validate(), s.robot.validate(),
-                                   s.map.validate(), s.planner.validate(), s.system.validate(),
-                                   s.reactive.validate()}) {
+  for (const ValidationError& e :
+       {s.clf.validate(), s.alip.validate(), s.robot.validate(), s.map.validate(),
+        s.planner.validate(), s.system.validate(), s.reactive.validate()}) {
     if (e) fail(dotted_key, *e);
   }
 }
 
-system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world,
-                                  std::uint64_t seed) {
+system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world, std::uint64_t seed) {
   system::SimConfig config;
   config.world = &world.map;
   config.start = world.start;
   config.goals = world.goals;
   config.return_to_start = s.mission == Mission::kReturnToStart;
   if (s.mission == Mission::kTurnLeft || s.mission == Mission::kTurnRight) {
-    config.turning = s.mission == Mission::kTurnLeft ? system::Turning::kLeft
-                                                     : system::Turning::kRight;
+    config.turning =
+        s.mission == Mission::kTurnLeft ? system::Turning::kLeft : system::Turning::kRight;
     if (world.goals.empty()) {
       fail(s.source, "mission " + std::string(to_string(s.mission)) +
                          " needs checkpoint goals (goal or goals) to know when it is complete");

@@ -14,28 +14,6 @@ ValidationError LocalMapParams::validate() const {
   return terrain.validate();
 }
 
-CellClass LocalMap::class_at(Vec2 p_W) const noexcept {
-  const auto c = geometry_.cell_at(p_W);
-  return c ? classes_[geometry_.linear(*c)] : CellClass::kOutside;
-}
-
-float LocalMap::clearance_at(Vec2 p_W) const noexcept {
-  const auto c = geometry_.cell_at(p_W);
-  return c ? clearance_[geometry_.linear(*c)] : 0.0f;
-}
-
-bool LocalMap::is_free(Vec2 p_W, double radius) const noexcept {
-  const auto c = geometry_.cell_at(p_W);
-  if (!c) return false;
-  const double margin = radius + 0.5 * std::sqrt(2.0) * geometry_.resolution;
-  return static_cast<double>(clearance_[geometry_.linear(*c)]) > margin;
-}
-
-float LocalMap::cost_at(Vec2 p_W) const noexcept {
-  const auto c = geometry_.cell_at(p_W);
-  return c ? cost_[geometry_.linear(*c)] : std::numeric_limits<float>::quiet_NaN();
-}
-
 LocalMap::Counts LocalMap::counts() const noexcept {
   Counts n;
   for (CellClass c : classes_) {

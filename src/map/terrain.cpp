@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <clfnav/map/terrain.hpp>
@@ -71,29 +73,50 @@ void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double 
       k_row[x + 1] = k_row[x] + (is_known ? 1 : 0);
     }
   }
+  // Row by row, each row segment of the disc is added to every cell at once;
+  // away from the borders the segment needs no clamping and the loop
+  // vectorises. The sums run over dy in the same order as cell by cell.
+  std::vector<double> acc_sum(static_cast<std::size_t>(w));
+  std::vector<int> acc_known(static_cast<std::size_t>(w));
+  std::vector<int> acc_total(static_cast<std::size_t>(w));
   for (int y = 0; y < h; ++y) {
+    std::fill(acc_sum.begin(), acc_sum.end(), 0.0);
+    std::fill(acc_known.begin(), acc_known.end(), 0);
+    std::fill(acc_total.begin(), acc_total.end(), 0);
     const int dy0 = std::max(-k, -y);
     const int dy1 = std::min(k, h - 1 - y);
-    for (int x = 0; x < w; ++x) {
-      double total_sum = 0.0;
-      int total_known = 0;
-      int total = 0;
-      for (int dy = dy0; dy <= dy1; ++dy) {
-        const int hw = half_width[static_cast<std::size_t>(dy + k)];
+    for (int dy = dy0; dy <= dy1; ++dy) {
+      const int hw = half_width[static_cast<std::size_t>(dy + k)];
+      const double* s_row = sum.data() + static_cast<std::size_t>(y + dy) * stride;
+      const int* k_row = known.data() + static_cast<std::size_t>(y + dy) * stride;
+      const auto clamped = [&](int x) {
         const int x0 = std::max(x - hw, 0);
         const int x1 = std::min(x + hw, w - 1) + 1;
-        const std::size_t base = static_cast<std::size_t>(y + dy) * stride;
-        total_sum +=
-            sum[base + static_cast<std::size_t>(x1)] - sum[base + static_cast<std::size_t>(x0)];
-        total_known +=
-            known[base + static_cast<std::size_t>(x1)] - known[base + static_cast<std::size_t>(x0)];
-        total += x1 - x0;
+        acc_sum[static_cast<std::size_t>(x)] += s_row[x1] - s_row[x0];
+        acc_known[static_cast<std::size_t>(x)] += k_row[x1] - k_row[x0];
+        acc_total[static_cast<std::size_t>(x)] += x1 - x0;
+      };
+      const int lo = std::min(hw, w);
+      const int hi = std::max(w - hw, lo);
+      for (int x = 0; x < lo; ++x) clamped(x);
+      double* a_sum = acc_sum.data();
+      int* a_known = acc_known.data();
+      int* a_total = acc_total.data();
+      const int span = 2 * hw + 1;
+      for (int x = lo; x < hi; ++x) {
+        a_sum[x] += s_row[x + hw + 1] - s_row[x - hw];
+        a_known[x] += k_row[x + hw + 1] - k_row[x - hw];
+        a_total[x] += span;
       }
-      const bool enough =
-          total_known > 0 && static_cast<double>(total_known) >= min_known_fraction * total;
-      out[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] =
-          enough ? static_cast<float>(total_sum / total_known)
-                 : std::numeric_limits<float>::quiet_NaN();
+      for (int x = hi; x < w; ++x) clamped(x);
+    }
+    float* out_row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    for (int x = 0; x < w; ++x) {
+      const auto i = static_cast<std::size_t>(x);
+      const bool enough = acc_known[i] > 0 &&
+                          static_cast<double>(acc_known[i]) >= min_known_fraction * acc_total[i];
+      out_row[x] = enough ? static_cast<float>(acc_sum[i] / acc_known[i])
+                          : std::numeric_limits<float>::quiet_NaN();
     }
   }
 }
@@ -141,34 +164,61 @@ void compute_slope(const GridGeometry& g, std::span<const float> e, double half_
 namespace {
 
 /// Unknown regions narrower than min_radius are walkable unknowns, not holes:
-/// label 4-connected regions of kHole cells and keep the label only when the
-/// region's largest distance to a known cell reaches min_radius.
+/// label 4-connected regions of kHole cells and keep the label only when some
+/// cell of the region has no known cell closer than min_radius (measured as
+/// distance_to_sites would: centre to centre, in float). The search looks at
+/// the disc of offsets nearest first and stops at the first deep cell.
 void demote_narrow_holes(const GridGeometry& g, std::span<const float> smoothed, double min_radius,
                          std::span<CellClass> classes) {
   const std::size_t n = g.cell_count();
   bool any = false;
   for (CellClass c : classes) any = any || c == CellClass::kHole;
   if (!any) return;
-  std::vector<std::uint8_t> known(n);
-  for (std::size_t i = 0; i < n; ++i) known[i] = std::isnan(smoothed[i]) ? 0 : 1;
-  std::vector<float> depth(n);
-  distance_to_sites(g, known, depth);
+  const int w = g.width;
+  const int h = g.height;
+  struct Offset {
+    int dx, dy, d2;
+  };
+  std::vector<Offset> disc;
+  const auto res = static_cast<float>(g.resolution);
+  const int reach = static_cast<int>(std::ceil(min_radius / g.resolution)) + 1;
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int d2 = dx * dx + dy * dy;
+      if (static_cast<double>(std::sqrt(static_cast<float>(d2)) * res) < min_radius)
+        disc.push_back({dx, dy, d2});
+    }
+  }
+  std::sort(disc.begin(), disc.end(), [](const Offset& a, const Offset& b) { return a.d2 < b.d2; });
+  const auto deep = [&](std::size_t i) {
+    const int x = static_cast<int>(i % static_cast<std::size_t>(w));
+    const int y = static_cast<int>(i / static_cast<std::size_t>(w));
+    for (const Offset& o : disc) {
+      const int nx = x + o.dx;
+      const int ny = y + o.dy;
+      if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+      if (!std::isnan(smoothed[static_cast<std::size_t>(ny) * static_cast<std::size_t>(w) +
+                               static_cast<std::size_t>(nx)]))
+        return false;
+    }
+    return true;
+  };
   std::vector<std::uint8_t> visited(n, 0);
   std::vector<std::size_t> region;
   std::vector<std::size_t> stack;
-  const auto w = static_cast<std::size_t>(g.width);
+  const auto wn = static_cast<std::size_t>(w);
   for (std::size_t seed = 0; seed < n; ++seed) {
     if (visited[seed] || classes[seed] != CellClass::kHole) continue;
     region.clear();
     stack.assign(1, seed);
     visited[seed] = 1;
-    float widest = 0.0f;
+    bool has_deep = false;
     while (!stack.empty()) {
       const std::size_t i = stack.back();
       stack.pop_back();
       region.push_back(i);
-      widest = std::max(widest, depth[i]);
-      const std::size_t x = i % w;
+      has_deep = has_deep || deep(i);
+      const std::size_t x = i % wn;
       const auto push = [&](std::size_t j) {
         if (!visited[j] && classes[j] == CellClass::kHole) {
           visited[j] = 1;
@@ -176,12 +226,11 @@ void demote_narrow_holes(const GridGeometry& g, std::span<const float> smoothed,
         }
       };
       if (x > 0) push(i - 1);
-      if (x + 1 < w) push(i + 1);
-      if (i >= w) push(i - w);
-      if (i + w < n) push(i + w);
+      if (x + 1 < wn) push(i + 1);
+      if (i >= wn) push(i - wn);
+      if (i + wn < n) push(i + wn);
     }
-    // A region touching no known cell at all (widest = inf) is a hole.
-    if (static_cast<double>(widest) < min_radius) {
+    if (!has_deep) {
       for (std::size_t i : region) classes[i] = CellClass::kUnknown;
     }
   }
@@ -260,40 +309,49 @@ void classify_cells(const GridGeometry& g, std::span<const float> raw,
 }
 
 namespace {
+
+constexpr std::int64_t kNoSite = std::numeric_limits<std::int64_t>::max();
+
 /// 1D squared distance transform (Felzenszwalb & Huttenlocher 2012) of f
-/// (0 at sites, +inf elsewhere) into d; v, z are scratch of sizes n, n + 1.
-void distance_transform_1d(const float* f, int n, float* d, int* v, float* z) {
-  constexpr float kInf = std::numeric_limits<float>::infinity();
+/// (squared distances in cells^2, kNoSite where there is none) into d. All
+/// values are integers, so the lower envelope is built exactly: a parabola
+/// intersection z = zn / zd (zd > 0) is kept as a fraction and compared by
+/// cross-multiplication, without a division. v, zn, zd are scratch of size n.
+void distance_transform_1d(const std::int64_t* f, int n, std::int64_t* d, int* v, std::int64_t* zn,
+                           std::int64_t* zd) {
+  const auto lifted = [f](int q) {
+    return f[q] + static_cast<std::int64_t>(q) * q;
+  };
   int k = -1;
   for (int q = 0; q < n; ++q) {
-    if (f[q] == kInf) continue;
-    while (k >= 0) {
+    if (f[q] == kNoSite) continue;
+    // Pop the parabolas that the new one hides: while s(q, v[k]) <= z[k]
+    // (the first one, whose z is -inf, always stays).
+    for (; k > 0; --k) {
       const int p = v[k];
-      const float s = ((f[q] + static_cast<float>(q) * static_cast<float>(q)) -
-                       (f[p] + static_cast<float>(p) * static_cast<float>(p))) /
-                      (2.0f * static_cast<float>(q - p));
-      if (s > z[k]) break;
-      --k;
+      const std::int64_t num = lifted(q) - lifted(p);
+      const std::int64_t den = 2 * static_cast<std::int64_t>(q - p);
+      if (num * zd[k] > zn[k] * den) break;
     }
     ++k;
     v[k] = q;
-    z[k] = k == 0 ? -kInf
-                  : ((f[q] + static_cast<float>(q) * static_cast<float>(q)) -
-                     (f[v[k - 1]] + static_cast<float>(v[k - 1]) * static_cast<float>(v[k - 1]))) /
-                        (2.0f * static_cast<float>(q - v[k - 1]));
+    if (k > 0) {
+      zn[k] = lifted(q) - lifted(v[k - 1]);
+      zd[k] = 2 * static_cast<std::int64_t>(q - v[k - 1]);
+    }
   }
   if (k < 0) {
-    std::fill(d, d + n, kInf);
+    std::fill(d, d + n, kNoSite);
     return;
   }
-  z[k + 1] = kInf;
   int j = 0;
   for (int q = 0; q < n; ++q) {
-    while (z[j + 1] < static_cast<float>(q)) ++j;
-    const float diff = static_cast<float>(q - v[j]);
+    while (j < k && zn[j + 1] < static_cast<std::int64_t>(q) * zd[j + 1]) ++j;
+    const auto diff = static_cast<std::int64_t>(q - v[j]);
     d[q] = diff * diff + f[v[j]];
   }
 }
+
 }  // namespace
 
 void distance_to_sites(const GridGeometry& g, std::span<const std::uint8_t> is_site,
@@ -301,40 +359,39 @@ void distance_to_sites(const GridGeometry& g, std::span<const std::uint8_t> is_s
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const int w = g.width;
   const int h = g.height;
-  const int n = std::max(w, h);
-  std::vector<float> f(static_cast<std::size_t>(n));
-  std::vector<float> d(static_cast<std::size_t>(n));
-  std::vector<int> v(static_cast<std::size_t>(n));
-  std::vector<float> z(static_cast<std::size_t>(n) + 1);
+  const auto wn = static_cast<std::size_t>(w);
+  std::vector<std::int64_t> f(wn);
+  std::vector<std::int64_t> d(wn);
+  std::vector<int> v(wn);
+  std::vector<std::int64_t> zn(wn);
+  std::vector<std::int64_t> zd(wn);
   // Columns: distance along y (in cells) to the nearest site, by a forward
   // and a backward sweep over rows (cache friendly, no division).
   constexpr float kFar = 1e15f;
   for (int y = 0; y < h; ++y) {
-    float* row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
-    const std::uint8_t* site =
-        is_site.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    float* row = out.data() + static_cast<std::size_t>(y) * wn;
+    const std::uint8_t* site = is_site.data() + static_cast<std::size_t>(y) * wn;
     const float* below = y > 0 ? row - w : nullptr;
     for (int x = 0; x < w; ++x) {
       row[x] = site[x] != 0 ? 0.0f : (below != nullptr ? std::min(below[x] + 1.0f, kFar) : kFar);
     }
   }
   for (int y = h - 2; y >= 0; --y) {
-    float* row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    float* row = out.data() + static_cast<std::size_t>(y) * wn;
     const float* above = row + w;
     for (int x = 0; x < w; ++x) row[x] = std::min(row[x], above[x] + 1.0f);
   }
-  for (std::size_t i = 0; i < g.cell_count(); ++i) {
-    out[i] = out[i] >= kFar ? kInf : out[i] * out[i];
-  }
-  // Rows: combine, then convert to metres.
+  // Rows: combine the squared column distances, then convert to metres.
   const auto res = static_cast<float>(g.resolution);
   for (int y = 0; y < h; ++y) {
-    float* row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
-    std::copy(row, row + w, f.begin());
-    distance_transform_1d(f.data(), w, d.data(), v.data(), z.data());
-    for (int x = 0; x < w; ++x) {
-      const float d2 = d[static_cast<std::size_t>(x)];
-      row[x] = d2 == kInf ? kInf : std::sqrt(d2) * res;
+    float* row = out.data() + static_cast<std::size_t>(y) * wn;
+    for (std::size_t x = 0; x < wn; ++x) {
+      const auto cells = static_cast<std::int64_t>(row[x]);
+      f[x] = row[x] >= kFar ? kNoSite : cells * cells;
+    }
+    distance_transform_1d(f.data(), w, d.data(), v.data(), zn.data(), zd.data());
+    for (std::size_t x = 0; x < wn; ++x) {
+      row[x] = d[x] == kNoSite ? kInf : std::sqrt(static_cast<float>(d[x])) * res;
     }
   }
 }

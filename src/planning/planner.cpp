@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 
 #include <clfnav/core/angle.hpp>
@@ -31,6 +33,12 @@ ValidationError PlannerParams::validate() const {
   if (auto e = require_in_range("PlannerParams.rollout_step", rollout_step, 1e-4, 1.0)) return e;
   if (auto e =
           require_in_range("PlannerParams.rollout_step_length", rollout_step_length, 1e-4, 1.0))
+    return e;
+  if (!(rollout_tail_fraction >= 0.0 && rollout_tail_fraction < 1.0)) {
+    return "PlannerParams.rollout_tail_fraction = " + format_value(rollout_tail_fraction) +
+           " is invalid: must be in [0, 1)";
+  }
+  if (auto e = require_in_range("PlannerParams.rollout_step_turn", rollout_step_turn, 1e-4, kPi))
     return e;
   if (auto e = require_in_range("PlannerParams.rollout_sample", rollout_sample, 1e-4, rollout_step))
     return e;
@@ -89,6 +97,8 @@ ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf,
   steer_params_.max_steps = 1'000'000;
   steer_params_.annotate = false;
   steer_params_.max_step_length = params.rollout_step_length;
+  steer_params_.min_step_fraction = params.rollout_tail_fraction;
+  steer_params_.max_step_turn = params.rollout_step_turn;
   throw_if_invalid(steer_params_.validate());
 }
 
@@ -238,50 +248,74 @@ bool ClfRrtStar::collision_free(std::span<const Pose2> samples) const noexcept {
   return true;
 }
 
-double ClfRrtStar::line_traversability(std::span<const Pose2> samples) const noexcept {
-  return traversability_integral(*local_, samples);
-}
-
-double ClfRrtStar::edge_distance(const Pose2& from, Vec2 to) const noexcept {
-  if (params_.metric == EdgeCostMetric::kLyapunov) return clf::lyapunov(from, to, clf_);
-  // Effort-weighted length: each command is held until the next sample.
-  const double w2 = params_.lateral_weight * params_.lateral_weight;
-  double length = 0.0;
-  for (std::size_t i = 1; i < rollout_.samples.size(); ++i) {
-    const BodyCommand& u = rollout_.samples[i - 1].command;
-    length += (rollout_.samples[i].t - rollout_.samples[i - 1].t) *
-              std::sqrt(u.v_x * u.v_x + w2 * u.v_y * u.v_y);
+double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutSample& b,
+                                double& distance, double& traversability) const noexcept {
+  double d = 0.0;
+  if (params_.metric == EdgeCostMetric::kArcLength) {
+    // Effort-weighted length: a's command is held until b.
+    const BodyCommand& u = a.command;
+    const double w2 = params_.lateral_weight * params_.lateral_weight;
+    d = (b.t - a.t) * std::sqrt(u.v_x * u.v_x + w2 * u.v_y * u.v_y);
   }
-  return length;
+  const double t =
+      params_.k_t * segment_traversability(*local_, a.pose.position(), b.pose.position());
+  distance += d;
+  traversability += t;
+  return d + t;
 }
 
 bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out,
                          double max_cost) {
+  if (!(max_cost > 0.0)) return false;  // every edge has a positive cost
   clf::RolloutParams rp = steer_params_;
   rp.max_length = max_length;
   ++stats_.rollouts;
-  clf::rollout_into(from, to, clf_, rp, rollout_);
-  if (must_reach && rollout_.end != clf::RolloutEnd::kReachedTarget) return false;
-  out.samples.clear();
-  for (const auto& s : rollout_.samples) out.samples.push_back(s.pose);
-  if (out.samples.size() < 2) return false;
-  // Steer ends exactly at the target (paper Sec. IV-B-7): snap the last
-  // sample, which is within steer_tolerance of it.
-  double snap = 0.0;
-  if (rollout_.end == clf::RolloutEnd::kReachedTarget) {
-    snap = (to - out.samples.back().position()).norm();
-    out.samples.back().x = to.x;
-    out.samples.back().y = to.y;
+  // While the rollout grows, the cost of every segment but the last (whose
+  // end the snap below may still move) is final and only adds up: once it
+  // reaches max_cost the edge cannot win, and the rollout stops there. This
+  // changes no result; most near-set steers of ChooseParent and ReWire lose.
+  struct Meter {
+    const ClfRrtStar* planner;
+    double distance{0.0};        // distance part of the settled segments
+    double traversability{0.0};  // k_t T of the settled segments
+    std::size_t settled{0};      // segments [0, settled) are settled
+    double max_cost{0.0};
+    void settle(const clf::Rollout& r, std::size_t keep_open) {
+      for (; settled + keep_open + 1 < r.samples.size(); ++settled)
+        planner->segment_cost(r.samples[settled], r.samples[settled + 1], distance, traversability);
+    }
+  } meter{this};
+  meter.max_cost = max_cost;
+  if (params_.metric == EdgeCostMetric::kLyapunov) meter.distance = clf::lyapunov(from, to, clf_);
+  clf::RolloutObserver keep_going;
+  if (std::isfinite(max_cost)) {
+    keep_going = [&meter](const clf::Rollout& r) {
+      meter.settle(r, 1);
+      return meter.distance + meter.traversability < meter.max_cost;
+    };
   }
-  // The snapped piece is charged at the lateral rate, so that chains of
-  // short edges gain nothing from it.
-  out.distance =
-      edge_distance(from, out.samples.back().position()) +
-      (params_.metric == EdgeCostMetric::kArcLength ? params_.lateral_weight * snap : 0.0);
-  if (!(out.distance < max_cost)) return false;
-  if (!collision_free(out.samples)) return false;
-  out.traversability = params_.k_t * line_traversability(out.samples);
-  return true;
+  clf::rollout_into(from, to, clf_, rp, rollout_, keep_going);
+  if (rollout_.end == clf::RolloutEnd::kStopped) return false;
+  if (must_reach && rollout_.end != clf::RolloutEnd::kReachedTarget) return false;
+  if (rollout_.samples.size() < 2) return false;
+  // Steer ends exactly at the target (paper Sec. IV-B-7): snap the last
+  // sample, which is within steer_tolerance of it. The snapped piece is
+  // charged at the lateral rate, so that chains of short edges gain nothing
+  // from it.
+  if (rollout_.end == clf::RolloutEnd::kReachedTarget) {
+    Pose2& last = rollout_.samples.back().pose;
+    if (params_.metric == EdgeCostMetric::kArcLength)
+      meter.distance += params_.lateral_weight * (to - last.position()).norm();
+    last.x = to.x;
+    last.y = to.y;
+  }
+  meter.settle(rollout_, 0);
+  out.distance = meter.distance;
+  out.traversability = meter.traversability;
+  if (!(out.cost() < max_cost)) return false;
+  out.samples.clear();
+  for (const auto& sample : rollout_.samples) out.samples.push_back(sample.pose);
+  return collision_free(out.samples);
 }
 
 NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
@@ -447,7 +481,8 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
       if (pending.size() >= params_.max_rewire_subtree) return;
       Edge e;
       const Pose2 start = pending[i].edge.samples.back();
-      if (!connect(start, tree_.node(child).pose.position(), params_.max_steer_length, true, e))
+      if (!connect(start, tree_.node(child).pose.position(), params_.max_steer_length, true, e,
+                   tree_.node(child).cost + 1e-9 - pending[i].cost))
         return;
       const double c = pending[i].cost + e.cost();
       if (c > tree_.node(child).cost + 1e-9) return;
@@ -529,14 +564,27 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
   };
   publish(0.0);
   bool cancelled = false;
+  // Convergence watch: the cost to beat by stall_fraction and since when.
+  double stall_cost = std::numeric_limits<double>::infinity();
+  std::size_t stall_since = 0;
   for (std::size_t i = 0; i < stop.max_iterations; ++i) {
     if (stop.cancel != nullptr && stop.cancel->load(std::memory_order_relaxed)) {
       cancelled = true;
       break;
     }
     if ((i & 15U) == 0 && elapsed() >= stop.time_budget) break;
-    if (best_goal_node_ != kNoNode && tree_.node(best_goal_node_).cost <= stop.cost_threshold)
-      break;
+    if (best_goal_node_ != kNoNode) {
+      const double cost = tree_.node(best_goal_node_).cost;
+      if (cost <= stop.cost_threshold) break;
+      if (stop.stall_iterations > 0) {
+        if (cost < stall_cost * (1.0 - stop.stall_fraction) || !std::isfinite(stall_cost)) {
+          stall_cost = cost;
+          stall_since = i;
+        } else if (i - stall_since >= stop.stall_iterations) {
+          break;
+        }
+      }
+    }
     iterate();
     ++iterations_;
     if (best_goal_node_ != kNoNode && tree_.node(best_goal_node_).cost < published_cost_)
@@ -616,26 +664,42 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
   return std::nullopt;
 }
 
-double traversability_integral(const map::LocalMap& local,
-                               std::span<const Pose2> samples) noexcept {
-  const double h = local.geometry().resolution;
-  const auto integrand = [&local](Vec2 p) {
-    return cost_integrand(local, p);
+double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b) noexcept {
+  const double len = (b - a).norm();
+  if (!(len > 0.0)) return 0.0;
+  const map::GridGeometry& g = local.geometry();
+  const int n = std::max(1, static_cast<int>(std::ceil(len / g.resolution)));
+  // Walk in cell units: one division per segment, not two per point.
+  const double inv = 1.0 / g.resolution;
+  const double ax = (a.x - g.origin.x) * inv;
+  const double ay = (a.y - g.origin.y) * inv;
+  const double step_x = (b.x - a.x) * inv / n;
+  const double step_y = (b.y - a.y) * inv / n;
+  const std::span<const float> cost = local.cost();
+  const auto integrand = [&](int k) {
+    // As GridGeometry::cell_of: a point within 1e-9 of a cell boundary is on it.
+    const double fx = std::floor(ax + k * step_x + 1e-9);
+    const double fy = std::floor(ay + k * step_y + 1e-9);
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height)) return 0.0;
+    const float c = cost[static_cast<std::size_t>(fy) * static_cast<std::size_t>(g.width) +
+                         static_cast<std::size_t>(fx)];
+    return std::isfinite(c) ? static_cast<double>(c) : 0.0;
   };
   double total = 0.0;
-  for (std::size_t i = 1; i < samples.size(); ++i) {
-    const Vec2 a = samples[i - 1].position();
-    const Vec2 b = samples[i].position();
-    const double len = (b - a).norm();
-    if (len <= 0.0) continue;
-    const int n = std::max(1, static_cast<int>(std::ceil(len / h)));
-    double previous = integrand(a);
-    for (int k = 1; k <= n; ++k) {
-      const double current = integrand(a + (static_cast<double>(k) / n) * (b - a));
-      total += 0.5 * (previous + current) * len / n;
-      previous = current;
-    }
+  double previous = integrand(0);
+  for (int k = 1; k <= n; ++k) {
+    const double current = integrand(k);
+    total += previous + current;
+    previous = current;
   }
+  return 0.5 * total * len / n;
+}
+
+double traversability_integral(const map::LocalMap& local,
+                               std::span<const Pose2> samples) noexcept {
+  double total = 0.0;
+  for (std::size_t i = 1; i < samples.size(); ++i)
+    total += segment_traversability(local, samples[i - 1].position(), samples[i].position());
   return total;
 }
 

@@ -154,7 +154,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
         planning.goal_reached();
         goal_seen = goal_index;
       }
-      planning::StopCondition stop;
+      planning::StopCondition stop = c.system.cycle_stop();
       stop.time_budget = options.planner_budget * period;
       stop.cancel = &done;
       system::CycleRecord cycle;

@@ -13,6 +13,10 @@ ValidationError SystemParams::validate() const {
   if (auto e = require_in_range("SystemParams.planner_rate", planner_rate, 1e-3, 100.0)) return e;
   if (planner_iterations < 1)
     return std::string("SystemParams.planner_iterations = 0 is invalid: must be >= 1");
+  if (!(planner_stall_fraction >= 0.0 && planner_stall_fraction < 1.0)) {
+    return "SystemParams.planner_stall_fraction = " + format_value(planner_stall_fraction) +
+           " is invalid: must be in [0, 1)";
+  }
   if (auto e = require_in_range("SystemParams.goal_tolerance", goal_tolerance, 1e-3, 5.0)) return e;
   if (auto e = require_in_range("SystemParams.time_limit", time_limit, 1e-3, 1e6)) return e;
   if (auto e = require_positive("SystemParams.no_progress_time", no_progress_time)) return e;
@@ -20,6 +24,13 @@ ValidationError SystemParams::validate() const {
   if (auto e = require_non_negative("SystemParams.pose_noise", pose_noise)) return e;
   if (auto e = require_positive("SystemParams.stop_speed", stop_speed)) return e;
   return std::nullopt;
+}
+
+planning::StopCondition SystemParams::cycle_stop() const noexcept {
+  planning::StopCondition stop;
+  stop.stall_iterations = planner_stall_iterations;
+  stop.stall_fraction = planner_stall_fraction;
+  return stop;
 }
 
 namespace {
@@ -78,7 +89,7 @@ SimResult run_lockstep(const SimConfig& c) {
 
     if (t >= next_plan) {
       next_plan += dt_plan;
-      planning::StopCondition stop;
+      planning::StopCondition stop = c.system.cycle_stop();
       stop.max_iterations = c.system.planner_iterations;
       CycleRecord cycle;
       auto fresh = planning.run(t, estimate, mission.current_goal(), plan, last_out.waypose_index,

@@ -9,6 +9,7 @@
 /// command is exercised by every rollout.
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <string_view>
 #include <vector>
@@ -38,6 +39,10 @@ struct RolloutParams {
   double max_step_length{
       std::numeric_limits<double>::infinity()};  ///< [m] piecewise mode: a step also ends after
                                                  ///< this much path (planner edges), > 0.
+  double min_step_fraction{0.0};  ///< piecewise mode: a step is stretched beyond step_duration to
+                                  ///< cover this fraction of the distance r left (the slow tail of
+                                  ///< v_r = k_r1 r / (k_r2 + r)), [0, 1); 0: never.
+  double max_step_turn{0.2};      ///< [rad] ... as long as it turns at most this much, > 0.
   bool annotate{true};  ///< fill every sample's delta and ell (false: only polar.r, for speed).
 
   /// Empty when valid; otherwise names the field and value.
@@ -50,6 +55,7 @@ enum class RolloutEnd {
   kMaxLength,      ///< travelled max_length metres (the RRT* "extend" end).
   kStepCap,        ///< max_steps taken without reaching the target.
   kInvalidInput,   ///< non-finite start pose or target; the rollout holds the start only.
+  kStopped,        ///< the observer passed to rollout_into asked to stop.
 };
 
 /// Human-readable name of a RolloutEnd ("reached_target", ...).
@@ -91,9 +97,19 @@ struct Rollout {
 [[nodiscard]] Rollout rollout(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
                               const RolloutParams& params);
 
+/// Watches a rollout as it grows: called with the rollout after every new
+/// sample (the start included); returning false stops it with
+/// RolloutEnd::kStopped. The command of the last sample may still change (in
+/// piecewise mode it becomes the next held command), every earlier sample is
+/// final.
+using RolloutObserver = std::function<bool(const Rollout&)>;
+
 /// The same, reusing @p out's storage (no allocation once it is large enough).
-/// Params are assumed valid (call validate() once beforehand).
+/// Params are assumed valid (call validate() once beforehand). A non-empty
+/// @p keep_going may stop the rollout early (the planner abandons a steer
+/// once its cost can no longer win).
 void rollout_into(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
-                  const RolloutParams& params, Rollout& out);
+                  const RolloutParams& params, Rollout& out,
+                  const RolloutObserver& keep_going = {});
 
 }  // namespace clfnav::clf

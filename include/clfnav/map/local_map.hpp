@@ -4,6 +4,8 @@
 /// global map around the robot with all derived layers. Only the local map
 /// reaches the planner. Hot loops read its layers as plain arrays.
 
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -42,16 +44,33 @@ class LocalMap {
   [[nodiscard]] std::span<const float> clearance() const noexcept { return clearance_; }
   [[nodiscard]] std::span<const float> cost() const noexcept { return cost_; }
 
+  // The look-ups are inline: the planner and the sub-goal finder call them
+  // in their innermost loops.
+
   /// The class at @p p_W; kOutside outside the local map.
-  [[nodiscard]] CellClass class_at(Vec2 p_W) const noexcept;
+  [[nodiscard]] CellClass class_at(Vec2 p_W) const noexcept {
+    const auto c = geometry_.cell_at(p_W);
+    return c ? classes_[geometry_.linear(*c)] : CellClass::kOutside;
+  }
   /// [m] clearance at @p p_W's cell; 0 outside the local map.
-  [[nodiscard]] float clearance_at(Vec2 p_W) const noexcept;
+  [[nodiscard]] float clearance_at(Vec2 p_W) const noexcept {
+    const auto c = geometry_.cell_at(p_W);
+    return c ? clearance_[geometry_.linear(*c)] : 0.0f;
+  }
   /// True when a disc of @p radius [m] at @p p_W touches no blocked cell
   /// (one look-up: clearance > radius + half a cell diagonal), and lies
   /// inside the local map.
-  [[nodiscard]] bool is_free(Vec2 p_W, double radius) const noexcept;
+  [[nodiscard]] bool is_free(Vec2 p_W, double radius) const noexcept {
+    const auto c = geometry_.cell_at(p_W);
+    if (!c) return false;
+    const double margin = radius + 0.5 * std::sqrt(2.0) * geometry_.resolution;
+    return static_cast<double>(clearance_[geometry_.linear(*c)]) > margin;
+  }
   /// Traversability integrand at @p p_W's cell; NaN outside.
-  [[nodiscard]] float cost_at(Vec2 p_W) const noexcept;
+  [[nodiscard]] float cost_at(Vec2 p_W) const noexcept {
+    const auto c = geometry_.cell_at(p_W);
+    return c ? cost_[geometry_.linear(*c)] : std::numeric_limits<float>::quiet_NaN();
+  }
 
   /// Counts of walkable (free + unknown), blocked and unknown cells.
   struct Counts {

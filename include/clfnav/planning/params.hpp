@@ -37,6 +37,10 @@ struct PlannerParams {
   double rollout_step{
       0.5};  ///< [s] the closed loop holds each command at most this long (exact arcs), (0, 1].
   double rollout_step_length{0.1};  ///< [m] ... and at most this much path, (0, 1].
+  double rollout_tail_fraction{
+      0.5};  ///< [1] near the target, where v_r ~ k_r1 r / k_r2 is slow, a held command covers
+             ///< at least this fraction of the distance r left (fewer, equally exact arcs), [0, 1).
+  double rollout_step_turn{0.2};  ///< [rad] ... as long as it turns at most this much, (0, pi].
   double rollout_sample{0.5};  ///< [s] largest time between trajectory samples, (0, rollout_step].
   double max_steer_length{6.0};  ///< [m] Steer gives up after this path length, (0, 50].
   // Near sets (Sec. IV-B-5): L(m) = eta (log m / m)^(2/xi) in ell units. The

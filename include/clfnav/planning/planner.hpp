@@ -3,9 +3,9 @@
 /// The anytime omnidirectional CLF-RRT* (paper Sec. IV, Algorithms 1-3) with
 /// traversability costs and the warm start of Sec. VI-E.
 ///
-/// Nodes are poses; Extend and Steer follow the CLF closed loop (each command
-/// held for rollout_step or rollout_step_length, whichever ends first; exact
-/// arcs) towards a position; the heading of a
+/// Nodes are poses; Extend and Steer follow the CLF closed loop (each command held
+/// for rollout_step or rollout_step_length, whichever ends first, stretched
+/// in the slow tail near the target; exact arcs) towards a position; the heading of a
 /// node is the one its incoming trajectory arrives with. Nearest and the near
 /// sets use d = ell (optionally FoV-penalised) through an exact spatial index.
 /// ChooseParent and ReWire evaluate candidates in order of a lower bound of
@@ -58,6 +58,12 @@ struct StopCondition {
   double cost_threshold{
       -std::numeric_limits<double>::infinity()};  ///< stop once an exact path costs at most this.
   const std::atomic<bool>* cancel{nullptr};       ///< stop when set (thread-safe).
+  /// Convergence: stop once an exact path exists and the last this many
+  /// iterations lowered its cost by less than stall_fraction of it (0: never).
+  /// Anytime planning keeps refining a warm-started path that rarely
+  /// improves; this returns the cycle's remaining budget instead.
+  std::size_t stall_iterations{0};
+  double stall_fraction{0.01};  ///< [1] smallest relative improvement that counts, [0, 1).
 };
 
 /// An immutable planning result.
@@ -155,15 +161,16 @@ class ClfRrtStar {
   Vec2 sample();
   [[nodiscard]] double distance(const Pose2& from, Vec2 to) const noexcept;
   /// Rolls out from @p from to @p to; false when it collides, (when
-  /// @p must_reach) stops short of the steer tolerance, or when its distance
-  /// part alone reaches @p max_cost (checked before the costlier collision
-  /// test and line integral).
+  /// @p must_reach) stops short of the steer tolerance, or when its cost
+  /// (distance + k_t T) reaches @p max_cost, which stops the rollout as soon
+  /// as the part already walked costs that much (before the collision test).
   bool connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out,
                double max_cost = std::numeric_limits<double>::infinity());
   bool collision_free(std::span<const Pose2> samples) const noexcept;
-  /// Distance part of the edge just rolled out (in rollout_) from @p from to @p to.
-  double edge_distance(const Pose2& from, Vec2 to) const noexcept;
-  double line_traversability(std::span<const Pose2> samples) const noexcept;
+  /// Adds the distance part and k_t T of the rollout segment @p a -> @p b to
+  /// @p distance and @p traversability; returns their sum.
+  double segment_cost(const clf::RolloutSample& a, const clf::RolloutSample& b, double& distance,
+                      double& traversability) const noexcept;
   double node_traversability(Vec2 p) const noexcept;
   NodeId insert(NodeId parent, Edge& edge);
   void rewire(NodeId from, NodeId target);
@@ -202,6 +209,10 @@ class ClfRrtStar {
   std::vector<std::pair<double, NodeId>> candidates_;
   std::chrono::steady_clock::time_point solve_start_;
 };
+
+/// T of the straight segment @p a -> @p b: the trapezoid rule on the cost
+/// integrand resampled every cell (the summand of traversability_integral).
+[[nodiscard]] double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b) noexcept;
 
 /// The traversability T of a trajectory (paper Sec. IV-B-3) as a line
 /// integral of the local map's cost integrand over arc length: the polyline

@@ -29,11 +29,15 @@ namespace clfnav::system {
 struct SystemParams {
   double planner_rate{5.0};             ///< [Hz] planning cycles, (0, 100].
   std::size_t planner_iterations{150};  ///< CLF-RRT* iterations per cycle (lockstep), >= 1.
+  std::size_t planner_stall_iterations{
+      40};  ///< a cycle ends once its path improved by < planner_stall_fraction for this many
+            ///< iterations (both modes; 0: never), >= 0.
+  double planner_stall_fraction{0.01};  ///< [1] relative improvement that counts, [0, 1).
   bool warm_start{true};                ///< keep the previous path between cycles (Sec. VI-E).
   double goal_tolerance{0.5};           ///< [m] a mission goal is reached this close, (0, 5].
   double time_limit{600.0};             ///< [s] simulated-time limit, (0, 1e6].
   double no_progress_time{
-      40.0};  ///< [s] fail when the goal got no 0.25 m closer for this long, > 0.
+      40.0};                  ///< [s] fail when the goal got no 0.25 m closer for this long, > 0.
   double no_plan_time{20.0};  ///< [s] fail when no plan was published for this long, > 0.
   double pose_noise{
       0.0};  ///< [m] std dev of the pose estimate per axis (heading: this / 1 m rad), >= 0.
@@ -41,6 +45,9 @@ struct SystemParams {
       0.05};  ///< [m/s] below this while the goal is > 1 m away a stop-and-go event starts, > 0.
 
   [[nodiscard]] ValidationError validate() const;
+  /// The convergence part of a cycle's stop condition (the runner adds its
+  /// iteration or time budget).
+  [[nodiscard]] planning::StopCondition cycle_stop() const noexcept;
 };
 
 /// Turn missions (Sec. VI-E): which way to turn at every intersection.
