@@ -63,6 +63,10 @@ void write_summary(const std::string& path, const io::Scenario& s, const system:
   for (const auto& c : r.cycles) cycle_ms.push_back(c.wall_ms);
   const auto [cm, c99] = median_p99(cycle_ms);
   j["planner_cycle_ms"] = {{"median", cm}, {"p99", c99}};
+  std::vector<double> cycle_iterations;
+  for (const auto& c : r.cycles) cycle_iterations.push_back(static_cast<double>(c.iterations));
+  const auto [im, i99] = median_p99(cycle_iterations);
+  j["planner_iterations"] = {{"median", im}, {"p99", i99}};
   nlohmann::json statuses = nlohmann::json::object();
   for (const auto& c : r.cycles) {
     const std::string name(planning::to_string(c.status));
@@ -213,8 +217,9 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
                        r.sim_time, r.distance_travelled, r.collisions));
   draw_commands(out_dir + "/commands.png", r, config.robot);
   if (options.animate) {
-    write_animation(out_dir + "/run.mp4", truth, world, r,
-                    fmt::format("{} ({})", scenario.name, options.realtime ? "real time" : "lockstep"));
+    write_animation(
+        out_dir + "/run.mp4", truth, world, r,
+        fmt::format("{} ({})", scenario.name, options.realtime ? "real time" : "lockstep"));
   }
   return outcome;
 }
@@ -241,7 +246,8 @@ std::function<int()> add_simulate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "simulate",
       "Run the reactive planning system (5 Hz planner, 300 Hz CLF loop) with the ALIP biped on a "
-      "scenario in lockstep simulated time (or with --realtime, in wall time); writes summary.json, trajectory.csv, commands.csv, "
+      "scenario in lockstep simulated time (or with --realtime, in wall time); writes "
+      "summary.json, trajectory.csv, commands.csv, "
       "run.png "
       "and commands.png. Exit 3 when the mission does not complete.");
   cmd->add_option("scenario", o->scenario, "Scenario YAML")->required();

@@ -155,8 +155,12 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
     out.samples.back().command = held;
     const double speed = held.speed();
     const double step_time = hold_time(held, out.samples.back().polar.r, params);
+    // A step stretched beyond step_duration (the slow tail) is sampled at its
+    // end only: its arc is exact and no longer than max_step_length.
     const auto substeps =
-        static_cast<std::size_t>(std::max(1.0, std::ceil(step_time / params.dt - 1e-9)));
+        step_time > params.step_duration
+            ? std::size_t{1}
+            : static_cast<std::size_t>(std::max(1.0, std::ceil(step_time / params.dt - 1e-9)));
     const double h = step_time / static_cast<double>(substeps);
     for (std::size_t k = 1; k <= substeps && taken < params.max_steps; ++k, ++taken) {
       double elapsed = h * static_cast<double>(k);

@@ -273,33 +273,35 @@ void classify_cells(const GridGeometry& g, std::span<const float> raw,
   const int w = g.width;
   const int h = g.height;
   const float max_step = static_cast<float>(params.max_step_height);
-  const auto step_to = [&](float v, std::size_t j) {
-    const float n = raw[j];
-    return !std::isnan(n) && std::abs(n - v) > max_step;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // A step to a neighbour: both known and more than max_step apart (every
+  // comparison with NaN is false, so unknown cells never make a step).
+  const auto step = [max_step](float v, float n) {
+    return std::abs(n - v) > max_step;
   };
   for (int y = 0; y < h; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    const float* r = raw.data() + row;
+    const float* down = y > 0 ? r - w : nullptr;
+    const float* up = y < h - 1 ? r + w : nullptr;
     for (int x = 0; x < w; ++x) {
-      const std::size_t i = g.linear({x, y});
+      const std::size_t i = row + static_cast<std::size_t>(x);
+      const float v = r[x];
+      const bool stepped = (x > 0 && step(v, r[x - 1])) || (x < w - 1 && step(v, r[x + 1])) ||
+                           step(v, down != nullptr ? down[x] : nan) ||
+                           step(v, up != nullptr ? up[x] : nan);
+      const bool blocked = static_cast<double>(slope[i]) > params.max_slope ||
+                           static_cast<double>(smoothed[i]) > params.max_elevation || stepped ||
+                           static_cast<double>(v) > params.max_elevation;
       CellClass c = CellClass::kFree;
       if (!explicit_obstacle.empty() && explicit_obstacle[i] > 0.5f) {
         c = CellClass::kObstacle;
       } else if (std::isnan(smoothed[i])) {
         c = CellClass::kHole;
-      } else {
-        const float v = raw[i];
-        bool blocked = static_cast<double>(slope[i]) > params.max_slope ||
-                       static_cast<double>(smoothed[i]) > params.max_elevation;
-        if (!blocked && !std::isnan(v)) {
-          blocked = (x > 0 && step_to(v, i - 1)) || (x < w - 1 && step_to(v, i + 1)) ||
-                    (y > 0 && step_to(v, i - static_cast<std::size_t>(w))) ||
-                    (y < h - 1 && step_to(v, i + static_cast<std::size_t>(w))) ||
-                    static_cast<double>(v) > params.max_elevation;
-        }
-        if (blocked) {
-          c = CellClass::kObstacle;
-        } else if (std::isnan(v)) {
-          c = CellClass::kUnknown;
-        }
+      } else if (blocked) {
+        c = CellClass::kObstacle;
+      } else if (std::isnan(v)) {
+        c = CellClass::kUnknown;
       }
       out[i] = c;
     }

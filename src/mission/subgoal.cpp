@@ -18,11 +18,28 @@ ValidationError SubgoalParams::validate() const {
 }
 
 bool segment_free(const map::LocalMap& local, Vec2 a, Vec2 b, double footprint) noexcept {
-  const double h = 0.5 * local.geometry().resolution;
+  const map::GridGeometry& g = local.geometry();
+  const double h = 0.5 * g.resolution;
   const double len = (b - a).norm();
   const int n = std::max(1, static_cast<int>(std::ceil(len / h)));
-  for (int k = 0; k <= n; ++k) {
-    if (!local.is_free(a + (static_cast<double>(k) / n) * (b - a), footprint)) return false;
+  // Every sample k / n must pass LocalMap::is_free. The clearance is the
+  // exact distance between cell centres, so it is 1-Lipschitz over them: a
+  // sample s metres from one with clearance C has at least C - s - diagonal,
+  // and the samples that surely pass are skipped (the result is the same as
+  // testing each). Both ends must lie in the map; the rectangle holds the rest.
+  if (!g.contains(a) || !g.contains(b)) return false;
+  const double margin = footprint + 0.5 * std::sqrt(2.0) * g.resolution;
+  const double diagonal = std::sqrt(2.0) * g.resolution;
+  const double spacing = len / n;
+  for (int k = 0; k <= n;) {
+    const Vec2 q = a + (static_cast<double>(k) / n) * (b - a);
+    const double c = static_cast<double>(local.clearance_at(q));
+    if (!(c > margin)) return false;
+    // Samples strictly closer than c - margin - diagonal pass (less 1e-6 m
+    // for the float clearances): the next one to test is ceil(reach / spacing)
+    // samples on.
+    const double reach = c - margin - diagonal - 1e-6;
+    k += reach > spacing ? static_cast<int>(std::min(std::ceil(reach / spacing), 1e6)) : 1;
   }
   return true;
 }
@@ -31,9 +48,8 @@ namespace {
 
 double candidate_cost(const map::LocalMap& local, Vec2 from, Vec2 at, Vec2 final_goal,
                       const SubgoalParams& p) {
-  const std::vector<Pose2> segment{{from.x, from.y, 0.0}, {at.x, at.y, 0.0}};
   return (at - from).norm() +
-         p.k_traversability * planning::traversability_integral(local, segment) +
+         p.k_traversability * planning::segment_traversability(local, from, at) +
          (final_goal - at).norm();
 }
 

@@ -249,7 +249,8 @@ bool ClfRrtStar::collision_free(std::span<const Pose2> samples) const noexcept {
 }
 
 double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutSample& b,
-                                double& distance, double& traversability) const noexcept {
+                                double& distance, double& traversability,
+                                double& integrand) const noexcept {
   double d = 0.0;
   if (params_.metric == EdgeCostMetric::kArcLength) {
     // Effort-weighted length: a's command is held until b.
@@ -257,8 +258,8 @@ double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutS
     const double w2 = params_.lateral_weight * params_.lateral_weight;
     d = (b.t - a.t) * std::sqrt(u.v_x * u.v_x + w2 * u.v_y * u.v_y);
   }
-  const double t =
-      params_.k_t * segment_traversability(*local_, a.pose.position(), b.pose.position());
+  const double t = params_.k_t *
+                   segment_traversability(*local_, a.pose.position(), b.pose.position(), integrand);
   distance += d;
   traversability += t;
   return d + t;
@@ -280,9 +281,12 @@ bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool mus
     double traversability{0.0};  // k_t T of the settled segments
     std::size_t settled{0};      // segments [0, settled) are settled
     double max_cost{0.0};
+    double integrand{std::numeric_limits<double>::quiet_NaN()};  // at sample `settled`
     void settle(const clf::Rollout& r, std::size_t keep_open) {
-      for (; settled + keep_open + 1 < r.samples.size(); ++settled)
-        planner->segment_cost(r.samples[settled], r.samples[settled + 1], distance, traversability);
+      for (; settled + keep_open + 1 < r.samples.size(); ++settled) {
+        planner->segment_cost(r.samples[settled], r.samples[settled + 1], distance, traversability,
+                              integrand);
+      }
     }
   } meter{this};
   meter.max_cost = max_cost;
@@ -660,46 +664,64 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
     }
     if (node.edge_traversability < 0.0)
       return "edge of node " + std::to_string(i) + " has a negative traversability";
+    // The incremental sums of connect() against the reference integral.
+    const double integral = params_.k_t * traversability_integral(*local_, edge);
+    if (std::abs(node.edge_traversability - integral) > 1e-9 * (1.0 + integral)) {
+      return "edge of node " + std::to_string(i) + ": traversability " +
+             format_value(node.edge_traversability) + " != k_t T of its path " +
+             format_value(integral);
+    }
   }
   return std::nullopt;
 }
 
-double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b) noexcept {
-  const double len = (b - a).norm();
-  if (!(len > 0.0)) return 0.0;
+double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b,
+                              double& integrand) noexcept {
   const map::GridGeometry& g = local.geometry();
-  const int n = std::max(1, static_cast<int>(std::ceil(len / g.resolution)));
+  const std::span<const float> cost = local.cost();
   // Walk in cell units: one division per segment, not two per point.
   const double inv = 1.0 / g.resolution;
   const double ax = (a.x - g.origin.x) * inv;
   const double ay = (a.y - g.origin.y) * inv;
-  const double step_x = (b.x - a.x) * inv / n;
-  const double step_y = (b.y - a.y) * inv / n;
-  const std::span<const float> cost = local.cost();
-  const auto integrand = [&](int k) {
+  const auto at = [&](double gx, double gy) {
     // As GridGeometry::cell_of: a point within 1e-9 of a cell boundary is on it.
-    const double fx = std::floor(ax + k * step_x + 1e-9);
-    const double fy = std::floor(ay + k * step_y + 1e-9);
+    const double fx = std::floor(gx + 1e-9);
+    const double fy = std::floor(gy + 1e-9);
     if (!(fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height)) return 0.0;
     const float c = cost[static_cast<std::size_t>(fy) * static_cast<std::size_t>(g.width) +
                          static_cast<std::size_t>(fx)];
     return std::isfinite(c) ? static_cast<double>(c) : 0.0;
   };
+  if (std::isnan(integrand)) integrand = at(ax, ay);
+  const double len = (b - a).norm();
+  if (!(len > 0.0)) return 0.0;
+  const int n = std::max(1, static_cast<int>(std::ceil(len / g.resolution)));
+  const double step_x = (b.x - a.x) * inv / n;
+  const double step_y = (b.y - a.y) * inv / n;
   double total = 0.0;
-  double previous = integrand(0);
+  double previous = integrand;
   for (int k = 1; k <= n; ++k) {
-    const double current = integrand(k);
+    const double current = at(ax + k * step_x, ay + k * step_y);
     total += previous + current;
     previous = current;
   }
+  integrand = previous;
   return 0.5 * total * len / n;
+}
+
+double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b) noexcept {
+  double integrand = std::numeric_limits<double>::quiet_NaN();
+  return segment_traversability(local, a, b, integrand);
 }
 
 double traversability_integral(const map::LocalMap& local,
                                std::span<const Pose2> samples) noexcept {
   double total = 0.0;
-  for (std::size_t i = 1; i < samples.size(); ++i)
-    total += segment_traversability(local, samples[i - 1].position(), samples[i].position());
+  double integrand = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    total +=
+        segment_traversability(local, samples[i - 1].position(), samples[i].position(), integrand);
+  }
   return total;
 }
 

@@ -162,9 +162,11 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
         resume ? planning::PlanStatus::kExact
         : keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)
                : planner_.reset(local_, estimate, sub->goal, seed);
+    const std::size_t before = resume ? planner_.iterations() : 0;
     const planning::Plan p =
         ready == planning::PlanStatus::kExact ? planner_.solve(stop) : planner_.solve({});
     cycle.status = p.status;
+    cycle.iterations = planner_.iterations() - before;
     if (p.status == planning::PlanStatus::kNoSolution) {
       if (!resume) unsolved_root_ = estimate;
       unsolved_goal_ = sub->goal;

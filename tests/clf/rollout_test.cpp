@@ -6,6 +6,7 @@
 #include <clfnav/clf/rollout.hpp>
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/kinematics.hpp>
+#include <clfnav/core/random.hpp>
 
 namespace clfnav::clf {
 namespace {
@@ -25,6 +26,77 @@ TEST(RolloutParams, ValidationNamesField) {
   ClfParams bad;
   bad.gamma = -1.0;
   EXPECT_THROW((void)rollout({}, {1, 1}, bad, RolloutParams{}), ParameterError);
+}
+
+TEST(RolloutParams, TailParametersAreValidated) {
+  RolloutParams p;
+  p.min_step_fraction = 1.0;
+  EXPECT_NE(p.validate()->find("RolloutParams.min_step_fraction = 1"), std::string::npos);
+  p.min_step_fraction = -0.1;
+  EXPECT_TRUE(p.validate());
+  p = {};
+  p.max_step_turn = 0.0;
+  EXPECT_NE(p.validate()->find("RolloutParams.max_step_turn"), std::string::npos);
+}
+
+TEST(Rollout, ObserverSeesEverySampleAndCanStop) {
+  RolloutParams p;
+  p.mode = CommandMode::kPiecewiseConstant;
+  const Rollout full = rollout({0, 0, 0.3}, {4.0, -2.0}, ClfParams{}, p);
+  ASSERT_EQ(full.end, RolloutEnd::kReachedTarget);
+  ASSERT_GT(full.samples.size(), 20u);
+  // Watching changes nothing.
+  std::size_t calls = 0;
+  Rollout watched;
+  rollout_into({0, 0, 0.3}, {4.0, -2.0}, ClfParams{}, p, watched, [&](const Rollout& r) {
+    ++calls;
+    EXPECT_EQ(r.samples.size(), calls);  // called once per new sample, the start included
+    return true;
+  });
+  EXPECT_EQ(calls, full.samples.size());
+  ASSERT_EQ(watched.samples.size(), full.samples.size());
+  EXPECT_EQ(watched.end_pose(), full.end_pose());
+  // Stopping after 10 samples keeps exactly the first 10.
+  Rollout stopped;
+  rollout_into({0, 0, 0.3}, {4.0, -2.0}, ClfParams{}, p, stopped,
+               [](const Rollout& r) { return r.samples.size() < 10; });
+  EXPECT_EQ(stopped.end, RolloutEnd::kStopped);
+  ASSERT_EQ(stopped.samples.size(), 10u);
+  for (std::size_t i = 0; i + 1 < 10; ++i) EXPECT_EQ(stopped.samples[i].pose, full.samples[i].pose);
+  EXPECT_EQ(to_string(RolloutEnd::kStopped), "stopped");
+}
+
+TEST(Rollout, StretchedTailStepsKeepTheCurveWithFewerSamples) {
+  // The planner's steer: holds of at most 0.5 s or 0.1 m. Near the target
+  // v_r ~ r / 5 makes 0.5 s steps tiny; stretching them to half the distance
+  // left must keep the curve (same end, same length) with far fewer samples.
+  Rng rng(23);
+  for (int trial = 0; trial < 50; ++trial) {
+    RolloutParams p;
+    p.mode = CommandMode::kPiecewiseConstant;
+    p.dt = 0.5;
+    p.step_duration = 0.5;
+    p.max_step_length = 0.1;
+    p.tolerance = 0.03;
+    p.annotate = false;
+    const Pose2 start{0.0, 0.0, rng.uniform(-kPi, kPi)};
+    const Vec2 target{rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5)};
+    if (target.norm() < 0.2) continue;
+    const Rollout plain = rollout(start, target, ClfParams{}, p);
+    p.min_step_fraction = 0.5;
+    p.max_step_turn = 0.2;
+    const Rollout tail = rollout(start, target, ClfParams{}, p);
+    ASSERT_EQ(plain.end, RolloutEnd::kReachedTarget);
+    ASSERT_EQ(tail.end, RolloutEnd::kReachedTarget);
+    EXPECT_LT(tail.samples.size(), plain.samples.size()) << "trial " << trial;
+    EXPECT_NEAR(tail.length(), plain.length(), 0.03 * plain.length() + 0.02) << "trial " << trial;
+    // Every step still turns at most max_step_turn more than a 0.5 s hold would.
+    for (std::size_t i = 1; i < tail.samples.size(); ++i) {
+      const double turn =
+          std::abs(angle_difference(tail.samples[i].pose.theta, tail.samples[i - 1].pose.theta));
+      EXPECT_LE(turn, std::max(0.2, 0.5 * std::abs(tail.samples[i - 1].command.yaw_rate)) + 1e-9);
+    }
+  }
 }
 
 TEST(Rollout, ReachesTargetWithinTolerance) {

@@ -144,6 +144,137 @@ TEST(Classification, BoxesHolesStepsAndUnknowns) {
   EXPECT_EQ(s.at(15, 15), CellClass::kObstacle);
 }
 
+/// classify_cells' reference, cell by cell and written from the documented
+/// rules: explicit obstacles; unknown after smoothing -> hole; too steep, too
+/// high or a step to a 4-neighbour -> obstacle; raw unknown -> unknown; then
+/// holes whose every cell has a known cell closer than min_hole_radius (by
+/// the distance transform) become unknown, and holes grow over raw-unknown
+/// unknown cells.
+std::vector<CellClass> naive_classify(const Scene& s, const TerrainParams& p) {
+  const GridGeometry& g = s.g;
+  std::vector<CellClass> out(g.cell_count());
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const std::size_t i = g.linear({x, y});
+      const float v = s.raw[i];
+      bool step = false;
+      for (const CellIndex n :
+           {CellIndex{x - 1, y}, CellIndex{x + 1, y}, CellIndex{x, y - 1}, CellIndex{x, y + 1}}) {
+        if (!g.contains(n) || std::isnan(v)) continue;
+        const float nv = s.raw[g.linear(n)];
+        if (!std::isnan(nv) && std::abs(nv - v) > static_cast<float>(p.max_step_height))
+          step = true;
+      }
+      const bool too_high = static_cast<double>(s.smoothed[i]) > p.max_elevation ||
+                            (!std::isnan(v) && static_cast<double>(v) > p.max_elevation);
+      if (!s.explicit_obstacle.empty() && s.explicit_obstacle[i] > 0.5f) {
+        out[i] = CellClass::kObstacle;
+      } else if (std::isnan(s.smoothed[i])) {
+        out[i] = CellClass::kHole;
+      } else if (static_cast<double>(s.slope[i]) > p.max_slope || too_high || step) {
+        out[i] = CellClass::kObstacle;
+      } else {
+        out[i] = std::isnan(v) ? CellClass::kUnknown : CellClass::kFree;
+      }
+    }
+  }
+  std::vector<std::uint8_t> known(g.cell_count());
+  for (std::size_t i = 0; i < known.size(); ++i) known[i] = std::isnan(s.smoothed[i]) ? 0 : 1;
+  std::vector<float> depth(g.cell_count());
+  distance_to_sites(g, known, depth);
+  // Regions by repeated relabelling (slow and obvious).
+  std::vector<int> label(g.cell_count(), -1);
+  for (std::size_t i = 0; i < label.size(); ++i)
+    if (out[i] == CellClass::kHole) label[i] = static_cast<int>(i);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int y = 0; y < g.height; ++y) {
+      for (int x = 0; x < g.width; ++x) {
+        const std::size_t i = g.linear({x, y});
+        if (label[i] < 0) continue;
+        for (const CellIndex n :
+             {CellIndex{x - 1, y}, CellIndex{x + 1, y}, CellIndex{x, y - 1}, CellIndex{x, y + 1}}) {
+          if (g.contains(n) && label[g.linear(n)] >= 0 && label[g.linear(n)] < label[i]) {
+            label[i] = label[g.linear(n)];
+            changed = true;
+          }
+        }
+      }
+    }
+  }
+  std::vector<float> widest(g.cell_count(), 0.0f);
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    if (label[i] >= 0) {
+      auto& w = widest[static_cast<std::size_t>(label[i])];
+      w = std::max(w, depth[i]);
+    }
+  }
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    if (label[i] >= 0 &&
+        static_cast<double>(widest[static_cast<std::size_t>(label[i])]) < p.min_hole_radius)
+      out[i] = CellClass::kUnknown;
+  }
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int y = 0; y < g.height; ++y) {
+      for (int x = 0; x < g.width; ++x) {
+        const std::size_t i = g.linear({x, y});
+        if (out[i] != CellClass::kUnknown || !std::isnan(s.raw[i])) continue;
+        for (const CellIndex n :
+             {CellIndex{x - 1, y}, CellIndex{x + 1, y}, CellIndex{x, y - 1}, CellIndex{x, y + 1}}) {
+          if (g.contains(n) && out[g.linear(n)] == CellClass::kHole) {
+            out[i] = CellClass::kHole;
+            changed = true;
+            break;
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+TEST(Classification, MatchesANaiveReferenceOnRandomTerrain) {
+  // Unknown blobs of every size (some narrower than min_hole_radius, some
+  // touching the border), steps, spikes and explicit obstacles.
+  Rng rng(91);
+  std::size_t holes = 0;
+  std::size_t demoted_somewhere = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    Scene s;
+    s.raw.resize(s.g.cell_count());
+    for (std::size_t i = 0; i < s.raw.size(); ++i)
+      s.raw[i] = static_cast<float>(rng.uniform(-0.02, 0.02));
+    for (int blob = 0; blob < 6; ++blob) {
+      const double cx = rng.uniform(0.0, 60.0);
+      const double cy = rng.uniform(0.0, 60.0);
+      const double r = rng.uniform(0.5, 9.0);
+      const double h = rng.uniform01() < 0.3 ? rng.uniform(0.2, 0.6) : kNan;
+      for (int y = 0; y < 60; ++y) {
+        for (int x = 0; x < 60; ++x) {
+          if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r)
+            s.raw[s.g.linear({x, y})] = static_cast<float>(h);
+        }
+      }
+    }
+    s.explicit_obstacle.assign(s.g.cell_count(), 0.0f);
+    for (int k = 0; k < 20; ++k) s.explicit_obstacle[rng.uniform_index(s.g.cell_count())] = 1.0f;
+    TerrainParams p;
+    p.min_hole_radius = rng.uniform(0.0, 0.4);
+    s.derive(p);
+    const std::vector<CellClass> expected = naive_classify(s, p);
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      ASSERT_EQ(s.classes[i], expected[i])
+          << "trial " << trial << " cell (" << i % 60 << ", " << i / 60 << ")";
+    }
+    for (CellClass c : expected) holes += c == CellClass::kHole ? 1 : 0;
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      demoted_somewhere += (std::isnan(s.smoothed[i]) && expected[i] == CellClass::kUnknown);
+  }
+  EXPECT_GT(holes, 1000u);
+  EXPECT_GT(demoted_somewhere, 20u);
+}
+
 TEST(Classification, NoiseAndModerateSlopesStayFree) {
   Scene s;
   Rng rng(52);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <clfnav/core/random.hpp>
 #include <clfnav/mission/subgoal.hpp>
 
 namespace clfnav::mission {
@@ -20,6 +21,56 @@ map::LocalMap local_at(Pose2 pose) {
     }
   }
   return map::LocalMapBuilder(map::LocalMapParams{}).build(m, pose);
+}
+
+/// segment_free's reference: every sample, one per half cell, is free.
+bool naive_segment_free(const map::LocalMap& local, Vec2 a, Vec2 b, double footprint) {
+  const double h = 0.5 * local.geometry().resolution;
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / h)));
+  for (int k = 0; k <= n; ++k) {
+    if (!local.is_free(a + (static_cast<double>(k) / n) * (b - a), footprint)) return false;
+  }
+  return true;
+}
+
+TEST(SegmentFree, SkippingByClearanceMatchesTestingEverySample) {
+  // Random boxes and thin walls on a floor; random segments, many of them
+  // grazing an obstacle, and some leaving the local map.
+  Rng rng(57);
+  int free = 0;
+  int blocked = 0;
+  for (int world = 0; world < 12; ++world) {
+    map::GridMap m({0.05, {-6.0, -6.0}, 240, 240});
+    m.add_layer(map::layers::kElevation, 0.0f);
+    const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
+    const map::GridGeometry& g = m.geometry();
+    for (int box = 0; box < 8; ++box) {
+      const double cx = rng.uniform(-4.0, 4.0);
+      const double cy = rng.uniform(-4.0, 4.0);
+      const double hx = rng.uniform(0.03, 0.8);
+      const double hy = rng.uniform(0.03, 0.8);
+      for (int y = 0; y < g.height; ++y) {
+        for (int x = 0; x < g.width; ++x) {
+          const Vec2 c = g.center({x, y});
+          if (std::abs(c.x - cx) < hx && std::abs(c.y - cy) < hy) m.at(o, {x, y}) = 1.0f;
+        }
+      }
+    }
+    const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {0, 0, 0});
+    for (int trial = 0; trial < 400; ++trial) {
+      const Vec2 a{rng.uniform(-4.3, 4.3), rng.uniform(-4.3, 4.3)};
+      const Vec2 b{rng.uniform(-4.3, 4.3), rng.uniform(-4.3, 4.3)};
+      const double footprint = rng.uniform(0.05, 0.5);
+      const bool expected = naive_segment_free(local, a, b, footprint);
+      ASSERT_EQ(segment_free(local, a, b, footprint), expected)
+          << "world " << world << " trial " << trial << " from (" << a.x << ", " << a.y << ") to ("
+          << b.x << ", " << b.y << ") footprint " << footprint;
+      (expected ? free : blocked) += 1;
+    }
+  }
+  // Both outcomes are exercised.
+  EXPECT_GT(free, 300);
+  EXPECT_GT(blocked, 300);
 }
 
 TEST(Subgoal, FinalGoalInsideTheLocalMapIsTheGoal) {

@@ -160,6 +160,56 @@ TEST(Planner, SameSeedSameTree) {
   EXPECT_NE(a.planner.tree().hash(), c.planner.tree().hash());
 }
 
+TEST(Planner, ConvergedCyclesStopEarlyButNeverWithoutASolution) {
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  StopCondition stop = iterations(4000);
+  stop.stall_iterations = 60;
+  const Plan p = f.planner.solve(stop);
+  ASSERT_EQ(p.status, PlanStatus::kExact);
+  EXPECT_LT(p.iterations, 4000u);
+  // It stopped stall_iterations after the last improvement of 1 % or more.
+  ASSERT_FALSE(p.cost_history.empty());
+  // Same seed, same stop: the same tree.
+  Fixture g;
+  ASSERT_EQ(g.planner.reset(g.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  EXPECT_EQ(g.planner.solve(stop).iterations, p.iterations);
+  EXPECT_EQ(g.planner.tree().hash(), f.planner.tree().hash());
+  // Stalling needs a solution: towards an enclosed goal every iteration runs.
+  map::GridMap m = scene(false);
+  const map::LayerId o = m.layer_id(map::layers::kObstacle);
+  const map::GridGeometry& grid = m.geometry();
+  for (int y = 0; y < grid.height; ++y) {
+    for (int x = 0; x < grid.width; ++x) {
+      const double r = (grid.center({x, y}) - Vec2{2.5, 0.0}).norm();
+      if (r > 0.8 && r < 1.0) m.at(o, {x, y}) = 1.0f;
+    }
+  }
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {0.0, 0.0, 0.0});
+  ClfRrtStar enclosed(PlannerParams{}, clf::ClfParams{}, RobotParams{});
+  ASSERT_EQ(enclosed.reset(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, 2), PlanStatus::kExact);
+  stop.max_iterations = 300;
+  EXPECT_EQ(enclosed.solve(stop).iterations, 300u);
+}
+
+TEST(Planner, StallFractionDecidesWhatCountsAsProgress) {
+  // With stall_fraction 0.99 almost nothing counts: the cycle ends
+  // stall_iterations after the first solution.
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  StopCondition strict = iterations(4000);
+  strict.stall_iterations = 60;
+  strict.stall_fraction = 0.99;
+  const Plan p = f.planner.solve(strict);
+  ASSERT_EQ(p.status, PlanStatus::kExact);
+  ASSERT_FALSE(p.cost_history.empty());
+  Fixture g;
+  ASSERT_EQ(g.planner.reset(g.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  StopCondition loose = strict;
+  loose.stall_fraction = 0.0;
+  EXPECT_GE(g.planner.solve(loose).iterations, p.iterations);
+}
+
 TEST(Planner, EnclosedGoalGivesAnApproximatePath) {
   map::GridMap m = scene(false);
   const map::LayerId o = m.layer_id(map::layers::kObstacle);
@@ -290,6 +340,51 @@ TEST(Traversability, LineIntegralDoesNotDependOnTheSampling) {
   const std::vector<Pose2> split{
       {-3.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, {3.0, 0.0, 0.0}};
   EXPECT_NEAR(traversability_integral(local, split), traversability_integral(local, line), 1e-3);
+}
+
+TEST(Traversability, MatchesANaiveIntegralOfTheMapLookUps) {
+  // Differential: the cell-unit walk of segment_traversability against the
+  // trapezoid rule on LocalMap::cost_at, on random polylines over a noisy
+  // slope with blocked and unknown cells, some leaving the map.
+  map::GridMap m({0.05, {-6.0, -6.0}, 240, 240});
+  const map::LayerId e = m.add_layer(map::layers::kElevation);
+  const map::GridGeometry& g = m.geometry();
+  Rng rng(77);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const Vec2 c = g.center({x, y});
+      float v = static_cast<float>(0.1 * c.x + 0.05 * std::sin(c.y) + rng.uniform(-0.01, 0.01));
+      if (rng.uniform01() < 0.03) v = std::numeric_limits<float>::quiet_NaN();
+      if (rng.uniform01() < 0.01) v = 2.0f;
+      m.at(e, {x, y}) = v;
+    }
+  }
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {0.0, 0.0, 0.0});
+  const auto integrand = [&](Vec2 p) {
+    const float c = local.cost_at(p);
+    return std::isfinite(c) ? static_cast<double>(c) : 0.0;
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Pose2> poly;
+    for (int k = 0; k < 6; ++k)
+      poly.push_back({rng.uniform(-4.5, 4.5), rng.uniform(-4.5, 4.5), 0.0});
+    double naive = 0.0;
+    for (std::size_t i = 1; i < poly.size(); ++i) {
+      const Vec2 a = poly[i - 1].position();
+      const Vec2 b = poly[i].position();
+      const double len = (b - a).norm();
+      const int n = std::max(1, static_cast<int>(std::ceil(len / g.resolution)));
+      for (int k = 1; k <= n; ++k) {
+        naive += 0.5 *
+                 (integrand(a + (static_cast<double>(k - 1) / n) * (b - a)) +
+                  integrand(a + (static_cast<double>(k) / n) * (b - a))) *
+                 len / n;
+      }
+    }
+    // Look-ups may differ only for points within rounding of a cell border.
+    EXPECT_NEAR(traversability_integral(local, poly), naive, 1e-3 * (1.0 + naive))
+        << "trial " << trial;
+  }
 }
 
 TEST(NodeIndex, NearestMatchesBruteForceOnRandomTrees) {

@@ -38,6 +38,31 @@ TEST(Lockstep, ReachesTheGoalAroundTheBoxWithoutCollisions) {
   for (const auto& c : r.commands) ASSERT_TRUE(c.command.is_finite());
 }
 
+TEST(Lockstep, ConvergedCyclesEndEarly) {
+  const map::GridMap w = world();
+  SimConfig c = config(w);
+  const SimResult converging = run_lockstep(c);
+  c.system.planner_stall_iterations = 0;
+  const SimResult full = run_lockstep(c);
+  ASSERT_EQ(converging.status, "completed") << converging.reason;
+  ASSERT_EQ(full.status, "completed") << full.reason;
+  const auto total = [](const SimResult& r) {
+    std::size_t n = 0;
+    for (const CycleRecord& cycle : r.cycles) {
+      EXPECT_LE(cycle.iterations, 150u);
+      n += cycle.iterations;
+    }
+    return static_cast<double>(n) / static_cast<double>(r.cycles.size());
+  };
+  // Without the convergence stop every solved cycle runs all 150.
+  EXPECT_GT(total(full), 140.0);
+  EXPECT_LT(total(converging), 0.6 * total(full));
+  EXPECT_EQ(converging.collisions, 0u);
+  SystemParams bad;
+  bad.planner_stall_fraction = 1.0;
+  EXPECT_NE(bad.validate()->find("SystemParams.planner_stall_fraction = 1"), std::string::npos);
+}
+
 TEST(Lockstep, SameSeedSameRun) {
   const map::GridMap w = world();
   const SimResult a = run_lockstep(config(w));

@@ -41,7 +41,8 @@ struct RolloutParams {
                                                  ///< this much path (planner edges), > 0.
   double min_step_fraction{0.0};  ///< piecewise mode: a step is stretched beyond step_duration to
                                   ///< cover this fraction of the distance r left (the slow tail of
-                                  ///< v_r = k_r1 r / (k_r2 + r)), [0, 1); 0: never.
+                                  ///< v_r = k_r1 r / (k_r2 + r)), [0, 1); 0: never. A stretched
+                                  ///< step is sampled at its end only.
   double max_step_turn{0.2};      ///< [rad] ... as long as it turns at most this much, > 0.
   bool annotate{true};  ///< fill every sample's delta and ell (false: only polar.r, for speed).
 

@@ -54,7 +54,8 @@ struct Subgoal {
                                                   std::optional<Vec2> previous);
 
 /// True when the straight segment from @p a to @p b keeps the footprint free
-/// (sampled every half cell).
+/// (every sample, one per half cell, passes LocalMap::is_free; samples that
+/// the clearance already proves free are not looked up).
 [[nodiscard]] bool segment_free(const map::LocalMap& local, Vec2 a, Vec2 b,
                                 double footprint) noexcept;
 

@@ -138,7 +138,8 @@ class ClfRrtStar {
 
   /// Checks the tree invariants: costs add up along edges, no cycles, every
   /// edge starts at its parent and ends at its child, is collision-free, and
-  /// (arc-length metric) costs at least its path length.
+  /// (arc-length metric) costs at least its path length, and its traversability
+  /// is k_t T of its path (traversability_integral).
   /// Returns the first violation, or nothing.
   [[nodiscard]] std::optional<std::string> check_invariants() const;
 
@@ -169,8 +170,10 @@ class ClfRrtStar {
   bool collision_free(std::span<const Pose2> samples) const noexcept;
   /// Adds the distance part and k_t T of the rollout segment @p a -> @p b to
   /// @p distance and @p traversability; returns their sum.
+  /// @p integrand chains the cost integrand from segment to segment (see
+  /// segment_traversability).
   double segment_cost(const clf::RolloutSample& a, const clf::RolloutSample& b, double& distance,
-                      double& traversability) const noexcept;
+                      double& traversability, double& integrand) const noexcept;
   double node_traversability(Vec2 p) const noexcept;
   NodeId insert(NodeId parent, Edge& edge);
   void rewire(NodeId from, NodeId target);
@@ -213,6 +216,12 @@ class ClfRrtStar {
 /// T of the straight segment @p a -> @p b: the trapezoid rule on the cost
 /// integrand resampled every cell (the summand of traversability_integral).
 [[nodiscard]] double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b) noexcept;
+
+/// The same along a polyline: @p integrand holds the integrand at @p a (NaN:
+/// look it up) and returns with the one at @p b, so that consecutive segments
+/// share their end points' look-ups.
+double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b,
+                              double& integrand) noexcept;
 
 /// The traversability T of a trajectory (paper Sec. IV-B-3) as a line
 /// integral of the local map's cost integrand over arc length: the polyline

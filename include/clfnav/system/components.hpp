@@ -42,6 +42,7 @@ struct CycleRecord {
   bool subgoal{false};
   planning::PlanStatus status{planning::PlanStatus::kNoSolution};
   double wall_ms{0.0};
+  std::size_t iterations{0};  ///< CLF-RRT* iterations this cycle ran.
 };
 
 /// The planning loop's state between cycles.
