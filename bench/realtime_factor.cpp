@@ -6,12 +6,17 @@
 // the same cores.
 //
 // Usage: realtime_factor [SCENARIO_DIR] [--seconds S] [--repeats R] [--iterations N,...]
+//                        [--stall K,...]
+// Every (iterations, stall) pair is a column: N iterations per cycle at most,
+// a cycle ending after K iterations without a 1 % improvement (0: never).
+// --seconds inf simulates whole missions (up to each scenario's time limit).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <clfnav/io/scenario.hpp>
@@ -42,7 +47,8 @@ int main(int argc, char** argv) {
   std::string dir = CLFNAV_SOURCE_DIR "/scenarios";
   double seconds = 60.0;
   int repeats = 3;
-  std::vector<std::size_t> budgets{150, 50};
+  std::vector<std::size_t> budgets{150};
+  std::vector<std::size_t> stalls{40, 0};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seconds" && i + 1 < argc) {
@@ -51,48 +57,59 @@ int main(int argc, char** argv) {
       repeats = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--iterations" && i + 1 < argc) {
       budgets = parse_list(argv[++i]);
+    } else if (a == "--stall" && i + 1 < argc) {
+      stalls = parse_list(argv[++i]);
     } else if (!a.empty() && a[0] != '-') {
       dir = a;
     } else {
       std::fprintf(stderr,
-                   "usage: realtime_factor [DIR] [--seconds S] [--repeats R] [--iterations N,...]\n");
+                   "usage: realtime_factor [DIR] [--seconds S] [--repeats R] [--iterations N,...] "
+                   "[--stall K,...]\n");
       return 2;
     }
   }
-  if (!(seconds > 0.0) || budgets.empty()) {
-    std::fprintf(stderr, "realtime_factor: --seconds must be > 0 and --iterations non-empty\n");
+  if (!(seconds > 0.0) || budgets.empty() || stalls.empty()) {
+    std::fprintf(stderr,
+                 "realtime_factor: --seconds must be > 0, --iterations and --stall non-empty\n");
     return 2;
   }
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.path().extension() == ".yaml") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
+  std::vector<std::pair<std::size_t, std::size_t>> columns;  // (iterations, stall)
+  for (std::size_t b : budgets)
+    for (std::size_t k : stalls) columns.emplace_back(b, k);
   std::printf("| scenario |");
-  for (std::size_t b : budgets) std::printf(" x real time, %zu it/cycle | planner share |", b);
+  for (const auto& [b, k] : columns)
+    std::printf(" x real time, %zu it/cycle, stall %zu | planner share |", b, k);
   std::printf("\n| --- |");
-  for (std::size_t k = 0; k < budgets.size(); ++k) std::printf(" --- | --- |");
+  for (std::size_t k = 0; k < columns.size(); ++k) std::printf(" --- | --- |");
   std::printf("\n");
   for (const std::string& file : files) {
     const clfnav::io::Scenario s = clfnav::io::load_scenario(file);
     const clfnav::io::LoadedWorld world = clfnav::io::load_world(s);
     std::printf("| %s |", s.name.c_str());
-    for (std::size_t budget : budgets) {
-      std::vector<double> factors, shares;
-      for (int r = 0; r < repeats; ++r) {
+    std::vector<std::vector<double>> factors(columns.size()), shares(columns.size());
+    // Repeats interleave the columns, so that they share the machine's moods.
+    for (int r = 0; r < repeats; ++r) {
+      for (std::size_t col = 0; col < columns.size(); ++col) {
         clfnav::system::SimConfig c = clfnav::io::make_sim_config(s, world, s.seed);
         c.system.time_limit = std::min(seconds, s.time_limit);
-        c.system.planner_iterations = budget;
+        c.system.planner_iterations = columns[col].first;
+        c.system.planner_stall_iterations = columns[col].second;
         const auto t0 = std::chrono::steady_clock::now();
         const clfnav::system::SimResult res = clfnav::system::run_lockstep(c);
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         double planning = 0.0;
         for (const auto& cycle : res.cycles) planning += cycle.wall_ms / 1e3;
-        factors.push_back(res.sim_time / wall);
-        shares.push_back(planning / wall);
+        factors[col].push_back(res.sim_time / wall);
+        shares[col].push_back(planning / wall);
       }
-      std::printf(" %.0f | %.0f %% |", median(factors), 100.0 * median(shares));
     }
+    for (std::size_t col = 0; col < columns.size(); ++col)
+      std::printf(" %.0f | %.0f %% |", median(factors[col]), 100.0 * median(shares[col]));
     std::printf("\n");
     std::fflush(stdout);
   }
