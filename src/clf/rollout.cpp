@@ -7,12 +7,6 @@
 
 namespace clfnav::clf {
 
-namespace {
-bool params_fraction_ok(double f) noexcept {
-  return f >= 0.0 && f < 1.0;
-}
-}  // namespace
-
 ValidationError RolloutParams::validate() const {
   if (auto e = require_in_range("RolloutParams.dt", dt, 1e-9, 1.0)) return e;
   if (auto e = require_positive("RolloutParams.tolerance", tolerance)) return e;
@@ -26,10 +20,7 @@ ValidationError RolloutParams::validate() const {
     return "RolloutParams.max_step_length = " + format_value(max_step_length) +
            " is invalid: must be > 0";
   }
-  if (!(params_fraction_ok(min_step_fraction))) {
-    return "RolloutParams.min_step_fraction = " + format_value(min_step_fraction) +
-           " is invalid: must be in [0, 1)";
-  }
+  if (auto e = require_fraction("RolloutParams.min_step_fraction", min_step_fraction)) return e;
   if (auto e = require_positive("RolloutParams.max_step_turn", max_step_turn)) return e;
   return std::nullopt;
 }

@@ -38,6 +38,11 @@ ValidationError require_in_range(std::string_view field, double value, double lo
                     "finite and in [" + format_value(lo) + ", " + format_value(hi) + "]");
 }
 
+ValidationError require_fraction(std::string_view field, double value) {
+  if (value >= 0.0 && value < 1.0) return std::nullopt;
+  return make_error(field, value, "in [0, 1)");
+}
+
 ValidationError require_finite(std::string_view field, double value) {
   if (std::isfinite(value)) return std::nullopt;
   return make_error(field, value, "finite");

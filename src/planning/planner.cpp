@@ -32,10 +32,8 @@ ValidationError PlannerParams::validate() const {
   if (auto e =
           require_in_range("PlannerParams.rollout_step_length", rollout_step_length, 1e-4, 1.0))
     return e;
-  if (!(rollout_tail_fraction >= 0.0 && rollout_tail_fraction < 1.0)) {
-    return "PlannerParams.rollout_tail_fraction = " + format_value(rollout_tail_fraction) +
-           " is invalid: must be in [0, 1)";
-  }
+  if (auto e = require_fraction("PlannerParams.rollout_tail_fraction", rollout_tail_fraction))
+    return e;
   if (auto e = require_in_range("PlannerParams.rollout_step_turn", rollout_step_turn, 1e-4, kPi))
     return e;
   if (auto e = require_in_range("PlannerParams.rollout_sample", rollout_sample, 1e-4, rollout_step))

@@ -13,10 +13,8 @@ ValidationError SystemParams::validate() const {
   if (auto e = require_in_range("SystemParams.planner_rate", planner_rate, 1e-3, 100.0)) return e;
   if (planner_iterations < 1)
     return std::string("SystemParams.planner_iterations = 0 is invalid: must be >= 1");
-  if (!(planner_stall_fraction >= 0.0 && planner_stall_fraction < 1.0)) {
-    return "SystemParams.planner_stall_fraction = " + format_value(planner_stall_fraction) +
-           " is invalid: must be in [0, 1)";
-  }
+  if (auto e = require_fraction("SystemParams.planner_stall_fraction", planner_stall_fraction))
+    return e;
   if (auto e = require_in_range("SystemParams.goal_tolerance", goal_tolerance, 1e-3, 5.0)) return e;
   if (auto e = require_in_range("SystemParams.time_limit", time_limit, 1e-3, 1e6)) return e;
   if (auto e = require_positive("SystemParams.no_progress_time", no_progress_time)) return e;

@@ -28,6 +28,16 @@ TEST(Validate, RangeAndNonNegative) {
   EXPECT_TRUE(require_finite("P.d", std::numeric_limits<double>::quiet_NaN()));
 }
 
+TEST(Validate, FractionIsHalfOpen) {
+  EXPECT_FALSE(require_fraction("P.f", 0.0));
+  EXPECT_FALSE(require_fraction("P.f", 0.999));
+  const auto error = require_fraction("P.f", 1.0);
+  ASSERT_TRUE(error);
+  EXPECT_EQ(*error, "P.f = 1 is invalid: must be in [0, 1)");
+  EXPECT_TRUE(require_fraction("P.f", -0.1));
+  EXPECT_TRUE(require_fraction("P.f", std::numeric_limits<double>::quiet_NaN()));
+}
+
 TEST(Validate, ThrowIfInvalid) {
   EXPECT_NO_THROW(throw_if_invalid(std::nullopt));
   EXPECT_THROW(throw_if_invalid(std::string("bad")), ParameterError);

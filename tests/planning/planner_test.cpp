@@ -168,7 +168,7 @@ TEST(Planner, ConvergedCyclesStopEarlyButNeverWithoutASolution) {
   const Plan p = f.planner.solve(stop);
   ASSERT_EQ(p.status, PlanStatus::kExact);
   EXPECT_LT(p.iterations, 4000u);
-  // It stopped stall_iterations after the last improvement of 1 % or more.
+  // A path was published before it stopped.
   ASSERT_FALSE(p.cost_history.empty());
   // Same seed, same stop: the same tree.
   Fixture g;

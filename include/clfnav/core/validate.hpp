@@ -34,6 +34,9 @@ class ParameterError : public std::invalid_argument {
 [[nodiscard]] ValidationError require_in_range(std::string_view field, double value, double lo,
                                                double hi);
 
+/// Error unless @p value lies in [0, 1) (a fraction that must stay below one).
+[[nodiscard]] ValidationError require_fraction(std::string_view field, double value);
+
 /// Error unless @p value is finite (any sign).
 [[nodiscard]] ValidationError require_finite(std::string_view field, double value);
 
