@@ -13,6 +13,11 @@ target_link_libraries(planner_bench PRIVATE clfnav::planning clfnav::io benchmar
 target_compile_definitions(planner_bench PRIVATE CLFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 clfnav_set_warnings(planner_bench)
 
+add_executable(global_bench global_bench.cpp)
+target_link_libraries(global_bench PRIVATE clfnav::global clfnav::io benchmark::benchmark)
+target_compile_definitions(global_bench PRIVATE CLFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+clfnav_set_warnings(global_bench)
+
 # The OMPL baseline comparison (only when Debian's libompl-dev is present).
 find_package(ompl QUIET)
 if(ompl_FOUND OR OMPL_FOUND)

@@ -8,8 +8,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <clfnav/global/cost_to_go.hpp>
+#include <clfnav/global/memory.hpp>
 #include <clfnav/io/scenario.hpp>
 #include <clfnav/map/local_map.hpp>
+#include <clfnav/system/global_layer.hpp>
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_render.hpp"
@@ -28,6 +31,9 @@ struct MapOptions {
   std::string origin{"0,0"};
   std::string height_scale{"1"};
   std::string height_offset{"0"};
+  bool field{false};
+  std::string goal;
+  std::string footprint{"0.2"};
 };
 
 void draw_overlays(viz::Axes& axes, const io::MapInput& in, const std::optional<Pose2>& pose) {
@@ -88,6 +94,15 @@ int run_map(const MapOptions& o) {
     }
   }
   if (o.png.empty() && !o.info) throw UsageError("--png or --info: give at least one");
+  if (o.field && o.png.empty()) throw UsageError("--field: needs --png");
+  const double footprint = parse_number("--footprint", o.footprint);
+  if (!(footprint >= 0.0 && footprint <= 2.0))
+    throw UsageError(fmt::format("--footprint: '{}' is invalid: must be in [0, 2] m", o.footprint));
+  std::optional<Vec2> field_goal;
+  if (!o.goal.empty()) {
+    const auto p = parse_numbers("--goal", o.goal, 2);
+    field_goal = Vec2{p[0], p[1]};
+  }
 
   io::MapInput in = io::load_map_input(o.input, file);
   const double z_robot = [&] {
@@ -147,6 +162,26 @@ int run_map(const MapOptions& o) {
       viz::Axes axes =
           draw_map_layer(canvas, rect, in.map, layers[i], std::string(to_string(layers[i])));
       draw_overlays(axes, in, pose);
+      if (o.field) {
+        // The cost-to-go of the global layer on the whole map as the prior.
+        if (!field_goal && !in.goals.empty()) field_goal = in.goals.front();
+        if (!field_goal) throw UsageError("--field: give --goal X,Y (the input has no goal)");
+        const system::GlobalParams gp;
+        global::MapMemory memory(g, global::MapMemory::factor_for(g, gp.resolution));
+        memory.seed_from_prior(in.map);
+        global::CostToGoField field(gp.field_params(footprint, in.map_params.terrain.k_s));
+        if (!field.compute(memory, *field_goal))
+          throw UsageError(
+              fmt::format("--goal: ({}, {}) lies outside the map", field_goal->x, field_goal->y));
+        const double spacing = draw_global_overlay(axes, memory, field);
+        const double at_start =
+            in.start ? field.at(in.start->position()) : std::numeric_limits<double>::quiet_NaN();
+        canvas.text(rect.left + 70.0, rect.top + rect.height - 12.0,
+                    fmt::format("cost-to-go to ({:g}, {:g}), contours every {:g} m; at the start "
+                                "{:.1f} m",
+                                field_goal->x, field_goal->y, spacing, at_start),
+                    12.0);
+      }
       axes.finish();
     }
     canvas.save_png(o.png);
@@ -188,6 +223,12 @@ std::function<int()> add_map_command(CLI::App& app) {
       ->type_name("M");
   cmd->add_option("--height-offset", o->height_offset,
                   "Heightmaps: elevation of value 0 [m] (default 0)")
+      ->type_name("M");
+  cmd->add_flag("--field", o->field,
+                "Overlay the global layer's cost-to-go towards the goal (the map as prior)");
+  cmd->add_option("--goal", o->goal, "Goal of --field [m, m] (default: the scenario's first goal)")
+      ->type_name("X,Y");
+  cmd->add_option("--footprint", o->footprint, "Robot disc radius of --field [m] (default 0.2)")
       ->type_name("M");
   return [o] {
     return run_map(*o);

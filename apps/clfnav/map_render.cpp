@@ -141,4 +141,49 @@ viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::Gr
   return axes;
 }
 
+double draw_global_overlay(viz::Axes& axes, const global::MapMemory& memory,
+                           const global::CostToGoField& field, double contour_spacing) {
+  const map::GridGeometry& g = memory.geometry();
+  const auto values = field.values();
+  const bool has_field = field.valid() && values.size() == g.cell_count();
+  double spacing = contour_spacing;
+  if (has_field && !(spacing > 0.0)) {
+    double hi = 0.0;
+    for (double v : values) {
+      if (std::isfinite(v)) hi = std::max(hi, v);
+    }
+    // A 1-2-5 step giving about 15 contours.
+    const double raw = std::max(hi / 15.0, 0.1);
+    const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+    spacing = raw <= decade       ? decade
+              : raw <= 2 * decade ? 2 * decade
+              : raw <= 5 * decade ? 5 * decade
+                                  : 10 * decade;
+  }
+  const auto band = [&](std::size_t i) {
+    return std::floor(values[i] / spacing);
+  };
+  viz::ColorRaster raster{g.width, g.height, {}};
+  raster.pixels.assign(g.cell_count(), viz::Color{0, 0, 0, 0});
+  const auto knowledge = memory.knowledge();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const std::size_t i = g.linear({x, y});
+      if (knowledge[i] == global::Knowledge::kUnseen) raster.pixels[i] = {1.0, 1.0, 1.0, 0.55};
+      if (memory.marked()[i] != 0) raster.pixels[i] = {0.9, 0.1, 0.9, 0.8};
+      if (!has_field || !std::isfinite(values[i])) continue;
+      const double b = band(i);
+      bool edge = false;
+      for (const map::CellIndex n : {map::CellIndex{x + 1, y}, map::CellIndex{x, y + 1}}) {
+        if (!g.contains(n)) continue;
+        const std::size_t j = g.linear(n);
+        if (std::isfinite(values[j]) && band(j) != b) edge = true;
+      }
+      if (edge) raster.pixels[i] = {0.0, 0.75, 0.85, 0.9};
+    }
+  }
+  axes.image(raster, {g.origin.x, g.origin.x + g.size_x(), g.origin.y, g.origin.y + g.size_y()});
+  return has_field ? spacing : 0.0;
+}
+
 }  // namespace clfnav::app

@@ -5,6 +5,8 @@
 #include <string_view>
 #include <vector>
 
+#include <clfnav/global/cost_to_go.hpp>
+#include <clfnav/global/memory.hpp>
 #include <clfnav/map/grid.hpp>
 #include <clfnav/viz/canvas.hpp>
 
@@ -28,5 +30,12 @@ viz::Axes map_axes(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap&
 /// overlays. Call Axes::finish() after the overlays.
 viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& map,
                          MapLayer layer, const std::string& title, double grid_spacing = 1.0);
+
+/// Overlays the global layer on axes drawn by draw_map_layer(): unseen memory
+/// cells under a white veil and contours of the cost-to-go every
+/// @p contour_spacing metres (0: about 15 contours over the field's range).
+/// Returns the spacing used (0 when the field is empty).
+double draw_global_overlay(viz::Axes& axes, const global::MapMemory& memory,
+                           const global::CostToGoField& field, double contour_spacing = 0.0);
 
 }  // namespace clfnav::app

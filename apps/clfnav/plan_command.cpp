@@ -11,6 +11,8 @@
 
 #include <clfnav/io/scenario.hpp>
 #include <clfnav/planning/planner.hpp>
+#include <clfnav/system/components.hpp>
+#include <clfnav/system/lockstep.hpp>
 #include <clfnav/viz/path.hpp>
 
 #include "clfnav/cli_util.hpp"
@@ -106,15 +108,17 @@ int run_plan(const PlanOptions& o) {
   }
   const std::uint64_t seed = parse_seed(o.seed, scenario.seed);
   const io::LoadedWorld world = io::load_world(scenario);
-  const map::LocalMap local = map::LocalMapBuilder(world.map_params).build(world.map, world.start);
-  planning::ClfRrtStar planner(scenario.planner, scenario.clf, scenario.robot);
-  const Vec2 final_goal = world.goals.empty() ? world.start.position() : world.goals.front();
-  const Vec2 goal = planning::clip_goal_to_local_map(local, world.start.position(), final_goal,
-                                                     scenario.robot.footprint_radius + 0.1);
-  planning::Plan plan;
-  const planning::PlanStatus ready = planner.reset(local, world.start, goal, seed);
-  plan = ready == planning::PlanStatus::kExact ? planner.solve(stop)
-                                               : planner.solve(planning::StopCondition{});
+  // The same goal choice as simulate, serve and the ROS node: one planning
+  // cycle of the system (local map, global layer or sub-goal finder, CLF-RRT*).
+  const system::SimConfig config = io::make_sim_config(scenario, world, seed);
+  system::PlanningCycle cycle(config);
+  system::CycleRecord record;
+  (void)cycle.run(0.0, world.start, system::mission_goals(config).front(), nullptr, 0, stop, seed,
+                  record);
+  const planning::Plan& plan = cycle.last_plan();
+  const map::LocalMap& local = cycle.local_map();
+  const planning::ClfRrtStar& planner = cycle.planner();
+  const Vec2 goal = record.goal;
   const nlohmann::json j = plan_json(plan, seed);
   if (o.json.empty()) {
     std::cout << j.dump(2) << "\n";
@@ -148,9 +152,10 @@ std::function<int()> add_plan_command(CLI::App& app) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* cmd = app.add_subcommand("plan",
                                      "Plan once with the anytime CLF-RRT* (paper Sec. IV) in the "
-                                     "local map around the scenario's start, "
-                                     "towards its goal (or where the goal direction leaves the "
-                                     "local map). Exit 3 when there is no plan.");
+                                     "local map around the scenario's start, towards the goal "
+                                     "of the system's first planning cycle (the goal, or the "
+                                     "sub-goal the global layer or the sub-goal finder picks). "
+                                     "Exit 3 when there is no plan.");
   cmd->add_option("scenario", o->scenario, "Scenario YAML")->required();
   cmd->add_option("--time-budget", o->time_budget, "Wall-time budget [s] (default 0.5)")
       ->type_name("S");

@@ -88,6 +88,37 @@ void write_summary(const std::string& path, const io::Scenario& s, const system:
   j["max_abs_dyaw_rate"] = r.max_abs_dyaw_rate;
   j["waypose_switch_jumps"] = r.waypose_switch_jumps;
   j["stop_and_go_events"] = r.stop_and_go_events;
+  nlohmann::json global = nullptr;
+  if (r.memory) {
+    global = nlohmann::json::object();
+    global["prior_map"] = s.global.prior_map;
+    global["memory_cells"] = r.memory->geometry().cell_count();
+    global["memory_resolution_m"] = r.memory->geometry().resolution;
+    global["memory_seen_fraction"] =
+        static_cast<double>(r.memory->seen_count()) /
+        static_cast<double>(std::max<std::size_t>(1, r.memory->geometry().cell_count()));
+    std::size_t backouts = 0;
+    double spent = 0.0;
+    nlohmann::json reasons = nlohmann::json::object();
+    nlohmann::json list = nlohmann::json::array();
+    for (const system::RecoveryRecord& rec : r.recoveries) {
+      backouts += rec.backed_out ? 1 : 0;
+      spent += rec.duration;
+      reasons[rec.reason] = reasons.value(rec.reason, 0) + 1;
+      list.push_back({{"t_s", rec.t},
+                      {"duration_s", rec.duration},
+                      {"position", {rec.position.x, rec.position.y}},
+                      {"marked", {rec.marked.x, rec.marked.y}},
+                      {"backed_out", rec.backed_out},
+                      {"reason", rec.reason}});
+    }
+    global["recoveries"] = {{"count", r.recoveries.size()},
+                            {"backouts", backouts},
+                            {"time_s", spent},
+                            {"reasons", reasons},
+                            {"list", list}};
+  }
+  j["global"] = global;
   std::ofstream(path) << j.dump(2) << "\n";
 }
 
@@ -118,6 +149,8 @@ void draw_run(const std::string& path, const map::GridMap& truth, const io::Load
   viz::Canvas canvas(w, h);
   viz::Axes axes = draw_map_layer(canvas, {0, 0, static_cast<double>(w), static_cast<double>(h)},
                                   truth, MapLayer::kCost, title);
+  double contours = 0.0;
+  if (r.memory && r.field) contours = draw_global_overlay(axes, *r.memory, *r.field);
   // About ten local-map squares along the run.
   const std::size_t every = std::max<std::size_t>(1, r.cycles.size() / 10);
   for (std::size_t i = 0; i < r.cycles.size(); i += every) {
@@ -138,15 +171,29 @@ void draw_run(const std::string& path, const map::GridMap& truth, const io::Load
   for (const auto& s : r.trajectory) poses.push_back(s.pose);
   viz::draw_posed_path(axes, poses, {0.85, 0.1, 0.1}, 2.0, 0.5, 2.5);
   for (const Vec2& s : r.subgoals) axes.dot(s, 3.0, {0.1, 0.8, 0.2});
+  for (const system::RecoveryRecord& rec : r.recoveries) {
+    axes.cross(rec.position, 12.0, {0.9, 0.1, 0.9}, 2.5);
+    axes.dot(rec.marked, 5.0, {0.9, 0.1, 0.9});
+  }
   axes.dot(world.start.position(), 6.0, {0.1, 0.6, 0.1});
   for (std::size_t i = 0; i < world.goals.size(); ++i)
     axes.cross(world.goals[i], 14.0, {0.95, 0.3, 0.0}, 3.0);
-  axes.legend({{"true path (heading arrows)", {0.85, 0.1, 0.1}},
-               {"last plan", {1.0, 0.6, 0.0}},
-               {"last tree", {0.45, 0.85, 1.0}},
-               {"local maps along the run", {0.3, 0.6, 1.0}},
-               {"sub-goals", {0.1, 0.8, 0.2}},
-               {"goals", {0.95, 0.3, 0.0}}});
+  std::vector<std::pair<std::string, viz::Color>> legend{
+      {"true path (heading arrows)", {0.85, 0.1, 0.1}},
+      {"last plan", {1.0, 0.6, 0.0}},
+      {"last tree", {0.45, 0.85, 1.0}},
+      {"local maps along the run", {0.3, 0.6, 1.0}},
+      {"sub-goals", {0.1, 0.8, 0.2}},
+      {"goals", {0.95, 0.3, 0.0}}};
+  if (r.memory) {
+    legend.push_back({"unseen (memory)", {0.85, 0.85, 0.85}});
+    if (contours > 0.0)
+      legend.push_back({fmt::format("cost-to-go every {:g} m", contours), {0.0, 0.75, 0.85}});
+    if (!r.recoveries.empty())
+      legend.push_back(
+          {fmt::format("recoveries ({}): where, marked", r.recoveries.size()), {0.9, 0.1, 0.9}});
+  }
+  axes.legend(legend);
   axes.finish();
   canvas.save_png(path);
 }

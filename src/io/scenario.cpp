@@ -226,6 +226,38 @@ std::vector<Binding> system_bindings(system::SystemParams& p) {
            "below this, > 1 m from the goal, a stop-and-go event starts, > 0")};
 }
 
+std::vector<Binding> global_bindings(system::GlobalParams& p) {
+  using P = system::GlobalParams;
+  const char* s = "GlobalParams";
+  return {
+      bind(p, s, "enabled", &P::enabled, "-",
+           "sub-goals from the global cost-to-go (false: the paper's straight-line rule)"),
+      bind(p, s, "prior_map", &P::prior_map, "-",
+           "seed the map memory with the world map (else unseen space is optimistic)"),
+      bind(p, s, "resolution", &P::resolution, "m",
+           "memory cells of about this size, whole world cells, (0, 5]"),
+      bind(p, s, "map_border", &P::map_border, "m",
+           "edge of each local map not written to memory, [0, 5]"),
+      bind(p, s, "margin", &P::margin, "m", "soft band beyond the footprint, [0, 2]"),
+      bind(p, s, "margin_penalty", &P::margin_penalty, "1",
+           "extra cost per metre at the footprint's edge, falling to 0 over the margin, >= 0"),
+      bind(p, s, "unknown_penalty", &P::unknown_penalty, "1",
+           "extra cost per metre on unseen cells, >= 0"),
+      bind(p, s, "k_traversability", &P::k_traversability, "1/m",
+           "weight of the terrain term k_s C_s + (C_e - e_ref) per metre, >= 0"),
+      bind(p, s, "recovery_time", &P::recovery_time, "s",
+           "no cost-to-go progress for this long (robot staying put) starts a recovery, > 0"),
+      bind(p, s, "recovery_progress", &P::recovery_progress, "m",
+           "decrease of the cost-to-go that counts as progress, > 0"),
+      bind(p, s, "recovery_radius", &P::recovery_radius, "m",
+           "a robot that walked this far from where it stalled is not stuck, > 0"),
+      bind(p, s, "mark_radius", &P::mark_radius, "m",
+           "radius of the disc a recovery marks as blocked, (0, 5]"),
+      bind(p, s, "backout_distance", &P::backout_distance, "m",
+           "how far back along the walked path a back-out goes, [0, 20]"),
+      bind(p, s, "max_recoveries", &P::max_recoveries, "-", "recoveries per mission goal, >= 0")};
+}
+
 std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {
   using P = reactive::ReactiveParams;
   const char* s = "ReactiveParams";
@@ -308,7 +340,8 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
       bind(p, s, "max_nodes", &P::max_nodes, "-", "tree size cap, >= 2"),
       bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]"),
       bind(p, s, "clearance_margin", &P::clearance_margin, "m",
-           "edges keep this clearance beyond the footprint (at most what the start has), [0, 1]")};
+           "edges keep this clearance beyond the footprint; a start with less leaves through "
+           "clearances that do not decrease until they reach it, [0, 1]")};
   b.push_back(bind_choice(p.metric, "PlannerParams", "metric",
                           "distance part of edge costs: arc_length (trajectory length) or "
                           "lyapunov (ell, as printed in the paper)",
@@ -634,9 +667,9 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
   Scenario s;
   s.source = std::string(name);
   s.name = std::filesystem::path(std::string(name)).stem().string();
-  static const char* const kKeys[] = {"name",    "world",   "start",   "goal",       "goals",
-                                      "problem", "mission", "seed",    "time_limit", "clf",
-                                      "robot",   "map",     "planner", "system",     "reactive"};
+  static const char* const kKeys[] = {
+      "name",       "world", "start", "goal", "goals",   "problem", "mission",  "seed",
+      "time_limit", "clf",   "robot", "map",  "planner", "system",  "reactive", "global"};
   for (const auto& entry : root) {
     const std::string key = entry.first.Scalar();
     if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
@@ -738,6 +771,10 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
     parser.apply_section(root["reactive"], "reactive", reactive_bindings(s.reactive));
     parser.check(s.reactive.validate(), "reactive", root["reactive"]);
   }
+  if (root["global"]) {
+    parser.apply_section(root["global"], "global", global_bindings(s.global));
+    parser.check(s.global.validate(), "global", root["global"]);
+  }
   return s;
 }
 
@@ -763,9 +800,11 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
     bindings = system_bindings(s.system);
   } else if (section == "reactive") {
     bindings = reactive_bindings(s.reactive);
+  } else if (section == "global") {
+    bindings = global_bindings(s.global);
   } else {
-    fail(dotted_key,
-         "unknown section '" + section + "' (known: clf, robot, map, planner, system, reactive)");
+    fail(dotted_key, "unknown section '" + section +
+                         "' (known: clf, robot, map, planner, system, reactive, global)");
   }
   const auto it = std::find_if(bindings.begin(), bindings.end(),
                                [&](const Binding& b) { return b.key == key; });
@@ -779,7 +818,7 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
   if (key == "max_elevation") s.max_elevation_set = true;
   for (const ValidationError& e :
        {s.clf.validate(), s.alip.validate(), s.robot.validate(), s.map.validate(),
-        s.planner.validate(), s.system.validate(), s.reactive.validate()}) {
+        s.planner.validate(), s.system.validate(), s.reactive.validate(), s.global.validate()}) {
     if (e) fail(dotted_key, *e);
   }
 }
@@ -807,6 +846,7 @@ system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world, s
   config.system = s.system;
   config.system.time_limit = s.time_limit;
   config.reactive = s.reactive;
+  config.global = s.global;
   return config;
 }
 
@@ -937,7 +977,8 @@ std::string scenario_schema_markdown() {
         "return_to_start |\n"
         "| `seed` | integer | 1 | seed of every random choice of the run |\n"
         "| `time_limit` | number | 600 | simulated-time limit of a run [s], (0, 1e6] |\n"
-        "| `clf`, `robot`, `map`, `planner`, `system`, `reactive` | mapping | defaults | parameter "
+        "| `clf`, `robot`, `map`, `planner`, `system`, `reactive`, `global` | mapping | defaults | "
+        "parameter "
         "overrides (below) |\n\n"
         "## `world`\n\n"
         "Either `generator` (one of ";
@@ -985,6 +1026,8 @@ std::string scenario_schema_markdown() {
   table("`system` (the two loops, paper Sec. V)", system_bindings(sy));
   reactive::ReactiveParams re;
   table("`reactive` (the 300 Hz loop, paper Sec. V-C)", reactive_bindings(re));
+  system::GlobalParams gl;
+  table("`global` (map memory, cost-to-go and recoveries; beyond the paper)", global_bindings(gl));
   return md.str();
 }
 

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <clfnav/core/angle.hpp>
 #include <clfnav/mission/subgoal.hpp>
@@ -93,6 +94,80 @@ std::optional<Subgoal> find_subgoal(const map::LocalMap& local, const Pose2& rob
     // Hysteresis: stay with the previous branch unless clearly worse.
     const double kept = candidate_cost(local, p, *previous, final_goal, params);
     if (kept <= best->cost + params.hysteresis) out.goal = *previous;
+  }
+  return out;
+}
+
+}  // namespace clfnav::mission
+
+namespace clfnav::mission {
+
+std::optional<Subgoal> find_subgoal_on_field(const map::LocalMap& local, const Pose2& robot,
+                                             Vec2 final_goal, double footprint,
+                                             const SubgoalParams& params,
+                                             const global::CostToGoField& field,
+                                             const global::CostToCome& come,
+                                             std::optional<Vec2> previous) {
+  const map::GridGeometry& g = local.geometry();
+  const Vec2 p = robot.position();
+  const auto total = [&](Vec2 q) {
+    return come.at(q) + field.at(q);
+  };
+  if (g.contains(final_goal) && local.is_free(final_goal, footprint)) {
+    // The final goal is in view and its cheapest route stays in the local map.
+    const double via_window = come.at(final_goal);
+    double direct = std::numeric_limits<double>::infinity();
+    for (const double dx : {-1.0, 0.0, 1.0}) {
+      for (const double dy : {-1.0, 0.0, 1.0}) {
+        // The robot's own cell may be impassable (inside the band): its neighbours' values.
+        const Vec2 q = p + field.geometry().resolution * Vec2{dx, dy};
+        direct = std::min(direct, field.at(q) + (q - p).norm());
+      }
+    }
+    if (std::isfinite(via_window) && via_window <= 1.05 * direct + 0.5)
+      return Subgoal{final_goal, true, {}};
+  }
+  const double half_side = 0.5 * std::min(g.size_x(), g.size_y());
+  const double clearance = footprint + params.margin;
+  const double radius = std::min(params.radius, half_side - clearance - g.resolution);
+  if (!(radius > 0.0)) return std::nullopt;
+  const Vec2 d = final_goal - p;
+  const double heading = std::atan2(d.y, d.x);
+  Subgoal out{{}, false, {}};
+  const int n = static_cast<int>(std::floor(params.half_view / params.step));
+  out.candidates.reserve(static_cast<std::size_t>(2 * n + 1));
+  const Candidate* best = nullptr;
+  for (int k = -n; k <= n; ++k) {
+    Candidate c;
+    c.bearing = wrap_angle(heading + k * params.step);
+    c.position = p + radius * Vec2{std::cos(c.bearing), std::sin(c.bearing)};
+    if (local.is_free(c.position, footprint)) {
+      c.cost = total(c.position);
+      c.usable = std::isfinite(c.cost);
+    }
+    out.candidates.push_back(c);
+  }
+  for (const Candidate& c : out.candidates) {
+    if (c.usable && (best == nullptr || c.cost < best->cost)) best = &c;
+  }
+  if (best != nullptr) {
+    out.goal = best->position;
+  } else {
+    // Nothing on the arc is reachable (a pocket smaller than the arc): the
+    // last point of the field's route inside the arc that the planner accepts.
+    std::optional<Vec2> carrot;
+    for (const Vec2& q : field.path_from(p)) {
+      if ((q - p).norm() > radius) break;
+      if (local.is_free(q, footprint)) carrot = q;
+    }
+    if (!carrot || (*carrot - p).norm() < 2.0 * g.resolution) return std::nullopt;
+    out.goal = *carrot;
+    return out;
+  }
+  if (previous && local.is_free(*previous, footprint) && (*previous - p).norm() > 0.5 * radius) {
+    // Hysteresis: stay with the previous choice unless clearly worse.
+    const double kept = total(*previous);
+    if (std::isfinite(kept) && kept <= best->cost + params.hysteresis) out.goal = *previous;
   }
   return out;
 }

@@ -76,6 +76,8 @@ std::string_view to_string(PlanStatus s) noexcept {
       return "invalid_goal";
     case PlanStatus::kCancelled:
       return "cancelled";
+    case PlanStatus::kStartInCollision:
+      return "start_in_collision";
   }
   return "unknown";
 }
@@ -135,12 +137,16 @@ PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
               ") is outside the local map";
     return PlanStatus::kInvalidStart;
   }
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
+  const double start_clearance = static_cast<double>(local_->clearance_at(start.position()));
   if (!local_->is_free(start.position(), r)) {
-    reason_ = "start (" + format_value(start.x) + ", " + format_value(start.y) +
-              ") is in collision (clearance " +
-              format_value(local_->clearance_at(start.position())) + " m, footprint " +
-              format_value(r) + " m)";
-    return PlanStatus::kInvalidStart;
+    reason_ =
+        "start (" + format_value(start.x) + ", " + format_value(start.y) +
+        ") is in collision (clearance " + format_value(start_clearance) + " m, footprint " +
+        format_value(r) + " m: the footprint disc touches a blocked cell unless the " +
+        "clearance exceeds footprint + half a cell diagonal = " + format_value(r + half_diagonal) +
+        " m)";
+    return PlanStatus::kStartInCollision;
   }
   if (!goal.is_finite()) {
     reason_ = "goal is not finite";
@@ -159,9 +165,10 @@ PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
   }
   reason_.clear();
   ready_ = true;
-  // Edges keep the margin, but need no more clearance than the start has
-  // (never less than the footprint): a robot close to an obstacle can leave.
-  required_cap_ = std::max(r, static_cast<double>(local_->clearance_at(start.position())) - 1e-3);
+  // The clearance ratchet starts at what the start has (never below the
+  // footprint's is_free floor F): a robot close to an obstacle can leave, but
+  // only through clearances that do not decrease (see planner.hpp).
+  root_level_ = std::max(r + half_diagonal, start_clearance - 1e-3);
   return PlanStatus::kExact;
 }
 
@@ -176,6 +183,8 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   const map::GridGeometry& g = local_->geometry();
   tree_.add_root({start.x, start.y, wrap_angle(start.theta)},
                  node_traversability(start.position()));
+  levels_.clear();
+  levels_.push_back(root_level_);
   index_.reset(g.origin, {g.origin.x + g.size_x(), g.origin.y + g.size_y()}, params_.index_cell);
   index_.insert(0, start.position());
   goal_nodes_.clear();
@@ -211,8 +220,8 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   if (first_unreached < 1 || first_unreached >= previous.wayposes.size()) return status;
   NodeId parent = 0;
   for (std::size_t i = first_unreached; i < previous.wayposes.size(); ++i) {
-    if (!connect(tree_.node(parent).pose, previous.wayposes[i].position(), params_.max_steer_length,
-                 true, edge_a_)) {
+    if (!connect(tree_.node(parent).pose, levels_[static_cast<std::size_t>(parent)],
+                 previous.wayposes[i].position(), params_.max_steer_length, true, edge_a_)) {
       // The map now blocks the kept branch: discard it and start afresh.
       start_tree(robot, goal, seed);
       return status;
@@ -227,9 +236,17 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   return status;
 }
 
-bool ClfRrtStar::collision_free(std::span<const Pose2> samples) const noexcept {
+double ClfRrtStar::clearance_normal() const noexcept {
+  if (local_ == nullptr) return 0.0;
   const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
-  const double r = robot_.footprint_radius + half_diagonal + params_.clearance_margin;
+  return robot_.footprint_radius + half_diagonal + params_.clearance_margin;
+}
+
+bool ClfRrtStar::collision_free(std::span<const Pose2> samples, double& level) const noexcept {
+  const double r = clearance_normal();
+  // Once the level has reached N it stays (the normal requirement; for a
+  // start with normal clearance, the whole tree) and this is the plain test.
+  double q = level;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     // Every point between two samples is within half their spacing of one.
     double spacing = 0.0;
@@ -237,10 +254,14 @@ bool ClfRrtStar::collision_free(std::span<const Pose2> samples) const noexcept {
       spacing = std::max(spacing, (samples[i].position() - samples[i - 1].position()).norm());
     if (i + 1 < samples.size())
       spacing = std::max(spacing, (samples[i + 1].position() - samples[i].position()).norm());
-    const double required = std::min(r + 0.5 * spacing, required_cap_);
-    if (!(static_cast<double>(local_->clearance_at(samples[i].position())) > required))
-      return false;
+    const double required = std::min(r + 0.5 * spacing, q);
+    const double clearance = static_cast<double>(local_->clearance_at(samples[i].position()));
+    if (!(clearance > required)) return false;
+    // Leaving a tight start: the clearance may not fall below the largest
+    // one seen so far (less 1 mm) until that reaches N.
+    if (q < r) q = std::max(q, clearance - 1e-3);
   }
+  level = q;
   return true;
 }
 
@@ -261,8 +282,8 @@ double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutS
   return d + t;
 }
 
-bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out,
-                         double max_cost) {
+bool ClfRrtStar::connect(const Pose2& from, double level, Vec2 to, double max_length,
+                         bool must_reach, Edge& out, double max_cost) {
   if (!(max_cost > 0.0)) return false;  // every edge has a positive cost
   clf::RolloutParams rp = steer_params_;
   rp.max_length = max_length;
@@ -315,13 +336,15 @@ bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool mus
   if (!(out.cost() < max_cost)) return false;
   out.samples.clear();
   for (const auto& sample : rollout_.samples) out.samples.push_back(sample.pose);
-  return collision_free(out.samples);
+  out.level = level;
+  return collision_free(out.samples, out.level);
 }
 
 NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
   const Vec2 p = edge.samples.back().position();
   const NodeId id = tree_.add_node(parent, edge.samples, edge.distance, edge.traversability,
                                    node_traversability(p));
+  levels_.push_back(edge.level);
   index_.insert(id, p);
   if ((p - goal_).norm() <= params_.goal_tolerance) {
     goal_nodes_.push_back(id);
@@ -394,7 +417,8 @@ void ClfRrtStar::iterate() {
       position_of);
   if (nearest == kNoNode || (anchored_ && nearest == 0)) return;
   // Extend(kappa).
-  if (!connect(tree_.node(nearest).pose, target, params_.kappa, false, edge_a_)) {
+  if (!connect(tree_.node(nearest).pose, levels_[static_cast<std::size_t>(nearest)], target,
+               params_.kappa, false, edge_a_)) {
     ++stats_.extends_blocked;
     return;
   }
@@ -422,8 +446,8 @@ void ClfRrtStar::iterate() {
   for (const auto& [bound, id] : candidates_) {
     if (bound >= best) break;
     ++stats_.parent_steers;
-    if (!connect(tree_.node(id).pose, p_new, params_.max_steer_length, true, edge_b_,
-                 best - tree_.node(id).cost)) {
+    if (!connect(tree_.node(id).pose, levels_[static_cast<std::size_t>(id)], p_new,
+                 params_.max_steer_length, true, edge_b_, best - tree_.node(id).cost)) {
       continue;
     }
     const double c = tree_.node(id).cost + edge_b_.cost();
@@ -459,15 +483,19 @@ void ClfRrtStar::iterate() {
 void ClfRrtStar::rewire(NodeId from, NodeId target) {
   Edge edge;
   ++stats_.rewire_steers;
-  if (!connect(tree_.node(from).pose, tree_.node(target).pose.position(), params_.max_steer_length,
-               true, edge, tree_.node(target).cost - tree_.node(from).cost)) {
+  if (!connect(tree_.node(from).pose, levels_[static_cast<std::size_t>(from)],
+               tree_.node(target).pose.position(), params_.max_steer_length, true, edge,
+               tree_.node(target).cost - tree_.node(from).cost)) {
     return;
   }
   const double new_cost = tree_.node(from).cost + edge.cost();
   if (!(new_cost < tree_.node(target).cost)) return;
   // The target's heading changes with its new incoming edge: re-steer its
   // subtree from the new poses and commit only if all of it stays feasible
-  // and no descendant gets more expensive.
+  // and no descendant gets more expensive. The new parent also changes the
+  // clearance levels below it: each re-steered edge is tested from the level
+  // its new parent ends with (Edge::level), so the ratchet holds on the new
+  // paths whether the levels rise or fall.
   struct Pending {
     NodeId id;
     NodeId parent;
@@ -481,7 +509,8 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
       if (pending.size() >= params_.max_rewire_subtree) return;
       Edge e;
       const Pose2 start = pending[i].edge.samples.back();
-      if (!connect(start, tree_.node(child).pose.position(), params_.max_steer_length, true, e,
+      if (!connect(start, pending[i].edge.level, tree_.node(child).pose.position(),
+                   params_.max_steer_length, true, e,
                    tree_.node(child).cost + 1e-9 - pending[i].cost))
         return;
       const double c = pending[i].cost + e.cost();
@@ -494,6 +523,7 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
   for (Pending& p : pending) {
     const Vec2 old_position = tree_.node(p.id).pose.position();
     tree_.set_edge(p.id, p.parent, p.edge.samples, p.edge.distance, p.edge.traversability);
+    levels_[static_cast<std::size_t>(p.id)] = p.edge.level;
     index_.move(p.id, old_position, tree_.node(p.id).pose.position());
     consider_goal(p.id);
   }
@@ -618,6 +648,35 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
 
 std::optional<std::string> ClfRrtStar::check_invariants() const {
   const std::size_t n = tree_.size();
+  if (n == 0) return std::nullopt;
+  if (levels_.size() != n) return std::string("clearance levels do not match the tree size");
+  // The clearance ratchet, recomputed from the root down: the root's level
+  // from the map, every edge tested from its parent's recomputed level.
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
+  std::vector<double> level(n, std::numeric_limits<double>::quiet_NaN());
+  std::vector<char> edge_free(n, 1);
+  level[0] =
+      std::max(robot_.footprint_radius + half_diagonal,
+               static_cast<double>(local_->clearance_at(tree_.node(0).pose.position())) - 1e-3);
+  if (level[0] != levels_[0]) {
+    return "root: clearance level " + format_value(levels_[0]) + " != " + format_value(level[0]);
+  }
+  {
+    std::vector<NodeId> queue{0};
+    for (std::size_t k = 0; k < queue.size() && queue.size() <= n; ++k) {
+      const auto parent = static_cast<std::size_t>(queue[k]);
+      for (NodeId child : tree_.node(queue[k]).children) {
+        if (child <= 0 || static_cast<std::size_t>(child) >= n) {
+          return "node " + std::to_string(parent) + " has an invalid child";
+        }
+        const auto c = static_cast<std::size_t>(child);
+        double q = level[parent];
+        edge_free[c] = collision_free(tree_.edge(child), q) ? 1 : 0;
+        level[c] = q;
+        queue.push_back(child);
+      }
+    }
+  }
   for (std::size_t i = 1; i < n; ++i) {
     const auto id = static_cast<NodeId>(i);
     const Node& node = tree_.node(id);
@@ -646,7 +705,17 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
     if ((edge.back().position() - node.pose.position()).norm() > params_.steer_tolerance) {
       return "edge of node " + std::to_string(i) + " does not end at its position";
     }
-    if (!collision_free(edge)) return "edge of node " + std::to_string(i) + " is in collision";
+    if (std::isnan(level[i])) {
+      return "node " + std::to_string(i) + " is not reached from the root";
+    }
+    if (edge_free[i] == 0) {
+      return "edge of node " + std::to_string(i) + " is in collision (clearance level of its " +
+             "parent " + format_value(level[static_cast<std::size_t>(node.parent)]) + " m)";
+    }
+    if (level[i] != levels_[i]) {
+      return "node " + std::to_string(i) + ": clearance level " + format_value(levels_[i]) +
+             " != " + format_value(level[i]) + " recomputed along its path";
+    }
     if (params_.metric == EdgeCostMetric::kArcLength) {
       // The effort-weighted length can never be shorter than the path.
       double chord = 0.0;

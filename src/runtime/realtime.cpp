@@ -105,6 +105,7 @@ struct Shared {
   std::shared_ptr<const planning::Plan> following;  ///< plan the reactive loop follows ...
   std::size_t waypose_index{0};                     ///< ... and its target there.
   std::size_t goal_index{0};                        ///< mission goal (reactive -> planning).
+  std::vector<system::CycleRecord> field_measures;  ///< global layer's progress (-> reactive).
 };
 
 }  // namespace
@@ -164,10 +165,13 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
       robot.cycle(cycle, plan,
                   robot.wants_tree() ? system::tree_edges(planning.planner().tree())
                                      : std::vector<std::vector<Vec2>>{});
-      if (plan) {
+      {
         const std::lock_guard<std::mutex> lock(shared.mutex);
-        shared.plan = std::move(plan);
-        shared.plan_time = clock.now();
+        if (plan) {
+          shared.plan = std::move(plan);
+          shared.plan_time = clock.now();
+        }
+        if (cycle.has_field) shared.field_measures.push_back(cycle);
       }
       cycles.push_back(cycle);
     }
@@ -204,12 +208,16 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
         k = static_cast<std::size_t>(std::floor(t / period)) + 1;
       }
       const std::optional<StampedPose> pose = robot.latest_pose();
+      std::vector<system::CycleRecord> measures;
       {
         const std::lock_guard<std::mutex> lock(shared.mutex);
         plan = shared.plan;
         plan_time = shared.plan_time;
+        measures.swap(shared.field_measures);
       }
       if (plan) mission.plan_published(plan_time);
+      for (const system::CycleRecord& m : measures)
+        mission.field_measure(m.t, m.cost_to_go, m.field_revision);
       const StampedPose p =
           pose ? *pose : StampedPose{Pose2{}, -std::numeric_limits<double>::max()};
       const reactive::ReactiveOutput out = controller.tick(p.pose, p.t, t, plan, plan_time);
@@ -268,9 +276,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
     const std::lock_guard<std::mutex> lock(shared.mutex);
     r.last_plan = shared.plan;
   }
-  r.subgoals = planning.subgoals();
-  r.turns = planning.turns();
-  r.last_tree = system::tree_edges(planning.planner().tree());
+  system::collect_planning_record(planning, r);
   return r;
 }
 

@@ -19,6 +19,7 @@ void validate_config(const SimConfig& c) {
   throw_if_invalid(c.reactive.validate());
   throw_if_invalid(c.subgoal.validate());
   throw_if_invalid(c.branches.validate());
+  throw_if_invalid(c.global.validate());
   if (c.world == nullptr) throw ParameterError("SimConfig.world is not set");
 }
 
@@ -62,7 +63,13 @@ PlanningCycle::PlanningCycle(const SimConfig& config)
     : c_(config),
       planner_(config.planner, config.clf, config.robot),
       builder_(config.map),
-      planner_goal_(config.goals.empty() ? config.start.position() : config.goals.front()) {}
+      planner_goal_(config.goals.empty() ? config.start.position() : config.goals.front()) {
+  if (config.global.enabled && config.turning == Turning::kNone) {
+    // Away from a tight start the planner needs the footprint plus its margin.
+    global_.emplace(config.global, *config.world, config.map.terrain, config.robot.footprint_radius,
+                    config.robot.footprint_radius + config.planner.clearance_margin);
+  }
+}
 
 double PlanningCycle::travel_direction(const Pose2& estimate) {
   const Vec2 p = estimate.position();
@@ -130,14 +137,35 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
   cycle.local = local_.geometry();
   const double travel = travel_direction(estimate);
   std::optional<mission::Subgoal> sub;
-  if (c_.turning == Turning::kNone) {
+  if (global_) {
+    // Values up to 1 m beyond the hysteresis past the robot's are read.
+    global_->update(local_, estimate, goal, c_.subgoal.hysteresis + 1.0);
+    cycle.backout = global_->backout().has_value();
+    sub = global_->choose(local_, estimate, goal, c_.subgoal, previous_subgoal_);
+  } else if (c_.turning == Turning::kNone) {
     sub = mission::find_subgoal(local_, estimate, goal, c_.robot.footprint_radius, c_.subgoal,
                                 previous_subgoal_);
   } else {
     sub = turn_goal(estimate, travel);
   }
   std::shared_ptr<const planning::Plan> result;
-  if (sub) {
+  if (!sub) {
+    last_plan_ = planning::Plan{};
+    cycle.goal = goal;
+    if (!local_.is_free(estimate.position(), c_.robot.footprint_radius)) {
+      // Said as the planner says it: no goal can help a start in collision.
+      last_plan_.status = planning::PlanStatus::kStartInCollision;
+      last_plan_.reason = "start (" + format_value(estimate.x) + ", " + format_value(estimate.y) +
+                          ") is in collision (clearance " +
+                          format_value(local_.clearance_at(estimate.position())) +
+                          " m, footprint " + format_value(c_.robot.footprint_radius) + " m)";
+    } else {
+      last_plan_.status = planning::PlanStatus::kNoSolution;
+      last_plan_.reason =
+          "no usable goal in the local map (every sub-goal candidate is blocked or unreachable)";
+    }
+    cycle.status = last_plan_.status;
+  } else {
     planner_goal_ = sub->goal;
     cycle.goal = sub->goal;
     cycle.subgoal = !sub->is_final;
@@ -163,8 +191,8 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
         : keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)
                : planner_.reset(local_, estimate, sub->goal, seed);
     const std::size_t before = resume ? planner_.iterations() : 0;
-    const planning::Plan p =
-        ready == planning::PlanStatus::kExact ? planner_.solve(stop) : planner_.solve({});
+    last_plan_ = ready == planning::PlanStatus::kExact ? planner_.solve(stop) : planner_.solve({});
+    const planning::Plan& p = last_plan_;
     cycle.status = p.status;
     cycle.iterations = planner_.iterations() - before;
     if (p.status == planning::PlanStatus::kNoSolution) {
@@ -180,6 +208,12 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
       if (!sub->is_final) published->continues_for = (goal - sub->goal).norm();
       result = std::move(published);
     }
+  }
+  if (global_) {
+    global_->watch(t, local_, estimate, cycle.status, planner_goal_, result != nullptr);
+    cycle.has_field = true;
+    cycle.cost_to_go = global_->value_near(estimate.position());
+    cycle.field_revision = global_->field().revision();
   }
   cycle.wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -215,6 +249,7 @@ MissionProgress::Event MissionProgress::update(double t, Vec2 position) {
   if (d <= tolerance_) {
     ++index_;
     best_distance_ = std::numeric_limits<double>::infinity();
+    best_value_ = std::numeric_limits<double>::infinity();
     last_progress_time_ = t;
     return index_ == goals_.size() ? Event::kCompleted : Event::kGoalReached;
   }
@@ -222,7 +257,8 @@ MissionProgress::Event MissionProgress::update(double t, Vec2 position) {
   // checkpoint first: walking on counts as progress there.
   const bool walked =
       checkpoints_ && (!progress_position_ || (position - *progress_position_).norm() > 1.0);
-  if (d < best_distance_ - 0.25 || walked) {
+  const bool closer = !use_field_ && d < best_distance_ - 0.25;
+  if (closer || walked) {
     best_distance_ = std::min(best_distance_, d);
     last_progress_time_ = t;
     progress_position_ = position;
@@ -230,6 +266,21 @@ MissionProgress::Event MissionProgress::update(double t, Vec2 position) {
     return Event::kFailed;
   }
   return Event::kNone;
+}
+
+void MissionProgress::field_measure(double t, double value, std::uint64_t revision) noexcept {
+  use_field_ = true;
+  if (!started_ || !std::isfinite(value)) {
+    revision_ = revision;
+    return;
+  }
+  if (value < best_value_ - 0.25) {
+    best_value_ = value;
+    last_progress_time_ = t;
+  } else if (revision != revision_ && value > best_value_) {
+    best_value_ = value;
+  }
+  revision_ = revision;
 }
 
 std::string MissionProgress::failure_reason(std::string_view last_status) const {

@@ -97,6 +97,7 @@ SimResult run_lockstep(const SimConfig& c) {
         plan_time = t;
         mission.plan_published(t);
       }
+      if (cycle.has_field) mission.field_measure(t, cycle.cost_to_go, cycle.field_revision);
       r.cycles.push_back(cycle);
       ++cycle_index;
     }
@@ -141,10 +142,25 @@ SimResult run_lockstep(const SimConfig& c) {
   command_metrics.write(r);
   truth_metrics.write(r);
   r.last_plan = plan;
+  collect_planning_record(planning, r);
+  return r;
+}
+
+void collect_planning_record(const PlanningCycle& planning, SimResult& r) {
   r.subgoals = planning.subgoals();
   r.turns = planning.turns();
   r.last_tree = tree_edges(planning.planner().tree());
-  return r;
+  if (const GlobalLayer* g = planning.global()) {
+    r.recoveries = g->recoveries();
+    const double end = r.sim_time;
+    for (RecoveryRecord& rec : r.recoveries) {
+      if (rec.duration == 0.0) rec.duration = std::max(0.0, end - rec.t);
+    }
+    r.memory = std::make_shared<const global::MapMemory>(g->memory());
+    auto field = std::make_shared<global::CostToGoField>(g->field());
+    field->settle();  // the lazy repairs' pending part, for drawing
+    r.field = std::move(field);
+  }
 }
 
 std::vector<std::vector<Vec2>> tree_edges(const planning::Tree& tree) {

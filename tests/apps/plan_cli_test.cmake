@@ -36,7 +36,7 @@ execute_process(COMMAND ${CLFNAV} plan ${WORK}/blocked.yaml --iterations 10 --js
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 file(READ ${WORK}/blocked.json blocked)
 string(JSON status GET "${blocked}" status)
-if(NOT rc EQUAL 3 OR NOT status STREQUAL "invalid_start" OR NOT err MATCHES "invalid_start: start")
+if(NOT rc EQUAL 3 OR NOT status STREQUAL "start_in_collision" OR NOT err MATCHES "start_in_collision: start")
   message(FATAL_ERROR "blocked start: rc ${rc}, status ${status}, stderr ${err}")
 endif()
 

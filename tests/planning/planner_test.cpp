@@ -56,10 +56,11 @@ TEST(PlannerParams, Validation) {
 
 TEST(Planner, InvalidStartAndGoalHaveReasons) {
   Fixture f;
-  EXPECT_EQ(f.planner.reset(f.local, {0.0, 0.0, 0.0}, {3.0, 0.0}, 1), PlanStatus::kInvalidStart);
+  EXPECT_EQ(f.planner.reset(f.local, {0.0, 0.0, 0.0}, {3.0, 0.0}, 1),
+            PlanStatus::kStartInCollision);
   EXPECT_NE(f.planner.reason().find("in collision"), std::string::npos);
   const Plan p = f.planner.solve(iterations(10));
-  EXPECT_EQ(p.status, PlanStatus::kInvalidStart);
+  EXPECT_EQ(p.status, PlanStatus::kStartInCollision);
   EXPECT_FALSE(p.reason.empty());
   EXPECT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {1.8, -2.6}, 1), PlanStatus::kInvalidGoal);
   EXPECT_NE(f.planner.reason().find("goal (1.8, -2.6) is in collision"), std::string::npos);
@@ -109,7 +110,8 @@ TEST(Planner, AStartInsideTheMarginCanLeaveButNotGetCloser) {
   for (const Pose2& q : p.trajectory)
     ASSERT_GE(static_cast<double>(f.local.clearance_at(q.position())), start_clearance - 1e-3);
   // Even a margin wider than the free space around the start leaves the
-  // robot a way out: edges need at most the start's clearance.
+  // robot a way out: the clearance ratchet lets it leave through clearances
+  // that never fall below the start's.
   PlannerParams wide;
   wide.clearance_margin = 1.0;
   ClfRrtStar planner(wide, clf::ClfParams{}, RobotParams{});

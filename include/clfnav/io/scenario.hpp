@@ -76,8 +76,9 @@ struct Scenario {
   RobotParams robot;
   map::LocalMapParams map;
   planning::PlannerParams planner;
-  system::SystemParams system;      ///< its time_limit is the top-level time_limit.
+  system::SystemParams system;  ///< its time_limit is the top-level time_limit.
   reactive::ReactiveParams reactive;
+  system::GlobalParams global;
   bool max_elevation_set{false};  ///< map.max_elevation given explicitly.
 };
 

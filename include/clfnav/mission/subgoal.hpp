@@ -13,6 +13,7 @@
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/validate.hpp>
+#include <clfnav/global/cost_to_go.hpp>
 #include <clfnav/map/local_map.hpp>
 
 namespace clfnav::mission {
@@ -52,6 +53,23 @@ struct Subgoal {
                                                   Vec2 final_goal, double footprint,
                                                   const SubgoalParams& params,
                                                   std::optional<Vec2> previous);
+
+/// The same choice with the global layer's field instead of the straight-line
+/// cost-to-goal (beyond the paper; its Sec. VII): the final goal is the goal
+/// when it lies inside the local map, is free for the footprint and its cheapest
+/// route stays inside the local map (cost-to-come there at most 5 % + 0.5 m
+/// above the cost-to-go at the robot); otherwise each arc candidate that is
+/// free for the footprint costs @p come (cost-to-come within the local map)
+/// plus @p field (cost-to-go) at it, and the cheapest wins, with the previous
+/// sub-goal kept unless a candidate is cheaper by params.hysteresis. A
+/// candidate need not be visible from the robot: the cost-to-come goes round
+/// what is in the way. When no arc candidate is reachable, the last point of
+/// the field's descent path inside the arc is the goal. Returns nothing when
+/// neither exists.
+[[nodiscard]] std::optional<Subgoal> find_subgoal_on_field(
+    const map::LocalMap& local, const Pose2& robot, Vec2 final_goal, double footprint,
+    const SubgoalParams& params, const global::CostToGoField& field, const global::CostToCome& come,
+    std::optional<Vec2> previous);
 
 /// True when the straight segment from @p a to @p b keeps the footprint free
 /// (every sample, one per half cell, passes LocalMap::is_free; samples that

@@ -64,7 +64,9 @@ struct PlannerParams {
   std::size_t max_nodes{200000};        ///< tree size cap, >= 2.
   double index_cell{0.4};               ///< [m] bucket size of the spatial index, (0, 10].
   /// [m] edges keep this much clearance beyond the footprint (a biped's
-  /// tracking error), but need no more than the start has, [0, 1].
+  /// tracking error), [0, 1]. A start with less leaves through clearances
+  /// that do not decrease until they have reached it (the ratchet of
+  /// planner.hpp); the rest of the tree keeps the margin.
   double clearance_margin{0.15};
 
   /// Empty when valid; otherwise names the field and value.

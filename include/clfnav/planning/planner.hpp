@@ -14,6 +14,26 @@
 /// re-steered from the new poses and committed only if every re-steered edge
 /// is collision-free and no descendant's cost grows (costs never increase,
 /// and every descendant's cost is propagated).
+///
+/// Clearance (ObstacleFree). With F = footprint_radius + half a cell diagonal
+/// (LocalMap::is_free) and N = F + clearance_margin, sample i of an edge
+/// normally needs a clearance above N_i = N + half the larger distance to its
+/// neighbouring samples. A start with less than N (a tight start) gets out
+/// through a ratchet that is local to the start: every node n carries a
+/// clearance level q(n), and so does every sample along an edge:
+///   - root: q = max(F, c(root) - 1e-3), c the clearance at a position;
+///   - along an edge from parent p, starting from q = q(p), sample i is valid
+///     when c_i > min(N_i, q); then, while q < N, q = max(q, c_i - 1e-3)
+///     (once q >= N it no longer changes);
+///   - the child's q is the value after the edge's last sample.
+/// So a path may run with less than the normal clearance only while its
+/// clearance does not decrease (by more than 1 mm) from the largest one it
+/// has had; as soon as it has had N + 1 mm its descendants need the normal
+/// requirement (min(N_i, q) with q >= N), exactly as every edge does for a
+/// start that has N + 1 mm: for such a start q is c(root) - 1e-3 on every
+/// node and the tree is the one of a planner without the ratchet. Rewires and
+/// re-steered subtrees recompute q from the new parent along every edge and
+/// validate each edge with it; warm_start() applies it to the kept branch.
 
 #include <atomic>
 #include <chrono>
@@ -43,12 +63,17 @@ enum class PlanStatus {
   kExact,         ///< a path reaches the goal within goal_tolerance.
   kApproximate,   ///< no path reaches the goal; the path to the closest reachable node.
   kNoSolution,    ///< the tree never got closer to the goal than the start.
-  kInvalidStart,  ///< start not finite, outside the local map or in collision.
+  kInvalidStart,  ///< start not finite or outside the local map.
   kInvalidGoal,   ///< goal not finite, outside the local map or in collision.
   kCancelled,     ///< cancelled before any path reached the goal.
+  /// The start's footprint disc touches a blocked cell (LocalMap::is_free is
+  /// false); the reason names the clearance and the footprint. Last, so that
+  /// the numbers of the others (wire format) do not change.
+  kStartInCollision,
 };
 
-/// "exact", "approximate", "no_solution", "invalid_start", "invalid_goal", "cancelled".
+/// "exact", "approximate", "no_solution", "invalid_start", "invalid_goal",
+/// "cancelled", "start_in_collision".
 [[nodiscard]] std::string_view to_string(PlanStatus s) noexcept;
 
 /// When solve() stops: whichever comes first.
@@ -110,7 +135,7 @@ class ClfRrtStar {
 
   /// Starts a new problem on @p local (which must outlive every solve) from
   /// @p start to @p goal with a fresh tree; returns kInvalidStart /
-  /// kInvalidGoal (with reason()) or kExact meaning "ready".
+  /// kStartInCollision / kInvalidGoal (with reason()) or kExact meaning "ready".
   PlanStatus reset(const map::LocalMap& local, const Pose2& start, Vec2 goal, std::uint64_t seed);
 
   /// Warm start (Sec. VI-E): a new tree rooted at @p robot that keeps the
@@ -136,8 +161,19 @@ class ClfRrtStar {
   [[nodiscard]] const PlannerParams& params() const noexcept { return params_; }
   [[nodiscard]] const PlannerStats& stats() const noexcept { return stats_; }
 
+  /// [m] the clearance level q of node @p id (see the file comment): the
+  /// edges to its children need at every sample a clearance above
+  /// min(N_i, q), and q >= clearance_normal() means the normal requirement.
+  [[nodiscard]] double clearance_level(NodeId id) const noexcept {
+    return levels_[static_cast<std::size_t>(id)];
+  }
+  /// [m] N = footprint_radius + half a cell diagonal + clearance_margin on
+  /// the current local map (0 before reset()).
+  [[nodiscard]] double clearance_normal() const noexcept;
+
   /// Checks the tree invariants: costs add up along edges, no cycles, every
-  /// edge starts at its parent and ends at its child, is collision-free, and
+  /// edge starts at its parent and ends at its child, is collision-free
+  /// under the clearance ratchet (q recomputed from the root down), and
   /// (arc-length metric) costs at least its path length, and its traversability
   /// is k_t T of its path (traversability_integral).
   /// Returns the first violation, or nothing.
@@ -152,6 +188,7 @@ class ClfRrtStar {
     std::vector<Pose2> samples;
     double distance{0.0};
     double traversability{0.0};
+    double level{0.0};  ///< [m] clearance level q after the last sample (the child's).
     [[nodiscard]] double cost() const noexcept { return distance + traversability; }
   };
 
@@ -161,13 +198,16 @@ class ClfRrtStar {
   void iterate();
   Vec2 sample();
   [[nodiscard]] double distance(const Pose2& from, Vec2 to) const noexcept;
-  /// Rolls out from @p from to @p to; false when it collides, (when
+  /// Rolls out from @p from (whose clearance level is @p level) to @p to;
+  /// false when it collides, (when
   /// @p must_reach) stops short of the steer tolerance, or when its cost
   /// (distance + k_t T) reaches @p max_cost, which stops the rollout as soon
   /// as the part already walked costs that much (before the collision test).
-  bool connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out,
-               double max_cost = std::numeric_limits<double>::infinity());
-  bool collision_free(std::span<const Pose2> samples) const noexcept;
+  bool connect(const Pose2& from, double level, Vec2 to, double max_length, bool must_reach,
+               Edge& out, double max_cost = std::numeric_limits<double>::infinity());
+  /// True when every sample passes the ratchet from @p level (the parent's
+  /// q); @p level returns with the q after the last sample.
+  bool collision_free(std::span<const Pose2> samples, double& level) const noexcept;
   /// Adds the distance part and k_t T of the rollout segment @p a -> @p b to
   /// @p distance and @p traversability; returns their sum.
   /// @p integrand chains the cost integrand from segment to segment (see
@@ -201,7 +241,8 @@ class ClfRrtStar {
   std::string reason_;
   PlannerStats stats_;
   bool ready_{false};
-  double required_cap_{0.0};  ///< [m] edges need at most the start's clearance.
+  double root_level_{0.0};      ///< [m] q of the root: max(F, c(root) - 1e-3).
+  std::vector<double> levels_;  ///< [m] q of every node, by NodeId.
   PlanStatus last_status_{PlanStatus::kInvalidStart};
   bool warm_started_{false};
   bool anchored_{false};  ///< warm-started: the root's only child is the kept waypose.

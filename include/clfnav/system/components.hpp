@@ -27,6 +27,7 @@
 #include <clfnav/mission/subgoal.hpp>
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/reactive/controller.hpp>
+#include <clfnav/system/global_layer.hpp>
 
 namespace clfnav::system {
 
@@ -43,6 +44,10 @@ struct CycleRecord {
   planning::PlanStatus status{planning::PlanStatus::kNoSolution};
   double wall_ms{0.0};
   std::size_t iterations{0};  ///< CLF-RRT* iterations this cycle ran.
+  bool has_field{false};      ///< the global layer ran (the fields below are set).
+  double cost_to_go{std::numeric_limits<double>::infinity()};  ///< at the pose estimate.
+  std::uint64_t field_revision{0};  ///< the field's revision after this cycle.
+  bool backout{false};              ///< the goal was a recovery's back-out goal.
 };
 
 /// The planning loop's state between cycles.
@@ -64,7 +69,10 @@ class PlanningCycle {
                                             CycleRecord& record);
 
   /// Forget the sub-goal held for hysteresis (a mission goal was reached).
-  void goal_reached() noexcept { previous_subgoal_.reset(); }
+  void goal_reached() noexcept {
+    previous_subgoal_.reset();
+    if (global_) global_->goal_reached();
+  }
 
   [[nodiscard]] const planning::ClfRrtStar& planner() const noexcept { return planner_; }
   /// Sub-goals chosen, in order.
@@ -73,6 +81,13 @@ class PlanningCycle {
   [[nodiscard]] const std::vector<Vec2>& turns() const noexcept { return turns_; }
   /// The last cycle's planner goal (the first mission goal before any cycle).
   [[nodiscard]] Vec2 planner_goal() const noexcept { return planner_goal_; }
+  /// The global layer (null when off or in turn missions).
+  [[nodiscard]] const GlobalLayer* global() const noexcept { return global_ ? &*global_ : nullptr; }
+  /// The last cycle's plan, whatever its status (kNoSolution with a reason
+  /// when the cycle found no goal to plan to).
+  [[nodiscard]] const planning::Plan& last_plan() const noexcept { return last_plan_; }
+  /// The last cycle's local map.
+  [[nodiscard]] const map::LocalMap& local_map() const noexcept { return local_; }
 
  private:
   /// Direction of travel: from where the robot was 1 m of path ago.
@@ -83,6 +98,8 @@ class PlanningCycle {
   planning::ClfRrtStar planner_;
   map::LocalMapBuilder builder_;
   map::LocalMap local_;
+  std::optional<GlobalLayer> global_;
+  planning::Plan last_plan_;
   std::optional<Vec2> previous_subgoal_;
   std::optional<Vec2> committed_turn_;  ///< branch target committed to at the last intersection.
   std::optional<Vec2> last_decision_;   ///< where that decision was taken.
@@ -109,6 +126,13 @@ class MissionProgress {
   /// A plan was published at time @p t.
   void plan_published(double t) noexcept { last_plan_ = t; }
 
+  /// The global layer's cost-to-go at the robot, @p value [m], measured at
+  /// time @p t on field revision @p revision. Once given, progress is the
+  /// cost-to-go falling by 0.25 m, not the straight-line distance (a detour
+  /// round a pocket walks away from the goal); a field that grew (the robot
+  /// saw a wall) is measured from its new value.
+  void field_measure(double t, double value, std::uint64_t revision) noexcept;
+
   /// Update with the robot's position at time @p t.
   Event update(double t, Vec2 position);
 
@@ -130,8 +154,11 @@ class MissionProgress {
   double last_progress_time_{0.0};
   double no_plan_time_;
   double last_plan_{0.0};
-  bool no_plan_{false};                    ///< the failure was for lack of a plan.
-  bool started_{false};                    ///< update() was called.
+  bool no_plan_{false};    ///< the failure was for lack of a plan.
+  bool started_{false};    ///< update() was called.
+  bool use_field_{false};  ///< field_measure() was called.
+  double best_value_{std::numeric_limits<double>::infinity()};
+  std::uint64_t revision_{0};
   std::optional<Vec2> progress_position_;  ///< where the robot was at the last progress.
 };
 

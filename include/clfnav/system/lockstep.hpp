@@ -71,6 +71,7 @@ struct SimConfig {
   mission::SubgoalParams subgoal;
   mission::BranchParams branches;
   SystemParams system;
+  GlobalParams global;
 };
 
 struct TrajectorySample {
@@ -106,6 +107,10 @@ struct SimResult {
   std::vector<std::vector<Vec2>> last_tree;  ///< edges of the last planning cycle's tree.
   std::vector<Vec2> subgoals;                ///< sub-goals chosen, in order.
   std::vector<Vec2> turns;                   ///< turn missions: where the robot decided to turn.
+  std::vector<RecoveryRecord> recoveries;    ///< the global layer's recoveries, in order.
+  /// The global layer at the end of the run (null when off), for drawing.
+  std::shared_ptr<const global::MapMemory> memory;
+  std::shared_ptr<const global::CostToGoField> field;
   // Smoothness (largest change between consecutive commands) and walk-and-stop.
   double max_abs_dvx{0.0}, max_abs_dvy{0.0}, max_abs_dyaw_rate{0.0};
   std::vector<double> waypose_switch_jumps;  ///< |command change| at each waypose switch.
@@ -116,6 +121,10 @@ struct SimResult {
 /// invalid parameters; bad starts and goals end the run with status
 /// "invalid" and a reason.
 [[nodiscard]] SimResult run_lockstep(const SimConfig& config);
+
+/// Copies what @p planning learnt (sub-goals, turns, recoveries, the global
+/// layer's memory and field, the last tree) into @p r: both runners end so.
+void collect_planning_record(const PlanningCycle& planning, SimResult& r);
 
 /// The edges of @p tree as polylines (for drawing).
 [[nodiscard]] std::vector<std::vector<Vec2>> tree_edges(const planning::Tree& tree);

@@ -1,0 +1,147 @@
+#pragma once
+/// @file
+/// The global layer of the reactive planning system (beyond the paper: its
+/// Sec. VII names a global planner as the remedy for the sub-goal finder's
+/// local minima; move_base and Nav2 split the work the same way). Every
+/// planning cycle it
+///  1. writes the local map into the map memory (global::MapMemory),
+///  2. repairs (or, for a new goal, recomputes) the cost-to-go field
+///     (global::CostToGoField) towards the mission goal,
+///  3. chooses the planner's goal: the final goal when its cheapest route stays
+///     inside the local map, else the arc candidate of least cost-to-come
+///     (global::CostToCome within the local map) plus cost-to-go, with the
+///     hysteresis of the paper's finder (mission::find_subgoal_on_field),
+///  4. watches the cost-to-go at the robot: when it has not fallen by
+///     recovery_progress for recovery_time while the robot stays put, a
+///     recovery marks what blocks in the memory (the field's narrow passage the
+///     planner cannot take, else the unreachable sub-goal), repairs the field
+///     and, when the robot had no plan, backs out along the walked path.
+/// The local CLF-RRT* then plans the last metres towards that goal.
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <clfnav/core/pose.hpp>
+#include <clfnav/core/validate.hpp>
+#include <clfnav/global/cost_to_go.hpp>
+#include <clfnav/global/memory.hpp>
+#include <clfnav/map/grid.hpp>
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/mission/subgoal.hpp>
+#include <clfnav/planning/planner.hpp>
+
+namespace clfnav::system {
+
+/// Parameters of the global layer.
+struct GlobalParams {
+  bool enabled{true};      ///< choose sub-goals from the cost-to-go field (false: the paper's
+                           ///< straight-line cost-to-goal).
+  bool prior_map{false};   ///< seed the memory with the world map (the ROS node: the map topic).
+  double resolution{0.1};  ///< [m] memory cells of about this size (whole world cells), (0, 5].
+  double map_border{0.3};  ///< [m] edge of each local map not written to memory, [0, 5].
+  double margin{0.15};     ///< [m] soft band beyond the footprint, [0, 2].
+  double margin_penalty{4.0};   ///< [1] extra cost per metre at the footprint's edge, >= 0.
+  double unknown_penalty{1.0};  ///< [1] extra cost per metre on unseen cells, >= 0.
+  double k_traversability{
+      1.0};                    ///< [1/m] weight of the terrain term k_s C_s + (C_e - e_ref), >= 0.
+  double recovery_time{10.0};  ///< [s] no cost-to-go progress for this long starts a recovery, > 0.
+  double recovery_progress{0.5};  ///< [m] decrease of the cost-to-go that counts as progress, > 0.
+  double recovery_radius{
+      2.0};                 ///< [m] ... while the robot stayed within this of where it was, > 0.
+  double mark_radius{0.4};  ///< [m] radius of the disc a recovery marks as blocked, (0, 5].
+  double backout_distance{
+      1.5};  ///< [m] how far back along the walked path a back-out goes, [0, 20].
+  std::size_t max_recoveries{20};  ///< recoveries per mission goal, >= 0.
+
+  [[nodiscard]] ValidationError validate() const;
+  /// The field's parameters for a robot of @p footprint [m] on terrain weighted by @p k_s.
+  [[nodiscard]] global::FieldParams field_params(double footprint, double k_s) const noexcept;
+};
+
+/// One recovery of a run.
+struct RecoveryRecord {
+  double t{0.0};         ///< [s] when it started.
+  double duration{0.0};  ///< [s] until the cost-to-go fell again (or the run ended).
+  Vec2 position;         ///< robot position when it started.
+  Vec2 marked;           ///< centre of the disc marked as blocked.
+  bool backed_out{false};
+  std::string reason;  ///< "narrow passage", "unreachable sub-goal" or "no progress".
+};
+
+/// The global layer's state between planning cycles (no threads, no clocks).
+class GlobalLayer {
+ public:
+  /// @p world: the world grid the local maps are cropped from (geometry, and the
+  /// prior when params.prior_map; its derived layers are computed here with
+  /// @p terrain). @p planner_clearance [m]: the clearance the local planner
+  /// needs away from a tight start (footprint + clearance margin), used to find
+  /// the passages it cannot take. Throws ParameterError for invalid params.
+  GlobalLayer(const GlobalParams& params, const map::GridMap& world,
+              const map::TerrainParams& terrain, double footprint, double planner_clearance);
+
+  /// Step 1-2 of a cycle: memory from @p local, then the field towards @p goal,
+  /// repaired lazily (exact up to the cost-to-go around @p pose plus
+  /// @p slack [m]: what the goal choice reads; the rest waits).
+  void update(const map::LocalMap& local, const Pose2& pose, Vec2 goal, double slack);
+
+  /// Step 3: the planner's goal for this cycle (nothing when no goal is usable).
+  [[nodiscard]] std::optional<mission::Subgoal> choose(const map::LocalMap& local,
+                                                       const Pose2& pose, Vec2 goal,
+                                                       const mission::SubgoalParams& params,
+                                                       std::optional<Vec2> previous);
+
+  /// Step 4, after the planner ran: @p status of this cycle, @p planner_goal it
+  /// planned to, @p have_plan whether the robot has a plan to follow. Returns
+  /// a back-out goal while one is active (the planner's goal then).
+  std::optional<Vec2> watch(double t, const map::LocalMap& local, const Pose2& pose,
+                            planning::PlanStatus status, Vec2 planner_goal, bool have_plan);
+  /// A back-out goal in force (set by watch()), for the next cycle's goal choice.
+  [[nodiscard]] const std::optional<Vec2>& backout() const noexcept { return backout_; }
+
+  /// A mission goal was reached: the next goal gets a fresh field and recovery budget.
+  void goal_reached() noexcept;
+
+  /// Cost-to-go near @p p: the least value + distance over the cells within
+  /// the footprint's margin band (a robot inside the band still has a value);
+  /// +inf when none is reachable.
+  [[nodiscard]] double value_near(Vec2 p) const noexcept;
+
+  [[nodiscard]] const global::MapMemory& memory() const noexcept { return memory_; }
+  [[nodiscard]] const global::CostToGoField& field() const noexcept { return field_; }
+  [[nodiscard]] const std::vector<RecoveryRecord>& recoveries() const noexcept {
+    return recoveries_;
+  }
+  /// Cells repaired in the last update (0 after a full compute), for benchmarks.
+  [[nodiscard]] std::size_t last_repair_cells() const noexcept { return last_repair_; }
+
+ private:
+  void start_recovery(double t, const map::LocalMap& local, const Pose2& pose,
+                      planning::PlanStatus status, Vec2 planner_goal, bool have_plan);
+  void end_recovery(double t) noexcept;
+
+  GlobalParams params_;
+  double footprint_;
+  double planner_clearance_;
+  global::MapMemory memory_;
+  global::CostToGoField field_;
+  global::CostToCome come_;
+  bool field_goal_set_{false};
+  std::size_t last_repair_{0};
+  // Recovery monitor.
+  double best_value_{0.0};
+  double best_time_{0.0};
+  Vec2 best_position_;
+  bool monitoring_{false};
+  std::uint64_t seen_revision_{0};
+  std::size_t recoveries_this_goal_{0};
+  std::optional<std::size_t> active_;  ///< index of the recovery in progress.
+  std::optional<Vec2> backout_;
+  double backout_until_{0.0};
+  std::deque<Vec2> breadcrumbs_;  ///< walked path, every 0.25 m, newest last.
+  std::vector<RecoveryRecord> recoveries_;
+};
+
+}  // namespace clfnav::system

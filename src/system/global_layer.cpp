@@ -1,0 +1,219 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <clfnav/core/validate.hpp>
+#include <clfnav/map/terrain.hpp>
+#include <clfnav/system/global_layer.hpp>
+
+namespace clfnav::system {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kCrumbSpacing = 0.25;    ///< [m] between breadcrumbs of the walked path.
+constexpr double kCrumbLength = 30.0;     ///< [m] of walked path kept.
+constexpr double kBackoutTimeout = 10.0;  ///< [s] a back-out goal is given up after this.
+}  // namespace
+
+ValidationError GlobalParams::validate() const {
+  if (auto e = require_in_range("GlobalParams.resolution", resolution, 1e-3, 5.0)) return e;
+  if (auto e = require_in_range("GlobalParams.map_border", map_border, 0.0, 5.0)) return e;
+  if (auto e = require_in_range("GlobalParams.margin", margin, 0.0, 2.0)) return e;
+  if (auto e = require_non_negative("GlobalParams.margin_penalty", margin_penalty)) return e;
+  if (auto e = require_non_negative("GlobalParams.unknown_penalty", unknown_penalty)) return e;
+  if (auto e = require_non_negative("GlobalParams.k_traversability", k_traversability)) return e;
+  if (auto e = require_positive("GlobalParams.recovery_time", recovery_time)) return e;
+  if (auto e = require_positive("GlobalParams.recovery_progress", recovery_progress)) return e;
+  if (auto e = require_positive("GlobalParams.recovery_radius", recovery_radius)) return e;
+  if (auto e = require_in_range("GlobalParams.mark_radius", mark_radius, 1e-3, 5.0)) return e;
+  if (auto e = require_in_range("GlobalParams.backout_distance", backout_distance, 0.0, 20.0))
+    return e;
+  return std::nullopt;
+}
+
+global::FieldParams GlobalParams::field_params(double footprint, double k_s) const noexcept {
+  global::FieldParams f;
+  f.footprint = footprint;
+  f.margin = margin;
+  f.margin_penalty = margin_penalty;
+  f.unknown_penalty = unknown_penalty;
+  f.k_traversability = k_traversability;
+  f.k_s = k_s;
+  return f;
+}
+
+namespace {
+global::MapMemory make_memory(const GlobalParams& p, const map::GridMap& world,
+                              const map::TerrainParams& terrain) {
+  const map::GridGeometry& g = world.geometry();
+  global::MapMemory memory(g, global::MapMemory::factor_for(g, p.resolution));
+  if (p.prior_map) {
+    map::GridMap prior = world;
+    map::compute_derived_layers(prior, terrain);
+    memory.seed_from_prior(prior);
+  }
+  return memory;
+}
+}  // namespace
+
+GlobalLayer::GlobalLayer(const GlobalParams& params, const map::GridMap& world,
+                         const map::TerrainParams& terrain, double footprint,
+                         double planner_clearance)
+    : params_((throw_if_invalid(params.validate()), params)),
+      footprint_(footprint),
+      planner_clearance_(planner_clearance),
+      memory_(make_memory(params, world, terrain)),
+      field_(params.field_params(footprint, terrain.k_s)) {}
+
+void GlobalLayer::update(const map::LocalMap& local, const Pose2& pose, Vec2 goal, double slack) {
+  const std::vector<std::uint32_t> changed = memory_.update(local, params_.map_border);
+  last_repair_ = 0;
+  if (!field_goal_set_ || (field_.goal() - goal).norm() > 1e-9) {
+    field_.compute(memory_, goal);
+    field_goal_set_ = true;
+  }
+  // The goal choice reads values around the robot (value_near's disc) up to
+  // its own value plus the hysteresis: settle that much, leave the rest pending.
+  field_.set_focus(pose.position(), footprint_ + params_.margin + field_.geometry().resolution,
+                   slack);
+  last_repair_ = field_.repair(memory_, changed);
+}
+
+std::optional<mission::Subgoal> GlobalLayer::choose(const map::LocalMap& local, const Pose2& pose,
+                                                    Vec2 goal, const mission::SubgoalParams& params,
+                                                    std::optional<Vec2> previous) {
+  if (backout_) return mission::Subgoal{*backout_, false, {}};
+  come_.compute(field_, pose.position(), local.geometry());
+  return mission::find_subgoal_on_field(local, pose, goal, footprint_, params, field_, come_,
+                                        previous);
+}
+
+double GlobalLayer::value_near(Vec2 p) const noexcept {
+  const map::GridGeometry& g = field_.geometry();
+  if (!field_.valid() || !p.is_finite()) return kInf;
+  const double reach = footprint_ + params_.margin + g.resolution;
+  const int k = static_cast<int>(std::ceil(reach / g.resolution));
+  const map::CellIndex c = g.cell_of(p);
+  double best = kInf;
+  for (int dy = -k; dy <= k; ++dy) {
+    for (int dx = -k; dx <= k; ++dx) {
+      const map::CellIndex q{c.x + dx, c.y + dy};
+      if (!g.contains(q)) continue;
+      const double d = (g.center(q) - p).norm();
+      if (d > reach) continue;
+      best = std::min(best, field_.values()[g.linear(q)] + d);
+    }
+  }
+  return best;
+}
+
+void GlobalLayer::goal_reached() noexcept {
+  monitoring_ = false;
+  recoveries_this_goal_ = 0;
+  backout_.reset();
+  end_recovery(best_time_);
+}
+
+void GlobalLayer::end_recovery(double t) noexcept {
+  if (!active_) return;
+  RecoveryRecord& r = recoveries_[*active_];
+  r.duration = std::max(0.0, t - r.t);
+  active_.reset();
+}
+
+std::optional<Vec2> GlobalLayer::watch(double t, const map::LocalMap& local, const Pose2& pose,
+                                       planning::PlanStatus status, Vec2 planner_goal,
+                                       bool have_plan) {
+  const Vec2 p = pose.position();
+  if (breadcrumbs_.empty() || (breadcrumbs_.back() - p).norm() >= kCrumbSpacing) {
+    breadcrumbs_.push_back(p);
+    while (static_cast<double>(breadcrumbs_.size()) * kCrumbSpacing > kCrumbLength)
+      breadcrumbs_.pop_front();
+  }
+  if (backout_ && ((*backout_ - p).norm() < 0.5 || t > backout_until_)) backout_.reset();
+  const double v = value_near(p);
+  if (!monitoring_) {
+    monitoring_ = true;
+    best_value_ = v;
+    best_time_ = t;
+    best_position_ = p;
+    seen_revision_ = field_.revision();
+    return backout_;
+  }
+  if (v < best_value_ - params_.recovery_progress) {
+    best_value_ = v;
+    best_time_ = t;
+    best_position_ = p;
+    end_recovery(t);
+  } else if (field_.revision() != seen_revision_ && v > best_value_) {
+    // The map showed something new that made the way longer: measure from here.
+    best_value_ = v;
+  }
+  seen_revision_ = field_.revision();
+  if ((p - best_position_).norm() > params_.recovery_radius) {
+    // Walking somewhere (a detour, exploring) is not being stuck.
+    best_position_ = p;
+    best_time_ = t;
+  }
+  if (t - best_time_ >= params_.recovery_time && recoveries_this_goal_ < params_.max_recoveries) {
+    start_recovery(t, local, pose, status, planner_goal, have_plan);
+    best_time_ = t;
+    best_position_ = p;
+    best_value_ = value_near(p);
+    seen_revision_ = field_.revision();
+  }
+  return backout_;
+}
+
+void GlobalLayer::start_recovery(double t, const map::LocalMap& local, const Pose2& pose,
+                                 planning::PlanStatus status, Vec2 planner_goal, bool have_plan) {
+  end_recovery(t);
+  ++recoveries_this_goal_;
+  const Vec2 p = pose.position();
+  RecoveryRecord r;
+  r.t = t;
+  r.position = p;
+  // What blocks: the first point of the field's route, inside the local map
+  // and beyond the robot's own footprint band, where the local planner cannot pass.
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local.geometry().resolution;
+  std::optional<Vec2> narrow;
+  for (const Vec2& q : field_.path_from(p)) {
+    if (!local.geometry().contains(q)) break;
+    if ((q - p).norm() < footprint_ + params_.mark_radius) continue;
+    if (!(static_cast<double>(local.clearance_at(q)) > planner_clearance_ + half_diagonal)) {
+      narrow = q;
+      break;
+    }
+  }
+  const bool reached = status == planning::PlanStatus::kExact;
+  if (narrow) {
+    r.marked = *narrow;
+    r.reason = "narrow passage";
+  } else {
+    r.marked = planner_goal;
+    r.reason = reached ? "no progress" : "unreachable sub-goal";
+  }
+  field_.repair(memory_, memory_.mark_blocked(r.marked, params_.mark_radius));
+  if (!std::isfinite(value_near(p))) {
+    // The marks closed every way: they were wrong, forget them.
+    field_.repair(memory_, memory_.clear_marks());
+  }
+  if (!have_plan || !reached) {
+    // Back out: the walked path, backout_distance back, where it is free.
+    double along = 0.0;
+    for (std::size_t i = breadcrumbs_.size(); i-- > 1;) {
+      along += (breadcrumbs_[i] - breadcrumbs_[i - 1]).norm();
+      const Vec2 q = breadcrumbs_[i - 1];
+      if (along >= params_.backout_distance && local.is_free(q, footprint_)) {
+        backout_ = q;
+        backout_until_ = t + kBackoutTimeout;
+        r.backed_out = true;
+        break;
+      }
+    }
+  }
+  active_ = recoveries_.size();
+  recoveries_.push_back(std::move(r));
+}
+
+}  // namespace clfnav::system

@@ -1,0 +1,190 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/mission/subgoal.hpp>
+#include <clfnav/system/components.hpp>
+#include <clfnav/system/global_layer.hpp>
+#include <clfnav/system/lockstep.hpp>
+
+#include "support/floor_world.hpp"
+
+namespace clfnav::system {
+namespace {
+
+/// 30 x 20 m floor with a U-shaped block that opens towards the start
+/// (3, 10): a straight line to the goal (27, 10) runs into its bottom.
+map::GridMap u_pocket() {
+  map::GridMap m = test::floor_world(30.0, 20.0);
+  test::add_box(m, {18.0, 18.6, 4.0, 16.0});   // bottom of the U
+  test::add_box(m, {11.0, 18.6, 4.0, 4.6});    // lower arm
+  test::add_box(m, {11.0, 18.6, 15.4, 16.0});  // upper arm
+  return m;
+}
+
+SimConfig pocket_config(const map::GridMap& w) {
+  SimConfig c;
+  c.world = &w;
+  c.start = {3.0, 10.0, 0.0};
+  c.goals = {{27.0, 10.0}};
+  c.system.time_limit = 300.0;
+  c.map.side = 8.0;
+  c.seed = 5;
+  return c;
+}
+
+TEST(GlobalParams, ValidatesEveryField) {
+  EXPECT_FALSE(GlobalParams{}.validate());
+  GlobalParams p;
+  p.resolution = 0.0;
+  ASSERT_TRUE(p.validate());
+  EXPECT_NE(p.validate()->find("GlobalParams.resolution"), std::string::npos);
+  p = {};
+  p.recovery_time = -1.0;
+  EXPECT_TRUE(p.validate());
+  p = {};
+  p.margin_penalty = std::nan("");
+  EXPECT_TRUE(p.validate());
+}
+
+TEST(FieldSubgoal, LeadsRoundThePocketWhereTheStraightLineLeadsIn) {
+  const map::GridMap w = u_pocket();
+  const SimConfig c = pocket_config(w);
+  GlobalParams gp;
+  gp.prior_map = true;
+  GlobalLayer layer(gp, w, c.map.terrain, c.robot.footprint_radius, 0.35);
+  // Halfway to the pocket, the local map (8 m) does not see the pocket's bottom.
+  const Pose2 pose{8.0, 10.0, 0.0};
+  const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
+  layer.update(local, pose, c.goals.front(), 1.5);
+  const auto field = layer.choose(local, pose, c.goals.front(), c.subgoal, std::nullopt);
+  ASSERT_TRUE(field);
+  EXPECT_FALSE(field->is_final);
+  // Round an arm: the sub-goal leaves the pocket's mouth (y in (4.6, 15.4)).
+  const double off = std::abs(field->goal.y - 10.0);
+  EXPECT_GT(off, 1.5) << field->goal.x << ", " << field->goal.y;
+  const auto straight = mission::find_subgoal(local, pose, c.goals.front(),
+                                              c.robot.footprint_radius, c.subgoal, std::nullopt);
+  ASSERT_TRUE(straight);
+  EXPECT_LT(std::abs(straight->goal.y - 10.0), 0.5);  // the paper's rule walks into the U
+  // The field's cost-to-go decreases along its own descent path.
+  const auto path = layer.field().path_from(pose.position());
+  ASSERT_GT(path.size(), 10u);
+  double last = std::numeric_limits<double>::infinity();
+  for (const Vec2& q : path) {
+    const double v = layer.field().at(q);
+    EXPECT_LT(v, last);
+    last = v;
+  }
+  EXPECT_NEAR(last, 0.0, 1e-9);
+}
+
+TEST(FieldSubgoal, FinalGoalOnlyWhenItsRouteStaysInTheLocalMap) {
+  // Goal 3 m away, but behind a wall that reaches past the local map's edge.
+  map::GridMap w = test::floor_world(20.0, 20.0);
+  test::add_box(w, {10.0, 10.5, 0.0, 17.0});
+  SimConfig c;
+  c.world = &w;
+  c.map.side = 8.0;
+  GlobalParams gp;
+  gp.prior_map = true;
+  GlobalLayer layer(gp, w, c.map.terrain, 0.2, 0.35);
+  const Pose2 pose{8.8, 6.0, 0.0};
+  const Vec2 goal{11.8, 6.0};
+  const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
+  layer.update(local, pose, goal, 1.5);
+  const auto sub = layer.choose(local, pose, goal, c.subgoal, std::nullopt);
+  ASSERT_TRUE(sub);
+  EXPECT_FALSE(sub->is_final);
+  EXPECT_GT(sub->goal.y, 7.5);  // up, towards the wall's end at y = 17
+  // Without the wall the goal itself is the planner's goal.
+  map::GridMap open = test::floor_world(20.0, 20.0);
+  GlobalLayer free_layer(gp, open, c.map.terrain, 0.2, 0.35);
+  const map::LocalMap local_open = map::LocalMapBuilder(c.map).build(open, pose);
+  free_layer.update(local_open, pose, goal, 1.5);
+  const auto direct = free_layer.choose(local_open, pose, goal, c.subgoal, std::nullopt);
+  ASSERT_TRUE(direct);
+  EXPECT_TRUE(direct->is_final);
+}
+
+TEST(MissionProgress, FieldMeasureCountsADetourAsProgress) {
+  // Walking away from the goal round a pocket: the straight-line distance
+  // grows while the cost-to-go falls.
+  MissionProgress plain({{10.0, 0.0}}, 0.5, 5.0, false);
+  MissionProgress field({{10.0, 0.0}}, 0.5, 5.0, false);
+  bool plain_failed = false;
+  for (int k = 0; k <= 20; ++k) {
+    const double t = k;
+    const Vec2 p{-0.5 * t, 0.0};
+    if (plain.update(t, p) == MissionProgress::Event::kFailed) plain_failed = true;
+    field.field_measure(t, 40.0 - t, 1);
+    ASSERT_NE(field.update(t, p), MissionProgress::Event::kFailed) << "t = " << t;
+  }
+  EXPECT_TRUE(plain_failed);
+  // A cost-to-go that stays put fails after the set time.
+  for (int k = 21; k <= 30; ++k) field.field_measure(k, 20.0, 1);
+  EXPECT_EQ(field.update(30.0, {-10.0, 0.0}), MissionProgress::Event::kFailed);
+}
+
+TEST(MissionProgress, AFieldThatGrewIsMeasuredFromItsNewValue) {
+  MissionProgress m({{10.0, 0.0}}, 0.5, 5.0, false);
+  EXPECT_EQ(m.update(0.0, {0.0, 0.0}), MissionProgress::Event::kNone);
+  m.field_measure(0.0, 10.0, 1);
+  m.field_measure(1.0, 30.0, 2);  // a wall was seen: the way is longer now
+  m.field_measure(4.0, 29.0, 2);  // 1 m of progress on the new field
+  EXPECT_EQ(m.update(8.0, {0.0, 0.0}), MissionProgress::Event::kNone);
+  EXPECT_EQ(m.update(9.5, {0.0, 0.0}), MissionProgress::Event::kFailed);
+}
+
+TEST(GlobalLayerSystem, CompletesTheUPocketWithAndWithoutAPriorMap) {
+  const map::GridMap w = u_pocket();
+  SimConfig c = pocket_config(w);
+  c.global.prior_map = true;
+  const SimResult prior = run_lockstep(c);
+  EXPECT_EQ(prior.status, "completed") << prior.reason;
+  EXPECT_EQ(prior.collisions, 0u);
+  ASSERT_TRUE(prior.memory);
+  ASSERT_TRUE(prior.field);
+  c.global.prior_map = false;
+  const SimResult explore = run_lockstep(c);
+  EXPECT_EQ(explore.status, "completed") << explore.reason;
+  EXPECT_EQ(explore.collisions, 0u);
+  // Exploring sees less than the whole world, and walks at least as far.
+  EXPECT_LT(explore.memory->seen_count(), explore.memory->geometry().cell_count());
+  EXPECT_GE(explore.distance_travelled, prior.distance_travelled - 1.0);
+  // The paper's straight-line sub-goals walk into the pocket and stay there.
+  c.global.enabled = false;
+  c.system.no_progress_time = 30.0;
+  const SimResult straight = run_lockstep(c);
+  EXPECT_NE(straight.status, "completed");
+  EXPECT_FALSE(straight.memory);
+}
+
+TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
+  // A wall across the floor with a 0.6 m gap in line with the goal: the
+  // footprint (0.4 m) fits, so the field goes through; the local planner's
+  // margin does not, so the robot stalls there until a recovery marks the
+  // gap and the field leads round the wall's end.
+  map::GridMap w = test::floor_world(24.0, 20.0);
+  test::add_box(w, {12.0, 12.5, -1.0, 9.7});
+  test::add_box(w, {12.0, 12.5, 10.3, 17.0});
+  SimConfig c;
+  c.world = &w;
+  c.start = {6.0, 10.0, 0.0};
+  c.goals = {{18.0, 10.0}};
+  c.system.time_limit = 400.0;
+  c.system.no_progress_time = 60.0;
+  c.global.prior_map = true;
+  c.seed = 9;
+  const SimResult r = run_lockstep(c);
+  EXPECT_EQ(r.status, "completed") << r.reason;
+  EXPECT_EQ(r.collisions, 0u);
+  ASSERT_FALSE(r.recoveries.empty());
+  EXPECT_EQ(r.recoveries.front().reason, "narrow passage");
+  EXPECT_NEAR(r.recoveries.front().marked.x, 12.25, 1.0);
+  EXPECT_NEAR(r.recoveries.front().marked.y, 10.0, 1.0);
+}
+
+}  // namespace
+}  // namespace clfnav::system
