@@ -12,6 +12,7 @@
 #include <clfnav/global/memory.hpp>
 #include <clfnav/io/scenario.hpp>
 #include <clfnav/map/local_map.hpp>
+#include <clfnav/planning/params.hpp>
 #include <clfnav/system/global_layer.hpp>
 
 #include "clfnav/cli_util.hpp"
@@ -167,9 +168,13 @@ int run_map(const MapOptions& o) {
         if (!field_goal && !in.goals.empty()) field_goal = in.goals.front();
         if (!field_goal) throw UsageError("--field: give --goal X,Y (the input has no goal)");
         const system::GlobalParams gp;
+        const planning::PlannerParams planner;
         global::MapMemory memory(g, global::MapMemory::factor_for(g, gp.resolution));
         memory.seed_from_prior(in.map);
-        global::CostToGoField field(gp.field_params(footprint, in.map_params.terrain.k_s));
+        global::FieldParams fp =
+            gp.field_params(footprint, planner.clearance_margin, in.map_params.terrain.k_s);
+        fp.coarsening = std::min(1.0, (memory.factor() - 1) * g.resolution);
+        global::CostToGoField field(fp);
         if (!field.compute(memory, *field_goal))
           throw UsageError(
               fmt::format("--goal: ({}, {}) lies outside the map", field_goal->x, field_goal->y));

@@ -20,6 +20,29 @@ detail::RadixHeap& field_heap() {
   return heap;
 }
 
+/// The repairs' persistent binary min-heap over CostToGoField::pending_, with
+/// the interface of detail::RadixHeap that propagate() uses (any push order).
+template <class Entry>
+class PendingHeap {
+ public:
+  explicit PendingHeap(std::vector<Entry>& v) : v_(v) {}
+  [[nodiscard]] bool empty() const noexcept { return v_.empty(); }
+  void push(double key, std::int32_t cell) {
+    v_.push_back({key, cell});
+    std::push_heap(v_.begin(), v_.end(), greater);
+  }
+  detail::RadixHeap::Item pop() {
+    std::pop_heap(v_.begin(), v_.end(), greater);
+    const Entry e = v_.back();
+    v_.pop_back();
+    return {detail::RadixHeap::key_of(e.key), e.cell};
+  }
+
+ private:
+  static bool greater(const Entry& a, const Entry& b) noexcept { return a.key > b.key; }
+  std::vector<Entry>& v_;
+};
+
 [[nodiscard]] bool blocked_at(std::span<const Knowledge> k, std::size_t i) noexcept {
   return k[i] == Knowledge::kBlocked;
 }
@@ -48,6 +71,7 @@ ValidationError FieldParams::validate() const {
   if (auto e = require_non_negative("FieldParams.unknown_penalty", unknown_penalty)) return e;
   if (auto e = require_non_negative("FieldParams.k_traversability", k_traversability)) return e;
   if (auto e = require_non_negative("FieldParams.k_s", k_s)) return e;
+  if (auto e = require_in_range("FieldParams.coarsening", coarsening, 0.0, 1.0)) return e;
   return std::nullopt;
 }
 
@@ -71,11 +95,11 @@ float CostToGoField::cell_weight(const MapMemory& memory, std::size_t cell, floa
   const double b = 1.0 + params_.k_traversability * (slope_term + height_term) + unknown;
   base = static_cast<float>(b);
   if (clearance < impassable_below_) return kInfF;
+  // The band beyond the footprint that the local planner does not walk
+  // (except to leave a tight start): passable, at a constant penalty per metre.
   const double penalty =
-      params_.margin > 0.0
-          ? params_.margin_penalty *
-                std::max(0.0, 1.0 - (static_cast<double>(clearance) - params_.footprint) /
-                                        params_.margin)
+      static_cast<double>(clearance) < params_.footprint + params_.margin - params_.coarsening
+          ? params_.margin_penalty
           : 0.0;
   return static_cast<float>(b + penalty);
 }
@@ -100,7 +124,8 @@ void CostToGoField::compute_clearance_and_weights(const MapMemory& memory) {
     for (int dx = -reach_; dx <= reach_; ++dx) {
       const double d = square_distance(res, dx, dy);
       if (d < cap) stencil_.push_back({dx, dy, static_cast<float>(d)});
-      if (d >= params_.footprint && d < threshold) threshold = d;
+      if (d >= std::max(0.0, params_.footprint - params_.coarsening) && d < threshold)
+        threshold = d;
     }
   }
   impassable_below_ = static_cast<float>(threshold);
@@ -169,9 +194,8 @@ void CostToGoField::compute_clearance_and_weights(const MapMemory& memory) {
   }
 }
 
-template <bool kTrack>
-double CostToGoField::propagate(bool bounded) {
-  detail::RadixHeap& heap = field_heap();
+template <bool kTrack, class Heap>
+double CostToGoField::propagate(Heap& heap, bool bounded) {
   const std::int32_t s = stride_;
   const std::int32_t orth[4] = {1, s, -1, -s};                  // E, N, W, S
   const std::int32_t diag[4] = {s + 1, s - 1, -s - 1, -s + 1};  // NE, NW, SW, SE
@@ -264,25 +288,12 @@ void CostToGoField::set_focus(Vec2 p, double radius, double slack) {
   if (focus_.empty()) focus_.push_back(goal_cell_);  // outside the memory: the goal
 }
 
-void CostToGoField::stash_pending() {
-  detail::RadixHeap& heap = field_heap();
-  if (pending_mark_.size() != padded_value_.size()) {
-    pending_mark_.assign(padded_value_.size(), 0);
-    pending_stamp_ = 0;
+bool CostToGoField::has_pending() const noexcept {
+  for (const Pending& e : pending_) {
+    if (detail::RadixHeap::key_of(padded_value_[e.cell]) == detail::RadixHeap::key_of(e.key))
+      return true;
   }
-  if (pending_stamp_ == std::numeric_limits<std::uint32_t>::max()) {
-    std::fill(pending_mark_.begin(), pending_mark_.end(), 0);
-    pending_stamp_ = 0;
-  }
-  const std::uint32_t stamp = ++pending_stamp_;
-  pending_.clear();
-  heap.for_each([&](const detail::RadixHeap::Item& it) {
-    const std::int32_t v = it.value;
-    if (detail::RadixHeap::key_of(padded_value_[v]) != it.key || pending_mark_[v] == stamp) return;
-    pending_mark_[v] = stamp;
-    pending_.push_back(v);
-  });
-  heap.clear();
+  return false;
 }
 
 void CostToGoField::settle() {
@@ -295,21 +306,27 @@ void CostToGoField::settle() {
   }
   ++stamp_;
   touched_list_.clear();
-  detail::RadixHeap& heap = field_heap();
-  heap.clear();
-  for (const std::int32_t p : pending_) {
-    if (padded_value_[p] < kInf) heap.push(padded_value_[p], p);
-  }
   finish(false);
 }
 
 std::size_t CostToGoField::finish(bool bounded) {
-  const double stopped = propagate<true>(bounded);
-  settled_bound_ = stopped;
-  if (stopped < kInf) {
-    stash_pending();
-  } else {
-    pending_.clear();
+  PendingHeap<Pending> heap(pending_);
+  settled_bound_ = propagate<true>(heap, bounded);
+  if (pending_.size() > 2 * padded_value_.size() + 1024) {
+    // Many stale entries: keep the live ones, once each (marked with a stamp
+    // no repair has used yet, then given back the current one).
+    std::vector<Pending> live;
+    for (const Pending& e : pending_) {
+      if (detail::RadixHeap::key_of(padded_value_[e.cell]) == detail::RadixHeap::key_of(e.key) &&
+          touched_[e.cell] != stamp_ + 1) {
+        touched_[e.cell] = stamp_ + 1;
+        live.push_back(e);
+      }
+    }
+    for (const Pending& e : live) touched_[e.cell] = stamp_;
+    pending_ = std::move(live);
+    std::make_heap(pending_.begin(), pending_.end(),
+                   [](const Pending& x, const Pending& y) { return x.key > y.key; });
   }
   const int w = geometry_.width;
   const std::int32_t s = stride_;
@@ -442,7 +459,7 @@ bool CostToGoField::compute(const MapMemory& memory, Vec2 goal) {
     detail::RadixHeap& heap = field_heap();
     heap.clear();
     heap.push(0.0, goal_cell_);
-    propagate<false>();
+    propagate<false>(heap);
   }
   const int w = geometry_.width;
   for (int y = 0; y < geometry_.height; ++y) {
@@ -471,7 +488,7 @@ std::size_t CostToGoField::repair(const MapMemory& memory, std::span<const std::
     }
   }
   // Nothing changed: continue a lazy propagation only when the focus needs more of it.
-  if (changed.empty() && (pending_.empty() || settled_bound_ > focus_bound())) return 0;
+  if (changed.empty() && (!has_pending() || settled_bound_ > focus_bound())) return 0;
   const std::size_t padded = padded_value_.size();
   if (touched_.size() != padded) {
     region_.assign(padded, 0);
@@ -534,8 +551,7 @@ std::size_t CostToGoField::repair(const MapMemory& memory, std::span<const std::
       }
     }
   }
-  if (increased.empty() && decreased.empty() &&
-      (pending_.empty() || settled_bound_ > focus_bound()))
+  if (increased.empty() && decreased.empty() && (!has_pending() || settled_bound_ > focus_bound()))
     return 0;
 
   float* const pw = padded_weight_.data();
@@ -618,8 +634,9 @@ std::size_t CostToGoField::repair(const MapMemory& memory, std::span<const std::
     parent[u] = best_parent;
   };
 
-  detail::RadixHeap& heap = field_heap();
-  heap.clear();
+  // The repair's heap holds what earlier lazy repairs left pending; entries of
+  // invalidated cells are stale now (their value is +inf), and they are re-seeded.
+  PendingHeap<Pending> heap(pending_);
   // 3. Tentative values of the invalidated cells from their valid neighbours.
   for (const std::int32_t u : queue) {
     if (!(pw[u] < kInfF)) continue;
@@ -641,12 +658,7 @@ std::size_t CostToGoField::repair(const MapMemory& memory, std::span<const std::
     }
   }
   if (goal_changed) heap.push(0.0, goal_cell_);
-  // 5. What earlier lazy repairs left pending (invalidated cells were re-seeded above).
-  for (const std::int32_t p : pending_) {
-    if (pv[p] < kInf) heap.push(pv[p], p);
-  }
-  pending_.clear();
-  // 6. Ordinary propagation (up to the focus' bound when there is one).
+  // 5. Ordinary propagation (up to the focus' bound when there is one).
   return finish(!focus_.empty());
 }
 

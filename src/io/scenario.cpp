@@ -238,9 +238,9 @@ std::vector<Binding> global_bindings(system::GlobalParams& p) {
            "memory cells of about this size, whole world cells, (0, 5]"),
       bind(p, s, "map_border", &P::map_border, "m",
            "edge of each local map not written to memory, [0, 5]"),
-      bind(p, s, "margin", &P::margin, "m", "soft band beyond the footprint, [0, 2]"),
       bind(p, s, "margin_penalty", &P::margin_penalty, "1",
-           "extra cost per metre at the footprint's edge, falling to 0 over the margin, >= 0"),
+           "extra cost per metre where the clearance is below footprint + "
+           "planner.clearance_margin, >= 0"),
       bind(p, s, "unknown_penalty", &P::unknown_penalty, "1",
            "extra cost per metre on unseen cells, >= 0"),
       bind(p, s, "k_traversability", &P::k_traversability, "1/m",
@@ -255,7 +255,10 @@ std::vector<Binding> global_bindings(system::GlobalParams& p) {
            "radius of the disc a recovery marks as blocked, (0, 5]"),
       bind(p, s, "backout_distance", &P::backout_distance, "m",
            "how far back along the walked path a back-out goes, [0, 20]"),
-      bind(p, s, "max_recoveries", &P::max_recoveries, "-", "recoveries per mission goal, >= 0")};
+      bind(p, s, "max_recoveries", &P::max_recoveries, "-", "recoveries per mission goal, >= 0"),
+      bind(p, s, "replan_period", &P::replan_period, "s",
+           "the field is repaired and the goal chosen anew this often (sooner when the "
+           "choice is no longer usable), (0, 60]")};
 }
 
 std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {

@@ -103,7 +103,7 @@ std::optional<Subgoal> find_subgoal(const map::LocalMap& local, const Pose2& rob
 namespace clfnav::mission {
 
 std::optional<Subgoal> find_subgoal_on_field(const map::LocalMap& local, const Pose2& robot,
-                                             Vec2 final_goal, double footprint,
+                                             Vec2 final_goal, double footprint, double clearance,
                                              const SubgoalParams& params,
                                              const global::CostToGoField& field,
                                              const global::CostToCome& come,
@@ -128,7 +128,6 @@ std::optional<Subgoal> find_subgoal_on_field(const map::LocalMap& local, const P
       return Subgoal{final_goal, true, {}};
   }
   const double half_side = 0.5 * std::min(g.size_x(), g.size_y());
-  const double clearance = footprint + params.margin;
   const double radius = std::min(params.radius, half_side - clearance - g.resolution);
   if (!(radius > 0.0)) return std::nullopt;
   const Vec2 d = final_goal - p;
@@ -136,19 +135,22 @@ std::optional<Subgoal> find_subgoal_on_field(const map::LocalMap& local, const P
   Subgoal out{{}, false, {}};
   const int n = static_cast<int>(std::floor(params.half_view / params.step));
   out.candidates.reserve(static_cast<std::size_t>(2 * n + 1));
-  const Candidate* best = nullptr;
   for (int k = -n; k <= n; ++k) {
     Candidate c;
     c.bearing = wrap_angle(heading + k * params.step);
     c.position = p + radius * Vec2{std::cos(c.bearing), std::sin(c.bearing)};
-    if (local.is_free(c.position, footprint)) {
-      c.cost = total(c.position);
-      c.usable = std::isfinite(c.cost);
-    }
+    c.cost = total(c.position);
     out.candidates.push_back(c);
   }
-  for (const Candidate& c : out.candidates) {
-    if (c.usable && (best == nullptr || c.cost < best->cost)) best = &c;
+  // Candidates with the clearance the planner keeps; in a place that tight
+  // nowhere on the arc, those free for the footprint.
+  const Candidate* best = nullptr;
+  for (const double need : {clearance, footprint}) {
+    for (Candidate& c : out.candidates) {
+      c.usable = std::isfinite(c.cost) && local.is_free(c.position, need);
+      if (c.usable && (best == nullptr || c.cost < best->cost)) best = &c;
+    }
+    if (best != nullptr) break;
   }
   if (best != nullptr) {
     out.goal = best->position;

@@ -141,7 +141,7 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     // Values up to 1 m beyond the hysteresis past the robot's are read.
     global_->update(local_, estimate, goal, c_.subgoal.hysteresis + 1.0);
     cycle.backout = global_->backout().has_value();
-    sub = global_->choose(local_, estimate, goal, c_.subgoal, previous_subgoal_);
+    sub = global_->choose(local_, estimate, goal, c_.subgoal, previous_subgoal_, t);
   } else if (c_.turning == Turning::kNone) {
     sub = mission::find_subgoal(local_, estimate, goal, c_.robot.footprint_radius, c_.subgoal,
                                 previous_subgoal_);

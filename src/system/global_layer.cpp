@@ -18,7 +18,6 @@ constexpr double kBackoutTimeout = 10.0;  ///< [s] a back-out goal is given up a
 ValidationError GlobalParams::validate() const {
   if (auto e = require_in_range("GlobalParams.resolution", resolution, 1e-3, 5.0)) return e;
   if (auto e = require_in_range("GlobalParams.map_border", map_border, 0.0, 5.0)) return e;
-  if (auto e = require_in_range("GlobalParams.margin", margin, 0.0, 2.0)) return e;
   if (auto e = require_non_negative("GlobalParams.margin_penalty", margin_penalty)) return e;
   if (auto e = require_non_negative("GlobalParams.unknown_penalty", unknown_penalty)) return e;
   if (auto e = require_non_negative("GlobalParams.k_traversability", k_traversability)) return e;
@@ -28,10 +27,12 @@ ValidationError GlobalParams::validate() const {
   if (auto e = require_in_range("GlobalParams.mark_radius", mark_radius, 1e-3, 5.0)) return e;
   if (auto e = require_in_range("GlobalParams.backout_distance", backout_distance, 0.0, 20.0))
     return e;
+  if (auto e = require_in_range("GlobalParams.replan_period", replan_period, 1e-3, 60.0)) return e;
   return std::nullopt;
 }
 
-global::FieldParams GlobalParams::field_params(double footprint, double k_s) const noexcept {
+global::FieldParams GlobalParams::field_params(double footprint, double margin,
+                                               double k_s) const noexcept {
   global::FieldParams f;
   f.footprint = footprint;
   f.margin = margin;
@@ -54,6 +55,12 @@ global::MapMemory make_memory(const GlobalParams& p, const map::GridMap& world,
   }
   return memory;
 }
+/// @p f with the coarsening of @p memory over @p world.
+global::FieldParams coarsened(global::FieldParams f, const global::MapMemory& memory,
+                              const map::GridGeometry& world) {
+  f.coarsening = std::min(1.0, (memory.factor() - 1) * world.resolution);
+  return f;
+}
 }  // namespace
 
 GlobalLayer::GlobalLayer(const GlobalParams& params, const map::GridMap& world,
@@ -63,35 +70,60 @@ GlobalLayer::GlobalLayer(const GlobalParams& params, const map::GridMap& world,
       footprint_(footprint),
       planner_clearance_(planner_clearance),
       memory_(make_memory(params, world, terrain)),
-      field_(params.field_params(footprint, terrain.k_s)) {}
+      field_(coarsened(
+          params.field_params(footprint, std::max(0.0, planner_clearance - footprint), terrain.k_s),
+          memory_, world.geometry())) {}
 
 void GlobalLayer::update(const map::LocalMap& local, const Pose2& pose, Vec2 goal, double slack) {
   const std::vector<std::uint32_t> changed = memory_.update(local, params_.map_border);
-  last_repair_ = 0;
+  focus_pose_ = pose;
+  focus_slack_ = slack;
   if (!field_goal_set_ || (field_.goal() - goal).norm() > 1e-9) {
     field_.compute(memory_, goal);
     field_goal_set_ = true;
+    unrepaired_.clear();
+    last_choice_.reset();
+  } else {
+    unrepaired_.insert(unrepaired_.end(), changed.begin(), changed.end());
   }
+}
+
+void GlobalLayer::repair_now() {
   // The goal choice reads values around the robot (value_near's disc) up to
-  // its own value plus the hysteresis: settle that much, leave the rest pending.
-  field_.set_focus(pose.position(), footprint_ + params_.margin + field_.geometry().resolution,
-                   slack);
-  last_repair_ = field_.repair(memory_, changed);
+  // its own value plus the slack: settle that much, leave the rest pending.
+  field_.set_focus(focus_pose_.position(), planner_clearance_ + field_.geometry().resolution,
+                   focus_slack_);
+  last_repair_ = field_.repair(memory_, unrepaired_);
+  unrepaired_.clear();
 }
 
 std::optional<mission::Subgoal> GlobalLayer::choose(const map::LocalMap& local, const Pose2& pose,
                                                     Vec2 goal, const mission::SubgoalParams& params,
-                                                    std::optional<Vec2> previous) {
+                                                    std::optional<Vec2> previous, double t) {
   if (backout_) return mission::Subgoal{*backout_, false, {}};
-  come_.compute(field_, pose.position(), local.geometry());
-  return mission::find_subgoal_on_field(local, pose, goal, footprint_, params, field_, come_,
-                                        previous);
+  const Vec2 p = pose.position();
+  if (last_choice_ && std::isfinite(t) && t - last_choice_t_ < params_.replan_period) {
+    const mission::Subgoal& last = *last_choice_;
+    const bool goal_in_view = local.geometry().contains(goal);
+    const bool usable = last.is_final ? goal_in_view
+                                      : !goal_in_view && local.is_free(last.goal, footprint_) &&
+                                            (last.goal - p).norm() > 0.5 * params.radius;
+    if (usable) return mission::Subgoal{last.goal, last.is_final, {}};
+  }
+  repair_now();
+  come_.compute(field_, p, local.geometry());
+  auto sub = mission::find_subgoal_on_field(local, pose, goal, footprint_, planner_clearance_,
+                                            params, field_, come_, previous);
+  last_choice_ = sub;
+  last_choice_t_ = std::isfinite(t) ? t : 0.0;
+  if (!std::isfinite(t)) last_choice_.reset();
+  return sub;
 }
 
 double GlobalLayer::value_near(Vec2 p) const noexcept {
   const map::GridGeometry& g = field_.geometry();
   if (!field_.valid() || !p.is_finite()) return kInf;
-  const double reach = footprint_ + params_.margin + g.resolution;
+  const double reach = planner_clearance_ + g.resolution;
   const int k = static_cast<int>(std::ceil(reach / g.resolution));
   const map::CellIndex c = g.cell_of(p);
   double best = kInf;
@@ -179,7 +211,7 @@ void GlobalLayer::start_recovery(double t, const map::LocalMap& local, const Pos
   std::optional<Vec2> narrow;
   for (const Vec2& q : field_.path_from(p)) {
     if (!local.geometry().contains(q)) break;
-    if ((q - p).norm() < footprint_ + params_.mark_radius) continue;
+    if ((q - p).norm() < footprint_ + params_.mark_radius) continue;  // the robot's own spot
     if (!(static_cast<double>(local.clearance_at(q)) > planner_clearance_ + half_diagonal)) {
       narrow = q;
       break;
@@ -193,11 +225,20 @@ void GlobalLayer::start_recovery(double t, const map::LocalMap& local, const Pos
     r.marked = planner_goal;
     r.reason = reached ? "no progress" : "unreachable sub-goal";
   }
-  field_.repair(memory_, memory_.mark_blocked(r.marked, params_.mark_radius));
+  // Never the mission goal itself: a goal the planner cannot reach from here
+  // may be reachable from elsewhere.
+  if ((r.marked - field_.goal()).norm() > params_.mark_radius + footprint_) {
+    const std::vector<std::uint32_t> marked = memory_.mark_blocked(r.marked, params_.mark_radius);
+    unrepaired_.insert(unrepaired_.end(), marked.begin(), marked.end());
+  }
+  repair_now();
   if (!std::isfinite(value_near(p))) {
     // The marks closed every way: they were wrong, forget them.
-    field_.repair(memory_, memory_.clear_marks());
+    const std::vector<std::uint32_t> cleared = memory_.clear_marks();
+    unrepaired_.insert(unrepaired_.end(), cleared.begin(), cleared.end());
+    repair_now();
   }
+  last_choice_.reset();  // choose anew on the repaired field
   if (!have_plan || !reached) {
     // Back out: the walked path, backout_distance back, where it is free.
     double along = 0.0;

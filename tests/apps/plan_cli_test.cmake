@@ -47,3 +47,18 @@ expect_usage_error("--time-budget: -1" plan ${SOURCE}/scenarios/wave_field.yaml 
 expect_usage_error("planner.kappa" plan ${SOURCE}/scenarios/wave_field.yaml --set planner.kappa=-2)
 expect_usage_error("--set: 'kappa'" plan ${SOURCE}/scenarios/wave_field.yaml --set kappa)
 message(STATUS "plan CLI checks passed")
+
+# One goal logic for every verb: the first planning cycle of every scenario in
+# scenarios/ (the goal, or the sub-goal of the global layer or the branch of a
+# turn mission) gives an exact plan; scenes whose clipped straight-line goal
+# lands in a wall (plus_corridors_turn_left, spiral_maze) included.
+file(GLOB every_scenario ${SOURCE}/scenarios/*.yaml)
+foreach(s IN LISTS every_scenario)
+  get_filename_component(stem ${s} NAME_WE)
+  expect_ok(plan ${s} --iterations 2000 --json ${WORK}/every_${stem}.json)
+  file(READ ${WORK}/every_${stem}.json j)
+  string(JSON status GET "${j}" status)
+  if(NOT status STREQUAL "exact")
+    message(FATAL_ERROR "clfnav plan ${stem}: status ${status}, expected exact")
+  endif()
+endforeach()

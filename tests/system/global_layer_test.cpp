@@ -162,13 +162,14 @@ TEST(GlobalLayerSystem, CompletesTheUPocketWithAndWithoutAPriorMap) {
 }
 
 TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
-  // A wall across the floor with a 0.6 m gap in line with the goal: the
-  // footprint (0.4 m) fits, so the field goes through; the local planner's
-  // margin does not, so the robot stalls there until a recovery marks the
-  // gap and the field leads round the wall's end.
+  // A wall across the floor with a 0.5 m gap in line with the goal: the
+  // footprint (0.4 m) fits, and with margin_penalty 0 the field is blind to
+  // the planner's margin and goes through; the local planner does not, so the
+  // robot stalls there until a recovery marks the gap and the field leads
+  // round the wall's end.
   map::GridMap w = test::floor_world(24.0, 20.0);
-  test::add_box(w, {12.0, 12.5, -1.0, 9.7});
-  test::add_box(w, {12.0, 12.5, 10.3, 17.0});
+  test::add_box(w, {12.0, 12.5, -1.0, 9.75});
+  test::add_box(w, {12.0, 12.5, 10.25, 17.0});
   SimConfig c;
   c.world = &w;
   c.start = {6.0, 10.0, 0.0};
@@ -176,6 +177,7 @@ TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
   c.system.time_limit = 400.0;
   c.system.no_progress_time = 60.0;
   c.global.prior_map = true;
+  c.global.margin_penalty = 0.0;
   c.seed = 9;
   const SimResult r = run_lockstep(c);
   EXPECT_EQ(r.status, "completed") << r.reason;
@@ -184,6 +186,14 @@ TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
   EXPECT_EQ(r.recoveries.front().reason, "narrow passage");
   EXPECT_NEAR(r.recoveries.front().marked.x, 12.25, 1.0);
   EXPECT_NEAR(r.recoveries.front().marked.y, 10.0, 1.0);
+  // With the band's penalty the field knows the planner's margin: no recovery.
+  c.global.margin_penalty = GlobalParams{}.margin_penalty;
+  const SimResult aware = run_lockstep(c);
+  EXPECT_EQ(aware.status, "completed") << aware.reason;
+  EXPECT_TRUE(aware.recoveries.empty())
+      << aware.recoveries.front().reason << " at " << aware.recoveries.front().position.x << ", "
+      << aware.recoveries.front().position.y << " t " << aware.recoveries.front().t;
+  EXPECT_LT(aware.sim_time, r.sim_time);
 }
 
 }  // namespace

@@ -14,12 +14,14 @@
 ///         beat crests: e_ref is the lowest known elevation when compute() ran;
 ///         unknown terrain counts 0)
 ///     + unknown_penalty                                         on unseen cells
-///     + margin_penalty max(0, 1 - (c - footprint) / margin)     near obstacles
+///     + margin_penalty   where c < footprint + margin           the band the local
+///                                                               planner does not walk
 /// with c the exact distance from the cell centre to the nearest blocked cell's
 /// square (capped at footprint + margin). A cell whose footprint disc overlaps
 /// a blocked square (c < footprint), a blocked cell and every cell outside the
 /// memory are impassable (w = +inf): the same rule as
-/// shared/tools/footprint_optimum.py.
+/// shared/tools/footprint_optimum.py (both tests less FieldParams::coarsening
+/// when a memory cell stands for several world cells).
 
 #include <cstdint>
 #include <limits>
@@ -37,12 +39,19 @@ namespace clfnav::global {
 struct FieldParams {
   double footprint{0.2};  ///< [m] robot disc radius: cells whose disc overlaps a blocked cell's
                           ///< square are impassable, [0, 2].
-  double margin{0.15};    ///< [m] band beyond the footprint with a soft penalty, [0, 2].
-  double margin_penalty{4.0};    ///< [1] extra cost per metre at the footprint's edge, falling
-                                 ///< linearly to 0 at footprint + margin, >= 0.
+  double margin{0.15};    ///< [m] band beyond the footprint with a penalty (the system
+                          ///< uses the planner's clearance_margin), [0, 2].
+  double margin_penalty{50.0};   ///< [1] extra cost per metre in the band (clearance below
+                                 ///< footprint + margin): passable, but the local planner only
+                                 ///< walks it to leave a tight start, >= 0.
   double unknown_penalty{1.0};   ///< [1] extra cost per metre on unseen cells, >= 0.
   double k_traversability{1.0};  ///< [1/m] weight of the terrain term, >= 0.
   double k_s{1.0};               ///< [m] weight of the slope C_s in the terrain term, >= 0.
+  /// [m] how much farther a memory cell's blocked square can reach than the
+  /// world cells it stands for ((factor - 1) x world resolution): the footprint
+  /// and band tests are lowered by it, so that a coarse memory does not close
+  /// passages the world leaves open, [0, 1].
+  double coarsening{0.0};
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -133,10 +142,10 @@ class CostToGoField {
   void compute_clearance_and_weights(const MapMemory& memory);
   [[nodiscard]] float cell_weight(const MapMemory& memory, std::size_t cell, float clearance,
                                   float& base) const noexcept;
-  /// Pops and relaxes until the heap is empty or, with @p bounded, its least
+  /// Pops and relaxes until @p heap is empty or, with @p bounded, its least
   /// key exceeds focus_bound(); returns the key it stopped at (+inf: empty).
-  template <bool kTrack>
-  double propagate(bool bounded = false);
+  template <bool kTrack, class Heap>
+  double propagate(Heap& heap, bool bounded = false);
   /// Dijkstra from the goal alone by buckets of half the least step cost (exact: no step
   /// stays in its bucket); false when the weights span too many buckets.
   bool propagate_buckets();
@@ -159,16 +168,21 @@ class CostToGoField {
   std::vector<std::int32_t> touched_list_;
   std::vector<std::int32_t> focus_;  ///< padded cells of the focus disc (empty: none).
   double focus_slack_{0.0};
-  std::vector<std::int32_t> pending_;        ///< padded cells whose relaxation is pending.
-  std::vector<std::uint32_t> pending_mark_;  ///< stamps deduplicating pending_, padded.
-  std::uint32_t pending_stamp_{0};
+  /// A pending relaxation of a repair: (value, padded cell).
+  struct Pending {
+    double key;
+    std::int32_t cell;
+  };
+  /// The repairs' binary min-heap, kept between lazy repairs (stale entries,
+  /// whose key no longer is the cell's value, are skipped and compacted away).
+  std::vector<Pending> pending_;
   double settled_bound_{std::numeric_limits<double>::infinity()};
   /// Least focus value + slack (+inf without a focus or when no focus cell is reached).
   [[nodiscard]] double focus_bound() const noexcept;
-  /// Moves the heap's live items to pending_ (deduplicated).
-  void stash_pending();
-  /// Propagates the heap (bounded by the focus or not), keeps what is left
-  /// pending, copies the touched values out; returns the number touched.
+  /// True when pending_ holds an entry that is not stale.
+  [[nodiscard]] bool has_pending() const noexcept;
+  /// Propagates pending_ (bounded by the focus or not), keeps what is left,
+  /// copies the touched values out; returns the number touched.
   std::size_t finish(bool bounded);
   std::uint32_t stamp_{0};
 };

@@ -58,8 +58,9 @@ struct Subgoal {
 /// cost-to-goal (beyond the paper; its Sec. VII): the final goal is the goal
 /// when it lies inside the local map, is free for the footprint and its cheapest
 /// route stays inside the local map (cost-to-come there at most 5 % + 0.5 m
-/// above the cost-to-go at the robot); otherwise each arc candidate that is
-/// free for the footprint costs @p come (cost-to-come within the local map)
+/// above the cost-to-go at the robot); otherwise each arc candidate that
+/// keeps @p clearance [m] (what the planner keeps: footprint + its margin; the
+/// footprint alone where no candidate does) costs @p come (cost-to-come within the local map)
 /// plus @p field (cost-to-go) at it, and the cheapest wins, with the previous
 /// sub-goal kept unless a candidate is cheaper by params.hysteresis. A
 /// candidate need not be visible from the robot: the cost-to-come goes round
@@ -68,8 +69,8 @@ struct Subgoal {
 /// neither exists.
 [[nodiscard]] std::optional<Subgoal> find_subgoal_on_field(
     const map::LocalMap& local, const Pose2& robot, Vec2 final_goal, double footprint,
-    const SubgoalParams& params, const global::CostToGoField& field, const global::CostToCome& come,
-    std::optional<Vec2> previous);
+    double clearance, const SubgoalParams& params, const global::CostToGoField& field,
+    const global::CostToCome& come, std::optional<Vec2> previous);
 
 /// True when the straight segment from @p a to @p b keeps the footprint free
 /// (every sample, one per half cell, passes LocalMap::is_free; samples that

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,8 +43,9 @@ struct GlobalParams {
   bool prior_map{false};   ///< seed the memory with the world map (the ROS node: the map topic).
   double resolution{0.1};  ///< [m] memory cells of about this size (whole world cells), (0, 5].
   double map_border{0.3};  ///< [m] edge of each local map not written to memory, [0, 5].
-  double margin{0.15};     ///< [m] soft band beyond the footprint, [0, 2].
-  double margin_penalty{4.0};   ///< [1] extra cost per metre at the footprint's edge, >= 0.
+  double margin_penalty{50.0};  ///< [1] extra cost per metre where the clearance is below
+                                ///< footprint + planner.clearance_margin (the band the local
+                                ///< planner only walks to leave a tight start), >= 0.
   double unknown_penalty{1.0};  ///< [1] extra cost per metre on unseen cells, >= 0.
   double k_traversability{
       1.0};                    ///< [1/m] weight of the terrain term k_s C_s + (C_e - e_ref), >= 0.
@@ -55,10 +57,15 @@ struct GlobalParams {
   double backout_distance{
       1.5};  ///< [m] how far back along the walked path a back-out goes, [0, 20].
   std::size_t max_recoveries{20};  ///< recoveries per mission goal, >= 0.
+  double replan_period{1.0};  ///< [s] the field is repaired and the goal chosen anew this often
+                              ///< (sooner when the choice is no longer usable), as move_base /
+                              ///< Nav2 run their global planner slower than the local one, (0, 60].
 
   [[nodiscard]] ValidationError validate() const;
-  /// The field's parameters for a robot of @p footprint [m] on terrain weighted by @p k_s.
-  [[nodiscard]] global::FieldParams field_params(double footprint, double k_s) const noexcept;
+  /// The field's parameters for a robot of @p footprint [m] whose planner keeps
+  /// @p margin [m] beyond it, on terrain weighted by @p k_s.
+  [[nodiscard]] global::FieldParams field_params(double footprint, double margin,
+                                                 double k_s) const noexcept;
 };
 
 /// One recovery of a run.
@@ -77,21 +84,26 @@ class GlobalLayer {
   /// @p world: the world grid the local maps are cropped from (geometry, and the
   /// prior when params.prior_map; its derived layers are computed here with
   /// @p terrain). @p planner_clearance [m]: the clearance the local planner
-  /// needs away from a tight start (footprint + clearance margin), used to find
-  /// the passages it cannot take. Throws ParameterError for invalid params.
+  /// needs away from a tight start (footprint + clearance margin): the field's
+  /// band, and what a recovery looks for. Throws ParameterError for invalid params.
   GlobalLayer(const GlobalParams& params, const map::GridMap& world,
               const map::TerrainParams& terrain, double footprint, double planner_clearance);
 
-  /// Step 1-2 of a cycle: memory from @p local, then the field towards @p goal,
-  /// repaired lazily (exact up to the cost-to-go around @p pose plus
-  /// @p slack [m]: what the goal choice reads; the rest waits).
+  /// Step 1-2 of a cycle: memory from @p local; a new @p goal gets a fresh
+  /// field, otherwise the changed cells wait for the next repair, which is
+  /// lazy (exact up to the cost-to-go around @p pose plus @p slack [m]: what the
+  /// goal choice reads; the rest waits).
   void update(const map::LocalMap& local, const Pose2& pose, Vec2 goal, double slack);
 
   /// Step 3: the planner's goal for this cycle (nothing when no goal is usable).
-  [[nodiscard]] std::optional<mission::Subgoal> choose(const map::LocalMap& local,
-                                                       const Pose2& pose, Vec2 goal,
-                                                       const mission::SubgoalParams& params,
-                                                       std::optional<Vec2> previous);
+  /// At time @p t [s] the last choice is kept for replan_period while it stays
+  /// usable (in the local map and free, more than half the arc radius away, the
+  /// final goal not newly in view); otherwise the field is repaired and the
+  /// goal chosen anew. @p t NaN: always anew.
+  [[nodiscard]] std::optional<mission::Subgoal> choose(
+      const map::LocalMap& local, const Pose2& pose, Vec2 goal,
+      const mission::SubgoalParams& params, std::optional<Vec2> previous,
+      double t = std::numeric_limits<double>::quiet_NaN());
 
   /// Step 4, after the planner ran: @p status of this cycle, @p planner_goal it
   /// planned to, @p have_plan whether the robot has a plan to follow. Returns
@@ -121,6 +133,8 @@ class GlobalLayer {
   void start_recovery(double t, const map::LocalMap& local, const Pose2& pose,
                       planning::PlanStatus status, Vec2 planner_goal, bool have_plan);
   void end_recovery(double t) noexcept;
+  /// Repairs the field for every change since the last repair, focused on the last pose.
+  void repair_now();
 
   GlobalParams params_;
   double footprint_;
@@ -130,6 +144,11 @@ class GlobalLayer {
   global::CostToCome come_;
   bool field_goal_set_{false};
   std::size_t last_repair_{0};
+  std::vector<std::uint32_t> unrepaired_;  ///< memory cells changed since the last repair.
+  Pose2 focus_pose_;
+  double focus_slack_{0.0};
+  std::optional<mission::Subgoal> last_choice_;
+  double last_choice_t_{0.0};
   // Recovery monitor.
   double best_value_{0.0};
   double best_time_{0.0};
