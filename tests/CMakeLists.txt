@@ -68,6 +68,11 @@ if(CLFNAV_BUILD_APPS)
     COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plan
             -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/plan_cli_test.cmake)
   set_tests_properties(cli_plan PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
+  add_test(NAME real_map_referees
+    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/real_map_referees
+            -DSOURCE=${PROJECT_SOURCE_DIR} -DSHARED=${CLFNAV_SHARED_DATA_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/real_map_referees_test.cmake)
+  set_tests_properties(real_map_referees PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}" TIMEOUT 900)
   add_test(NAME cli_simulate
     COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_simulate
             -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/simulate_cli_test.cmake)

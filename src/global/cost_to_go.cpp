@@ -43,6 +43,44 @@ class PendingHeap {
   std::vector<Entry>& v_;
 };
 
+/// The 8-connected steps out of padded cell @p u of value @p vu: @p relax(u, v,
+/// value through u) for every passable neighbour v (diagonals only past two
+/// passable orthogonal cells). A step costs its length times the mean of the two
+/// weights; out of an impassable cell (only the goal's is ever expanded) it
+/// takes the neighbour's weight.
+struct Steps {
+  std::int32_t orth[4];  ///< E, N, W, S
+  std::int32_t diag[4];  ///< NE, NW, SW, SE
+  double half_orth;
+  double half_diag;
+  Steps(std::int32_t stride, double res)
+      : orth{1, stride, -1, -stride},
+        diag{stride + 1, stride - 1, -stride - 1, -stride + 1},
+        half_orth(0.5 * res),
+        half_diag(0.5 * (res * std::sqrt(2.0))) {}
+
+  template <class Relax>
+  void expand(std::int32_t u, double vu, const float* pw, Relax&& relax) const {
+    const float wu = pw[u];
+    const bool special = !(wu < std::numeric_limits<float>::infinity());
+    bool open[4];
+    for (int k = 0; k < 4; ++k) {
+      const std::int32_t v = u + orth[k];
+      const float wv = pw[v];
+      open[k] = wv < std::numeric_limits<float>::infinity();
+      if (!open[k]) continue;
+      relax(u, v, vu + half_orth * (static_cast<double>(special ? wv : wu) + wv));
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (!open[k] || !open[(k + 1) & 3]) continue;
+      const std::int32_t v = u + diag[k];
+      const float wv = pw[v];
+      if (!(wv < std::numeric_limits<float>::infinity())) continue;
+      relax(u, v, vu + half_diag * (static_cast<double>(special ? wv : wu) + wv));
+    }
+  }
+};
+
 [[nodiscard]] bool blocked_at(std::span<const Knowledge> k, std::size_t i) noexcept {
   return k[i] == Knowledge::kBlocked;
 }
@@ -196,12 +234,7 @@ void CostToGoField::compute_clearance_and_weights(const MapMemory& memory) {
 
 template <bool kTrack, class Heap>
 double CostToGoField::propagate(Heap& heap, bool bounded) {
-  const std::int32_t s = stride_;
-  const std::int32_t orth[4] = {1, s, -1, -s};                  // E, N, W, S
-  const std::int32_t diag[4] = {s + 1, s - 1, -s - 1, -s + 1};  // NE, NW, SW, SE
-  const double res = geometry_.resolution;
-  const double half_orth = 0.5 * res;
-  const double half_diag = 0.5 * (res * std::sqrt(2.0));
+  const Steps steps(stride_, geometry_.resolution);
   float* const pw = padded_weight_.data();
   double* const pv = padded_value_.data();
   std::int32_t* const parent = parent_.data();
@@ -236,27 +269,7 @@ double CostToGoField::propagate(Heap& heap, bool bounded) {
         }
       }
     }
-    const float wu = pw[u];
-    // Only the goal's cell can be popped while impassable: its steps take the
-    // neighbour's weight.
-    const bool special = !(wu < kInfF);
-    bool open[4];
-    for (int k = 0; k < 4; ++k) {
-      const std::int32_t v = u + orth[k];
-      const float wv = pw[v];
-      open[k] = wv < kInfF;
-      if (!open[k]) continue;
-      const double sum = static_cast<double>(special ? wv : wu) + static_cast<double>(wv);
-      relax(u, v, vu + half_orth * sum);
-    }
-    for (int k = 0; k < 4; ++k) {
-      if (!open[k] || !open[(k + 1) & 3]) continue;
-      const std::int32_t v = u + diag[k];
-      const float wv = pw[v];
-      if (!(wv < kInfF)) continue;
-      const double sum = static_cast<double>(special ? wv : wu) + static_cast<double>(wv);
-      relax(u, v, vu + half_diag * sum);
-    }
+    steps.expand(u, vu, pw, relax);
   }
   return kInf;
 }
@@ -367,11 +380,7 @@ bool CostToGoField::propagate_buckets() {
     return static_cast<std::int64_t>(v * inv);
   };
 
-  const std::int32_t s = stride_;
-  const std::int32_t orth[4] = {1, s, -1, -s};
-  const std::int32_t diag[4] = {s + 1, s - 1, -s - 1, -s + 1};
-  const double half_orth = 0.5 * res;
-  const double half_diag = 0.5 * (res * std::sqrt(2.0));
+  const Steps steps(stride_, res);
   float* const pw = padded_weight_.data();
   double* const pv = padded_value_.data();
   std::int32_t* const parent = parent_.data();
@@ -391,23 +400,7 @@ bool CostToGoField::propagate_buckets() {
       const std::int32_t u = b[idx];
       const double vu = pv[u];
       if (bucket_of(vu) != k) continue;  // stale
-      const float wu = pw[u];
-      const bool special = !(wu < kInfF);  // the goal's impassable cell
-      bool open[4];
-      for (int d = 0; d < 4; ++d) {
-        const std::int32_t v = u + orth[d];
-        const float wv = pw[v];
-        open[d] = wv < kInfF;
-        if (!open[d]) continue;
-        relax(u, v, vu + half_orth * (static_cast<double>(special ? wv : wu) + wv));
-      }
-      for (int d = 0; d < 4; ++d) {
-        if (!open[d] || !open[(d + 1) & 3]) continue;
-        const std::int32_t v = u + diag[d];
-        const float wv = pw[v];
-        if (!(wv < kInfF)) continue;
-        relax(u, v, vu + half_diag * (static_cast<double>(special ? wv : wu) + wv));
-      }
+      steps.expand(u, vu, pw, relax);
     }
     pending -= b.size();
     b.clear();

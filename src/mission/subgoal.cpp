@@ -54,6 +54,33 @@ double candidate_cost(const map::LocalMap& local, Vec2 from, Vec2 at, Vec2 final
          (final_goal - at).norm();
 }
 
+/// The arc both finders score: its radius (params.radius, kept inside the
+/// local map with @p clearance to spare; nothing when it does not fit) and its
+/// candidates every params.step within +-half_view of the goal's bearing.
+std::optional<double> arc_radius(const map::GridGeometry& g, double clearance,
+                                 const SubgoalParams& params) {
+  const double half_side = 0.5 * std::min(g.size_x(), g.size_y());
+  const double radius = std::min(params.radius, half_side - clearance - g.resolution);
+  if (!(radius > 0.0)) return std::nullopt;
+  return radius;
+}
+
+std::vector<Candidate> arc_candidates(Vec2 p, Vec2 final_goal, double radius,
+                                      const SubgoalParams& params) {
+  const Vec2 d = final_goal - p;
+  const double heading = std::atan2(d.y, d.x);
+  const int n = static_cast<int>(std::floor(params.half_view / params.step));
+  std::vector<Candidate> out;
+  out.reserve(static_cast<std::size_t>(2 * n + 1));
+  for (int k = -n; k <= n; ++k) {
+    Candidate c;
+    c.bearing = wrap_angle(heading + k * params.step);
+    c.position = p + radius * Vec2{std::cos(c.bearing), std::sin(c.bearing)};
+    out.push_back(c);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::optional<Subgoal> find_subgoal(const map::LocalMap& local, const Pose2& robot, Vec2 final_goal,
@@ -66,23 +93,15 @@ std::optional<Subgoal> find_subgoal(const map::LocalMap& local, const Pose2& rob
     // The final goal is in view: it is the goal (the planner judges it).
     return Subgoal{final_goal, true, {}};
   }
-  // Keep the arc inside the local map.
-  const double half_side = 0.5 * std::min(g.size_x(), g.size_y());
-  const double radius = std::min(params.radius, half_side - clearance - g.resolution);
-  if (!(radius > 0.0)) return std::nullopt;
-  const Vec2 d = final_goal - p;
-  const double heading = std::atan2(d.y, d.x);
-  Subgoal out{{}, false, {}};
-  const int n = static_cast<int>(std::floor(params.half_view / params.step));
+  const auto arc = arc_radius(g, clearance, params);
+  if (!arc) return std::nullopt;
+  const double radius = *arc;
+  Subgoal out{{}, false, arc_candidates(p, final_goal, radius, params)};
   const Candidate* best = nullptr;
-  for (int k = -n; k <= n; ++k) {
-    Candidate c;
-    c.bearing = wrap_angle(heading + k * params.step);
-    c.position = p + radius * Vec2{std::cos(c.bearing), std::sin(c.bearing)};
+  for (Candidate& c : out.candidates) {
     c.usable =
         local.is_free(c.position, clearance) && segment_free(local, p, c.position, footprint);
     if (c.usable) c.cost = candidate_cost(local, p, c.position, final_goal, params);
-    out.candidates.push_back(c);
   }
   for (const Candidate& c : out.candidates) {
     if (c.usable && (best == nullptr || c.cost < best->cost)) best = &c;
@@ -97,10 +116,6 @@ std::optional<Subgoal> find_subgoal(const map::LocalMap& local, const Pose2& rob
   }
   return out;
 }
-
-}  // namespace clfnav::mission
-
-namespace clfnav::mission {
 
 std::optional<Subgoal> find_subgoal_on_field(const map::LocalMap& local, const Pose2& robot,
                                              Vec2 final_goal, double footprint, double clearance,
@@ -127,21 +142,11 @@ std::optional<Subgoal> find_subgoal_on_field(const map::LocalMap& local, const P
     if (std::isfinite(via_window) && via_window <= 1.05 * direct + 0.5)
       return Subgoal{final_goal, true, {}};
   }
-  const double half_side = 0.5 * std::min(g.size_x(), g.size_y());
-  const double radius = std::min(params.radius, half_side - clearance - g.resolution);
-  if (!(radius > 0.0)) return std::nullopt;
-  const Vec2 d = final_goal - p;
-  const double heading = std::atan2(d.y, d.x);
-  Subgoal out{{}, false, {}};
-  const int n = static_cast<int>(std::floor(params.half_view / params.step));
-  out.candidates.reserve(static_cast<std::size_t>(2 * n + 1));
-  for (int k = -n; k <= n; ++k) {
-    Candidate c;
-    c.bearing = wrap_angle(heading + k * params.step);
-    c.position = p + radius * Vec2{std::cos(c.bearing), std::sin(c.bearing)};
-    c.cost = total(c.position);
-    out.candidates.push_back(c);
-  }
+  const auto arc = arc_radius(g, clearance, params);
+  if (!arc) return std::nullopt;
+  const double radius = *arc;
+  Subgoal out{{}, false, arc_candidates(p, final_goal, radius, params)};
+  for (Candidate& c : out.candidates) c.cost = total(c.position);
   // Candidates with the clearance the planner keeps; in a place that tight
   // nowhere on the arc, those free for the footprint.
   const Candidate* best = nullptr;

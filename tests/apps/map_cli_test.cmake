@@ -60,3 +60,19 @@ file(WRITE ${WORK}/bad.map "type octile\nheight 2\nwidth 2\nmap\n..\n")
 expect_usage_error("bad.map: expected 2 map rows" map ${WORK}/bad.map --info)
 expect_usage_error("--resolution" map ${WORK}/h.csv --info --resolution -1)
 message(STATUS "map CLI checks passed")
+
+# The global layer's cost-to-go on a whole map, for the scenario's goal or --goal.
+expect_ok(map ${SOURCE}/scenarios/real_berlin_u_pocket.yaml --layer obstacle --field
+          --png ${WORK}/field.png)
+if(NOT EXISTS ${WORK}/field.png)
+  message(FATAL_ERROR "map --field wrote no picture")
+endif()
+expect_ok(map ${SHARED}/ros_maps/turtlebot3_world.yaml --layer cost --field --goal 1.8,0.5
+          --footprint 0.12 --png ${WORK}/field_ros.png)
+expect_usage_error("--field: needs --png" map ${SOURCE}/scenarios/wave_field.yaml --info --field)
+expect_usage_error("--field: give --goal" map ${SHARED}/ros_maps/turtlebot3_world.yaml --field
+                   --png ${WORK}/nogoal.png)
+expect_usage_error("--goal: (500, 500) lies outside" map ${SHARED}/ros_maps/turtlebot3_world.yaml
+                   --field --goal 500,500 --png ${WORK}/outside.png)
+expect_usage_error("--footprint: '3' is invalid" map ${SHARED}/ros_maps/turtlebot3_world.yaml
+                   --field --goal 1,0 --footprint 3 --png ${WORK}/fp.png)

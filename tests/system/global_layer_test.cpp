@@ -108,6 +108,56 @@ TEST(FieldSubgoal, FinalGoalOnlyWhenItsRouteStaysInTheLocalMap) {
   EXPECT_TRUE(direct->is_final);
 }
 
+TEST(FieldSubgoal, AChoiceIsKeptForTheReplanPeriodWhileUsable) {
+  const map::GridMap w = u_pocket();
+  const SimConfig c = pocket_config(w);
+  GlobalParams gp;
+  gp.prior_map = true;
+  GlobalLayer layer(gp, w, c.map.terrain, c.robot.footprint_radius, 0.35);
+  const Pose2 pose{8.0, 10.0, 0.0};
+  const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
+  const auto at = [&](double t, const Pose2& q, const map::LocalMap& l) {
+    layer.update(l, q, c.goals.front(), 1.5);
+    return layer.choose(l, q, c.goals.front(), c.subgoal, std::nullopt, t);
+  };
+  const auto first = at(0.0, pose, local);
+  ASSERT_TRUE(first);
+  EXPECT_FALSE(first->candidates.empty());  // chosen on the arc
+  // Within the period the choice stands (no arc is scored).
+  const auto kept = at(0.6, pose, local);
+  ASSERT_TRUE(kept);
+  EXPECT_TRUE(kept->candidates.empty());
+  EXPECT_EQ(kept->goal, first->goal);
+  // After the period it is chosen anew.
+  const auto anew = at(1.2, pose, local);
+  ASSERT_TRUE(anew);
+  EXPECT_FALSE(anew->candidates.empty());
+  // Within the period, but the robot came within half the arc radius of it: anew.
+  const Pose2 near{anew->goal.x - 0.5, anew->goal.y, 0.0};
+  const map::LocalMap local_near = map::LocalMapBuilder(c.map).build(w, near);
+  const auto closer = at(1.4, near, local_near);
+  ASSERT_TRUE(closer);
+  EXPECT_FALSE(closer->candidates.empty());
+  EXPECT_GT((closer->goal - anew->goal).norm(), 1.0);
+}
+
+TEST(PlanningCycle, AStartInCollisionHasItsOwnStatus) {
+  map::GridMap w = test::floor_world(12.0, 8.0, test::Box{5.0, 7.0, 3.0, 5.0});
+  SimConfig c;
+  c.world = &w;
+  c.start = {6.0, 4.0, 0.0};  // inside the box
+  c.goals = {{10.0, 4.0}};
+  PlanningCycle cycle(c);
+  CycleRecord record;
+  planning::StopCondition stop;
+  stop.max_iterations = 100;
+  const auto plan = cycle.run(0.0, c.start, c.goals.front(), nullptr, 0, stop, 1, record);
+  EXPECT_EQ(plan, nullptr);
+  EXPECT_EQ(record.status, planning::PlanStatus::kStartInCollision);
+  EXPECT_NE(cycle.last_plan().reason.find("in collision"), std::string::npos)
+      << cycle.last_plan().reason;
+}
+
 TEST(MissionProgress, FieldMeasureCountsADetourAsProgress) {
   // Walking away from the goal round a pocket: the straight-line distance
   // grows while the cost-to-go falls.
@@ -186,6 +236,10 @@ TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
   EXPECT_EQ(r.recoveries.front().reason, "narrow passage");
   EXPECT_NEAR(r.recoveries.front().marked.x, 12.25, 1.0);
   EXPECT_NEAR(r.recoveries.front().marked.y, 10.0, 1.0);
+  for (const RecoveryRecord& rec : r.recoveries) {
+    EXPECT_GT((rec.marked - c.goals.front()).norm(), 0.5);  // never the mission goal
+    EXPECT_GT(rec.duration, 0.0);
+  }
   // With the band's penalty the field knows the planner's margin: no recovery.
   c.global.margin_penalty = GlobalParams{}.margin_penalty;
   const SimResult aware = run_lockstep(c);
