@@ -109,6 +109,7 @@ void write_summary(const std::string& path, const io::Scenario& s, const system:
                       {"duration_s", rec.duration},
                       {"position", {rec.position.x, rec.position.y}},
                       {"marked", {rec.marked.x, rec.marked.y}},
+                      {"marked_blocked", rec.marks},
                       {"backed_out", rec.backed_out},
                       {"reason", rec.reason}});
     }
@@ -173,7 +174,7 @@ void draw_run(const std::string& path, const map::GridMap& truth, const io::Load
   for (const Vec2& s : r.subgoals) axes.dot(s, 3.0, {0.1, 0.8, 0.2});
   for (const system::RecoveryRecord& rec : r.recoveries) {
     axes.cross(rec.position, 12.0, {0.9, 0.1, 0.9}, 2.5);
-    axes.dot(rec.marked, 5.0, {0.9, 0.1, 0.9});
+    if (rec.marks) axes.dot(rec.marked, 5.0, {0.9, 0.1, 0.9});
   }
   axes.dot(world.start.position(), 6.0, {0.1, 0.6, 0.1});
   for (std::size_t i = 0; i < world.goals.size(); ++i)

@@ -139,7 +139,11 @@ std::optional<Subgoal> find_subgoal_on_field(const map::LocalMap& local, const P
         direct = std::min(direct, field.at(q) + (q - p).norm());
       }
     }
-    if (std::isfinite(via_window) && via_window <= 1.05 * direct + 0.5)
+    // ... and is short: a winding way (round a block, into a spiral's core) is
+    // left to sub-goals along it, which the local planner reaches one by one.
+    const double straight = (final_goal - p).norm();
+    if (std::isfinite(via_window) && via_window <= 1.05 * direct + 0.5 &&
+        via_window <= 1.5 * straight + params.radius)
       return Subgoal{final_goal, true, {}};
   }
   const auto arc = arc_radius(g, clearance, params);

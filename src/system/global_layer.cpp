@@ -225,9 +225,12 @@ void GlobalLayer::start_recovery(double t, const map::LocalMap& local, const Pos
     r.marked = planner_goal;
     r.reason = reached ? "no progress" : "unreachable sub-goal";
   }
-  // Never the mission goal itself: a goal the planner cannot reach from here
-  // may be reachable from elsewhere.
-  if ((r.marked - field_.goal()).norm() > params_.mark_radius + footprint_) {
+  // Nothing is marked when the planner reaches its goal (the way is open; the
+  // robot is slow, or the choice flips: it is made anew), nor the mission goal
+  // itself (a goal the planner cannot reach from here may be reachable from elsewhere).
+  r.marks = !reached || narrow;
+  r.marks = r.marks && (r.marked - field_.goal()).norm() > params_.mark_radius + footprint_;
+  if (r.marks) {
     const std::vector<std::uint32_t> marked = memory_.mark_blocked(r.marked, params_.mark_radius);
     unrepaired_.insert(unrepaired_.end(), marked.begin(), marked.end());
   }

@@ -58,7 +58,8 @@ struct Subgoal {
 /// cost-to-goal (beyond the paper; its Sec. VII): the final goal is the goal
 /// when it lies inside the local map, is free for the footprint and its cheapest
 /// route stays inside the local map (cost-to-come there at most 5 % + 0.5 m
-/// above the cost-to-go at the robot); otherwise each arc candidate that
+/// above the cost-to-go at the robot) and is not winding (at most 1.5 times the
+/// straight distance plus the arc radius); otherwise each arc candidate that
 /// keeps @p clearance [m] (what the planner keeps: footprint + its margin; the
 /// footprint alone where no candidate does) costs @p come (cost-to-come within the local map)
 /// plus @p field (cost-to-go) at it, and the cheapest wins, with the previous

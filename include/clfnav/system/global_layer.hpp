@@ -73,7 +73,8 @@ struct RecoveryRecord {
   double t{0.0};         ///< [s] when it started.
   double duration{0.0};  ///< [s] until the cost-to-go fell again (or the run ended).
   Vec2 position;         ///< robot position when it started.
-  Vec2 marked;           ///< centre of the disc marked as blocked.
+  Vec2 marked;  ///< centre of the disc marked as blocked (when marks) ...
+  bool marks{false};  ///< ... a disc was marked (not for "no progress", nor on the goal).
   bool backed_out{false};
   std::string reason;  ///< "narrow passage", "unreachable sub-goal" or "no progress".
 };
