@@ -166,6 +166,43 @@ void BM_FieldRepairNoPrior(benchmark::State& state) {
 }
 BENCHMARK(BM_FieldRepairNoPrior)->Unit(benchmark::kMillisecond);
 
+/// Exploring without a prior: 40 planning cycles walking 0.5 m per cycle along the
+/// cheapest path from the start, each a local-map update and a repair, with the lazy
+/// repair focused on the robot (focused:1, what the system runs) or settling everything
+/// (focused:0). Time per cycle.
+void BM_FieldExplore(benchmark::State& state) {
+  const bool focused = state.range(0) != 0;
+  global::CostToGoField prior_field(global::FieldParams{});
+  prior_field.compute(prior_memory(), boston().goal);
+  const std::vector<Vec2> route = prior_field.path_from(boston().start);
+  const map::LocalMapBuilder builder(map::LocalMapParams{});
+  std::vector<map::LocalMap> views;
+  for (std::size_t k = 0; k < 40; ++k) {
+    const Vec2 p = route[std::min(route.size() - 1, k * 3)];  // 3 cells of 0.2 m: ~0.5 m
+    views.push_back(builder.build(boston().world, {p.x, p.y, 0.0}));
+  }
+  const global::MapMemory empty(boston().world.geometry(), 1);
+  global::CostToGoField empty_field(global::FieldParams{});
+  empty_field.compute(empty, boston().goal);
+  std::size_t recomputed_total = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    global::MapMemory memory = empty;
+    global::CostToGoField field = empty_field;
+    state.ResumeTiming();
+    for (const map::LocalMap& view : views) {
+      const std::vector<std::uint32_t> changed = memory.update(view, 0.3);
+      if (focused) field.set_focus(view.center_pose().position(), 0.5, 1.5);
+      recomputed_total += field.repair(memory, changed);
+    }
+  }
+  const double cycles = static_cast<double>(state.iterations()) * 40.0;
+  state.counters["recomputed_per_cycle"] = static_cast<double>(recomputed_total) / cycles;
+  state.counters["s_per_cycle"] = benchmark::Counter(
+      cycles, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FieldExplore)->ArgName("focused")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 /// The memory update itself (8 m local map, prior memory).
 void BM_MemoryUpdate(benchmark::State& state) {
   global::MapMemory memory = prior_memory();

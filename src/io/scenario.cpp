@@ -235,7 +235,8 @@ std::vector<Binding> global_bindings(system::GlobalParams& p) {
       bind(p, s, "prior_map", &P::prior_map, "-",
            "seed the map memory with the world map (else unseen space is optimistic)"),
       bind(p, s, "resolution", &P::resolution, "m",
-           "memory cells of about this size, whole world cells, (0, 5]"),
+           "memory cells of about this size (whole world cells, no coarser than half the "
+           "footprint radius), (0, 5]"),
       bind(p, s, "map_border", &P::map_border, "m",
            "edge of each local map not written to memory, [0, 5]"),
       bind(p, s, "margin_penalty", &P::margin_penalty, "1",

@@ -45,9 +45,13 @@ global::FieldParams GlobalParams::field_params(double footprint, double margin,
 
 namespace {
 global::MapMemory make_memory(const GlobalParams& p, const map::GridMap& world,
-                              const map::TerrainParams& terrain) {
+                              const map::TerrainParams& terrain, double footprint) {
   const map::GridGeometry& g = world.geometry();
-  global::MapMemory memory(g, global::MapMemory::factor_for(g, p.resolution));
+  // A memory cell can reach up to one cell farther than the obstacles it stands
+  // for: no coarser than half the footprint radius, so that a small robot's
+  // passages stay open.
+  const double target = footprint > 0.0 ? std::min(p.resolution, 0.5 * footprint) : p.resolution;
+  global::MapMemory memory(g, global::MapMemory::factor_for(g, target));
   if (p.prior_map) {
     map::GridMap prior = world;
     map::compute_derived_layers(prior, terrain);
@@ -69,7 +73,7 @@ GlobalLayer::GlobalLayer(const GlobalParams& params, const map::GridMap& world,
     : params_((throw_if_invalid(params.validate()), params)),
       footprint_(footprint),
       planner_clearance_(planner_clearance),
-      memory_(make_memory(params, world, terrain)),
+      memory_(make_memory(params, world, terrain, footprint)),
       field_(coarsened(
           params.field_params(footprint, std::max(0.0, planner_clearance - footprint), terrain.k_s),
           memory_, world.geometry())) {}

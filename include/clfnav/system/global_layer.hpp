@@ -41,7 +41,8 @@ struct GlobalParams {
   bool enabled{true};      ///< choose sub-goals from the cost-to-go field (false: the paper's
                            ///< straight-line cost-to-goal).
   bool prior_map{false};   ///< seed the memory with the world map (the ROS node: the map topic).
-  double resolution{0.1};  ///< [m] memory cells of about this size (whole world cells), (0, 5].
+  double resolution{0.1};  ///< [m] memory cells of about this size (whole world cells; no
+                           ///< coarser than half the footprint radius), (0, 5].
   double map_border{0.3};  ///< [m] edge of each local map not written to memory, [0, 5].
   double margin_penalty{50.0};  ///< [1] extra cost per metre where the clearance is below
                                 ///< footprint + planner.clearance_margin (the band the local
