@@ -34,6 +34,13 @@ SimConfig pocket_config(const map::GridMap& w) {
   return c;
 }
 
+/// A global layer over @p w seeded with it (the prior map), as the system makes it.
+GlobalLayer prior_layer(const map::GridMap& w, const SimConfig& c) {
+  GlobalParams gp;
+  gp.prior_map = true;
+  return GlobalLayer(gp, w, c.map.terrain, c.robot.footprint_radius, 0.35);
+}
+
 TEST(GlobalParams, ValidatesEveryField) {
   EXPECT_FALSE(GlobalParams{}.validate());
   GlobalParams p;
@@ -51,9 +58,7 @@ TEST(GlobalParams, ValidatesEveryField) {
 TEST(FieldSubgoal, LeadsRoundThePocketWhereTheStraightLineLeadsIn) {
   const map::GridMap w = u_pocket();
   const SimConfig c = pocket_config(w);
-  GlobalParams gp;
-  gp.prior_map = true;
-  GlobalLayer layer(gp, w, c.map.terrain, c.robot.footprint_radius, 0.35);
+  GlobalLayer layer = prior_layer(w, c);
   // Halfway to the pocket, the local map (8 m) does not see the pocket's bottom.
   const Pose2 pose{8.0, 10.0, 0.0};
   const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
@@ -111,9 +116,7 @@ TEST(FieldSubgoal, FinalGoalOnlyWhenItsRouteStaysInTheLocalMap) {
 TEST(FieldSubgoal, AChoiceIsKeptForTheReplanPeriodWhileUsable) {
   const map::GridMap w = u_pocket();
   const SimConfig c = pocket_config(w);
-  GlobalParams gp;
-  gp.prior_map = true;
-  GlobalLayer layer(gp, w, c.map.terrain, c.robot.footprint_radius, 0.35);
+  GlobalLayer layer = prior_layer(w, c);
   const Pose2 pose{8.0, 10.0, 0.0};
   const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
   const auto at = [&](double t, const Pose2& q, const map::LocalMap& l) {
