@@ -16,9 +16,10 @@ summary.json and trajectory.csv and runs, from the shared referees folder,
 
 and prints one row per run: scenario, seed, completed, distance, optimum, ratio (distance /
 optimum), the referee's min clearance (centre to the nearest occupied cell square), overlaps,
-summary.json's min_clearance (clfnav's own measure: the clearance of the world cell the robot is
-in, between cell centres, minus the footprint radius; so it is not the referee's number, and its
-collision count, min_clearance <= 0, can miss an overlap of up to about half a cell), verdict.
+summary.json's min_clearance (clfnav's own measure, minus the footprint radius: the exact
+distance to the nearest blocked cell's square within footprint + 0.5 m, at every reactive tick,
+where the referee sees the trajectory.csv samples, every tenth tick; so summary + footprint is at
+most the referee's number), verdict.
 
 Exit status 1 when a run did not complete, a completed run has ratio > --max-ratio, or any
 trajectory overlaps an occupied cell (also when the optimum is inf: the referee finds no way);

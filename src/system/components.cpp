@@ -353,13 +353,40 @@ TrueWorld::TrueWorld(const map::GridMap& world, const map::TerrainParams& terrai
   map::compute_derived_layers(truth_, terrain);
   clearance_id_ = truth_.layer_id("clearance");
   elevation_id_ = truth_.layer_id("elevation_smoothed");
+  const auto classes = truth_.layer(truth_.layer_id("class"));
+  blocked_.resize(classes.size());
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    blocked_[i] =
+        map::is_walkable(static_cast<map::CellClass>(static_cast<int>(classes[i]))) ? 0 : 1;
+  }
 }
 
 double TrueWorld::clearance(Vec2 p) const noexcept {
   const map::GridGeometry& g = truth_.geometry();
   const auto cell = g.cell_at(p);
   if (!cell) return -std::numeric_limits<double>::infinity();
-  return static_cast<double>(truth_.layer(clearance_id_)[g.linear(*cell)]) - footprint_;
+  const double h = g.resolution;
+  const double diagonal = std::sqrt(2.0) * h;
+  // c: between the centre of p's cell and the nearest blocked centre. The
+  // nearest blocked square is at least c - diagonal from p, and its cell's
+  // centre within c + diagonal of p.
+  const double c = static_cast<double>(truth_.layer(clearance_id_)[g.linear(*cell)]);
+  const double reach = footprint_ + kExactReach;
+  if (!(c - diagonal <= reach)) return c - diagonal - footprint_;
+  const int k = static_cast<int>(std::ceil((c + diagonal) / h));
+  double best = std::numeric_limits<double>::infinity();
+  for (int dy = -k; dy <= k; ++dy) {
+    for (int dx = -k; dx <= k; ++dx) {
+      const map::CellIndex q{cell->x + dx, cell->y + dy};
+      if (!g.contains(q) || blocked_[g.linear(q)] == 0) continue;
+      const double x0 = g.origin.x + q.x * h;
+      const double y0 = g.origin.y + q.y * h;
+      const double ex = std::max({x0 - p.x, 0.0, p.x - (x0 + h)});
+      const double ey = std::max({y0 - p.y, 0.0, p.y - (y0 + h)});
+      best = std::min(best, std::hypot(ex, ey));
+    }
+  }
+  return best - footprint_;
 }
 
 double TrueWorld::elevation(Vec2 p) const noexcept {

@@ -1,5 +1,12 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
 
+#include <clfnav/core/random.hpp>
+#include <clfnav/map/grid.hpp>
+#include <clfnav/map/terrain.hpp>
 #include <clfnav/system/components.hpp>
 #include <clfnav/system/lockstep.hpp>
 
@@ -102,6 +109,57 @@ TEST(TruthMetrics, DistanceClearanceAndCollisionEntries) {
   EXPECT_NEAR(r.distance_travelled, 9.0, 1e-12);
   EXPECT_EQ(r.collisions, 2u);
   EXPECT_NEAR(r.min_clearance, -0.2, 1e-12);
+}
+
+}  // namespace
+}  // namespace clfnav::system
+
+namespace clfnav::system {
+namespace {
+
+TEST(TrueWorld, ClearanceIsTheDistanceToBlockedSquaresNearObstacles) {
+  // A 6 x 4 m floor at 0.05 m with seeded random boxes; random points, compared
+  // with a brute force over every blocked cell's square.
+  Rng rng(77);
+  map::GridMap w({0.05, {0.0, 0.0}, 120, 80});
+  w.add_layer(map::layers::kElevation, 0.0f);
+  const map::LayerId o = w.add_layer(map::layers::kObstacle, 0.0f);
+  for (int b = 0; b < 12; ++b) {
+    const int x = static_cast<int>(rng.uniform_index(110));
+    const int y = static_cast<int>(rng.uniform_index(70));
+    const int sx = 1 + static_cast<int>(rng.uniform_index(8));
+    const int sy = 1 + static_cast<int>(rng.uniform_index(8));
+    for (int j = y; j < std::min(y + sy, 80); ++j)
+      for (int i = x; i < std::min(x + sx, 120); ++i) w.at(o, {i, j}) = 1.0f;
+  }
+  const double footprint = 0.2;
+  const TrueWorld truth(w, map::TerrainParams{}, footprint);
+  const map::GridMap& t = truth.map();
+  const auto cls = t.layer(t.layer_id("class"));
+  const map::GridGeometry& g = t.geometry();
+  std::size_t exact = 0;
+  for (int n = 0; n < 400; ++n) {
+    const Vec2 p{rng.uniform(0.0, 6.0), rng.uniform(0.0, 4.0)};
+    double want = std::numeric_limits<double>::infinity();
+    for (int y = 0; y < g.height; ++y) {
+      for (int x = 0; x < g.width; ++x) {
+        if (map::is_walkable(static_cast<map::CellClass>(static_cast<int>(cls[g.linear({x, y})]))))
+          continue;
+        const double ex = std::max({x * 0.05 - p.x, 0.0, p.x - (x + 1) * 0.05});
+        const double ey = std::max({y * 0.05 - p.y, 0.0, p.y - (y + 1) * 0.05});
+        want = std::min(want, std::hypot(ex, ey));
+      }
+    }
+    const double got = truth.clearance(p) + footprint;
+    if (want <= footprint + TrueWorld::kExactReach) {
+      EXPECT_NEAR(got, want, 1e-9) << p.x << ", " << p.y;
+      ++exact;
+    } else {
+      EXPECT_LE(got, want + 1e-9);  // a lower bound farther out
+      EXPECT_GT(got, footprint + TrueWorld::kExactReach - 0.15);
+    }
+  }
+  EXPECT_GT(exact, 50u);
 }
 
 }  // namespace

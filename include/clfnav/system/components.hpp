@@ -206,14 +206,21 @@ class TruthMetrics {
 class TrueWorld {
  public:
   TrueWorld(const map::GridMap& world, const map::TerrainParams& terrain, double footprint);
-  /// Clearance minus footprint at @p p (-inf outside the world).
+  /// Clearance minus footprint at @p p (-inf outside the world): the exact
+  /// distance from @p p to the nearest blocked cell's square (as
+  /// shared/tools/true_clearance.py measures it) where that is below the
+  /// footprint + kExactReach; farther out the distance between cell centres
+  /// less one cell diagonal, a lower bound.
   [[nodiscard]] double clearance(Vec2 p) const noexcept;
+  /// [m] beyond the footprint, the clearance is exact up to this.
+  static constexpr double kExactReach = 0.5;
   /// Smoothed ground elevation at @p p (NaN where unknown or outside).
   [[nodiscard]] double elevation(Vec2 p) const noexcept;
   [[nodiscard]] const map::GridMap& map() const noexcept { return truth_; }
 
  private:
   map::GridMap truth_;
+  std::vector<std::uint8_t> blocked_;  ///< not walkable, per cell.
   double footprint_;
   map::LayerId clearance_id_;
   map::LayerId elevation_id_;
