@@ -137,15 +137,8 @@ PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
               ") is outside the local map";
     return PlanStatus::kInvalidStart;
   }
-  const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
-  const double start_clearance = static_cast<double>(local_->clearance_at(start.position()));
-  if (!local_->is_free(start.position(), r)) {
-    reason_ =
-        "start (" + format_value(start.x) + ", " + format_value(start.y) +
-        ") is in collision (clearance " + format_value(start_clearance) + " m, footprint " +
-        format_value(r) + " m: the footprint disc touches a blocked cell unless the " +
-        "clearance exceeds footprint + half a cell diagonal = " + format_value(r + half_diagonal) +
-        " m)";
+  if (auto why = start_collision(*local_, start.position(), r)) {
+    reason_ = std::move(*why);
     return PlanStatus::kStartInCollision;
   }
   if (!goal.is_finite()) {
@@ -168,6 +161,8 @@ PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
   // The clearance ratchet starts at what the start has (never below the
   // footprint's is_free floor F): a robot close to an obstacle can leave, but
   // only through clearances that do not decrease (see planner.hpp).
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
+  const double start_clearance = static_cast<double>(local_->clearance_at(start.position()));
   root_level_ = std::max(r + half_diagonal, start_clearance - 1e-3);
   return PlanStatus::kExact;
 }
@@ -788,6 +783,18 @@ double traversability_integral(const map::LocalMap& local,
         segment_traversability(local, samples[i - 1].position(), samples[i].position(), integrand);
   }
   return total;
+}
+
+std::optional<std::string> start_collision(const map::LocalMap& local, Vec2 start,
+                                           double footprint) {
+  if (local.is_free(start, footprint)) return std::nullopt;
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local.geometry().resolution;
+  return "start (" + format_value(start.x) + ", " + format_value(start.y) +
+         ") is in collision (clearance " + format_value(local.clearance_at(start)) +
+         " m, footprint " + format_value(footprint) +
+         " m: the footprint disc touches a blocked cell unless the clearance exceeds footprint + "
+         "half a cell diagonal = " +
+         format_value(footprint + half_diagonal) + " m)";
 }
 
 Vec2 clip_goal_to_local_map(const map::LocalMap& local, Vec2 from, Vec2 goal, double margin) {

@@ -71,7 +71,8 @@ void SimulatedRobot::loop(const std::stop_token& token) {
       }
       pose_ = StampedPose{estimate, t};
     }
-    metrics_.add(true_pose.position(), truth_.clearance(true_pose.position()));
+    metrics_.add(true_pose.position(),
+                 truth_.clearance(true_pose.position(), metrics_.exact_below()));
     if (t >= next_sample) {
       next_sample = t + 1.0 / 30.0;
       trajectory_.push_back({t, true_pose, truth_.elevation(true_pose.position()),
@@ -194,6 +195,9 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
     double previous_start = std::numeric_limits<double>::quiet_NaN();
     std::shared_ptr<const planning::Plan> plan;
     double plan_time = 0.0;
+    // The global layer's measures, swapped with the planning loop's buffer:
+    // the two buffers keep their capacity, so a tick does not allocate.
+    std::vector<system::CycleRecord> measures;
     while (!token.stop_requested() && !done.load()) {
       const double deadline = static_cast<double>(k) * period;
       std::this_thread::sleep_until(clock.at(deadline));
@@ -208,7 +212,6 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
         k = static_cast<std::size_t>(std::floor(t / period)) + 1;
       }
       const std::optional<StampedPose> pose = robot.latest_pose();
-      std::vector<system::CycleRecord> measures;
       {
         const std::lock_guard<std::mutex> lock(shared.mutex);
         plan = shared.plan;
@@ -218,6 +221,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
       if (plan) mission.plan_published(plan_time);
       for (const system::CycleRecord& m : measures)
         mission.field_measure(m.t, m.cost_to_go, m.field_revision);
+      measures.clear();
       const StampedPose p =
           pose ? *pose : StampedPose{Pose2{}, -std::numeric_limits<double>::max()};
       const reactive::ReactiveOutput out = controller.tick(p.pose, p.t, t, plan, plan_time);

@@ -140,7 +140,6 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
   if (global_) {
     // Values up to 1 m beyond the hysteresis past the robot's are read.
     global_->update(local_, estimate, goal, c_.subgoal.hysteresis + 1.0);
-    cycle.backout = global_->backout().has_value();
     sub = global_->choose(local_, estimate, goal, c_.subgoal, previous_subgoal_, t);
   } else if (c_.turning == Turning::kNone) {
     sub = mission::find_subgoal(local_, estimate, goal, c_.robot.footprint_radius, c_.subgoal,
@@ -152,13 +151,11 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
   if (!sub) {
     last_plan_ = planning::Plan{};
     cycle.goal = goal;
-    if (!local_.is_free(estimate.position(), c_.robot.footprint_radius)) {
+    if (auto why =
+            planning::start_collision(local_, estimate.position(), c_.robot.footprint_radius)) {
       // Said as the planner says it: no goal can help a start in collision.
       last_plan_.status = planning::PlanStatus::kStartInCollision;
-      last_plan_.reason = "start (" + format_value(estimate.x) + ", " + format_value(estimate.y) +
-                          ") is in collision (clearance " +
-                          format_value(local_.clearance_at(estimate.position())) +
-                          " m, footprint " + format_value(c_.robot.footprint_radius) + " m)";
+      last_plan_.reason = std::move(*why);
     } else {
       last_plan_.status = planning::PlanStatus::kNoSolution;
       last_plan_.reason =
@@ -362,6 +359,10 @@ TrueWorld::TrueWorld(const map::GridMap& world, const map::TerrainParams& terrai
 }
 
 double TrueWorld::clearance(Vec2 p) const noexcept {
+  return clearance(p, std::numeric_limits<double>::infinity());
+}
+
+double TrueWorld::clearance(Vec2 p, double below) const noexcept {
   const map::GridGeometry& g = truth_.geometry();
   const auto cell = g.cell_at(p);
   if (!cell) return -std::numeric_limits<double>::infinity();
@@ -372,7 +373,8 @@ double TrueWorld::clearance(Vec2 p) const noexcept {
   // centre within c + diagonal of p.
   const double c = static_cast<double>(truth_.layer(clearance_id_)[g.linear(*cell)]);
   const double reach = footprint_ + kExactReach;
-  if (!(c - diagonal <= reach)) return c - diagonal - footprint_;
+  if (!(c - diagonal <= reach) || c - diagonal - footprint_ >= below)
+    return c - diagonal - footprint_;
   const int k = static_cast<int>(std::ceil((c + diagonal) / h));
   double best = std::numeric_limits<double>::infinity();
   for (int dy = -k; dy <= k; ++dy) {

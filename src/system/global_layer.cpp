@@ -97,7 +97,7 @@ void GlobalLayer::repair_now() {
   // its own value plus the slack: settle that much, leave the rest pending.
   field_.set_focus(focus_pose_.position(), planner_clearance_ + field_.geometry().resolution,
                    focus_slack_);
-  last_repair_ = field_.repair(memory_, unrepaired_);
+  (void)field_.repair(memory_, unrepaired_);
   unrepaired_.clear();
 }
 
@@ -147,7 +147,6 @@ void GlobalLayer::goal_reached() noexcept {
   monitoring_ = false;
   recoveries_this_goal_ = 0;
   backout_.reset();
-  end_recovery(best_time_);
 }
 
 void GlobalLayer::end_recovery(double t) noexcept {
@@ -157,9 +156,8 @@ void GlobalLayer::end_recovery(double t) noexcept {
   active_.reset();
 }
 
-std::optional<Vec2> GlobalLayer::watch(double t, const map::LocalMap& local, const Pose2& pose,
-                                       planning::PlanStatus status, Vec2 planner_goal,
-                                       bool have_plan) {
+void GlobalLayer::watch(double t, const map::LocalMap& local, const Pose2& pose,
+                        planning::PlanStatus status, Vec2 planner_goal, bool have_plan) {
   const Vec2 p = pose.position();
   if (breadcrumbs_.empty() || (breadcrumbs_.back() - p).norm() >= kCrumbSpacing) {
     breadcrumbs_.push_back(p);
@@ -174,7 +172,8 @@ std::optional<Vec2> GlobalLayer::watch(double t, const map::LocalMap& local, con
     best_time_ = t;
     best_position_ = p;
     seen_revision_ = field_.revision();
-    return backout_;
+    end_recovery(t);  // a recovery still open when the mission goal was reached ends now
+    return;
   }
   if (v < best_value_ - params_.recovery_progress) {
     best_value_ = v;
@@ -198,7 +197,6 @@ std::optional<Vec2> GlobalLayer::watch(double t, const map::LocalMap& local, con
     best_value_ = value_near(p);
     seen_revision_ = field_.revision();
   }
-  return backout_;
 }
 
 void GlobalLayer::start_recovery(double t, const map::LocalMap& local, const Pose2& pose,

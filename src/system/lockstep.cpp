@@ -111,7 +111,8 @@ SimResult run_lockstep(const SimConfig& c) {
     r.commands.push_back({t, out.command, out.behavior, out.waypose_index});
 
     // Measures on the true trajectory.
-    truth_metrics.add(true_pose.position(), truth.clearance(true_pose.position()));
+    truth_metrics.add(true_pose.position(),
+                      truth.clearance(true_pose.position(), truth_metrics.exact_below()));
     if (k % 10 == 0) {
       r.trajectory.push_back(
           {t, true_pose, truth.elevation(true_pose.position()), planning.planner_goal()});

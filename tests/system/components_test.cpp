@@ -151,6 +151,14 @@ TEST(TrueWorld, ClearanceIsTheDistanceToBlockedSquaresNearObstacles) {
       }
     }
     const double got = truth.clearance(p) + footprint;
+    // Exact below a limit, never less than it above: what the run's metrics ask.
+    const double limited = truth.clearance(p, 0.1);
+    if (got - footprint < 0.1) {
+      EXPECT_EQ(limited, got - footprint);
+    } else {
+      EXPECT_GE(limited, 0.1);
+      EXPECT_LE(limited, got - footprint + 1e-12);
+    }
     if (want <= footprint + TrueWorld::kExactReach) {
       EXPECT_NEAR(got, want, 1e-9) << p.x << ", " << p.y;
       ++exact;

@@ -272,6 +272,12 @@ double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b,
 [[nodiscard]] double traversability_integral(const map::LocalMap& local,
                                              std::span<const Pose2> samples) noexcept;
 
+/// Why a robot at @p start is in collision on @p local for a disc of radius
+/// @p footprint [m] (the reason of PlanStatus::kStartInCollision), or nothing
+/// when LocalMap::is_free holds there.
+[[nodiscard]] std::optional<std::string> start_collision(const map::LocalMap& local, Vec2 start,
+                                                         double footprint);
+
 /// The point where the segment from @p from to @p goal leaves @p local,
 /// pulled @p margin metres inside (the goal itself when it is inside).
 [[nodiscard]] Vec2 clip_goal_to_local_map(const map::LocalMap& local, Vec2 from, Vec2 goal,

@@ -47,7 +47,6 @@ struct CycleRecord {
   bool has_field{false};      ///< the global layer ran (the fields below are set).
   double cost_to_go{std::numeric_limits<double>::infinity()};  ///< at the pose estimate.
   std::uint64_t field_revision{0};  ///< the field's revision after this cycle.
-  bool backout{false};              ///< the goal was a recovery's back-out goal.
 };
 
 /// The planning loop's state between cycles.
@@ -190,6 +189,9 @@ class TruthMetrics {
   explicit TruthMetrics(Vec2 start);
   /// The robot's true position and the true clearance (minus footprint) there.
   void add(Vec2 position, double clearance);
+  /// Clearances at or above this change nothing but the distance: add() needs
+  /// them exact only below it (for TrueWorld::clearance(p, below)).
+  [[nodiscard]] double exact_below() const noexcept { return std::max(min_clearance_, 0.0) + 1e-9; }
   /// Copies the measures into @p r.
   void write(SimResult& r) const;
 
@@ -214,6 +216,9 @@ class TrueWorld {
   [[nodiscard]] double clearance(Vec2 p) const noexcept;
   /// [m] beyond the footprint, the clearance is exact up to this.
   static constexpr double kExactReach = 0.5;
+  /// The same, but exact only where it is below @p below [m]: elsewhere a lower
+  /// bound that is at least @p below (a metric that needs no more costs less).
+  [[nodiscard]] double clearance(Vec2 p, double below) const noexcept;
   /// Smoothed ground elevation at @p p (NaN where unknown or outside).
   [[nodiscard]] double elevation(Vec2 p) const noexcept;
   [[nodiscard]] const map::GridMap& map() const noexcept { return truth_; }

@@ -74,8 +74,8 @@ struct RecoveryRecord {
   double t{0.0};         ///< [s] when it started.
   double duration{0.0};  ///< [s] until the cost-to-go fell again (or the run ended).
   Vec2 position;         ///< robot position when it started.
-  Vec2 marked;  ///< centre of the disc marked as blocked (when marks) ...
-  bool marks{false};  ///< ... a disc was marked (not for "no progress", nor on the goal).
+  Vec2 marked;           ///< centre of the disc marked as blocked (when marks) ...
+  bool marks{false};     ///< ... a disc was marked (not for "no progress", nor on the goal).
   bool backed_out{false};
   std::string reason;  ///< "narrow passage", "unreachable sub-goal" or "no progress".
 };
@@ -108,11 +108,11 @@ class GlobalLayer {
       double t = std::numeric_limits<double>::quiet_NaN());
 
   /// Step 4, after the planner ran: @p status of this cycle, @p planner_goal it
-  /// planned to, @p have_plan whether the robot has a plan to follow. Returns
-  /// a back-out goal while one is active (the planner's goal then).
-  std::optional<Vec2> watch(double t, const map::LocalMap& local, const Pose2& pose,
-                            planning::PlanStatus status, Vec2 planner_goal, bool have_plan);
-  /// A back-out goal in force (set by watch()), for the next cycle's goal choice.
+  /// planned to, @p have_plan whether the robot has a plan to follow. A
+  /// recovery may set a back-out goal, which choose() returns while it is in force.
+  void watch(double t, const map::LocalMap& local, const Pose2& pose, planning::PlanStatus status,
+             Vec2 planner_goal, bool have_plan);
+  /// A back-out goal in force (set by watch()).
   [[nodiscard]] const std::optional<Vec2>& backout() const noexcept { return backout_; }
 
   /// A mission goal was reached: the next goal gets a fresh field and recovery budget.
@@ -128,8 +128,6 @@ class GlobalLayer {
   [[nodiscard]] const std::vector<RecoveryRecord>& recoveries() const noexcept {
     return recoveries_;
   }
-  /// Cells repaired in the last update (0 after a full compute), for benchmarks.
-  [[nodiscard]] std::size_t last_repair_cells() const noexcept { return last_repair_; }
 
  private:
   void start_recovery(double t, const map::LocalMap& local, const Pose2& pose,
@@ -145,7 +143,6 @@ class GlobalLayer {
   global::CostToGoField field_;
   global::CostToCome come_;
   bool field_goal_set_{false};
-  std::size_t last_repair_{0};
   std::vector<std::uint32_t> unrepaired_;  ///< memory cells changed since the last repair.
   Pose2 focus_pose_;
   double focus_slack_{0.0};
