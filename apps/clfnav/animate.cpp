@@ -14,19 +14,27 @@
 
 namespace clfnav::app {
 
+viz::Bounds run_view(const map::GridMap& truth, const io::LoadedWorld& world,
+                     const system::SimResult& r) {
+  std::vector<Vec2> points{world.start.position()};
+  points.insert(points.end(), world.goals.begin(), world.goals.end());
+  for (const auto& s : r.trajectory) points.push_back(s.pose.position());
+  return map_view(truth, points);
+}
+
 void write_animation(const std::string& path, const map::GridMap& truth,
                      const io::LoadedWorld& world, const system::SimResult& r,
                      const std::string& title, double frame_dt, int fps) {
   if (r.trajectory.empty()) throw std::runtime_error("animation: the run has no trajectory");
-  const map::GridGeometry& g = truth.geometry();
-  const double aspect = g.size_y() / g.size_x();
+  const viz::Bounds view = run_view(truth, world, r);
+  const double aspect = (view.y_max - view.y_min) / (view.x_max - view.x_min);
   // H.264 with 4:2:0 chroma needs even sizes.
   const int w = 960;
   const int h = 2 * (static_cast<int>(std::clamp((w - 150) * aspect + 90.0, 300.0, 1200.0)) / 2);
   const viz::PixelRect rect{0, 0, static_cast<double>(w), static_cast<double>(h)};
   viz::Canvas background(w, h);
   {
-    viz::Axes axes = draw_map_layer(background, rect, truth, MapLayer::kCost, title);
+    viz::Axes axes = draw_map_layer(background, rect, truth, MapLayer::kCost, title, 1.0, view);
     axes.dot(world.start.position(), 5.0, {0.1, 0.6, 0.1});
     for (const Vec2& goal : world.goals) axes.cross(goal, 12.0, {0.95, 0.3, 0.0}, 3.0);
     axes.finish();
@@ -50,7 +58,7 @@ void write_animation(const std::string& path, const map::GridMap& truth,
     while (cycle + 1 < r.cycles.size() && r.cycles[cycle + 1].t <= t) ++cycle;
     frame.copy_from(background);
     // Axes only map data to pixels here; the background holds the frame and ticks.
-    viz::Axes axes = map_axes(frame, rect, truth, title);
+    viz::Axes axes = map_axes(frame, rect, truth, title, view);
     const system::TrajectorySample& now = r.trajectory[sample];
     if (!r.cycles.empty()) {
       const map::GridGeometry& l = r.cycles[cycle].local;

@@ -7,8 +7,14 @@
 
 #include <clfnav/io/scenario.hpp>
 #include <clfnav/system/lockstep.hpp>
+#include <clfnav/viz/canvas.hpp>
 
 namespace clfnav::app {
+
+/// The part of the world a run's pictures show: the observed part of
+/// @p truth with the start, the goals and the walked path (map_view()).
+[[nodiscard]] viz::Bounds run_view(const map::GridMap& truth, const io::LoadedWorld& world,
+                                   const system::SimResult& r);
 
 /// Writes @p path (MP4, H.264) of run @p r on @p truth: one frame per
 /// @p frame_dt seconds of the run, played at @p fps. Throws

@@ -74,22 +74,50 @@ namespace {
 constexpr double kBar = 80.0;  ///< [px] right of the map: colour bar or class legend.
 }  // namespace
 
-viz::Axes map_axes(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& m,
-                   const std::string& title) {
+viz::Bounds map_extent(const map::GridMap& m) noexcept {
   const map::GridGeometry& g = m.geometry();
-  const viz::Bounds extent{g.origin.x, g.origin.x + g.size_x(), g.origin.y,
-                           g.origin.y + g.size_y()};
+  return {g.origin.x, g.origin.x + g.size_x(), g.origin.y, g.origin.y + g.size_y()};
+}
+
+viz::Bounds map_view(const map::GridMap& m, std::span<const Vec2> points, double pad) {
+  const map::GridGeometry& g = m.geometry();
+  const auto classes = m.layer(m.layer_id("class"));
+  int lo_x = g.width, hi_x = -1, lo_y = g.height, hi_y = -1;
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const auto c = static_cast<map::CellClass>(static_cast<int>(classes[g.linear({x, y})]));
+      if (c != map::CellClass::kFree && c != map::CellClass::kObstacle) continue;
+      lo_x = std::min(lo_x, x);
+      hi_x = std::max(hi_x, x);
+      lo_y = std::min(lo_y, y);
+      hi_y = std::max(hi_y, y);
+    }
+  }
+  const viz::Bounds all = map_extent(m);
+  std::vector<Vec2> corners(points.begin(), points.end());
+  if (hi_x >= 0) {
+    corners.push_back(g.center({lo_x, lo_y}));
+    corners.push_back(g.center({hi_x, hi_y}));
+  }
+  if (corners.empty()) return all;
+  const viz::Bounds b = viz::Bounds::around(corners).padded(pad + g.resolution);
+  return {std::max(b.x_min, all.x_min), std::min(b.x_max, all.x_max),
+          std::max(b.y_min, all.y_min), std::min(b.y_max, all.y_max)};
+}
+
+viz::Axes map_axes(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& m,
+                   const std::string& title, std::optional<viz::Bounds> view) {
   viz::PixelRect plot = rect;
   plot.width -= kBar;
-  return canvas.axes(plot, extent, {.equal_aspect = true, .title = title});
+  return canvas.axes(plot, view ? *view : map_extent(m), {.equal_aspect = true, .title = title});
 }
 
 viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& m,
-                         MapLayer layer, const std::string& title, double grid_spacing) {
+                         MapLayer layer, const std::string& title, double grid_spacing,
+                         std::optional<viz::Bounds> view) {
   const map::GridGeometry& g = m.geometry();
-  const viz::Bounds extent{g.origin.x, g.origin.x + g.size_x(), g.origin.y,
-                           g.origin.y + g.size_y()};
-  viz::Axes axes = map_axes(canvas, rect, m, title);
+  const viz::Bounds extent = map_extent(m);
+  viz::Axes axes = map_axes(canvas, rect, m, title, view);
   const viz::PixelRect bar{rect.left + rect.width - kBar + 6.0, rect.top + 30.0, kBar - 10.0,
                            rect.height - 80.0};
   if (layer == MapLayer::kObstacle) {

@@ -143,13 +143,13 @@ void write_csvs(const std::string& dir, const system::SimResult& r) {
 
 void draw_run(const std::string& path, const map::GridMap& truth, const io::LoadedWorld& world,
               const system::SimResult& r, const std::string& title) {
-  const map::GridGeometry& g = truth.geometry();
-  const double aspect = g.size_y() / g.size_x();
+  const viz::Bounds view = run_view(truth, world, r);
+  const double aspect = (view.y_max - view.y_min) / (view.x_max - view.x_min);
   const int w = 1200;
   const int h = static_cast<int>(std::clamp((w - 150) * aspect + 90.0, 300.0, 1500.0));
   viz::Canvas canvas(w, h);
   viz::Axes axes = draw_map_layer(canvas, {0, 0, static_cast<double>(w), static_cast<double>(h)},
-                                  truth, MapLayer::kCost, title);
+                                  truth, MapLayer::kCost, title, 1.0, view);
   double contours = 0.0;
   if (r.memory && r.field) contours = draw_global_overlay(axes, *r.memory, *r.field);
   // About ten local-map squares along the run.

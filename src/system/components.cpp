@@ -59,15 +59,14 @@ std::optional<std::string> check_mission(const SimConfig& c, const TrueWorld& tr
 
 // --- PlanningCycle ---------------------------------------------------------
 
-PlanningCycle::PlanningCycle(const SimConfig& config)
+PlanningCycle::PlanningCycle(const SimConfig& config, const map::GridMap* derived_world)
     : c_(config),
       planner_(config.planner, config.clf, config.robot),
       builder_(config.map),
       planner_goal_(config.goals.empty() ? config.start.position() : config.goals.front()) {
   if (config.global.enabled && config.turning == Turning::kNone) {
-    // Away from a tight start the planner needs the footprint plus its margin.
     global_.emplace(config.global, *config.world, config.map.terrain, config.robot.footprint_radius,
-                    config.robot.footprint_radius + config.planner.clearance_margin);
+                    config.planner, derived_world);
   }
 }
 
@@ -173,10 +172,12 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     } else {
       previous_subgoal_.reset();
     }
+    // Warm start whenever the robot follows the previous plan, whatever the
+    // new goal (Sec. VI-E): its first unreached waypose stays its target.
     const bool keep = c_.system.warm_start && previous &&
-                      previous->status == planning::PlanStatus::kExact &&
-                      (previous->goal - sub->goal).norm() < 1e-6 && waypose_index >= 1 &&
-                      waypose_index < previous->wayposes.size();
+                      (previous->status == planning::PlanStatus::kExact ||
+                       previous->status == planning::PlanStatus::kApproximate) &&
+                      waypose_index >= 1 && waypose_index < previous->wayposes.size();
     // A tree that found nothing yet keeps growing while the robot stands
     // still at its root (anytime across cycles), instead of starting over.
     const bool resume = !keep && unsolved_root_ &&

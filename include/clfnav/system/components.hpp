@@ -53,7 +53,11 @@ struct CycleRecord {
 class PlanningCycle {
  public:
   /// @p config must outlive the object; throws ParameterError for invalid parameters.
-  explicit PlanningCycle(const SimConfig& config);
+  /// @p derived_world: config.world with map::compute_derived_layers(.,
+  /// config.map.terrain) applied (TrueWorld::map()), when the caller has it:
+  /// the global layer's prior is read from it instead of deriving the world
+  /// once more (a large map takes a good part of a short run for that).
+  explicit PlanningCycle(const SimConfig& config, const map::GridMap* derived_world = nullptr);
 
   /// One cycle at time @p t from the pose estimate @p estimate, towards
   /// mission goal @p goal. @p previous is the plan the reactive loop follows
