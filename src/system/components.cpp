@@ -172,9 +172,15 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     } else {
       previous_subgoal_.reset();
     }
-    // Warm start whenever the robot follows the previous plan, whatever the
-    // new goal (Sec. VI-E): its first unreached waypose stays its target.
-    const bool keep = c_.system.warm_start && previous &&
+    // Warm start whenever the robot follows the previous plan (Sec. VI-E),
+    // whatever the new goal on a goal-directed mission: the first unreached
+    // waypose stays the robot's target. A turn mission keeps it only for an
+    // unchanged goal: its new goal is a new branch at an intersection, which
+    // the kept path would walk past (four_block_turn_left took 2.4 times as
+    // long with it).
+    const bool same_way = previous && (c_.turning == Turning::kNone ||
+                                       (previous->goal - sub->goal).norm() < 1e-6);
+    const bool keep = c_.system.warm_start && same_way &&
                       (previous->status == planning::PlanStatus::kExact ||
                        previous->status == planning::PlanStatus::kApproximate) &&
                       waypose_index >= 1 && waypose_index < previous->wayposes.size();
@@ -188,6 +194,7 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
         resume ? planning::PlanStatus::kExact
         : keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)
                : planner_.reset(local_, estimate, sub->goal, seed);
+    cycle.warm_started = keep && planner_.warm_started();
     const std::size_t before = resume ? planner_.iterations() : 0;
     last_plan_ = ready == planning::PlanStatus::kExact ? planner_.solve(stop) : planner_.solve({});
     const planning::Plan& p = last_plan_;

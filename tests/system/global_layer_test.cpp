@@ -254,6 +254,34 @@ TEST(GlobalLayerSystem, CompletesTheUPocketWithAndWithoutAPriorMap) {
   EXPECT_FALSE(straight.memory);
 }
 
+TEST(GlobalLayerSystem, TheWarmStartSurvivesAMovingSubgoal) {
+  // Round the U-pocket the sub-goal moves every cycle or two; the tree keeps
+  // the path the robot follows all the same (Sec. VI-E), so the robot's
+  // target does not jump and it walks without stopping.
+  const map::GridMap w = u_pocket();
+  SimConfig c = pocket_config(w);
+  c.global.prior_map = true;
+  const SimResult r = run_lockstep(c);
+  ASSERT_EQ(r.status, "completed") << r.reason;
+  std::size_t moved = 0;
+  std::size_t moved_warm = 0;
+  for (std::size_t i = 1; i < r.cycles.size(); ++i) {
+    const CycleRecord& a = r.cycles[i - 1];
+    const CycleRecord& b = r.cycles[i];
+    if (a.status != planning::PlanStatus::kExact || (a.goal - b.goal).norm() < 1e-6) continue;
+    ++moved;
+    if (b.warm_started) ++moved_warm;
+  }
+  ASSERT_GT(moved, 5u);
+  EXPECT_GT(static_cast<double>(moved_warm), 0.8 * static_cast<double>(moved))
+      << moved_warm << " of " << moved;
+  EXPECT_LE(r.stop_and_go_events, 1u);
+  // With the warm start off, every cycle starts afresh.
+  c.system.warm_start = false;
+  const SimResult cold = run_lockstep(c);
+  for (const CycleRecord& cycle : cold.cycles) EXPECT_FALSE(cycle.warm_started);
+}
+
 TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
   // A wall across the floor with a 0.5 m gap in line with the goal: the
   // footprint (0.4 m) fits, and with margin_penalty 0 the field goes through;

@@ -41,6 +41,7 @@ struct CycleRecord {
   map::GridGeometry local;
   Vec2 goal;
   bool subgoal{false};
+  bool warm_started{false};  ///< the tree kept the previous path (Sec. VI-E warm start).
   planning::PlanStatus status{planning::PlanStatus::kNoSolution};
   double wall_ms{0.0};
   std::size_t iterations{0};  ///< CLF-RRT* iterations this cycle ran.
