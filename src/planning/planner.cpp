@@ -213,10 +213,22 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   // The prefix, robot -> first unreached waypose, must still be valid (else
   // the whole tree starts afresh, Sec. VI-E); the rest of the branch is kept
   // up to its first edge that the new map blocks.
+  // The prefix is what the robot walks next, whatever the new tree finds: it
+  // may not enter the clearance band deeper than the robot stands now (a
+  // push or a new obstacle can have moved the robot next to one), or the
+  // warm start would keep walking a grazing edge cycle after cycle.
+  const auto prefix_clear = [this](const Edge& e) {
+    const double keep = std::min(clearance_normal(), start_level_);
+    for (const Pose2& q : e.samples) {
+      if (static_cast<double>(local_->clearance_at(q.position())) < keep) return false;
+    }
+    return true;
+  };
   NodeId parent = 0;
   for (std::size_t i = first_unreached; i < previous.wayposes.size(); ++i) {
     if (!connect(tree_.node(parent).pose, previous.wayposes[i].position(),
-                 params_.max_steer_length, true, edge_a_)) {
+                 params_.max_steer_length, true, edge_a_) ||
+        (i == first_unreached && !prefix_clear(edge_a_))) {
       if (i == first_unreached) {
         start_tree(robot, goal, seed);
         return status;

@@ -172,14 +172,12 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     } else {
       previous_subgoal_.reset();
     }
-    // Warm start whenever the robot follows the previous plan (Sec. VI-E),
-    // whatever the new goal on a goal-directed mission: the first unreached
-    // waypose stays the robot's target. A turn mission keeps it only for an
-    // unchanged goal: its new goal is a new branch at an intersection, which
-    // the kept path would walk past (four_block_turn_left took 2.4 times as
-    // long with it).
-    const bool same_way = previous && (c_.turning == Turning::kNone ||
-                                       (previous->goal - sub->goal).norm() < 1e-6);
+    // Warm start while the robot follows the previous plan towards the same
+    // goal (Sec. VI-E). Keeping it for a goal that moved was measured (issue
+    // 12): fewer stops on goal-directed missions, but a turn mission walks past
+    // its new branch, and under pushes a kept path led the robot into an
+    // obstacle (Lockstep.CompletesUnderNoiseJitterAndPushes); not yet.
+    const bool same_way = previous && (previous->goal - sub->goal).norm() < 1e-6;
     const bool keep = c_.system.warm_start && same_way &&
                       (previous->status == planning::PlanStatus::kExact ||
                        previous->status == planning::PlanStatus::kApproximate) &&

@@ -42,6 +42,16 @@ StopCondition iterations(std::size_t n) {
   return s;
 }
 
+/// The plan of 3000 iterations round the wall (seed 4) that the warm-start
+/// tests keep; fails the test unless it is exact with at least @p wayposes.
+Plan plan_round_the_wall(Fixture& f, std::size_t wayposes) {
+  EXPECT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  Plan p = f.planner.solve(iterations(3000));
+  EXPECT_EQ(p.status, PlanStatus::kExact);
+  EXPECT_GE(p.wayposes.size(), wayposes);
+  return p;
+}
+
 TEST(PlannerParams, Validation) {
   PlannerParams p;
   EXPECT_FALSE(p.validate());
@@ -266,10 +276,8 @@ TEST(Planner, SnapshotsCanBeTakenFromAnotherThreadWhileSolving) {
 
 TEST(Planner, WarmStartKeepsTheFirstUnreachedWayposeFixed) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
-  Plan previous = f.planner.solve(iterations(3000));
-  ASSERT_EQ(previous.status, PlanStatus::kExact);
-  ASSERT_GE(previous.wayposes.size(), 3u);
+  Plan previous = plan_round_the_wall(f, 3u);
+  if (HasFailure()) return;
   const Vec2 kept = previous.wayposes[1].position();
   // Three cycles: the robot moves a little towards the first waypose each time.
   Pose2 robot = previous.wayposes[0];
@@ -290,10 +298,8 @@ TEST(Planner, WarmStartKeepsTheFirstUnreachedWayposeFixed) {
 
 TEST(Planner, WarmStartChecksThePrefixAndKeepsTheBranchUpToABlockedEdge) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
-  const Plan previous = f.planner.solve(iterations(3000));
-  ASSERT_EQ(previous.status, PlanStatus::kExact);
-  ASSERT_GE(previous.wayposes.size(), 4u);
+  const Plan previous = plan_round_the_wall(f, 4u);
+  if (HasFailure()) return;
   // The dense trajectory's sample closest to each waypose: edge k runs from
   // sample at[k] to at[k + 1].
   std::vector<std::size_t> at;
@@ -354,10 +360,8 @@ TEST(Planner, WarmStartChecksThePrefixAndKeepsTheBranchUpToABlockedEdge) {
 
 TEST(Planner, WarmStartKeepsTheBranchForANewGoal) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
-  const Plan previous = f.planner.solve(iterations(3000));
-  ASSERT_EQ(previous.status, PlanStatus::kExact);
-  ASSERT_GE(previous.wayposes.size(), 3u);
+  const Plan previous = plan_round_the_wall(f, 3u);
+  if (HasFailure()) return;
   // A sub-goal that moved by 0.8 m: the branch is kept and the robot's
   // current target (waypose 1) stays.
   const Vec2 moved{3.0, 1.3};

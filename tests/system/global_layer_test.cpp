@@ -263,6 +263,7 @@ TEST(GlobalLayerSystem, TheWarmStartSurvivesAMovingSubgoal) {
   c.global.prior_map = true;
   const SimResult r = run_lockstep(c);
   ASSERT_EQ(r.status, "completed") << r.reason;
+  EXPECT_EQ(r.collisions, 0u);
   std::size_t moved = 0;
   std::size_t moved_warm = 0;
   for (std::size_t i = 1; i < r.cycles.size(); ++i) {

@@ -139,7 +139,9 @@ class ClfRrtStar {
   /// keeps it as its only child). @p goal may differ from the previous plan's:
   /// the branch is kept whatever the goal. The rest of the old tree is
   /// dropped. If the new map blocks the edge from @p robot to the first
-  /// unreached waypose, the tree starts afresh (warm_started() is false).
+  /// unreached waypose, or that edge enters the clearance band deeper than
+  /// the robot stands (below min(N, start_level())), the tree starts afresh
+  /// (warm_started() is false).
   /// Returns as reset().
   PlanStatus warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal,
                         std::uint64_t seed, const Plan& previous, std::size_t first_unreached);
