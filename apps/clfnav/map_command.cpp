@@ -172,7 +172,7 @@ int run_map(const MapOptions& o) {
         global::MapMemory memory(g, global::MapMemory::factor_for(g, gp.resolution));
         memory.seed_from_prior(in.map);
         global::FieldParams fp =
-            gp.field_params(footprint, planner, in.map_params.terrain.k_s);
+            gp.field_params(footprint, planner.clearance_margin, in.map_params.terrain.k_s);
         fp.coarsening = std::min(1.0, (memory.factor() - 1) * g.resolution);
         global::CostToGoField field(fp);
         if (!field.compute(memory, *field_goal))

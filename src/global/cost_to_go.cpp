@@ -117,12 +117,6 @@ CostToGoField::CostToGoField(const FieldParams& params) : params_(params) {
   throw_if_invalid(params.validate());
 }
 
-double band_penalty(const FieldParams& p, double clearance) noexcept {
-  if (!(p.margin > 0.0) || !(p.margin_penalty > 0.0)) return 0.0;
-  const double depth = (p.footprint + p.margin - p.coarsening - clearance) / p.margin;
-  return p.margin_penalty * std::clamp(depth, 0.0, 1.0);
-}
-
 float CostToGoField::cell_weight(const MapMemory& memory, std::size_t cell, float clearance,
                                  float& base) const noexcept {
   const Knowledge k = memory.knowledge()[cell];
@@ -139,9 +133,13 @@ float CostToGoField::cell_weight(const MapMemory& memory, std::size_t cell, floa
   const double b = 1.0 + params_.k_traversability * (slope_term + height_term) + unknown;
   base = static_cast<float>(b);
   if (clearance < impassable_below_) return kInfF;
-  // The band beyond the footprint: passable, at the planner's penalty, which
-  // fades from margin_penalty at the footprint to 0 at the band's edge.
-  return static_cast<float>(b + band_penalty(params_, static_cast<double>(clearance)));
+  // The band beyond the footprint that the local planner does not walk
+  // (except to leave a tight start): passable, at a constant penalty per metre.
+  const double penalty =
+      static_cast<double>(clearance) < params_.footprint + params_.margin - params_.coarsening
+          ? params_.margin_penalty
+          : 0.0;
+  return static_cast<float>(b + penalty);
 }
 
 void CostToGoField::compute_clearance_and_weights(const MapMemory& memory) {

@@ -239,6 +239,9 @@ std::vector<Binding> global_bindings(system::GlobalParams& p) {
            "footprint radius), (0, 5]"),
       bind(p, s, "map_border", &P::map_border, "m",
            "edge of each local map not written to memory, [0, 5]"),
+      bind(p, s, "margin_penalty", &P::margin_penalty, "1",
+           "extra cost per metre where the clearance is below footprint + "
+           "planner.clearance_margin, >= 0"),
       bind(p, s, "unknown_penalty", &P::unknown_penalty, "1",
            "extra cost per metre on unseen cells, >= 0"),
       bind(p, s, "k_traversability", &P::k_traversability, "1/m",
@@ -341,11 +344,8 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
       bind(p, s, "max_nodes", &P::max_nodes, "-", "tree size cap, >= 2"),
       bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]"),
       bind(p, s, "clearance_margin", &P::clearance_margin, "m",
-           "the clearance band beyond the footprint that paths avoid (it costs "
-           "margin_penalty per metre at the footprint, fading to 0 at its edge), [0, 1]"),
-      bind(p, s, "margin_penalty", &P::margin_penalty, "1",
-           "the clearance band's cost per metre at the footprint (the global field charges it "
-           "over the whole band), >= 0")};
+           "edges keep this clearance beyond the footprint; a start with less leaves through "
+           "clearances that do not decrease until they reach it, [0, 1]")};
   b.push_back(bind_choice(p.metric, "PlannerParams", "metric",
                           "distance part of edge costs: arc_length (trajectory length) or "
                           "lyapunov (ell, as printed in the paper)",

@@ -57,7 +57,6 @@ ValidationError PlannerParams::validate() const {
     return "PlannerParams.max_nodes = " + std::to_string(max_nodes) + " is invalid: must be >= 2";
   }
   if (auto e = require_in_range("PlannerParams.index_cell", index_cell, 1e-3, 10.0)) return e;
-  if (auto e = require_non_negative("PlannerParams.margin_penalty", margin_penalty)) return e;
   if (auto e = require_in_range("PlannerParams.clearance_margin", clearance_margin, 0.0, 1.0))
     return e;
   return std::nullopt;
@@ -159,10 +158,12 @@ PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
   }
   reason_.clear();
   ready_ = true;
-  // A start with less than F_i = F + half a sample spacing relaxes F_i to
-  // what it has (never below the is_free floor F), see planner.hpp.
+  // The clearance ratchet starts at what the start has (never below the
+  // footprint's is_free floor F): a robot close to an obstacle can leave, but
+  // only through clearances that do not decrease (see planner.hpp).
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
   const double start_clearance = static_cast<double>(local_->clearance_at(start.position()));
-  start_level_ = std::max(clearance_floor(), start_clearance - 1e-3);
+  root_level_ = std::max(r + half_diagonal, start_clearance - 1e-3);
   return PlanStatus::kExact;
 }
 
@@ -177,6 +178,8 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   const map::GridGeometry& g = local_->geometry();
   tree_.add_root({start.x, start.y, wrap_angle(start.theta)},
                  node_traversability(start.position()));
+  levels_.clear();
+  levels_.push_back(root_level_);
   index_.reset(g.origin, {g.origin.x + g.size_x(), g.origin.y + g.size_y()}, params_.index_cell);
   index_.insert(0, start.position());
   goal_nodes_.clear();
@@ -210,30 +213,13 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   if (!ready_) return status;
   start_tree(robot, goal, seed);
   if (first_unreached < 1 || first_unreached >= previous.wayposes.size()) return status;
-  // The prefix, robot -> first unreached waypose, must still be valid (else
-  // the whole tree starts afresh, Sec. VI-E); the rest of the branch is kept
-  // up to its first edge that the new map blocks.
-  // The prefix is what the robot walks next, whatever the new tree finds: it
-  // may not enter the clearance band deeper than the robot stands now (a
-  // push or a new obstacle can have moved the robot next to one), or the
-  // warm start would keep walking a grazing edge cycle after cycle.
-  const auto prefix_clear = [this](const Edge& e) {
-    const double keep = std::min(clearance_normal(), start_level_);
-    for (const Pose2& q : e.samples) {
-      if (static_cast<double>(local_->clearance_at(q.position())) < keep) return false;
-    }
-    return true;
-  };
   NodeId parent = 0;
   for (std::size_t i = first_unreached; i < previous.wayposes.size(); ++i) {
-    if (!connect(tree_.node(parent).pose, previous.wayposes[i].position(),
-                 params_.max_steer_length, true, edge_a_) ||
-        (i == first_unreached && !prefix_clear(edge_a_))) {
-      if (i == first_unreached) {
-        start_tree(robot, goal, seed);
-        return status;
-      }
-      break;
+    if (!connect(tree_.node(parent).pose, levels_[static_cast<std::size_t>(parent)],
+                 previous.wayposes[i].position(), params_.max_steer_length, true, edge_a_)) {
+      // The map now blocks the kept branch: discard it and start afresh.
+      start_tree(robot, goal, seed);
+      return status;
     }
     parent = insert(parent, edge_a_);
   }
@@ -245,18 +231,17 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   return status;
 }
 
-double ClfRrtStar::clearance_floor() const noexcept {
-  if (local_ == nullptr) return 0.0;
-  return robot_.footprint_radius + 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
-}
-
 double ClfRrtStar::clearance_normal() const noexcept {
   if (local_ == nullptr) return 0.0;
-  return clearance_floor() + params_.clearance_margin;
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
+  return robot_.footprint_radius + half_diagonal + params_.clearance_margin;
 }
 
-bool ClfRrtStar::collision_free(std::span<const Pose2> samples) const noexcept {
-  const double floor = clearance_floor();
+bool ClfRrtStar::collision_free(std::span<const Pose2> samples, double& level) const noexcept {
+  const double r = clearance_normal();
+  // Once the level has reached N it stays (the normal requirement; for a
+  // start with normal clearance, the whole tree) and this is the plain test.
+  double q = level;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     // Every point between two samples is within half their spacing of one.
     double spacing = 0.0;
@@ -264,10 +249,14 @@ bool ClfRrtStar::collision_free(std::span<const Pose2> samples) const noexcept {
       spacing = std::max(spacing, (samples[i].position() - samples[i - 1].position()).norm());
     if (i + 1 < samples.size())
       spacing = std::max(spacing, (samples[i + 1].position() - samples[i].position()).norm());
-    const double required = std::min(floor + 0.5 * spacing, start_level_);
+    const double required = std::min(r + 0.5 * spacing, q);
     const double clearance = static_cast<double>(local_->clearance_at(samples[i].position()));
     if (!(clearance > required)) return false;
+    // Leaving a tight start: the clearance may not fall below the largest
+    // one seen so far (less 1 mm) until that reaches N.
+    if (q < r) q = std::max(q, clearance - 1e-3);
   }
+  level = q;
   return true;
 }
 
@@ -281,18 +270,15 @@ double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutS
     const double w2 = params_.lateral_weight * params_.lateral_weight;
     d = (b.t - a.t) * std::sqrt(u.v_x * u.v_x + w2 * u.v_y * u.v_y);
   }
-  double t = params_.k_t *
-             segment_traversability(*local_, a.pose.position(), b.pose.position(), integrand);
-  if (params_.margin_penalty > 0.0)
-    t += band_cost(*local_, a.pose.position(), b.pose.position(), clearance_normal(),
-                   params_.clearance_margin, params_.margin_penalty);
+  const double t = params_.k_t *
+                   segment_traversability(*local_, a.pose.position(), b.pose.position(), integrand);
   distance += d;
   traversability += t;
   return d + t;
 }
 
-bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool must_reach,
-                         Edge& out, double max_cost) {
+bool ClfRrtStar::connect(const Pose2& from, double level, Vec2 to, double max_length,
+                         bool must_reach, Edge& out, double max_cost) {
   if (!(max_cost > 0.0)) return false;  // every edge has a positive cost
   clf::RolloutParams rp = steer_params_;
   rp.max_length = max_length;
@@ -345,13 +331,15 @@ bool ClfRrtStar::connect(const Pose2& from, Vec2 to, double max_length, bool mus
   if (!(out.cost() < max_cost)) return false;
   out.samples.clear();
   for (const auto& sample : rollout_.samples) out.samples.push_back(sample.pose);
-  return collision_free(out.samples);
+  out.level = level;
+  return collision_free(out.samples, out.level);
 }
 
 NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
   const Vec2 p = edge.samples.back().position();
   const NodeId id = tree_.add_node(parent, edge.samples, edge.distance, edge.traversability,
                                    node_traversability(p));
+  levels_.push_back(edge.level);
   index_.insert(id, p);
   if ((p - goal_).norm() <= params_.goal_tolerance) {
     goal_nodes_.push_back(id);
@@ -424,7 +412,8 @@ void ClfRrtStar::iterate() {
       position_of);
   if (nearest == kNoNode || (anchored_ && nearest == 0)) return;
   // Extend(kappa).
-  if (!connect(tree_.node(nearest).pose, target, params_.kappa, false, edge_a_)) {
+  if (!connect(tree_.node(nearest).pose, levels_[static_cast<std::size_t>(nearest)], target,
+               params_.kappa, false, edge_a_)) {
     ++stats_.extends_blocked;
     return;
   }
@@ -452,8 +441,8 @@ void ClfRrtStar::iterate() {
   for (const auto& [bound, id] : candidates_) {
     if (bound >= best) break;
     ++stats_.parent_steers;
-    if (!connect(tree_.node(id).pose, p_new, params_.max_steer_length, true, edge_b_,
-                 best - tree_.node(id).cost)) {
+    if (!connect(tree_.node(id).pose, levels_[static_cast<std::size_t>(id)], p_new,
+                 params_.max_steer_length, true, edge_b_, best - tree_.node(id).cost)) {
       continue;
     }
     const double c = tree_.node(id).cost + edge_b_.cost();
@@ -489,8 +478,8 @@ void ClfRrtStar::iterate() {
 void ClfRrtStar::rewire(NodeId from, NodeId target) {
   Edge edge;
   ++stats_.rewire_steers;
-  if (!connect(tree_.node(from).pose, tree_.node(target).pose.position(),
-               params_.max_steer_length, true, edge,
+  if (!connect(tree_.node(from).pose, levels_[static_cast<std::size_t>(from)],
+               tree_.node(target).pose.position(), params_.max_steer_length, true, edge,
                tree_.node(target).cost - tree_.node(from).cost)) {
     return;
   }
@@ -498,7 +487,10 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
   if (!(new_cost < tree_.node(target).cost)) return;
   // The target's heading changes with its new incoming edge: re-steer its
   // subtree from the new poses and commit only if all of it stays feasible
-  // and no descendant gets more expensive.
+  // and no descendant gets more expensive. The new parent also changes the
+  // clearance levels below it: each re-steered edge is tested from the level
+  // its new parent ends with (Edge::level), so the ratchet holds on the new
+  // paths whether the levels rise or fall.
   struct Pending {
     NodeId id;
     NodeId parent;
@@ -512,7 +504,8 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
       if (pending.size() >= params_.max_rewire_subtree) return;
       Edge e;
       const Pose2 start = pending[i].edge.samples.back();
-      if (!connect(start, tree_.node(child).pose.position(), params_.max_steer_length, true, e,
+      if (!connect(start, pending[i].edge.level, tree_.node(child).pose.position(),
+                   params_.max_steer_length, true, e,
                    tree_.node(child).cost + 1e-9 - pending[i].cost))
         return;
       const double c = pending[i].cost + e.cost();
@@ -525,6 +518,7 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
   for (Pending& p : pending) {
     const Vec2 old_position = tree_.node(p.id).pose.position();
     tree_.set_edge(p.id, p.parent, p.edge.samples, p.edge.distance, p.edge.traversability);
+    levels_[static_cast<std::size_t>(p.id)] = p.edge.level;
     index_.move(p.id, old_position, tree_.node(p.id).pose.position());
     consider_goal(p.id);
   }
@@ -650,16 +644,18 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
 std::optional<std::string> ClfRrtStar::check_invariants() const {
   const std::size_t n = tree_.size();
   if (n == 0) return std::nullopt;
-  // The start's level from the map.
-  const double level = std::max(
-      clearance_floor(),
-      static_cast<double>(local_->clearance_at(tree_.node(0).pose.position())) - 1e-3);
-  if (level != start_level_) {
-    return "root: start clearance level " + format_value(start_level_) +
-           " != " + format_value(level);
+  if (levels_.size() != n) return std::string("clearance levels do not match the tree size");
+  // The clearance ratchet, recomputed from the root down: the root's level
+  // from the map, every edge tested from its parent's recomputed level.
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
+  std::vector<double> level(n, std::numeric_limits<double>::quiet_NaN());
+  std::vector<char> edge_free(n, 1);
+  level[0] =
+      std::max(robot_.footprint_radius + half_diagonal,
+               static_cast<double>(local_->clearance_at(tree_.node(0).pose.position())) - 1e-3);
+  if (level[0] != levels_[0]) {
+    return "root: clearance level " + format_value(levels_[0]) + " != " + format_value(level[0]);
   }
-  std::vector<char> reached(n, 0);
-  reached[0] = 1;
   {
     std::vector<NodeId> queue{0};
     for (std::size_t k = 0; k < queue.size() && queue.size() <= n; ++k) {
@@ -668,7 +664,10 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
         if (child <= 0 || static_cast<std::size_t>(child) >= n) {
           return "node " + std::to_string(parent) + " has an invalid child";
         }
-        reached[static_cast<std::size_t>(child)] = 1;
+        const auto c = static_cast<std::size_t>(child);
+        double q = level[parent];
+        edge_free[c] = collision_free(tree_.edge(child), q) ? 1 : 0;
+        level[c] = q;
         queue.push_back(child);
       }
     }
@@ -701,13 +700,16 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
     if ((edge.back().position() - node.pose.position()).norm() > params_.steer_tolerance) {
       return "edge of node " + std::to_string(i) + " does not end at its position";
     }
-    if (reached[i] == 0) {
+    if (std::isnan(level[i])) {
       return "node " + std::to_string(i) + " is not reached from the root";
     }
-    if (!collision_free(edge)) {
-      return "edge of node " + std::to_string(i) + " is in collision (floor " +
-             format_value(clearance_floor()) + " m, start level " + format_value(start_level_) +
-             " m)";
+    if (edge_free[i] == 0) {
+      return "edge of node " + std::to_string(i) + " is in collision (clearance level of its " +
+             "parent " + format_value(level[static_cast<std::size_t>(node.parent)]) + " m)";
+    }
+    if (level[i] != levels_[i]) {
+      return "node " + std::to_string(i) + ": clearance level " + format_value(levels_[i]) +
+             " != " + format_value(level[i]) + " recomputed along its path";
     }
     if (params_.metric == EdgeCostMetric::kArcLength) {
       // The effort-weighted length can never be shorter than the path.
@@ -722,17 +724,11 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
     }
     if (node.edge_traversability < 0.0)
       return "edge of node " + std::to_string(i) + " has a negative traversability";
-    // The incremental sums of connect() against the reference integrals.
-    double integral = params_.k_t * traversability_integral(*local_, edge);
-    if (params_.margin_penalty > 0.0) {
-      for (std::size_t k = 1; k < edge.size(); ++k) {
-        integral += band_cost(*local_, edge[k - 1].position(), edge[k].position(),
-                              clearance_normal(), params_.clearance_margin, params_.margin_penalty);
-      }
-    }
+    // The incremental sums of connect() against the reference integral.
+    const double integral = params_.k_t * traversability_integral(*local_, edge);
     if (std::abs(node.edge_traversability - integral) > 1e-9 * (1.0 + integral)) {
       return "edge of node " + std::to_string(i) + ": traversability " +
-             format_value(node.edge_traversability) + " != k_t T + clearance band of its path " +
+             format_value(node.edge_traversability) + " != k_t T of its path " +
              format_value(integral);
     }
   }
@@ -787,19 +783,6 @@ double traversability_integral(const map::LocalMap& local,
         segment_traversability(local, samples[i - 1].position(), samples[i].position(), integrand);
   }
   return total;
-}
-
-double band_cost(const map::LocalMap& local, Vec2 a, Vec2 b, double normal, double margin,
-                 double penalty) noexcept {
-  if (!(margin > 0.0) || !(penalty > 0.0)) return 0.0;
-  const auto weight = [&](Vec2 p) {
-    const double c = static_cast<double>(local.clearance_at(p));
-    return std::clamp((normal - c) / margin, 0.0, 1.0);
-  };
-  const double wa = weight(a);
-  const double wb = weight(b);
-  if (wa == 0.0 && wb == 0.0) return 0.0;
-  return penalty * 0.5 * (wa + wb) * (b - a).norm();
 }
 
 std::optional<std::string> start_collision(const map::LocalMap& local, Vec2 start,

@@ -124,7 +124,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
   Shared shared;
   std::atomic<bool> done{false};
   const Rng root(c.seed);
-  system::PlanningCycle planning(c, &truth.map());
+  system::PlanningCycle planning(c);
   std::vector<system::CycleRecord> cycles;
   system::SimResult r;
   stats = RealtimeStats{};

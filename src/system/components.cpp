@@ -59,14 +59,15 @@ std::optional<std::string> check_mission(const SimConfig& c, const TrueWorld& tr
 
 // --- PlanningCycle ---------------------------------------------------------
 
-PlanningCycle::PlanningCycle(const SimConfig& config, const map::GridMap* derived_world)
+PlanningCycle::PlanningCycle(const SimConfig& config)
     : c_(config),
       planner_(config.planner, config.clf, config.robot),
       builder_(config.map),
       planner_goal_(config.goals.empty() ? config.start.position() : config.goals.front()) {
   if (config.global.enabled && config.turning == Turning::kNone) {
+    // Away from a tight start the planner needs the footprint plus its margin.
     global_.emplace(config.global, *config.world, config.map.terrain, config.robot.footprint_radius,
-                    config.planner, derived_world);
+                    config.robot.footprint_radius + config.planner.clearance_margin);
   }
 }
 
@@ -172,16 +173,10 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     } else {
       previous_subgoal_.reset();
     }
-    // Warm start while the robot follows the previous plan towards the same
-    // goal (Sec. VI-E). Keeping it for a goal that moved was measured (issue
-    // 12): fewer stops on goal-directed missions, but a turn mission walks past
-    // its new branch, and under pushes a kept path led the robot into an
-    // obstacle (Lockstep.CompletesUnderNoiseJitterAndPushes); not yet.
-    const bool same_way = previous && (previous->goal - sub->goal).norm() < 1e-6;
-    const bool keep = c_.system.warm_start && same_way &&
-                      (previous->status == planning::PlanStatus::kExact ||
-                       previous->status == planning::PlanStatus::kApproximate) &&
-                      waypose_index >= 1 && waypose_index < previous->wayposes.size();
+    const bool keep = c_.system.warm_start && previous &&
+                      previous->status == planning::PlanStatus::kExact &&
+                      (previous->goal - sub->goal).norm() < 1e-6 && waypose_index >= 1 &&
+                      waypose_index < previous->wayposes.size();
     // A tree that found nothing yet keeps growing while the robot stands
     // still at its root (anytime across cycles), instead of starting over.
     const bool resume = !keep && unsolved_root_ &&
@@ -192,7 +187,6 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
         resume ? planning::PlanStatus::kExact
         : keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)
                : planner_.reset(local_, estimate, sub->goal, seed);
-    cycle.warm_started = keep && planner_.warm_started();
     const std::size_t before = resume ? planner_.iterations() : 0;
     last_plan_ = ready == planning::PlanStatus::kExact ? planner_.solve(stop) : planner_.solve({});
     const planning::Plan& p = last_plan_;

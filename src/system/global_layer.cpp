@@ -18,6 +18,7 @@ constexpr double kBackoutTimeout = 10.0;  ///< [s] a back-out goal is given up a
 ValidationError GlobalParams::validate() const {
   if (auto e = require_in_range("GlobalParams.resolution", resolution, 1e-3, 5.0)) return e;
   if (auto e = require_in_range("GlobalParams.map_border", map_border, 0.0, 5.0)) return e;
+  if (auto e = require_non_negative("GlobalParams.margin_penalty", margin_penalty)) return e;
   if (auto e = require_non_negative("GlobalParams.unknown_penalty", unknown_penalty)) return e;
   if (auto e = require_non_negative("GlobalParams.k_traversability", k_traversability)) return e;
   if (auto e = require_positive("GlobalParams.recovery_time", recovery_time)) return e;
@@ -30,13 +31,12 @@ ValidationError GlobalParams::validate() const {
   return std::nullopt;
 }
 
-global::FieldParams GlobalParams::field_params(double footprint,
-                                               const planning::PlannerParams& planner,
+global::FieldParams GlobalParams::field_params(double footprint, double margin,
                                                double k_s) const noexcept {
   global::FieldParams f;
   f.footprint = footprint;
-  f.margin = planner.clearance_margin;
-  f.margin_penalty = planner.margin_penalty;
+  f.margin = margin;
+  f.margin_penalty = margin_penalty;
   f.unknown_penalty = unknown_penalty;
   f.k_traversability = k_traversability;
   f.k_s = k_s;
@@ -45,8 +45,7 @@ global::FieldParams GlobalParams::field_params(double footprint,
 
 namespace {
 global::MapMemory make_memory(const GlobalParams& p, const map::GridMap& world,
-                              const map::TerrainParams& terrain, double footprint,
-                              const map::GridMap* derived) {
+                              const map::TerrainParams& terrain, double footprint) {
   const map::GridGeometry& g = world.geometry();
   // A memory cell can reach up to one cell farther than the obstacles it stands
   // for: no coarser than half the footprint radius, so that a small robot's
@@ -54,13 +53,9 @@ global::MapMemory make_memory(const GlobalParams& p, const map::GridMap& world,
   const double target = footprint > 0.0 ? std::min(p.resolution, 0.5 * footprint) : p.resolution;
   global::MapMemory memory(g, global::MapMemory::factor_for(g, target));
   if (p.prior_map) {
-    if (derived != nullptr) {
-      memory.seed_from_prior(*derived);
-    } else {
-      map::GridMap prior = world;
-      map::compute_derived_layers(prior, terrain);
-      memory.seed_from_prior(prior);
-    }
+    map::GridMap prior = world;
+    map::compute_derived_layers(prior, terrain);
+    memory.seed_from_prior(prior);
   }
   return memory;
 }
@@ -74,15 +69,14 @@ global::FieldParams coarsened(global::FieldParams f, const global::MapMemory& me
 
 GlobalLayer::GlobalLayer(const GlobalParams& params, const map::GridMap& world,
                          const map::TerrainParams& terrain, double footprint,
-                         const planning::PlannerParams& planner,
-                         const map::GridMap* derived_world)
+                         double planner_clearance)
     : params_((throw_if_invalid(params.validate()), params)),
       footprint_(footprint),
-      planner_clearance_(footprint + planner.clearance_margin),
-      planner_floor_(footprint + 0.5 * planner.rollout_step_length),
-      memory_(make_memory(params, world, terrain, footprint, derived_world)),
-      field_(coarsened(params.field_params(footprint, planner, terrain.k_s), memory_,
-                       world.geometry())) {}
+      planner_clearance_(planner_clearance),
+      memory_(make_memory(params, world, terrain, footprint)),
+      field_(coarsened(
+          params.field_params(footprint, std::max(0.0, planner_clearance - footprint), terrain.k_s),
+          memory_, world.geometry())) {}
 
 void GlobalLayer::update(const map::LocalMap& local, const Pose2& pose, Vec2 goal, double slack) {
   const std::vector<std::uint32_t> changed = memory_.update(local, params_.map_border);
@@ -214,14 +208,13 @@ void GlobalLayer::start_recovery(double t, const map::LocalMap& local, const Pos
   r.t = t;
   r.position = p;
   // What blocks: the first point of the field's route, inside the local map
-  // and beyond the robot's own spot, where the local planner cannot pass (its
-  // floor: footprint + half a cell diagonal + half a rollout step).
+  // and beyond the robot's own footprint band, where the local planner cannot pass.
   const double half_diagonal = 0.5 * std::sqrt(2.0) * local.geometry().resolution;
   std::optional<Vec2> narrow;
   for (const Vec2& q : field_.path_from(p)) {
     if (!local.geometry().contains(q)) break;
     if ((q - p).norm() < footprint_ + params_.mark_radius) continue;  // the robot's own spot
-    if (!(static_cast<double>(local.clearance_at(q)) > planner_floor_ + half_diagonal)) {
+    if (!(static_cast<double>(local.clearance_at(q)) > planner_clearance_ + half_diagonal)) {
       narrow = q;
       break;
     }

@@ -54,7 +54,7 @@ SimResult run_lockstep(const SimConfig& c) {
   const Rng root(c.seed);
   sim::AlipRobot robot(c.alip, c.start, root.derive(1).seed());
   Rng noise = root.derive(2);
-  PlanningCycle planning(c, &truth.map());
+  PlanningCycle planning(c);
   reactive::ReactiveController controller(c.reactive, c.clf, c.robot);
   MissionProgress mission(goals, c.system.goal_tolerance, c.system.no_progress_time,
                           c.turning != Turning::kNone, c.system.no_plan_time);

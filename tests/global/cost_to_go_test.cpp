@@ -204,11 +204,8 @@ Reference reference(const MapMemory& m, const FieldParams& p, Vec2 goal) {
     const double height_term = std::isnan(ce) ? 0.0 : std::max(0.0, double{ce} - double{e_ref});
     const double unknown = m.knowledge()[i] == Knowledge::kUnseen ? p.unknown_penalty : 0.0;
     const double base = 1.0 + p.k_traversability * (slope_term + height_term) + unknown;
-    // The band: margin_penalty at the footprint, fading to 0 at its edge.
-    const double pen =
-        p.margin > 0.0 ? p.margin_penalty *
-                             std::clamp((p.footprint + p.margin - double{cf}) / p.margin, 0.0, 1.0)
-                       : 0.0;
+    // The band the local planner does not walk: a constant penalty per metre.
+    const double pen = double{cf} < p.footprint + p.margin ? p.margin_penalty : 0.0;
     r.weight[i] = static_cast<float>(base + pen);
   }
   r.value.assign(n, kInf);

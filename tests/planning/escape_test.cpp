@@ -1,5 +1,6 @@
-// Clearance in ClfRrtStar (see planner.hpp): the floor, the band and its
-// cost, tight starts, and the start_in_collision status.
+// Escape from a tight start: the clearance ratchet of ClfRrtStar (see
+// planner.hpp), the start_in_collision status, and trees that do not change
+// for starts with the normal clearance.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -45,18 +46,30 @@ StopCondition iterations(std::size_t n) {
   return s;
 }
 
-/// An independent check of a plan's dense trajectory: every sample is free
-/// for the footprint (LocalMap::is_free) and has more than the start's
-/// clearance or the floor F + @p slack. Returns the first offending sample or -1.
-long clearance_violation(const map::LocalMap& local, const std::vector<Pose2>& trajectory,
-                         double footprint, double slack) {
+/// The scene of planner_test.cpp: a wall segment and a box.
+map::GridMap wall_and_box() {
+  return floor_with([](Vec2 c) {
+    const bool in_wall = c.x > -0.2 && c.x < 0.2 && c.y > -2.0 && c.y < 2.5;
+    const bool in_box = c.x > 1.5 && c.x < 2.2 && c.y > -3.0 && c.y < -2.2;
+    return in_wall || in_box;
+  });
+}
+
+/// An independent check of the ratchet on a plan's dense trajectory with the
+/// spacing-free N: the running level q starts at max(F, c(start) - 1e-3),
+/// rises with every sample's clearance - 1e-3 until it reaches N, and every
+/// sample needs more than min(N, q) (the planner's per-sample N_i >= N) and
+/// is free for the footprint. Returns the first offending sample or -1.
+long ratchet_violation(const map::LocalMap& local, const std::vector<Pose2>& trajectory,
+                       double footprint, double normal) {
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local.geometry().resolution;
   if (trajectory.empty()) return -1;
-  const double floor = footprint + 0.5 * std::sqrt(2.0) * local.geometry().resolution;
-  const double start = clearance(local, trajectory[0].position()) - 1e-3;
+  double q = std::max(footprint + half_diagonal, clearance(local, trajectory[0].position()) - 1e-3);
   for (std::size_t k = 0; k < trajectory.size(); ++k) {
     const double c = clearance(local, trajectory[k].position());
     if (!local.is_free(trajectory[k].position(), footprint)) return static_cast<long>(k);
-    if (!(c > std::min(floor + slack, start))) return static_cast<long>(k);
+    if (!(c > std::min(normal, q))) return static_cast<long>(k);
+    if (q < normal) q = std::max(q, c - 1e-3);
   }
   return -1;
 }
@@ -66,12 +79,14 @@ TEST(Escape, StatusNames) {
   EXPECT_EQ(to_string(PlanStatus::kInvalidStart), "invalid_start");
 }
 
-// (a) A gap between two boxes narrower than the normal clearance N but wider
-// than the floor, on the straight line to the goal, with a short way round
-// the boxes: the band's cost makes the way round cheaper, and the plans keep
-// N wherever they are more than 1 m from the start (which starts one cell
-// inside the margin beside a wall).
-TEST(Escape, ANarrowGapLosesToAShortWayRound) {
+// (a) A start one cell inside the margin beside a wall in open space. Today's
+// rule (every edge of the cycle needs only the start's clearance) would let
+// the plan take the gap between two boxes that is narrower than the normal
+// requirement but wider than the start's clearance (with it, seeds 3, 4, 5
+// gave plans with 0.30, 0.35, 0.30 m of clearance more than 1 m from the
+// start); the ratchet does not: once the path has left the wall it needs the
+// full margin.
+TEST(Escape, TightStartBesideAWallOnlyRelaxesTheWayOut) {
   // Wall cells x in {-1.175, ..., -1.025}; two boxes at x in (0.3, 0.7)
   // leave a gap whose two middle rows (y = +-0.025) have clearance 0.35.
   const map::GridMap global = floor_with([](Vec2 c) {
@@ -90,106 +105,44 @@ TEST(Escape, ANarrowGapLosesToAShortWayRound) {
     const double footprint = RobotParams{}.footprint_radius;
     const double c0 = clearance(local, start.position());
     const double gap = clearance(local, {0.5, 0.01});
-    ASSERT_GT(c0, planner.clearance_floor() + 0.05);
+    // One cell inside the margin; the gap is wider than the start's clearance
+    // but narrower than the normal requirement.
+    ASSERT_GT(c0, normal - 0.1);
     ASSERT_LT(c0, normal - 0.05);
-    ASSERT_GT(gap, planner.clearance_floor() + 0.05);
+    ASSERT_GT(gap, c0 + 0.01);
     ASSERT_LT(gap, normal - 0.01);
-    EXPECT_DOUBLE_EQ(planner.start_level(), c0 - 1e-3);
+    EXPECT_DOUBLE_EQ(planner.clearance_level(0), c0 - 1e-3);
     const Plan p = planner.solve(iterations(3000));
     ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
     EXPECT_LE((p.wayposes.back().position() - goal).norm(), PlannerParams{}.goal_tolerance);
     EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
-    EXPECT_EQ(clearance_violation(local, p.trajectory, footprint, 0.0), -1);
     std::size_t far = 0;
     for (std::size_t k = 0; k < p.trajectory.size(); ++k) {
       const Vec2 q = p.trajectory[k].position();
+      ASSERT_GE(clearance(local, q), c0 - 1e-3) << "sample " << k;
       if ((q - start.position()).norm() > 1.0) {
         ++far;
-        ASSERT_GT(clearance(local, q), normal - 0.02)
+        ASSERT_GT(clearance(local, q), normal)
             << "sample " << k << " at (" << q.x << ", " << q.y << ") is "
             << (q - start.position()).norm() << " m from the start";
       }
     }
     EXPECT_GT(far, 10u);
-  }
-}
-
-// (a') A door narrower than 2 N but wider than the floor in a wall across the
-// whole local map: the only way. The planner goes through it, centred (the
-// band's cost falls towards the door's middle), where a hard margin finds nothing.
-TEST(Escape, TheOnlyWayThroughANarrowDoorIsTakenCentred) {
-  // Wall x in (-0.2, 0.2) across the map; door |y - 0.5| < 0.3 (cell centres
-  // y = 0.225 ... 0.775 free): centre clearance about 0.3 m, below N = 0.385.
-  const map::GridMap global = floor_with(
-      [](Vec2 c) { return c.x > -0.2 && c.x < 0.2 && std::abs(c.y - 0.5) > 0.3; });
-  const map::LocalMap local = local_of(global);
-  const Pose2 start{-2.0, -1.0, 0.0};
-  const Vec2 goal{2.0, 1.5};
-  const double footprint = RobotParams{}.footprint_radius;
-  for (const std::uint64_t seed : {1, 2, 3}) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
-    ASSERT_EQ(planner.reset(local, start, goal, seed), PlanStatus::kExact);
-    const double door = clearance(local, {0.0, 0.51});
-    ASSERT_GT(door, planner.clearance_floor() + 0.05);
-    ASSERT_LT(door, planner.clearance_normal() - 0.05);
-    const Plan p = planner.solve(iterations(4000));
-    ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
-    EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
-    EXPECT_EQ(clearance_violation(local, p.trajectory, footprint, 0.0), -1);
-    // Where it crosses the wall's middle it is within 5 cm of the door's centre line.
-    bool crossed = false;
-    for (std::size_t k = 1; k < p.trajectory.size(); ++k) {
-      const Vec2 a = p.trajectory[k - 1].position();
-      const Vec2 b = p.trajectory[k].position();
-      if ((a.x < 0.0) == (b.x < 0.0)) continue;
-      const double y = a.y + (b.y - a.y) * (0.0 - a.x) / (b.x - a.x);
-      EXPECT_NEAR(y, 0.5, 0.05);
-      crossed = true;
+    EXPECT_EQ(ratchet_violation(local, p.trajectory, footprint, normal), -1);
+    // Every node that is more than 1 m from the start needs the full margin.
+    for (std::size_t i = 0; i < planner.tree().size(); ++i) {
+      const auto id = static_cast<NodeId>(i);
+      if ((planner.tree().node(id).pose.position() - start.position()).norm() > 1.0 &&
+          clearance(local, planner.tree().node(id).pose.position()) > normal + 0.05) {
+        EXPECT_GE(planner.clearance_level(id), normal) << "node " << i;
+      }
     }
-    EXPECT_TRUE(crossed);
-    // With margin_penalty 0 the band costs nothing: same floor, cost d + k_t T.
-    PlannerParams free_band;
-    free_band.margin_penalty = 0.0;
-    ClfRrtStar plain(free_band, clf::ClfParams{}, RobotParams{});
-    ASSERT_EQ(plain.reset(local, start, goal, seed), PlanStatus::kExact);
-    const Plan q = plain.solve(iterations(4000));
-    ASSERT_EQ(q.status, PlanStatus::kExact) << q.reason;
-    EXPECT_FALSE(plain.check_invariants()) << *plain.check_invariants();
-    EXPECT_LT(q.cost, p.cost);
   }
-}
-
-TEST(Escape, BandCostIsTheTrapezoidOfTheFadingPenalty) {
-  // A wall at x >= 1: cell-centre clearances fall by 0.05 per cell towards it.
-  const map::GridMap global = floor_with([](Vec2 c) { return c.x > 1.0; });
-  const map::LocalMap local = local_of(global);
-  const double normal = 0.4;
-  const double margin = 0.15;
-  const auto w = [&](Vec2 p) {
-    return std::clamp((normal - clearance(local, p)) / margin, 0.0, 1.0);
-  };
-  // Far from the wall: nothing.
-  EXPECT_EQ(band_cost(local, {-2.0, 0.0}, {-1.0, 0.0}, normal, margin, 50.0), 0.0);
-  // Into the band, along the x axis: the trapezoid of the ends' weights.
-  const Vec2 a{0.4, 0.01};
-  const Vec2 b{0.7, 0.01};
-  ASSERT_GT(w(b), w(a));
-  ASSERT_GT(w(b), 0.0);
-  EXPECT_DOUBLE_EQ(band_cost(local, a, b, normal, margin, 50.0),
-                   50.0 * 0.5 * (w(a) + w(b)) * 0.3);
-  // Along the wall at the band's deepest sampled point: penalty x length x w.
-  const Vec2 c{0.775, -1.0};
-  const Vec2 d{0.775, 1.0};
-  EXPECT_NEAR(band_cost(local, c, d, normal, margin, 50.0), 50.0 * 2.0 * w(c), 1e-12);
-  // No margin or no penalty: no band.
-  EXPECT_EQ(band_cost(local, a, b, normal, 0.0, 50.0), 0.0);
-  EXPECT_EQ(band_cost(local, a, b, normal, margin, 0.0), 0.0);
 }
 
 // (b) A corridor just wider than 2 (footprint + half a cell diagonal) but
-// narrower than the floor plus half a rollout step, with the start inside
-// it, opening into open space: the start's level lets it out.
+// narrower than the normal requirement, with the start inside it, opening
+// into open space.
 TEST(Escape, TightCorridorLeadsOutIntoOpenSpace) {
   // Free cell centres |y| <= 0.225 for x < 1: 0.5 m between the blocked
   // cells' edges; only the two middle rows (y = +-0.025, clearance 0.25) are
@@ -204,15 +157,15 @@ TEST(Escape, TightCorridorLeadsOutIntoOpenSpace) {
   const double normal = planner.clearance_normal();
   const double footprint = RobotParams{}.footprint_radius;
   const double c0 = clearance(local, start.position());
-  ASSERT_GT(c0, planner.clearance_floor());
-  ASSERT_LT(c0, planner.clearance_floor() + 0.5 * PlannerParams{}.rollout_step_length);
-  EXPECT_DOUBLE_EQ(planner.start_level(), c0 - 1e-3);
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * 0.05;
+  ASSERT_GT(c0, footprint + half_diagonal);
+  ASSERT_LT(c0, normal);
   const Plan p = planner.solve(iterations(6000));
   ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
   EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
   for (std::size_t k = 0; k < p.trajectory.size(); ++k)
     ASSERT_GE(clearance(local, p.trajectory[k].position()), c0 - 1e-3) << "sample " << k;
-  EXPECT_EQ(clearance_violation(local, p.trajectory, footprint, 0.0), -1);
+  EXPECT_EQ(ratchet_violation(local, p.trajectory, footprint, normal), -1);
   // Out in the open the plan keeps the normal clearance.
   for (const Pose2& q : p.trajectory) {
     if (q.x > 2.0) {
@@ -220,9 +173,9 @@ TEST(Escape, TightCorridorLeadsOutIntoOpenSpace) {
     }
   }
 
-  // Warm start: from the same pose the kept branch passes again; from a pose
-  // in the open (normal clearance), the corridor is too narrow for the floor
-  // and the tree starts afresh.
+  // Warm start: from the same pose the kept branch passes the same ratchet;
+  // from a pose in the open (normal clearance), the corridor is blocked for
+  // it and the tree starts afresh.
   ASSERT_GE(p.wayposes.size(), 3u);
   ASSERT_EQ(planner.warm_start(local, start, goal, 6, p, 1), PlanStatus::kExact);
   EXPECT_TRUE(planner.warm_started());
@@ -270,9 +223,128 @@ TEST(Escape, StartInCollisionHasItsOwnStatus) {
   EXPECT_NE(planner.reason().find("outside the local map"), std::string::npos);
 }
 
-// (d) Property: on seeded random maps, from random tight starts, the tree
-// invariants (collisions and band costs recomputed) hold during and after
-// solve, and the plans pass an independent clearance check.
+// (d) Starts with the normal clearance: the trees are the ones of the planner
+// before the ratchet (values recorded with it, same seed, same inputs).
+TEST(Escape, NormalStartsGiveTheSameTreesAsBefore) {
+  struct Expected {
+    Pose2 start;
+    Vec2 goal;
+    std::uint64_t seed;
+    std::size_t nodes;
+    double cost;
+    std::uint64_t hash;
+    std::size_t warm_nodes;
+    double warm_cost;
+    std::uint64_t warm_hash;
+  };
+  // Start clearances 2.8, 2.8, 2.35, 0.45, 0.5, 0.4, 0.4 m (N = 0.385 m): the
+  // last ones are where the old rule capped the per-sample requirement at the
+  // start's clearance, which the ratchet keeps for them.
+  const Expected cases[] = {
+      {{-3.0, 0.0, 0.0},
+       {3.0, 0.5},
+       5,
+       970,
+       12.638009946724898,
+       2721634916289519104ULL,
+       226,
+       12.374556845367717,
+       3047356059792549350ULL},
+      {{-3.0, -1.0, 0.5},
+       {3.0, 1.5},
+       11,
+       994,
+       11.956960572994387,
+       8743568442806736673ULL,
+       238,
+       11.88023824340446,
+       13899808517090864419ULL},
+      {{2.5, 2.5, -1.0},
+       {-3.0, -3.0},
+       3,
+       1028,
+       15.154417093830213,
+       1731786333173371528ULL,
+       234,
+       15.35063788128539,
+       4203763342673410449ULL},
+      {{-0.62, 0.5, kPi},
+       {-3.0, 1.0},
+       8,
+       1118,
+       2.2820270593727359,
+       6801731467922523200ULL,
+       214,
+       2.2820270593727359,
+       2000793283039587441ULL},
+      {{-0.6, -2.3, 0.0},
+       {3.0, 0.0},
+       9,
+       823,
+       6.2112120766671071,
+       3787261071888004517ULL,
+       198,
+       6.1003215315572525,
+       1831429394711693642ULL},
+      {{-0.575, 0.3, kPi},
+       {-3.0, 1.0},
+       4,
+       1099,
+       2.5091540642977868,
+       6436464195787891759ULL,
+       235,
+       2.5511405188922165,
+       5099524539141985332ULL},
+      {{-0.57, -1.0, 2.0},
+       {-2.0, -3.0},
+       6,
+       1103,
+       3.732649753464194,
+       2901535573963485586ULL,
+       211,
+       3.8173945439558539,
+       10096092491715694316ULL},
+  };
+  const map::GridMap global = wall_and_box();
+  const map::LocalMap local = local_of(global);
+  for (const Expected& e : cases) {
+    SCOPED_TRACE("start (" + format_value(e.start.x) + ", " + format_value(e.start.y) + ")");
+    ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
+    ASSERT_EQ(planner.reset(local, e.start, e.goal, e.seed), PlanStatus::kExact);
+    ASSERT_GE(clearance(local, e.start.position()) - 1e-3, planner.clearance_normal());
+    const Plan plan = planner.solve(iterations(1500));
+    ASSERT_EQ(plan.status, PlanStatus::kExact);
+    EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
+    // The level never moves from the root's: the old rule on every edge.
+    for (std::size_t i = 0; i < planner.tree().size(); ++i)
+      ASSERT_EQ(planner.clearance_level(static_cast<NodeId>(i)), planner.clearance_level(0));
+    ASSERT_GE(plan.wayposes.size(), 3u);
+    ASSERT_EQ(planner.warm_start(local, plan.wayposes[0], e.goal, e.seed + 100, plan, 1),
+              PlanStatus::kExact);
+    EXPECT_TRUE(planner.warm_started());
+    const Plan warm = planner.solve(iterations(300));
+#if defined(__x86_64__)
+    // Recorded on x86-64 (g++ 12, glibc); bit-exact values elsewhere may
+    // differ in the last digits, and with them the trees.
+    EXPECT_EQ(planner.tree().size(), e.warm_nodes);
+    EXPECT_NEAR(warm.cost, e.warm_cost, 1e-12 * e.warm_cost);
+    EXPECT_EQ(planner.tree().hash(), e.warm_hash);
+    // The first tree once more (warm_start replaced it).
+    ClfRrtStar again(PlannerParams{}, clf::ClfParams{}, RobotParams{});
+    ASSERT_EQ(again.reset(local, e.start, e.goal, e.seed), PlanStatus::kExact);
+    const Plan first = again.solve(iterations(1500));
+    EXPECT_EQ(again.tree().size(), e.nodes);
+    EXPECT_NEAR(first.cost, e.cost, 1e-12 * e.cost);
+    EXPECT_EQ(again.tree().hash(), e.hash);
+#else
+    (void)warm;
+#endif
+  }
+}
+
+// (e) Property: on seeded random maps, from random tight starts, the tree
+// invariants (with the ratchet recomputed from the root) hold during and
+// after solve, and the plans pass an independent ratchet check.
 TEST(Escape, InvariantsHoldFromRandomTightStarts) {
   Rng rng(2024);
   int tested = 0;
@@ -331,7 +403,7 @@ TEST(Escape, InvariantsHoldFromRandomTightStarts) {
     SCOPED_TRACE("trial " + std::to_string(trial));
     ASSERT_EQ(planner.reset(local, start, goal, 100 + static_cast<std::uint64_t>(trial)),
               PlanStatus::kExact);
-    ASSERT_LT(planner.start_level(), planner.clearance_normal());
+    ASSERT_LT(planner.clearance_level(0), planner.clearance_normal());
     for (int round = 0; round < 8; ++round) {
       (void)planner.solve(iterations(150));
       const auto violation = planner.check_invariants();
@@ -340,7 +412,13 @@ TEST(Escape, InvariantsHoldFromRandomTightStarts) {
     const Plan p = planner.solve(iterations(300));
     const auto violation = planner.check_invariants();
     ASSERT_FALSE(violation) << *violation;
-    EXPECT_EQ(clearance_violation(local, p.trajectory, footprint, 0.0), -1);
+    // Levels stay in [F, ...) and never fall along a path.
+    for (std::size_t i = 1; i < planner.tree().size(); ++i) {
+      const auto id = static_cast<NodeId>(i);
+      ASSERT_GE(planner.clearance_level(id),
+                planner.clearance_level(planner.tree().node(id).parent));
+    }
+    EXPECT_EQ(ratchet_violation(local, p.trajectory, footprint, planner.clearance_normal()), -1);
     if (p.status == PlanStatus::kExact) ++exact;
     // A warm start along the plan keeps the invariants too.
     if (p.wayposes.size() >= 3) {

@@ -42,16 +42,6 @@ StopCondition iterations(std::size_t n) {
   return s;
 }
 
-/// The plan of 3000 iterations round the wall (seed 4) that the warm-start
-/// tests keep; fails the test unless it is exact with at least @p wayposes.
-Plan plan_round_the_wall(Fixture& f, std::size_t wayposes) {
-  EXPECT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
-  Plan p = f.planner.solve(iterations(3000));
-  EXPECT_EQ(p.status, PlanStatus::kExact);
-  EXPECT_GE(p.wayposes.size(), wayposes);
-  return p;
-}
-
 TEST(PlannerParams, Validation) {
   PlannerParams p;
   EXPECT_FALSE(p.validate());
@@ -107,7 +97,7 @@ TEST(Planner, FindsAnExactPathAroundTheWall) {
   EXPECT_EQ(latest->cost, p.cost);
 }
 
-TEST(Planner, AStartInsideTheMarginLeavesWithoutGettingCloser) {
+TEST(Planner, AStartInsideTheMarginCanLeaveButNotGetCloser) {
   Fixture f;
   // 0.25 m from the wall: free for the 0.2 m footprint, inside its 0.1 m margin.
   const Pose2 start{-0.45, 0.0, kPi};
@@ -120,7 +110,8 @@ TEST(Planner, AStartInsideTheMarginLeavesWithoutGettingCloser) {
   for (const Pose2& q : p.trajectory)
     ASSERT_GE(static_cast<double>(f.local.clearance_at(q.position())), start_clearance - 1e-3);
   // Even a margin wider than the free space around the start leaves the
-  // robot a way out: the band costs, but it is passable above the floor.
+  // robot a way out: the clearance ratchet lets it leave through clearances
+  // that never fall below the start's.
   PlannerParams wide;
   wide.clearance_margin = 1.0;
   ClfRrtStar planner(wide, clf::ClfParams{}, RobotParams{});
@@ -276,8 +267,10 @@ TEST(Planner, SnapshotsCanBeTakenFromAnotherThreadWhileSolving) {
 
 TEST(Planner, WarmStartKeepsTheFirstUnreachedWayposeFixed) {
   Fixture f;
-  Plan previous = plan_round_the_wall(f, 3u);
-  if (HasFailure()) return;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  Plan previous = f.planner.solve(iterations(3000));
+  ASSERT_EQ(previous.status, PlanStatus::kExact);
+  ASSERT_GE(previous.wayposes.size(), 3u);
   const Vec2 kept = previous.wayposes[1].position();
   // Three cycles: the robot moves a little towards the first waypose each time.
   Pose2 robot = previous.wayposes[0];
@@ -296,84 +289,27 @@ TEST(Planner, WarmStartKeepsTheFirstUnreachedWayposeFixed) {
   }
 }
 
-TEST(Planner, WarmStartChecksThePrefixAndKeepsTheBranchUpToABlockedEdge) {
+TEST(Planner, WarmStartDiscardsABlockedBranch) {
   Fixture f;
-  const Plan previous = plan_round_the_wall(f, 4u);
-  if (HasFailure()) return;
-  // The dense trajectory's sample closest to each waypose: edge k runs from
-  // sample at[k] to at[k + 1].
-  std::vector<std::size_t> at;
-  for (const Pose2& w : previous.wayposes) {
-    std::size_t best = 0;
-    for (std::size_t i = 0; i < previous.trajectory.size(); ++i) {
-      if ((previous.trajectory[i].position() - w.position()).norm() <
-          (previous.trajectory[best].position() - w.position()).norm())
-        best = i;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  const Plan previous = f.planner.solve(iterations(3000));
+  ASSERT_EQ(previous.status, PlanStatus::kExact);
+  // The map now has an obstacle on the previous path's first edge.
+  map::GridMap changed = scene();
+  const Vec2 blocked = previous.trajectory[previous.trajectory.size() / 4].position();
+  const map::LayerId o = changed.layer_id(map::layers::kObstacle);
+  const map::GridGeometry& g = changed.geometry();
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      if ((g.center({x, y}) - blocked).norm() < 0.3) changed.at(o, {x, y}) = 1.0f;
     }
-    at.push_back(best);
   }
-  // The map with an obstacle disc three quarters along edge k (clear of the robot).
-  const auto blocked_on_edge = [&](std::size_t k) {
-    map::GridMap changed = scene();
-    const Vec2 c = previous.trajectory[(at[k] + 3 * at[k + 1]) / 4].position();
-    EXPECT_GT((c - previous.wayposes[0].position()).norm(), 0.6) << "edge " << k;
-    const map::LayerId o = changed.layer_id(map::layers::kObstacle);
-    const map::GridGeometry& g = changed.geometry();
-    for (int y = 0; y < g.height; ++y) {
-      for (int x = 0; x < g.width; ++x) {
-        if ((g.center({x, y}) - c).norm() < 0.15) changed.at(o, {x, y}) = 1.0f;
-      }
-    }
-    return map::LocalMapBuilder(map::LocalMapParams{}).build(changed, {0.0, 0.0, 0.0});
-  };
-  // Blocked prefix (robot -> first unreached waypose): the tree starts afresh.
-  const map::LocalMap first = blocked_on_edge(0);
-  ASSERT_EQ(f.planner.warm_start(first, previous.wayposes[0], {3.0, 0.5}, 5, previous, 1),
+  const map::LocalMap local =
+      map::LocalMapBuilder(map::LocalMapParams{}).build(changed, {0.0, 0.0, 0.0});
+  ASSERT_EQ(f.planner.warm_start(local, previous.wayposes[0], {3.0, 0.5}, 5, previous, 1),
             PlanStatus::kExact);
   EXPECT_FALSE(f.planner.warm_started());
   EXPECT_EQ(f.planner.tree().size(), 1u);
-  // A later edge blocked (the longest of edges 1 .. n - 3, so that the disc
-  // stays clear of the others and of the goal): the branch up to it stays
-  // (root, wayposes 1 .. k).
-  std::size_t k = 1;
-  for (std::size_t e = 1; e + 3 <= previous.wayposes.size(); ++e) {
-    if (at[e + 1] - at[e] > at[k + 1] - at[k]) k = e;
-  }
-  const map::LocalMap later = blocked_on_edge(k);
-  ASSERT_EQ(f.planner.warm_start(later, previous.wayposes[0], {3.0, 0.5}, 5, previous, 1),
-            PlanStatus::kExact);
-  EXPECT_TRUE(f.planner.warm_started());
-  ASSERT_EQ(f.planner.tree().size(), k + 1);
-  EXPECT_FALSE(f.planner.check_invariants()) << *f.planner.check_invariants();
-  for (std::size_t i = 1; i <= k; ++i) {
-    EXPECT_NEAR((f.planner.tree().node(static_cast<NodeId>(i)).pose.position() -
-                 previous.wayposes[i].position())
-                    .norm(),
-                0.0, 1e-9)
-        << "waypose " << i;
-  }
-  // The new tree finds its way round the new obstacle through the kept waypose.
-  const Plan next = f.planner.solve(iterations(1500));
-  ASSERT_EQ(next.status, PlanStatus::kExact) << next.reason;
-  EXPECT_EQ(next.wayposes[1].position(), previous.wayposes[1].position());
-}
-
-TEST(Planner, WarmStartKeepsTheBranchForANewGoal) {
-  Fixture f;
-  const Plan previous = plan_round_the_wall(f, 3u);
-  if (HasFailure()) return;
-  // A sub-goal that moved by 0.8 m: the branch is kept and the robot's
-  // current target (waypose 1) stays.
-  const Vec2 moved{3.0, 1.3};
-  ASSERT_EQ(f.planner.warm_start(f.local, previous.wayposes[0], moved, 6, previous, 1),
-            PlanStatus::kExact);
-  EXPECT_TRUE(f.planner.warm_started());
-  EXPECT_EQ(f.planner.tree().size(), previous.wayposes.size());
-  const Plan next = f.planner.solve(iterations(1500));
-  ASSERT_EQ(next.status, PlanStatus::kExact) << next.reason;
-  EXPECT_EQ(next.wayposes[1].position(), previous.wayposes[1].position());
-  EXPECT_LE((next.wayposes.back().position() - moved).norm(), PlannerParams{}.goal_tolerance);
-  EXPECT_FALSE(f.planner.check_invariants()) << *f.planner.check_invariants();
 }
 
 TEST(Traversability, LineIntegralDoesNotDependOnTheSampling) {

@@ -1,4 +1,3 @@
-#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -39,7 +38,7 @@ SimConfig pocket_config(const map::GridMap& w) {
 GlobalLayer prior_layer(const map::GridMap& w, const SimConfig& c) {
   GlobalParams gp;
   gp.prior_map = true;
-  return GlobalLayer(gp, w, c.map.terrain, c.robot.footprint_radius, c.planner);
+  return GlobalLayer(gp, w, c.map.terrain, c.robot.footprint_radius, 0.35);
 }
 
 TEST(GlobalParams, ValidatesEveryField) {
@@ -52,7 +51,7 @@ TEST(GlobalParams, ValidatesEveryField) {
   p.recovery_time = -1.0;
   EXPECT_TRUE(p.validate());
   p = {};
-  p.unknown_penalty = std::nan("");
+  p.margin_penalty = std::nan("");
   EXPECT_TRUE(p.validate());
 }
 
@@ -86,45 +85,6 @@ TEST(FieldSubgoal, LeadsRoundThePocketWhereTheStraightLineLeadsIn) {
   EXPECT_NEAR(last, 0.0, 1e-9);
 }
 
-TEST(GlobalLayer, APreDerivedWorldGivesTheSameMemoryAndField) {
-  const map::GridMap w = u_pocket();
-  const SimConfig c = pocket_config(w);
-  GlobalParams gp;
-  gp.prior_map = true;
-  map::GridMap derived = w;
-  map::compute_derived_layers(derived, c.map.terrain);
-  GlobalLayer plain(gp, w, c.map.terrain, c.robot.footprint_radius, c.planner);
-  GlobalLayer shared(gp, w, c.map.terrain, c.robot.footprint_radius, c.planner, &derived);
-  const Pose2 pose{8.0, 10.0, 0.0};
-  const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
-  plain.update(local, pose, c.goals.front(), 1.5);
-  shared.update(local, pose, c.goals.front(), 1.5);
-  ASSERT_EQ(plain.memory().knowledge().size(), shared.memory().knowledge().size());
-  EXPECT_TRUE(std::equal(plain.memory().knowledge().begin(), plain.memory().knowledge().end(),
-                         shared.memory().knowledge().begin()));
-  const auto a = plain.choose(local, pose, c.goals.front(), c.subgoal, std::nullopt);
-  const auto b = shared.choose(local, pose, c.goals.front(), c.subgoal, std::nullopt);
-  ASSERT_TRUE(a && b);
-  EXPECT_EQ(a->goal, b->goal);
-  const auto va = plain.field().values();
-  const auto vb = shared.field().values();
-  ASSERT_EQ(va.size(), vb.size());
-  for (std::size_t i = 0; i < va.size(); ++i) {
-    if (std::isinf(va[i])) {
-      ASSERT_TRUE(std::isinf(vb[i])) << i;
-    } else {
-      ASSERT_EQ(va[i], vb[i]) << i;
-    }
-  }
-  // A derived world of another geometry is refused.
-  const map::GridMap other = test::floor_world(5.0, 5.0);
-  map::GridMap other_derived = other;
-  map::compute_derived_layers(other_derived, c.map.terrain);
-  EXPECT_THROW(GlobalLayer(gp, w, c.map.terrain, c.robot.footprint_radius, c.planner,
-                           &other_derived),
-               std::invalid_argument);
-}
-
 TEST(FieldSubgoal, FinalGoalOnlyWhenItsRouteStaysInTheLocalMap) {
   // Goal 3 m away, but behind a wall that reaches past the local map's edge.
   map::GridMap w = test::floor_world(20.0, 20.0);
@@ -134,7 +94,7 @@ TEST(FieldSubgoal, FinalGoalOnlyWhenItsRouteStaysInTheLocalMap) {
   c.map.side = 8.0;
   GlobalParams gp;
   gp.prior_map = true;
-  GlobalLayer layer(gp, w, c.map.terrain, 0.2, c.planner);
+  GlobalLayer layer(gp, w, c.map.terrain, 0.2, 0.35);
   const Pose2 pose{8.8, 6.0, 0.0};
   const Vec2 goal{11.8, 6.0};
   const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
@@ -145,7 +105,7 @@ TEST(FieldSubgoal, FinalGoalOnlyWhenItsRouteStaysInTheLocalMap) {
   EXPECT_GT(sub->goal.y, 7.5);  // up, towards the wall's end at y = 17
   // Without the wall the goal itself is the planner's goal.
   map::GridMap open = test::floor_world(20.0, 20.0);
-  GlobalLayer free_layer(gp, open, c.map.terrain, 0.2, c.planner);
+  GlobalLayer free_layer(gp, open, c.map.terrain, 0.2, 0.35);
   const map::LocalMap local_open = map::LocalMapBuilder(c.map).build(open, pose);
   free_layer.update(local_open, pose, goal, 1.5);
   const auto direct = free_layer.choose(local_open, pose, goal, c.subgoal, std::nullopt);
@@ -254,41 +214,12 @@ TEST(GlobalLayerSystem, CompletesTheUPocketWithAndWithoutAPriorMap) {
   EXPECT_FALSE(straight.memory);
 }
 
-TEST(GlobalLayerSystem, TheWarmStartSurvivesAMovingSubgoal) {
-  // Round the U-pocket the sub-goal moves every cycle or two; the tree keeps
-  // the path the robot follows all the same (Sec. VI-E), so the robot's
-  // target does not jump and it walks without stopping.
-  const map::GridMap w = u_pocket();
-  SimConfig c = pocket_config(w);
-  c.global.prior_map = true;
-  const SimResult r = run_lockstep(c);
-  ASSERT_EQ(r.status, "completed") << r.reason;
-  EXPECT_EQ(r.collisions, 0u);
-  std::size_t moved = 0;
-  std::size_t moved_warm = 0;
-  for (std::size_t i = 1; i < r.cycles.size(); ++i) {
-    const CycleRecord& a = r.cycles[i - 1];
-    const CycleRecord& b = r.cycles[i];
-    if (a.status != planning::PlanStatus::kExact || (a.goal - b.goal).norm() < 1e-6) continue;
-    ++moved;
-    if (b.warm_started) ++moved_warm;
-  }
-  ASSERT_GT(moved, 5u);
-  EXPECT_GT(static_cast<double>(moved_warm), 0.8 * static_cast<double>(moved))
-      << moved_warm << " of " << moved;
-  EXPECT_LE(r.stop_and_go_events, 1u);
-  // With the warm start off, every cycle starts afresh.
-  c.system.warm_start = false;
-  const SimResult cold = run_lockstep(c);
-  for (const CycleRecord& cycle : cold.cycles) EXPECT_FALSE(cycle.warm_started);
-}
-
 TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
   // A wall across the floor with a 0.5 m gap in line with the goal: the
-  // footprint (0.4 m) fits, and with margin_penalty 0 the field goes through;
-  // the local planner does not (below its floor, footprint + half a cell
-  // diagonal + half a rollout step), so the robot stalls there until a
-  // recovery marks the gap and the field leads round the wall's end.
+  // footprint (0.4 m) fits, and with margin_penalty 0 the field is blind to
+  // the planner's margin and goes through; the local planner does not, so the
+  // robot stalls there until a recovery marks the gap and the field leads
+  // round the wall's end.
   map::GridMap w = test::floor_world(24.0, 20.0);
   test::add_box(w, {12.0, 12.5, -1.0, 9.75});
   test::add_box(w, {12.0, 12.5, 10.25, 17.0});
@@ -299,7 +230,7 @@ TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
   c.system.time_limit = 400.0;
   c.system.no_progress_time = 60.0;
   c.global.prior_map = true;
-  c.planner.margin_penalty = 0.0;
+  c.global.margin_penalty = 0.0;
   c.seed = 9;
   const SimResult r = run_lockstep(c);
   EXPECT_EQ(r.status, "completed") << r.reason;
@@ -312,8 +243,8 @@ TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
     EXPECT_GT((rec.marked - c.goals.front()).norm(), 0.5);  // never the mission goal
     EXPECT_GT(rec.duration, 0.0);
   }
-  // With the band's penalty the field avoids the gap: no recovery.
-  c.planner.margin_penalty = planning::PlannerParams{}.margin_penalty;
+  // With the band's penalty the field knows the planner's margin: no recovery.
+  c.global.margin_penalty = GlobalParams{}.margin_penalty;
   const SimResult aware = run_lockstep(c);
   EXPECT_EQ(aware.status, "completed") << aware.reason;
   EXPECT_TRUE(aware.recoveries.empty())

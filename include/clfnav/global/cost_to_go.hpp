@@ -14,9 +14,8 @@
 ///         beat crests: e_ref is the lowest known elevation when compute() ran;
 ///         unknown terrain counts 0)
 ///     + unknown_penalty                                         on unseen cells
-///     + margin_penalty clamp((footprint + margin - c) / margin, 0, 1)
-///                                                               the clearance band,
-///                                                               as the planner charges it
+///     + margin_penalty   where c < footprint + margin           the band the local
+///                                                               planner does not walk
 /// with c the exact distance from the cell centre to the nearest blocked cell's
 /// square (capped at footprint + margin). A cell whose footprint disc overlaps
 /// a blocked square (c < footprint), a blocked cell and every cell outside the
@@ -42,9 +41,9 @@ struct FieldParams {
                           ///< square are impassable, [0, 2].
   double margin{0.15};    ///< [m] band beyond the footprint with a penalty (the system
                           ///< uses the planner's clearance_margin), [0, 2].
-  double margin_penalty{50.0};   ///< [1] extra cost per metre at the footprint, fading
-                                 ///< linearly to 0 at footprint + margin (the planner's
-                                 ///< band: planning::band_cost), >= 0.
+  double margin_penalty{50.0};   ///< [1] extra cost per metre in the band (clearance below
+                                 ///< footprint + margin): passable, but the local planner only
+                                 ///< walks it to leave a tight start, >= 0.
   double unknown_penalty{1.0};   ///< [1] extra cost per metre on unseen cells, >= 0.
   double k_traversability{1.0};  ///< [1/m] weight of the terrain term, >= 0.
   double k_s{1.0};               ///< [m] weight of the slope C_s in the terrain term, >= 0.
@@ -57,11 +56,6 @@ struct FieldParams {
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
 };
-
-/// [1] The band's extra cost per metre at @p clearance [m]:
-/// margin_penalty clamp((footprint + margin - coarsening - clearance) / margin, 0, 1)
-/// (0 when the margin or the penalty is 0).
-[[nodiscard]] double band_penalty(const FieldParams& p, double clearance) noexcept;
 
 /// Cost-to-go from every memory cell to one goal.
 class CostToGoField {

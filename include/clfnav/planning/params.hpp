@@ -63,16 +63,11 @@ struct PlannerParams {
   std::size_t max_rewire_subtree{256};  ///< rewires re-steer at most this many descendants, >= 1.
   std::size_t max_nodes{200000};        ///< tree size cap, >= 2.
   double index_cell{0.4};               ///< [m] bucket size of the spatial index, (0, 10].
-  /// [m] the clearance band beyond the footprint that edges avoid (a biped's
-  /// tracking error), [0, 1]: walking at clearance c inside it costs
-  /// margin_penalty (N - c) / clearance_margin per metre (planner.hpp), so a
-  /// path enters it only where every way round is much longer (a narrow
-  /// door, a tight start). The global layer's field uses the same band.
+  /// [m] edges keep this much clearance beyond the footprint (a biped's
+  /// tracking error), [0, 1]. A start with less leaves through clearances
+  /// that do not decrease until they have reached it (the ratchet of
+  /// planner.hpp); the rest of the tree keeps the margin.
   double clearance_margin{0.15};
-  /// [1] the band's cost per metre at the footprint (fading linearly to 0 at
-  /// clearance_margin beyond it), added to the traversability part of edge
-  /// costs, >= 0; the global field charges it over the whole band.
-  double margin_penalty{50.0};
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

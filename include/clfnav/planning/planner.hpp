@@ -15,18 +15,25 @@
 /// is collision-free and no descendant's cost grows (costs never increase,
 /// and every descendant's cost is propagated).
 ///
-/// Clearance (ObstacleFree) and the clearance band. With F = footprint_radius
-/// + half a cell diagonal (LocalMap::is_free) and N = F + clearance_margin,
-/// sample i of an edge needs a clearance above F_i = F + half the larger
-/// distance to its neighbouring samples (so that every point between samples
-/// is free for the footprint), or, for a start with less than that, above
-/// the start's level q = max(F, c(start) - 1e-3): a tight start can leave.
-/// The band between F and N is passable but costs, per metre at clearance c,
-/// margin_penalty (N - c) / clearance_margin (band_cost), added to the
-/// traversability part of the edge cost: paths keep N where they can, centre
-/// themselves in a door narrower than 2 N and go through it when every way
-/// round costs more. The global field charges the same band
-/// (global::FieldParams::margin), so the two agree on what is passable.
+/// Clearance (ObstacleFree). With F = footprint_radius + half a cell diagonal
+/// (LocalMap::is_free) and N = F + clearance_margin, sample i of an edge
+/// normally needs a clearance above N_i = N + half the larger distance to its
+/// neighbouring samples. A start with less than N (a tight start) gets out
+/// through a ratchet that is local to the start: every node n carries a
+/// clearance level q(n), and so does every sample along an edge:
+///   - root: q = max(F, c(root) - 1e-3), c the clearance at a position;
+///   - along an edge from parent p, starting from q = q(p), sample i is valid
+///     when c_i > min(N_i, q); then, while q < N, q = max(q, c_i - 1e-3)
+///     (once q >= N it no longer changes);
+///   - the child's q is the value after the edge's last sample.
+/// So a path may run with less than the normal clearance only while its
+/// clearance does not decrease (by more than 1 mm) from the largest one it
+/// has had; as soon as it has had N + 1 mm its descendants need the normal
+/// requirement (min(N_i, q) with q >= N), exactly as every edge does for a
+/// start that has N + 1 mm: for such a start q is c(root) - 1e-3 on every
+/// node and the tree is the one of a planner without the ratchet. Rewires and
+/// re-steered subtrees recompute q from the new parent along every edge and
+/// validate each edge with it; warm_start() applies it to the kept branch.
 
 #include <atomic>
 #include <chrono>
@@ -134,15 +141,10 @@ class ClfRrtStar {
   /// Warm start (Sec. VI-E): a new tree rooted at @p robot that keeps the
   /// previous best path from its first unreached waypose
   /// (@p first_unreached, an index into previous.wayposes, >= 1) as a branch:
-  /// that waypose's position stays fixed, later ones follow (up to the first
-  /// edge the new map blocks), and every new path passes through it (the root
-  /// keeps it as its only child). @p goal may differ from the previous plan's:
-  /// the branch is kept whatever the goal. The rest of the old tree is
-  /// dropped. If the new map blocks the edge from @p robot to the first
-  /// unreached waypose, or that edge enters the clearance band deeper than
-  /// the robot stands (below min(N, start_level())), the tree starts afresh
-  /// (warm_started() is false).
-  /// Returns as reset().
+  /// that waypose's position stays fixed, later ones follow, and every new
+  /// path passes through it (the root keeps it as its only child). The rest
+  /// of the old tree is dropped. If the new map blocks the branch, the tree starts
+  /// afresh (warm_started() is false). Returns as reset().
   PlanStatus warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal,
                         std::uint64_t seed, const Plan& previous, std::size_t first_unreached);
 
@@ -159,20 +161,21 @@ class ClfRrtStar {
   [[nodiscard]] const PlannerParams& params() const noexcept { return params_; }
   [[nodiscard]] const PlannerStats& stats() const noexcept { return stats_; }
 
-  /// [m] the start's level q = max(F, c(start) - 1e-3) (see the file
-  /// comment): every sample needs a clearance above min(F_i, q).
-  [[nodiscard]] double start_level() const noexcept { return start_level_; }
-  /// [m] F = footprint_radius + half a cell diagonal on the current local map
-  /// (0 before reset()): the hard floor of every sample.
-  [[nodiscard]] double clearance_floor() const noexcept;
-  /// [m] N = F + clearance_margin: above it a sample costs no band penalty.
+  /// [m] the clearance level q of node @p id (see the file comment): the
+  /// edges to its children need at every sample a clearance above
+  /// min(N_i, q), and q >= clearance_normal() means the normal requirement.
+  [[nodiscard]] double clearance_level(NodeId id) const noexcept {
+    return levels_[static_cast<std::size_t>(id)];
+  }
+  /// [m] N = footprint_radius + half a cell diagonal + clearance_margin on
+  /// the current local map (0 before reset()).
   [[nodiscard]] double clearance_normal() const noexcept;
 
   /// Checks the tree invariants: costs add up along edges, no cycles, every
   /// edge starts at its parent and ends at its child, is collision-free
-  /// (min(F_i, q), q recomputed from the map), and (arc-length metric) costs
-  /// at least its path length, and its traversability is k_t T of its path
-  /// (traversability_integral) plus its clearance band (band_cost).
+  /// under the clearance ratchet (q recomputed from the root down), and
+  /// (arc-length metric) costs at least its path length, and its traversability
+  /// is k_t T of its path (traversability_integral).
   /// Returns the first violation, or nothing.
   [[nodiscard]] std::optional<std::string> check_invariants() const;
 
@@ -185,6 +188,7 @@ class ClfRrtStar {
     std::vector<Pose2> samples;
     double distance{0.0};
     double traversability{0.0};
+    double level{0.0};  ///< [m] clearance level q after the last sample (the child's).
     [[nodiscard]] double cost() const noexcept { return distance + traversability; }
   };
 
@@ -194,15 +198,17 @@ class ClfRrtStar {
   void iterate();
   Vec2 sample();
   [[nodiscard]] double distance(const Pose2& from, Vec2 to) const noexcept;
-  /// Rolls out from @p from to @p to; false when it collides, (when
+  /// Rolls out from @p from (whose clearance level is @p level) to @p to;
+  /// false when it collides, (when
   /// @p must_reach) stops short of the steer tolerance, or when its cost
-  /// (distance + k_t T + band) reaches @p max_cost, which stops the rollout as
-  /// soon as the part already walked costs that much (before the collision test).
-  bool connect(const Pose2& from, Vec2 to, double max_length, bool must_reach, Edge& out,
-               double max_cost = std::numeric_limits<double>::infinity());
-  /// True when every sample has a clearance above min(F_i, start_level()).
-  bool collision_free(std::span<const Pose2> samples) const noexcept;
-  /// Adds the distance part and k_t T + band cost of the rollout segment @p a -> @p b to
+  /// (distance + k_t T) reaches @p max_cost, which stops the rollout as soon
+  /// as the part already walked costs that much (before the collision test).
+  bool connect(const Pose2& from, double level, Vec2 to, double max_length, bool must_reach,
+               Edge& out, double max_cost = std::numeric_limits<double>::infinity());
+  /// True when every sample passes the ratchet from @p level (the parent's
+  /// q); @p level returns with the q after the last sample.
+  bool collision_free(std::span<const Pose2> samples, double& level) const noexcept;
+  /// Adds the distance part and k_t T of the rollout segment @p a -> @p b to
   /// @p distance and @p traversability; returns their sum.
   /// @p integrand chains the cost integrand from segment to segment (see
   /// segment_traversability).
@@ -235,7 +241,8 @@ class ClfRrtStar {
   std::string reason_;
   PlannerStats stats_;
   bool ready_{false};
-  double start_level_{0.0};  ///< [m] q: max(F, c(root) - 1e-3).
+  double root_level_{0.0};      ///< [m] q of the root: max(F, c(root) - 1e-3).
+  std::vector<double> levels_;  ///< [m] q of every node, by NodeId.
   PlanStatus last_status_{PlanStatus::kInvalidStart};
   bool warm_started_{false};
   bool anchored_{false};  ///< warm-started: the root's only child is the kept waypose.
@@ -262,12 +269,6 @@ double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b,
 /// through @p samples is resampled every cell and integrated by the
 /// trapezoid rule, so T does not depend on the rollout's step. Unknown
 /// (NaN) integrand values count as 0.
-/// The clearance band's cost of the segment @p a -> @p b (trapezoid of the
-/// per-metre @p penalty (normal - c) / margin, clamped to [0, 1], at its
-/// ends; c the local map's clearance): 0 when the margin or the penalty is 0.
-[[nodiscard]] double band_cost(const map::LocalMap& local, Vec2 a, Vec2 b, double normal,
-                               double margin, double penalty) noexcept;
-
 [[nodiscard]] double traversability_integral(const map::LocalMap& local,
                                              std::span<const Pose2> samples) noexcept;
 

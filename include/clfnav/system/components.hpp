@@ -41,7 +41,6 @@ struct CycleRecord {
   map::GridGeometry local;
   Vec2 goal;
   bool subgoal{false};
-  bool warm_started{false};  ///< the tree kept the previous path (Sec. VI-E warm start).
   planning::PlanStatus status{planning::PlanStatus::kNoSolution};
   double wall_ms{0.0};
   std::size_t iterations{0};  ///< CLF-RRT* iterations this cycle ran.
@@ -54,11 +53,7 @@ struct CycleRecord {
 class PlanningCycle {
  public:
   /// @p config must outlive the object; throws ParameterError for invalid parameters.
-  /// @p derived_world: config.world with map::compute_derived_layers(.,
-  /// config.map.terrain) applied (TrueWorld::map()), when the caller has it:
-  /// the global layer's prior is read from it instead of deriving the world
-  /// once more (a large map takes a good part of a short run for that).
-  explicit PlanningCycle(const SimConfig& config, const map::GridMap* derived_world = nullptr);
+  explicit PlanningCycle(const SimConfig& config);
 
   /// One cycle at time @p t from the pose estimate @p estimate, towards
   /// mission goal @p goal. @p previous is the plan the reactive loop follows

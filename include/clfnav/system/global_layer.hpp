@@ -44,6 +44,9 @@ struct GlobalParams {
   double resolution{0.1};  ///< [m] memory cells of about this size (whole world cells; no
                            ///< coarser than half the footprint radius), (0, 5].
   double map_border{0.3};  ///< [m] edge of each local map not written to memory, [0, 5].
+  double margin_penalty{50.0};  ///< [1] extra cost per metre where the clearance is below
+                                ///< footprint + planner.clearance_margin (the band the local
+                                ///< planner only walks to leave a tight start), >= 0.
   double unknown_penalty{1.0};  ///< [1] extra cost per metre on unseen cells, >= 0.
   double k_traversability{
       1.0};                    ///< [1/m] weight of the terrain term k_s C_s + (C_e - e_ref), >= 0.
@@ -60,11 +63,9 @@ struct GlobalParams {
                               ///< Nav2 run their global planner slower than the local one, (0, 60].
 
   [[nodiscard]] ValidationError validate() const;
-  /// The field's parameters for a robot of @p footprint [m] whose planner
-  /// has the clearance band of @p planner (clearance_margin, margin_penalty),
-  /// on terrain weighted by @p k_s.
-  [[nodiscard]] global::FieldParams field_params(double footprint,
-                                                 const planning::PlannerParams& planner,
+  /// The field's parameters for a robot of @p footprint [m] whose planner keeps
+  /// @p margin [m] beyond it, on terrain weighted by @p k_s.
+  [[nodiscard]] global::FieldParams field_params(double footprint, double margin,
                                                  double k_s) const noexcept;
 };
 
@@ -84,17 +85,11 @@ class GlobalLayer {
  public:
   /// @p world: the world grid the local maps are cropped from (geometry, and the
   /// prior when params.prior_map; its derived layers are computed here with
-  /// @p terrain). @p planner: the local planner's clearance band
-  /// (clearance_margin, margin_penalty: the field's band, and the clearance
-  /// sub-goals prefer) and its floor (what a recovery looks for).
-  /// @p derived_world (optional): @p world with its derived layers already
-  /// computed with @p terrain, read for the prior instead of deriving again
-  /// (same geometry required). Throws ParameterError for invalid params and
-  /// std::invalid_argument for a derived world of another geometry.
+  /// @p terrain). @p planner_clearance [m]: the clearance the local planner
+  /// needs away from a tight start (footprint + clearance margin): the field's
+  /// band, and what a recovery looks for. Throws ParameterError for invalid params.
   GlobalLayer(const GlobalParams& params, const map::GridMap& world,
-              const map::TerrainParams& terrain, double footprint,
-              const planning::PlannerParams& planner,
-              const map::GridMap* derived_world = nullptr);
+              const map::TerrainParams& terrain, double footprint, double planner_clearance);
 
   /// Step 1-2 of a cycle: memory from @p local; a new @p goal gets a fresh
   /// field, otherwise the changed cells wait for the next repair, which is
@@ -143,8 +138,7 @@ class GlobalLayer {
 
   GlobalParams params_;
   double footprint_;
-  double planner_clearance_;  ///< [m] footprint + clearance_margin: what sub-goals prefer.
-  double planner_floor_;      ///< [m] footprint + half a rollout step: less is impassable.
+  double planner_clearance_;
   global::MapMemory memory_;
   global::CostToGoField field_;
   global::CostToCome come_;
