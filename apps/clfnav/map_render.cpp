@@ -101,8 +101,8 @@ viz::Bounds map_view(const map::GridMap& m, std::span<const Vec2> points, double
   }
   if (corners.empty()) return all;
   const viz::Bounds b = viz::Bounds::around(corners).padded(pad + g.resolution);
-  return {std::max(b.x_min, all.x_min), std::min(b.x_max, all.x_max),
-          std::max(b.y_min, all.y_min), std::min(b.y_max, all.y_max)};
+  return {std::max(b.x_min, all.x_min), std::min(b.x_max, all.x_max), std::max(b.y_min, all.y_min),
+          std::min(b.y_max, all.y_max)};
 }
 
 viz::Axes map_axes(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& m,
