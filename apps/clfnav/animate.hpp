@@ -11,8 +11,8 @@
 
 namespace clfnav::app {
 
-/// The part of the world a run's pictures show: the observed part of
-/// @p truth with the start, the goals and the walked path (map_view()).
+/// The part of the world a run's pictures show: map_view() of @p truth's
+/// free and obstacle cells with the start, the goals and the walked path.
 [[nodiscard]] viz::Bounds run_view(const map::GridMap& truth, const io::LoadedWorld& world,
                                    const system::SimResult& r);
 

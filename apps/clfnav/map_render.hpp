@@ -24,10 +24,11 @@ enum class MapLayer { kElevation, kSlope, kObstacle, kClearance, kCost };
 /// The whole extent of @p map.
 [[nodiscard]] viz::Bounds map_extent(const map::GridMap& map) noexcept;
 
-/// The part of @p map worth drawing: the bounding box of its free and obstacle
-/// cells (a ROS map's unknown cells load as holes) and of @p points, padded by @p pad [m] and
-/// kept within the map. A SLAM map with a wide unknown border or a small
-/// arena in a large grid is drawn at the scale of what is in it.
+/// The part of @p map worth drawing: the bounding box of its free and
+/// obstacle cells (a ROS map's unknown cells load as holes) and of @p points,
+/// padded by @p pad [m] plus a cell and kept within the map. A SLAM map with
+/// a wide unknown border or a small arena in a large grid is drawn at the
+/// scale of what is in it.
 [[nodiscard]] viz::Bounds map_view(const map::GridMap& map, std::span<const Vec2> points,
                                    double pad = 1.0);
 
