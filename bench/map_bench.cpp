@@ -92,7 +92,7 @@ void BM_LocalMapStage(benchmark::State& state) {
         clearance_transform(g, local.classes(), out);
         break;
       default:
-        traversability_cost(g, local.elevation(), local.slope(), local.classes(), 0.0, p, out);
+        traversability_cost(g, local.elevation(), local.slope(), local.classes(), p, out);
         break;
     }
     benchmark::DoNotOptimize(out.data());

@@ -106,13 +106,7 @@ int run_map(const MapOptions& o) {
   }
 
   io::MapInput in = io::load_map_input(o.input, file);
-  const double z_robot = [&] {
-    if (!in.start) return 0.0;
-    const auto c = in.map.geometry().cell_at(in.start->position());
-    const float e = c ? in.map.at(in.map.layer_id(map::layers::kElevation), *c) : NAN;
-    return std::isfinite(e) ? static_cast<double>(e) : 0.0;
-  }();
-  map::compute_derived_layers(in.map, in.map_params.terrain, z_robot);
+  map::compute_derived_layers(in.map, in.map_params.terrain);
   const map::GridGeometry& g = in.map.geometry();
 
   if (o.info) {

@@ -214,6 +214,9 @@ std::vector<Binding> system_bindings(system::SystemParams& p) {
            "relative improvement that counts for planner_stall_iterations, [0, 1)"),
       bind(p, s, "warm_start", &P::warm_start, "-",
            "keep the path to the current waypose between cycles (Sec. VI-E)"),
+      bind(p, s, "follow_tolerance", &P::follow_tolerance, "m",
+           "a cycle warm-starts only while the robot's estimate is this close to the previous "
+           "plan's trajectory (farther, pushed or slipped: a fresh tree), > 0"),
       bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
            "a mission goal is reached this close, (0, 5]"),
       bind(p, s, "no_progress_time", &P::no_progress_time, "s",
@@ -293,7 +296,19 @@ std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {
            bind(p, s, "max_yaw_acceleration", &P::max_yaw_acceleration, "rad/s^2",
                 "largest change rate of the yaw rate (0: off), >= 0"),
            bind(p, s, "max_plan_age", &P::max_plan_age, "s",
-                "older plans give a stop command, > 0")})
+                "older plans give a stop command, > 0"),
+           bind(
+               p.safety, "SafetyParams", "filter", &reactive::SafetyParams::filter, "-",
+               "the CBF safety filter on the clearance of the plan's local map (docs/reactive.md)"),
+           bind(p.safety, "SafetyParams", "barrier_rate", &reactive::SafetyParams::barrier_rate,
+                "1/s",
+                "gamma of dh/dt >= -gamma h: the clearance barrier decays no faster, "
+                "(0, 100]"),
+           bind(p.safety, "SafetyParams", "barrier_margin", &reactive::SafetyParams::barrier_margin,
+                "m", "clearance the filter keeps beyond the footprint disc, [0, 1]"),
+           bind(p.safety, "SafetyParams", "barrier_influence",
+                &reactive::SafetyParams::barrier_influence, "m",
+                "obstacles farther than this beyond the barrier margin are ignored, > 0")})
     b.push_back(std::move(x));
   return b;
 }
@@ -419,7 +434,8 @@ std::vector<Binding> map_bindings(map::LocalMapParams& m) {
                "unknown regions at least this wide are holes, [0, 10]"),
           bind(t, st, "k_s", &map::TerrainParams::k_s, "m",
                "weight of slope in the traversability integrand, >= 0"),
-          bind(t, st, "k_r", &map::TerrainParams::k_r, "1", "weight of |C_e - z_r|, >= 0"),
+          bind(t, st, "k_r", &map::TerrainParams::k_r, "1",
+               "weight of the height relative to the robot, C_e - z_r, >= 0"),
           bind(t, st, "unknown_cost", &map::TerrainParams::unknown_cost, "m",
                "added cost of cells of unknown raw elevation, >= 0"),
           bind(t, st, "blocked_cost", &map::TerrainParams::blocked_cost, "m",

@@ -135,7 +135,7 @@ void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap
   if (params_.glass_wall_cleanup) glass_wall_cleanup(g, robot_local, out.classes_);
   clearance_transform(g, out.classes_, out.clearance_);
   out.z_robot_ = z_robot ? *z_robot : default_robot_elevation(out.smoothed_, robot_local, g);
-  traversability_cost(g, out.smoothed_, out.slope_, out.classes_, out.z_robot_, tp, out.cost_);
+  traversability_cost(g, out.smoothed_, out.slope_, out.classes_, tp, out.cost_);
 }
 
 LocalMap LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W,
@@ -145,7 +145,7 @@ LocalMap LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W,
   return out;
 }
 
-void compute_derived_layers(GridMap& map, const TerrainParams& params, double z_robot) {
+void compute_derived_layers(GridMap& map, const TerrainParams& params) {
   throw_if_invalid(params.validate());
   const GridGeometry& g = map.geometry();
   const LayerId elevation_id = map.layer_id(layers::kElevation);
@@ -166,8 +166,7 @@ void compute_derived_layers(GridMap& map, const TerrainParams& params, double z_
   for (std::size_t i = 0; i < classes.size(); ++i)
     map.layer(cls)[i] = static_cast<float>(classes[i]);
   clearance_transform(g, classes, map.layer(clearance));
-  traversability_cost(g, map.layer(smoothed), map.layer(slope), classes, z_robot, params,
-                      map.layer(cost));
+  traversability_cost(g, map.layer(smoothed), map.layer(slope), classes, params, map.layer(cost));
 }
 
 }  // namespace clfnav::map

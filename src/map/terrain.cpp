@@ -407,7 +407,7 @@ void clearance_transform(const GridGeometry& g, std::span<const CellClass> class
 
 void traversability_cost(const GridGeometry& g, std::span<const float> smoothed,
                          std::span<const float> slope, std::span<const CellClass> classes,
-                         double z_robot, const TerrainParams& params, std::span<float> out) {
+                         const TerrainParams& params, std::span<float> out) {
   float reference = std::numeric_limits<float>::infinity();
   for (std::size_t i = 0; i < g.cell_count(); ++i) {
     if (is_walkable(classes[i])) reference = std::min(reference, smoothed[i]);
@@ -424,8 +424,9 @@ void traversability_cost(const GridGeometry& g, std::span<const float> smoothed,
       out[i] = static_cast<float>(params.unknown_cost);
       continue;
     }
-    double cost = (e - static_cast<double>(reference)) +
-                  params.k_s * static_cast<double>(slope[i]) + params.k_r * std::abs(e - z_robot);
+    // C_e + k_r (C_e - z_r) less the cycle's constant (1 + k_r) e_ref - k_r z_r.
+    double cost = (1.0 + params.k_r) * (e - static_cast<double>(reference)) +
+                  params.k_s * static_cast<double>(slope[i]);
     if (c == CellClass::kUnknown) cost += params.unknown_cost;
     out[i] = static_cast<float>(cost);
   }

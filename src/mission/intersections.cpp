@@ -89,7 +89,11 @@ std::vector<Branch> detect_branches(const map::LocalMap& local, Vec2 center, dou
                 members.end());
     Branch br;
     br.size = members.size();
-    br.width = (free[members.front()] - free[members.back()]).norm();
+    // The arc from the first to the last member (a chord would shrink to
+    // nothing for a cluster that covers most of the ring).
+    br.extent = members.size() > 1 ? kTwoPi - widest_gap : 0.0;
+    br.width = radius * br.extent;
+    br.open = free.size() == static_cast<std::size_t>(n);
     br.representative = free[members[members.size() / 2]];
     br.bearing = bearings[members[members.size() / 2]];
     if (br.width >= params.min_width) branches.push_back(br);

@@ -23,6 +23,7 @@ ValidationError ReactiveParams::validate() const {
   if (auto e = require_non_negative("ReactiveParams.max_yaw_acceleration", max_yaw_acceleration))
     return e;
   if (auto e = require_positive("ReactiveParams.max_plan_age", max_plan_age)) return e;
+  if (auto e = safety.validate()) return e;
   return std::nullopt;
 }
 
@@ -142,7 +143,9 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   out.stop_cause = StopCause::kNone;
   if (turning_) {
     out.behavior = Behavior::kTurnInPlace;
-    out.command = ramp({0.0, 0.0, std::copysign(robot_.turn_in_place_rate, s.delta)}, now);
+    out.command = ramp(make_safe({0.0, 0.0, std::copysign(robot_.turn_in_place_rate, s.delta)},
+                                 pose, *plan, out.safety_active),
+                       now);
     return out;
   }
   // The path length left: to the current waypose, along the wayposes, and
@@ -152,17 +155,33 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     remaining += (w[i].position() - w[i - 1].position()).norm();
   const double range = params_.speed_range == SpeedRange::kRemainingPath ? remaining : s.r;
   out.behavior = Behavior::kWalk;
-  out.command = ramp(params_.tracker == Tracker::kClf ? saturate(clf::clf_command(s, clf_, range))
-                                                      : pure_pursuit(pose, *plan, range),
-                     now);
+  const BodyCommand u = params_.tracker == Tracker::kClf
+                            ? saturate(clf::clf_command(s, clf_, range))
+                            : pure_pursuit(pose, *plan, range);
+  out.command = ramp(make_safe(u, pose, *plan, out.safety_active), now);
   return out;
+}
+
+BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pose,
+                                          const planning::Plan& plan,
+                                          bool& changed) const noexcept {
+  changed = false;
+  if (!params_.safety.filter || !plan.clearance) return u;
+  const auto c =
+      clearance_constraint(*plan.clearance, pose, robot_.footprint_radius, params_.safety);
+  if (!c) return u;
+  const FilteredVelocity f =
+      filter_velocity({u.v_x, u.v_y}, std::span<const VelocityConstraint>(&*c, 1),
+                      {robot_.max_forward_speed, robot_.max_lateral_speed});
+  changed = f.changed;
+  return {f.velocity.x, f.velocity.y, u.yaw_rate};
 }
 
 BodyCommand ReactiveController::ramp(const BodyCommand& u, double now) noexcept {
   BodyCommand out = u;
   // From rest (the start, or after a stop) the first step is one tick long.
-  const double dt = std::isnan(previous_time_) ? 1.0 / params_.rate
-                                               : std::clamp(now - previous_time_, 0.0, 0.1);
+  const double dt =
+      std::isnan(previous_time_) ? 1.0 / params_.rate : std::clamp(now - previous_time_, 0.0, 0.1);
   const auto limit = [dt](double target, double from, double rate) {
     if (!(rate > 0.0)) return target;
     return from + std::clamp(target - from, -rate * dt, rate * dt);

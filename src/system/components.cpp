@@ -91,8 +91,11 @@ double PlanningCycle::travel_direction(const Pose2& estimate) {
 /// more branches, 2.5 m past the last decision) commit to the left-most
 /// (right-most) branch; elsewhere follow the branch closest to the direction
 /// of travel @p travel (an omnidirectional robot's heading need not be it)
-/// that is not the way back.
-std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, double travel) {
+/// that is not the way back. In a hall (one branch round more than half the
+/// ring, or an open ring: no corridor to follow) the mission's checkpoint
+/// @p goal guides, as in a goal-directed mission, until corridors show again.
+std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2 goal,
+                                                         double travel) {
   const double footprint = c_.robot.footprint_radius;
   const Vec2 p = pose.position();
   if (committed_turn_ &&
@@ -102,6 +105,10 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, doub
   if (committed_turn_) return mission::Subgoal{*committed_turn_, false, {}};
   const auto branches = mission::detect_branches(local_, p, footprint, c_.branches);
   if (branches.empty()) return std::nullopt;
+  // A hall: one branch round more than half the ring (all of it when open).
+  if (branches.size() == 1 && (branches.front().open || branches.front().extent > kPi)) {
+    return mission::find_subgoal(local_, pose, goal, footprint, c_.subgoal, previous_subgoal_);
+  }
   const bool fresh = !last_decision_ || (*last_decision_ - p).norm() > 2.5;
   if (branches.size() >= 3 && fresh) {
     if (const auto turn = mission::choose_turn(branches, travel, c_.turning == Turning::kLeft)) {
@@ -145,7 +152,7 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     sub = mission::find_subgoal(local_, estimate, goal, c_.robot.footprint_radius, c_.subgoal,
                                 previous_subgoal_);
   } else {
-    sub = turn_goal(estimate, travel);
+    sub = turn_goal(estimate, goal, travel);
   }
   std::shared_ptr<const planning::Plan> result;
   if (!sub) {
@@ -173,10 +180,14 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     } else {
       previous_subgoal_.reset();
     }
-    const bool keep = c_.system.warm_start && previous &&
-                      previous->status == planning::PlanStatus::kExact &&
-                      (previous->goal - sub->goal).norm() < 1e-6 && waypose_index >= 1 &&
-                      waypose_index < previous->wayposes.size();
+    // Warm start while the robot follows the previous plan towards the same
+    // goal (Sec. VI-E): within follow_tolerance of its trajectory, so a push
+    // or a slip beyond it starts a fresh tree from where the robot is.
+    const bool keep =
+        c_.system.warm_start && previous && previous->status == planning::PlanStatus::kExact &&
+        (previous->goal - sub->goal).norm() < 1e-6 && waypose_index >= 1 &&
+        waypose_index < previous->wayposes.size() &&
+        distance_to_path(previous->trajectory, estimate.position()) <= c_.system.follow_tolerance;
     // A tree that found nothing yet keeps growing while the robot stands
     // still at its root (anytime across cycles), instead of starting over.
     const bool resume = !keep && unsolved_root_ &&
@@ -203,6 +214,9 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
         p.wayposes.size() >= 2) {
       auto published = std::make_shared<planning::Plan>(p);
       if (!sub->is_final) published->continues_for = (goal - sub->goal).norm();
+      // The reactive loop's safety filter reads this map's clearance until
+      // the next plan (the local map itself is rebuilt in place).
+      published->clearance = std::make_shared<const map::ClearanceGrid>(local_);
       result = std::move(published);
     }
   }

@@ -21,6 +21,7 @@ ValidationError SystemParams::validate() const {
   if (auto e = require_positive("SystemParams.no_plan_time", no_plan_time)) return e;
   if (auto e = require_non_negative("SystemParams.pose_noise", pose_noise)) return e;
   if (auto e = require_positive("SystemParams.stop_speed", stop_speed)) return e;
+  if (auto e = require_positive("SystemParams.follow_tolerance", follow_tolerance)) return e;
   return std::nullopt;
 }
 

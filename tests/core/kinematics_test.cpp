@@ -1,4 +1,5 @@
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -76,6 +77,36 @@ TEST(Pose, BodyWorldRoundTrip) {
   const Vec2 ahead = to_body({0, 0, kPi / 2}, {0.0, 2.0});
   EXPECT_NEAR(ahead.x, 2.0, 1e-12);
   EXPECT_NEAR(ahead.y, 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace clfnav
+
+namespace clfnav {
+namespace {
+
+// distance_to_path against a naive reference: the nearest of 2000 points
+// sampled along each segment.
+TEST(Pose, DistanceToPathMatchesDenseSampling) {
+  Rng rng(17);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Pose2> path(1 + rng.uniform_index(5));
+    for (Pose2& q : path) q = {rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0), 0.0};
+    if (trial % 10 == 0 && path.size() > 1) path[1] = path[0];  // a zero-length segment
+    const Vec2 p{rng.uniform(-4.0, 4.0), rng.uniform(-4.0, 4.0)};
+    double naive = (p - path.front().position()).norm();
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      for (int k = 0; k <= 2000; ++k) {
+        const double t = k / 2000.0;
+        const Vec2 a = path[i - 1].position();
+        naive = std::min(naive, (p - (a + t * (path[i].position() - a))).norm());
+      }
+    }
+    const double d = distance_to_path(path, p);
+    ASSERT_LE(d, naive + 1e-12) << "trial " << trial;
+    ASSERT_GE(d, naive - 6.0 * 6.0 / 2000.0) << "trial " << trial;
+  }
+  EXPECT_TRUE(std::isinf(distance_to_path({}, {0.0, 0.0})));
 }
 
 }  // namespace

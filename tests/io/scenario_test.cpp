@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <clfnav/io/scenario.hpp>
+#include <clfnav/system/lockstep.hpp>
 
 namespace clfnav::io {
 namespace {
@@ -199,6 +200,23 @@ TEST(MapInput, DetectsScenarioAndRosYaml) {
   const std::string bad = ::testing::TempDir() + "/neither.yaml";
   std::ofstream(bad) << "hello: 1\n";
   EXPECT_THROW((void)load_map_input(bad, {}), FormatError);
+}
+
+// Issue 12, item 4: in an open hall every ring candidate is free, which once
+// gave no branch at all and ended the turn mission in the hall; the
+// checkpoint now guides across it, and the robot turns left at the T beyond.
+TEST(Scenario, TheTurnMissionCrossesAnOpenHall) {
+  const Scenario s = load_scenario(kSource + "/scenarios/open_hall_turn_left.yaml");
+  const LoadedWorld w = load_world(s);
+  for (std::uint64_t seed : {51u, 52u}) {
+    const system::SimResult r = system::run_lockstep(make_sim_config(s, w, seed));
+    EXPECT_EQ(r.status, "completed") << "seed " << seed << ": " << r.reason;
+    EXPECT_EQ(r.collisions, 0u) << "seed " << seed;
+    ASSERT_FALSE(r.turns.empty()) << "seed " << seed;
+    // The decision at the T (33, 12), up the left branch.
+    EXPECT_GT(r.turns.back().x, 31.0) << "seed " << seed;
+    EXPECT_GT(r.trajectory.back().pose.y, 14.0) << "seed " << seed;
+  }
 }
 
 }  // namespace

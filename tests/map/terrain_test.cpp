@@ -343,11 +343,39 @@ TEST(Traversability, IsTheDocumentedIntegrand) {
   p.k_s = 2.0;
   p.k_r = 0.5;
   std::vector<float> out(3);
-  traversability_cost(g, e, s, c, 1.5, p, out);
-  EXPECT_NEAR(out[0], 0.0 + 2.0 * 0.1 + 0.5 * 0.5, 1e-6);
-  EXPECT_NEAR(out[1], 1.0 + 2.0 * 0.2 + 0.5 * 0.5 + 2.0, 1e-6);
+  traversability_cost(g, e, s, c, p, out);
+  // (1 + k_r)(C_e - e_ref) + k_s C_s, e_ref = 1 (the lowest walkable cell).
+  EXPECT_NEAR(out[0], 0.0 + 2.0 * 0.1, 1e-6);
+  EXPECT_NEAR(out[1], 1.5 * 1.0 + 2.0 * 0.2 + 2.0, 1e-6);
   EXPECT_EQ(out[2], 10.0f);
   for (float v : out) EXPECT_GE(v, 0.0f);
+}
+
+// The paper's term C_e + k_r (C_e - z_r) ranks cells the same for any robot
+// height: lower ground is cheaper whether the robot stands above or below
+// it, and differences between cells are (1 + k_r) times their elevation
+// differences (the valley preference the absolute value |C_e - z_r| lost).
+TEST(Traversability, LowerGroundCostsLessForEveryRobotHeight) {
+  Rng rng(11);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int n = 16;
+    const GridGeometry g{0.1, {0, 0}, n, 1};
+    std::vector<float> e(n);
+    for (float& v : e) v = static_cast<float>(rng.uniform(-2.0, 2.0));
+    const std::vector<float> s(n, 0.0f);
+    const std::vector<CellClass> c(n, CellClass::kFree);
+    TerrainParams p;
+    p.k_r = rng.uniform(0.0, 3.0);
+    std::vector<float> out(n);
+    traversability_cost(g, e, s, c, p, out);
+    for (int i = 0; i < n; ++i) {
+      ASSERT_GE(out[i], 0.0f);
+      for (int j = 0; j < n; ++j) {
+        const double paper_difference = (e[i] + p.k_r * e[i]) - (e[j] + p.k_r * e[j]);
+        ASSERT_NEAR(out[i] - out[j], paper_difference, 1e-4) << "trial " << trial;
+      }
+    }
+  }
 }
 
 TEST(TerrainParams, Validation) {

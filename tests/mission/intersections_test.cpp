@@ -101,5 +101,51 @@ TEST(Branches, TurnChoiceAtACrossing) {
   EXPECT_NEAR(from_north->bearing, 0.0, 0.1);
 }
 
+/// A flat floor of @p size metres at 0.05 m, with a wall along y = @p wall_y
+/// (none when NaN).
+map::GridMap hall(double size, double wall_y) {
+  const int n = static_cast<int>(size / 0.05);
+  map::GridMap m({0.05, {0.0, 0.0}, n, n});
+  (void)m.add_layer(map::layers::kElevation, 0.0f);
+  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      if (std::abs(m.geometry().center({x, y}).y - wall_y) < 0.1) m.at(o, {x, y}) = 1.0f;
+    }
+  }
+  return m;
+}
+
+// In an open hall every ring candidate is free: one open branch whose arc is
+// the whole ring (its chord would be one candidate spacing, and the branch was
+// dropped, so a turn mission found no way at all).
+TEST(Branches, AnOpenHallIsOneOpenBranch) {
+  const map::GridMap m = hall(12.0, NAN);
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {6.0, 6.0, 0.0});
+  const BranchParams params;
+  const auto branches = detect_branches(local, {6.0, 6.0}, 0.2, params);
+  ASSERT_EQ(branches.size(), 1u);
+  EXPECT_TRUE(branches[0].open);
+  EXPECT_NEAR(branches[0].extent, kTwoPi, 2.0 * params.step);
+  EXPECT_NEAR(branches[0].width, kTwoPi * params.radius, 2.0 * params.step * params.radius);
+}
+
+// Beside one wall the free candidates cover most of the ring: a branch is
+// measured by its arc, so it is kept, and it is not open.
+TEST(Branches, ABranchCoveringMostOfTheRingIsKept) {
+  const map::GridMap m = hall(12.0, 5.0);  // a wall 1 m below the robot
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {6.0, 6.0, 0.0});
+  const BranchParams params;
+  const auto branches = detect_branches(local, {6.0, 6.0}, 0.2, params);
+  ASSERT_EQ(branches.size(), 1u);
+  EXPECT_FALSE(branches[0].open);
+  // A candidate is free above the wall's top (5.1) + footprint (0.2) +
+  // margin (0.1) + half a cell diagonal: sin(b) > -d / 1.8 with d the rest of
+  // the robot's 1 m to the wall; the arc is pi + 2 asin(d / 1.8) (3.8 rad).
+  const double d = 1.0 - 0.1 - 0.2 - params.margin - 0.5 * std::sqrt(2.0) * 0.05;
+  EXPECT_NEAR(branches[0].extent, kPi + 2.0 * std::asin(d / params.radius), 0.05);
+  EXPECT_NEAR(branches[0].bearing, kPi / 2, 0.1);  // the middle, straight up
+}
+
 }  // namespace
 }  // namespace clfnav::mission

@@ -443,5 +443,40 @@ TEST(ClipGoal, PullsAFarGoalOntoTheLocalMapBorder) {
   EXPECT_NEAR(far.y, 0.0, 1e-9);
 }
 
+// Paper Sec. IV-B-3: T charges C_e + k_r (C_e - z_r), so lower ground is
+// cheaper than ground at the robot's height. A box stands between start and
+// goal on the edge of a plateau (elevation 0 for y >= 0, falling at 0.3 for
+// y < 0): round the box on the plateau or down the slope is the same length,
+// and the path goes the low way. (With |C_e - z_r| every cell below the robot
+// cost the same as level ground, and the slope's cost sent it over the top.)
+TEST(Planner, GoesTheLowWayRoundABoxOnAPlateauEdge) {
+  map::GridMap m({0.05, {-6.0, -6.0}, 240, 240});
+  const map::LayerId e = m.add_layer(map::layers::kElevation, 0.0f);
+  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
+  for (int y = 0; y < 240; ++y) {
+    for (int x = 0; x < 240; ++x) {
+      const Vec2 c = m.geometry().center({x, y});
+      m.at(e, {x, y}) = static_cast<float>(0.3 * std::min(0.0, c.y));
+      if (std::abs(c.x) < 0.5 && std::abs(c.y) < 1.0) m.at(o, {x, y}) = 1.0f;
+    }
+  }
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {0.0, 0.0, 0.0});
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    ClfRrtStar planner{PlannerParams{}, clf::ClfParams{}, RobotParams{}};
+    ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {3.0, 0.0}, seed), PlanStatus::kExact);
+    const Plan p = planner.solve(iterations(3000));
+    ASSERT_EQ(p.status, PlanStatus::kExact);
+    double y_at_box = 0.0;
+    double best = 1e9;
+    for (const Pose2& q : p.trajectory) {
+      if (std::abs(q.x) < best) {
+        best = std::abs(q.x);
+        y_at_box = q.y;
+      }
+    }
+    EXPECT_LT(y_at_box, -1.0) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace clfnav::planning

@@ -3,7 +3,10 @@
 /// Planar geometry types in REP-103 conventions: x forward, y left, yaw
 /// counter-clockwise positive, SI units (metres, radians).
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <span>
 
 namespace clfnav {
 
@@ -53,6 +56,25 @@ struct Pose2 {
 /// Expresses the body point @p p_B of @p pose_WB in the world frame.
 [[nodiscard]] inline Vec2 to_world(const Pose2& pose_WB, Vec2 p_B) noexcept {
   return pose_WB.position() + rotate(p_B, pose_WB.theta);
+}
+
+/// [m] distance from @p p to the segment from @p a to @p b.
+[[nodiscard]] inline double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) noexcept {
+  const Vec2 d = b - a;
+  const double l2 = d.squared_norm();
+  const double t =
+      l2 > 0.0 ? std::clamp(((p.x - a.x) * d.x + (p.y - a.y) * d.y) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * d)).norm();
+}
+
+/// [m] distance from @p p to the polyline through the positions of @p path
+/// (+inf for an empty path).
+[[nodiscard]] inline double distance_to_path(std::span<const Pose2> path, Vec2 p) noexcept {
+  if (path.empty()) return std::numeric_limits<double>::infinity();
+  double best = (p - path.front().position()).norm();
+  for (std::size_t i = 1; i < path.size(); ++i)
+    best = std::min(best, distance_to_segment(p, path[i - 1].position(), path[i].position()));
+  return best;
 }
 
 }  // namespace clfnav

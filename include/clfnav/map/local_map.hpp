@@ -123,6 +123,6 @@ class LocalMapBuilder {
 /// slope, class, clearance, cost) in place, adding them as layers named
 /// "elevation_smoothed", "slope", "class" (CellClass as float), "clearance"
 /// and "cost". Used for drawing and statistics of global maps.
-void compute_derived_layers(GridMap& map, const TerrainParams& params, double z_robot = 0.0);
+void compute_derived_layers(GridMap& map, const TerrainParams& params);
 
 }  // namespace clfnav::map

@@ -6,7 +6,8 @@
 ///  - slope C_s: magnitude of the elevation gradient;
 ///  - cell classes: free, unknown-but-walkable, obstacle, hole, shadow, outside;
 ///  - clearance: exact Euclidean distance to the nearest blocked cell;
-///  - traversability integrand: C_e + k_s C_s + k_r |C_e - z_r| (+ unknown cost).
+///  - traversability integrand: C_e + k_s C_s + k_r (C_e - z_r) less a
+///    per-cycle constant (+ unknown cost).
 
 #include <cstdint>
 #include <limits>
@@ -33,7 +34,7 @@ struct TerrainParams {
   double min_hole_radius{0.25};  ///< [m] unknown regions (after smoothing) this wide or wider are
                                  ///< holes; smaller ones are walkable unknowns, [0, 10].
   double k_s{1.0};  ///< [m] weight of the slope C_s in the traversability integrand, >= 0.
-  double k_r{1.0};  ///< [1] weight of the height relative to the robot |C_e - z_r|, >= 0.
+  double k_r{1.0};  ///< [1] weight of the height relative to the robot, C_e - z_r, >= 0.
   double unknown_cost{
       2.0};  ///< [m] cost added on walkable cells whose raw elevation is unknown, >= 0.
   double blocked_cost{10.0};  ///< [m] cost value stored on blocked cells (display only), >= 0.
@@ -106,14 +107,17 @@ void distance_to_sites(const GridGeometry& g, std::span<const std::uint8_t> is_s
 void clearance_transform(const GridGeometry& g, std::span<const CellClass> classes,
                          std::span<float> out);
 
-/// Per-cell integrand of the traversability T (paper Sec. IV-B-3) for a
-/// robot at elevation @p z_robot [m]: (C_e - e_ref) + k_s C_s +
-/// k_r |C_e - z_robot| (+ unknown_cost on kUnknown cells), with e_ref the
-/// lowest known smoothed elevation of the grid, so that the cost does not
-/// depend on the map's datum and is never negative. Blocked cells get
-/// blocked_cost. See docs/maps.md for why |.| replaces the paper's signed term.
+/// Per-cell integrand of the traversability T (paper Sec. IV-B-3, the sum
+/// C_e + k_s C_s + k_r (C_e - z_r)) less a constant of the planning cycle,
+/// (1 + k_r) e_ref - k_r z_r, with e_ref the lowest known smoothed elevation of
+/// the grid: (1 + k_r)(C_e - e_ref) + k_s C_s (+ unknown_cost on kUnknown
+/// cells). It keeps the paper's preference for low ground (a valley costs
+/// less than a crest at the robot's height), does not depend on the map's
+/// datum, and is never negative (RRT* needs non-negative edge costs); the
+/// robot's elevation z_r cancels out. Blocked cells get blocked_cost. See
+/// docs/maps.md.
 void traversability_cost(const GridGeometry& g, std::span<const float> smoothed,
                          std::span<const float> slope, std::span<const CellClass> classes,
-                         double z_robot, const TerrainParams& params, std::span<float> out);
+                         const TerrainParams& params, std::span<float> out);
 
 }  // namespace clfnav::map

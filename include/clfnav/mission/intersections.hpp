@@ -3,8 +3,10 @@
 /// Intersection detection for turn missions (paper Sec. V-B-3, Sec. VI-E):
 /// the free candidates on a ring around the robot are grouped into walkable
 /// branches by single-linkage agglomerative clustering with a distance cut
-/// (no preset number of clusters); branches narrower than a minimum width
-/// are dropped, and each branch is represented by its middle candidate.
+/// (no preset number of clusters); branches whose arc is shorter than a
+/// minimum width are dropped, and each branch is represented by its middle
+/// candidate. A ring with every candidate free (an open hall) is one open
+/// branch: there is no intersection to turn at.
 
 #include <vector>
 
@@ -21,8 +23,8 @@ struct BranchParams {
   double step{0.035};  ///< [rad] spacing of the ring candidates (about 2 deg), (0, 1].
   double link_distance{
       0.25};  ///< [m] single-linkage cut: candidates closer than this join a cluster, > 0.
-  double min_width{0.6};  ///< [m] branches whose chord from first to last candidate is shorter are
-                          ///< dropped, >= 0.
+  double min_width{0.6};  ///< [m] branches whose arc on the ring from first to last candidate is
+                          ///< shorter are dropped, >= 0.
   double margin{
       0.1};  ///< [m] extra clearance beyond the footprint for a candidate to be free, >= 0.
 
@@ -33,8 +35,11 @@ struct BranchParams {
 struct Branch {
   Vec2 representative;  ///< the middle candidate of the cluster.
   double bearing{0.0};  ///< [rad] world-frame bearing of the representative from the centre.
-  double width{0.0};    ///< [m] chord between the cluster's first and last candidates.
+  double width{0.0};    ///< [m] arc length on the ring from the cluster's first to its last
+                        ///< candidate (radius x extent).
+  double extent{0.0};   ///< [rad] angle from the first to the last candidate, [0, 2 pi).
   std::size_t size{0};  ///< candidates in the cluster.
+  bool open{false};     ///< every ring candidate is free: no walls around, no intersection.
 };
 
 /// Clusters points by single linkage with cut @p link_distance: two points

@@ -51,6 +51,7 @@
 #include <clfnav/core/random.hpp>
 #include <clfnav/core/robot.hpp>
 #include <clfnav/core/snapshot.hpp>
+#include <clfnav/map/clearance_grid.hpp>
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/node_index.hpp>
 #include <clfnav/planning/params.hpp>
@@ -114,6 +115,9 @@ struct Plan {
       cost_history;  ///< ([s] since the start of the solve() that found it, cost) per improvement
                      ///< since reset().
   Vec2 goal{};
+  /// The clearance of the local map the plan was made on (set by the system
+  /// for the reactive loop's safety filter; null: no filter).
+  std::shared_ptr<const map::ClearanceGrid> clearance;
 };
 
 /// Work counters of a planner since its last reset (what bounds the speed).

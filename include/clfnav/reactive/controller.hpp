@@ -4,7 +4,8 @@
 /// the CLF law towards the current waypose of the latest plan (not path
 /// tracking), at 300 Hz. Turns in place first when the waypose is outside
 /// the field of view (Remark III.2), scales the whole command only when it
-/// exceeds a limit, and stops on a stale pose or a missing plan.
+/// exceeds a limit, passes it through the CBF safety filter (safety.hpp),
+/// and stops on a stale pose or a missing plan.
 
 #include <cmath>
 #include <cstddef>
@@ -17,6 +18,7 @@
 #include <clfnav/core/robot.hpp>
 #include <clfnav/core/validate.hpp>
 #include <clfnav/planning/planner.hpp>
+#include <clfnav/reactive/safety.hpp>
 
 namespace clfnav::reactive {
 
@@ -54,6 +56,9 @@ struct ReactiveParams {
   double max_acceleration{1.0};
   double max_yaw_acceleration{1.0};  ///< [rad/s^2] the same for the yaw rate (0: off), >= 0.
   double max_plan_age{3.0};          ///< [s] plans older than this give a stop command, > 0.
+  /// The CBF safety filter on the clearance of the plan's local map
+  /// (safety.hpp), applied to walking and turning commands before the ramp.
+  SafetyParams safety;
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -79,6 +84,7 @@ struct ReactiveOutput {
   std::size_t waypose_index{0};  ///< index into plan->wayposes of the current target.
   Vec2 target{};                 ///< current target position.
   double target_theta{0.0};      ///< [rad] heading the plan arrives at the target with.
+  bool safety_active{false};     ///< the safety filter changed the velocity.
 };
 
 /// One controller per robot; tick() is allocation-free and noexcept.
@@ -105,6 +111,10 @@ class ReactiveController {
   /// Pure pursuit: the command towards the look-ahead point of @p plan.
   [[nodiscard]] BodyCommand pure_pursuit(const Pose2& pose, const planning::Plan& plan,
                                          double speed_range) noexcept;
+
+  /// The safety filter applied to @p u at @p pose on @p plan's clearance.
+  [[nodiscard]] BodyCommand make_safe(const BodyCommand& u, const Pose2& pose,
+                                      const planning::Plan& plan, bool& changed) const noexcept;
 
   /// Limits the change from the previous command to the accelerations and
   /// remembers the result.

@@ -91,7 +91,7 @@ class PlanningCycle {
  private:
   /// Direction of travel: from where the robot was 1 m of path ago.
   double travel_direction(const Pose2& estimate);
-  std::optional<mission::Subgoal> turn_goal(const Pose2& pose, double travel);
+  std::optional<mission::Subgoal> turn_goal(const Pose2& pose, Vec2 goal, double travel);
 
   const SimConfig& c_;
   planning::ClfRrtStar planner_;

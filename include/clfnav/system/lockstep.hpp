@@ -34,8 +34,12 @@ struct SystemParams {
             ///< iterations (both modes; 0: never), >= 0.
   double planner_stall_fraction{0.01};  ///< [1] relative improvement that counts, [0, 1).
   bool warm_start{true};                ///< keep the previous path between cycles (Sec. VI-E).
-  double goal_tolerance{0.5};           ///< [m] a mission goal is reached this close, (0, 5].
-  double time_limit{600.0};             ///< [s] simulated-time limit, (0, 1e6].
+  double follow_tolerance{
+      0.1};  ///< [m] the robot follows the previous plan (and a cycle warm-starts) while its
+             ///< estimate is this close to the plan's trajectory; farther (pushed, slipped), the
+             ///< tree starts afresh from where it is, > 0.
+  double goal_tolerance{0.5};  ///< [m] a mission goal is reached this close, (0, 5].
+  double time_limit{600.0};    ///< [s] simulated-time limit, (0, 1e6].
   double no_progress_time{
       40.0};                  ///< [s] fail when the goal got no 0.25 m closer for this long, > 0.
   double no_plan_time{20.0};  ///< [s] fail when no plan was published for this long, > 0.

@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// The safety filter of the 300 Hz loop: a control barrier function (CBF)
+/// constraint on the walking velocity, solved as the minimal change of the
+/// CLF command (Ames et al., "Control Barrier Function Based Quadratic
+/// Programs for Safety Critical Systems", IEEE TAC 2017; the paper's Sec. VII
+/// names CBFs as its next step). For a barrier h(p) >= 0 on the position,
+/// the constraint dh/dt = grad h . v_W >= -gamma h is linear in the body
+/// velocity u = (v_x, v_y):  a . u >= b  with  a = R(theta)^T grad h,
+/// b = -gamma h. The filtered u solves
+///   min (u - u0)^T W (u - u0)  s.t.  a_i . u >= b_i,  |v_x| <= X, |v_y| <= Y
+/// exactly (2-D: enumeration of the active sets), with W = diag(1/X^2,
+/// 1/Y^2), the change relative to the speed limits. The yaw rate is kept.
+///
+/// The static barrier is the clearance: h = c(p) - (footprint + half a cell
+/// diagonal + margin), with c the local map's distance to the nearest blocked
+/// cell centre (so h >= 0 keeps the footprint disc off every blocked cell's
+/// square with `margin` to spare). A robot pushed inside (h < 0) is told to
+/// move away at gamma |h|. Moving obstacles add one constraint each.
+
+#include <optional>
+#include <span>
+
+#include <clfnav/core/pose.hpp>
+#include <clfnav/core/validate.hpp>
+#include <clfnav/map/clearance_grid.hpp>
+
+namespace clfnav::reactive {
+
+/// Parameters of the safety filter.
+struct SafetyParams {
+  bool filter{true};         ///< filter the commands (off: the CLF command as it is).
+  double barrier_rate{2.0};  ///< [1/s] gamma: h may decay no faster than exp(-gamma t), (0, 100].
+  double barrier_margin{0.05};    ///< [m] clearance kept beyond the footprint disc, [0, 1].
+  double barrier_influence{0.6};  ///< [m] obstacles farther than this beyond the margin are ignored
+                                  ///< (their constraint cannot bind at walking speeds), > 0.
+
+  /// Empty when valid; otherwise names the field and value.
+  [[nodiscard]] ValidationError validate() const;
+};
+
+/// One linear constraint a . u >= b on the body-frame velocity u.
+struct VelocityConstraint {
+  Vec2 a;
+  double b{0.0};
+};
+
+/// The filtered velocity and whether the constraints changed it.
+struct FilteredVelocity {
+  Vec2 velocity;
+  bool changed{false};
+  bool feasible{true};  ///< false: no velocity within the limits meets every constraint; the
+                        ///< result is the box point with the largest smallest slack.
+};
+
+/// The minimal change of @p u0 (within the limits |v_x| <= limits.x,
+/// |v_y| <= limits.y, which @p u0 is clamped to first) that meets every
+/// constraint, in the norm of W = diag(1/limits.x^2, 1/limits.y^2).
+[[nodiscard]] FilteredVelocity filter_velocity(Vec2 u0, std::span<const VelocityConstraint> cs,
+                                               Vec2 limits) noexcept;
+
+/// The clearance barrier's constraint at @p pose (body frame), or nothing
+/// when the clearance is unknown there, beyond the influence distance, or has
+/// no usable gradient (inside a blocked cell).
+[[nodiscard]] std::optional<VelocityConstraint> clearance_constraint(
+    const map::ClearanceGrid& grid, const Pose2& pose, double footprint,
+    const SafetyParams& params) noexcept;
+
+}  // namespace clfnav::reactive

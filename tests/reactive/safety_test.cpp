@@ -1,0 +1,183 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <clfnav/core/angle.hpp>
+#include <clfnav/core/kinematics.hpp>
+#include <clfnav/core/random.hpp>
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/reactive/controller.hpp>
+#include <clfnav/reactive/safety.hpp>
+
+namespace clfnav::reactive {
+namespace {
+
+double objective(Vec2 u, Vec2 u0, Vec2 limits) {
+  const Vec2 e = u - u0;
+  return e.x * e.x / (limits.x * limits.x) + e.y * e.y / (limits.y * limits.y);
+}
+
+double smallest_slack(Vec2 u, const std::vector<VelocityConstraint>& cs) {
+  double s = std::numeric_limits<double>::infinity();
+  for (const auto& c : cs) s = std::min(s, c.a.x * u.x + c.a.y * u.y - c.b);
+  return s;
+}
+
+TEST(SafetyParams, Validation) {
+  SafetyParams p;
+  EXPECT_FALSE(p.validate());
+  p.barrier_rate = 0.0;
+  EXPECT_NE(p.validate()->find("SafetyParams.barrier_rate = 0"), std::string::npos);
+  ReactiveParams r;
+  r.safety.barrier_margin = -1.0;
+  EXPECT_NE(r.validate()->find("SafetyParams.barrier_margin = -1"), std::string::npos);
+}
+
+TEST(SafetyFilter, KeepsACommandThatMeetsTheConstraints) {
+  const std::vector<VelocityConstraint> cs{{{1.0, 0.0}, -0.2}, {{0.0, 1.0}, -0.1}};
+  const FilteredVelocity f = filter_velocity({0.3, 0.05}, cs, {0.7, 0.2});
+  EXPECT_FALSE(f.changed);
+  EXPECT_TRUE(f.feasible);
+  EXPECT_EQ(f.velocity, (Vec2{0.3, 0.05}));
+  EXPECT_FALSE(filter_velocity({0.3, 0.05}, {}, {0.7, 0.2}).changed);
+}
+
+// Differential test: the exact QP solution against a brute-force search over
+// a fine grid of the velocity box, for random commands, limits and one to
+// three constraints.
+TEST(SafetyFilter, MatchesABruteForceSearchOfTheBox) {
+  Rng rng(23);
+  int infeasible = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec2 limits{rng.uniform(0.2, 1.0), rng.uniform(0.1, 0.5)};
+    const Vec2 u0{rng.uniform(-limits.x, limits.x), rng.uniform(-limits.y, limits.y)};
+    std::vector<VelocityConstraint> cs(1 + rng.uniform_index(3));
+    for (auto& c : cs) {
+      const double angle = rng.uniform(-kPi, kPi);
+      c.a = {std::cos(angle), std::sin(angle)};
+      c.b = rng.uniform(-0.5, 0.4);
+    }
+    const FilteredVelocity f = filter_velocity(u0, cs, limits);
+    // The brute force: the feasible grid point of least objective (and the
+    // largest smallest slack, for infeasible problems).
+    const int n = 600;
+    double best = std::numeric_limits<double>::infinity();
+    double most_slack = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; j <= n; ++j) {
+        const Vec2 u{-limits.x + 2.0 * limits.x * i / n, -limits.y + 2.0 * limits.y * j / n};
+        const double s = smallest_slack(u, cs);
+        most_slack = std::max(most_slack, s);
+        if (s >= 0.0) best = std::min(best, objective(u, u0, limits));
+      }
+    }
+    ASSERT_LE(std::abs(f.velocity.x), limits.x + 1e-9) << "trial " << trial;
+    ASSERT_LE(std::abs(f.velocity.y), limits.y + 1e-9) << "trial " << trial;
+    if (f.feasible) {
+      ASSERT_GE(smallest_slack(f.velocity, cs), -1e-7) << "trial " << trial;
+      if (std::isfinite(best)) {
+        // Never worse than the grid's best (which is feasible, so >= optimum)
+        // and close to it (the grid's spacing bounds the gap).
+        ASSERT_LE(objective(f.velocity, u0, limits), best + 1e-9) << "trial " << trial;
+        ASSERT_GE(objective(f.velocity, u0, limits), best - 0.05) << "trial " << trial;
+      }
+    } else {
+      ++infeasible;
+      ASSERT_LT(most_slack, 1e-3) << "trial " << trial << ": the grid found a feasible point";
+      if (cs.size() == 1) {
+        ASSERT_GE(smallest_slack(f.velocity, cs), most_slack - 1e-9) << "trial " << trial;
+      }
+    }
+  }
+  EXPECT_GT(infeasible, 5);  // the random problems include infeasible ones
+}
+
+/// A 6 x 6 m floor at 0.05 m with a wall along x = 3 (cells 3.0 <= x < 3.2).
+map::LocalMap wall_map() {
+  map::GridMap m({0.05, {0.0, 0.0}, 120, 120});
+  (void)m.add_layer(map::layers::kElevation, 0.0f);
+  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
+  for (int y = 0; y < 120; ++y) {
+    for (int x = 60; x < 64; ++x) m.at(o, {x, y}) = 1.0f;
+  }
+  return map::LocalMapBuilder(map::LocalMapParams{}).build(m, {3.0, 3.0, 0.0});
+}
+
+TEST(ClearanceGrid, GradientPointsAwayFromTheWall) {
+  const map::ClearanceGrid grid(wall_map());
+  const auto s = grid.sample({2.0, 3.0});
+  ASSERT_TRUE(s);
+  EXPECT_NEAR(s->clearance, 3.025 - 2.025, 1e-4);  // cell centres 2.025 and 3.025
+  EXPECT_NEAR(s->gradient.x, -1.0, 1e-6);
+  EXPECT_NEAR(s->gradient.y, 0.0, 1e-6);
+  const auto beyond = grid.sample({4.0, 3.0});
+  ASSERT_TRUE(beyond);
+  EXPECT_NEAR(beyond->gradient.x, 1.0, 1e-6);
+  EXPECT_FALSE(grid.sample({-1.5, 3.0}));  // outside the 8 m local map
+}
+
+// The barrier's constraint: far from the wall nothing, near it an approach
+// speed limited to gamma h, inside the margin a required retreat.
+TEST(ClearanceConstraint, LimitsTheApproachSpeedToGammaH) {
+  const map::ClearanceGrid grid(wall_map());
+  SafetyParams p;
+  const double footprint = 0.2;
+  const double floor = footprint + 0.5 * std::sqrt(2.0) * 0.05 + p.barrier_margin;
+  EXPECT_FALSE(clearance_constraint(grid, {1.0, 3.0, 0.0}, footprint, p));  // beyond influence
+  const auto near = clearance_constraint(grid, {2.5, 3.0, 0.0}, footprint, p);
+  ASSERT_TRUE(near);
+  const double h = (3.025 - 2.525) - floor;
+  EXPECT_NEAR(near->a.x, -1.0, 1e-6);  // facing the wall: forward speed is approach
+  EXPECT_NEAR(near->b, -p.barrier_rate * h, 1e-6);
+  const FilteredVelocity f =
+      filter_velocity({0.7, 0.0}, std::span<const VelocityConstraint>(&*near, 1), {0.7, 0.2});
+  EXPECT_NEAR(f.velocity.x, p.barrier_rate * h, 1e-6);
+  // Facing along the wall (theta = pi/2) the wall is on the robot's right.
+  const auto side = clearance_constraint(grid, {2.5, 3.0, kPi / 2}, footprint, p);
+  ASSERT_TRUE(side);
+  EXPECT_NEAR(side->a.y, 1.0, 1e-6);
+  // Pushed inside the margin: it must move away.
+  const auto inside = clearance_constraint(grid, {2.8, 3.0, 0.0}, footprint, p);
+  ASSERT_TRUE(inside);
+  EXPECT_GT(inside->b, 0.0);
+  const FilteredVelocity back =
+      filter_velocity({0.0, 0.0}, std::span<const VelocityConstraint>(&*inside, 1), {0.7, 0.2});
+  EXPECT_LT(back.velocity.x, 0.0);
+}
+
+// The controller with the filter on a plan that runs into the wall (as a
+// stale plan would after a push): the kinematic robot stops short of the
+// barrier; without the filter it walks into the wall.
+TEST(Controller, TheSafetyFilterStopsARobotShortOfAWall) {
+  const map::LocalMap local = wall_map();
+  auto plan = std::make_shared<planning::Plan>();
+  plan->status = planning::PlanStatus::kExact;
+  plan->wayposes = {{1.0, 3.0, 0.0}, {5.0, 3.0, 0.0}};
+  plan->goal = {5.0, 3.0};
+  plan->clearance = std::make_shared<const map::ClearanceGrid>(local);
+  const auto closest_to_wall = [&](bool filter) {
+    ReactiveParams params;
+    params.safety.filter = filter;
+    ReactiveController c{params, clf::ClfParams{}, RobotParams{}};
+    Pose2 pose{1.0, 3.0, 0.0};
+    double nearest = 10.0;
+    for (int k = 0; k < 300 * 20; ++k) {
+      const double t = k / 300.0;
+      const ReactiveOutput out =
+          c.tick(pose, t, t, std::static_pointer_cast<const planning::Plan>(plan), t);
+      pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+      nearest = std::min(nearest, 3.0 - pose.x);  // to the wall's face
+    }
+    return nearest;
+  };
+  const double footprint = RobotParams{}.footprint_radius;
+  EXPECT_GT(closest_to_wall(true), footprint);
+  EXPECT_LT(closest_to_wall(false), footprint);
+}
+
+}  // namespace
+}  // namespace clfnav::reactive
