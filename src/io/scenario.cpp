@@ -358,6 +358,8 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
            "rewires re-steer at most this many descendants, >= 1"),
       bind(p, s, "max_nodes", &P::max_nodes, "-", "tree size cap, >= 2"),
       bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]"),
+      bind(p, s, "lower_bound_pruning", &P::lower_bound_pruning, "-",
+           "skip ChooseParent/ReWire candidates whose cost bound cannot win (same tree)"),
       bind(p, s, "clearance_margin", &P::clearance_margin, "m",
            "edges keep this clearance beyond the footprint; a start with less leaves through "
            "clearances that do not decrease until they reach it, [0, 1]")};

@@ -438,11 +438,13 @@ void ClfRrtStar::iterate() {
   std::sort(candidates_.begin(), candidates_.end());
   NodeId parent = nearest;
   double best = tree_.node(nearest).cost + edge_a_.cost();
+  const bool prune = params_.lower_bound_pruning;
   for (const auto& [bound, id] : candidates_) {
-    if (bound >= best) break;
+    if (prune && bound >= best) break;
     ++stats_.parent_steers;
     if (!connect(tree_.node(id).pose, levels_[static_cast<std::size_t>(id)], p_new,
-                 params_.max_steer_length, true, edge_b_, best - tree_.node(id).cost)) {
+                 params_.max_steer_length, true, edge_b_,
+                 prune ? best - tree_.node(id).cost : std::numeric_limits<double>::infinity())) {
       continue;
     }
     const double c = tree_.node(id).cost + edge_b_.cost();
@@ -462,7 +464,7 @@ void ClfRrtStar::iterate() {
     const Node& n = tree_.node(id);
     if (distance(pose_new, n.pose.position()) > L) return;
     if (std::abs(n.node_traversability - t_new) > params_.traversability_gap) return;
-    if (cost_new + lower_bound(p_new, n.pose.position()) >= n.cost) return;
+    if (prune && cost_new + lower_bound(p_new, n.pose.position()) >= n.cost) return;
     candidates_.emplace_back(n.cost, id);
   });
   if (!candidates_.empty()) {
@@ -480,7 +482,8 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
   ++stats_.rewire_steers;
   if (!connect(tree_.node(from).pose, levels_[static_cast<std::size_t>(from)],
                tree_.node(target).pose.position(), params_.max_steer_length, true, edge,
-               tree_.node(target).cost - tree_.node(from).cost)) {
+               params_.lower_bound_pruning ? tree_.node(target).cost - tree_.node(from).cost
+                                           : std::numeric_limits<double>::infinity())) {
     return;
   }
   const double new_cost = tree_.node(from).cost + edge.cost();

@@ -110,7 +110,18 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     return stop(StopCause::kInvalidPose);
   if (now - pose_time > params_.max_pose_age) return stop(StopCause::kStalePose);
   if (!plan || plan->wayposes.size() < 2) return stop(StopCause::kNoPlan);
-  if (now - plan_time > params_.max_plan_age) return stop(StopCause::kStalePlan);
+  if (now - plan_time > params_.max_plan_age) {
+    // No fresh plan (the planner may find none from inside an obstacle's
+    // margin): stand still, unless the old plan's clearance says the robot
+    // is inside the barrier, then back away along its gradient.
+    const BodyCommand retreat = make_safe({}, pose, *plan, out.safety_active);
+    if (!out.safety_active) return stop(StopCause::kStalePlan);
+    out.behavior = Behavior::kWalk;
+    out.stop_cause = StopCause::kStalePlan;
+    out.waypose_index = index_;
+    out.command = ramp(retreat, now);
+    return out;
+  }
   const auto& w = plan->wayposes;
   if (plan.get() != plan_) {
     // A new plan: its waypose 0 is where the robot was when it was planned.

@@ -478,5 +478,41 @@ TEST(Planner, GoesTheLowWayRoundABoxOnAPlateauEdge) {
   }
 }
 
+// Lower-bound pruning (ChooseParent, ReWire, and rollouts stopped once their
+// cost cannot win) leaves the tree unchanged: on and off give the same tree,
+// node for node, with fewer steers when on. Both metrics.
+TEST(Planner, LowerBoundPruningDoesNotChangeTheTree) {
+  Fixture f;
+  for (const EdgeCostMetric metric : {EdgeCostMetric::kArcLength, EdgeCostMetric::kLyapunov}) {
+    for (std::uint64_t seed : {1u, 2u}) {
+      PlannerParams on;
+      on.metric = metric;
+      PlannerParams off = on;
+      off.lower_bound_pruning = false;
+      ClfRrtStar a{on, clf::ClfParams{}, RobotParams{}};
+      ClfRrtStar b{off, clf::ClfParams{}, RobotParams{}};
+      ASSERT_EQ(a.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, seed), PlanStatus::kExact);
+      ASSERT_EQ(b.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, seed), PlanStatus::kExact);
+      const Plan pa = a.solve(iterations(1500));
+      const Plan pb = b.solve(iterations(1500));
+      // Node for node: the same parent, pose and cost (to rounding: a
+      // stopped rollout sums its segments in another order).
+      ASSERT_EQ(a.tree().size(), b.tree().size()) << "seed " << seed;
+      for (NodeId i = 0; i < static_cast<NodeId>(a.tree().size()); ++i) {
+        const Node& x = a.tree().node(i);
+        const Node& y = b.tree().node(i);
+        ASSERT_EQ(x.parent, y.parent) << "node " << i << " seed " << seed;
+        ASSERT_NEAR(x.pose.x, y.pose.x, 1e-9) << "node " << i;
+        ASSERT_NEAR(x.pose.y, y.pose.y, 1e-9) << "node " << i;
+        ASSERT_NEAR(x.cost, y.cost, 1e-9 * (1.0 + x.cost)) << "node " << i;
+      }
+      EXPECT_NEAR(pa.cost, pb.cost, 1e-9 * (1.0 + pa.cost));
+      EXPECT_LT(a.stats().parent_steers + a.stats().rewire_steers,
+                b.stats().parent_steers + b.stats().rewire_steers);
+      EXPECT_FALSE(b.check_invariants()) << *b.check_invariants();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace clfnav::planning

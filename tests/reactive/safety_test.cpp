@@ -179,5 +179,40 @@ TEST(Controller, TheSafetyFilterStopsARobotShortOfAWall) {
   EXPECT_LT(closest_to_wall(false), footprint);
 }
 
+// With no fresh plan (none is found from inside an obstacle's margin) the
+// robot inside the barrier backs away along the clearance gradient until it
+// is out, then stands; outside the barrier a stale plan is a stop.
+TEST(Controller, AStalePlanBacksARobotOutOfTheBarrier) {
+  const map::LocalMap local = wall_map();
+  auto plan = std::make_shared<planning::Plan>();
+  plan->status = planning::PlanStatus::kExact;
+  plan->wayposes = {{1.0, 3.0, 0.0}, {5.0, 3.0, 0.0}};
+  plan->goal = {5.0, 3.0};
+  plan->clearance = std::make_shared<const map::ClearanceGrid>(local);
+  const std::shared_ptr<const planning::Plan> p = plan;
+  ReactiveController c{ReactiveParams{}, clf::ClfParams{}, RobotParams{}};
+  // 0.2 m from the wall's cells (centre 2.8, clearance 0.225 to the centres).
+  Pose2 pose{2.8, 3.0, 0.0};
+  const double plan_time = -10.0;  // stale
+  ReactiveOutput out = c.tick(pose, 0.0, 0.0, p, plan_time);
+  EXPECT_EQ(out.stop_cause, StopCause::kStalePlan);
+  EXPECT_EQ(out.behavior, Behavior::kWalk);
+  EXPECT_TRUE(out.safety_active);
+  for (int k = 1; k < 300 * 5; ++k) {
+    const double t = k / 300.0;
+    out = c.tick(pose, t, t, p, plan_time);
+    pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+  }
+  const double floor =
+      RobotParams{}.footprint_radius + 0.5 * std::sqrt(2.0) * 0.05 + SafetyParams{}.barrier_margin;
+  EXPECT_GT(3.025 - pose.x, floor - 0.05);   // out of the barrier, less a cell
+  EXPECT_LT(std::abs(pose.y - 3.0), 1e-9);   // straight back
+  EXPECT_EQ(out.behavior, Behavior::kStop);  // and standing
+  ReactiveParams off;
+  off.safety.filter = false;
+  ReactiveController plain{off, clf::ClfParams{}, RobotParams{}};
+  EXPECT_EQ(plain.tick({2.8, 3.0, 0.0}, 0.0, 0.0, p, plan_time).behavior, Behavior::kStop);
+}
+
 }  // namespace
 }  // namespace clfnav::reactive

@@ -1,3 +1,6 @@
+#include <cstdint>
+#include <cstring>
+
 #include <gtest/gtest.h>
 
 #include <clfnav/system/lockstep.hpp>
@@ -63,13 +66,56 @@ TEST(Lockstep, ConvergedCyclesEndEarly) {
   EXPECT_NE(bad.validate()->find("SystemParams.planner_stall_fraction = 1"), std::string::npos);
 }
 
+/// FNV-1a over the bits of everything a run records: the true trajectory,
+/// every command with its behaviour and waypose, every cycle (pose, goal,
+/// status, iterations) and the last plan's wayposes.
+std::uint64_t run_hash(const SimResult& r) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&h](double v) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int k = 0; k < 8; ++k) {
+      h ^= (bits >> (8 * k)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  for (const TrajectorySample& s : r.trajectory) {
+    for (double v : {s.t, s.pose.x, s.pose.y, s.pose.theta, s.planner_goal.x, s.planner_goal.y})
+      mix(v);
+  }
+  for (const CommandSample& c : r.commands) {
+    for (double v : {c.t, c.command.v_x, c.command.v_y, c.command.yaw_rate,
+                     static_cast<double>(c.behavior), static_cast<double>(c.waypose_index)})
+      mix(v);
+  }
+  for (const CycleRecord& c : r.cycles) {
+    for (double v : {c.t, c.pose.x, c.pose.y, c.pose.theta, c.goal.x, c.goal.y,
+                     static_cast<double>(c.status), static_cast<double>(c.iterations)})
+      mix(v);
+  }
+  if (r.last_plan) {
+    for (const Pose2& q : r.last_plan->wayposes) {
+      for (double v : {q.x, q.y, q.theta}) mix(v);
+    }
+  }
+  return h;
+}
+
+// Determinism: the same seed gives the same run, bit for bit (trajectory,
+// commands, cycles, plans); another seed gives another.
 TEST(Lockstep, SameSeedSameRun) {
   const map::GridMap w = world();
-  const SimResult a = run_lockstep(config(w));
-  const SimResult b = run_lockstep(config(w));
+  SimConfig c = config(w);
+  c.system.pose_noise = 0.01;  // the seed drives the noise too
+  const SimResult a = run_lockstep(c);
+  const SimResult b = run_lockstep(c);
   ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
-  EXPECT_EQ(a.trajectory.back().pose, b.trajectory.back().pose);
+  ASSERT_EQ(a.commands.size(), b.commands.size());
+  ASSERT_EQ(a.cycles.size(), b.cycles.size());
+  EXPECT_EQ(run_hash(a), run_hash(b));
   EXPECT_EQ(a.sim_time, b.sim_time);
+  c.seed = 4;
+  EXPECT_NE(run_hash(run_lockstep(c)), run_hash(a));
 }
 
 TEST(Lockstep, InvalidStartOrGoalEndsWithAReason) {

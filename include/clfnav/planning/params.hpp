@@ -63,6 +63,10 @@ struct PlannerParams {
   std::size_t max_rewire_subtree{256};  ///< rewires re-steer at most this many descendants, >= 1.
   std::size_t max_nodes{200000};        ///< tree size cap, >= 2.
   double index_cell{0.4};               ///< [m] bucket size of the spatial index, (0, 10].
+  /// ChooseParent and ReWire skip candidates whose cost lower bound cannot
+  /// win, and stop rollouts once their cost cannot (planner.hpp); off gives
+  /// the same tree with more steering (a reference for tests and benchmarks).
+  bool lower_bound_pruning{true};
   /// [m] edges keep this much clearance beyond the footprint (a biped's
   /// tracking error), [0, 1]. A start with less leaves through clearances
   /// that do not decrease until they have reached it (the ratchet of

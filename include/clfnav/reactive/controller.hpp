@@ -5,7 +5,8 @@
 /// tracking), at 300 Hz. Turns in place first when the waypose is outside
 /// the field of view (Remark III.2), scales the whole command only when it
 /// exceeds a limit, passes it through the CBF safety filter (safety.hpp),
-/// and stops on a stale pose or a missing plan.
+/// and stops on a stale pose or a missing plan. On a stale plan a robot inside
+/// the filter's barrier backs away (kWalk with stop_cause kStalePlan) instead.
 
 #include <cmath>
 #include <cstddef>
