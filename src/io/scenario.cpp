@@ -274,12 +274,17 @@ std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {
           "clf (the CLF law towards the current waypose) or pure_pursuit (baseline)",
           {{"clf", reactive::Tracker::kClf}, {"pure_pursuit", reactive::Tracker::kPurePursuit}}),
       bind_choice(p.speed_range, s, "speed_range",
-                  "v_r from the path length left (remaining_path) or the distance to the "
+                  "v_r: full speed until the braking distance of the path left (braking), "
+                  "from the path length left (remaining_path) or from the distance to the "
                   "waypose (waypose, as printed)",
-                  {{"remaining_path", reactive::SpeedRange::kRemainingPath},
+                  {{"braking", reactive::SpeedRange::kBraking},
+                   {"remaining_path", reactive::SpeedRange::kRemainingPath},
                    {"waypose", reactive::SpeedRange::kWaypose}})};
   for (Binding& x : std::vector<Binding>{
            bind(p, s, "rate", &P::rate, "Hz", "reactive ticks per second, [1, 10000]"),
+           bind(p, s, "braking_deceleration", &P::braking_deceleration, "m/s^2",
+                "b of the braking speed law, v_r <= sqrt(2 b (path left - goal_tolerance)), "
+                "(0, 10]"),
            bind(p, s, "lookahead", &P::lookahead, "m", "pure pursuit's look-ahead, (0, 5]"),
            bind(p, s, "waypose_tolerance", &P::waypose_tolerance, "m",
                 "advance to the next waypose within this distance, (0, 5]"),

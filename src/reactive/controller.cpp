@@ -23,6 +23,9 @@ ValidationError ReactiveParams::validate() const {
   if (auto e = require_non_negative("ReactiveParams.max_yaw_acceleration", max_yaw_acceleration))
     return e;
   if (auto e = require_positive("ReactiveParams.max_plan_age", max_plan_age)) return e;
+  if (auto e =
+          require_in_range("ReactiveParams.braking_deceleration", braking_deceleration, 1e-3, 10.0))
+    return e;
   if (auto e = safety.validate()) return e;
   return std::nullopt;
 }
@@ -43,6 +46,8 @@ std::string_view to_string(SpeedRange s) noexcept {
       return "waypose";
     case SpeedRange::kRemainingPath:
       return "remaining_path";
+    case SpeedRange::kBraking:
+      return "braking";
   }
   return "unknown";
 }
@@ -164,7 +169,16 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   double remaining = s.r + plan->continues_for;
   for (std::size_t i = index_ + 1; i < w.size(); ++i)
     remaining += (w[i].position() - w[i - 1].position()).norm();
-  const double range = params_.speed_range == SpeedRange::kRemainingPath ? remaining : s.r;
+  double range = s.r;
+  if (params_.speed_range == SpeedRange::kRemainingPath) range = remaining;
+  if (params_.speed_range == SpeedRange::kBraking) {
+    // The speed range whose v_r = k_r1 R / (k_r2 + R) is the braking speed
+    // (capped at the forward speed limit, below k_r1).
+    const double cap = std::min(robot_.max_forward_speed, 0.999 * clf_.k_r1);
+    const double v = std::min(cap, std::sqrt(2.0 * params_.braking_deceleration *
+                                             std::max(0.0, remaining - params_.goal_tolerance)));
+    range = clf_.k_r2 * v / (clf_.k_r1 - v);
+  }
   out.behavior = Behavior::kWalk;
   const BodyCommand u = params_.tracker == Tracker::kClf
                             ? saturate(clf::clf_command(s, clf_, range))

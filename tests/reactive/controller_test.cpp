@@ -120,7 +120,8 @@ TEST_P(ClosedLoop, VisitsTheWayposesAndArrives) {
 }
 
 INSTANTIATE_TEST_SUITE_P(TrackersAndSpeedLaws, ClosedLoop,
-                         ::testing::Values(std::pair{Tracker::kClf, SpeedRange::kRemainingPath},
+                         ::testing::Values(std::pair{Tracker::kClf, SpeedRange::kBraking},
+                                           std::pair{Tracker::kClf, SpeedRange::kRemainingPath},
                                            std::pair{Tracker::kClf, SpeedRange::kWaypose},
                                            std::pair{Tracker::kPurePursuit,
                                                      SpeedRange::kRemainingPath}),
@@ -162,6 +163,7 @@ TEST(Controller, RemainingPathSpeedHasNoSawToothAtWayposes) {
   // at a switch, so v_x changes little, with or without a path beyond.
   EXPECT_LT(largest_speed_step(SpeedRange::kRemainingPath, 0.0), 0.01);
   EXPECT_LT(largest_speed_step(SpeedRange::kRemainingPath, 20.0), 0.01);
+  EXPECT_LT(largest_speed_step(SpeedRange::kBraking, 0.0), 0.01);
 }
 
 TEST(Controller, RampLimitsCommandChangesButNeverDelaysAStop) {
@@ -208,6 +210,44 @@ TEST(Controller, NeverEmitsNaNOnRandomInputs) {
     const ReactiveOutput out = c.tick(pose, 0.0, 0.0, plan_of(w), 0.0);
     ASSERT_TRUE(out.command.is_finite());
   }
+}
+
+// Issue 12, item 7: the braking law walks at full speed until the braking
+// distance of the path left, then slows at b and arrives at rest, so the
+// "arrived" stop is no step; the law from the path length left crawls
+// over the last metres (v_r = k_r1 L / (k_r2 + L)).
+TEST(Controller, BrakingArrivesAtRestAndSoonerThanTheRemainingPathLaw) {
+  const auto run = [](SpeedRange range, double& top, double& last, double& time) {
+    ReactiveParams params;
+    params.speed_range = range;
+    ReactiveController c(params, clf::ClfParams{}, RobotParams{});
+    const auto plan = plan_of({{0, 0, 0}, {2.5, 0, 0}, {5.0, 0, 0}});
+    Pose2 pose{0, 0, 0};
+    top = 0.0;
+    last = 0.0;
+    for (int k = 0; k < 300 * 60; ++k) {
+      const double t = k / 300.0;
+      const ReactiveOutput out = c.tick(pose, t, t, plan, t);
+      if (out.stop_cause == StopCause::kArrived) {
+        time = t;
+        return;
+      }
+      top = std::max(top, out.command.speed());
+      last = out.command.speed();
+      pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+    }
+    time = NAN;
+  };
+  double top = 0.0, last = 0.0, braking_time = 0.0, remaining_time = 0.0;
+  run(SpeedRange::kBraking, top, last, braking_time);
+  EXPECT_NEAR(top, RobotParams{}.max_forward_speed, 1e-9);  // full speed on the way
+  EXPECT_LT(last, 0.05);  // the stop at the goal: a step below the ramp's 1 m/s^2 x 0.05 s
+  run(SpeedRange::kRemainingPath, top, last, remaining_time);
+  EXPECT_LT(top, 0.5);
+  EXPECT_LT(braking_time, 0.75 * remaining_time);
+  ReactiveParams bad;
+  bad.braking_deceleration = 0.0;
+  EXPECT_NE(bad.validate()->find("ReactiveParams.braking_deceleration = 0"), std::string::npos);
 }
 
 }  // namespace

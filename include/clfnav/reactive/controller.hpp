@@ -34,16 +34,22 @@ enum class Tracker {
 enum class SpeedRange {
   kWaypose,        ///< the distance to the current waypose (the paper's law as printed).
   kRemainingPath,  ///< the path length left to the plan's end (no saw-tooth; clf_command).
+  /// Full speed until the braking distance of the path left, then
+  /// v_r = sqrt(2 b (L - goal_tolerance)): the robot arrives at rest.
+  kBraking,
 };
 [[nodiscard]] std::string_view to_string(SpeedRange s) noexcept;
 
 /// Parameters of the reactive loop.
 struct ReactiveParams {
-  Tracker tracker{Tracker::kClf};  ///< how plans are followed.
-  SpeedRange speed_range{
-      SpeedRange::kRemainingPath};  ///< v_r from the remaining path (or the waypose distance).
-  double lookahead{0.8};            ///< [m] pure pursuit's look-ahead distance, (0, 5].
-  double rate{300.0};               ///< [Hz] tick rate (the runner's), [1, 10000].
+  Tracker tracker{Tracker::kClf};                ///< how plans are followed.
+  SpeedRange speed_range{SpeedRange::kBraking};  ///< what v_r is computed from.
+  /// [m/s^2] b of the braking speed law: v_r <= sqrt(2 b (L - goal_tolerance))
+  /// on the path length L left, (0, 10]; below the ramp's max_acceleration so
+  /// that the ramp can follow it.
+  double braking_deceleration{0.5};
+  double lookahead{0.8};          ///< [m] pure pursuit's look-ahead distance, (0, 5].
+  double rate{300.0};             ///< [Hz] tick rate (the runner's), [1, 10000].
   double waypose_tolerance{0.4};  ///< [m] advance to the next waypose within this distance, (0, 5].
   double behind_angle{2.6};  ///< [rad] ... or when the waypose lies this far behind (|delta|, about
                              ///< 150 deg), (pi/2, pi].
