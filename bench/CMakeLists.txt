@@ -10,6 +10,7 @@ clfnav_set_warnings(map_bench)
 
 add_executable(reactive_bench reactive_bench.cpp)
 target_link_libraries(reactive_bench PRIVATE clfnav::reactive benchmark::benchmark)
+target_include_directories(reactive_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/wall_plan.hpp
 clfnav_set_warnings(reactive_bench)
 
 add_executable(planner_bench planner_bench.cpp)

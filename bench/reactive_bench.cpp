@@ -10,32 +10,18 @@
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/reactive/safety.hpp>
 
+#include "support/wall_plan.hpp"
+
 namespace {
 
 using namespace clfnav;
-
-/// An 8 m local map at 0.05 m with a wall at x in [3, 3.2).
-map::LocalMap wall_map() {
-  map::GridMap m({0.05, {0.0, 0.0}, 120, 120});
-  (void)m.add_layer(map::layers::kElevation, 0.0f);
-  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
-  for (int y = 0; y < 120; ++y) {
-    for (int x = 60; x < 64; ++x) m.at(o, {x, y}) = 1.0f;
-  }
-  return map::LocalMapBuilder(map::LocalMapParams{}).build(m, {3.0, 3.0, 0.0});
-}
 
 /// Ticks on 1024 seeded poses within 1 m of the wall (the barrier binds on
 /// about half of them), towards a plan through the wall; state.range(0)
 /// switches the filter.
 void BM_ReactiveTick(benchmark::State& state) {
-  const map::LocalMap local = wall_map();
-  auto plan = std::make_shared<planning::Plan>();
-  plan->status = planning::PlanStatus::kExact;
-  plan->wayposes = {{1.0, 3.0, 0.0}, {5.0, 3.0, 0.0}};
-  plan->goal = {5.0, 3.0};
-  plan->clearance = std::make_shared<const map::ClearanceGrid>(local);
-  const std::shared_ptr<const planning::Plan> p = plan;
+  const map::LocalMap local = test::wall_local_map();
+  const std::shared_ptr<const planning::Plan> p = test::plan_through_wall(local);
   Rng rng(77);
   std::vector<Pose2> poses(1024);
   for (Pose2& q : poses)

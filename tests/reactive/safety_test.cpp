@@ -13,6 +13,8 @@
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/reactive/safety.hpp>
 
+#include "support/wall_plan.hpp"
+
 namespace clfnav::reactive {
 namespace {
 
@@ -96,15 +98,8 @@ TEST(SafetyFilter, MatchesABruteForceSearchOfTheBox) {
   EXPECT_GT(infeasible, 5);  // the random problems include infeasible ones
 }
 
-/// A 6 x 6 m floor at 0.05 m with a wall along x = 3 (cells 3.0 <= x < 3.2).
 map::LocalMap wall_map() {
-  map::GridMap m({0.05, {0.0, 0.0}, 120, 120});
-  (void)m.add_layer(map::layers::kElevation, 0.0f);
-  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
-  for (int y = 0; y < 120; ++y) {
-    for (int x = 60; x < 64; ++x) m.at(o, {x, y}) = 1.0f;
-  }
-  return map::LocalMapBuilder(map::LocalMapParams{}).build(m, {3.0, 3.0, 0.0});
+  return test::wall_local_map();
 }
 
 TEST(ClearanceGrid, GradientPointsAwayFromTheWall) {
@@ -154,11 +149,7 @@ TEST(ClearanceConstraint, LimitsTheApproachSpeedToGammaH) {
 // barrier; without the filter it walks into the wall.
 TEST(Controller, TheSafetyFilterStopsARobotShortOfAWall) {
   const map::LocalMap local = wall_map();
-  auto plan = std::make_shared<planning::Plan>();
-  plan->status = planning::PlanStatus::kExact;
-  plan->wayposes = {{1.0, 3.0, 0.0}, {5.0, 3.0, 0.0}};
-  plan->goal = {5.0, 3.0};
-  plan->clearance = std::make_shared<const map::ClearanceGrid>(local);
+  const std::shared_ptr<const planning::Plan> plan = test::plan_through_wall(local);
   const auto closest_to_wall = [&](bool filter) {
     ReactiveParams params;
     params.safety.filter = filter;
@@ -167,8 +158,7 @@ TEST(Controller, TheSafetyFilterStopsARobotShortOfAWall) {
     double nearest = 10.0;
     for (int k = 0; k < 300 * 20; ++k) {
       const double t = k / 300.0;
-      const ReactiveOutput out =
-          c.tick(pose, t, t, std::static_pointer_cast<const planning::Plan>(plan), t);
+      const ReactiveOutput out = c.tick(pose, t, t, plan, t);
       pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
       nearest = std::min(nearest, 3.0 - pose.x);  // to the wall's face
     }
@@ -184,12 +174,7 @@ TEST(Controller, TheSafetyFilterStopsARobotShortOfAWall) {
 // is out, then stands; outside the barrier a stale plan is a stop.
 TEST(Controller, AStalePlanBacksARobotOutOfTheBarrier) {
   const map::LocalMap local = wall_map();
-  auto plan = std::make_shared<planning::Plan>();
-  plan->status = planning::PlanStatus::kExact;
-  plan->wayposes = {{1.0, 3.0, 0.0}, {5.0, 3.0, 0.0}};
-  plan->goal = {5.0, 3.0};
-  plan->clearance = std::make_shared<const map::ClearanceGrid>(local);
-  const std::shared_ptr<const planning::Plan> p = plan;
+  const std::shared_ptr<const planning::Plan> p = test::plan_through_wall(local);
   ReactiveController c{ReactiveParams{}, clf::ClfParams{}, RobotParams{}};
   // 0.2 m from the wall's cells (centre 2.8, clearance 0.225 to the centres).
   Pose2 pose{2.8, 3.0, 0.0};
