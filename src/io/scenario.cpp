@@ -265,6 +265,36 @@ std::vector<Binding> global_bindings(system::GlobalParams& p) {
            "choice is no longer usable), (0, 60]")};
 }
 
+std::vector<Binding> subgoal_bindings(mission::SubgoalParams& p) {
+  using P = mission::SubgoalParams;
+  const char* s = "SubgoalParams";
+  return {bind(p, s, "radius", &P::radius, "m",
+               "radius of the arc of sub-goal candidates (kept inside the local map), (0, 10]"),
+          bind(p, s, "step", &P::step, "rad", "spacing of the candidates, (0, 1]"),
+          bind(p, s, "half_view", &P::half_view, "rad",
+               "candidates within this of the goal bearing, (0, pi]"),
+          bind(p, s, "k_traversability", &P::k_traversability, "1",
+               "weight of the straight-line traversability in the cost-to-come, >= 0"),
+          bind(p, s, "hysteresis", &P::hysteresis, "m",
+               "keep the previous sub-goal unless a candidate is this much cheaper, >= 0"),
+          bind(p, s, "margin", &P::margin, "m",
+               "clearance beyond the footprint for a candidate to be free, >= 0")};
+}
+
+std::vector<Binding> branch_bindings(mission::BranchParams& p) {
+  using P = mission::BranchParams;
+  const char* s = "BranchParams";
+  return {bind(p, s, "radius", &P::radius, "m",
+               "radius of the ring of branch candidates (kept inside the local map), (0, 10]"),
+          bind(p, s, "step", &P::step, "rad", "spacing of the ring candidates, (0, 1]"),
+          bind(p, s, "link_distance", &P::link_distance, "m",
+               "single-linkage cut: candidates closer than this join a branch, > 0"),
+          bind(p, s, "min_width", &P::min_width, "m",
+               "branches whose arc on the ring is shorter are dropped, >= 0"),
+          bind(p, s, "margin", &P::margin, "m",
+               "clearance beyond the footprint for a candidate to be free, >= 0")};
+}
+
 std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {
   using P = reactive::ReactiveParams;
   const char* s = "ReactiveParams";
@@ -695,8 +725,8 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
   s.source = std::string(name);
   s.name = std::filesystem::path(std::string(name)).stem().string();
   static const char* const kKeys[] = {
-      "name",       "world", "start", "goal", "goals",   "problem", "mission",  "seed",
-      "time_limit", "clf",   "robot", "map",  "planner", "system",  "reactive", "global"};
+      "name", "world", "start", "goal",    "goals",  "problem",  "mission", "seed",    "time_limit",
+      "clf",  "robot", "map",   "planner", "system", "reactive", "global",  "subgoal", "branches"};
   for (const auto& entry : root) {
     const std::string key = entry.first.Scalar();
     if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
@@ -802,6 +832,14 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
     parser.apply_section(root["global"], "global", global_bindings(s.global));
     parser.check(s.global.validate(), "global", root["global"]);
   }
+  if (root["subgoal"]) {
+    parser.apply_section(root["subgoal"], "subgoal", subgoal_bindings(s.subgoal));
+    parser.check(s.subgoal.validate(), "subgoal", root["subgoal"]);
+  }
+  if (root["branches"]) {
+    parser.apply_section(root["branches"], "branches", branch_bindings(s.branches));
+    parser.check(s.branches.validate(), "branches", root["branches"]);
+  }
   return s;
 }
 
@@ -829,9 +867,14 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
     bindings = reactive_bindings(s.reactive);
   } else if (section == "global") {
     bindings = global_bindings(s.global);
+  } else if (section == "subgoal") {
+    bindings = subgoal_bindings(s.subgoal);
+  } else if (section == "branches") {
+    bindings = branch_bindings(s.branches);
   } else {
-    fail(dotted_key, "unknown section '" + section +
-                         "' (known: clf, robot, map, planner, system, reactive, global)");
+    fail(dotted_key,
+         "unknown section '" + section +
+             "' (known: clf, robot, map, planner, system, reactive, global, subgoal, branches)");
   }
   const auto it = std::find_if(bindings.begin(), bindings.end(),
                                [&](const Binding& b) { return b.key == key; });
@@ -845,7 +888,8 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
   if (key == "max_elevation") s.max_elevation_set = true;
   for (const ValidationError& e :
        {s.clf.validate(), s.alip.validate(), s.robot.validate(), s.map.validate(),
-        s.planner.validate(), s.system.validate(), s.reactive.validate(), s.global.validate()}) {
+        s.planner.validate(), s.system.validate(), s.reactive.validate(), s.global.validate(),
+        s.subgoal.validate(), s.branches.validate()}) {
     if (e) fail(dotted_key, *e);
   }
 }
@@ -874,6 +918,8 @@ system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world, s
   config.system.time_limit = s.time_limit;
   config.reactive = s.reactive;
   config.global = s.global;
+  config.subgoal = s.subgoal;
+  config.branches = s.branches;
   return config;
 }
 
@@ -1055,6 +1101,10 @@ std::string scenario_schema_markdown() {
   table("`reactive` (the 300 Hz loop, paper Sec. V-C)", reactive_bindings(re));
   system::GlobalParams gl;
   table("`global` (map memory, cost-to-go and recoveries; beyond the paper)", global_bindings(gl));
+  mission::SubgoalParams sg;
+  table("`subgoal` (the sub-goal finder's arc, paper Sec. V-B-3)", subgoal_bindings(sg));
+  mission::BranchParams br;
+  table("`branches` (intersections of turn missions, paper Sec. VI-E)", branch_bindings(br));
   return md.str();
 }
 

@@ -153,6 +153,40 @@ TEST(Scenario, OverridesUseTheSameTables) {
   EXPECT_THROW(apply_override(s, "planet.alpha", "1"), FormatError);
 }
 
+// The sub-goal finder's and the branch detection's parameters reach the run
+// from YAML and from --set, with their validation.
+TEST(Scenario, SubgoalAndBranchSectionsReachTheRun) {
+  Scenario s = parse_scenario(R"(
+world: {generator: plus_corridors}
+start: [1.5, 10, 0]
+goal: [10, 17]
+mission: turn_left
+subgoal: {radius: 2.5, hysteresis: 0.3}
+branches: {min_width: 0.5, link_distance: 0.3}
+)",
+                              "sections.yaml", "");
+  EXPECT_EQ(s.subgoal.radius, 2.5);
+  EXPECT_EQ(s.subgoal.hysteresis, 0.3);
+  EXPECT_EQ(s.subgoal.step, mission::SubgoalParams{}.step);  // untouched default
+  EXPECT_EQ(s.branches.min_width, 0.5);
+  apply_override(s, "branches.radius", "1.5");
+  apply_override(s, "subgoal.margin", "0.2");
+  const LoadedWorld w = load_world(s);
+  const system::SimConfig c = make_sim_config(s, w, 1);
+  EXPECT_EQ(c.subgoal.radius, 2.5);
+  EXPECT_EQ(c.subgoal.margin, 0.2);
+  EXPECT_EQ(c.branches.radius, 1.5);
+  EXPECT_EQ(c.branches.link_distance, 0.3);
+  try {
+    apply_override(s, "branches.min_width", "-1");
+    ADD_FAILURE() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("BranchParams.min_width = -1"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW((void)parse_scenario("subgoal: {radius: 0}\n", "bad.yaml", ""), FormatError);
+}
+
 TEST(Scenario, EveryShippedScenarioLoads) {
   std::size_t count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kSource + "/scenarios")) {

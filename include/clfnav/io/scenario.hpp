@@ -79,6 +79,8 @@ struct Scenario {
   system::SystemParams system;  ///< its time_limit is the top-level time_limit.
   reactive::ReactiveParams reactive;
   system::GlobalParams global;
+  mission::SubgoalParams subgoal;
+  mission::BranchParams branches;
   bool max_elevation_set{false};  ///< map.max_elevation given explicitly.
 };
 
