@@ -119,12 +119,14 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     // No fresh plan (the planner may find none from inside an obstacle's
     // margin): stand still, unless the old plan's clearance says the robot
     // is inside the barrier, then back away along its gradient.
-    const BodyCommand retreat = make_safe({}, pose, *plan, out.safety_active);
-    if (!out.safety_active) return stop(StopCause::kStalePlan);
+    bool inside = false;
+    (void)make_safe({}, pose, *plan, inside);
+    if (!inside) return stop(StopCause::kStalePlan);
     out.behavior = Behavior::kWalk;
-    out.stop_cause = StopCause::kStalePlan;
-    out.waypose_index = index_;
-    out.command = ramp(retreat, now);
+    out.stop_cause = StopCause::kNone;
+    out.target = pose.position();  // no waypose: the barrier alone steers
+    out.target_theta = pose.theta;
+    out.command = ramped_and_safe({}, pose, *plan, now, out.safety_active);
     return out;
   }
   const auto& w = plan->wayposes;
@@ -159,9 +161,8 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   out.stop_cause = StopCause::kNone;
   if (turning_) {
     out.behavior = Behavior::kTurnInPlace;
-    out.command = ramp(make_safe({0.0, 0.0, std::copysign(robot_.turn_in_place_rate, s.delta)},
-                                 pose, *plan, out.safety_active),
-                       now);
+    out.command = ramped_and_safe({0.0, 0.0, std::copysign(robot_.turn_in_place_rate, s.delta)},
+                                  pose, *plan, now, out.safety_active);
     return out;
   }
   // The path length left: to the current waypose, along the wayposes, and
@@ -183,8 +184,18 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   const BodyCommand u = params_.tracker == Tracker::kClf
                             ? saturate(clf::clf_command(s, clf_, range))
                             : pure_pursuit(pose, *plan, range);
-  out.command = ramp(make_safe(u, pose, *plan, out.safety_active), now);
+  out.command = ramped_and_safe(u, pose, *plan, now, out.safety_active);
   return out;
+}
+
+BodyCommand ReactiveController::ramped_and_safe(const BodyCommand& u, const Pose2& pose,
+                                                const planning::Plan& plan, double now,
+                                                bool& changed) noexcept {
+  // The barrier has priority over the ramp: a ramp that limits braking would
+  // let the robot through it. The ramp continues from what was sent.
+  const BodyCommand safe = make_safe(ramp(u, now), pose, plan, changed);
+  previous_ = safe;
+  return safe;
 }
 
 BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pose,

@@ -26,21 +26,44 @@ struct Line {
   double d{0.0};
 };
 
+/// The four edges of the box |u| <= box, then the lines a . u = b + shift of
+/// (at most 8 of) the constraints; returns how many were written.
+std::size_t edge_lines(std::span<const VelocityConstraint> cs, Vec2 box, double shift,
+                       std::array<Line, 12>& lines) noexcept {
+  std::size_t n = 0;
+  lines[n++] = {{1.0, 0.0}, box.x};
+  lines[n++] = {{1.0, 0.0}, -box.x};
+  lines[n++] = {{0.0, 1.0}, box.y};
+  lines[n++] = {{0.0, 1.0}, -box.y};
+  for (const VelocityConstraint& c : cs) {
+    if (n == lines.size()) break;
+    if (c.a.squared_norm() > 0.0) lines[n++] = {c.a, c.b + shift};
+  }
+  return n;
+}
+
+/// Where lines @p l and @p m cross (nothing when parallel).
+std::optional<Vec2> crossing(const Line& l, const Line& m) noexcept {
+  const double det = l.n.x * m.n.y - l.n.y * m.n.x;
+  if (std::abs(det) < 1e-12) return std::nullopt;
+  return Vec2{(l.d * m.n.y - l.n.y * m.d) / det, (l.n.x * m.d - l.d * m.n.x) / det};
+}
+
+bool in_box(Vec2 u, Vec2 box) noexcept {
+  return u.is_finite() && std::abs(u.x) <= box.x + 1e-12 && std::abs(u.y) <= box.y + 1e-12;
+}
+
 }  // namespace
 
-FilteredVelocity filter_velocity(Vec2 u0, std::span<const VelocityConstraint> cs,
-                                 Vec2 limits) noexcept {
-  FilteredVelocity out;
-  const Vec2 box{std::max(0.0, limits.x), std::max(0.0, limits.y)};
-  u0 = {std::clamp(u0.x, -box.x, box.x), std::clamp(u0.y, -box.y, box.y)};
-  out.velocity = u0;
-  const auto slack = [&](Vec2 u) {
-    double s = std::numeric_limits<double>::infinity();
-    for (const VelocityConstraint& c : cs) s = std::min(s, dot(c.a, u) - c.b);
-    return s;
-  };
-  constexpr double kTol = 1e-12;
-  if (cs.empty() || slack(u0) >= -kTol) return out;
+namespace {
+
+/// The exact minimiser of (u - u0)^T W (u - u0) over the box |u| <= box that
+/// meets every constraint (slack >= -1e-9), or nothing. The optimum of a
+/// convex QP in the plane lies where 0, 1 or 2 of its constraints are active:
+/// on a constraint's line (the line's minimiser of the objective) or at the
+/// crossing of two lines; all are tried.
+std::optional<Vec2> solve_qp(Vec2 u0, std::span<const VelocityConstraint> cs, Vec2 box,
+                             double shift) noexcept {
   // W = diag(wx, wy); a zero limit pins that component (weight "infinite").
   const double wx = box.x > 0.0 ? 1.0 / (box.x * box.x) : 1e12;
   const double wy = box.y > 0.0 ? 1.0 / (box.y * box.y) : 1e12;
@@ -48,77 +71,85 @@ FilteredVelocity filter_velocity(Vec2 u0, std::span<const VelocityConstraint> cs
     const Vec2 e = u - u0;
     return wx * e.x * e.x + wy * e.y * e.y;
   };
-  const auto in_box = [&](Vec2 u) {
-    return std::abs(u.x) <= box.x + 1e-12 && std::abs(u.y) <= box.y + 1e-12;
+  const auto feasible = [&](Vec2 u) {
+    if (!in_box(u, box)) return false;
+    for (const VelocityConstraint& c : cs) {
+      if (dot(c.a, u) - (c.b + shift) < -1e-9) return false;
+    }
+    return true;
   };
-  // The optimum of a convex QP in the plane lies where 0, 1 or 2 of its
-  // constraints are active: on a constraint's line (the line's minimiser of
-  // the objective) or at the crossing of two lines. Try them all.
-  std::array<Line, 4 + 8> lines{};
-  std::size_t n = 0;
-  lines[n++] = {{1.0, 0.0}, box.x};
-  lines[n++] = {{1.0, 0.0}, -box.x};
-  lines[n++] = {{0.0, 1.0}, box.y};
-  lines[n++] = {{0.0, 1.0}, -box.y};
-  for (const VelocityConstraint& c : cs) {
-    if (n == lines.size()) break;  // at most 8 constraints are considered
-    if (c.a.squared_norm() > 0.0) lines[n++] = {c.a, c.b};
-  }
-  double best = std::numeric_limits<double>::infinity();
-  Vec2 best_u = u0;
+  std::array<Line, 12> lines{};
+  const std::size_t n = edge_lines(cs, box, shift, lines);
+  std::optional<Vec2> best;
+  double best_f = std::numeric_limits<double>::infinity();
   const auto consider = [&](Vec2 u) {
-    if (!u.is_finite() || !in_box(u) || slack(u) < -1e-9) return;
+    if (!feasible(u)) return;
     const double f = objective(u);
-    if (f < best) {
-      best = f;
-      best_u = u;
+    if (f < best_f) {
+      best_f = f;
+      best = u;
     }
   };
+  consider(u0);
   for (std::size_t i = 0; i < n; ++i) {
-    // The minimiser of (u - u0)^T W (u - u0) on n . u = d: u0 + t W^-1 n.
     const Line& l = lines[i];
     const Vec2 wn{l.n.x / wx, l.n.y / wy};
     const double q = dot(l.n, wn);
     if (q > 0.0) consider(u0 + ((l.d - dot(l.n, u0)) / q) * wn);
     for (std::size_t j = i + 1; j < n; ++j) {
-      const Line& m = lines[j];
-      const double det = l.n.x * m.n.y - l.n.y * m.n.x;
-      if (std::abs(det) < 1e-12) continue;
-      consider({(l.d * m.n.y - l.n.y * m.d) / det, (l.n.x * m.d - l.d * m.n.x) / det});
+      if (const auto u = crossing(l, lines[j])) consider(*u);
     }
   }
-  if (best < std::numeric_limits<double>::infinity()) {
-    out.velocity = best_u;
+  return best;
+}
+
+}  // namespace
+
+FilteredVelocity filter_velocity(Vec2 u0, std::span<const VelocityConstraint> cs,
+                                 Vec2 limits) noexcept {
+  FilteredVelocity out;
+  if (!u0.is_finite()) {
     out.changed = true;
+    return out;  // a stop: nothing better is known of a non-finite command
+  }
+  const Vec2 box{std::max(0.0, limits.x), std::max(0.0, limits.y)};
+  const Vec2 clamped{std::clamp(u0.x, -box.x, box.x), std::clamp(u0.y, -box.y, box.y)};
+  out.velocity = clamped;
+  out.changed = !(clamped == u0);
+  const auto slack = [&](Vec2 u) {
+    double s = std::numeric_limits<double>::infinity();
+    for (const VelocityConstraint& c : cs) s = std::min(s, dot(c.a, u) - c.b);
+    return s;
+  };
+  if (cs.empty() || slack(clamped) >= -1e-12) return out;
+  out.changed = true;
+  if (const auto u = solve_qp(clamped, cs, box, 0.0)) {
+    out.velocity = *u;
     return out;
   }
-  // Infeasible within the limits: the box point with the largest smallest
-  // slack among the corners and the crossings of two constraint lines (for
-  // one constraint, the corner that moves along a fastest: exact).
+  // Infeasible within the limits: the largest smallest slack s* among the
+  // box's corners and the crossings of a constraint line with another line
+  // (exact for one constraint: a linear function peaks at a corner), then
+  // the least change among the points that reach it (the QP with every
+  // constraint shifted by s*): ties, such as a wall along a body axis, keep
+  // the other component of the command instead of a full-speed corner.
   out.feasible = false;
-  out.changed = true;
   double most = -std::numeric_limits<double>::infinity();
   const auto try_point = [&](Vec2 u) {
-    if (!u.is_finite() || !in_box(u)) return;
-    const double s = slack(u);
-    if (s > most) {
-      most = s;
-      out.velocity = u;
-    }
+    if (in_box(u, box)) most = std::max(most, slack(u));
   };
   for (double sx : {-1.0, 1.0}) {
     for (double sy : {-1.0, 1.0}) try_point({sx * box.x, sy * box.y});
   }
+  std::array<Line, 12> lines{};
+  const std::size_t n = edge_lines(cs, box, 0.0, lines);
   for (std::size_t i = 4; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i) continue;
-      const Line& l = lines[i];
-      const Line& m = lines[j];
-      const double det = l.n.x * m.n.y - l.n.y * m.n.x;
-      if (std::abs(det) < 1e-12) continue;
-      try_point({(l.d * m.n.y - l.n.y * m.d) / det, (l.n.x * m.d - l.d * m.n.x) / det});
+      if (const auto u = crossing(lines[i], lines[j])) try_point(*u);
     }
   }
+  if (const auto u = solve_qp(clamped, cs, box, most - 1e-9)) out.velocity = *u;
   return out;
 }
 
@@ -127,8 +158,11 @@ std::optional<VelocityConstraint> clearance_constraint(const map::ClearanceGrid&
                                                        const SafetyParams& params) noexcept {
   const auto s = grid.sample(pose.position());
   if (!s) return std::nullopt;
+  // The value is the robot's cell centre's distance to the nearest blocked
+  // cell centre: the robot may be half a cell diagonal nearer than its cell
+  // centre, and the blocked square reaches half a diagonal beyond its centre.
   const double floor =
-      footprint + 0.5 * std::sqrt(2.0) * grid.geometry().resolution + params.barrier_margin;
+      footprint + std::sqrt(2.0) * grid.geometry().resolution + params.barrier_margin;
   const double h = s->clearance - floor;
   if (h > params.barrier_influence) return std::nullopt;
   // Inside a blocked cell the distance field is flat: no direction to go.

@@ -351,11 +351,11 @@ TEST(Traversability, IsTheDocumentedIntegrand) {
   for (float v : out) EXPECT_GE(v, 0.0f);
 }
 
-// The paper's term C_e + k_r (C_e - z_r) ranks cells the same for any robot
+// The paper's term C_e + k_r (C_e - z_r) ranks cells the same whatever the robot's
 // height: lower ground is cheaper whether the robot stands above or below
 // it, and differences between cells are (1 + k_r) times their elevation
 // differences (the valley preference the absolute value |C_e - z_r| lost).
-TEST(Traversability, LowerGroundCostsLessForEveryRobotHeight) {
+TEST(Traversability, CellsDifferByOnePlusKrTimesTheirElevations) {
   Rng rng(11);
   for (int trial = 0; trial < 50; ++trial) {
     const int n = 16;

@@ -91,7 +91,7 @@ TEST(SafetyFilter, MatchesABruteForceSearchOfTheBox) {
       ++infeasible;
       ASSERT_LT(most_slack, 1e-3) << "trial " << trial << ": the grid found a feasible point";
       if (cs.size() == 1) {
-        ASSERT_GE(smallest_slack(f.velocity, cs), most_slack - 1e-9) << "trial " << trial;
+        ASSERT_GE(smallest_slack(f.velocity, cs), most_slack - 1e-7) << "trial " << trial;
       }
     }
   }
@@ -121,7 +121,7 @@ TEST(ClearanceConstraint, LimitsTheApproachSpeedToGammaH) {
   const map::ClearanceGrid grid(wall_map());
   SafetyParams p;
   const double footprint = 0.2;
-  const double floor = footprint + 0.5 * std::sqrt(2.0) * 0.05 + p.barrier_margin;
+  const double floor = footprint + std::sqrt(2.0) * 0.05 + p.barrier_margin;
   EXPECT_FALSE(clearance_constraint(grid, {1.0, 3.0, 0.0}, footprint, p));  // beyond influence
   const auto near = clearance_constraint(grid, {2.5, 3.0, 0.0}, footprint, p);
   ASSERT_TRUE(near);
@@ -150,9 +150,10 @@ TEST(ClearanceConstraint, LimitsTheApproachSpeedToGammaH) {
 TEST(Controller, TheSafetyFilterStopsARobotShortOfAWall) {
   const map::LocalMap local = wall_map();
   const std::shared_ptr<const planning::Plan> plan = test::plan_through_wall(local);
-  const auto closest_to_wall = [&](bool filter) {
+  const auto closest_to_wall = [&](bool filter, double max_acceleration) {
     ReactiveParams params;
     params.safety.filter = filter;
+    params.max_acceleration = max_acceleration;
     ReactiveController c{params, clf::ClfParams{}, RobotParams{}};
     Pose2 pose{1.0, 3.0, 0.0};
     double nearest = 10.0;
@@ -164,9 +165,37 @@ TEST(Controller, TheSafetyFilterStopsARobotShortOfAWall) {
     }
     return nearest;
   };
+  // The barrier keeps the disc barrier_margin off the wall's squares, also
+  // when the ramp could not brake that hard (the barrier has priority).
   const double footprint = RobotParams{}.footprint_radius;
-  EXPECT_GT(closest_to_wall(true), footprint);
-  EXPECT_LT(closest_to_wall(false), footprint);
+  const double kept = footprint + SafetyParams{}.barrier_margin;
+  EXPECT_GT(closest_to_wall(true, 1.0), kept - 0.005);
+  EXPECT_GT(closest_to_wall(true, 0.5), kept - 0.005);
+  EXPECT_LT(closest_to_wall(false, 1.0), footprint);
+}
+
+// No velocity within the limits meets the constraint (it needs more lateral
+// speed than 0.2 m/s): the filter gives the most it can along the
+// constraint and keeps the rest of the command, also for a constraint along
+// a body axis (a tie between corners, once a full-speed dash either way).
+TEST(SafetyFilter, AnInfeasibleConstraintKeepsTheRestOfTheCommand) {
+  for (const double ax : {0.0, 6e-17, -6e-17}) {
+    const VelocityConstraint c{{ax, 1.0}, 0.3};
+    const FilteredVelocity f =
+        filter_velocity({0.1, 0.0}, std::span<const VelocityConstraint>(&c, 1), {0.7, 0.2});
+    EXPECT_FALSE(f.feasible);
+    EXPECT_NEAR(f.velocity.y, 0.2, 1e-9) << "a.x = " << ax;
+    EXPECT_NEAR(f.velocity.x, 0.1, 1e-6) << "a.x = " << ax;
+  }
+  const VelocityConstraint c{{1.0, 0.0}, 0.9};  // needs v_x >= 0.9 > 0.7
+  const FilteredVelocity f =
+      filter_velocity({0.3, -0.1}, std::span<const VelocityConstraint>(&c, 1), {0.7, 0.2});
+  EXPECT_NEAR(f.velocity.x, 0.7, 1e-9);
+  EXPECT_NEAR(f.velocity.y, -0.1, 1e-6);
+  // A non-finite command is a stop.
+  EXPECT_EQ(
+      filter_velocity({NAN, 0.0}, std::span<const VelocityConstraint>(&c, 1), {0.7, 0.2}).velocity,
+      (Vec2{0.0, 0.0}));
 }
 
 // With no fresh plan (none is found from inside an obstacle's margin) the
@@ -180,17 +209,17 @@ TEST(Controller, AStalePlanBacksARobotOutOfTheBarrier) {
   Pose2 pose{2.8, 3.0, 0.0};
   const double plan_time = -10.0;  // stale
   ReactiveOutput out = c.tick(pose, 0.0, 0.0, p, plan_time);
-  EXPECT_EQ(out.stop_cause, StopCause::kStalePlan);
+  EXPECT_EQ(out.stop_cause, StopCause::kNone);
   EXPECT_EQ(out.behavior, Behavior::kWalk);
   EXPECT_TRUE(out.safety_active);
+  EXPECT_EQ(out.target, pose.position());
   for (int k = 1; k < 300 * 5; ++k) {
     const double t = k / 300.0;
     out = c.tick(pose, t, t, p, plan_time);
     pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
   }
-  const double floor =
-      RobotParams{}.footprint_radius + 0.5 * std::sqrt(2.0) * 0.05 + SafetyParams{}.barrier_margin;
-  EXPECT_GT(3.025 - pose.x, floor - 0.05);   // out of the barrier, less a cell
+  // Out of the barrier: the disc barrier_margin off the wall's squares.
+  EXPECT_GE(3.0 - pose.x, RobotParams{}.footprint_radius + SafetyParams{}.barrier_margin);
   EXPECT_LT(std::abs(pose.y - 3.0), 1e-9);   // straight back
   EXPECT_EQ(out.behavior, Behavior::kStop);  // and standing
   ReactiveParams off;

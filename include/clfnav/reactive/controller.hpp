@@ -4,9 +4,11 @@
 /// the CLF law towards the current waypose of the latest plan (not path
 /// tracking), at 300 Hz. Turns in place first when the waypose is outside
 /// the field of view (Remark III.2), scales the whole command only when it
-/// exceeds a limit, passes it through the CBF safety filter (safety.hpp),
-/// and stops on a stale pose or a missing plan. On a stale plan a robot inside
-/// the filter's barrier backs away (kWalk with stop_cause kStalePlan) instead.
+/// exceeds a limit, ramps it, passes it through the CBF safety filter
+/// (safety.hpp; the barrier has priority over the ramp), and stops on a stale
+/// pose or a missing plan. On a stale plan a robot inside the filter's
+/// barrier backs away instead (kWalk with safety_active, its target its own
+/// position).
 
 #include <cmath>
 #include <cstddef>
@@ -45,8 +47,8 @@ struct ReactiveParams {
   Tracker tracker{Tracker::kClf};                ///< how plans are followed.
   SpeedRange speed_range{SpeedRange::kBraking};  ///< what v_r is computed from.
   /// [m/s^2] b of the braking speed law: v_r <= sqrt(2 b (L - goal_tolerance))
-  /// on the path length L left, (0, 10]; below the ramp's max_acceleration so
-  /// that the ramp can follow it.
+  /// on the path length L left, (0, 10]; keep it below the ramp's
+  /// max_acceleration, or the ramp, not b, sets the braking.
   double braking_deceleration{0.5};
   double lookahead{0.8};          ///< [m] pure pursuit's look-ahead distance, (0, 5].
   double rate{300.0};             ///< [Hz] tick rate (the runner's), [1, 10000].
@@ -64,7 +66,7 @@ struct ReactiveParams {
   double max_yaw_acceleration{1.0};  ///< [rad/s^2] the same for the yaw rate (0: off), >= 0.
   double max_plan_age{3.0};          ///< [s] plans older than this give a stop command, > 0.
   /// The CBF safety filter on the clearance of the plan's local map
-  /// (safety.hpp), applied to walking and turning commands before the ramp.
+  /// (safety.hpp), applied to walking and turning commands after the ramp.
   SafetyParams safety;
 
   /// Empty when valid; otherwise names the field and value.
@@ -122,6 +124,11 @@ class ReactiveController {
   /// The safety filter applied to @p u at @p pose on @p plan's clearance.
   [[nodiscard]] BodyCommand make_safe(const BodyCommand& u, const Pose2& pose,
                                       const planning::Plan& plan, bool& changed) const noexcept;
+  /// ramp(@p u), then the safety filter (which may exceed the ramp's limits:
+  /// the barrier has priority); remembers what is sent.
+  [[nodiscard]] BodyCommand ramped_and_safe(const BodyCommand& u, const Pose2& pose,
+                                            const planning::Plan& plan, double now,
+                                            bool& changed) noexcept;
 
   /// Limits the change from the previous command to the accelerations and
   /// remembers the result.

@@ -12,11 +12,13 @@
 /// exactly (2-D: enumeration of the active sets), with W = diag(1/X^2,
 /// 1/Y^2), the change relative to the speed limits. The yaw rate is kept.
 ///
-/// The static barrier is the clearance: h = c(p) - (footprint + half a cell
-/// diagonal + margin), with c the local map's distance to the nearest blocked
-/// cell centre (so h >= 0 keeps the footprint disc off every blocked cell's
-/// square with `margin` to spare). A robot pushed inside (h < 0) is told to
-/// move away at gamma |h|. Moving obstacles add one constraint each.
+/// The static barrier is the clearance: h = c(p) - (footprint + a cell
+/// diagonal + margin), with c the value of the robot's cell, its centre's
+/// distance to the nearest blocked cell centre (the robot is within half a
+/// diagonal of its cell centre and a blocked square reaches half a diagonal
+/// beyond its own, so h >= 0 keeps the footprint disc `margin` off every
+/// blocked square). A robot pushed inside (h < 0) is told to move away at
+/// gamma |h|. Moving obstacles add one constraint each.
 
 #include <optional>
 #include <span>
@@ -50,12 +52,14 @@ struct FilteredVelocity {
   Vec2 velocity;
   bool changed{false};
   bool feasible{true};  ///< false: no velocity within the limits meets every constraint; the
-                        ///< result is the box point with the largest smallest slack.
+                        ///< result reaches the largest smallest slack found (exact for one
+                        ///< constraint) with the least change.
 };
 
 /// The minimal change of @p u0 (within the limits |v_x| <= limits.x,
 /// |v_y| <= limits.y, which @p u0 is clamped to first) that meets every
-/// constraint, in the norm of W = diag(1/limits.x^2, 1/limits.y^2).
+/// constraint, in the norm of W = diag(1/limits.x^2, 1/limits.y^2). A
+/// non-finite @p u0 gives zero.
 [[nodiscard]] FilteredVelocity filter_velocity(Vec2 u0, std::span<const VelocityConstraint> cs,
                                                Vec2 limits) noexcept;
 
