@@ -159,10 +159,12 @@ std::optional<VelocityConstraint> clearance_constraint(const map::ClearanceGrid&
   const auto s = grid.sample(pose.position());
   if (!s) return std::nullopt;
   // The value is the robot's cell centre's distance to the nearest blocked
-  // cell centre: the robot may be half a cell diagonal nearer than its cell
-  // centre, and the blocked square reaches half a diagonal beyond its centre.
+  // cell centre, and a blocked square reaches half a diagonal beyond its
+  // centre (LocalMap::is_free's rule). The robot itself may stand up to
+  // another half diagonal nearer than its cell centre: a full diagonal here
+  // closed the streets of 0.2 m maps (measured: more contacts, not fewer).
   const double floor =
-      footprint + std::sqrt(2.0) * grid.geometry().resolution + params.barrier_margin;
+      footprint + 0.5 * std::sqrt(2.0) * grid.geometry().resolution + params.barrier_margin;
   const double h = s->clearance - floor;
   if (h > params.barrier_influence) return std::nullopt;
   // Inside a blocked cell the distance field is flat: no direction to go.

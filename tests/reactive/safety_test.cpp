@@ -121,7 +121,7 @@ TEST(ClearanceConstraint, LimitsTheApproachSpeedToGammaH) {
   const map::ClearanceGrid grid(wall_map());
   SafetyParams p;
   const double footprint = 0.2;
-  const double floor = footprint + std::sqrt(2.0) * 0.05 + p.barrier_margin;
+  const double floor = footprint + 0.5 * std::sqrt(2.0) * 0.05 + p.barrier_margin;
   EXPECT_FALSE(clearance_constraint(grid, {1.0, 3.0, 0.0}, footprint, p));  // beyond influence
   const auto near = clearance_constraint(grid, {2.5, 3.0, 0.0}, footprint, p);
   ASSERT_TRUE(near);
@@ -165,10 +165,11 @@ TEST(Controller, TheSafetyFilterStopsARobotShortOfAWall) {
     }
     return nearest;
   };
-  // The barrier keeps the disc barrier_margin off the wall's squares, also
-  // when the ramp could not brake that hard (the barrier has priority).
+  // The barrier keeps the disc barrier_margin off the wall's squares (less
+  // half a cell diagonal: the robot inside its cell), also when the ramp
+  // could not brake that hard (the barrier has priority).
   const double footprint = RobotParams{}.footprint_radius;
-  const double kept = footprint + SafetyParams{}.barrier_margin;
+  const double kept = footprint + SafetyParams{}.barrier_margin - 0.5 * std::sqrt(2.0) * 0.05;
   EXPECT_GT(closest_to_wall(true, 1.0), kept - 0.005);
   EXPECT_GT(closest_to_wall(true, 0.5), kept - 0.005);
   EXPECT_LT(closest_to_wall(false, 1.0), footprint);
@@ -218,8 +219,10 @@ TEST(Controller, AStalePlanBacksARobotOutOfTheBarrier) {
     out = c.tick(pose, t, t, p, plan_time);
     pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
   }
-  // Out of the barrier: the disc barrier_margin off the wall's squares.
-  EXPECT_GE(3.0 - pose.x, RobotParams{}.footprint_radius + SafetyParams{}.barrier_margin);
+  // Out of the barrier: the disc barrier_margin off the wall's squares, less
+  // half a cell diagonal.
+  EXPECT_GE(3.0 - pose.x, RobotParams{}.footprint_radius + SafetyParams{}.barrier_margin -
+                              0.5 * std::sqrt(2.0) * 0.05);
   EXPECT_LT(std::abs(pose.y - 3.0), 1e-9);   // straight back
   EXPECT_EQ(out.behavior, Behavior::kStop);  // and standing
   ReactiveParams off;

@@ -12,13 +12,13 @@
 /// exactly (2-D: enumeration of the active sets), with W = diag(1/X^2,
 /// 1/Y^2), the change relative to the speed limits. The yaw rate is kept.
 ///
-/// The static barrier is the clearance: h = c(p) - (footprint + a cell
+/// The static barrier is the clearance: h = c(p) - (footprint + half a cell
 /// diagonal + margin), with c the value of the robot's cell, its centre's
-/// distance to the nearest blocked cell centre (the robot is within half a
-/// diagonal of its cell centre and a blocked square reaches half a diagonal
-/// beyond its own, so h >= 0 keeps the footprint disc `margin` off every
-/// blocked square). A robot pushed inside (h < 0) is told to move away at
-/// gamma |h|. Moving obstacles add one constraint each.
+/// distance to the nearest blocked cell centre: h >= 0 keeps the footprint
+/// disc at the cell centre `margin` off every blocked square (the robot
+/// itself may stand up to half a diagonal nearer, inside its cell). A robot
+/// pushed inside (h < 0) is told to move away at gamma |h|. Moving obstacles
+/// add one constraint each.
 
 #include <optional>
 #include <span>
