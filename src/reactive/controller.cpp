@@ -88,6 +88,20 @@ ReactiveController::ReactiveController(const ReactiveParams& params, const clf::
   throw_if_invalid(params.validate());
   throw_if_invalid(clf.validate());
   throw_if_invalid(robot.validate());
+  // The ramp must (nearly) deliver the barrier's braking, gamma x speed, or
+  // the robot walks through the barrier (1.4 <= 1.5 m/s^2 with the defaults:
+  // about 1 cm of overshoot; at 2.8 against 1 it reached the wall).
+  const double braking = params.safety.barrier_rate * robot.max_forward_speed;
+  if (params.safety.filter && params.max_acceleration > 0.0 &&
+      braking > 1.5 * params.max_acceleration) {
+    throw ParameterError(
+        "ReactiveParams.max_acceleration = " + format_value(params.max_acceleration) +
+        " is invalid with the safety filter: the barrier brakes at up to "
+        "SafetyParams.barrier_rate x max_forward_speed = " +
+        format_value(braking) +
+        " m/s^2, more than 1.5 x max_acceleration (lower barrier_rate, raise "
+        "max_acceleration, set it to 0, or turn the filter off)");
+  }
 }
 
 BodyCommand ReactiveController::saturate(const BodyCommand& u) const noexcept {
@@ -191,11 +205,13 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
 BodyCommand ReactiveController::ramped_and_safe(const BodyCommand& u, const Pose2& pose,
                                                 const planning::Plan& plan, double now,
                                                 bool& changed) noexcept {
-  // The barrier has priority over the ramp: a ramp that limits braking would
-  // let the robot through it. The ramp continues from what was sent.
-  const BodyCommand safe = make_safe(ramp(u, now), pose, plan, changed);
-  previous_ = safe;
-  return safe;
+  // The filter before the ramp: the ramp smooths what the barrier changes.
+  // (After the ramp, the barrier would override the ramp's limits: measured
+  // on the noisy suite, 14 contacts in 9 runs against 4 in 4, from jumps the
+  // biped's per-step commands turn into jitter in tight streets.) The ramp
+  // limits braking too, so with the defaults the robot may overshoot the
+  // barrier by about a centimetre (gamma x max speed = 1.4 m/s^2 > 1 m/s^2).
+  return ramp(make_safe(u, pose, plan, changed), now);
 }
 
 BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pose,

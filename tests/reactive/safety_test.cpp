@@ -165,14 +165,21 @@ TEST(Controller, TheSafetyFilterStopsARobotShortOfAWall) {
     }
     return nearest;
   };
-  // The barrier keeps the disc barrier_margin off the wall's squares (less
-  // half a cell diagonal: the robot inside its cell), also when the ramp
-  // could not brake that hard (the barrier has priority).
+  // The barrier keeps the disc barrier_margin off the wall's squares, less
+  // half a cell diagonal (the robot inside its cell) and what the ramp's
+  // 1 m/s^2 lets it overshoot while braking (about 1 cm; the filter runs
+  // before the ramp).
   const double footprint = RobotParams{}.footprint_radius;
   const double kept = footprint + SafetyParams{}.barrier_margin - 0.5 * std::sqrt(2.0) * 0.05;
-  EXPECT_GT(closest_to_wall(true, 1.0), kept - 0.005);
-  EXPECT_GT(closest_to_wall(true, 0.5), kept - 0.005);
+  EXPECT_GT(closest_to_wall(true, 1.0), kept - 0.015);
+  EXPECT_GT(closest_to_wall(true, 0.0), kept - 1e-3);  // no ramp: no overshoot
   EXPECT_LT(closest_to_wall(false, 1.0), footprint);
+  // A ramp too weak for the barrier's braking is refused.
+  ReactiveParams weak;
+  weak.max_acceleration = 0.5;
+  EXPECT_THROW((ReactiveController{weak, clf::ClfParams{}, RobotParams{}}), ParameterError);
+  weak.safety.filter = false;
+  EXPECT_NO_THROW((ReactiveController{weak, clf::ClfParams{}, RobotParams{}}));
 }
 
 // No velocity within the limits meets the constraint (it needs more lateral

@@ -4,11 +4,9 @@
 /// the CLF law towards the current waypose of the latest plan (not path
 /// tracking), at 300 Hz. Turns in place first when the waypose is outside
 /// the field of view (Remark III.2), scales the whole command only when it
-/// exceeds a limit, ramps it, passes it through the CBF safety filter
-/// (safety.hpp; the barrier has priority over the ramp), and stops on a stale
-/// pose or a missing plan. On a stale plan a robot inside the filter's
-/// barrier backs away instead (kWalk with safety_active, its target its own
-/// position).
+/// exceeds a limit, passes it through the CBF safety filter (safety.hpp),
+/// ramps it, and stops on a stale pose or a missing plan. On a stale plan a robot inside the
+/// filter's barrier backs away instead (kWalk with safety_active, its target its own position).
 
 #include <cmath>
 #include <cstddef>
@@ -66,7 +64,7 @@ struct ReactiveParams {
   double max_yaw_acceleration{1.0};  ///< [rad/s^2] the same for the yaw rate (0: off), >= 0.
   double max_plan_age{3.0};          ///< [s] plans older than this give a stop command, > 0.
   /// The CBF safety filter on the clearance of the plan's local map
-  /// (safety.hpp), applied to walking and turning commands after the ramp.
+  /// (safety.hpp), applied to walking and turning commands before the ramp.
   SafetyParams safety;
 
   /// Empty when valid; otherwise names the field and value.
@@ -124,8 +122,7 @@ class ReactiveController {
   /// The safety filter applied to @p u at @p pose on @p plan's clearance.
   [[nodiscard]] BodyCommand make_safe(const BodyCommand& u, const Pose2& pose,
                                       const planning::Plan& plan, bool& changed) const noexcept;
-  /// ramp(@p u), then the safety filter (which may exceed the ramp's limits:
-  /// the barrier has priority); remembers what is sent.
+  /// The safety filter applied to @p u, then the ramp; remembers what is sent.
   [[nodiscard]] BodyCommand ramped_and_safe(const BodyCommand& u, const Pose2& pose,
                                             const planning::Plan& plan, double now,
                                             bool& changed) noexcept;
