@@ -133,14 +133,13 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     // No fresh plan (the planner may find none from inside an obstacle's
     // margin): stand still, unless the old plan's clearance says the robot
     // is inside the barrier, then back away along its gradient.
-    bool inside = false;
-    (void)make_safe({}, pose, *plan, inside);
-    if (!inside) return stop(StopCause::kStalePlan);
+    const BodyCommand retreat = make_safe({}, pose, *plan, out.safety_active);
+    if (!out.safety_active) return stop(StopCause::kStalePlan);
     out.behavior = Behavior::kWalk;
     out.stop_cause = StopCause::kNone;
     out.target = pose.position();  // no waypose: the barrier alone steers
     out.target_theta = pose.theta;
-    out.command = ramped_and_safe({}, pose, *plan, now, out.safety_active);
+    out.command = ramp(retreat, now);
     return out;
   }
   const auto& w = plan->wayposes;

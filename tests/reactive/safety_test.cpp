@@ -98,12 +98,8 @@ TEST(SafetyFilter, MatchesABruteForceSearchOfTheBox) {
   EXPECT_GT(infeasible, 5);  // the random problems include infeasible ones
 }
 
-map::LocalMap wall_map() {
-  return test::wall_local_map();
-}
-
 TEST(ClearanceGrid, GradientPointsAwayFromTheWall) {
-  const map::ClearanceGrid grid(wall_map());
+  const map::ClearanceGrid grid(test::wall_local_map());
   const auto s = grid.sample({2.0, 3.0});
   ASSERT_TRUE(s);
   EXPECT_NEAR(s->clearance, 3.025 - 2.025, 1e-4);  // cell centres 2.025 and 3.025
@@ -118,7 +114,7 @@ TEST(ClearanceGrid, GradientPointsAwayFromTheWall) {
 // The barrier's constraint: far from the wall nothing, near it an approach
 // speed limited to gamma h, inside the margin a required retreat.
 TEST(ClearanceConstraint, LimitsTheApproachSpeedToGammaH) {
-  const map::ClearanceGrid grid(wall_map());
+  const map::ClearanceGrid grid(test::wall_local_map());
   SafetyParams p;
   const double footprint = 0.2;
   const double floor = footprint + 0.5 * std::sqrt(2.0) * 0.05 + p.barrier_margin;
@@ -148,7 +144,7 @@ TEST(ClearanceConstraint, LimitsTheApproachSpeedToGammaH) {
 // stale plan would after a push): the kinematic robot stops short of the
 // barrier; without the filter it walks into the wall.
 TEST(Controller, TheSafetyFilterStopsARobotShortOfAWall) {
-  const map::LocalMap local = wall_map();
+  const map::LocalMap local = test::wall_local_map();
   const std::shared_ptr<const planning::Plan> plan = test::plan_through_wall(local);
   const auto closest_to_wall = [&](bool filter, double max_acceleration) {
     ReactiveParams params;
@@ -210,7 +206,7 @@ TEST(SafetyFilter, AnInfeasibleConstraintKeepsTheRestOfTheCommand) {
 // robot inside the barrier backs away along the clearance gradient until it
 // is out, then stands; outside the barrier a stale plan is a stop.
 TEST(Controller, AStalePlanBacksARobotOutOfTheBarrier) {
-  const map::LocalMap local = wall_map();
+  const map::LocalMap local = test::wall_local_map();
   const std::shared_ptr<const planning::Plan> p = test::plan_through_wall(local);
   ReactiveController c{ReactiveParams{}, clf::ClfParams{}, RobotParams{}};
   // 0.2 m from the wall's cells (centre 2.8, clearance 0.225 to the centres).
