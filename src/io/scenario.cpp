@@ -457,6 +457,9 @@ std::vector<Binding> map_bindings(map::LocalMapParams& m) {
                "side of the robot-centric local map, (0, 20]"),
           bind(m, sl, "glass_wall_cleanup", &map::LocalMapParams::glass_wall_cleanup, "-",
                "shadow cells behind obstacles seen from the robot"),
+          bind(m, sl, "cell_size", &map::LocalMapParams::cell_size, "m",
+               "a world with finer cells is coarsened by floor(cell_size / resolution) "
+               "(blocked or unknown when any merged cell is; 0: footprint_radius / 3), [0, 1]"),
           bind(t, st, "smoothing_radius", &map::TerrainParams::smoothing_radius, "m",
                "radius of the elevation smoothing disc, [0, 2]"),
           bind(t, st, "min_known_fraction", &map::TerrainParams::min_known_fraction, "1",

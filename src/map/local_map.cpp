@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/map/raycast.hpp>
@@ -11,6 +13,7 @@ ValidationError LocalMapParams::validate() const {
   if (!(side > 0.0 && side <= 20.0)) {
     return "LocalMapParams.side = " + format_value(side) + " is invalid: must be in (0, 20]";
   }
+  if (auto e = require_in_range("LocalMapParams.cell_size", cell_size, 0.0, 1.0)) return e;
   return terrain.validate();
 }
 
@@ -143,6 +146,65 @@ LocalMap LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W,
   LocalMap out;
   build(global, pose_W, out, z_robot);
   return out;
+}
+
+int coarsening_factor(double world_resolution, double cell_size) noexcept {
+  const double r = cell_size / world_resolution;
+  if (!(r >= 2.0)) return 1;  // also NaN
+  constexpr double kMax = 1 << 16;
+  return static_cast<int>(std::floor(std::min(r, kMax) + 1e-9));
+}
+
+GridMap coarsen(const GridMap& fine, int factor) {
+  if (factor < 1) {
+    throw std::invalid_argument("coarsen: factor = " + std::to_string(factor) +
+                                " is invalid: must be >= 1");
+  }
+  const GridGeometry& fg = fine.geometry();
+  const std::span<const float> elevation = fine.layer(fine.layer_id(layers::kElevation));
+  const std::optional<LayerId> obstacle_id = fine.find_layer(layers::kObstacle);
+  std::span<const float> obstacle;
+  if (obstacle_id) obstacle = fine.layer(*obstacle_id);
+  GridGeometry g = fg;
+  g.resolution = fg.resolution * factor;
+  g.width = (fg.width + factor - 1) / factor;
+  g.height = (fg.height + factor - 1) / factor;
+  GridMap coarse(g);
+  const std::span<float> e_out = coarse.layer(coarse.add_layer(layers::kElevation));
+  const std::span<float> o_out = coarse.layer(coarse.add_layer(layers::kObstacle, 0.0f));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int cy = 0; cy < g.height; ++cy) {
+    for (int cx = 0; cx < g.width; ++cx) {
+      const int x0 = cx * factor;
+      const int y0 = cy * factor;
+      const int x1 = std::min(x0 + factor, fg.width);
+      const int y1 = std::min(y0 + factor, fg.height);
+      const bool partial = x1 - x0 < factor || y1 - y0 < factor;
+      float highest = -std::numeric_limits<float>::infinity();
+      bool unknown = false;
+      bool blocked = partial;
+      bool obstacle_known = partial || obstacle.empty();
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+          const std::size_t i = fg.linear({x, y});
+          const float v = elevation[i];
+          if (std::isnan(v)) {
+            unknown = true;
+          } else {
+            highest = std::max(highest, v);
+          }
+          if (!obstacle.empty() && !std::isnan(obstacle[i])) {
+            obstacle_known = true;
+            blocked = blocked || obstacle[i] > 0.5f;
+          }
+        }
+      }
+      const std::size_t c = g.linear({cx, cy});
+      e_out[c] = unknown ? nan : highest;
+      o_out[c] = blocked ? 1.0f : (obstacle_known ? 0.0f : nan);
+    }
+  }
+  return coarse;
 }
 
 void compute_derived_layers(GridMap& map, const TerrainParams& params) {

@@ -59,16 +59,34 @@ std::optional<std::string> check_mission(const SimConfig& c, const TrueWorld& tr
 
 // --- PlanningCycle ---------------------------------------------------------
 
+namespace {
+/// The world coarsened to the cells the planner needs, or nothing when its
+/// own cells are no finer than that.
+std::optional<map::GridMap> coarse_world(const SimConfig& c) {
+  if (c.world == nullptr) throw ParameterError("SimConfig.world is not set");
+  const double cell = c.map.cell_size > 0.0 ? c.map.cell_size : c.robot.footprint_radius / 3.0;
+  const int factor = map::coarsening_factor(c.world->geometry().resolution, cell);
+  if (factor == 1) return std::nullopt;
+  return map::coarsen(*c.world, factor);
+}
+}  // namespace
+
 PlanningCycle::PlanningCycle(const SimConfig& config)
     : c_(config),
+      coarse_world_(coarse_world(config)),
       planner_(config.planner, config.clf, config.robot),
       builder_(config.map),
       planner_goal_(config.goals.empty() ? config.start.position() : config.goals.front()) {
   if (config.global.enabled && config.turning == Turning::kNone) {
     // Away from a tight start the planner needs the footprint plus its margin.
-    global_.emplace(config.global, *config.world, config.map.terrain, config.robot.footprint_radius,
+    global_.emplace(config.global, planning_world(), config.map.terrain,
+                    config.robot.footprint_radius,
                     config.robot.footprint_radius + config.planner.clearance_margin);
   }
+}
+
+const map::GridMap& PlanningCycle::planning_world() const noexcept {
+  return coarse_world_ ? *coarse_world_ : *c_.world;
 }
 
 double PlanningCycle::travel_direction(const Pose2& estimate) {
@@ -140,7 +158,7 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
   cycle = CycleRecord{};
   cycle.t = t;
   cycle.pose = estimate;
-  builder_.build(*c_.world, estimate, local_);
+  builder_.build(planning_world(), estimate, local_);
   cycle.local = local_.geometry();
   const double travel = travel_direction(estimate);
   std::optional<mission::Subgoal> sub;

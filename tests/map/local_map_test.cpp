@@ -129,6 +129,114 @@ TEST(LocalMap, ExportsItsLayers) {
   EXPECT_GT(n.blocked, 0u);
 }
 
+/// A 0.03 m world (as a fine SLAM map) with random obstacles, unknown specks
+/// and, unless @p flat, random bumps; its width and height are no multiples
+/// of 2 or 3.
+GridMap speckled_map(std::uint64_t seed, bool flat = false) {
+  GridMap m({0.03, {-2.0, -1.5}, 161, 127});
+  const LayerId e = m.add_layer(layers::kElevation, 0.0f);
+  const LayerId o = m.add_layer(layers::kObstacle, 0.0f);
+  Rng rng(seed);
+  for (std::size_t i = 0; i < m.geometry().cell_count(); ++i) {
+    const double u = rng.uniform01();
+    if (u < 0.02) m.layer(o)[i] = 1.0f;
+    if (u > 0.99) m.layer(e)[i] = std::numeric_limits<float>::quiet_NaN();
+    if (!flat && u >= 0.02 && u < 0.05) m.layer(e)[i] = static_cast<float>(rng.uniform(0.0, 0.3));
+  }
+  return m;
+}
+
+TEST(Coarsen, FactorIsTheLargestThatStaysWithinTheCellSize) {
+  EXPECT_EQ(coarsening_factor(0.03, 0.2 / 3.0), 2);
+  EXPECT_EQ(coarsening_factor(0.03, 0.09), 3);
+  EXPECT_EQ(coarsening_factor(0.05, 0.2 / 3.0), 1);
+  EXPECT_EQ(coarsening_factor(0.2, 0.2 / 3.0), 1);
+  EXPECT_EQ(coarsening_factor(0.05, 0.1), 2);
+  EXPECT_EQ(coarsening_factor(0.05, 0.0), 1);
+  EXPECT_EQ(coarsening_factor(0.05, std::numeric_limits<double>::quiet_NaN()), 1);
+  const GridMap fine = speckled_map(1);
+  EXPECT_THROW((void)coarsen(fine, 0), std::invalid_argument);
+  GridMap no_elevation({0.03, {0.0, 0.0}, 4, 4});
+  EXPECT_THROW((void)coarsen(no_elevation, 2), std::out_of_range);
+}
+
+TEST(Coarsen, EveryCoarseCellIsAsBlockedUnknownAndHighAsTheCellsItMerges) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const GridMap fine = speckled_map(seed);
+    for (int factor : {1, 2, 3}) {
+      const GridMap coarse = coarsen(fine, factor);
+      const GridGeometry& fg = fine.geometry();
+      const GridGeometry& cg = coarse.geometry();
+      ASSERT_DOUBLE_EQ(cg.resolution, fg.resolution * factor);
+      ASSERT_EQ(cg.width, (fg.width + factor - 1) / factor);
+      ASSERT_EQ(cg.origin, fg.origin);
+      const auto fe = fine.layer(fine.layer_id(layers::kElevation));
+      const auto fo = fine.layer(fine.layer_id(layers::kObstacle));
+      const auto ce = coarse.layer(coarse.layer_id(layers::kElevation));
+      const auto co = coarse.layer(coarse.layer_id(layers::kObstacle));
+      // Naive reference: each fine cell against the coarse cell holding its centre.
+      std::vector<int> merged(cg.cell_count(), 0);
+      std::vector<float> highest(cg.cell_count(), -std::numeric_limits<float>::infinity());
+      for (std::size_t i = 0; i < fg.cell_count(); ++i) {
+        const auto c = cg.cell_at(fg.center(fg.cell(i)));
+        ASSERT_TRUE(c);
+        const std::size_t j = cg.linear(*c);
+        ++merged[j];
+        if (fo[i] > 0.5f) {
+          ASSERT_EQ(co[j], 1.0f);
+        }
+        if (std::isnan(fe[i])) {
+          ASSERT_TRUE(std::isnan(ce[j]));
+        } else {
+          highest[j] = std::max(highest[j], fe[i]);
+        }
+      }
+      for (std::size_t j = 0; j < cg.cell_count(); ++j) {
+        // The coarse value is the highest merged value, not a new one,
+        if (!std::isnan(ce[j])) {
+          ASSERT_EQ(ce[j], highest[j]) << "coarse cell " << j;
+        }
+        // and a cell reaching beyond the fine map is blocked.
+        if (merged[j] < factor * factor) {
+          ASSERT_EQ(co[j], 1.0f);
+        }
+      }
+    }
+  }
+}
+
+TEST(Coarsen, AFreeDiscOnTheCoarseLocalMapTouchesNoBlockedFineCell) {
+  const GridMap fine = speckled_map(7, true);
+  const LocalMapParams params;
+  const Pose2 centre{0.4, 0.4, 0.0};
+  const LocalMap local_fine = LocalMapBuilder(params).build(fine, centre);
+  const LocalMap local_coarse = LocalMapBuilder(params).build(coarsen(fine, 2), centre);
+  ASSERT_DOUBLE_EQ(local_coarse.geometry().resolution, 0.06);
+  const GridGeometry& g = local_fine.geometry();
+  Rng rng(11);
+  const double radius = 0.12;
+  int free_discs = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const Vec2 p{rng.uniform(-2.2, 3.0), rng.uniform(-1.7, 2.5)};
+    // Free of every coarse blocked square: from p's cell centre, p is within
+    // half a diagonal, and a square's nearest point within half a diagonal of its centre.
+    const double diagonal = std::sqrt(2.0) * local_coarse.geometry().resolution;
+    if (!(local_coarse.clearance_at(p) > radius + diagonal)) continue;
+    ++free_discs;
+    // No blocked fine square within the disc (nearest point of each square).
+    for (std::size_t j = 0; j < g.cell_count(); ++j) {
+      if (is_walkable(local_fine.classes()[j])) continue;
+      if ((g.center(g.cell(j)) - p).norm() > 2.0 * radius) continue;
+      const Vec2 c = g.center(g.cell(j));
+      const double h = 0.5 * g.resolution;
+      const double dx = std::max(0.0, std::abs(p.x - c.x) - h);
+      const double dy = std::max(0.0, std::abs(p.y - c.y) - h);
+      ASSERT_GT(std::hypot(dx, dy), radius) << "point " << p.x << "," << p.y;
+    }
+  }
+  EXPECT_GT(free_discs, 100);
+}
+
 TEST(DerivedLayers, WholeMap) {
   GridMap global = hilly_map();
   compute_derived_layers(global, TerrainParams{});

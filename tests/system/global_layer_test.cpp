@@ -161,6 +161,36 @@ TEST(PlanningCycle, AStartInCollisionHasItsOwnStatus) {
       << cycle.last_plan().reason;
 }
 
+TEST(PlanningCycle, AFineWorldIsPlannedOnCellsOfAThirdOfTheFootprint) {
+  // A 0.025 m floor with a box between start and goal.
+  map::GridMap w({0.025, {0.0, 0.0}, 480, 320});
+  w.add_layer(map::layers::kElevation, 0.0f);
+  w.add_layer(map::layers::kObstacle, 0.0f);
+  test::add_box(w, {5.0, 6.0, 3.0, 5.0});
+  const auto cell_of_cycle = [&](double footprint, double cell_size) {
+    SimConfig c;
+    c.world = &w;
+    c.start = {2.0, 4.0, 0.0};
+    c.goals = {{10.0, 4.0}};
+    c.robot.footprint_radius = footprint;
+    c.map.cell_size = cell_size;
+    PlanningCycle cycle(c);
+    CycleRecord record;
+    planning::StopCondition stop;
+    stop.max_iterations = 300;
+    const auto plan = cycle.run(0.0, c.start, c.goals.front(), nullptr, 0, stop, 1, record);
+    EXPECT_TRUE(plan != nullptr && plan->status == planning::PlanStatus::kExact)
+        << cycle.last_plan().reason;
+    EXPECT_EQ(cycle.planning_world().geometry().resolution,
+              cycle.local_map().geometry().resolution);
+    return cycle.local_map().geometry().resolution;
+  };
+  EXPECT_DOUBLE_EQ(cell_of_cycle(0.2, 0.0), 0.05);     // floor(0.0667 / 0.025) = 2
+  EXPECT_DOUBLE_EQ(cell_of_cycle(0.3, 0.0), 0.1);      // floor(0.1 / 0.025) = 4
+  EXPECT_DOUBLE_EQ(cell_of_cycle(0.2, 0.001), 0.025);  // the world's own cells
+  EXPECT_DOUBLE_EQ(cell_of_cycle(0.2, 0.08), 0.075);   // floor(0.08 / 0.025) = 3
+}
+
 TEST(MissionProgress, FieldMeasureCountsADetourAsProgress) {
   // Walking away from the goal round a pocket: the straight-line distance
   // grows while the cost-to-go falls.

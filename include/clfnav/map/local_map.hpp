@@ -20,7 +20,11 @@ namespace clfnav::map {
 struct LocalMapParams {
   double side{8.0};                ///< [m] side of the square, (0, 20] (paper: 8 m in simulation).
   bool glass_wall_cleanup{false};  ///< cast rays from the robot and shadow cells behind obstacles.
-  TerrainParams terrain;           ///< derived-layer parameters.
+  /// [m] cells the planner needs at most, [0, 1]: a world map with finer cells
+  /// is coarsened (see coarsen()) by coarsening_factor() before cropping.
+  /// 0: a third of the robot's footprint radius (resolved by the system).
+  double cell_size{0.0};
+  TerrainParams terrain;  ///< derived-layer parameters.
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -118,6 +122,22 @@ class LocalMapBuilder {
  private:
   LocalMapParams params_;
 };
+
+/// Cells of a world of @p world_resolution [m] per side of one cell of at
+/// most @p cell_size [m]: max(1, floor(cell_size / world_resolution)) (1 for
+/// a non-positive or NaN cell_size).
+[[nodiscard]] int coarsening_factor(double world_resolution, double cell_size) noexcept;
+
+/// The world map @p fine with @p factor x @p factor of its cells merged into
+/// one, for a planner that needs no finer cells: same origin, resolution
+/// factor times larger, ceil(width / factor) x ceil(height / factor) cells;
+/// an "elevation" layer (required) and an "obstacle" layer, nothing else.
+/// Conservative: a coarse cell's elevation is the highest of its cells, NaN
+/// (unknown) when any of them is unknown; it is an obstacle when any of its
+/// cells is, and so is a cell of the last row or column that reaches beyond
+/// the fine map. Factor 1 copies those two layers. Throws
+/// std::invalid_argument for factor < 1 or a missing elevation layer.
+[[nodiscard]] GridMap coarsen(const GridMap& fine, int factor);
 
 /// Computes the derived layers of a whole grid map (smoothed elevation,
 /// slope, class, clearance, cost) in place, adding them as layers named

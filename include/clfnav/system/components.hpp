@@ -87,6 +87,9 @@ class PlanningCycle {
   [[nodiscard]] const planning::Plan& last_plan() const noexcept { return last_plan_; }
   /// The last cycle's local map.
   [[nodiscard]] const map::LocalMap& local_map() const noexcept { return local_; }
+  /// The map local maps are cropped from: the configured world, coarsened to
+  /// map.cell_size (a third of the footprint radius by default) when finer.
+  [[nodiscard]] const map::GridMap& planning_world() const noexcept;
 
  private:
   /// Direction of travel: from where the robot was 1 m of path ago.
@@ -94,6 +97,7 @@ class PlanningCycle {
   std::optional<mission::Subgoal> turn_goal(const Pose2& pose, Vec2 goal, double travel);
 
   const SimConfig& c_;
+  std::optional<map::GridMap> coarse_world_;  ///< set when the world is finer than needed.
   planning::ClfRrtStar planner_;
   map::LocalMapBuilder builder_;
   map::LocalMap local_;
