@@ -360,6 +360,11 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
            "probability of a sample in the sector towards the goal, [0, 1]"),
       bind(p, s, "sector_half_angle", &P::sector_half_angle, "rad",
            "half-angle of that sector, (0, pi]"),
+      bind(p, s, "route_probability", &P::route_probability, "1",
+           "probability of a sample near the global layer's way through the local map "
+           "(without one: in the sector), [0, 1]"),
+      bind(p, s, "route_sigma", &P::route_sigma, "m",
+           "standard deviation of route samples, (0, 10]"),
       bind(p, s, "kappa", &P::kappa, "m", "path-length cap of Extend, (0, 20]"),
       bind(p, s, "steer_tolerance", &P::steer_tolerance, "m",
            "Steer ends this close to its target, (0, 0.5]"),

@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <stdexcept>
+#include <string>
 
 #include <clfnav/core/angle.hpp>
 #include <clfnav/planning/planner.hpp>
@@ -14,11 +16,14 @@ ValidationError PlannerParams::validate() const {
   if (auto e = probability("PlannerParams.goal_bias", goal_bias)) return e;
   if (auto e = probability("PlannerParams.gaussian_probability", gaussian_probability)) return e;
   if (auto e = probability("PlannerParams.sector_probability", sector_probability)) return e;
-  if (goal_bias + gaussian_probability + sector_probability > 1.0 + 1e-12) {
-    return "PlannerParams.goal_bias + gaussian_probability + sector_probability = " +
-           format_value(goal_bias + gaussian_probability + sector_probability) +
-           " is invalid: must be <= 1";
+  if (auto e = probability("PlannerParams.route_probability", route_probability)) return e;
+  const double total = goal_bias + gaussian_probability + sector_probability + route_probability;
+  if (total > 1.0 + 1e-12) {
+    return "PlannerParams.goal_bias + gaussian_probability + sector_probability + "
+           "route_probability = " +
+           format_value(total) + " is invalid: must be <= 1";
   }
+  if (auto e = require_in_range("PlannerParams.route_sigma", route_sigma, 1e-6, 10.0)) return e;
   if (auto e = require_in_range("PlannerParams.gaussian_sigma", gaussian_sigma, 1e-6, 10.0))
     return e;
   if (auto e = require_in_range("PlannerParams.sector_half_angle", sector_half_angle, 1e-6, kPi))
@@ -231,6 +236,25 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   return status;
 }
 
+void ClfRrtStar::set_route(std::span<const Vec2> route) {
+  route_.clear();
+  route_length_.clear();
+  for (const Vec2& q : route) {
+    if (!q.is_finite()) {
+      throw std::invalid_argument("ClfRrtStar::set_route: point " + std::to_string(route_.size()) +
+                                  " is not finite");
+    }
+    route_length_.push_back(route_.empty() ? 0.0
+                                           : route_length_.back() + (q - route_.back()).norm());
+    route_.push_back(q);
+  }
+  // A single point or a route of no length guides nothing the goal does not.
+  if (route_.size() < 2 || !(route_length_.back() > 0.0)) {
+    route_.clear();
+    route_length_.clear();
+  }
+}
+
 double ClfRrtStar::clearance_normal() const noexcept {
   if (local_ == nullptr) return 0.0;
   const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
@@ -378,7 +402,21 @@ Vec2 ClfRrtStar::sample() {
     }
     p = {rng_.normal(center.x, params_.gaussian_sigma),
          rng_.normal(center.y, params_.gaussian_sigma)};
-  } else if (u < params_.goal_bias + params_.gaussian_probability + params_.sector_probability) {
+  } else if (u < params_.goal_bias + params_.gaussian_probability + params_.route_probability &&
+             !route_.empty()) {
+    // Near a point drawn uniformly by length along the route.
+    const double at = rng_.uniform(0.0, route_length_.back());
+    const auto k = static_cast<std::size_t>(
+        std::upper_bound(route_length_.begin(), route_length_.end(), at) - route_length_.begin());
+    Vec2 center = route_.back();
+    if (k < route_.size()) {
+      const double piece = route_length_[k] - route_length_[k - 1];
+      const double f = piece > 0.0 ? (at - route_length_[k - 1]) / piece : 0.0;
+      center = route_[k - 1] + f * (route_[k] - route_[k - 1]);
+    }
+    p = {rng_.normal(center.x, params_.route_sigma), rng_.normal(center.y, params_.route_sigma)};
+  } else if (u < params_.goal_bias + params_.gaussian_probability + params_.route_probability +
+                     params_.sector_probability) {
     const Vec2 d = goal_ - root;
     const double bearing =
         std::atan2(d.y, d.x) + rng_.uniform(-params_.sector_half_angle, params_.sector_half_angle);

@@ -216,6 +216,13 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
         resume ? planning::PlanStatus::kExact
         : keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)
                : planner_.reset(local_, estimate, sub->goal, seed);
+    // Samples near the field's way through the local map find its narrow
+    // passages (and so does a resumed tree from the same spot).
+    if (global_) {
+      planner_.set_route(global_->route(local_, estimate.position()));
+    } else {
+      planner_.set_route({});
+    }
     const std::size_t before = resume ? planner_.iterations() : 0;
     last_plan_ = ready == planning::PlanStatus::kExact ? planner_.solve(stop) : planner_.solve({});
     const planning::Plan& p = last_plan_;

@@ -124,6 +124,17 @@ std::optional<mission::Subgoal> GlobalLayer::choose(const map::LocalMap& local, 
   return sub;
 }
 
+std::vector<Vec2> GlobalLayer::route(const map::LocalMap& local, Vec2 p) const {
+  const map::GridGeometry& lg = local.geometry();
+  // The way leaves a square of n cells after at most 4n steps of 8-neighbours
+  // (it never revisits a cell); the bound only caps the work.
+  const auto n = static_cast<std::size_t>(lg.size_x() / field_.geometry().resolution) + 1;
+  std::vector<Vec2> path = field_.path_from(p, 4 * n);
+  const auto out = std::find_if(path.begin(), path.end(), [&](Vec2 q) { return !lg.contains(q); });
+  path.erase(out, path.end());
+  return path;
+}
+
 double GlobalLayer::value_near(Vec2 p) const noexcept {
   const map::GridGeometry& g = field_.geometry();
   if (!field_.valid() || !p.is_finite()) return kInf;

@@ -27,7 +27,11 @@ struct PlannerParams {
       0.25};  ///< probability of a Gaussian sample around the best path (or the goal), [0, 1].
   double gaussian_sigma{0.5};  ///< [m] standard deviation of Gaussian samples, (0, 10].
   double sector_probability{
-      0.4};  ///< probability of a sample in the sector towards the goal, [0, 1].
+      0.25};  ///< probability of a sample in the sector towards the goal, [0, 1].
+  /// Probability of a sample near the route set by set_route() (the global
+  /// layer's way to the goal); without a route, a sample in the sector. [0, 1].
+  double route_probability{0.15};
+  double route_sigma{0.1};  ///< [m] standard deviation of route samples, (0, 10].
   double sector_half_angle{
       kPi / 4};  ///< [rad] half-angle of that sector around the start-goal bearing, (0, pi].
   // Extension and steering (Sec. IV-B-7).

@@ -152,6 +152,14 @@ class ClfRrtStar {
   PlanStatus warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal,
                         std::uint64_t seed, const Plan& previous, std::size_t first_unreached);
 
+  /// A route to the goal (a polyline, e.g. the global layer's way through
+  /// the local map) to sample near with probability route_probability; an
+  /// empty one (or one of no length) clears it, and that share goes to the
+  /// sector. Kept across reset() and warm_start() until set again. Throws
+  /// std::invalid_argument for a non-finite point.
+  void set_route(std::span<const Vec2> route);
+  [[nodiscard]] std::span<const Vec2> route() const noexcept { return route_; }
+
   /// Grows the tree until @p stop; publishes every improved path at once.
   Plan solve(const StopCondition& stop);
 
@@ -251,6 +259,8 @@ class ClfRrtStar {
   bool warm_started_{false};
   bool anchored_{false};  ///< warm-started: the root's only child is the kept waypose.
   Snapshot<Plan> published_;
+  std::vector<Vec2> route_;           ///< sampling guide (set_route()), empty: none.
+  std::vector<double> route_length_;  ///< [m] length along route_ up to each point.
   // Scratch reused across iterations.
   clf::Rollout rollout_;
   Edge edge_a_, edge_b_;

@@ -123,6 +123,11 @@ class GlobalLayer {
   /// +inf when none is reachable.
   [[nodiscard]] double value_near(Vec2 p) const noexcept;
 
+  /// The field's cheapest way from @p p towards the goal while it stays in
+  /// @p local (the planner's sampling guide, ClfRrtStar::set_route); empty
+  /// when @p p's cell has no finite value.
+  [[nodiscard]] std::vector<Vec2> route(const map::LocalMap& local, Vec2 p) const;
+
   [[nodiscard]] const global::MapMemory& memory() const noexcept { return memory_; }
   [[nodiscard]] const global::CostToGoField& field() const noexcept { return field_; }
   [[nodiscard]] const std::vector<RecoveryRecord>& recoveries() const noexcept {
