@@ -172,7 +172,9 @@ int run_map(const MapOptions& o) {
         if (!field.compute(memory, *field_goal))
           throw UsageError(
               fmt::format("--goal: ({}, {}) lies outside the map", field_goal->x, field_goal->y));
-        const double spacing = draw_global_overlay(axes, memory, field);
+        const double spacing = draw_global_overlay(
+            axes, memory, field, 0.0,
+            in.start ? std::optional<Vec2>(in.start->position()) : std::nullopt);
         const double at_start =
             in.start ? field.at(in.start->position()) : std::numeric_limits<double>::quiet_NaN();
         canvas.text(rect.left + 70.0, rect.top + rect.height - 12.0,

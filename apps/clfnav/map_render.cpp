@@ -170,15 +170,19 @@ viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::Gr
 }
 
 double draw_global_overlay(viz::Axes& axes, const global::MapMemory& memory,
-                           const global::CostToGoField& field, double contour_spacing) {
+                           const global::CostToGoField& field, double contour_spacing,
+                           std::optional<Vec2> reference) {
   const map::GridGeometry& g = memory.geometry();
   const auto values = field.values();
   const bool has_field = field.valid() && values.size() == g.cell_count();
   double spacing = contour_spacing;
   if (has_field && !(spacing > 0.0)) {
-    double hi = 0.0;
-    for (double v : values) {
-      if (std::isfinite(v)) hi = std::max(hi, v);
+    double hi = reference ? field.at(*reference) : 0.0;
+    if (!(std::isfinite(hi) && hi > 0.0)) {
+      hi = 0.0;
+      for (double v : values) {
+        if (std::isfinite(v)) hi = std::max(hi, v);
+      }
     }
     // A 1-2-5 step giving about 15 contours.
     const double raw = std::max(hi / 15.0, 0.1);
@@ -205,7 +209,11 @@ double draw_global_overlay(viz::Axes& axes, const global::MapMemory& memory,
       for (const map::CellIndex n : {map::CellIndex{x + 1, y}, map::CellIndex{x, y + 1}}) {
         if (!g.contains(n)) continue;
         const std::size_t j = g.linear(n);
-        if (std::isfinite(values[j]) && band(j) != b) edge = true;
+        // Not where the value climbs more than 5 m per metre (the margin
+        // band's penalty): level lines would crowd into a solid ring there.
+        if (std::isfinite(values[j]) && std::abs(band(j) - b) == 1.0 &&
+            std::abs(values[j] - values[i]) <= 5.0 * g.resolution)
+          edge = true;
       }
       if (edge) raster.pixels[i] = {0.0, 0.75, 0.85, 0.9};
     }

@@ -47,9 +47,13 @@ viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::Gr
 
 /// Overlays the global layer on axes drawn by draw_map_layer(): unseen memory
 /// cells under a white veil and contours of the cost-to-go every
-/// @p contour_spacing metres (0: about 15 contours over the field's range).
+/// @p contour_spacing metres (0: about 15 contours up to the value at
+/// @p reference, the start, or over the field's range without one). A
+/// contour is drawn where one level is crossed between neighbours, not
+/// across the steep margin band (more than 5 m of cost per metre).
 /// Returns the spacing used (0 when the field is empty).
 double draw_global_overlay(viz::Axes& axes, const global::MapMemory& memory,
-                           const global::CostToGoField& field, double contour_spacing = 0.0);
+                           const global::CostToGoField& field, double contour_spacing = 0.0,
+                           std::optional<Vec2> reference = std::nullopt);
 
 }  // namespace clfnav::app

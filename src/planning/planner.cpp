@@ -613,8 +613,9 @@ void ClfRrtStar::publish(double elapsed) {
   published_cost_ = cost;
   if (std::isnan(first_solution_time_)) first_solution_time_ = elapsed;
   history_.emplace_back(elapsed, cost);
-  published_.store(
-      std::make_shared<const Plan>(make_plan(best_goal_node_, PlanStatus::kExact, "")));
+  auto plan = std::make_shared<const Plan>(make_plan(best_goal_node_, PlanStatus::kExact, ""));
+  published_.store(plan);
+  if (on_improvement_) on_improvement_(plan);
 }
 
 Plan ClfRrtStar::solve(const StopCondition& stop) {

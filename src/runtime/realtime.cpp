@@ -107,6 +107,9 @@ struct Shared {
   std::size_t waypose_index{0};                     ///< ... and its target there.
   std::size_t goal_index{0};                        ///< mission goal (reactive -> planning).
   std::vector<system::CycleRecord> field_measures;  ///< global layer's progress (-> reactive).
+  /// Plans the reactive loop let go of (reactive -> planning), so that their
+  /// memory is freed on the planning thread, not within a 300 Hz tick.
+  std::vector<std::shared_ptr<const planning::Plan>> retired;
 };
 
 }  // namespace
@@ -130,10 +133,21 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
   stats = RealtimeStats{};
 
   // The planning loop.
+  shared.retired.reserve(64);
   auto planning_loop = [&](const std::stop_token& token) {
     const double period = 1.0 / c.system.planner_rate;
     std::size_t k = 0;
     std::size_t goal_seen = 0;
+    std::vector<std::shared_ptr<const planning::Plan>> retired;
+    retired.reserve(64);
+    // Every improvement goes to the reactive loop as soon as it is found.
+    std::shared_ptr<const planning::Plan> handed;
+    const auto hand_over = [&](std::shared_ptr<const planning::Plan> plan) {
+      handed = plan;
+      const std::lock_guard<std::mutex> lock(shared.mutex);
+      shared.plan = std::move(plan);
+      shared.plan_time = clock.now();
+    };
     while (!token.stop_requested() && !done.load()) {
       std::this_thread::sleep_until(clock.at(static_cast<double>(k) * period));
       if (token.stop_requested() || done.load()) break;
@@ -151,17 +165,30 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
         waypose = shared.waypose_index;
         goal_index = shared.goal_index;
       }
+      {
+        const std::lock_guard<std::mutex> lock(shared.mutex);
+        retired.swap(shared.retired);
+      }
+      retired.clear();  // the last references: freed here
       if (goal_index >= goals.size()) break;
       if (goal_index != goal_seen) {
         planning.goal_reached();
         goal_seen = goal_index;
       }
-      planning::StopCondition stop = c.system.cycle_stop();
+      // The anytime planner refines until the cycle's budget (no convergence
+      // stop: an improvement found late in the cycle reaches the robot too).
+      planning::StopCondition stop;
       stop.time_budget = options.planner_budget * period;
       stop.cancel = &done;
       system::CycleRecord cycle;
+      handed.reset();
       auto plan = planning.run(t, pose->pose, goals[goal_index], following, waypose, stop,
-                               root.derive(100 + cycles.size()).seed(), cycle);
+                               root.derive(100 + cycles.size()).seed(), cycle, hand_over);
+      // The cycle's exact plan is its last improvement, already handed over.
+      if (plan && handed && plan->status == planning::PlanStatus::kExact &&
+          plan->cost == handed->cost) {
+        plan.reset();
+      }
       robot.planner_status(cycle.status);
       robot.cycle(cycle, plan,
                   robot.wants_tree() ? system::tree_edges(planning.planner().tree())
@@ -214,7 +241,12 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
       const std::optional<StampedPose> pose = robot.latest_pose();
       {
         const std::lock_guard<std::mutex> lock(shared.mutex);
-        plan = shared.plan;
+        if (shared.plan != plan) {
+          // Freed by the planning loop (the capacity is reserved: no allocation).
+          if (plan && shared.retired.size() < shared.retired.capacity())
+            shared.retired.push_back(std::move(plan));
+          plan = shared.plan;
+        }
         plan_time = shared.plan_time;
         measures.swap(shared.field_measures);
       }

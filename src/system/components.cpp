@@ -153,7 +153,8 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
 std::shared_ptr<const planning::Plan> PlanningCycle::run(
     double t, const Pose2& estimate, Vec2 goal,
     const std::shared_ptr<const planning::Plan>& previous, std::size_t waypose_index,
-    const planning::StopCondition& stop, std::uint64_t seed, CycleRecord& cycle) {
+    const planning::StopCondition& stop, std::uint64_t seed, CycleRecord& cycle,
+    const PlanSink& improved) {
   const auto t0 = std::chrono::steady_clock::now();
   cycle = CycleRecord{};
   cycle.t = t;
@@ -223,8 +224,26 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     } else {
       planner_.set_route({});
     }
+    // What the reactive loop gets: the plan with how far the mission goes on
+    // beyond its goal and the clearance of this cycle's map for the safety
+    // filter (the local map itself is rebuilt in place), shared by every
+    // plan of the cycle.
+    std::shared_ptr<const map::ClearanceGrid> clearance;
+    const auto handover = [&](const planning::Plan& plan) {
+      auto published = std::make_shared<planning::Plan>(plan);
+      if (!sub->is_final) published->continues_for = (goal - sub->goal).norm();
+      if (!clearance) clearance = std::make_shared<const map::ClearanceGrid>(local_);
+      published->clearance = clearance;
+      return published;
+    };
+    if (improved) {
+      planner_.set_on_improvement([&](const std::shared_ptr<const planning::Plan>& plan) {
+        if (plan->wayposes.size() >= 2) improved(handover(*plan));
+      });
+    }
     const std::size_t before = resume ? planner_.iterations() : 0;
     last_plan_ = ready == planning::PlanStatus::kExact ? planner_.solve(stop) : planner_.solve({});
+    planner_.set_on_improvement({});
     const planning::Plan& p = last_plan_;
     cycle.status = p.status;
     cycle.iterations = planner_.iterations() - before;
@@ -237,12 +256,7 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     if ((p.status == planning::PlanStatus::kExact ||
          p.status == planning::PlanStatus::kApproximate) &&
         p.wayposes.size() >= 2) {
-      auto published = std::make_shared<planning::Plan>(p);
-      if (!sub->is_final) published->continues_for = (goal - sub->goal).norm();
-      // The reactive loop's safety filter reads this map's clearance until
-      // the next plan (the local map itself is rebuilt in place).
-      published->clearance = std::make_shared<const map::ClearanceGrid>(local_);
-      result = std::move(published);
+      result = handover(p);
     }
   }
   if (global_) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <clfnav/runtime/realtime.hpp>
+#include <clfnav/system/components.hpp>
 
 #include "support/floor_world.hpp"
 
@@ -50,6 +51,43 @@ TEST(Realtime, SimulatedRobotReachesTheGoalWithTheLoopsAtTheirRates) {
   for (const auto& s : r.commands) ASSERT_TRUE(s.command.is_finite());
   // Planning cycles at 5 Hz, each within its budget (plus map and sub-goal time).
   EXPECT_NEAR(static_cast<double>(r.cycles.size()), 5.0 * r.sim_time, 0.3 * 5.0 * r.sim_time + 2);
+  // ... and using it: no convergence stop in real time (lockstep stops after
+  // planner_stall_iterations without progress, 40 by default).
+  std::vector<double> cycle_ms;
+  for (const auto& cycle : r.cycles) cycle_ms.push_back(cycle.wall_ms);
+  const double budget_ms = 1e3 * RealtimeOptions{}.planner_budget / c.system.planner_rate;
+  EXPECT_GT(median(cycle_ms), 0.9 * budget_ms);
+}
+
+TEST(PlanningCycle, HandsOverEveryImprovementWithinTheCycle) {
+  const map::GridMap w = world();
+  const system::SimConfig c = config(w);
+  system::PlanningCycle cycle(c);
+  std::vector<std::shared_ptr<const planning::Plan>> improved;
+  system::CycleRecord record;
+  planning::StopCondition stop;
+  stop.max_iterations = 2000;
+  const auto plan =
+      cycle.run(0.0, c.start, c.goals.front(), nullptr, 0, stop, 3, record,
+                [&](std::shared_ptr<const planning::Plan> p) { improved.push_back(std::move(p)); });
+  ASSERT_TRUE(plan);
+  ASSERT_EQ(plan->status, planning::PlanStatus::kExact);
+  ASSERT_GE(improved.size(), 2u);
+  for (std::size_t i = 0; i < improved.size(); ++i) {
+    EXPECT_EQ(improved[i]->status, planning::PlanStatus::kExact);
+    EXPECT_GE(improved[i]->wayposes.size(), 2u);
+    EXPECT_TRUE(improved[i]->clearance);                 // ready for the safety filter
+    EXPECT_EQ(improved[i]->clearance, plan->clearance);  // one grid per cycle
+    if (i > 0) {
+      EXPECT_LT(improved[i]->cost, improved[i - 1]->cost);
+    }
+  }
+  EXPECT_EQ(improved.back()->cost, plan->cost);  // the last is the cycle's plan
+  // Without a sink the cycle runs as before (same seed, same plan).
+  system::PlanningCycle plain(c);
+  const auto same = plain.run(0.0, c.start, c.goals.front(), nullptr, 0, stop, 3, record);
+  ASSERT_TRUE(same);
+  EXPECT_EQ(same->cost, plan->cost);
 }
 
 /// A robot that gives a fresh pose until @p silent_after [s], then nothing new.

@@ -244,6 +244,53 @@ TEST(MissionProgress, AFieldThatGrewIsMeasuredFromItsNewValue) {
   EXPECT_EQ(m.update(9.5, {0.0, 0.0}), MissionProgress::Event::kFailed);
 }
 
+TEST(GlobalRecovery, AStuckRobotWithoutAPlanBacksOutAlongItsWalkedPath) {
+  const map::GridMap w = test::floor_world(20.0, 10.0);
+  SimConfig c;
+  c.world = &w;
+  c.start = {2.0, 5.0, 0.0};
+  c.goals = {{18.0, 5.0}};
+  GlobalLayer layer = prior_layer(w, c);
+  const map::LocalMapBuilder builder(c.map);
+  const Vec2 goal = c.goals.front();
+  double t = 0.0;
+  const auto cycle = [&](const Pose2& pose, planning::PlanStatus status, bool have_plan) {
+    const map::LocalMap local = builder.build(w, pose);
+    layer.update(local, pose, goal, 1.5);
+    const auto sub = layer.choose(local, pose, goal, c.subgoal, std::nullopt, t);
+    layer.watch(t, local, pose, status, sub ? sub->goal : goal, have_plan);
+    t += 0.2;
+    return sub;
+  };
+  // Walk 4 m towards the goal, then stand at (6, 5) without a plan.
+  for (double x = 2.0; x <= 6.0 + 1e-9; x += 0.1) {
+    (void)cycle({x, 5.0, 0.0}, planning::PlanStatus::kExact, true);
+  }
+  const Pose2 stuck{6.0, 5.0, 0.0};
+  const double recovery_time = GlobalParams{}.recovery_time;
+  while (layer.recoveries().empty() && t < 60.0) {
+    (void)cycle(stuck, planning::PlanStatus::kNoSolution, false);
+  }
+  ASSERT_EQ(layer.recoveries().size(), 1u);
+  const RecoveryRecord& r = layer.recoveries().front();
+  EXPECT_GE(r.t, 0.8 * 4.0 + recovery_time - 0.5);  // only after recovery_time at a stand-still
+  EXPECT_EQ(r.reason, "unreachable sub-goal");
+  EXPECT_TRUE(r.backed_out);
+  // The next choices lead back along the walked path, backout_distance back ...
+  const auto back = cycle(stuck, planning::PlanStatus::kNoSolution, false);
+  ASSERT_TRUE(back);
+  EXPECT_FALSE(back->is_final);
+  EXPECT_NEAR(back->goal.y, 5.0, 1e-6);
+  // (a breadcrumb of the walked path, which has one every 0.25 m or more)
+  EXPECT_LE(back->goal.x, 6.0 - GlobalParams{}.backout_distance + 0.1);
+  EXPECT_GE(back->goal.x, 6.0 - GlobalParams{}.backout_distance - 0.7);
+  // ... until the robot gets there; then the field guides again.
+  (void)cycle({back->goal.x, 5.0, 0.0}, planning::PlanStatus::kExact, true);
+  const auto after = cycle({back->goal.x, 5.0, 0.0}, planning::PlanStatus::kExact, true);
+  ASSERT_TRUE(after);
+  EXPECT_GT(after->goal.x, back->goal.x + 1.0);
+}
+
 TEST(GlobalLayerSystem, CompletesTheUPocketWithAndWithoutAPriorMap) {
   const map::GridMap w = u_pocket();
   SimConfig c = pocket_config(w);

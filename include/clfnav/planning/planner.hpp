@@ -38,6 +38,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -160,6 +161,11 @@ class ClfRrtStar {
   void set_route(std::span<const Vec2> route);
   [[nodiscard]] std::span<const Vec2> route() const noexcept { return route_; }
 
+  /// Called on the solving thread with every improved path solve() publishes
+  /// (the snapshot latest() returns), while the tree keeps growing; empty: none.
+  using ImprovementHook = std::function<void(const std::shared_ptr<const Plan>&)>;
+  void set_on_improvement(ImprovementHook hook) { on_improvement_ = std::move(hook); }
+
   /// Grows the tree until @p stop; publishes every improved path at once.
   Plan solve(const StopCondition& stop);
 
@@ -259,6 +265,7 @@ class ClfRrtStar {
   bool warm_started_{false};
   bool anchored_{false};  ///< warm-started: the root's only child is the kept waypose.
   Snapshot<Plan> published_;
+  ImprovementHook on_improvement_;
   std::vector<Vec2> route_;           ///< sampling guide (set_route()), empty: none.
   std::vector<double> route_length_;  ///< [m] length along route_ up to each point.
   // Scratch reused across iterations.

@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -60,12 +61,16 @@ class PlanningCycle {
   /// (may be null) and @p waypose_index its current target there; with warm
   /// start on, the path up to that waypose is kept (Sec. VI-E). @p seed seeds
   /// this cycle's sampling. Returns the new plan, or null when the cycle
-  /// produced none worth following (the record says why).
+  /// produced none worth following (the record says why). @p improved, when
+  /// set, gets every improved exact plan as the planner publishes it within
+  /// the cycle (on the calling thread; the last one equals the returned
+  /// plan), so that a real-time runner can hand it over at once.
+  using PlanSink = std::function<void(std::shared_ptr<const planning::Plan>)>;
   std::shared_ptr<const planning::Plan> run(double t, const Pose2& estimate, Vec2 goal,
                                             const std::shared_ptr<const planning::Plan>& previous,
                                             std::size_t waypose_index,
                                             const planning::StopCondition& stop, std::uint64_t seed,
-                                            CycleRecord& record);
+                                            CycleRecord& record, const PlanSink& improved = {});
 
   /// Forget the sub-goal held for hysteresis (a mission goal was reached).
   void goal_reached() noexcept {
