@@ -14,7 +14,7 @@ ValidationError ClfParams::validate() const {
         std::pair{"ClfParams.k_delta2", k_delta2}}) {
     if (auto error = require_positive(name, value)) return error;
   }
-  return std::nullopt;
+  return require_in_range("ClfParams.fov_hysteresis", fov_hysteresis, 0.0, 1.0);
 }
 
 PolarState polar_state(const Pose2& pose_WB, Vec2 p_WT) noexcept {
@@ -41,6 +41,12 @@ double fov_half_angle(const ClfParams& params) noexcept {
 
 bool in_field_of_view(double delta, const ClfParams& params) noexcept {
   return std::abs(delta) <= fov_half_angle(params);
+}
+
+bool turn_in_place(double delta, const ClfParams& params, bool turning) noexcept {
+  const double fov = fov_half_angle(params);
+  const double d = std::abs(delta);
+  return turning ? !(d < fov - params.fov_hysteresis) : d > fov;
 }
 
 double fov_penalized_distance(const PolarState& state, const ClfParams& params,

@@ -22,6 +22,7 @@ ValidationError RolloutParams::validate() const {
   }
   if (auto e = require_fraction("RolloutParams.min_step_fraction", min_step_fraction)) return e;
   if (auto e = require_positive("RolloutParams.max_step_turn", max_step_turn)) return e;
+  if (auto e = require_non_negative("RolloutParams.turn_rate", turn_rate)) return e;
   return std::nullopt;
 }
 
@@ -89,12 +90,39 @@ bool ended(Rollout& out, const RolloutParams& params, bool at_cap,
   return false;
 }
 
+/// With params.turn_rate > 0 and the target outside the field of view of
+/// the last sample: the turn in place into it (until |delta| is
+/// fov_hysteresis inside), one sample at its end, the turn command held from
+/// the sample before. Returns the time it took (0: none).
+double turn_into_view(Vec2 p_WT, const ClfParams& clf_params, const RolloutParams& params,
+                      Rollout& out) noexcept {
+  if (!(params.turn_rate > 0.0)) return 0.0;
+  RolloutSample& last = out.samples.back();
+  const PolarState s = polar_state(last.pose, p_WT);
+  if (!turn_in_place(s.delta, clf_params, false)) return 0.0;
+  const double angle = std::abs(s.delta) - (fov_half_angle(clf_params) - clf_params.fov_hysteresis);
+  const double direction = s.delta > 0.0 ? 1.0 : -1.0;
+  const double duration = angle / params.turn_rate;
+  last.command = {0.0, 0.0, direction * params.turn_rate};
+  const Pose2 turned{last.pose.x, last.pose.y, wrap_angle(last.pose.theta + direction * angle)};
+  const double t = last.t + duration;
+  const double length = last.length;
+  out.samples.push_back(make_rollout_sample(
+      t, length, turned, clf_command(turned, p_WT, clf_params), p_WT, clf_params, params.annotate));
+  return duration;
+}
+
 void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
                         const RolloutParams& params, Rollout& out,
                         const RolloutObserver& keep_going) {
   FlowState s{start.x, start.y, start.theta, 0.0};
   double t = 0.0;
   for (std::size_t step = 0; step < params.max_steps; ++step) {
+    if (const double turned = turn_into_view(p_WT, clf_params, params, out); turned > 0.0) {
+      t += turned;
+      s.theta = out.samples.back().pose.theta;
+      if (ended(out, params, false, keep_going)) return;
+    }
     double h = params.dt;
     FlowState next = rk4_step(s, h, p_WT, clf_params);
     bool at_cap = false;
@@ -141,6 +169,11 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
   double length = 0.0;
   std::size_t taken = 0;
   while (taken < params.max_steps) {
+    if (const double turned = turn_into_view(p_WT, clf_params, params, out); turned > 0.0) {
+      t += turned;
+      step_start = out.samples.back().pose;
+      if (ended(out, params, false, keep_going)) return;
+    }
     // The command is read once, at the start of the step, and held.
     const BodyCommand held = clf_command(step_start, p_WT, clf_params);
     out.samples.back().command = held;

@@ -322,8 +322,6 @@ std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {
                 "... or when it lies this far behind (abs(delta)), (pi/2, pi]"),
            bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
                 "stop within this distance of the plan's last waypose, (0, 5]"),
-           bind(p, s, "fov_hysteresis", &P::fov_hysteresis, "rad",
-                "resume walking once abs(delta) is this far inside the FoV, [0, 1]"),
            bind(p, s, "max_pose_age", &P::max_pose_age, "s",
                 "older poses give a stop command (watchdog), > 0"),
            bind(p, s, "max_acceleration", &P::max_acceleration, "m/s^2",
@@ -398,6 +396,9 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
            "rewires re-steer at most this many descendants, >= 1"),
       bind(p, s, "max_nodes", &P::max_nodes, "-", "tree size cap, >= 2"),
       bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]"),
+      bind(p, s, "turn_in_place", &P::turn_in_place, "-",
+           "Steer rolls out the reactive loop's turn in place into the FoV, its time in the "
+           "cost (false: the CLF alone)"),
       bind(p, s, "lower_bound_pruning", &P::lower_bound_pruning, "-",
            "skip ChooseParent/ReWire candidates whose cost bound cannot win (same tree)"),
       bind(p, s, "clearance_margin", &P::clearance_margin, "m",
@@ -422,7 +423,10 @@ std::vector<Binding> clf_bindings(clf::ClfParams& p) {
       bind(p, s, "k_r1", &clf::ClfParams::k_r1, "m/s", "asymptotic radial speed, > 0"),
       bind(p, s, "k_r2", &clf::ClfParams::k_r2, "m", "distance of half radial speed, > 0"),
       bind(p, s, "k_delta1", &clf::ClfParams::k_delta1, "rad/s", "angular feedback gain, > 0"),
-      bind(p, s, "k_delta2", &clf::ClfParams::k_delta2, "m", "distance of half angular gain, > 0")};
+      bind(p, s, "k_delta2", &clf::ClfParams::k_delta2, "m", "distance of half angular gain, > 0"),
+      bind(p, s, "fov_hysteresis", &clf::ClfParams::fov_hysteresis, "rad",
+           "a turn in place into the FoV (planner and reactive loop) ends this far inside it, "
+           "[0, 1]")};
 }
 
 std::vector<Binding> robot_bindings(sim::AlipParams& a, RobotParams& r) {

@@ -102,6 +102,8 @@ ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf,
   steer_params_.max_step_length = params.rollout_step_length;
   steer_params_.min_step_fraction = params.rollout_tail_fraction;
   steer_params_.max_step_turn = params.rollout_step_turn;
+  // The reactive loop's motion: a turn in place into the field of view first.
+  steer_params_.turn_rate = params.turn_in_place ? robot.turn_in_place_rate : 0.0;
   throw_if_invalid(steer_params_.validate());
 }
 
@@ -293,6 +295,10 @@ double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutS
     const BodyCommand& u = a.command;
     const double w2 = params_.lateral_weight * params_.lateral_weight;
     d = (b.t - a.t) * std::sqrt(u.v_x * u.v_x + w2 * u.v_y * u.v_y);
+    // A turn in place costs its time: the path the robot could have walked
+    // at full speed meanwhile.
+    if (u.v_x == 0.0 && u.v_y == 0.0 && u.yaw_rate != 0.0)
+      d = (b.t - a.t) * robot_.max_forward_speed;
   }
   const double t = params_.k_t *
                    segment_traversability(*local_, a.pose.position(), b.pose.position(), integrand);
@@ -595,10 +601,12 @@ Plan ClfRrtStar::make_plan(NodeId last, PlanStatus status, std::string reason) c
     plan.wayposes.push_back(n.pose);
     if (i == 0) {
       plan.trajectory.push_back(n.pose);
+      plan.waypose_samples.push_back(0);
       continue;
     }
     const auto edge = tree_.edge(path[i]);
     plan.trajectory.insert(plan.trajectory.end(), edge.begin() + 1, edge.end());
+    plan.waypose_samples.push_back(plan.trajectory.size() - 1);
     plan.distance_cost += n.edge_distance;
     plan.traversability_cost += n.edge_traversability;
   }

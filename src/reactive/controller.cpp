@@ -16,8 +16,6 @@ ValidationError ReactiveParams::validate() const {
     return e;
   if (auto e = require_in_range("ReactiveParams.goal_tolerance", goal_tolerance, 1e-6, 5.0))
     return e;
-  if (auto e = require_in_range("ReactiveParams.fov_hysteresis", fov_hysteresis, 0.0, 1.0))
-    return e;
   if (auto e = require_positive("ReactiveParams.max_pose_age", max_pose_age)) return e;
   if (auto e = require_non_negative("ReactiveParams.max_acceleration", max_acceleration)) return e;
   if (auto e = require_non_negative("ReactiveParams.max_yaw_acceleration", max_yaw_acceleration))
@@ -149,10 +147,16 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     index_ = 1;
     progress_ = 0;
   }
-  // Advance past wayposes that are reached or fall behind.
+  // Advance past wayposes that are reached, or that the robot's progress
+  // along the plan's trajectory has passed (a plan without its waypose
+  // samples: that lie behind, by bearing).
+  const bool by_progress = plan->waypose_samples.size() == w.size() && plan->trajectory.size() >= 2;
+  if (by_progress) update_progress(pose, plan->trajectory);
   while (index_ + 1 < w.size()) {
     const clf::PolarState s = clf::polar_state(pose, w[index_].position());
-    if (s.r <= params_.waypose_tolerance || std::abs(s.delta) >= params_.behind_angle) {
+    const bool passed = by_progress ? progress_ >= plan->waypose_samples[index_]
+                                    : std::abs(s.delta) >= params_.behind_angle;
+    if (s.r <= params_.waypose_tolerance || passed) {
       ++index_;
     } else {
       break;
@@ -168,9 +172,15 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     return stop(StopCause::kArrived);
   }
   // Field of view (Remark III.2): turn in place until well inside it.
-  const double fov = clf::fov_half_angle(clf_);
-  if (std::abs(s.delta) > fov) turning_ = true;
-  if (turning_ && std::abs(s.delta) < fov - params_.fov_hysteresis) turning_ = false;
+  turning_ = clf::turn_in_place(s.delta, clf_, turning_);
+  if (turning_ && params_.max_yaw_acceleration > 0.0) {
+    // The ramp brakes the turn over w^2 / (2 a) more: end it that much early,
+    // so that the heading the plan's turn reaches is the one walked from.
+    const double left = std::abs(s.delta) - (clf::fov_half_angle(clf_) - clf_.fov_hysteresis);
+    const double rate = previous_.yaw_rate;
+    if (rate * s.delta > 0.0 && left <= rate * rate / (2.0 * params_.max_yaw_acceleration))
+      turning_ = false;
+  }
   out.stop_cause = StopCause::kNone;
   if (turning_) {
     out.behavior = Behavior::kTurnInPlace;
@@ -194,9 +204,20 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     range = clf_.k_r2 * v / (clf_.k_r1 - v);
   }
   out.behavior = Behavior::kWalk;
-  const BodyCommand u = params_.tracker == Tracker::kClf
-                            ? saturate(clf::clf_command(s, clf_, range))
-                            : pure_pursuit(pose, *plan, range);
+  BodyCommand u;
+  if (params_.tracker == Tracker::kClf) {
+    // The speed law is a time scaling of the CLF's vector field: the whole
+    // command is scaled so that v_r is the law's k_r1 R / (k_r2 + R) at the
+    // range R, and the robot walks the curve the planner rolled out (scaling
+    // v_r alone would bend it: less turning per metre).
+    const BodyCommand plain = clf::clf_command(s, clf_);
+    const double v_r = clf_.k_r1 * s.r / (clf_.k_r2 + s.r);
+    const double wanted = clf_.k_r1 * range / (clf_.k_r2 + range);
+    const double scale = v_r > 0.0 ? wanted / v_r : 0.0;
+    u = saturate({scale * plain.v_x, scale * plain.v_y, scale * plain.yaw_rate});
+  } else {
+    u = pure_pursuit(pose, *plan, range);
+  }
   out.command = ramped_and_safe(u, pose, *plan, now, out.safety_active);
   return out;
 }
@@ -233,16 +254,51 @@ BodyCommand ReactiveController::ramp(const BodyCommand& u, double now) noexcept 
   // From rest (the start, or after a stop) the first step is one tick long.
   const double dt =
       std::isnan(previous_time_) ? 1.0 / params_.rate : std::clamp(now - previous_time_, 0.0, 0.1);
-  const auto limit = [dt](double target, double from, double rate) {
-    if (!(rate > 0.0)) return target;
-    return from + std::clamp(target - from, -rate * dt, rate * dt);
+  // The change is scaled as a whole (not clamped per component), so that
+  // it keeps its direction: the command moves straight towards the law's.
+  double k = 1.0;
+  const auto fit = [&](double change, double rate) {
+    if (rate > 0.0 && std::abs(change) > rate * dt) k = std::min(k, rate * dt / std::abs(change));
   };
-  out.v_x = limit(u.v_x, previous_.v_x, params_.max_acceleration);
-  out.v_y = limit(u.v_y, previous_.v_y, params_.max_acceleration);
-  out.yaw_rate = limit(u.yaw_rate, previous_.yaw_rate, params_.max_yaw_acceleration);
+  fit(u.v_x - previous_.v_x, params_.max_acceleration);
+  fit(u.v_y - previous_.v_y, params_.max_acceleration);
+  fit(u.yaw_rate - previous_.yaw_rate, params_.max_yaw_acceleration);
+  out.v_x = previous_.v_x + k * (u.v_x - previous_.v_x);
+  out.v_y = previous_.v_y + k * (u.v_y - previous_.v_y);
+  out.yaw_rate = previous_.yaw_rate + k * (u.yaw_rate - previous_.yaw_rate);
   previous_ = out;
   previous_time_ = now;
   return out;
+}
+
+namespace {
+/// The point of segment @p i -> i + 1 of @p path closest to @p p.
+Vec2 closest_on_segment(const std::vector<Pose2>& path, std::size_t i, Vec2 p) noexcept {
+  const Vec2 a = path[i].position();
+  const Vec2 d = path[i + 1].position() - a;
+  const double len2 = d.x * d.x + d.y * d.y;
+  const double u =
+      len2 > 0.0 ? std::clamp(((p.x - a.x) * d.x + (p.y - a.y) * d.y) / len2, 0.0, 1.0) : 0.0;
+  return a + u * d;
+}
+}  // namespace
+
+void ReactiveController::update_progress(const Pose2& pose,
+                                         const std::vector<Pose2>& path) noexcept {
+  // The segment nearest the robot within the next 3 m of path (monotone:
+  // the robot never goes back along a plan).
+  const Vec2 p = pose.position();
+  progress_ = std::min(progress_, path.size() - 2);
+  double best = (closest_on_segment(path, progress_, p) - p).norm();
+  double along = 0.0;
+  for (std::size_t i = progress_ + 1; i + 1 < path.size() && along < 3.0; ++i) {
+    along += (path[i].position() - path[i - 1].position()).norm();
+    const double d = (closest_on_segment(path, i, p) - p).norm();
+    if (d < best) {
+      best = d;
+      progress_ = i;
+    }
+  }
 }
 
 BodyCommand ReactiveController::pure_pursuit(const Pose2& pose, const planning::Plan& plan,
@@ -250,30 +306,11 @@ BodyCommand ReactiveController::pure_pursuit(const Pose2& pose, const planning::
   // The path: the dense trajectory, else the wayposes, as a polyline.
   const std::vector<Pose2>& path = plan.trajectory.size() >= 2 ? plan.trajectory : plan.wayposes;
   const Vec2 p = pose.position();
-  const auto closest_on = [&](std::size_t i) {  // closest point of segment i -> i + 1
-    const Vec2 a = path[i].position();
-    const Vec2 d = path[i + 1].position() - a;
-    const double len2 = d.x * d.x + d.y * d.y;
-    const double u =
-        len2 > 0.0 ? std::clamp(((p.x - a.x) * d.x + (p.y - a.y) * d.y) / len2, 0.0, 1.0) : 0.0;
-    return a + u * d;
-  };
-  // Progress: the segment nearest the robot within the next 3 m (monotone).
-  progress_ = std::min(progress_, path.size() - 2);
-  double best = (closest_on(progress_) - p).norm();
-  double along = 0.0;
-  for (std::size_t i = progress_ + 1; i + 1 < path.size() && along < 3.0; ++i) {
-    along += (path[i].position() - path[i - 1].position()).norm();
-    const double d = (closest_on(i) - p).norm();
-    if (d < best) {
-      best = d;
-      progress_ = i;
-    }
-  }
+  update_progress(pose, path);
   // The look-ahead point: where the path beyond the robot's projection first
   // leaves the circle of radius lookahead around the robot, else its end.
   Vec2 target = path.back().position();
-  Vec2 from = closest_on(progress_);
+  Vec2 from = closest_on_segment(path, progress_, p);
   for (std::size_t i = progress_; i + 1 < path.size(); ++i) {
     const Vec2 to = path[i + 1].position();
     if ((to - p).norm() >= params_.lookahead) {

@@ -105,12 +105,13 @@ double PlanningCycle::travel_direction(const Pose2& estimate) {
 }
 
 /// The planner's goal in a turn mission: keep the branch committed to at the
-/// last intersection until within 1 m of it; at a new intersection (three or
-/// more branches, 2.5 m past the last decision) commit to the left-most
-/// (right-most) branch; elsewhere follow the branch closest to the direction
-/// of travel @p travel (an omnidirectional robot's heading need not be it)
-/// that is not the way back. In a hall (one branch round more than half the
-/// ring, or an open ring: no corridor to follow) the mission's checkpoint
+/// last intersection until within 1 m of it, then walk on in its direction
+/// for 1 m; at a new intersection (three or more branches, 2.5 m past the
+/// last decision) commit to the left-most (right-most) branch, and decide
+/// again within those 2.5 m if the ring shows more branches than it did; elsewhere follow the
+/// branch closest to the direction of travel @p travel (an omnidirectional robot's heading need not
+/// be it) that is not the way back. In a hall (one branch round more than half the ring, or an open
+/// ring: no corridor to follow) the mission's checkpoint
 /// @p goal guides, as in a goal-directed mission, until corridors show again.
 std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2 goal,
                                                          double travel) {
@@ -118,10 +119,28 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
   const Vec2 p = pose.position();
   if (committed_turn_ &&
       ((*committed_turn_ - p).norm() < 1.0 || !local_.is_free(*committed_turn_, footprint))) {
+    // Reached: the branch taken is the direction of travel from now on,
+    // until the walked path says so itself (1 m of it lies in the branch).
+    turned_ = std::make_pair(p, committed_bearing_);
     committed_turn_.reset();
   }
-  if (committed_turn_) return mission::Subgoal{*committed_turn_, false, {}};
+  if (turned_ && (turned_->first - p).norm() > 1.0) turned_.reset();
+  if (turned_) travel = turned_->second;
   const auto branches = mission::detect_branches(local_, p, footprint, c_.branches);
+  const bool left = c_.turning == Turning::kLeft;
+  // Near the last decision the ring may show a branch it did not show then
+  // (a robot walking fast decides on the first ring that shows three): with
+  // more branches, decide again as from the approach.
+  if (last_decision_ && (*last_decision_ - p).norm() <= 2.5 &&
+      branches.size() > decided_branches_ && branches.size() >= 3) {
+    if (const auto turn = mission::choose_turn(branches, decision_travel_, left)) {
+      committed_turn_ = turn->representative;
+      committed_bearing_ = turn->bearing;
+      decided_branches_ = branches.size();
+      turned_.reset();
+    }
+  }
+  if (committed_turn_) return mission::Subgoal{*committed_turn_, false, {}};
   if (branches.empty()) return std::nullopt;
   // A hall: one branch round more than half the ring (all of it when open).
   if (branches.size() == 1 && (branches.front().open || branches.front().extent > kPi)) {
@@ -129,8 +148,11 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
   }
   const bool fresh = !last_decision_ || (*last_decision_ - p).norm() > 2.5;
   if (branches.size() >= 3 && fresh) {
-    if (const auto turn = mission::choose_turn(branches, travel, c_.turning == Turning::kLeft)) {
+    if (const auto turn = mission::choose_turn(branches, travel, left)) {
       committed_turn_ = turn->representative;
+      committed_bearing_ = turn->bearing;
+      decided_branches_ = branches.size();
+      decision_travel_ = travel;
       last_decision_ = p;
       turns_.push_back(p);
       return mission::Subgoal{turn->representative, false, {}};
@@ -300,6 +322,7 @@ MissionProgress::Event MissionProgress::update(double t, Vec2 position) {
     ++index_;
     best_distance_ = std::numeric_limits<double>::infinity();
     best_value_ = std::numeric_limits<double>::infinity();
+    progress_value_ = best_value_;
     last_progress_time_ = t;
     return index_ == goals_.size() ? Event::kCompleted : Event::kGoalReached;
   }
@@ -326,9 +349,18 @@ void MissionProgress::field_measure(double t, double value, std::uint64_t revisi
   }
   if (value < best_value_ - 0.25) {
     best_value_ = value;
+    progress_value_ = value;
     last_progress_time_ = t;
   } else if (revision != revision_ && value > best_value_) {
+    // The map showed something new that made the way longer: measure from
+    // here. Exploring, the robot may learn faster than it walks (walls show
+    // up along a way thought open): a way found 0.25 m longer than at the
+    // last progress is progress too, as a way 0.25 m shorter is.
     best_value_ = value;
+    if (!(value <= progress_value_ + 0.25)) {
+      progress_value_ = value;
+      last_progress_time_ = t;
+    }
   }
   revision_ = revision;
 }

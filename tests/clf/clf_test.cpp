@@ -272,3 +272,22 @@ TEST(ShapedClfCommand, EqualsTheLawWhenTheRangeIsShortAndVanishesAtTheTarget) {
 
 }  // namespace
 }  // namespace clfnav::clf
+
+namespace clfnav::clf {
+namespace {
+
+TEST(FieldOfView, TurnInPlaceStartsOutsideAndEndsHysteresisInside) {
+  ClfParams p;
+  const double fov = fov_half_angle(p);
+  EXPECT_FALSE(turn_in_place(fov, p, false));  // on the boundary: still walking
+  EXPECT_TRUE(turn_in_place(fov + 1e-6, p, false));
+  EXPECT_TRUE(turn_in_place(-(fov + 1e-6), p, false));
+  EXPECT_TRUE(turn_in_place(fov - 0.5 * p.fov_hysteresis, p, true));  // turning goes on
+  EXPECT_FALSE(turn_in_place(fov - p.fov_hysteresis - 1e-6, p, true));
+  EXPECT_FALSE(turn_in_place(0.0, p, true));
+  p.fov_hysteresis = 1.5;
+  EXPECT_NE(p.validate()->find("ClfParams.fov_hysteresis = 1.5"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace clfnav::clf

@@ -215,6 +215,46 @@ TEST(Rollout, ReusedBufferGivesIdenticalResult) {
   EXPECT_EQ(out.end_pose(), first_end);
 }
 
+TEST(Rollout, TurnsInPlaceIntoTheFieldOfViewFirstAsTheReactiveLoopDoes) {
+  const ClfParams clf;
+  const double fov = fov_half_angle(clf);
+  for (CommandMode mode : {CommandMode::kContinuous, CommandMode::kPiecewiseConstant}) {
+    RolloutParams p;
+    p.mode = mode;
+    p.turn_rate = 0.4;
+    const Pose2 start{0.0, 0.0, 0.0};
+    const Vec2 behind{-2.0, 1.0};  // delta = 2.68 rad, outside +-1.31
+    const Rollout r = rollout(start, behind, clf, p);
+    ASSERT_GE(r.samples.size(), 3u);
+    // First the turn: same place, a pure yaw command, ending fov_hysteresis inside.
+    const RolloutSample& turned = r.samples[1];
+    EXPECT_EQ(turned.pose.position(), start.position());
+    EXPECT_EQ(r.samples[0].command.v_x, 0.0);
+    EXPECT_EQ(r.samples[0].command.v_y, 0.0);
+    EXPECT_DOUBLE_EQ(r.samples[0].command.yaw_rate, 0.4);  // towards delta > 0
+    const double delta0 = polar_state(start, behind).delta;
+    EXPECT_NEAR(polar_state(turned.pose, behind).delta, fov - clf.fov_hysteresis, 1e-9);
+    EXPECT_NEAR(turned.t, (delta0 - (fov - clf.fov_hysteresis)) / 0.4, 1e-9);
+    EXPECT_EQ(turned.length, 0.0);
+    // Then the law, which never leaves the field of view again here.
+    EXPECT_EQ(r.end, RolloutEnd::kReachedTarget);
+    for (std::size_t i = 1; i < r.samples.size(); ++i) {
+      ASSERT_FALSE(turn_in_place(polar_state(r.samples[i].pose, behind).delta, clf, false));
+    }
+    // Inside the field of view nothing changes.
+    RolloutParams plain = p;
+    plain.turn_rate = 0.0;
+    const Vec2 ahead{2.0, 1.0};
+    const Rollout a = rollout(start, ahead, clf, p);
+    const Rollout b = rollout(start, ahead, clf, plain);
+    ASSERT_EQ(a.samples.size(), b.samples.size());
+    EXPECT_EQ(a.end_pose(), b.end_pose());
+  }
+  RolloutParams bad;
+  bad.turn_rate = -1.0;
+  EXPECT_NE(bad.validate()->find("RolloutParams.turn_rate"), std::string::npos);
+}
+
 TEST(Rollout, EndNames) {
   EXPECT_EQ(to_string(RolloutEnd::kReachedTarget), "reached_target");
   EXPECT_EQ(to_string(RolloutEnd::kMaxLength), "max_length");

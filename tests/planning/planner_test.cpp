@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <clfnav/core/angle.hpp>
 #include <clfnav/core/random.hpp>
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/planner.hpp>
@@ -556,6 +557,29 @@ TEST(Planner, ARouteThroughASlitIsFoundMoreOften) {
   // Measured: 5 of 20 without the route, 15 of 20 with it.
   EXPECT_GE(found[1], 12);
   EXPECT_GE(found[1], found[0] + 6);
+}
+
+TEST(Planner, WithTurnInPlaceAGoalBehindStartsWithATurnThatCostsItsTime) {
+  Fixture f;
+  PlannerParams params;
+  params.turn_in_place = true;
+  const RobotParams robot;
+  ClfRrtStar planner(params, clf::ClfParams{}, robot);
+  // Facing +x at (-1, -3.5); the goal 2.5 m behind, the way free.
+  ASSERT_EQ(planner.reset(f.local, {-1.0, -3.5, 0.0}, {-3.5, -3.5}, 5), PlanStatus::kExact);
+  const Plan p = planner.solve(iterations(600));
+  ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
+  ASSERT_GE(p.trajectory.size(), 3u);
+  // The first trajectory samples turn on the spot, then the robot walks forwards.
+  EXPECT_EQ(p.trajectory[1].position(), p.trajectory[0].position());
+  EXPECT_GT(std::abs(angle_difference(p.trajectory[1].theta, p.trajectory[0].theta)), 1.0);
+  const double fov = clf::fov_half_angle(clf::ClfParams{});
+  const double turn = kPi - (fov - clf::ClfParams{}.fov_hysteresis);
+  // Distance part: the walk (>= the 2.5 m, less the goal tolerance) plus the
+  // turn's time at full speed.
+  EXPECT_GE(p.distance_cost, 2.5 - params.goal_tolerance +
+                                 turn / robot.turn_in_place_rate * robot.max_forward_speed - 1e-6);
+  EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
 }
 
 TEST(Planner, AnEmptyRouteSamplesAsWithoutOne) {

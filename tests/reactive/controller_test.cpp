@@ -76,10 +76,14 @@ TEST(Controller, TurnsInPlaceTowardsATargetBehindThenWalks) {
     out = c.tick(pose, t, t, plan, t);
   }
   ASSERT_EQ(out.behavior, Behavior::kWalk);
-  // It walks once |delta| is inside the FoV by the hysteresis.
+  // It walks once |delta| is inside the FoV by the hysteresis, less the
+  // angle the ramp still turns while it brakes the yaw rate w: w^2 / (2 a).
   const double delta = clf::polar_state(pose, {0.0, 3.0}).delta;
-  EXPECT_LT(std::abs(delta),
-            clf::fov_half_angle(clf::ClfParams{}) - ReactiveParams{}.fov_hysteresis + 0.01);
+  const double w = RobotParams{}.turn_in_place_rate;
+  const double braking = w * w / (2.0 * ReactiveParams{}.max_yaw_acceleration);
+  const double inside = clf::fov_half_angle(clf::ClfParams{}) - clf::ClfParams{}.fov_hysteresis;
+  EXPECT_LT(std::abs(delta), inside + braking + 0.01);
+  EXPECT_GT(std::abs(delta), inside + braking - 0.01);
 }
 
 // The closed loop under 300 Hz ticks with the robot's true kinematics

@@ -244,6 +244,28 @@ TEST(MissionProgress, AFieldThatGrewIsMeasuredFromItsNewValue) {
   EXPECT_EQ(m.update(9.5, {0.0, 0.0}), MissionProgress::Event::kFailed);
 }
 
+TEST(MissionProgress, LearningThatTheWayIsLongerIsProgressWhileExploring) {
+  // Walls keep showing up along a way thought open: the cost-to-go climbs
+  // faster than walking lowers it. That is exploring, not being stuck.
+  MissionProgress m({{10.0, 0.0}}, 0.5, 5.0, false);
+  EXPECT_EQ(m.update(0.0, {0.0, 0.0}), MissionProgress::Event::kNone);
+  m.field_measure(0.0, 10.0, 1);
+  double value = 10.0;
+  for (int k = 1; k <= 40; ++k) {  // 20 s, the value 0.1 m higher each cycle
+    value += 0.1;
+    m.field_measure(0.5 * k, value, static_cast<std::uint64_t>(k + 1));
+    ASSERT_EQ(m.update(0.5 * k, {0.0, 0.0}), MissionProgress::Event::kNone) << "t " << 0.5 * k;
+  }
+  // Small rises (below 0.25 m) are not learning: with them alone it fails.
+  MissionProgress n({{10.0, 0.0}}, 0.5, 5.0, false);
+  EXPECT_EQ(n.update(0.0, {0.0, 0.0}), MissionProgress::Event::kNone);
+  n.field_measure(0.0, 10.0, 1);
+  n.field_measure(1.0, 10.2, 2);
+  n.field_measure(2.0, 10.1, 3);
+  EXPECT_EQ(n.update(4.0, {0.0, 0.0}), MissionProgress::Event::kNone);
+  EXPECT_EQ(n.update(5.5, {0.0, 0.0}), MissionProgress::Event::kFailed);
+}
+
 TEST(GlobalRecovery, AStuckRobotWithoutAPlanBacksOutAlongItsWalkedPath) {
   const map::GridMap w = test::floor_world(20.0, 10.0);
   SimConfig c;

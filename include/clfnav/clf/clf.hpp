@@ -32,8 +32,12 @@ struct ClfParams {
   double k_r2{5.0};       ///< [m] distance at which v_r reaches half of k_r1, > 0.
   double k_delta1{0.1};   ///< [rad/s] gain of the angular feedback v_delta, > 0.
   double k_delta2{10.0};  ///< [m] distance at which v_delta reaches half of its gain, > 0.
+  /// [rad] a turn in place into the field of view (turn_in_place()) goes on
+  /// until |delta| is this far inside it, [0, 1] (not in the paper's table).
+  double fov_hysteresis{0.17};
 
-  /// Empty when every field is finite and > 0; else names the field and value.
+  /// Empty when every gain is finite and > 0 and fov_hysteresis in [0, 1];
+  /// else names the field and value.
   [[nodiscard]] ValidationError validate() const;
 };
 
@@ -63,6 +67,12 @@ struct PolarState {
 
 /// True when |delta| <= pi / (2 beta).
 [[nodiscard]] bool in_field_of_view(double delta, const ClfParams& params) noexcept;
+
+/// The field-of-view rule of Remark III.2, one for the planner's Steer and
+/// the reactive loop: outside +-pi/(2 beta) the robot turns in place;
+/// @p turning (whether it turns now) ends once |delta| < pi/(2 beta) -
+/// fov_hysteresis. Returns whether it turns in place at @p delta.
+[[nodiscard]] bool turn_in_place(double delta, const ClfParams& params, bool turning) noexcept;
 
 /// The FoV-penalised distance of the remark in Section IV-B-2:
 /// d = ell + k_fov * max(|delta| - pi/(2 beta), 0); @p k_fov [m^2/rad] >= 0.

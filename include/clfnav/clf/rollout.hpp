@@ -45,6 +45,12 @@ struct RolloutParams {
                                   ///< step is sampled at its end only.
   double max_step_turn{0.2};      ///< [rad] ... as long as it turns at most this much, > 0.
   bool annotate{true};  ///< fill every sample's delta and ell (false: only polar.r, for speed).
+  /// [rad/s] outside the field of view (clf::turn_in_place) the robot turns
+  /// in place at this rate into it, as the reactive loop does, then follows
+  /// the law: one sample at the turn's end, same position, command (0, 0,
+  /// +-turn_rate) held from the sample before. 0: the law everywhere (the
+  /// paper's curves, Figs. 5 and 6), >= 0.
+  double turn_rate{0.0};
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

@@ -100,6 +100,9 @@ struct Plan {
   std::vector<Pose2>
       wayposes;  ///< root, ..., last node (the robot steers to each position in turn).
   std::vector<Pose2> trajectory;  ///< the dense CLF trajectory through the wayposes.
+  /// Index into trajectory of each waypose (the trajectory passes through
+  /// them); empty for a hand-made plan.
+  std::vector<std::size_t> waypose_samples;
   /// [m] how far the mission goes on past this plan's goal (0: the goal is
   /// final). Set by the system when the goal is a sub-goal, so the reactive
   /// loop does not slow down towards it.

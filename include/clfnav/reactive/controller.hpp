@@ -48,15 +48,16 @@ struct ReactiveParams {
   /// on the path length L left, (0, 10]; keep it below the ramp's
   /// max_acceleration, or the ramp, not b, sets the braking.
   double braking_deceleration{0.5};
-  double lookahead{0.8};          ///< [m] pure pursuit's look-ahead distance, (0, 5].
-  double rate{300.0};             ///< [Hz] tick rate (the runner's), [1, 10000].
-  double waypose_tolerance{0.4};  ///< [m] advance to the next waypose within this distance, (0, 5].
-  double behind_angle{2.6};  ///< [rad] ... or when the waypose lies this far behind (|delta|, about
-                             ///< 150 deg), (pi/2, pi].
+  double lookahead{0.8};  ///< [m] pure pursuit's look-ahead distance, (0, 5].
+  double rate{300.0};     ///< [Hz] tick rate (the runner's), [1, 10000].
+  /// [m] advance to the next waypose within this distance, or once the
+  /// robot's progress along the plan's trajectory has passed it, (0, 5].
+  double waypose_tolerance{0.4};
+  /// [rad] ... or, for a plan without waypose samples (hand-made), when the
+  /// waypose lies this far behind (|delta|, about 150 deg), (pi/2, pi].
+  double behind_angle{2.6};
   double goal_tolerance{
-      0.15};  ///< [m] stop within this distance of the plan's last waypose, (0, 5].
-  double fov_hysteresis{
-      0.17};  ///< [rad] resume walking once |delta| is this far inside the FoV, [0, 1].
+      0.15};                 ///< [m] stop within this distance of the plan's last waypose, (0, 5].
   double max_pose_age{0.1};  ///< [s] older poses give a stop command (watchdog), > 0.
   /// [m/s^2] largest change rate of v_x and v_y between walking / turning
   /// commands (0: off), >= 0. Stop commands are never ramped.
@@ -115,6 +116,9 @@ class ReactiveController {
   ReactiveParams params_;
   clf::ClfParams clf_;
   RobotParams robot_;
+  /// Moves progress_ to the segment of @p path (>= 2 poses) nearest the
+  /// robot within the next 3 m of path.
+  void update_progress(const Pose2& pose, const std::vector<Pose2>& path) noexcept;
   /// Pure pursuit: the command towards the look-ahead point of @p plan.
   [[nodiscard]] BodyCommand pure_pursuit(const Pose2& pose, const planning::Plan& plan,
                                          double speed_range) noexcept;
@@ -135,7 +139,7 @@ class ReactiveController {
   BodyCommand previous_{};               ///< the last command sent ...
   double previous_time_{NAN};            ///< ... and when (NaN: none, or a stop).
   std::size_t index_{1};
-  std::size_t progress_{0};  ///< pure pursuit: nearest trajectory sample so far.
+  std::size_t progress_{0};  ///< nearest trajectory segment so far (the robot's progress).
   bool turning_{false};
 };
 

@@ -110,7 +110,13 @@ class PlanningCycle {
   planning::Plan last_plan_;
   std::optional<Vec2> previous_subgoal_;
   std::optional<Vec2> committed_turn_;  ///< branch target committed to at the last intersection.
+  double committed_bearing_{0.0};       ///< [rad] that branch's bearing from the decision point.
+  std::size_t decided_branches_{0};     ///< branches seen at that decision ...
+  double decision_travel_{0.0};         ///< ... and the direction of travel then [rad].
   std::optional<Vec2> last_decision_;   ///< where that decision was taken.
+  /// Where a committed branch was reached and its bearing, the direction of
+  /// travel for the next metre (the walked path still points the old way).
+  std::optional<std::pair<Vec2, double>> turned_;
   std::deque<Vec2> history_;            ///< recent cycle positions, newest last.
   std::optional<Pose2> unsolved_root_;  ///< root of a tree that has no solution yet.
   Vec2 unsolved_goal_;
@@ -166,6 +172,7 @@ class MissionProgress {
   bool started_{false};    ///< update() was called.
   bool use_field_{false};  ///< field_measure() was called.
   double best_value_{std::numeric_limits<double>::infinity()};
+  double progress_value_{std::numeric_limits<double>::infinity()};  ///< at the last progress.
   std::uint64_t revision_{0};
   std::optional<Vec2> progress_position_;  ///< where the robot was at the last progress.
 };
