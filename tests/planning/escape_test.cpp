@@ -14,22 +14,13 @@
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/planner.hpp>
 
+#include "support/floor_world.hpp"
+
 namespace clfnav::planning {
 namespace {
 
-/// A 12 x 12 m flat floor at 0.05 m (cell centres at 0.025 + 0.05 k) with
-/// the cells whose centre satisfies @p blocked made obstacles.
 map::GridMap floor_with(const std::function<bool(Vec2)>& blocked) {
-  map::GridMap m({0.05, {-6.0, -6.0}, 240, 240});
-  (void)m.add_layer(map::layers::kElevation, 0.0f);
-  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
-  const map::GridGeometry& g = m.geometry();
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      if (blocked(g.center({x, y}))) m.at(o, {x, y}) = 1.0f;
-    }
-  }
-  return m;
+  return test::centred_floor(blocked);
 }
 
 map::LocalMap local_of(const map::GridMap& m) {

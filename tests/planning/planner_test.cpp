@@ -9,25 +9,18 @@
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/planner.hpp>
 
+#include "support/floor_world.hpp"
+
 namespace clfnav::planning {
 namespace {
 
 /// A 12 x 12 m flat floor at 0.05 m with a wall segment and a box.
 map::GridMap scene(bool wall = true) {
-  map::GridMap m({0.05, {-6.0, -6.0}, 240, 240});
-  const map::LayerId e = m.add_layer(map::layers::kElevation, 0.0f);
-  (void)e;
-  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
-  const map::GridGeometry& g = m.geometry();
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      const Vec2 c = g.center({x, y});
-      const bool in_wall = wall && c.x > -0.2 && c.x < 0.2 && c.y > -2.0 && c.y < 2.5;
-      const bool in_box = c.x > 1.5 && c.x < 2.2 && c.y > -3.0 && c.y < -2.2;
-      if (in_wall || in_box) m.at(o, {x, y}) = 1.0f;
-    }
-  }
-  return m;
+  return test::centred_floor([wall](Vec2 c) {
+    const bool in_wall = wall && c.x > -0.2 && c.x < 0.2 && c.y > -2.0 && c.y < 2.5;
+    const bool in_box = c.x > 1.5 && c.x < 2.2 && c.y > -3.0 && c.y < -2.2;
+    return in_wall || in_box;
+  });
 }
 
 struct Fixture {
@@ -523,17 +516,8 @@ namespace {
 
 /// A wall across the floor at x = 0 with a slit of @p width [m] at y = 0.
 map::GridMap slit_scene(double width) {
-  map::GridMap m({0.05, {-6.0, -6.0}, 240, 240});
-  (void)m.add_layer(map::layers::kElevation, 0.0f);
-  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
-  const map::GridGeometry& g = m.geometry();
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      const Vec2 c = g.center({x, y});
-      if (c.x > -0.2 && c.x < 0.2 && std::abs(c.y) > 0.5 * width) m.at(o, {x, y}) = 1.0f;
-    }
-  }
-  return m;
+  return test::centred_floor(
+      [width](Vec2 c) { return c.x > -0.2 && c.x < 0.2 && std::abs(c.y) > 0.5 * width; });
 }
 
 // The narrow-passage problem of RRTs: a slit that leaves the planner a few

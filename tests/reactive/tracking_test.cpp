@@ -13,24 +13,18 @@
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/reactive/controller.hpp>
 
+#include "support/floor_world.hpp"
+
 namespace clfnav::reactive {
 namespace {
 
-/// A 12 x 12 m floor at 0.05 m with a wall segment and a box.
+/// The planner tests' floor: a wall segment and a box.
 map::GridMap scene() {
-  map::GridMap m({0.05, {-6.0, -6.0}, 240, 240});
-  (void)m.add_layer(map::layers::kElevation, 0.0f);
-  const map::LayerId o = m.add_layer(map::layers::kObstacle, 0.0f);
-  const map::GridGeometry& g = m.geometry();
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      const Vec2 c = g.center({x, y});
-      const bool in_wall = c.x > -0.2 && c.x < 0.2 && c.y > -2.0 && c.y < 2.5;
-      const bool in_box = c.x > 1.5 && c.x < 2.2 && c.y > -3.0 && c.y < -2.2;
-      if (in_wall || in_box) m.at(o, {x, y}) = 1.0f;
-    }
-  }
-  return m;
+  return test::centred_floor([](Vec2 c) {
+    const bool in_wall = c.x > -0.2 && c.x < 0.2 && c.y > -2.0 && c.y < 2.5;
+    const bool in_box = c.x > 1.5 && c.x < 2.2 && c.y > -3.0 && c.y < -2.2;
+    return in_wall || in_box;
+  });
 }
 
 /// The largest distance of the kinematic robot, tracking CLF-RRT* plans with

@@ -83,18 +83,9 @@ TEST(FieldSubgoal, LeadsRoundThePocketWhereTheStraightLineLeadsIn) {
     last = v;
   }
   EXPECT_NEAR(last, 0.0, 1e-9);
-}
-
-TEST(FieldSubgoal, TheRouteIsTheFieldsWayUntilItLeavesTheLocalMap) {
-  const map::GridMap w = u_pocket();
-  const SimConfig c = pocket_config(w);
-  GlobalLayer layer = prior_layer(w, c);
-  const Pose2 pose{8.0, 10.0, 0.0};
-  const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
-  layer.update(local, pose, c.goals.front(), 1.5);
-  (void)layer.choose(local, pose, c.goals.front(), c.subgoal, std::nullopt);
+  // The planner's sampling guide: that way while it stays in the local map.
   const std::vector<Vec2> route = layer.route(local, pose.position());
-  const std::vector<Vec2> whole = layer.field().path_from(pose.position());
+  const std::vector<Vec2>& whole = path;
   ASSERT_GT(route.size(), 10u);
   ASSERT_LT(route.size(), whole.size());  // the goal is 19 m away
   const double res = layer.field().geometry().resolution;
