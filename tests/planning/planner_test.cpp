@@ -1,6 +1,7 @@
 #include <atomic>
 #include <cmath>
 #include <thread>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -588,6 +589,78 @@ TEST(Planner, AnEmptyRouteSamplesAsWithoutOne) {
   p.route_probability = 0.5;
   EXPECT_NE(p.validate()->find("route_probability = 1.15 is invalid"), std::string::npos);
 }
+
+}  // namespace
+}  // namespace clfnav::planning
+
+namespace clfnav::planning {
+namespace {
+
+/// The contract of every planner configuration (issue 12, item 8): the edge
+/// metric x the FoV-penalised distance x the traversability gap x Steer's
+/// turn in place, on undulating ground with the wall and the box.
+using Config = std::tuple<EdgeCostMetric, double, double, bool>;
+std::string config_name(const Config& c) {
+  std::string name = std::get<0>(c) == EdgeCostMetric::kArcLength ? "arc_length" : "lyapunov";
+  name += std::get<1>(c) > 0.0 ? "_fov" : "_plain";
+  name += std::isfinite(std::get<2>(c)) ? "_gap" : "_nogap";
+  name += std::get<3>(c) ? "_turn" : "_noturn";
+  return name;
+}
+class PlannerContract : public ::testing::TestWithParam<Config> {};
+
+TEST_P(PlannerContract, ExactCollisionFreeConsistentMonotoneAndDeterministic) {
+  PlannerParams params;
+  std::tie(params.metric, params.fov_penalty, params.traversability_gap, params.turn_in_place) =
+      GetParam();
+  map::GridMap global = scene();
+  const map::LayerId e = global.layer_id(map::layers::kElevation);
+  const map::GridGeometry& g = global.geometry();
+  for (std::size_t i = 0; i < g.cell_count(); ++i) {
+    const Vec2 c = g.center(g.cell(i));
+    global.layer(e)[i] = static_cast<float>(0.15 * std::sin(1.3 * c.x) * std::cos(0.9 * c.y));
+  }
+  const map::LocalMap local =
+      map::LocalMapBuilder(map::LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
+  const RobotParams robot;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Pose2 start{-3.0, -1.0 + 0.5 * static_cast<double>(seed),
+                      0.8 * static_cast<double>(seed)};
+    const Vec2 goal{3.0, 0.5};
+    ClfRrtStar planner(params, clf::ClfParams{}, robot);
+    ASSERT_EQ(planner.reset(local, start, goal, seed), PlanStatus::kExact);
+    const Plan p = planner.solve(iterations(1500));
+    ASSERT_EQ(p.status, PlanStatus::kExact) << "seed " << seed << ": " << p.reason;
+    EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
+    EXPECT_NEAR(p.cost, p.distance_cost + p.traversability_cost, 1e-9);
+    EXPECT_GT(p.distance_cost, 0.0);
+    EXPECT_GE(p.traversability_cost, 0.0);
+    EXPECT_EQ(p.wayposes.front(), start);
+    EXPECT_LE((p.wayposes.back().position() - goal).norm(), params.goal_tolerance);
+    ASSERT_EQ(p.waypose_samples.size(), p.wayposes.size());
+    for (std::size_t i = 0; i < p.wayposes.size(); ++i) {
+      EXPECT_EQ(p.trajectory[p.waypose_samples[i]], p.wayposes[i]);
+    }
+    for (const Pose2& q : p.trajectory) {
+      ASSERT_TRUE(local.is_free(q.position(), robot.footprint_radius + params.clearance_margin));
+    }
+    for (std::size_t i = 1; i < p.cost_history.size(); ++i) {
+      EXPECT_LT(p.cost_history[i].second, p.cost_history[i - 1].second);
+    }
+    ClfRrtStar again(params, clf::ClfParams{}, robot);
+    ASSERT_EQ(again.reset(local, start, goal, seed), PlanStatus::kExact);
+    (void)again.solve(iterations(1500));
+    EXPECT_EQ(again.tree().hash(), planner.tree().hash());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    MetricFovGapTurn, PlannerContract,
+    ::testing::Combine(::testing::Values(EdgeCostMetric::kArcLength, EdgeCostMetric::kLyapunov),
+                       ::testing::Values(0.0, 2.0),
+                       ::testing::Values(std::numeric_limits<double>::infinity(), 0.05),
+                       ::testing::Bool()),
+    [](const auto& param_info) { return config_name(param_info.param); });
 
 }  // namespace
 }  // namespace clfnav::planning
