@@ -116,6 +116,105 @@ TEST(GlassWallCleanup, MatchesNaivePerCellReference) {
   }
 }
 
+/// True when the segment @p a -> @p b meets the open square of centre @p c
+/// and half-side @p h (Liang-Barsky clipping; exact up to rounding).
+bool segment_meets_square(Vec2 a, Vec2 b, Vec2 c, double h) {
+  double t0 = 0.0;
+  double t1 = 1.0;
+  const double d[2] = {b.x - a.x, b.y - a.y};
+  const double lo[2] = {c.x - h - a.x, c.y - h - a.y};
+  const double hi[2] = {c.x + h - a.x, c.y + h - a.y};
+  for (int k = 0; k < 2; ++k) {
+    if (d[k] == 0.0) {
+      if (!(lo[k] < 0.0 && 0.0 < hi[k])) return false;
+      continue;
+    }
+    double ta = lo[k] / d[k];
+    double tb = hi[k] / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (!(t0 < t1)) return false;
+  }
+  return true;
+}
+
+// An independent definition of "behind an obstacle" (issue 12, item 8): a
+// cell is hidden when the straight segment from the robot cell's centre to
+// its centre passes through an obstacle cell's square (exact clipping). The
+// cleanup casts discrete rays to the border instead; each ray through a cell
+// stays within 1.25 cells of that segment (half a cell of Bresenham error,
+// 0.71 of a cell where it crosses the target's square). So a cell whose
+// segment keeps 1.25 cells off every obstacle square is never shadowed, one
+// whose segment crosses an obstacle square shrunk by 1.25 cells always is,
+// and between the two (a shadow's edge) they may differ.
+TEST(GlassWallCleanup, AgreesWithExactVisibilityAwayFromShadowEdges) {
+  Rng rng(91);
+  std::size_t sure = 0;
+  std::size_t cells = 0;
+  std::size_t agree = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const GridGeometry g{0.1, {0, 0}, 36, 30};
+    std::vector<CellClass> classes(g.cell_count(), CellClass::kFree);
+    // Thick obstacles: 2 x 2 to 6 x 6 blocks.
+    for (int k = 0; k < 7; ++k) {
+      const int n = 2 + static_cast<int>(rng.uniform_index(5));
+      const int x0 = static_cast<int>(rng.uniform_index(g.width - n));
+      const int y0 = static_cast<int>(rng.uniform_index(g.height - n));
+      for (int y = y0; y < y0 + n; ++y)
+        for (int x = x0; x < x0 + n; ++x) classes[g.linear({x, y})] = CellClass::kObstacle;
+    }
+    const CellIndex robot{18, 15};
+    classes[g.linear(robot)] = CellClass::kFree;
+    std::vector<CellClass> cleaned = classes;
+    (void)glass_wall_cleanup(g, robot, cleaned);
+    const Vec2 eye = g.center(robot);
+    const double h = 0.5 * g.resolution;
+    const double margin = 1.25 * g.resolution;
+    for (std::size_t i = 0; i < g.cell_count(); ++i) {
+      if (!is_walkable(classes[i])) continue;
+      const Vec2 target = g.center(g.cell(i));
+      bool hidden = false, surely_hidden = false, near = false;
+      for (std::size_t j = 0; j < g.cell_count(); ++j) {
+        if (classes[j] != CellClass::kObstacle) continue;
+        const Vec2 c = g.center(g.cell(j));
+        hidden = hidden || segment_meets_square(eye, target, c, h);
+        near = near || segment_meets_square(eye, target, c, h + margin);
+      }
+      // The obstacle squares shrunk by the margin: blocks' interiors.
+      for (std::size_t j = 0; j < g.cell_count() && !surely_hidden; ++j) {
+        if (classes[j] != CellClass::kObstacle) continue;
+        const CellIndex o = g.cell(j);
+        // Inside a block when every cell within the margin is an obstacle too.
+        bool interior = true;
+        for (int dy = -2; dy <= 2 && interior; ++dy)
+          for (int dx = -2; dx <= 2 && interior; ++dx) {
+            const CellIndex n{o.x + dx, o.y + dy};
+            interior = g.contains(n) && classes[g.linear(n)] == CellClass::kObstacle;
+          }
+        surely_hidden = interior && segment_meets_square(eye, target, g.center(o), h);
+      }
+      const bool shadowed = cleaned[i] == CellClass::kShadow;
+      ++cells;
+      agree += shadowed == hidden ? 1 : 0;
+      const CellIndex c = g.cell(i);
+      if (!near) {
+        ++sure;
+        ASSERT_FALSE(shadowed) << "trial " << trial << " cell (" << c.x << ", " << c.y
+                               << ") is in plain view but shadowed";
+      }
+      if (surely_hidden) {
+        ++sure;
+        ASSERT_TRUE(shadowed) << "trial " << trial << " cell (" << c.x << ", " << c.y
+                              << ") is behind a block but not shadowed";
+      }
+    }
+  }
+  EXPECT_GT(sure, cells / 5) << sure << " of " << cells << " cells are clear cases";
+  EXPECT_GT(static_cast<double>(agree), 0.9 * static_cast<double>(cells))
+      << agree << " of " << cells;
+}
+
 TEST(GlassWallCleanup, RemovesWalkableAreaBehindAWall) {
   // A corridor along x between walls at y = 10 and y = 20; "free" offices beyond.
   const GridGeometry g{0.1, {0, 0}, 40, 31};
