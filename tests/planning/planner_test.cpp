@@ -123,6 +123,9 @@ TEST(Planner, TreeInvariantsHoldAfterEveryIteration) {
     ASSERT_FALSE(violation) << "after iteration " << i << ": " << *violation;
   }
   EXPECT_GT(f.planner.tree().size(), 100u);
+  // The invariants held through rewires that re-steered whole subtrees.
+  EXPECT_GT(f.planner.stats().rewires, 10u);
+  EXPECT_GT(f.planner.stats().resteered, 10u);
 }
 
 TEST(Planner, AnytimeCostNeverIncreases) {
