@@ -184,15 +184,15 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
       handed.reset();
       auto plan = planning.run(t, pose->pose, goals[goal_index], following, waypose, stop,
                                root.derive(100 + cycles.size()).seed(), cycle, hand_over);
-      // The cycle's exact plan is its last improvement, already handed over.
-      if (plan && handed && plan->status == planning::PlanStatus::kExact &&
-          plan->cost == handed->cost) {
-        plan.reset();
-      }
+      // The cycle's exact plan is its last improvement, already handed over:
+      // the robot link is told of it, the reactive loop keeps what it has.
+      const bool already_handed = plan && handed && plan->status == planning::PlanStatus::kExact &&
+                                  plan->cost == handed->cost;
       robot.planner_status(cycle.status);
-      robot.cycle(cycle, plan,
+      robot.cycle(cycle, already_handed ? handed : plan,
                   robot.wants_tree() ? system::tree_edges(planning.planner().tree())
                                      : std::vector<std::vector<Vec2>>{});
+      if (already_handed) plan.reset();
       {
         const std::lock_guard<std::mutex> lock(shared.mutex);
         if (plan) {
