@@ -146,7 +146,9 @@ struct ClfControl {
 /// ell_dot = -r v_r + (beta gamma^2 / 2) sin(2 beta delta) v_delta < 0, so the
 /// law is still a CLF feedback; with rho the path length left to the goal,
 /// the speed no longer falls towards every waypose and jumps at the switch
-/// (the saw-tooth of a waypose-by-waypose CLF).
+/// (the saw-tooth of a waypose-by-waypose CLF). Raising v_r alone bends the
+/// integral curves (less turning per metre); the reactive loop scales the
+/// whole clf_command instead, which keeps them.
 [[nodiscard]] BodyCommand clf_command(const PolarState& state, const ClfParams& params,
                                       double speed_range) noexcept;
 

@@ -63,8 +63,8 @@ class PlanningCycle {
   /// this cycle's sampling. Returns the new plan, or null when the cycle
   /// produced none worth following (the record says why). @p improved, when
   /// set, gets every improved exact plan as the planner publishes it within
-  /// the cycle (on the calling thread; the last one equals the returned
-  /// plan), so that a real-time runner can hand it over at once.
+  /// the cycle (on the calling thread; an exact returned plan has the cost
+  /// of the last of them), so that a real-time runner can hand it over at once.
   using PlanSink = std::function<void(std::shared_ptr<const planning::Plan>)>;
   std::shared_ptr<const planning::Plan> run(double t, const Pose2& estimate, Vec2 goal,
                                             const std::shared_ptr<const planning::Plan>& previous,
