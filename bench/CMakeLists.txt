@@ -5,7 +5,7 @@ target_link_libraries(clf_bench PRIVATE clfnav::clf benchmark::benchmark)
 clfnav_set_warnings(clf_bench)
 
 add_executable(map_bench map_bench.cpp)
-target_link_libraries(map_bench PRIVATE clfnav::map benchmark::benchmark)
+target_link_libraries(map_bench PRIVATE clfnav::map clfnav::worlds benchmark::benchmark)
 clfnav_set_warnings(map_bench)
 
 add_executable(reactive_bench reactive_bench.cpp)

@@ -198,8 +198,8 @@ void BM_FieldExplore(benchmark::State& state) {
   }
   const double cycles = static_cast<double>(state.iterations()) * 40.0;
   state.counters["recomputed_per_cycle"] = static_cast<double>(recomputed_total) / cycles;
-  state.counters["s_per_cycle"] = benchmark::Counter(
-      cycles, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["s_per_cycle"] =
+      benchmark::Counter(cycles, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_FieldExplore)->ArgName("focused")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
@@ -211,6 +211,23 @@ void BM_MemoryUpdate(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(memory.update(local, 0.4));
 }
 BENCHMARK(BM_MemoryUpdate)->Unit(benchmark::kMicrosecond);
+
+/// The cost-to-come from the robot over an 8 m (side_m:8) or 20 m local-map
+/// window of the prior field, as every sub-goal choice computes it.
+void BM_CostToCome(benchmark::State& state) {
+  global::CostToGoField field(global::FieldParams{});
+  field.compute(prior_memory(), boston().goal);
+  map::LocalMapParams params;
+  params.side = static_cast<double>(state.range(0));
+  const map::LocalMap local =
+      map::LocalMapBuilder(params).build(boston().world, {boston().start.x, boston().start.y, 0.0});
+  global::CostToCome come;
+  for (auto _ : state) {
+    come.compute(field, boston().start, local.geometry());
+    benchmark::DoNotOptimize(come.at(boston().start));
+  }
+}
+BENCHMARK(BM_CostToCome)->ArgName("side_m")->Arg(8)->Arg(20)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

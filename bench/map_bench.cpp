@@ -6,6 +6,7 @@
 
 #include <clfnav/core/random.hpp>
 #include <clfnav/map/local_map.hpp>
+#include <clfnav/worlds/worlds.hpp>
 
 namespace {
 
@@ -67,10 +68,26 @@ BENCHMARK(BM_ClearanceTransform)->Unit(benchmark::kMicrosecond);
 
 namespace {
 
-/// The stages of a local-map build, one by one, on the same 8 m crop.
+/// outdoor_undulating_1's terrain (scenarios/): humps, rocks, unknown cells
+/// and unknown patches.
+const GridMap& outdoor_terrain() {
+  static const GridMap m = [] {
+    worlds::OutdoorParams p;
+    p.humps = 20;
+    p.hump_height = 0.65;
+    p.rocks = 9;
+    return worlds::outdoor(p, {}, 21).map;
+  }();
+  return m;
+}
+
+/// The stages of a local-map build, one by one, on the same 8 m crop of the
+/// noisy sine terrain (terrain 0) or the outdoor terrain (terrain 1).
 void BM_LocalMapStage(benchmark::State& state) {
-  const GridMap global = noisy_terrain();
-  const LocalMap local = LocalMapBuilder(LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
+  const GridMap global = state.range(1) == 0 ? noisy_terrain() : outdoor_terrain();
+  const GridGeometry& gg = global.geometry();
+  const Vec2 middle = gg.center({gg.width / 2, gg.height / 2});
+  const LocalMap local = LocalMapBuilder(LocalMapParams{}).build(global, {middle.x, middle.y, 0.0});
   const GridGeometry& g = local.geometry();
   const TerrainParams p;
   std::vector<float> out(g.cell_count());
@@ -99,7 +116,21 @@ void BM_LocalMapStage(benchmark::State& state) {
     benchmark::DoNotOptimize(classes.data());
   }
 }
-BENCHMARK(BM_LocalMapStage)->DenseRange(0, 4)->ArgNames({"stage"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LocalMapStage)
+    ->ArgsProduct({benchmark::CreateDenseRange(0, 4, 1), {0, 1}})
+    ->ArgNames({"stage", "terrain"})
+    ->Unit(benchmark::kMicrosecond);
+
+/// Every derived layer of a whole 30 m x 30 m world at 0.05 m (360k cells), as
+/// the simulation's ground truth computes once per run.
+void BM_DerivedLayersOutdoorWorld(benchmark::State& state) {
+  for (auto _ : state) {
+    GridMap m = outdoor_terrain();
+    compute_derived_layers(m, TerrainParams{});
+    benchmark::DoNotOptimize(m.layer(m.layer_id("cost")).data());
+  }
+}
+BENCHMARK(BM_DerivedLayersOutdoorWorld)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

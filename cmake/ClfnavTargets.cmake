@@ -33,6 +33,11 @@ function(clfnav_add_module name)
     target_link_libraries(${target} PRIVATE ${ARG_PRIVATE_DEPENDS})
   endif()
   clfnav_set_warnings(${target})
+  # Value-safe under IEEE 754 (no reassociation, no contraction): the library
+  # never reads errno after a math function nor traps on a floating-point
+  # exception, and without these GCC keeps the grid loops that select on NaN
+  # or take a square root scalar (docs/benchmarks.md, local map).
+  target_compile_options(${target} PRIVATE -fno-math-errno -fno-trapping-math)
   install(TARGETS ${target} EXPORT clfnavTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -152,17 +152,19 @@ void draw_run(const std::string& path, const map::GridMap& truth, const io::Load
                                   truth, MapLayer::kCost, title, 1.0, view);
   double contours = 0.0;
   if (r.memory && r.field) {
+    global::CostToGoField field = *r.field;
+    field.settle();  // the lazy repairs' pending part, so that every value is exact
     // Contours to the scale of the walk: up to the highest value on the path.
     std::optional<Vec2> farthest;
     double highest = 0.0;
     for (const auto& sample : r.trajectory) {
-      const double v = r.field->at(sample.pose.position());
+      const double v = field.at(sample.pose.position());
       if (std::isfinite(v) && v > highest) {
         highest = v;
         farthest = sample.pose.position();
       }
     }
-    contours = draw_global_overlay(axes, *r.memory, *r.field, 0.0, farthest);
+    contours = draw_global_overlay(axes, *r.memory, field, 0.0, farthest);
   }
   // About ten local-map squares along the run.
   const std::size_t every = std::max<std::size_t>(1, r.cycles.size() / 10);

@@ -5,6 +5,7 @@
 
 #include <clfnav/global/cost_to_go.hpp>
 
+#include "global/bucket_ring.hpp"
 #include "global/radix_heap.hpp"
 
 namespace clfnav::global {
@@ -358,53 +359,29 @@ std::size_t CostToGoField::finish(bool bounded) {
 }
 
 bool CostToGoField::propagate_buckets() {
-  // Every weight is >= 1, so every step costs >= res: with buckets of res / 2 a step from
-  // bucket k lands in bucket k + 2 or later (k + 1 at worst after rounding), so the cells
-  // of a bucket are final when it is reached, in any order, and the values equal those of
-  // an ordered Dijkstra. Live keys span at most the largest step cost: a ring of buckets.
+  // Every weight is >= 1, so every step costs >= res: buckets of res / 2
+  // (detail::BucketRing) give the values of an ordered Dijkstra search.
   const double res = geometry_.resolution;
   float w_max = 1.0f;
   for (const float w : weight_) {
     if (w < kInfF) w_max = std::max(w_max, w);
   }
-  const double delta = 0.5 * res;
-  const double inv = 1.0 / delta;
-  const double largest_step = res * std::sqrt(2.0) * static_cast<double>(w_max);
-  const double ring = std::ceil(largest_step * inv) + 3.0;
-  if (!(ring <= 65536.0)) return false;
-  const auto nb = static_cast<std::size_t>(ring);
-  thread_local std::vector<std::vector<std::int32_t>> buckets;
-  if (buckets.size() < nb) buckets.resize(nb);
-  for (std::size_t i = 0; i < nb; ++i) buckets[i].clear();
-  const auto bucket_of = [inv](double v) {
-    return static_cast<std::int64_t>(v * inv);
-  };
-
+  thread_local detail::BucketRing ring;
+  if (!ring.reset(0.5 * res, res * std::sqrt(2.0) * static_cast<double>(w_max))) return false;
   const Steps steps(stride_, res);
   float* const pw = padded_weight_.data();
   double* const pv = padded_value_.data();
   std::int32_t* const parent = parent_.data();
-  std::size_t pending = 1;
-  buckets[0].push_back(goal_cell_);
+  ring.push(0.0, goal_cell_);
   const auto relax = [&](std::int32_t u, std::int32_t v, double nv) {
     if (nv < pv[v]) {
       pv[v] = nv;
       parent[v] = u;
-      buckets[static_cast<std::size_t>(bucket_of(nv)) % nb].push_back(v);
-      ++pending;
+      ring.push(nv, v);
     }
   };
-  for (std::int64_t k = 0; pending > 0; ++k) {
-    std::vector<std::int32_t>& b = buckets[static_cast<std::size_t>(k) % nb];
-    for (std::size_t idx = 0; idx < b.size(); ++idx) {
-      const std::int32_t u = b[idx];
-      const double vu = pv[u];
-      if (bucket_of(vu) != k) continue;  // stale
-      steps.expand(u, vu, pw, relax);
-    }
-    pending -= b.size();
-    b.clear();
-  }
+  ring.run([&](std::int32_t u) { return pv[u]; },
+           [&](std::int32_t u, double vu) { steps.expand(u, vu, pw, relax); });
   return true;
 }
 
@@ -744,18 +721,33 @@ bool CostToCome::compute(const CostToGoField& field, Vec2 from, const map::GridG
   };
   const double half_orth = 0.5 * g.resolution;
   const double half_diag = 0.5 * (g.resolution * std::sqrt(2.0));
+  // Every cost is >= 1, so every step costs >= res: Dial's buckets
+  // (detail::BucketRing) unless the costs spread too far, then the heap.
+  double most = 1.0;
+  for (int y = y0_; y <= y1; ++y) {
+    for (int x = x0_; x <= x1; ++x) {
+      const double c = cost_of(mem(x, y));
+      if (c < kInf) most = std::max(most, c);
+    }
+  }
+  thread_local detail::BucketRing ring;
   thread_local detail::RadixHeap heap;
+  const bool buckets = ring.reset(0.5 * g.resolution, 2.0 * half_diag * most);
+  const auto push = [&](double v, std::int32_t item) {
+    if (buckets) {
+      ring.push(v, item);
+    } else {
+      heap.push(v, item);
+    }
+  };
   heap.clear();
   value_[local(start->x, start->y)] = 0.0;
-  heap.push(0.0, static_cast<std::int32_t>(local(start->x, start->y)));
+  push(0.0, static_cast<std::int32_t>(local(start->x, start->y)));
   constexpr int kDx[8] = {1, 0, -1, 0, 1, -1, -1, 1};
   constexpr int kDy[8] = {0, 1, 0, -1, 1, 1, -1, -1};
-  while (!heap.empty()) {
-    const detail::RadixHeap::Item item = heap.pop();
-    const double vu = value_[static_cast<std::size_t>(item.value)];
-    if (detail::RadixHeap::key_of(vu) != item.key) continue;
-    const int ux = x0_ + item.value % w_;
-    const int uy = y0_ + item.value / w_;
+  const auto expand = [&](std::int32_t item, double vu) {
+    const int ux = x0_ + item % w_;
+    const int uy = y0_ + item / w_;
     const std::size_t iu = mem(ux, uy);
     const bool passable_u = weight[iu] < kInfF;
     const double wu = cost_of(iu);
@@ -783,9 +775,19 @@ bool CostToCome::compute(const CostToGoField& field, Vec2 from, const map::GridG
       double& out = value_[local(vx, vy)];
       if (nv < out) {
         out = nv;
-        heap.push(nv, static_cast<std::int32_t>(local(vx, vy)));
+        push(nv, static_cast<std::int32_t>(local(vx, vy)));
       }
     }
+  };
+  if (buckets) {
+    ring.run([&](std::int32_t item) { return value_[static_cast<std::size_t>(item)]; }, expand);
+    return true;
+  }
+  while (!heap.empty()) {
+    const detail::RadixHeap::Item item = heap.pop();
+    const double vu = value_[static_cast<std::size_t>(item.value)];
+    if (detail::RadixHeap::key_of(vu) != item.key) continue;
+    expand(item.value, vu);
   }
   return true;
 }

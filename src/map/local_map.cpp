@@ -108,30 +108,34 @@ void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap
   const std::span<const float> elevation = global.layer(elevation_id);
   std::span<const float> obstacle;
   if (obstacle_id) obstacle = global.layer(*obstacle_id);
-  for (int y = 0; y < n; ++y) {
-    const int gy = first.y + y;
-    for (int x = 0; x < n; ++x) {
-      const CellIndex gc{first.x + x, gy};
-      const std::size_t i =
-          static_cast<std::size_t>(y) * static_cast<std::size_t>(n) + static_cast<std::size_t>(x);
-      if (gg.contains(gc)) {
-        const std::size_t j = gg.linear(gc);
-        out.raw_[i] = elevation[j];
-        out.explicit_[i] = obstacle.empty() ? 0.0f : obstacle[j];
-      } else {
-        out.raw_[i] = nan;
-        out.explicit_[i] = 0.0f;
-      }
+  // The square's cells inside the world: columns [x0, x1), rows [y0, y1)
+  // (possibly empty); the rest is outside, unknown and unobstructed.
+  const int x0 = std::clamp(-first.x, 0, n);
+  const int x1 = std::clamp(gg.width - first.x, x0, n);
+  const int y0 = std::clamp(-first.y, 0, n);
+  const int y1 = std::clamp(gg.height - first.y, y0, n);
+  std::fill(out.raw_.begin(), out.raw_.end(), nan);
+  std::fill(out.explicit_.begin(), out.explicit_.end(), 0.0f);
+  for (int y = y0; y < y1; ++y) {
+    const std::size_t i = g.linear({x0, y});
+    const std::size_t j = gg.linear({first.x + x0, first.y + y});
+    const auto len = static_cast<std::ptrdiff_t>(x1 - x0);
+    std::copy_n(elevation.begin() + static_cast<std::ptrdiff_t>(j), len,
+                out.raw_.begin() + static_cast<std::ptrdiff_t>(i));
+    if (!obstacle.empty()) {
+      std::copy_n(obstacle.begin() + static_cast<std::ptrdiff_t>(j), len,
+                  out.explicit_.begin() + static_cast<std::ptrdiff_t>(i));
     }
   }
   const TerrainParams& tp = params_.terrain;
-  smooth_elevation(g, out.raw_, tp.smoothing_radius, tp.min_known_fraction, out.smoothed_);
-  compute_slope(g, out.smoothed_, tp.smoothing_radius, out.slope_);
-  classify_cells(g, out.raw_, out.smoothed_, out.slope_, out.explicit_, tp, out.classes_);
+  classify_terrain(g, out.raw_, out.explicit_, tp, out.smoothed_, out.slope_, out.classes_);
   for (int y = 0; y < n; ++y) {
-    for (int x = 0; x < n; ++x) {
-      if (!gg.contains(CellIndex{first.x + x, first.y + y}))
-        out.classes_[g.linear({x, y})] = CellClass::kOutside;
+    const auto row = out.classes_.begin() + static_cast<std::ptrdiff_t>(g.linear({0, y}));
+    if (y < y0 || y >= y1) {
+      std::fill(row, row + n, CellClass::kOutside);
+    } else {
+      std::fill(row, row + x0, CellClass::kOutside);
+      std::fill(row + x1, row + n, CellClass::kOutside);
     }
   }
   const CellIndex robot_local{robot_global.x - first.x, robot_global.y - first.y};
@@ -217,14 +221,11 @@ void compute_derived_layers(GridMap& map, const TerrainParams& params) {
   const LayerId cls = map.ensure_layer("class");
   const LayerId clearance = map.ensure_layer("clearance");
   const LayerId cost = map.ensure_layer("cost");
-  smooth_elevation(g, map.layer(elevation_id), params.smoothing_radius, params.min_known_fraction,
-                   map.layer(smoothed));
-  compute_slope(g, map.layer(smoothed), params.smoothing_radius, map.layer(slope));
   std::vector<CellClass> classes(g.cell_count());
   std::span<const float> obstacle;
   if (obstacle_id) obstacle = map.layer(*obstacle_id);
-  classify_cells(g, map.layer(elevation_id), map.layer(smoothed), map.layer(slope), obstacle,
-                 params, classes);
+  classify_terrain(g, map.layer(elevation_id), obstacle, params, map.layer(smoothed),
+                   map.layer(slope), classes);
   for (std::size_t i = 0; i < classes.size(); ++i)
     map.layer(cls)[i] = static_cast<float>(classes[i]);
   clearance_transform(g, classes, map.layer(clearance));

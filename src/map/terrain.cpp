@@ -58,9 +58,16 @@ void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double 
   }
   // Prefix sums of known values and of known counts along each row, so that
   // every row segment of the disc costs O(1): O(cells x (2k + 1)) in all.
+  // Scratch kept between calls (one set per thread): a fresh allocation of
+  // this size costs its page faults on every local map.
+  thread_local std::vector<double> sum;
+  thread_local std::vector<int> known;
+  thread_local std::vector<double> acc_sum;
+  thread_local std::vector<int> acc_known;
+  thread_local std::vector<int> acc_total;
   const std::size_t stride = static_cast<std::size_t>(w) + 1;
-  std::vector<double> sum(stride * static_cast<std::size_t>(h));
-  std::vector<int> known(stride * static_cast<std::size_t>(h));
+  sum.resize(stride * static_cast<std::size_t>(h));
+  known.resize(stride * static_cast<std::size_t>(h));
   for (int y = 0; y < h; ++y) {
     const float* row = raw.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
     double* s_row = sum.data() + static_cast<std::size_t>(y) * stride;
@@ -76,9 +83,9 @@ void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double 
   // Row by row, each row segment of the disc is added to every cell at once;
   // away from the borders the segment needs no clamping and the loop
   // vectorises. The sums run over dy in the same order as cell by cell.
-  std::vector<double> acc_sum(static_cast<std::size_t>(w));
-  std::vector<int> acc_known(static_cast<std::size_t>(w));
-  std::vector<int> acc_total(static_cast<std::size_t>(w));
+  acc_sum.resize(static_cast<std::size_t>(w));
+  acc_known.resize(static_cast<std::size_t>(w));
+  acc_total.resize(static_cast<std::size_t>(w));
   for (int y = 0; y < h; ++y) {
     std::fill(acc_sum.begin(), acc_sum.end(), 0.0);
     std::fill(acc_known.begin(), acc_known.end(), 0);
@@ -123,14 +130,21 @@ void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double 
 
 namespace {
 /// One gradient component from the values a and b k cells before and after
-/// a cell of value c, spacing res; unknown neighbours fall back to one-sided.
-double derivative(float a, float c, float b, double span) {
-  const bool has_a = !std::isnan(a);
-  const bool has_b = !std::isnan(b);
-  if (has_a && has_b) return (static_cast<double>(b) - static_cast<double>(a)) / (2.0 * span);
-  if (has_b) return (static_cast<double>(b) - static_cast<double>(c)) / span;
-  if (has_a) return (static_cast<double>(c) - static_cast<double>(a)) / span;
-  return 0.0;
+/// a cell of value c, spacing span: central where both are known, one-sided
+/// where one is, 0 where neither is (then hi = lo = c). Branch-free, so that
+/// the loops over a row vectorise; inv_span = 1 / span.
+inline double derivative(float a, float c, float b, double inv_span) {
+  const bool has_a = a == a;  // not NaN
+  const bool has_b = b == b;
+  const double hi = static_cast<double>(has_b ? b : c);
+  const double lo = static_cast<double>(has_a ? a : c);
+  return (hi - lo) * ((has_a & has_b) ? 0.5 * inv_span : inv_span);
+}
+inline float slope_of(float left, float c, float right, float down, float up, double inv_span) {
+  const double gx = derivative(left, c, right, inv_span);
+  const double gy = derivative(down, c, up, inv_span);
+  const auto s = static_cast<float>(std::sqrt(gx * gx + gy * gy));
+  return c == c ? s : std::numeric_limits<float>::quiet_NaN();
 }
 }  // namespace
 
@@ -139,25 +153,27 @@ void compute_slope(const GridGeometry& g, std::span<const float> e, double half_
   const int w = g.width;
   const int h = g.height;
   const int k = std::max(1, static_cast<int>(std::floor(half_baseline / g.resolution + 1e-9)));
-  const double span = k * g.resolution;
+  const double inv_span = 1.0 / (k * g.resolution);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const std::size_t row = static_cast<std::size_t>(w) * static_cast<std::size_t>(k);
+  const auto wn = static_cast<std::size_t>(w);
+  // Rows k above or below the map read as unknown.
+  const std::vector<float> unknown_row(wn, nan);
+  const int inner_lo = std::min(k, w);
+  const int inner_hi = std::max(w - k, inner_lo);
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = g.linear({x, y});
-      const float c = e[i];
-      if (std::isnan(c)) {
-        out[i] = nan;
-        continue;
-      }
-      const float left = x - k >= 0 ? e[i - static_cast<std::size_t>(k)] : nan;
-      const float right = x + k < w ? e[i + static_cast<std::size_t>(k)] : nan;
-      const float down = y - k >= 0 ? e[i - row] : nan;
-      const float up = y + k < h ? e[i + row] : nan;
-      const double gx = derivative(left, c, right, span);
-      const double gy = derivative(down, c, up, span);
-      out[i] = static_cast<float>(std::sqrt(gx * gx + gy * gy));
-    }
+    const float* r = e.data() + static_cast<std::size_t>(y) * wn;
+    const float* down = y - k >= 0 ? r - static_cast<std::ptrdiff_t>(k) * w : unknown_row.data();
+    const float* up = y + k < h ? r + static_cast<std::ptrdiff_t>(k) * w : unknown_row.data();
+    float* o = out.data() + static_cast<std::size_t>(y) * wn;
+    const auto edge = [&](int x) {
+      const float left = x - k >= 0 ? r[x - k] : nan;
+      const float right = x + k < w ? r[x + k] : nan;
+      o[x] = slope_of(left, r[x], right, down[x], up[x], inv_span);
+    };
+    for (int x = 0; x < inner_lo; ++x) edge(x);
+    for (int x = inner_lo; x < inner_hi; ++x)
+      o[x] = slope_of(r[x - k], r[x], r[x + k], down[x], up[x], inv_span);
+    for (int x = inner_hi; x < w; ++x) edge(x);
   }
 }
 
@@ -308,6 +324,15 @@ void classify_cells(const GridGeometry& g, std::span<const float> raw,
   }
   demote_narrow_holes(g, smoothed, params.min_hole_radius, out);
   grow_holes_over_unknown_rims(g, raw, out);
+}
+
+void classify_terrain(const GridGeometry& g, std::span<const float> raw,
+                      std::span<const float> explicit_obstacle, const TerrainParams& params,
+                      std::span<float> smoothed, std::span<float> slope,
+                      std::span<CellClass> classes) {
+  smooth_elevation(g, raw, params.smoothing_radius, params.min_known_fraction, smoothed);
+  compute_slope(g, smoothed, params.smoothing_radius, slope);
+  classify_cells(g, raw, smoothed, slope, explicit_obstacle, params, classes);
 }
 
 namespace {

@@ -31,7 +31,7 @@ std::vector<Vec2> mission_goals(const SimConfig& c) {
 
 std::optional<std::string> check_mission(const SimConfig& c, const TrueWorld& truth,
                                          const std::vector<Vec2>& goals) {
-  const map::GridGeometry& tg = truth.map().geometry();
+  const map::GridGeometry& tg = truth.geometry();
   const auto free_at = [&](Vec2 p) {
     return truth.clearance(p) > 0.0;
   };
@@ -431,16 +431,22 @@ void TruthMetrics::write(SimResult& r) const {
 }
 
 TrueWorld::TrueWorld(const map::GridMap& world, const map::TerrainParams& terrain, double footprint)
-    : truth_(world), footprint_(footprint) {
-  map::compute_derived_layers(truth_, terrain);
-  clearance_id_ = truth_.layer_id("clearance");
-  elevation_id_ = truth_.layer_id("elevation_smoothed");
-  const auto classes = truth_.layer(truth_.layer_id("class"));
-  blocked_.resize(classes.size());
-  for (std::size_t i = 0; i < classes.size(); ++i) {
-    blocked_[i] =
-        map::is_walkable(static_cast<map::CellClass>(static_cast<int>(classes[i]))) ? 0 : 1;
-  }
+    : geometry_(world.geometry()), footprint_(footprint) {
+  // The layers it needs, straight into its own arrays (no copy of the world:
+  // on a large world the pages weigh as much as the arithmetic).
+  throw_if_invalid(terrain.validate());
+  const std::size_t n = geometry_.cell_count();
+  std::span<const float> obstacle;
+  if (const auto id = world.find_layer(map::layers::kObstacle)) obstacle = world.layer(*id);
+  elevation_.resize(n);
+  std::vector<float> slope(n);
+  std::vector<map::CellClass> classes(n);
+  map::classify_terrain(geometry_, world.layer(world.layer_id(map::layers::kElevation)), obstacle,
+                        terrain, elevation_, slope, classes);
+  clearance_.resize(n);
+  map::clearance_transform(geometry_, classes, clearance_);
+  blocked_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) blocked_[i] = map::is_walkable(classes[i]) ? 0 : 1;
 }
 
 double TrueWorld::clearance(Vec2 p) const noexcept {
@@ -448,7 +454,7 @@ double TrueWorld::clearance(Vec2 p) const noexcept {
 }
 
 double TrueWorld::clearance(Vec2 p, double below) const noexcept {
-  const map::GridGeometry& g = truth_.geometry();
+  const map::GridGeometry& g = geometry_;
   const auto cell = g.cell_at(p);
   if (!cell) return -std::numeric_limits<double>::infinity();
   const double h = g.resolution;
@@ -456,7 +462,7 @@ double TrueWorld::clearance(Vec2 p, double below) const noexcept {
   // c: between the centre of p's cell and the nearest blocked centre. The
   // nearest blocked square is at least c - diagonal from p, and its cell's
   // centre within c + diagonal of p.
-  const double c = static_cast<double>(truth_.layer(clearance_id_)[g.linear(*cell)]);
+  const double c = static_cast<double>(clearance_[g.linear(*cell)]);
   const double reach = footprint_ + kExactReach;
   if (!(c - diagonal <= reach) || c - diagonal - footprint_ >= below)
     return c - diagonal - footprint_;
@@ -477,10 +483,9 @@ double TrueWorld::clearance(Vec2 p, double below) const noexcept {
 }
 
 double TrueWorld::elevation(Vec2 p) const noexcept {
-  const map::GridGeometry& g = truth_.geometry();
-  const auto cell = g.cell_at(p);
+  const auto cell = geometry_.cell_at(p);
   if (!cell) return std::numeric_limits<double>::quiet_NaN();
-  return static_cast<double>(truth_.layer(elevation_id_)[g.linear(*cell)]);
+  return static_cast<double>(elevation_[geometry_.linear(*cell)]);
 }
 
 }  // namespace clfnav::system

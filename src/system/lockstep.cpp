@@ -159,9 +159,9 @@ void collect_planning_record(const PlanningCycle& planning, SimResult& r) {
       if (rec.duration == 0.0) rec.duration = std::max(0.0, end - rec.t);
     }
     r.memory = std::make_shared<const global::MapMemory>(g->memory());
-    auto field = std::make_shared<global::CostToGoField>(g->field());
-    field->settle();  // the lazy repairs' pending part, for drawing
-    r.field = std::move(field);
+    // As the run left it: whoever draws it settles a copy (that costs as much
+    // as several planning cycles, and a run need not be drawn).
+    r.field = std::make_shared<const global::CostToGoField>(g->field());
   }
 }
 

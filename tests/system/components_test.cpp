@@ -134,9 +134,12 @@ TEST(TrueWorld, ClearanceIsTheDistanceToBlockedSquaresNearObstacles) {
   }
   const double footprint = 0.2;
   const TrueWorld truth(w, map::TerrainParams{}, footprint);
-  const map::GridMap& t = truth.map();
+  // The blocked cells as the map module's whole-map pipeline classifies them.
+  map::GridMap t = w;
+  map::compute_derived_layers(t, map::TerrainParams{});
   const auto cls = t.layer(t.layer_id("class"));
   const map::GridGeometry& g = t.geometry();
+  ASSERT_EQ(truth.geometry().width, g.width);
   std::size_t exact = 0;
   for (int n = 0; n < 400; ++n) {
     const Vec2 p{rng.uniform(0.0, 6.0), rng.uniform(0.0, 4.0)};

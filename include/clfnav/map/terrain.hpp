@@ -94,6 +94,15 @@ void classify_cells(const GridGeometry& g, std::span<const float> raw,
                     std::span<const float> explicit_obstacle, const TerrainParams& params,
                     std::span<CellClass> out);
 
+/// The classification pipeline in one call: smooth_elevation of @p raw into
+/// @p smoothed, compute_slope of it into @p slope (half-baseline
+/// smoothing_radius) and classify_cells into @p classes; every span holds
+/// one value per cell of @p g.
+void classify_terrain(const GridGeometry& g, std::span<const float> raw,
+                      std::span<const float> explicit_obstacle, const TerrainParams& params,
+                      std::span<float> smoothed, std::span<float> slope,
+                      std::span<CellClass> classes);
+
 /// Exact Euclidean distance [m] from each cell centre to the nearest cell
 /// with @p is_site != 0 (+inf when there is none), by the separable
 /// lower-envelope transform of Felzenszwalb & Huttenlocher (O(cells)).

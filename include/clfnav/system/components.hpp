@@ -237,14 +237,14 @@ class TrueWorld {
   [[nodiscard]] double clearance(Vec2 p, double below) const noexcept;
   /// Smoothed ground elevation at @p p (NaN where unknown or outside).
   [[nodiscard]] double elevation(Vec2 p) const noexcept;
-  [[nodiscard]] const map::GridMap& map() const noexcept { return truth_; }
+  [[nodiscard]] const map::GridGeometry& geometry() const noexcept { return geometry_; }
 
  private:
-  map::GridMap truth_;
+  map::GridGeometry geometry_;
+  std::vector<float> clearance_;       ///< [m] centre to nearest blocked centre, per cell.
+  std::vector<float> elevation_;       ///< [m] smoothed, per cell.
   std::vector<std::uint8_t> blocked_;  ///< not walkable, per cell.
   double footprint_;
-  map::LayerId clearance_id_;
-  map::LayerId elevation_id_;
 };
 
 /// Checks the start and goals of @p c against @p truth; returns a reason

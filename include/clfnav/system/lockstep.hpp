@@ -112,7 +112,9 @@ struct SimResult {
   std::vector<Vec2> subgoals;                ///< sub-goals chosen, in order.
   std::vector<Vec2> turns;                   ///< turn missions: where the robot decided to turn.
   std::vector<RecoveryRecord> recoveries;    ///< the global layer's recoveries, in order.
-  /// The global layer at the end of the run (null when off), for drawing.
+  /// The global layer at the end of the run (null when off), for drawing. The
+  /// field is as the lazy repairs left it: values above its settled_bound()
+  /// are upper bounds until a copy is settle()d.
   std::shared_ptr<const global::MapMemory> memory;
   std::shared_ptr<const global::CostToGoField> field;
   // Smoothness (largest change between consecutive commands) and walk-and-stop.
