@@ -721,33 +721,18 @@ bool CostToCome::compute(const CostToGoField& field, Vec2 from, const map::GridG
   };
   const double half_orth = 0.5 * g.resolution;
   const double half_diag = 0.5 * (g.resolution * std::sqrt(2.0));
-  // Every cost is >= 1, so every step costs >= res: Dial's buckets
-  // (detail::BucketRing) unless the costs spread too far, then the heap.
-  double most = 1.0;
-  for (int y = y0_; y <= y1; ++y) {
-    for (int x = x0_; x <= x1; ++x) {
-      const double c = cost_of(mem(x, y));
-      if (c < kInf) most = std::max(most, c);
-    }
-  }
-  thread_local detail::BucketRing ring;
   thread_local detail::RadixHeap heap;
-  const bool buckets = ring.reset(0.5 * g.resolution, 2.0 * half_diag * most);
-  const auto push = [&](double v, std::int32_t item) {
-    if (buckets) {
-      ring.push(v, item);
-    } else {
-      heap.push(v, item);
-    }
-  };
   heap.clear();
   value_[local(start->x, start->y)] = 0.0;
-  push(0.0, static_cast<std::int32_t>(local(start->x, start->y)));
+  heap.push(0.0, static_cast<std::int32_t>(local(start->x, start->y)));
   constexpr int kDx[8] = {1, 0, -1, 0, 1, -1, -1, 1};
   constexpr int kDy[8] = {0, 1, 0, -1, 1, 1, -1, -1};
-  const auto expand = [&](std::int32_t item, double vu) {
-    const int ux = x0_ + item % w_;
-    const int uy = y0_ + item / w_;
+  while (!heap.empty()) {
+    const detail::RadixHeap::Item item = heap.pop();
+    const double vu = value_[static_cast<std::size_t>(item.value)];
+    if (detail::RadixHeap::key_of(vu) != item.key) continue;
+    const int ux = x0_ + item.value % w_;
+    const int uy = y0_ + item.value / w_;
     const std::size_t iu = mem(ux, uy);
     const bool passable_u = weight[iu] < kInfF;
     const double wu = cost_of(iu);
@@ -775,19 +760,9 @@ bool CostToCome::compute(const CostToGoField& field, Vec2 from, const map::GridG
       double& out = value_[local(vx, vy)];
       if (nv < out) {
         out = nv;
-        push(nv, static_cast<std::int32_t>(local(vx, vy)));
+        heap.push(nv, static_cast<std::int32_t>(local(vx, vy)));
       }
     }
-  };
-  if (buckets) {
-    ring.run([&](std::int32_t item) { return value_[static_cast<std::size_t>(item)]; }, expand);
-    return true;
-  }
-  while (!heap.empty()) {
-    const detail::RadixHeap::Item item = heap.pop();
-    const double vu = value_[static_cast<std::size_t>(item.value)];
-    if (detail::RadixHeap::key_of(vu) != item.key) continue;
-    expand(item.value, vu);
   }
   return true;
 }
