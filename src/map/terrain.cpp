@@ -59,56 +59,63 @@ void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double 
   // Prefix sums of known values and of known counts along each row, so that
   // every row segment of the disc costs O(1): O(cells x (2k + 1)) in all.
   // Scratch kept between calls (one set per thread): a fresh allocation of
-  // this size costs its page faults on every local map.
-  thread_local std::vector<double> sum;
-  thread_local std::vector<int> known;
-  thread_local std::vector<double> acc_sum;
-  thread_local std::vector<int> acc_known;
-  thread_local std::vector<int> acc_total;
+  // this size costs its page faults on every local map. The loops work on
+  // plain pointers into it, taken once.
+  struct Scratch {
+    std::vector<double> sum, acc_sum;
+    std::vector<int> known, acc_known, acc_total;
+  };
+  thread_local Scratch scratch;
   const std::size_t stride = static_cast<std::size_t>(w) + 1;
-  sum.resize(stride * static_cast<std::size_t>(h));
-  known.resize(stride * static_cast<std::size_t>(h));
+  scratch.sum.resize(stride * static_cast<std::size_t>(h));
+  scratch.known.resize(stride * static_cast<std::size_t>(h));
+  scratch.acc_sum.resize(static_cast<std::size_t>(w));
+  scratch.acc_known.resize(static_cast<std::size_t>(w));
+  scratch.acc_total.resize(static_cast<std::size_t>(w));
+  double* const sum = scratch.sum.data();
+  int* const known = scratch.known.data();
+  double* const a_sum = scratch.acc_sum.data();
+  int* const a_known = scratch.acc_known.data();
+  int* const a_total = scratch.acc_total.data();
   for (int y = 0; y < h; ++y) {
     const float* row = raw.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
-    double* s_row = sum.data() + static_cast<std::size_t>(y) * stride;
-    int* k_row = known.data() + static_cast<std::size_t>(y) * stride;
+    double* s_row = sum + static_cast<std::size_t>(y) * stride;
+    int* k_row = known + static_cast<std::size_t>(y) * stride;
+    double s_acc = 0.0;
+    int k_acc = 0;
     s_row[0] = 0.0;
     k_row[0] = 0;
     for (int x = 0; x < w; ++x) {
       const bool is_known = !std::isnan(row[x]);
-      s_row[x + 1] = s_row[x] + (is_known ? static_cast<double>(row[x]) : 0.0);
-      k_row[x + 1] = k_row[x] + (is_known ? 1 : 0);
+      s_acc += is_known ? static_cast<double>(row[x]) : 0.0;
+      k_acc += is_known ? 1 : 0;
+      s_row[x + 1] = s_acc;
+      k_row[x + 1] = k_acc;
     }
   }
   // Row by row, each row segment of the disc is added to every cell at once;
   // away from the borders the segment needs no clamping and the loop
   // vectorises. The sums run over dy in the same order as cell by cell.
-  acc_sum.resize(static_cast<std::size_t>(w));
-  acc_known.resize(static_cast<std::size_t>(w));
-  acc_total.resize(static_cast<std::size_t>(w));
   for (int y = 0; y < h; ++y) {
-    std::fill(acc_sum.begin(), acc_sum.end(), 0.0);
-    std::fill(acc_known.begin(), acc_known.end(), 0);
-    std::fill(acc_total.begin(), acc_total.end(), 0);
+    std::fill(a_sum, a_sum + w, 0.0);
+    std::fill(a_known, a_known + w, 0);
+    std::fill(a_total, a_total + w, 0);
     const int dy0 = std::max(-k, -y);
     const int dy1 = std::min(k, h - 1 - y);
     for (int dy = dy0; dy <= dy1; ++dy) {
       const int hw = half_width[static_cast<std::size_t>(dy + k)];
-      const double* s_row = sum.data() + static_cast<std::size_t>(y + dy) * stride;
-      const int* k_row = known.data() + static_cast<std::size_t>(y + dy) * stride;
+      const double* s_row = sum + static_cast<std::size_t>(y + dy) * stride;
+      const int* k_row = known + static_cast<std::size_t>(y + dy) * stride;
       const auto clamped = [&](int x) {
         const int x0 = std::max(x - hw, 0);
         const int x1 = std::min(x + hw, w - 1) + 1;
-        acc_sum[static_cast<std::size_t>(x)] += s_row[x1] - s_row[x0];
-        acc_known[static_cast<std::size_t>(x)] += k_row[x1] - k_row[x0];
-        acc_total[static_cast<std::size_t>(x)] += x1 - x0;
+        a_sum[x] += s_row[x1] - s_row[x0];
+        a_known[x] += k_row[x1] - k_row[x0];
+        a_total[x] += x1 - x0;
       };
       const int lo = std::min(hw, w);
       const int hi = std::max(w - hw, lo);
       for (int x = 0; x < lo; ++x) clamped(x);
-      double* a_sum = acc_sum.data();
-      int* a_known = acc_known.data();
-      int* a_total = acc_total.data();
       const int span = 2 * hw + 1;
       for (int x = lo; x < hi; ++x) {
         a_sum[x] += s_row[x + hw + 1] - s_row[x - hw];
@@ -119,11 +126,11 @@ void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double 
     }
     float* out_row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
     for (int x = 0; x < w; ++x) {
-      const auto i = static_cast<std::size_t>(x);
-      const bool enough = acc_known[i] > 0 &&
-                          static_cast<double>(acc_known[i]) >= min_known_fraction * acc_total[i];
-      out_row[x] = enough ? static_cast<float>(acc_sum[i] / acc_known[i])
-                          : std::numeric_limits<float>::quiet_NaN();
+      // Branch-free (the mean of no value is computed and discarded).
+      const bool enough =
+          (a_known[x] > 0) & (static_cast<double>(a_known[x]) >= min_known_fraction * a_total[x]);
+      const auto mean = static_cast<float>(a_sum[x] / a_known[x]);
+      out_row[x] = enough ? mean : std::numeric_limits<float>::quiet_NaN();
     }
   }
 }
@@ -184,12 +191,10 @@ namespace {
 /// cell of the region has no known cell closer than min_radius (measured as
 /// distance_to_sites would: centre to centre, in float). The search looks at
 /// the disc of offsets nearest first and stops at the first deep cell.
-void demote_narrow_holes(const GridGeometry& g, std::span<const float> smoothed, double min_radius,
+/// Returns true when some hole remains.
+bool demote_narrow_holes(const GridGeometry& g, std::span<const float> smoothed, double min_radius,
                          std::span<CellClass> classes) {
   const std::size_t n = g.cell_count();
-  bool any = false;
-  for (CellClass c : classes) any = any || c == CellClass::kHole;
-  if (!any) return;
   const int w = g.width;
   const int h = g.height;
   struct Offset {
@@ -219,10 +224,13 @@ void demote_narrow_holes(const GridGeometry& g, std::span<const float> smoothed,
     }
     return true;
   };
-  std::vector<std::uint8_t> visited(n, 0);
+  thread_local std::vector<std::uint8_t> visited_scratch;
+  std::vector<std::uint8_t>& visited = visited_scratch;
+  visited.assign(n, 0);
   std::vector<std::size_t> region;
   std::vector<std::size_t> stack;
   const auto wn = static_cast<std::size_t>(w);
+  bool remains = false;
   for (std::size_t seed = 0; seed < n; ++seed) {
     if (visited[seed] || classes[seed] != CellClass::kHole) continue;
     region.clear();
@@ -249,7 +257,9 @@ void demote_narrow_holes(const GridGeometry& g, std::span<const float> smoothed,
     if (!has_deep) {
       for (std::size_t i : region) classes[i] = CellClass::kUnknown;
     }
+    remains = remains || has_deep;
   }
+  return remains;
 }
 
 /// Smoothing fills the rim of an unknown pit from its known surroundings;
@@ -288,42 +298,55 @@ void classify_cells(const GridGeometry& g, std::span<const float> raw,
                     std::span<CellClass> out) {
   const int w = g.width;
   const int h = g.height;
+  const auto wn = static_cast<std::size_t>(w);
   const float max_step = static_cast<float>(params.max_step_height);
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Rows beyond the map read as unknown, and no explicit layer as none.
+  const std::vector<float> unknown_row(wn, nan);
+  const std::vector<float> no_obstacle_row(explicit_obstacle.empty() ? wn : 0, 0.0f);
   // A step to a neighbour: both known and more than max_step apart (every
-  // comparison with NaN is false, so unknown cells never make a step).
-  const auto step = [max_step](float v, float n) {
-    return std::abs(n - v) > max_step;
+  // comparison with NaN is false, so unknown cells never make a step). The
+  // rules are written with & and selects so that the loop over a row's
+  // inner cells vectorises.
+  const auto one = [&](float v, float left, float right, float down, float up, float smooth,
+                       float slope_i, float obstacle) {
+    const bool stepped = (std::abs(left - v) > max_step) | (std::abs(right - v) > max_step) |
+                         (std::abs(down - v) > max_step) | (std::abs(up - v) > max_step);
+    const bool blocked = (static_cast<double>(slope_i) > params.max_slope) |
+                         (static_cast<double>(smooth) > params.max_elevation) | stepped |
+                         (static_cast<double>(v) > params.max_elevation);
+    const CellClass known = blocked  ? CellClass::kObstacle
+                            : v != v ? CellClass::kUnknown
+                                     : CellClass::kFree;
+    const CellClass c = smooth != smooth ? CellClass::kHole : known;
+    return obstacle > 0.5f ? CellClass::kObstacle : c;
   };
+  std::size_t holes = 0;
+  const int inner_lo = std::min(1, w);
+  const int inner_hi = std::max(w - 1, inner_lo);
   for (int y = 0; y < h; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    const std::size_t row = static_cast<std::size_t>(y) * wn;
     const float* r = raw.data() + row;
-    const float* down = y > 0 ? r - w : nullptr;
-    const float* up = y < h - 1 ? r + w : nullptr;
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = row + static_cast<std::size_t>(x);
-      const float v = r[x];
-      const bool stepped = (x > 0 && step(v, r[x - 1])) || (x < w - 1 && step(v, r[x + 1])) ||
-                           step(v, down != nullptr ? down[x] : nan) ||
-                           step(v, up != nullptr ? up[x] : nan);
-      const bool blocked = static_cast<double>(slope[i]) > params.max_slope ||
-                           static_cast<double>(smoothed[i]) > params.max_elevation || stepped ||
-                           static_cast<double>(v) > params.max_elevation;
-      CellClass c = CellClass::kFree;
-      if (!explicit_obstacle.empty() && explicit_obstacle[i] > 0.5f) {
-        c = CellClass::kObstacle;
-      } else if (std::isnan(smoothed[i])) {
-        c = CellClass::kHole;
-      } else if (blocked) {
-        c = CellClass::kObstacle;
-      } else if (std::isnan(v)) {
-        c = CellClass::kUnknown;
-      }
-      out[i] = c;
-    }
+    const float* down = y > 0 ? r - w : unknown_row.data();
+    const float* up = y < h - 1 ? r + w : unknown_row.data();
+    const float* sm = smoothed.data() + row;
+    const float* sl = slope.data() + row;
+    const float* ob =
+        explicit_obstacle.empty() ? no_obstacle_row.data() : explicit_obstacle.data() + row;
+    CellClass* o = out.data() + row;
+    const auto edge = [&](int x) {
+      o[x] = one(r[x], x > 0 ? r[x - 1] : nan, x < w - 1 ? r[x + 1] : nan, down[x], up[x], sm[x],
+                 sl[x], ob[x]);
+    };
+    for (int x = 0; x < inner_lo; ++x) edge(x);
+    for (int x = inner_lo; x < inner_hi; ++x)
+      o[x] = one(r[x], r[x - 1], r[x + 1], down[x], up[x], sm[x], sl[x], ob[x]);
+    for (int x = inner_hi; x < w; ++x) edge(x);
+    for (int x = 0; x < w; ++x) holes += o[x] == CellClass::kHole ? 1 : 0;
   }
-  demote_narrow_holes(g, smoothed, params.min_hole_radius, out);
-  grow_holes_over_unknown_rims(g, raw, out);
+  if (holes == 0) return;
+  if (demote_narrow_holes(g, smoothed, params.min_hole_radius, out))
+    grow_holes_over_unknown_rims(g, raw, out);
 }
 
 void classify_terrain(const GridGeometry& g, std::span<const float> raw,
@@ -337,21 +360,21 @@ void classify_terrain(const GridGeometry& g, std::span<const float> raw,
 
 namespace {
 
-constexpr std::int64_t kNoSite = std::numeric_limits<std::int64_t>::max();
-
 /// 1D squared distance transform (Felzenszwalb & Huttenlocher 2012) of f
-/// (squared distances in cells^2, kNoSite where there is none) into d. All
+/// (squared distances in cells^2, no_site where there is none) into d. All
 /// values are integers, so the lower envelope is built exactly: a parabola
 /// intersection z = zn / zd (zd > 0) is kept as a fraction and compared by
-/// cross-multiplication, without a division. v, zn, zd are scratch of size n.
-void distance_transform_1d(const std::int64_t* f, int n, std::int64_t* d, int* v, std::int64_t* zn,
-                           std::int64_t* zd) {
+/// cross-multiplication (in 64 bits), without a division. v, zn, zd are
+/// scratch of size n. Int holds every squared distance of the grid.
+template <class Int>
+void distance_transform_1d(const Int* f, int n, Int* d, int* v, std::int64_t* zn, std::int64_t* zd,
+                           Int no_site) {
   const auto lifted = [f](int q) {
-    return f[q] + static_cast<std::int64_t>(q) * q;
+    return static_cast<std::int64_t>(f[q]) + static_cast<std::int64_t>(q) * q;
   };
   int k = -1;
   for (int q = 0; q < n; ++q) {
-    if (f[q] == kNoSite) continue;
+    if (f[q] == no_site) continue;
     // Pop the parabolas that the new one hides: while s(q, v[k]) <= z[k]
     // (the first one, whose z is -inf, always stays).
     for (; k > 0; --k) {
@@ -368,40 +391,44 @@ void distance_transform_1d(const std::int64_t* f, int n, std::int64_t* d, int* v
     }
   }
   if (k < 0) {
-    std::fill(d, d + n, kNoSite);
+    std::fill(d, d + n, no_site);
     return;
   }
   int j = 0;
   for (int q = 0; q < n; ++q) {
     while (j < k && zn[j + 1] < static_cast<std::int64_t>(q) * zd[j + 1]) ++j;
-    const auto diff = static_cast<std::int64_t>(q - v[j]);
-    d[q] = diff * diff + f[v[j]];
+    const auto diff = static_cast<Int>(q - v[j]);
+    d[q] = static_cast<Int>(diff * diff + f[v[j]]);
   }
 }
 
-}  // namespace
-
-void distance_to_sites(const GridGeometry& g, std::span<const std::uint8_t> is_site,
-                       std::span<float> out) {
+/// distance_to_sites with squared distances in Int (which must hold
+/// (width - 1)^2 + (height - 1)^2 and its sentinel).
+template <class Int>
+void distance_to_sites_as(const GridGeometry& g, std::span<const std::uint8_t> is_site,
+                          std::span<float> out) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
+  constexpr Int kNoSite = std::numeric_limits<Int>::max();
   const int w = g.width;
   const int h = g.height;
   const auto wn = static_cast<std::size_t>(w);
-  std::vector<std::int64_t> f(wn);
-  std::vector<std::int64_t> d(wn);
+  std::vector<Int> f(wn);
+  std::vector<Int> d(wn);
   std::vector<int> v(wn);
   std::vector<std::int64_t> zn(wn);
   std::vector<std::int64_t> zd(wn);
   // Columns: distance along y (in cells) to the nearest site, by a forward
   // and a backward sweep over rows (cache friendly, no division).
-  constexpr float kFar = 1e15f;
-  for (int y = 0; y < h; ++y) {
+  constexpr float kFar = 1e9f;  // no site in the column (exact in float, above any distance)
+  {
+    float* row = out.data();
+    for (int x = 0; x < w; ++x) row[x] = is_site[static_cast<std::size_t>(x)] != 0 ? 0.0f : kFar;
+  }
+  for (int y = 1; y < h; ++y) {
     float* row = out.data() + static_cast<std::size_t>(y) * wn;
     const std::uint8_t* site = is_site.data() + static_cast<std::size_t>(y) * wn;
-    const float* below = y > 0 ? row - w : nullptr;
-    for (int x = 0; x < w; ++x) {
-      row[x] = site[x] != 0 ? 0.0f : (below != nullptr ? std::min(below[x] + 1.0f, kFar) : kFar);
-    }
+    const float* below = row - w;
+    for (int x = 0; x < w; ++x) row[x] = site[x] != 0 ? 0.0f : std::min(below[x] + 1.0f, kFar);
   }
   for (int y = h - 2; y >= 0; --y) {
     float* row = out.data() + static_cast<std::size_t>(y) * wn;
@@ -413,13 +440,27 @@ void distance_to_sites(const GridGeometry& g, std::span<const std::uint8_t> is_s
   for (int y = 0; y < h; ++y) {
     float* row = out.data() + static_cast<std::size_t>(y) * wn;
     for (std::size_t x = 0; x < wn; ++x) {
-      const auto cells = static_cast<std::int64_t>(row[x]);
-      f[x] = row[x] >= kFar ? kNoSite : cells * cells;
+      const auto cells = static_cast<Int>(row[x]);
+      f[x] = row[x] >= kFar ? kNoSite : static_cast<Int>(cells * cells);
     }
-    distance_transform_1d(f.data(), w, d.data(), v.data(), zn.data(), zd.data());
+    distance_transform_1d(f.data(), w, d.data(), v.data(), zn.data(), zd.data(), kNoSite);
     for (std::size_t x = 0; x < wn; ++x) {
-      row[x] = d[x] == kNoSite ? kInf : std::sqrt(static_cast<float>(d[x])) * res;
+      const float metres = std::sqrt(static_cast<float>(d[x])) * res;
+      row[x] = d[x] == kNoSite ? kInf : metres;
     }
+  }
+}
+
+}  // namespace
+
+void distance_to_sites(const GridGeometry& g, std::span<const std::uint8_t> is_site,
+                       std::span<float> out) {
+  if (g.width <= 0 || g.height <= 0) return;
+  // 32-bit squares (the row loops vectorise) whenever they fit.
+  if (std::max(g.width, g.height) <= 32767) {
+    distance_to_sites_as<std::int32_t>(g, is_site, out);
+  } else {
+    distance_to_sites_as<std::int64_t>(g, is_site, out);
   }
 }
 
