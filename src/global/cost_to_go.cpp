@@ -480,14 +480,23 @@ std::size_t CostToGoField::repair(const MapMemory& memory, std::span<const std::
   const double res = geometry_.resolution;
   const double cap = params_.footprint + params_.margin + res;
 
-  // 1. Clearances and weights of every cell within the stencil's reach of a change.
+  // 1. Clearances and weights of the changed cells and, around a cell that
+  // became blocked or unblocked, of every cell within the stencil's reach
+  // (clearance depends on nothing else; base_ is +inf exactly on the cells
+  // that were blocked when last weighed; read them all before any is rewritten).
   std::vector<std::int32_t> increased, decreased, opened, closed;
   bool goal_changed = false;
-  for (const std::uint32_t c : changed) {
+  std::vector<std::uint8_t> flipped(changed.size());
+  for (std::size_t k = 0; k < changed.size(); ++k) {
+    flipped[k] = blocked_at(know, changed[k]) != !(base_[changed[k]] < kInfF) ? 1 : 0;
+  }
+  for (std::size_t k = 0; k < changed.size(); ++k) {
+    const std::uint32_t c = changed[k];
     const int cx = static_cast<int>(c % static_cast<std::uint32_t>(w));
     const int cy = static_cast<int>(c / static_cast<std::uint32_t>(w));
-    for (int y = std::max(cy - reach_, 0); y <= std::min(cy + reach_, h - 1); ++y) {
-      for (int x = std::max(cx - reach_, 0); x <= std::min(cx + reach_, w - 1); ++x) {
+    const int r = flipped[k] != 0 ? reach_ : 0;
+    for (int y = std::max(cy - r, 0); y <= std::min(cy + r, h - 1); ++y) {
+      for (int x = std::max(cx - r, 0); x <= std::min(cx + r, w - 1); ++x) {
         const std::int32_t p = pad(x, y);
         if (region_[p] == stamp) continue;
         region_[p] = stamp;

@@ -312,7 +312,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
     const std::lock_guard<std::mutex> lock(shared.mutex);
     r.last_plan = shared.plan;
   }
-  system::collect_planning_record(planning, r);
+  system::collect_planning_record(std::move(planning), r);
   return r;
 }
 

@@ -144,24 +144,24 @@ SimResult run_lockstep(const SimConfig& c) {
   command_metrics.write(r);
   truth_metrics.write(r);
   r.last_plan = plan;
-  collect_planning_record(planning, r);
+  collect_planning_record(std::move(planning), r);
   return r;
 }
 
-void collect_planning_record(const PlanningCycle& planning, SimResult& r) {
+void collect_planning_record(PlanningCycle&& planning, SimResult& r) {
   r.subgoals = planning.subgoals();
   r.turns = planning.turns();
   r.last_tree = tree_edges(planning.planner().tree());
-  if (const GlobalLayer* g = planning.global()) {
+  if (GlobalLayer* g = planning.global()) {
     r.recoveries = g->recoveries();
     const double end = r.sim_time;
     for (RecoveryRecord& rec : r.recoveries) {
       if (rec.duration == 0.0) rec.duration = std::max(0.0, end - rec.t);
     }
-    r.memory = std::make_shared<const global::MapMemory>(g->memory());
+    r.memory = std::make_shared<const global::MapMemory>(g->release_memory());
     // As the run left it: whoever draws it settles a copy (that costs as much
     // as several planning cycles, and a run need not be drawn).
-    r.field = std::make_shared<const global::CostToGoField>(g->field());
+    r.field = std::make_shared<const global::CostToGoField>(g->release_field());
   }
 }
 

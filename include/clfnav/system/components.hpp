@@ -87,6 +87,7 @@ class PlanningCycle {
   [[nodiscard]] Vec2 planner_goal() const noexcept { return planner_goal_; }
   /// The global layer (null when off or in turn missions).
   [[nodiscard]] const GlobalLayer* global() const noexcept { return global_ ? &*global_ : nullptr; }
+  [[nodiscard]] GlobalLayer* global() noexcept { return global_ ? &*global_ : nullptr; }
   /// The last cycle's plan, whatever its status (kNoSolution with a reason
   /// when the cycle found no goal to plan to).
   [[nodiscard]] const planning::Plan& last_plan() const noexcept { return last_plan_; }

@@ -130,6 +130,10 @@ class GlobalLayer {
 
   [[nodiscard]] const global::MapMemory& memory() const noexcept { return memory_; }
   [[nodiscard]] const global::CostToGoField& field() const noexcept { return field_; }
+  /// The memory and the field moved out at the end of a run (no copy of a
+  /// large world's arrays); the layer must not be used afterwards.
+  [[nodiscard]] global::MapMemory release_memory() noexcept { return std::move(memory_); }
+  [[nodiscard]] global::CostToGoField release_field() noexcept { return std::move(field_); }
   [[nodiscard]] const std::vector<RecoveryRecord>& recoveries() const noexcept {
     return recoveries_;
   }
