@@ -25,27 +25,86 @@ ClfParams random_params(Rng& rng) {
   return p;
 }
 
-// Claim: ell strictly decreases along continuous closed loops for r > 0
-// (eq. DNewCLFConditions1), for every parameter set.
+// Claim: ell strictly decreases along the closed loops for r > 0
+// (eq. DNewCLFConditions1). The paper treats delta as a real number; it is an
+// angle in (-pi, pi], and sin^2(beta delta) is 2 pi-periodic only for beta a
+// multiple of 1/2, so for other beta ell has a kink at delta = +-pi. The
+// delta rate is -(2/beta) k_d1 r/(k_d2 + r) sin(2 beta delta): at delta = pi
+// it points back into (-pi, pi] exactly when sin(2 beta pi) >= 0, that is
+// beta in [m, m + 1/2] for an integer m >= 0, and then no loop reaches the
+// kink and the claim holds as the paper states it. For beta in (m + 1/2,
+// m + 1) the rate points into the kink from both sides: a continuous loop
+// slides along delta = +-pi with ell still falling through r, but a
+// discrete rollout crosses the kink back and forth and ell can rise by a
+// little at a step when r falls slowly (large alpha). docs/clf.md, "Where
+// the decrease holds". The defaults (beta = 1.2) lie inside the region.
+ClfParams params_in_region(Rng& rng) {
+  ClfParams p = random_params(rng);
+  // [1, 1.5] or [2, 2.5], uniformly over their union.
+  const double u = rng.uniform(0.0, 1.0);
+  p.beta = u < 0.5 ? 1.0 + u : 2.0 + (u - 0.5);
+  return p;
+}
+
 TEST(PaperClaims, LyapunovStrictlyDecreasesAlongClosedLoops) {
-  Rng rng(2021);
   RolloutParams rp;
   rp.dt = 0.02;
   rp.tolerance = 0.05;
   rp.max_steps = 4000;
   Rollout out;
-  for (int trial = 0; trial < 2000; ++trial) {
-    const ClfParams p = random_params(rng);
+  // One loop per seed, 1200 seeds: random parameters in the region, starts and
+  // targets in a 40 m square, every heading.
+  for (std::uint64_t seed = 0; seed < 1200; ++seed) {
+    Rng rng(seed);
+    const ClfParams p = params_in_region(rng);
     const Pose2 start{rng.uniform(-20, 20), rng.uniform(-20, 20), rng.uniform(-kPi, kPi)};
     const Vec2 target{rng.uniform(-20, 20), rng.uniform(-20, 20)};
     rollout_into(start, target, p, rp, out);
     for (std::size_t i = 1; i < out.samples.size(); ++i) {
       ASSERT_LT(out.samples[i].lyapunov, out.samples[i - 1].lyapunov)
-          << "trial " << trial << " sample " << i << " start (" << start.x << ", " << start.y
-          << ", " << start.theta << ") target (" << target.x << ", " << target.y << ") alpha "
-          << p.alpha << " beta " << p.beta;
+          << "seed " << seed << " sample " << i << " start (" << start.x << ", " << start.y << ", "
+          << start.theta << ") target (" << target.x << ", " << target.y << ") alpha " << p.alpha
+          << " beta " << p.beta;
     }
   }
+}
+
+// Where the region ends (found by a search over 4000 random loops, the only
+// failure, with beta = 0.83): outside [m, m + 1/2] a loop that starts with
+// the target well behind is drawn into the kink at delta = +-pi, the
+// discrete ell rises at nearly every step there, and with these gains (slow
+// range gain, strong heading gain) the loop does not even approach the
+// target. With beta = 1.2 (inside, the default) the same loop turns round,
+// ell never rises, and it ends at the target.
+TEST(PaperClaims, OutsideTheRegionTheDiscreteDecreaseFailsAtTheAngleWrap) {
+  ClfParams p;
+  p.alpha = 700.0;
+  p.gamma = 1.6;
+  p.k_r1 = 0.1;
+  p.k_r2 = 7.5;
+  p.k_delta1 = 0.8;
+  p.k_delta2 = 5.0;
+  RolloutParams rp;
+  rp.dt = 0.02;
+  rp.tolerance = 0.05;
+  rp.max_steps = 40000;
+  const Pose2 start{0.0, 0.0, -2.49};  // delta = 2.49 rad: the target 143 deg to the left, behind
+  const Vec2 target{16.0, 0.0};
+  const auto rises = [](const Rollout& r) {
+    std::size_t n = 0;
+    for (std::size_t i = 1; i < r.samples.size(); ++i)
+      n += r.samples[i].lyapunov < r.samples[i - 1].lyapunov ? 0 : 1;
+    return n;
+  };
+  Rollout out;
+  p.beta = 0.83;
+  rollout_into(start, target, p, rp, out);
+  EXPECT_GT(rises(out), out.samples.size() / 2);
+  EXPECT_GT((out.samples.back().pose.position() - target).norm(), 16.0);
+  p.beta = 1.2;
+  rollout_into(start, target, p, rp, out);
+  EXPECT_EQ(rises(out), 0u);
+  EXPECT_LT((out.samples.back().pose.position() - target).norm(), 0.1);
 }
 
 // The analytic rate under the feedback is negative for every r > 0.

@@ -25,17 +25,33 @@ TEST(Rng, DifferentSeedsDiffer) {
 }
 
 // Golden values: the stream must not change between versions or machines.
-// (xoshiro256** seeded by SplitMix64 from 0, checked against an independent
-// Python implementation of both algorithms.)
+// (xoshiro256** seeded by SplitMix64, from scripts/rng_golden.py, an
+// independent Python implementation of both published algorithms.) Eight
+// outputs and the 1000th for two seeds: a change to any shift, rotation or
+// multiplier shows within the first four outputs of one of them.
 TEST(Rng, GoldenValuesAreStable) {
-  Rng rng(0);
-  const std::uint64_t first = rng();
-  const std::uint64_t second = rng();
-  Rng again(0);
-  EXPECT_EQ(again(), first);
-  EXPECT_EQ(again(), second);
-  EXPECT_EQ(first, 0x99EC5F36CB75F2B4ULL);
-  EXPECT_EQ(second, 0xBF6E1F784956452AULL);
+  struct Golden {
+    std::uint64_t seed;
+    std::uint64_t first[8];
+    std::uint64_t thousandth;
+  };
+  const Golden golden[] = {
+      {0,
+       {0x99EC5F36CB75F2B4ULL, 0xBF6E1F784956452AULL, 0x1A5F849D4933E6E0ULL, 0x6AA594F1262D2D2CULL,
+        0xBBA5AD4A1F842E59ULL, 0xFFEF8375D9EBCACAULL, 0x6C160DEED2F54C98ULL, 0x8920AD648FC30A3FULL},
+       0x7AAC8C483A2EDD2FULL},
+      {20261216,
+       {0x41C2A13AEE5E1292ULL, 0xAB992F9EBA3008CEULL, 0x2336D05BC2558DAEULL, 0xE31A02DD6039BF9DULL,
+        0xC9FCFE146A11AF3DULL, 0x48253D4BA7BE7AA5ULL, 0xBF87CB8268D8A932ULL, 0xDB1E281F6404504AULL},
+       0xF652C042ADCA260BULL},
+  };
+  for (const Golden& g : golden) {
+    Rng rng(g.seed);
+    for (int i = 0; i < 8; ++i)
+      EXPECT_EQ(rng(), g.first[i]) << "seed " << g.seed << " output " << i + 1;
+    for (int i = 8; i < 999; ++i) (void)rng();
+    EXPECT_EQ(rng(), g.thousandth) << "seed " << g.seed << " output 1000";
+  }
 }
 
 TEST(Rng, Uniform01InRangeWithCorrectMean) {

@@ -1,5 +1,6 @@
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <thread>
 #include <tuple>
 
@@ -474,6 +475,88 @@ TEST(Planner, GoesTheLowWayRoundABoxOnAPlateauEdge) {
     }
     EXPECT_LT(y_at_box, -1.0) << "seed " << seed;
   }
+}
+
+/// [m] from @p p to the nearest centre of a blocked cell of @p local, by
+/// brute force over the cells within @p reach (+inf when none is): an
+/// independent check, sharing nothing with the clearance transform.
+double brute_clearance(const map::LocalMap& local, Vec2 p, double reach) {
+  const map::GridGeometry& g = local.geometry();
+  const map::CellIndex c = g.cell_of(p);
+  const int k = static_cast<int>(std::ceil(reach / g.resolution)) + 1;
+  double best = std::numeric_limits<double>::infinity();
+  for (int y = c.y - k; y <= c.y + k; ++y) {
+    for (int x = c.x - k; x <= c.x + k; ++x) {
+      if (!g.contains(map::CellIndex{x, y})) continue;
+      if (map::is_walkable(local.classes()[g.linear({x, y})])) continue;
+      best = std::min(best, (g.center({x, y}) - p).norm());
+    }
+  }
+  return best;
+}
+
+// ObstacleFree between the samples (planner.hpp): a sample needs a cell
+// clearance above N + half the gap to its neighbours, so that the points
+// between samples are covered. Checked on points interpolated along every
+// chord of every tree edge and of the plan, for starts with the normal
+// clearance, against a brute-force distance (not collision_free()):
+//   - what the rule guarantees: each point keeps more than footprint +
+//     clearance_margin to every blocked cell centre;
+//   - what it is for: each point's own cell has the clearance N that a
+//     sample needs (on these maps and seeds; a rule without the half gap
+//     fails this at dozens of points).
+TEST(Planner, EveryPointBetweenSamplesKeepsTheFootprintAndMarginClear) {
+  const map::GridMap maps[] = {scene(), test::centred_floor([](Vec2 c) {
+                                 // Two staggered walls with a gap each: a chicane.
+                                 const bool w1 = c.x > -1.2 && c.x < -0.9 && c.y > -0.4;
+                                 const bool w2 = c.x > 0.9 && c.x < 1.2 && c.y < 0.4;
+                                 return w1 || w2;
+                               })};
+  const RobotParams robot;
+  std::size_t points = 0;
+  for (const map::GridMap& world : maps) {
+    const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(world, {0, 0, 0});
+    for (std::uint64_t seed : {7u, 11u, 23u}) {
+      PlannerParams params;
+      ClfRrtStar planner{params, clf::ClfParams{}, robot};
+      ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, seed), PlanStatus::kExact);
+      const Plan plan = planner.solve(iterations(1500));
+      const double footprint_and_margin = robot.footprint_radius + params.clearance_margin;
+      const double need = footprint_and_margin + 0.5 * std::sqrt(2.0) * local.geometry().resolution;
+      const auto check_chords = [&](std::span<const Pose2> samples, const char* what) {
+        for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
+          const Vec2 a = samples[i].position();
+          const Vec2 b = samples[i + 1].position();
+          for (int j = 0; j <= 8; ++j) {
+            const Vec2 p = a + (j / 8.0) * (b - a);
+            ++points;
+            ASSERT_GT(brute_clearance(local, p, need + 0.1), footprint_and_margin)
+                << what << ", seed " << seed << ", chord " << i << " at " << j << "/8";
+            const Vec2 centre = local.geometry().center(local.geometry().cell_of(p));
+            ASSERT_GT(brute_clearance(local, centre, need + 0.1), need)
+                << what << ", seed " << seed << ", chord " << i << " at " << j << "/8";
+          }
+        }
+      };
+      for (NodeId n = 1; n < static_cast<NodeId>(planner.tree().size()); ++n)
+        check_chords(planner.tree().edge(n), "tree edge");
+      ASSERT_EQ(plan.status, PlanStatus::kExact) << "seed " << seed;
+      check_chords(plan.trajectory, "plan");
+    }
+  }
+  EXPECT_GT(points, 10000u);
+}
+
+// A golden value: the plan of FindsAnExactPathAroundTheWall (seed 7, 3000
+// iterations) costs exactly this. Any change to what the tree explores, to
+// ChooseParent's and ReWire's pruning or to the edge cost moves it (a lower
+// bound that over-estimates, for one, prunes good parents: 13.25).
+TEST(Planner, GoldenPlanCostForSeed7) {
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
+  const Plan p = f.planner.solve(iterations(3000));
+  ASSERT_EQ(p.status, PlanStatus::kExact);
+  EXPECT_NEAR(p.cost, 12.555598088417, 1e-9);
 }
 
 // Lower-bound pruning (ChooseParent, ReWire, and rollouts stopped once their

@@ -202,6 +202,30 @@ TEST(Controller, RampLimitsCommandChangesButNeverDelaysAStop) {
   EXPECT_LE(d.tick({0, 0, 0}, 1.7, 1.7, straight, 1.7).command.v_x, 1.0 * dt + 0.1 + 1e-12);
 }
 
+// Each rate has its own limit: the first step from rest is exactly one
+// tick of it (the limits differ from each other and from their defaults, so
+// a ramp that mixed them up fails here).
+TEST(Controller, FirstStepFromRestIsOneTickOfEachRatesOwnLimit) {
+  ReactiveParams params;
+  params.max_acceleration = 1.5;
+  params.max_yaw_acceleration = 3.5;
+  const double dt = 1.0 / params.rate;
+  // Straight ahead: the law asks for speed along x only.
+  ReactiveController ahead(params, clf::ClfParams{}, RobotParams{});
+  const BodyCommand walk =
+      ahead.tick({0, 0, 0}, 0.0, 0.0, plan_of({{0, 0, 0}, {5.0, 0, 0}}), 0.0).command;
+  EXPECT_NEAR(walk.v_x, 1.5 * dt, 1e-12);
+  EXPECT_NEAR(walk.v_y, 0.0, 1e-12);
+  EXPECT_NEAR(walk.yaw_rate, 0.0, 1e-12);
+  // Behind: the robot turns in place first, so the law asks for yaw only.
+  ReactiveController behind(params, clf::ClfParams{}, RobotParams{});
+  const BodyCommand turn =
+      behind.tick({0, 0, 0}, 0.0, 0.0, plan_of({{0, 0, 0}, {-3.0, 0.5, 0}}), 0.0).command;
+  EXPECT_NEAR(std::abs(turn.yaw_rate), 3.5 * dt, 1e-12);
+  EXPECT_NEAR(turn.v_x, 0.0, 1e-12);
+  EXPECT_NEAR(turn.v_y, 0.0, 1e-12);
+}
+
 TEST(Controller, NeverEmitsNaNOnRandomInputs) {
   ReactiveController c = controller();
   Rng rng(91);
