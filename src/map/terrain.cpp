@@ -127,10 +127,11 @@ void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double 
     float* out_row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
     for (int x = 0; x < w; ++x) {
       // Branch-free (the mean of no value is computed and discarded).
-      const bool enough =
-          (a_known[x] > 0) & (static_cast<double>(a_known[x]) >= min_known_fraction * a_total[x]);
+      const int enough =
+          static_cast<int>(a_known[x] > 0) &
+          static_cast<int>(static_cast<double>(a_known[x]) >= min_known_fraction * a_total[x]);
       const auto mean = static_cast<float>(a_sum[x] / a_known[x]);
-      out_row[x] = enough ? mean : std::numeric_limits<float>::quiet_NaN();
+      out_row[x] = enough != 0 ? mean : std::numeric_limits<float>::quiet_NaN();
     }
   }
 }
@@ -145,7 +146,8 @@ inline double derivative(float a, float c, float b, double inv_span) {
   const bool has_b = b == b;
   const double hi = static_cast<double>(has_b ? b : c);
   const double lo = static_cast<double>(has_a ? a : c);
-  return (hi - lo) * ((has_a & has_b) ? 0.5 * inv_span : inv_span);
+  const int both = static_cast<int>(has_a) & static_cast<int>(has_b);
+  return (hi - lo) * (both != 0 ? 0.5 * inv_span : inv_span);
 }
 inline float slope_of(float left, float c, float right, float down, float up, double inv_span) {
   const double gx = derivative(left, c, right, inv_span);
@@ -310,14 +312,17 @@ void classify_cells(const GridGeometry& g, std::span<const float> raw,
   // inner cells vectorises.
   const auto one = [&](float v, float left, float right, float down, float up, float smooth,
                        float slope_i, float obstacle) {
-    const bool stepped = (std::abs(left - v) > max_step) | (std::abs(right - v) > max_step) |
-                         (std::abs(down - v) > max_step) | (std::abs(up - v) > max_step);
-    const bool blocked = (static_cast<double>(slope_i) > params.max_slope) |
-                         (static_cast<double>(smooth) > params.max_elevation) | stepped |
-                         (static_cast<double>(v) > params.max_elevation);
-    const CellClass known = blocked  ? CellClass::kObstacle
-                            : v != v ? CellClass::kUnknown
-                                     : CellClass::kFree;
+    const auto flag = [](bool b) {
+      return static_cast<int>(b);
+    };
+    const int stepped = flag(std::abs(left - v) > max_step) | flag(std::abs(right - v) > max_step) |
+                        flag(std::abs(down - v) > max_step) | flag(std::abs(up - v) > max_step);
+    const int blocked = flag(static_cast<double>(slope_i) > params.max_slope) |
+                        flag(static_cast<double>(smooth) > params.max_elevation) | stepped |
+                        flag(static_cast<double>(v) > params.max_elevation);
+    const CellClass known = blocked != 0 ? CellClass::kObstacle
+                            : v != v     ? CellClass::kUnknown
+                                         : CellClass::kFree;
     const CellClass c = smooth != smooth ? CellClass::kHole : known;
     return obstacle > 0.5f ? CellClass::kObstacle : c;
   };
