@@ -10,12 +10,12 @@ file. The work tree keeps its build directory between mutants (ccache helps
 the first build), so a mutant costs an incremental build and one suite run.
 
     python3 scripts/mutation_check.py                 # every mutant, full suite
-    python3 scripts/mutation_check.py --only rng_     # mutants whose name starts so
+    python3 scripts/mutation_check.py --only rng_,crc # mutants whose names start so
     python3 scripts/mutation_check.py --tests Planner # ctest -R Planner (quicker, weaker)
 
 Prints a Markdown table (mutant, file, what it plants, killed by / survived)
-and exits 1 when a mutant survived or is stale. docs/benchmarks.md keeps the
-current table ("Mutation check").
+and exits 1 when a mutant survived or is stale. docs/testing.md keeps the
+current table.
 """
 import argparse
 import os
@@ -75,11 +75,11 @@ MUTANTS = [
      "d[q] = static_cast<Int>(diff + f[v[j]]);",
      "the row pass adds the offset, not its square"),
     ("step_threshold", "src/map/terrain.cpp",
-     "const bool stepped = (std::abs(left - v) > max_step) | (std::abs(right - v) > max_step) |",
-     "const bool stepped = (std::abs(left - v) > 2.0f * max_step) | (std::abs(right - v) > max_step) |",
+     "const int stepped = flag(std::abs(left - v) > max_step) | flag(std::abs(right - v) > max_step) |",
+     "const int stepped = flag(std::abs(left - v) > 2.0f * max_step) | flag(std::abs(right - v) > max_step) |",
      "a step to the left neighbour tested against twice the height"),
     ("slope_central", "src/map/terrain.cpp",
-     "return (hi - lo) * ((has_a & has_b) ? 0.5 * inv_span : inv_span);",
+     "return (hi - lo) * (both != 0 ? 0.5 * inv_span : inv_span);",
      "return (hi - lo) * inv_span;",
      "the central difference not halved"),
     ("repair_no_dilation", "src/global/cost_to_go.cpp",
@@ -119,7 +119,8 @@ def failed_tests(log_text):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--work", default="/tmp/clfnav-mutation", help="work tree (default %(default)s)")
-    ap.add_argument("--only", default="", help="run the mutants whose name starts with this")
+    ap.add_argument("--only", default="",
+                    help="comma-separated name prefixes: run only the mutants whose name starts so")
     ap.add_argument("--tests", default="", help="ctest -R regex (default: every test)")
     args = ap.parse_args()
     repo = subprocess.run(["git", "rev-parse", "--show-toplevel"], capture_output=True, text=True,
@@ -154,7 +155,7 @@ def main():
     rows = []
     bad = 0
     for name, rel, old, new, what in MUTANTS:
-        if not name.startswith(args.only):
+        if args.only and not any(name.startswith(p) for p in args.only.split(",")):
             continue
         path = os.path.join(work, rel)
         text = open(path).read()
