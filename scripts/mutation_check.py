@@ -80,7 +80,7 @@ MUTANTS = [
      "a step to the left neighbour tested against twice the height"),
     ("slope_central", "src/map/terrain.cpp",
      "return (hi - lo) * (both != 0 ? 0.5 * inv_span : inv_span);",
-     "return (hi - lo) * inv_span;",
+     "return (hi - lo) * (both != 0 ? inv_span : inv_span);",
      "the central difference not halved"),
     ("repair_no_dilation", "src/global/cost_to_go.cpp",
      "const int r = flipped[k] != 0 ? reach_ : 0;",
