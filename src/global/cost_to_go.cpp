@@ -5,7 +5,6 @@
 
 #include <clfnav/global/cost_to_go.hpp>
 
-#include "global/bucket_ring.hpp"
 #include "global/radix_heap.hpp"
 
 namespace clfnav::global {
@@ -359,29 +358,53 @@ std::size_t CostToGoField::finish(bool bounded) {
 }
 
 bool CostToGoField::propagate_buckets() {
-  // Every weight is >= 1, so every step costs >= res: buckets of res / 2
-  // (detail::BucketRing) give the values of an ordered Dijkstra search.
+  // Every weight is >= 1, so every step costs >= res: with buckets of res / 2 a step from
+  // bucket k lands in bucket k + 2 or later (k + 1 at worst after rounding), so the cells
+  // of a bucket are final when it is reached, in any order, and the values equal those of
+  // an ordered Dijkstra. Live keys span at most the largest step cost: a ring of buckets.
   const double res = geometry_.resolution;
   float w_max = 1.0f;
   for (const float w : weight_) {
     if (w < kInfF) w_max = std::max(w_max, w);
   }
-  thread_local detail::BucketRing ring;
-  if (!ring.reset(0.5 * res, res * std::sqrt(2.0) * static_cast<double>(w_max))) return false;
+  const double delta = 0.5 * res;
+  const double inv = 1.0 / delta;
+  const double largest_step = res * std::sqrt(2.0) * static_cast<double>(w_max);
+  const double ring = std::ceil(largest_step * inv) + 3.0;
+  if (!(ring <= 65536.0)) return false;
+  const auto nb = static_cast<std::size_t>(ring);
+  thread_local std::vector<std::vector<std::int32_t>> buckets;
+  if (buckets.size() < nb) buckets.resize(nb);
+  for (std::size_t i = 0; i < nb; ++i) buckets[i].clear();
+  const auto bucket_of = [inv](double v) {
+    return static_cast<std::int64_t>(v * inv);
+  };
+
   const Steps steps(stride_, res);
   float* const pw = padded_weight_.data();
   double* const pv = padded_value_.data();
   std::int32_t* const parent = parent_.data();
-  ring.push(0.0, goal_cell_);
+  std::size_t pending = 1;
+  buckets[0].push_back(goal_cell_);
   const auto relax = [&](std::int32_t u, std::int32_t v, double nv) {
     if (nv < pv[v]) {
       pv[v] = nv;
       parent[v] = u;
-      ring.push(nv, v);
+      buckets[static_cast<std::size_t>(bucket_of(nv)) % nb].push_back(v);
+      ++pending;
     }
   };
-  ring.run([&](std::int32_t u) { return pv[u]; },
-           [&](std::int32_t u, double vu) { steps.expand(u, vu, pw, relax); });
+  for (std::int64_t k = 0; pending > 0; ++k) {
+    std::vector<std::int32_t>& b = buckets[static_cast<std::size_t>(k) % nb];
+    for (std::size_t idx = 0; idx < b.size(); ++idx) {
+      const std::int32_t u = b[idx];
+      const double vu = pv[u];
+      if (bucket_of(vu) != k) continue;  // stale
+      steps.expand(u, vu, pw, relax);
+    }
+    pending -= b.size();
+    b.clear();
+  }
   return true;
 }
 

@@ -308,8 +308,8 @@ void classify_cells(const GridGeometry& g, std::span<const float> raw,
   const std::vector<float> no_obstacle_row(explicit_obstacle.empty() ? wn : 0, 0.0f);
   // A step to a neighbour: both known and more than max_step apart (every
   // comparison with NaN is false, so unknown cells never make a step). The
-  // rules are written with & and selects so that the loop over a row's
-  // inner cells vectorises.
+  // rules are written as int flags and selects, without branches, so that
+  // the loop over a row's inner cells vectorises.
   const auto one = [&](float v, float left, float right, float down, float up, float smooth,
                        float slope_i, float obstacle) {
     const auto flag = [](bool b) {
