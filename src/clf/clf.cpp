@@ -49,6 +49,14 @@ bool turn_in_place(double delta, const ClfParams& params, bool turning) noexcept
   return turning ? !(d < fov - params.fov_hysteresis) : d > fov;
 }
 
+BodyCommand turn_into_view_command(const PolarState& state, double turn_rate,
+                                   double walk_speed) noexcept {
+  const double direction = state.delta >= 0.0 ? 1.0 : -1.0;
+  if (!(state.r > 0.0)) return {0.0, 0.0, direction * turn_rate};
+  return {walk_speed * std::cos(state.delta), walk_speed * std::sin(state.delta),
+          direction * turn_rate};
+}
+
 double fov_penalized_distance(const PolarState& state, const ClfParams& params,
                               double k_fov) noexcept {
   return lyapunov(state, params) +

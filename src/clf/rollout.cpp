@@ -23,6 +23,7 @@ ValidationError RolloutParams::validate() const {
   if (auto e = require_fraction("RolloutParams.min_step_fraction", min_step_fraction)) return e;
   if (auto e = require_positive("RolloutParams.max_step_turn", max_step_turn)) return e;
   if (auto e = require_non_negative("RolloutParams.turn_rate", turn_rate)) return e;
+  if (auto e = require_non_negative("RolloutParams.turn_speed", turn_speed)) return e;
   return std::nullopt;
 }
 
@@ -91,24 +92,64 @@ bool ended(Rollout& out, const RolloutParams& params, bool at_cap,
 }
 
 /// With params.turn_rate > 0 and the target outside the field of view of
-/// the last sample: the turn in place into it (until |delta| is
-/// fov_hysteresis inside), one sample at its end, the turn command held from
-/// the sample before. Returns the time it took (0: none).
+/// the last sample: the turn into it (until |delta| is fov_hysteresis
+/// inside), walking straight at the target at params.turn_speed meanwhile
+/// (clf::turn_into_view_command: r falls at turn_speed, the bearing stays,
+/// the heading turns at turn_rate). Samples along it at most max_step_length
+/// and step_duration apart (one at its end for a turn in place), each with
+/// the turn's command at its own delta. The turn ends early once r reaches
+/// the tolerance or the path reaches max_length (@p at_cap). Returns the
+/// time it took (0: none).
 double turn_into_view(Vec2 p_WT, const ClfParams& clf_params, const RolloutParams& params,
-                      Rollout& out) noexcept {
+                      Rollout& out, bool& at_cap) noexcept {
+  at_cap = false;
   if (!(params.turn_rate > 0.0)) return 0.0;
   RolloutSample& last = out.samples.back();
   const PolarState s = polar_state(last.pose, p_WT);
   if (!turn_in_place(s.delta, clf_params, false)) return 0.0;
-  const double angle = std::abs(s.delta) - (fov_half_angle(clf_params) - clf_params.fov_hysteresis);
   const double direction = s.delta > 0.0 ? 1.0 : -1.0;
-  const double duration = angle / params.turn_rate;
-  last.command = {0.0, 0.0, direction * params.turn_rate};
-  const Pose2 turned{last.pose.x, last.pose.y, wrap_angle(last.pose.theta + direction * angle)};
-  const double t = last.t + duration;
-  const double length = last.length;
-  out.samples.push_back(make_rollout_sample(
-      t, length, turned, clf_command(turned, p_WT, clf_params), p_WT, clf_params, params.annotate));
+  double duration =
+      (std::abs(s.delta) - (fov_half_angle(clf_params) - clf_params.fov_hysteresis)) /
+      params.turn_rate;
+  double walked = params.turn_speed * duration;
+  if (walked > 0.0) {
+    const double to_target = std::max(0.0, s.r - 0.5 * params.tolerance);
+    const double to_cap = params.max_length - last.length;
+    if (walked > to_target) walked = to_target;
+    if (walked >= to_cap) {
+      walked = to_cap;
+      at_cap = true;
+    }
+    duration = walked / params.turn_speed;
+  }
+  if (!(duration > 0.0)) return 0.0;
+  const Pose2 from = last.pose;
+  const Vec2 towards = s.r > 0.0 ? (1.0 / s.r) * (p_WT - from.position()) : Vec2{0.0, 0.0};
+  const double t0 = last.t;
+  const double length0 = last.length;
+  std::size_t pieces = 1;
+  if (walked > 0.0) {
+    const double by_length =
+        std::isfinite(params.max_step_length) ? std::ceil(walked / params.max_step_length) : 1.0;
+    const double by_time = std::ceil(duration / std::min(params.step_duration, 10.0 * params.dt));
+    pieces = static_cast<std::size_t>(std::clamp(std::max(by_length, by_time), 1.0, 1e6));
+  }
+  last.turning = true;
+  last.command = turn_into_view_command(s, params.turn_rate, params.turn_speed);
+  for (std::size_t i = 1; i <= pieces; ++i) {
+    const double f = static_cast<double>(i) / static_cast<double>(pieces);
+    const Pose2 pose{from.x + f * walked * towards.x, from.y + f * walked * towards.y,
+                     wrap_angle(from.theta + direction * f * duration * params.turn_rate)};
+    const PolarState here = polar_state(pose, p_WT);
+    RolloutSample sample = make_rollout_sample(t0 + f * duration, length0 + f * walked, pose,
+                                               clf_command(pose, p_WT, clf_params), p_WT,
+                                               clf_params, params.annotate);
+    if (i < pieces) {
+      sample.turning = true;
+      sample.command = turn_into_view_command(here, params.turn_rate, params.turn_speed);
+    }
+    out.samples.push_back(sample);
+  }
   return duration;
 }
 
@@ -118,10 +159,13 @@ void rollout_continuous(const Pose2& start, Vec2 p_WT, const ClfParams& clf_para
   FlowState s{start.x, start.y, start.theta, 0.0};
   double t = 0.0;
   for (std::size_t step = 0; step < params.max_steps; ++step) {
-    if (const double turned = turn_into_view(p_WT, clf_params, params, out); turned > 0.0) {
+    bool turn_at_cap = false;
+    if (const double turned = turn_into_view(p_WT, clf_params, params, out, turn_at_cap);
+        turned > 0.0) {
       t += turned;
-      s.theta = out.samples.back().pose.theta;
-      if (ended(out, params, false, keep_going)) return;
+      const RolloutSample& turned_to = out.samples.back();
+      s = {turned_to.pose.x, turned_to.pose.y, turned_to.pose.theta, turned_to.length};
+      if (ended(out, params, turn_at_cap, keep_going)) return;
     }
     double h = params.dt;
     FlowState next = rk4_step(s, h, p_WT, clf_params);
@@ -169,10 +213,13 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
   double length = 0.0;
   std::size_t taken = 0;
   while (taken < params.max_steps) {
-    if (const double turned = turn_into_view(p_WT, clf_params, params, out); turned > 0.0) {
+    bool turn_at_cap = false;
+    if (const double turned = turn_into_view(p_WT, clf_params, params, out, turn_at_cap);
+        turned > 0.0) {
       t += turned;
       step_start = out.samples.back().pose;
-      if (ended(out, params, false, keep_going)) return;
+      length = out.samples.back().length;
+      if (ended(out, params, turn_at_cap, keep_going)) return;
     }
     // The command is read once, at the start of the step, and held.
     const BodyCommand held = clf_command(step_start, p_WT, clf_params);

@@ -14,6 +14,10 @@ ValidationError RobotParams::validate() const {
                                 max_yaw_rate)) {
     return e;
   }
+  if (auto e = require_in_range("RobotParams.turn_walk_speed", turn_walk_speed, 0.0,
+                                max_lateral_speed)) {
+    return e;
+  }
   return std::nullopt;
 }
 

@@ -397,7 +397,7 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
       bind(p, s, "max_nodes", &P::max_nodes, "-", "tree size cap, >= 2"),
       bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]"),
       bind(p, s, "turn_in_place", &P::turn_in_place, "-",
-           "Steer rolls out the reactive loop's turn in place into the FoV, its time in the "
+           "Steer rolls out the reactive loop's (walking) turn into the FoV, its time in the "
            "cost (false: the CLF alone)"),
       bind(p, s, "lower_bound_pruning", &P::lower_bound_pruning, "-",
            "skip ChooseParent/ReWire candidates whose cost bound cannot win (same tree)"),
@@ -442,7 +442,10 @@ std::vector<Binding> robot_bindings(sim::AlipParams& a, RobotParams& r) {
       bind(r, sr, "max_yaw_rate", &RobotParams::max_yaw_rate, "rad/s",
            "largest |yaw rate|, (0, 10]"),
       bind(r, sr, "turn_in_place_rate", &RobotParams::turn_in_place_rate, "rad/s",
-           "yaw rate of turning in place, (0, max_yaw_rate]"),
+           "yaw rate of a turn into the field of view, (0, max_yaw_rate]"),
+      bind(r, sr, "turn_walk_speed", &RobotParams::turn_walk_speed, "m/s",
+           "walking speed straight at the target during that turn (0: turn in place), "
+           "[0, max_lateral_speed]"),
       bind(a, sa, "gravity", &sim::AlipParams::gravity, "m/s^2", "g of the ALIP model, (0, 100]"),
       bind(a, sa, "com_height", &sim::AlipParams::com_height, "m",
            "centre-of-mass height H, (0, 10]"),

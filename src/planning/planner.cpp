@@ -104,6 +104,7 @@ ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf,
   steer_params_.max_step_turn = params.rollout_step_turn;
   // The reactive loop's motion: a turn in place into the field of view first.
   steer_params_.turn_rate = params.turn_in_place ? robot.turn_in_place_rate : 0.0;
+  steer_params_.turn_speed = params.turn_in_place ? robot.turn_walk_speed : 0.0;
   throw_if_invalid(steer_params_.validate());
 }
 
@@ -220,13 +221,19 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   if (!ready_) return status;
   start_tree(robot, goal, seed);
   if (first_unreached < 1 || first_unreached >= previous.wayposes.size()) return status;
+  // The kept prefix, robot -> first unreached waypose, must be valid in the
+  // new map, or the tree starts afresh; the rest of the branch is kept up to
+  // its first edge that the map now blocks.
   NodeId parent = 0;
   for (std::size_t i = first_unreached; i < previous.wayposes.size(); ++i) {
     if (!connect(tree_.node(parent).pose, levels_[static_cast<std::size_t>(parent)],
                  previous.wayposes[i].position(), params_.max_steer_length, true, edge_a_)) {
-      // The map now blocks the kept branch: discard it and start afresh.
-      start_tree(robot, goal, seed);
-      return status;
+      if (i == first_unreached) {
+        start_tree(robot, goal, seed);
+        return status;
+      }
+      ++stats_.warm_cut;
+      break;
     }
     parent = insert(parent, edge_a_);
   }
@@ -295,10 +302,9 @@ double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutS
     const BodyCommand& u = a.command;
     const double w2 = params_.lateral_weight * params_.lateral_weight;
     d = (b.t - a.t) * std::sqrt(u.v_x * u.v_x + w2 * u.v_y * u.v_y);
-    // A turn in place costs its time: the path the robot could have walked
-    // at full speed meanwhile.
-    if (u.v_x == 0.0 && u.v_y == 0.0 && u.yaw_rate != 0.0)
-      d = (b.t - a.t) * robot_.max_forward_speed;
+    // A turn into the field of view (walking or in place) costs its time:
+    // the path the robot could have walked at full speed meanwhile.
+    if (a.turning) d = (b.t - a.t) * robot_.max_forward_speed;
   }
   const double t = params_.k_t *
                    segment_traversability(*local_, a.pose.position(), b.pose.position(), integrand);

@@ -184,8 +184,11 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   out.stop_cause = StopCause::kNone;
   if (turning_) {
     out.behavior = Behavior::kTurnInPlace;
-    out.command = ramped_and_safe({0.0, 0.0, std::copysign(robot_.turn_in_place_rate, s.delta)},
-                                  pose, *plan, now, out.safety_active);
+    // The walking turn: yaw into the view and walk straight at the target
+    // meanwhile (clf::turn_into_view_command, as the planner's Steer does).
+    out.command = ramped_and_safe(
+        clf::turn_into_view_command(s, robot_.turn_in_place_rate, robot_.turn_walk_speed), pose,
+        *plan, now, out.safety_active);
     return out;
   }
   // The path length left: to the current waypose, along the wayposes, and

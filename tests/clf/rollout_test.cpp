@@ -255,6 +255,72 @@ TEST(Rollout, TurnsInPlaceIntoTheFieldOfViewFirstAsTheReactiveLoopDoes) {
   EXPECT_NE(bad.validate()->find("RolloutParams.turn_rate"), std::string::npos);
 }
 
+// The walking turn (issue 12, item 2): straight at the target at
+// turn_speed while the heading turns at turn_rate, samples flagged, then the
+// law; it ends early on reaching the target or at max_length.
+TEST(Rollout, TheWalkingTurnGoesStraightAtTheTargetWhileItTurns) {
+  const ClfParams clf;
+  const double fov = fov_half_angle(clf);
+  for (CommandMode mode : {CommandMode::kContinuous, CommandMode::kPiecewiseConstant}) {
+    RolloutParams p;
+    p.mode = mode;
+    p.turn_rate = 0.4;
+    p.turn_speed = 0.2;
+    p.max_step_length = 0.1;
+    const Pose2 start{0.0, 0.0, 0.0};
+    const Vec2 behind{-2.0, 1.0};  // delta = 2.68 rad, outside +-1.31
+    const PolarState s0 = polar_state(start, behind);
+    const double duration = (s0.delta - (fov - clf.fov_hysteresis)) / 0.4;
+    const Rollout r = rollout(start, behind, clf, p);
+    EXPECT_EQ(r.end, RolloutEnd::kReachedTarget);
+    std::size_t i = 0;
+    for (; r.samples[i].turning; ++i) {
+      const RolloutSample& a = r.samples[i];
+      const RolloutSample& b = r.samples[i + 1];
+      // Pieces of at most 0.1 m; the bearing to the target stays; r falls
+      // at turn_speed; the heading turns at turn_rate.
+      EXPECT_LE(b.length - a.length, 0.1 + 1e-12);
+      const PolarState here = polar_state(b.pose, behind);
+      EXPECT_NEAR(wrap_angle(here.delta + b.pose.theta), s0.delta, 1e-9);
+      EXPECT_NEAR(here.r, s0.r - 0.2 * b.t, 1e-9);
+      EXPECT_NEAR(b.pose.theta, 0.4 * b.t, 1e-9);
+      EXPECT_NEAR(b.length, 0.2 * b.t, 1e-9);
+      EXPECT_EQ(a.command, turn_into_view_command(polar_state(a.pose, behind), 0.4, 0.2));
+    }
+    EXPECT_GE(i, 5u);  // 0.52 m in pieces of 0.1 m
+    EXPECT_NEAR(r.samples[i].t, duration, 1e-9);
+    EXPECT_NEAR(polar_state(r.samples[i].pose, behind).delta, fov - clf.fov_hysteresis, 1e-9);
+    for (std::size_t k = i + 1; k < r.samples.size(); ++k) EXPECT_FALSE(r.samples[k].turning);
+    // A target reached during the turn ends the rollout there.
+    const Vec2 near_behind{-0.3, 0.15};
+    const Rollout n = rollout(start, near_behind, clf, p);
+    EXPECT_EQ(n.end, RolloutEnd::kReachedTarget);
+    EXPECT_LE(n.samples.back().polar.r, p.tolerance);
+    EXPECT_TRUE(n.samples[n.samples.size() - 2].turning);
+    // The length cap ends it too, on kappa.
+    RolloutParams capped = p;
+    capped.max_length = 0.25;
+    const Rollout c = rollout(start, behind, clf, capped);
+    EXPECT_EQ(c.end, RolloutEnd::kMaxLength);
+    EXPECT_NEAR(c.length(), 0.25, 1e-12);
+  }
+  // The command: r_dot = -walk, delta_dot = -sign(delta) rate, in the
+  // paper's polar model (eq. RobotState).
+  Rng rng(12);
+  for (int k = 0; k < 1000; ++k) {
+    const PolarState s{rng.uniform(0.1, 5.0), rng.uniform(-kPi, kPi)};
+    const BodyCommand u = turn_into_view_command(s, 0.35, 0.2);
+    const double r_dot = -std::cos(s.delta) * u.v_x - std::sin(s.delta) * u.v_y;
+    const double delta_dot =
+        (std::sin(s.delta) * u.v_x - std::cos(s.delta) * u.v_y) / s.r - u.yaw_rate;
+    EXPECT_NEAR(r_dot, -0.2, 1e-12);
+    EXPECT_NEAR(delta_dot, s.delta >= 0.0 ? -0.35 : 0.35, 1e-12);
+  }
+  RolloutParams bad;
+  bad.turn_speed = -1.0;
+  EXPECT_NE(bad.validate()->find("RolloutParams.turn_speed"), std::string::npos);
+}
+
 TEST(Rollout, EndNames) {
   EXPECT_EQ(to_string(RolloutEnd::kReachedTarget), "reached_target");
   EXPECT_EQ(to_string(RolloutEnd::kMaxLength), "max_length");

@@ -217,6 +217,9 @@ TEST(Escape, StartInCollisionHasItsOwnStatus) {
 // (d) Starts with the normal clearance: the trees are the ones of the planner
 // before the ratchet (values recorded with it, same seed, same inputs).
 TEST(Escape, NormalStartsGiveTheSameTreesAsBefore) {
+  // Recorded with Steer's CLF alone (before the turn into the field of view).
+  PlannerParams recorded;
+  recorded.turn_in_place = false;
   struct Expected {
     Pose2 start;
     Vec2 goal;
@@ -300,7 +303,7 @@ TEST(Escape, NormalStartsGiveTheSameTreesAsBefore) {
   const map::LocalMap local = local_of(global);
   for (const Expected& e : cases) {
     SCOPED_TRACE("start (" + format_value(e.start.x) + ", " + format_value(e.start.y) + ")");
-    ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
+    ClfRrtStar planner(recorded, clf::ClfParams{}, RobotParams{});
     ASSERT_EQ(planner.reset(local, e.start, e.goal, e.seed), PlanStatus::kExact);
     ASSERT_GE(clearance(local, e.start.position()) - 1e-3, planner.clearance_normal());
     const Plan plan = planner.solve(iterations(1500));
@@ -321,7 +324,7 @@ TEST(Escape, NormalStartsGiveTheSameTreesAsBefore) {
     EXPECT_NEAR(warm.cost, e.warm_cost, 1e-12 * e.warm_cost);
     EXPECT_EQ(planner.tree().hash(), e.warm_hash);
     // The first tree once more (warm_start replaced it).
-    ClfRrtStar again(PlannerParams{}, clf::ClfParams{}, RobotParams{});
+    ClfRrtStar again(recorded, clf::ClfParams{}, RobotParams{});
     ASSERT_EQ(again.reset(local, e.start, e.goal, e.seed), PlanStatus::kExact);
     const Plan first = again.solve(iterations(1500));
     EXPECT_EQ(again.tree().size(), e.nodes);

@@ -288,27 +288,59 @@ TEST(Planner, WarmStartKeepsTheFirstUnreachedWayposeFixed) {
   }
 }
 
-TEST(Planner, WarmStartDiscardsABlockedBranch) {
-  Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
-  const Plan previous = f.planner.solve(iterations(3000));
-  ASSERT_EQ(previous.status, PlanStatus::kExact);
-  // The map now has an obstacle on the previous path's first edge.
+/// The fixture's scene with obstacle cells within 0.1 m of @p blocked.
+map::LocalMap blocked_at(Vec2 blocked) {
   map::GridMap changed = scene();
-  const Vec2 blocked = previous.trajectory[previous.trajectory.size() / 4].position();
   const map::LayerId o = changed.layer_id(map::layers::kObstacle);
   const map::GridGeometry& g = changed.geometry();
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
-      if ((g.center({x, y}) - blocked).norm() < 0.3) changed.at(o, {x, y}) = 1.0f;
+      if ((g.center({x, y}) - blocked).norm() < 0.1) changed.at(o, {x, y}) = 1.0f;
     }
   }
-  const map::LocalMap local =
-      map::LocalMapBuilder(map::LocalMapParams{}).build(changed, {0.0, 0.0, 0.0});
-  ASSERT_EQ(f.planner.warm_start(local, previous.wayposes[0], {3.0, 0.5}, 5, previous, 1),
+  return map::LocalMapBuilder(map::LocalMapParams{}).build(changed, {0.0, 0.0, 0.0});
+}
+
+// Sec. VI-E: the kept prefix (robot -> first unreached waypose) decides; a
+// blocked prefix starts afresh, a blocked later edge only cuts the branch.
+TEST(Planner, WarmStartDiscardsABlockedPrefixAndCutsABlockedLaterEdge) {
+  Fixture f;
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  const Plan previous = f.planner.solve(iterations(3000));
+  ASSERT_EQ(previous.status, PlanStatus::kExact);
+  ASSERT_GE(previous.wayposes.size(), 4u);
+  const auto& w = previous.wayposes;
+  const auto gap = [&](std::size_t k) { return (w[k + 1].position() - w[k].position()).norm(); };
+  // The robot at a waypose k far enough from the next one for an obstacle
+  // there not to touch it.
+  std::size_t k = 0;
+  while (k + 3 < w.size() && gap(k) < 0.55) ++k;
+  ASSERT_LT(k + 3, w.size());
+  const Pose2 robot = w[k];
+  // An obstacle at waypose k + 1 blocks the prefix, robot -> waypose k + 1.
+  ASSERT_EQ(f.planner.warm_start(blocked_at(w[k + 1].position()), robot, {3.0, 0.5}, 5, previous,
+                                 k + 1),
             PlanStatus::kExact);
   EXPECT_FALSE(f.planner.warm_started());
   EXPECT_EQ(f.planner.tree().size(), 1u);
+  // An obstacle at the last waypose but one blocks a later edge: the branch
+  // is kept up to it.
+  const std::size_t last = w.size() - 1;
+  const map::LocalMap on_later = blocked_at(w[last - 1].position());
+  ASSERT_EQ(f.planner.warm_start(on_later, robot, {3.0, 0.5}, 5, previous, k + 1),
+            PlanStatus::kExact);
+  EXPECT_TRUE(f.planner.warm_started());
+  EXPECT_EQ(f.planner.stats().warm_cut, 1u);
+  EXPECT_EQ(f.planner.tree().size(), last - 1 - k);  // the root and wayposes k + 1 .. last - 2
+  ASSERT_EQ(f.planner.tree().node(0).children.size(), 1u);
+  EXPECT_EQ(f.planner.tree().node(f.planner.tree().node(0).children[0]).pose.position(),
+            w[k + 1].position());
+  EXPECT_FALSE(f.planner.check_invariants());
+  // It grows on from there and still passes through the kept waypose.
+  const Plan next = f.planner.solve(iterations(500));
+  ASSERT_EQ(next.status, PlanStatus::kExact);
+  EXPECT_EQ(next.wayposes[1].position(), w[k + 1].position());
+  EXPECT_FALSE(f.planner.check_invariants());
 }
 
 TEST(Traversability, LineIntegralDoesNotDependOnTheSampling) {
@@ -550,13 +582,13 @@ TEST(Planner, EveryPointBetweenSamplesKeepsTheFootprintAndMarginClear) {
 // A golden value: the plan of FindsAnExactPathAroundTheWall (seed 7, 3000
 // iterations) costs exactly this. Any change to what the tree explores, to
 // ChooseParent's and ReWire's pruning or to the edge cost moves it (a lower
-// bound that over-estimates, for one, prunes good parents: 13.25).
+// bound that over-estimates, for one, prunes good parents and raises it).
 TEST(Planner, GoldenPlanCostForSeed7) {
   Fixture f;
   ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
   const Plan p = f.planner.solve(iterations(3000));
   ASSERT_EQ(p.status, PlanStatus::kExact);
-  EXPECT_NEAR(p.cost, 12.555598088417, 1e-9);
+  EXPECT_NEAR(p.cost, 11.721199337339, 1e-9);
 }
 
 // Lower-bound pruning (ChooseParent, ReWire, and rollouts stopped once their
@@ -630,27 +662,56 @@ TEST(Planner, ARouteThroughASlitIsFoundMoreOften) {
   EXPECT_GE(found[1], found[0] + 6);
 }
 
-TEST(Planner, WithTurnInPlaceAGoalBehindStartsWithATurnThatCostsItsTime) {
+// The motion model of Steer (issue 12, item 2): a goal behind starts with the
+// walking turn into the field of view, whose time costs what the robot would
+// walk at full speed; with turn_walk_speed 0 it is the paper's turn in place.
+TEST(Planner, AGoalBehindStartsWithATurnIntoViewThatCostsItsTime) {
   Fixture f;
-  PlannerParams params;
-  params.turn_in_place = true;
-  const RobotParams robot;
-  ClfRrtStar planner(params, clf::ClfParams{}, robot);
-  // Facing +x at (-1, -3.5); the goal 2.5 m behind, the way free.
-  ASSERT_EQ(planner.reset(f.local, {-1.0, -3.5, 0.0}, {-3.5, -3.5}, 5), PlanStatus::kExact);
-  const Plan p = planner.solve(iterations(600));
-  ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
-  ASSERT_GE(p.trajectory.size(), 3u);
-  // The first trajectory samples turn on the spot, then the robot walks forwards.
-  EXPECT_EQ(p.trajectory[1].position(), p.trajectory[0].position());
-  EXPECT_GT(std::abs(angle_difference(p.trajectory[1].theta, p.trajectory[0].theta)), 1.0);
-  const double fov = clf::fov_half_angle(clf::ClfParams{});
-  const double turn = kPi - (fov - clf::ClfParams{}.fov_hysteresis);
-  // Distance part: the walk (>= the 2.5 m, less the goal tolerance) plus the
-  // turn's time at full speed.
-  EXPECT_GE(p.distance_cost, 2.5 - params.goal_tolerance +
-                                 turn / robot.turn_in_place_rate * robot.max_forward_speed - 1e-6);
-  EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
+  const PlannerParams params;  // turn_in_place is the default
+  ASSERT_TRUE(params.turn_in_place);
+  for (const double walk : {0.2, 0.0}) {
+    RobotParams robot;
+    robot.turn_walk_speed = walk;
+    ClfRrtStar planner(params, clf::ClfParams{}, robot);
+    // Facing +x at (-1, -3.5); the goal 2.5 m behind, the way free.
+    const Pose2 start{-1.0, -3.5, 0.0};
+    ASSERT_EQ(planner.reset(f.local, start, {-3.5, -3.5}, 5), PlanStatus::kExact);
+    const Plan p = planner.solve(iterations(600));
+    ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
+    ASSERT_GE(p.trajectory.size(), 3u);
+    // The first edge's target is behind too: the turn is the fov's
+    // complement of its bearing.
+    const Vec2 target = p.wayposes[1].position();
+    const clf::PolarState s0 = clf::polar_state(start, target);
+    const double fov = clf::fov_half_angle(clf::ClfParams{});
+    ASSERT_GT(std::abs(s0.delta), fov);
+    const double turn = std::abs(s0.delta) - (fov - clf::ClfParams{}.fov_hysteresis);
+    const double duration = turn / robot.turn_in_place_rate;
+    // The samples of the turn: straight at the target (the bearing stays),
+    // the heading turning at the turn rate, until the turn is done.
+    const std::size_t edge_end = p.waypose_samples[1];
+    std::size_t i = 1;
+    while (i < edge_end &&
+           std::abs(angle_difference(p.trajectory[i].theta, start.theta)) < turn - 1e-9) {
+      EXPECT_NEAR(wrap_angle(std::atan2(target.y - p.trajectory[i].y, target.x - p.trajectory[i].x)),
+                  wrap_angle(s0.delta + start.theta), 1e-9)
+          << "walk " << walk << " sample " << i;
+      ++i;
+    }
+    if (i < edge_end) {  // the turn ended before the first waypose
+      EXPECT_NEAR((p.trajectory[i].position() - start.position()).norm(), walk * duration, 1e-9)
+          << "walk " << walk;
+      EXPECT_NEAR(std::abs(angle_difference(p.trajectory[i].theta, start.theta)), turn, 1e-9);
+    }
+    // Distance part: at least the way (2.5 m less the goal tolerance) with
+    // the turn's time at full speed instead of its walk.
+    const double turned = std::min(duration, (p.trajectory[i].position() - start.position()).norm() /
+                                                 std::max(walk, 1e-9));
+    EXPECT_GE(p.distance_cost, 2.5 - params.goal_tolerance +
+                                   turned * (robot.max_forward_speed - walk) - 1e-6)
+        << "walk " << walk;
+    EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
+  }
 }
 
 TEST(Planner, AnEmptyRouteSamplesAsWithoutOne) {

@@ -60,30 +60,45 @@ TEST(Controller, WatchdogStopsOnStalePoseMissingOrStalePlan) {
   EXPECT_GT(ok.command.v_x, 0.0);
 }
 
-TEST(Controller, TurnsInPlaceTowardsATargetBehindThenWalks) {
-  ReactiveController c = controller();
-  const auto plan = plan_of({{0, 0, 0}, {0.0, 3.0, 0}});  // target to the left, delta = +90 deg
-  Pose2 pose{0, 0, 0};
-  ReactiveOutput out = c.tick(pose, 0.0, 0.0, plan, 0.0);
-  ASSERT_EQ(out.behavior, Behavior::kTurnInPlace);
-  EXPECT_EQ(out.command.v_x, 0.0);
-  EXPECT_GT(out.command.yaw_rate, 0.0);  // counter-clockwise, towards the target
-  // Integrate the turn until it walks.
-  double t = 0.0;
-  while (out.behavior == Behavior::kTurnInPlace && t < 20.0) {
-    pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
-    t += 1.0 / 300.0;
-    out = c.tick(pose, t, t, plan, t);
+// Outside the field of view the robot turns into it, walking straight at
+// the target at turn_walk_speed meanwhile (0: the paper's turn in place).
+TEST(Controller, TurnsIntoViewTowardsATargetToTheSideThenWalks) {
+  for (const double walk : {0.2, 0.0}) {
+    RobotParams robot;
+    robot.turn_walk_speed = walk;
+    ReactiveController c(ReactiveParams{}, clf::ClfParams{}, robot);
+    const auto plan = plan_of({{0, 0, 0}, {0.0, 3.0, 0}});  // target to the left, delta = +90 deg
+    Pose2 pose{0, 0, 0};
+    ReactiveOutput out = c.tick(pose, 0.0, 0.0, plan, 0.0);
+    ASSERT_EQ(out.behavior, Behavior::kTurnInPlace);
+    EXPECT_NEAR(out.command.v_x, 0.0, 1e-12);
+    EXPECT_GT(out.command.yaw_rate, 0.0);  // counter-clockwise, towards the target
+    // The ramp moves the command straight towards the law's: the
+    // translation keeps the ratio walk : turn rate.
+    EXPECT_NEAR(out.command.v_y * robot.turn_in_place_rate, walk * out.command.yaw_rate, 1e-12);
+    // Integrate the turn until it walks: on the line to the target.
+    double t = 0.0;
+    while (out.behavior == Behavior::kTurnInPlace && t < 20.0) {
+      pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+      t += 1.0 / 300.0;
+      out = c.tick(pose, t, t, plan, t);
+      ASSERT_NEAR(pose.x, 0.0, 2e-3) << "walk " << walk << " t " << t;
+    }
+    ASSERT_EQ(out.behavior, Behavior::kWalk);
+    if (walk > 0.0) {
+      EXPECT_GT(pose.y, 0.5 * walk * t);  // it walked while it turned
+    } else {
+      EXPECT_EQ(pose.position(), (Vec2{0.0, 0.0}));
+    }
+    // It walks once |delta| is inside the FoV by the hysteresis, less the
+    // angle the ramp still turns while it brakes the yaw rate w: w^2 / (2 a).
+    const double delta = clf::polar_state(pose, {0.0, 3.0}).delta;
+    const double w = robot.turn_in_place_rate;
+    const double braking = w * w / (2.0 * ReactiveParams{}.max_yaw_acceleration);
+    const double inside = clf::fov_half_angle(clf::ClfParams{}) - clf::ClfParams{}.fov_hysteresis;
+    EXPECT_LT(std::abs(delta), inside + braking + 0.01) << "walk " << walk;
+    EXPECT_GT(std::abs(delta), inside + braking - 0.01) << "walk " << walk;
   }
-  ASSERT_EQ(out.behavior, Behavior::kWalk);
-  // It walks once |delta| is inside the FoV by the hysteresis, less the
-  // angle the ramp still turns while it brakes the yaw rate w: w^2 / (2 a).
-  const double delta = clf::polar_state(pose, {0.0, 3.0}).delta;
-  const double w = RobotParams{}.turn_in_place_rate;
-  const double braking = w * w / (2.0 * ReactiveParams{}.max_yaw_acceleration);
-  const double inside = clf::fov_half_angle(clf::ClfParams{}) - clf::ClfParams{}.fov_hysteresis;
-  EXPECT_LT(std::abs(delta), inside + braking + 0.01);
-  EXPECT_GT(std::abs(delta), inside + braking - 0.01);
 }
 
 // The closed loop under 300 Hz ticks with the robot's true kinematics
@@ -217,8 +232,11 @@ TEST(Controller, FirstStepFromRestIsOneTickOfEachRatesOwnLimit) {
   EXPECT_NEAR(walk.v_x, 1.5 * dt, 1e-12);
   EXPECT_NEAR(walk.v_y, 0.0, 1e-12);
   EXPECT_NEAR(walk.yaw_rate, 0.0, 1e-12);
-  // Behind: the robot turns in place first, so the law asks for yaw only.
-  ReactiveController behind(params, clf::ClfParams{}, RobotParams{});
+  // Behind: the robot turns in place first (no walking turn), so the law
+  // asks for yaw only.
+  RobotParams in_place;
+  in_place.turn_walk_speed = 0.0;
+  ReactiveController behind(params, clf::ClfParams{}, in_place);
   const BodyCommand turn =
       behind.tick({0, 0, 0}, 0.0, 0.0, plan_of({{0, 0, 0}, {-3.0, 0.5, 0}}), 0.0).command;
   EXPECT_NEAR(std::abs(turn.yaw_rate), 3.5 * dt, 1e-12);

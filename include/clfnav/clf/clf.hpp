@@ -74,6 +74,15 @@ struct PolarState {
 /// fov_hysteresis. Returns whether it turns in place at @p delta.
 [[nodiscard]] bool turn_in_place(double delta, const ClfParams& params, bool turning) noexcept;
 
+/// The motion into the field of view (Remark III.2, with walking): yaw
+/// towards the target at @p turn_rate [rad/s] and walk straight at it at
+/// @p walk_speed [m/s], so that r_dot = -walk_speed and delta_dot =
+/// -sign(delta) turn_rate (the bearing of a target walked straight at does
+/// not change). @p walk_speed = 0 is the paper's turn in place. Used while
+/// turn_in_place() holds, by the planner's Steer and by the reactive loop.
+[[nodiscard]] BodyCommand turn_into_view_command(const PolarState& state, double turn_rate,
+                                                 double walk_speed) noexcept;
+
 /// The FoV-penalised distance of the remark in Section IV-B-2:
 /// d = ell + k_fov * max(|delta| - pi/(2 beta), 0); @p k_fov [m^2/rad] >= 0.
 [[nodiscard]] double fov_penalized_distance(const PolarState& state, const ClfParams& params,

@@ -46,11 +46,16 @@ struct RolloutParams {
   double max_step_turn{0.2};      ///< [rad] ... as long as it turns at most this much, > 0.
   bool annotate{true};  ///< fill every sample's delta and ell (false: only polar.r, for speed).
   /// [rad/s] outside the field of view (clf::turn_in_place) the robot turns
-  /// in place at this rate into it, as the reactive loop does, then follows
-  /// the law: one sample at the turn's end, same position, command (0, 0,
-  /// +-turn_rate) held from the sample before. 0: the law everywhere (the
-  /// paper's curves, Figs. 5 and 6), >= 0.
+  /// at this rate into it, as the reactive loop does, then follows the law
+  /// (clf::turn_into_view_command). 0: the law everywhere (the paper's
+  /// curves, Figs. 5 and 6), >= 0.
   double turn_rate{0.0};
+  /// [m/s] ... walking straight at the target meanwhile (a walking turn;
+  /// samples along the straight segment at most max_step_length and
+  /// step_duration apart, flagged `turning`). 0: a turn in place, one sample
+  /// at its end, same position, command (0, 0, +-turn_rate) held from the
+  /// sample before. >= 0.
+  double turn_speed{0.0};
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -76,6 +81,7 @@ struct RolloutSample {
   BodyCommand command;   ///< command applied from this instant on (held value in piecewise mode).
   PolarState polar;      ///< (r, delta) of the target from this pose (delta NaN unless annotated).
   double lyapunov{0.0};  ///< ell at this pose [m^2] (NaN unless annotated).
+  bool turning{false};   ///< its command is the turn into the field of view.
 };
 
 /// A sampled closed-loop curve from a start pose towards a target position.

@@ -36,14 +36,13 @@ struct PlannerParams {
       kPi / 4};  ///< [rad] half-angle of that sector around the start-goal bearing, (0, pi].
   // Extension and steering (Sec. IV-B-7).
   /// Steer and Extend roll out the robot's motion as the reactive loop makes
-  /// it: a turn in place into the field of view (at turn_in_place_rate;
-  /// with the arc_length metric its time costs what the robot would walk in
-  /// it at max_forward_speed), then the CLF. false (the default): the CLF
-  /// alone, whose edges starting outside the field of view converge walking
-  /// backwards. Off by default: the planner then chooses turns in place at
-  /// mid-path nodes, which a walking robot cannot stop for within the ramp
-  /// (docs/planner.md, Tracking.TheKinematicRobotWalksThePlannedTrajectory).
-  bool turn_in_place{false};
+  /// it: the turn into the field of view (clf::turn_into_view_command, at
+  /// turn_in_place_rate while walking straight at the target at
+  /// turn_walk_speed; with the arc_length metric its time costs what the
+  /// robot would walk in it at max_forward_speed), then the CLF. false: the
+  /// CLF alone (the paper's edges, which converge walking backwards when they
+  /// start outside the field of view, a motion the robot never makes).
+  bool turn_in_place{true};
   double kappa{1.5};             ///< [m] path-length cap of Extend, (0, 20].
   double steer_tolerance{0.03};  ///< [m] Steer ends this close to the target position, (0, 0.5].
   double goal_tolerance{0.3};    ///< [m] a node this close to the goal reaches it, (0, 5].

@@ -133,6 +133,7 @@ struct PlannerStats {
   std::size_t rewire_steers{0};     ///< ReWire steers (after lower-bound pruning).
   std::size_t rewires{0};           ///< committed rewires.
   std::size_t resteered{0};         ///< descendant edges re-steered by committed rewires.
+  std::size_t warm_cut{0};  ///< warm starts whose kept branch the map cut after its prefix.
 };
 
 /// The planner. Not thread-safe except latest(), which any thread may call.
@@ -151,8 +152,10 @@ class ClfRrtStar {
   /// (@p first_unreached, an index into previous.wayposes, >= 1) as a branch:
   /// that waypose's position stays fixed, later ones follow, and every new
   /// path passes through it (the root keeps it as its only child). The rest
-  /// of the old tree is dropped. If the new map blocks the branch, the tree starts
-  /// afresh (warm_started() is false). Returns as reset().
+  /// of the old tree is dropped. The goal may differ from the previous
+  /// plan's. If the new map blocks the prefix (robot -> that waypose), the
+  /// tree starts afresh (warm_started() is false); a later edge it blocks
+  /// cuts the branch there (stats().warm_cut). Returns as reset().
   PlanStatus warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal,
                         std::uint64_t seed, const Plan& previous, std::size_t first_unreached);
 
