@@ -108,9 +108,8 @@ double turn_into_view(Vec2 p_WT, const ClfParams& clf_params, const RolloutParam
   const PolarState s = polar_state(last.pose, p_WT);
   if (!turn_in_place(s.delta, clf_params, false)) return 0.0;
   const double direction = s.delta > 0.0 ? 1.0 : -1.0;
-  double duration =
-      (std::abs(s.delta) - (fov_half_angle(clf_params) - clf_params.fov_hysteresis)) /
-      params.turn_rate;
+  double duration = (std::abs(s.delta) - (fov_half_angle(clf_params) - clf_params.fov_hysteresis)) /
+                    params.turn_rate;
   double walked = params.turn_speed * duration;
   if (walked > 0.0) {
     const double to_target = std::max(0.0, s.r - 0.5 * params.tolerance);
@@ -141,9 +140,9 @@ double turn_into_view(Vec2 p_WT, const ClfParams& clf_params, const RolloutParam
     const Pose2 pose{from.x + f * walked * towards.x, from.y + f * walked * towards.y,
                      wrap_angle(from.theta + direction * f * duration * params.turn_rate)};
     const PolarState here = polar_state(pose, p_WT);
-    RolloutSample sample = make_rollout_sample(t0 + f * duration, length0 + f * walked, pose,
-                                               clf_command(pose, p_WT, clf_params), p_WT,
-                                               clf_params, params.annotate);
+    RolloutSample sample =
+        make_rollout_sample(t0 + f * duration, length0 + f * walked, pose,
+                            clf_command(pose, p_WT, clf_params), p_WT, clf_params, params.annotate);
     if (i < pieces) {
       sample.turning = true;
       sample.command = turn_into_view_command(here, params.turn_rate, params.turn_speed);

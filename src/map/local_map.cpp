@@ -17,6 +17,25 @@ ValidationError LocalMapParams::validate() const {
   return terrain.validate();
 }
 
+bool LocalMap::disc_clear_of_blocked_squares(Vec2 p_W, double radius) const noexcept {
+  const GridGeometry& g = geometry_;
+  const double s = g.resolution;
+  const double reach = radius + 0.5 * s;  // centres farther than this on an axis cannot touch
+  const CellIndex lo = g.cell_of({p_W.x - reach, p_W.y - reach});
+  const CellIndex hi = g.cell_of({p_W.x + reach, p_W.y + reach});
+  const double r2 = radius * radius;
+  for (int y = std::max(lo.y, 0); y <= std::min(hi.y, g.height - 1); ++y) {
+    for (int x = std::max(lo.x, 0); x <= std::min(hi.x, g.width - 1); ++x) {
+      if (is_walkable(classes_[g.linear({x, y})])) continue;
+      const Vec2 q = g.center({x, y});
+      const double dx = std::max(std::abs(p_W.x - q.x) - 0.5 * s, 0.0);
+      const double dy = std::max(std::abs(p_W.y - q.y) - 0.5 * s, 0.0);
+      if (dx * dx + dy * dy <= r2) return false;
+    }
+  }
+  return true;
+}
+
 LocalMap::Counts LocalMap::counts() const noexcept {
   Counts n;
   for (CellClass c : classes_) {

@@ -23,23 +23,30 @@ bool segment_free(const map::LocalMap& local, Vec2 a, Vec2 b, double footprint) 
   const double h = 0.5 * g.resolution;
   const double len = (b - a).norm();
   const int n = std::max(1, static_cast<int>(std::ceil(len / h)));
-  // Every sample k / n must pass LocalMap::is_free. The clearance is the
-  // exact distance between cell centres, so it is 1-Lipschitz over them: a
-  // sample s metres from one with clearance C has at least C - s - diagonal,
-  // and the samples that surely pass are skipped (the result is the same as
-  // testing each). Both ends must lie in the map; the rectangle holds the rest.
+  // Every sample k / n must pass LocalMap::is_free. That holds outright
+  // where the cell's clearance exceeds sure = footprint + a cell diagonal
+  // (is_free's one-look-up bound); elsewhere it is asked exactly. The
+  // clearance is the exact distance between cell centres, so it is
+  // 1-Lipschitz over them: a sample s metres from one with clearance C has
+  // at least C - s - diagonal, and the samples that surely pass are skipped
+  // (the result is the same as testing each). Both ends must lie in the map;
+  // the rectangle holds the rest.
   if (!g.contains(a) || !g.contains(b)) return false;
-  const double margin = footprint + 0.5 * std::sqrt(2.0) * g.resolution;
   const double diagonal = std::sqrt(2.0) * g.resolution;
+  const double sure = footprint + diagonal + 1e-6;
   const double spacing = len / n;
   for (int k = 0; k <= n;) {
     const Vec2 q = a + (static_cast<double>(k) / n) * (b - a);
     const double c = static_cast<double>(local.clearance_at(q));
-    if (!(c > margin)) return false;
-    // Samples strictly closer than c - margin - diagonal pass (less 1e-6 m
+    if (!(c > sure)) {
+      if (!local.is_free(q, footprint)) return false;
+      ++k;
+      continue;
+    }
+    // Samples strictly closer than c - sure - diagonal pass (less 1e-6 m
     // for the float clearances): the next one to test is ceil(reach / spacing)
     // samples on.
-    const double reach = c - margin - diagonal - 1e-6;
+    const double reach = c - sure - diagonal - 1e-6;
     k += reach > spacing ? static_cast<int>(std::min(std::ceil(reach / spacing), 1e6)) : 1;
   }
   return true;

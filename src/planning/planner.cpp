@@ -843,14 +843,22 @@ double traversability_integral(const map::LocalMap& local,
 
 std::optional<std::string> start_collision(const map::LocalMap& local, Vec2 start,
                                            double footprint) {
-  if (local.is_free(start, footprint)) return std::nullopt;
+  // Both the exact test (the disc overlaps a blocked square) and the
+  // planner's floor F on the cell's clearance, which its clearance ratchet
+  // needs at the root (a start can pass the first and fail the second only
+  // within a tenth of a cell).
   const double half_diagonal = 0.5 * std::sqrt(2.0) * local.geometry().resolution;
+  const double clearance = static_cast<double>(local.clearance_at(start));
+  const bool overlaps = !local.is_free(start, footprint);
+  if (!overlaps && clearance > footprint + half_diagonal) return std::nullopt;
   return "start (" + format_value(start.x) + ", " + format_value(start.y) +
-         ") is in collision (clearance " + format_value(local.clearance_at(start)) +
-         " m, footprint " + format_value(footprint) +
-         " m: the footprint disc touches a blocked cell unless the clearance exceeds footprint + "
-         "half a cell diagonal = " +
-         format_value(footprint + half_diagonal) + " m)";
+         ") is in collision (clearance " + format_value(clearance) + " m, footprint " +
+         format_value(footprint) + " m: " +
+         (overlaps ? std::string("the footprint disc overlaps a blocked cell's square")
+                   : "the planner needs a cell clearance above footprint + half a cell "
+                     "diagonal = " +
+                         format_value(footprint + half_diagonal) + " m") +
+         ")";
 }
 
 Vec2 clip_goal_to_local_map(const map::LocalMap& local, Vec2 from, Vec2 goal, double margin) {

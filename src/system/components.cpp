@@ -221,13 +221,12 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     } else {
       previous_subgoal_.reset();
     }
-    // Warm start while the robot follows the previous plan towards the same
-    // goal (Sec. VI-E): within follow_tolerance of its trajectory, so a push
-    // or a slip beyond it starts a fresh tree from where the robot is.
+    // Warm start whenever the robot follows the previous plan, whatever the
+    // new goal (Sec. VI-E): within follow_tolerance of its trajectory, so a
+    // push or a slip beyond it starts a fresh tree from where the robot is.
     const bool keep =
         c_.system.warm_start && previous && previous->status == planning::PlanStatus::kExact &&
-        (previous->goal - sub->goal).norm() < 1e-6 && waypose_index >= 1 &&
-        waypose_index < previous->wayposes.size() &&
+        waypose_index >= 1 && waypose_index < previous->wayposes.size() &&
         distance_to_path(previous->trajectory, estimate.position()) <= c_.system.follow_tolerance;
     // A tree that found nothing yet keeps growing while the robot stands
     // still at its root (anytime across cycles), instead of starting over.

@@ -88,24 +88,79 @@ TEST(LocalMap, RobotElevationDefaultsToTheGroundUnderIt) {
   EXPECT_THROW((void)builder.build(no_elevation, {0, 0, 0}), std::out_of_range);
 }
 
-TEST(LocalMap, FootprintCheckAgreesWithBruteForceDisc) {
-  const GridMap global = hilly_map();
-  const LocalMap local = LocalMapBuilder(LocalMapParams{}).build(global, {1.0, 0.0, 0.0});
+/// The naive reference of is_free: the distance from @p p to every blocked
+/// cell's square, all of them.
+bool naive_disc_free(const LocalMap& local, Vec2 p, double radius) {
   const GridGeometry& g = local.geometry();
-  Rng rng(71);
-  const double radius = 0.2;
-  for (int i = 0; i < 2000; ++i) {
-    const Vec2 p{rng.uniform(g.origin.x, g.origin.x + g.size_x()),
-                 rng.uniform(g.origin.y, g.origin.y + g.size_y())};
-    if (!local.is_free(p, radius)) continue;
-    // Every cell whose centre lies within the footprint is walkable.
-    for (std::size_t j = 0; j < g.cell_count(); ++j) {
-      const Vec2 c = g.center(g.cell(j));
-      if ((c - p).norm() <= radius) {
-        ASSERT_TRUE(is_walkable(local.classes()[j])) << "point " << p.x << "," << p.y;
+  if (!g.contains(p)) return false;
+  for (std::size_t j = 0; j < g.cell_count(); ++j) {
+    if (is_walkable(local.classes()[j])) continue;
+    const Vec2 c = g.center(g.cell(j));
+    const double dx = std::max(std::abs(p.x - c.x) - 0.5 * g.resolution, 0.0);
+    const double dy = std::max(std::abs(p.y - c.y) - 0.5 * g.resolution, 0.0);
+    if (std::hypot(dx, dy) <= radius) return false;
+  }
+  return true;
+}
+
+// Issue 12, item 5: the footprint test measures to cell squares, exactly:
+// differential against the naive reference at random points, radii and two
+// resolutions, with points drawn near obstacles (where the one-look-up
+// bounds do not decide) as often as anywhere.
+TEST(LocalMap, FootprintCheckIsExactToCellSquares) {
+  for (const double resolution : {0.05, 0.2}) {
+    GridMap global({resolution,
+                    {-6.0, -6.0},
+                    static_cast<int>(12.0 / resolution),
+                    static_cast<int>(12.0 / resolution)});
+    const LayerId e = global.add_layer(layers::kElevation);
+    const LayerId o = global.add_layer(layers::kObstacle);
+    Rng rng(71);
+    const GridGeometry& gg = global.geometry();
+    for (int y = 0; y < gg.height; ++y) {
+      for (int x = 0; x < gg.width; ++x) {
+        global.at(e, {x, y}) = 0.0f;
+        if (rng.uniform(0.0, 1.0) < 0.02) global.at(o, {x, y}) = 1.0f;
       }
     }
+    const LocalMap local = LocalMapBuilder(LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
+    const GridGeometry& g = local.geometry();
+    std::size_t free = 0, blocked = 0, band = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const double radius = rng.uniform(0.05, 0.6);
+      Vec2 p{rng.uniform(g.origin.x, g.origin.x + g.size_x()),
+             rng.uniform(g.origin.y, g.origin.y + g.size_y())};
+      const bool expected = naive_disc_free(local, p, radius);
+      ASSERT_EQ(local.is_free(p, radius), expected)
+          << "resolution " << resolution << " point " << p.x << "," << p.y << " radius " << radius;
+      (expected ? free : blocked) += 1;
+      const double d = static_cast<double>(local.clearance_at(p));
+      if (d > radius - resolution && d < radius + 1.5 * resolution) ++band;
+    }
+    EXPECT_GT(free, 300u);
+    EXPECT_GT(blocked, 300u);
+    EXPECT_GT(band, 300u);  // the exact scan's band is exercised
   }
+}
+
+// What the old centre test missed: a disc clear of every blocked centre that
+// overlaps a blocked square.
+TEST(LocalMap, ADiscOverlappingACornerOfABlockedSquareIsNotFree) {
+  GridMap global({0.2, {-4.0, -4.0}, 40, 40});
+  const LayerId e = global.add_layer(layers::kElevation);
+  const LayerId o = global.add_layer(layers::kObstacle);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) global.at(e, {x, y}) = 0.0f;
+  global.at(o, {25, 25}) = 1.0f;  // the square [1.0, 1.2]^2
+  const LocalMap local = LocalMapBuilder(LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
+  // In the cell centred on (0.7, 0.9), 0.447 m from the blocked centre (1.1,
+  // 1.1), more than 0.25 m + half a cell diagonal: the centre test called a
+  // 0.25 m disc free. The square is 0.21 m away.
+  const Vec2 p{0.79, 0.99};
+  ASSERT_NEAR(static_cast<double>(local.clearance_at(p)), std::hypot(0.4, 0.2), 1e-6);
+  EXPECT_GT(static_cast<double>(local.clearance_at(p)), 0.25 + 0.5 * std::sqrt(2.0) * 0.2);
+  EXPECT_FALSE(local.is_free(p, 0.25));
+  EXPECT_TRUE(local.is_free(p, 0.2));
 }
 
 TEST(LocalMap, GlassCleanupIsApplied) {

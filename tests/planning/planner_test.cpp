@@ -310,7 +310,9 @@ TEST(Planner, WarmStartDiscardsABlockedPrefixAndCutsABlockedLaterEdge) {
   ASSERT_EQ(previous.status, PlanStatus::kExact);
   ASSERT_GE(previous.wayposes.size(), 4u);
   const auto& w = previous.wayposes;
-  const auto gap = [&](std::size_t k) { return (w[k + 1].position() - w[k].position()).norm(); };
+  const auto gap = [&](std::size_t k) {
+    return (w[k + 1].position() - w[k].position()).norm();
+  };
   // The robot at a waypose k far enough from the next one for an obstacle
   // there not to touch it.
   std::size_t k = 0;
@@ -318,9 +320,9 @@ TEST(Planner, WarmStartDiscardsABlockedPrefixAndCutsABlockedLaterEdge) {
   ASSERT_LT(k + 3, w.size());
   const Pose2 robot = w[k];
   // An obstacle at waypose k + 1 blocks the prefix, robot -> waypose k + 1.
-  ASSERT_EQ(f.planner.warm_start(blocked_at(w[k + 1].position()), robot, {3.0, 0.5}, 5, previous,
-                                 k + 1),
-            PlanStatus::kExact);
+  ASSERT_EQ(
+      f.planner.warm_start(blocked_at(w[k + 1].position()), robot, {3.0, 0.5}, 5, previous, k + 1),
+      PlanStatus::kExact);
   EXPECT_FALSE(f.planner.warm_started());
   EXPECT_EQ(f.planner.tree().size(), 1u);
   // An obstacle at the last waypose but one blocks a later edge: the branch
@@ -693,8 +695,9 @@ TEST(Planner, AGoalBehindStartsWithATurnIntoViewThatCostsItsTime) {
     std::size_t i = 1;
     while (i < edge_end &&
            std::abs(angle_difference(p.trajectory[i].theta, start.theta)) < turn - 1e-9) {
-      EXPECT_NEAR(wrap_angle(std::atan2(target.y - p.trajectory[i].y, target.x - p.trajectory[i].x)),
-                  wrap_angle(s0.delta + start.theta), 1e-9)
+      EXPECT_NEAR(
+          wrap_angle(std::atan2(target.y - p.trajectory[i].y, target.x - p.trajectory[i].x)),
+          wrap_angle(s0.delta + start.theta), 1e-9)
           << "walk " << walk << " sample " << i;
       ++i;
     }
@@ -705,10 +708,10 @@ TEST(Planner, AGoalBehindStartsWithATurnIntoViewThatCostsItsTime) {
     }
     // Distance part: at least the way (2.5 m less the goal tolerance) with
     // the turn's time at full speed instead of its walk.
-    const double turned = std::min(duration, (p.trajectory[i].position() - start.position()).norm() /
-                                                 std::max(walk, 1e-9));
-    EXPECT_GE(p.distance_cost, 2.5 - params.goal_tolerance +
-                                   turned * (robot.max_forward_speed - walk) - 1e-6)
+    const double turned = std::min(
+        duration, (p.trajectory[i].position() - start.position()).norm() / std::max(walk, 1e-9));
+    EXPECT_GE(p.distance_cost,
+              2.5 - params.goal_tolerance + turned * (robot.max_forward_speed - walk) - 1e-6)
         << "walk " << walk;
     EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
   }

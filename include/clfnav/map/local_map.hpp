@@ -61,14 +61,22 @@ class LocalMap {
     const auto c = geometry_.cell_at(p_W);
     return c ? clearance_[geometry_.linear(*c)] : 0.0f;
   }
-  /// True when a disc of @p radius [m] at @p p_W touches no blocked cell
-  /// (one look-up: clearance > radius + half a cell diagonal), and lies
-  /// inside the local map.
+  /// True when a disc of @p radius [m] at @p p_W overlaps no blocked cell's
+  /// square (every one is farther than @p radius, measured to the square, not
+  /// to its centre) and @p p_W lies inside the local map; cells beyond the
+  /// map are not looked at. One look-up decides unless the cell's clearance
+  /// d (centre to the nearest blocked centre) lies within about 1.6 cells of
+  /// @p radius: every blocked square is farther than d - sqrt(2) s from
+  /// p_W, and the nearest one nearer than d + (sqrt(2) - 1) s / 2. In that
+  /// band the cells the disc can reach are scanned exactly.
   [[nodiscard]] bool is_free(Vec2 p_W, double radius) const noexcept {
     const auto c = geometry_.cell_at(p_W);
     if (!c) return false;
-    const double margin = radius + 0.5 * std::sqrt(2.0) * geometry_.resolution;
-    return static_cast<double>(clearance_[geometry_.linear(*c)]) > margin;
+    const double s = geometry_.resolution;
+    const double d = static_cast<double>(clearance_[geometry_.linear(*c)]);
+    if (d > radius + std::sqrt(2.0) * s + 1e-6) return true;
+    if (d + 0.5 * (std::sqrt(2.0) - 1.0) * s < radius - 1e-6) return false;
+    return disc_clear_of_blocked_squares(p_W, radius);
   }
   /// Traversability integrand at @p p_W's cell; NaN outside.
   [[nodiscard]] float cost_at(Vec2 p_W) const noexcept {
@@ -90,6 +98,8 @@ class LocalMap {
 
  private:
   friend class LocalMapBuilder;
+  /// The exact test of is_free(): no blocked square within @p radius.
+  [[nodiscard]] bool disc_clear_of_blocked_squares(Vec2 p_W, double radius) const noexcept;
   GridGeometry geometry_;
   Pose2 pose_;
   double z_robot_{0.0};

@@ -133,7 +133,7 @@ struct PlannerStats {
   std::size_t rewire_steers{0};     ///< ReWire steers (after lower-bound pruning).
   std::size_t rewires{0};           ///< committed rewires.
   std::size_t resteered{0};         ///< descendant edges re-steered by committed rewires.
-  std::size_t warm_cut{0};  ///< warm starts whose kept branch the map cut after its prefix.
+  std::size_t warm_cut{0};          ///< warm starts whose kept branch the map cut after its prefix.
 };
 
 /// The planner. Not thread-safe except latest(), which any thread may call.
@@ -301,7 +301,9 @@ double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b,
 
 /// Why a robot at @p start is in collision on @p local for a disc of radius
 /// @p footprint [m] (the reason of PlanStatus::kStartInCollision), or nothing
-/// when LocalMap::is_free holds there.
+/// when LocalMap::is_free holds there (the disc overlaps no blocked cell's
+/// square) and the cell's clearance exceeds the planner's floor, footprint +
+/// half a cell diagonal.
 [[nodiscard]] std::optional<std::string> start_collision(const map::LocalMap& local, Vec2 start,
                                                          double footprint);
 
