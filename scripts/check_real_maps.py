@@ -21,8 +21,10 @@ distance to the nearest blocked cell's square within footprint + 0.5 m, at every
 where the referee sees the trajectory.csv samples, every tenth tick; so summary + footprint is at
 most the referee's number), verdict.
 
-Exit status 1 when a run did not complete, a completed run has ratio > --max-ratio, or any
-trajectory overlaps an occupied cell (also when the optimum is inf: the referee finds no way);
+Exit status 1 when a run did not complete, a completed run has ratio > --max-ratio, the
+referee's min clearance and summary.json's plus the footprint differ by more than
+--clearance-agreement (0.01 m; compared where both lie within footprint + 0.5 m, the
+distance both search), or any trajectory overlaps an occupied cell (also when the optimum is inf: the referee finds no way);
 0 otherwise; 2 on usage errors. Scenarios on generated worlds are skipped (listed at the end).
 
 The scenario files are looked up by the run's scenario name (the file stem, as suite names its
@@ -315,6 +317,9 @@ def main(argv):
                     help='folder of footprint_optimum.py and true_clearance.py (default: %(default)s)')
     ap.add_argument('--max-ratio', type=float, default=1.3)
     ap.add_argument('--jobs', type=int, default=2, help='referees run in parallel (default 2)')
+    ap.add_argument('--clearance-agreement', type=float, default=0.01,
+                    help='largest gap [m] between the referee\'s min clearance and summary.json\'s '
+                         'plus the footprint (default %(default)s)')
     a = ap.parse_args(argv)
     for tool in ('footprint_optimum.py', 'true_clearance.py'):
         if not os.path.isfile(os.path.join(a.referees, tool)):
@@ -350,6 +355,7 @@ def main(argv):
         row['reason'] = summary.get('reason', '')
         row['distance'] = summary.get('distance_travelled_m', float('nan'))
         row['summary_clearance'] = summary.get('min_clearance_m')
+        row['radius'] = m['radius']
         try:
             row['optimum'] = optimum(m, a.referees, cache) if m['legs'] else None
             traj = os.path.join(run_dir, 'trajectory.csv')
@@ -363,14 +369,15 @@ def main(argv):
 
     fmt = lambda v, p=2: '-' if v is None or (isinstance(v, float) and math.isnan(v)) else f'{v:.{p}f}'
     header = ['scenario', 'seed', 'completed', 'distance [m]', 'optimum [m]', 'ratio',
-              'referee min clearance [m]', 'overlaps', 'summary min_clearance [m]', 'verdict']
+              'referee min clearance [m]', 'overlaps', 'summary min_clearance [m]',
+              'referee - (summary + footprint) [m]', 'verdict']
     print('| ' + ' | '.join(header) + ' |')
     print('|' + ' --- |' * len(header))
     bad = 0
     for r in rows:
         if 'error' in r:
             bad += 1
-            print(f'| {r["name"]} | {r["seed"]} | - | - | - | - | - | - | - | ERROR: {r["error"]} |')
+            print(f'| {r["name"]} | {r["seed"]} | - | - | - | - | - | - | - | - | ERROR: {r["error"]} |')
             continue
         opt = r['optimum']
         ratio = r['distance'] / opt if opt and math.isfinite(opt) and opt > 0 else None
@@ -383,12 +390,22 @@ def main(argv):
             problems.append(f'ratio > {a.max_ratio}')
         if r['overlaps']:
             problems.append(f'{r["overlaps"]} of {r["samples"]} samples overlap')
+        gap = None
+        if (r['summary_clearance'] is not None and 0 <= r['clearance'] <= r['radius'] + 0.5
+                and r['summary_clearance'] <= 0.5):
+            # clfnav sees every tick, the referee every tenth: the gap is >= 0
+            # up to float rounding; more than the tolerance either way fails.
+            # Both search footprint + 0.5 m round each sample, so beyond that
+            # neither number is a minimum and they are not compared.
+            gap = r['clearance'] - (r['summary_clearance'] + r['radius'])
+            if gap < -1e-3 or gap > a.clearance_agreement:
+                problems.append(f'min clearances disagree by {gap:.3f} m')
         bad += bool(problems)
         verdict = 'ok' if not problems else 'FAIL: ' + '; '.join(problems)
         clear = fmt(r['clearance'], 3) if r['clearance'] >= 0 else f'> {-r["clearance"]:.1f}'
         print(f'| {r["name"]} | {r["seed"]} | {"yes" if r["completed"] else "no"} | '
               f'{fmt(r["distance"], 1)} | {fmt(opt, 1)} | {fmt(ratio)} | {clear} | '
-              f'{r["overlaps"]} | {fmt(r["summary_clearance"], 3)} | {verdict} |')
+              f'{r["overlaps"]} | {fmt(r["summary_clearance"], 3)} | {fmt(gap, 3)} | {verdict} |')
     print(f'\n{len(rows) - bad} of {len(rows)} real-map runs pass', end='')
     if skipped:
         print(f'; skipped (not on a real map): {", ".join(sorted(set(skipped)))}', end='')
