@@ -57,6 +57,48 @@ BodyCommand turn_into_view_command(const PolarState& state, double turn_rate,
           direction * turn_rate};
 }
 
+bool turn_in_place(double delta, const ClfParams& params, bool turning, double yaw_rate,
+                   double max_yaw_acceleration) noexcept {
+  bool turn = turn_in_place(delta, params, turning);
+  if (turn && turning && max_yaw_acceleration > 0.0 && yaw_rate * delta > 0.0) {
+    const double left = std::abs(delta) - (fov_half_angle(params) - params.fov_hysteresis);
+    if (left <= yaw_rate * yaw_rate / (2.0 * max_yaw_acceleration)) turn = false;
+  }
+  return turn;
+}
+
+BodyCommand clf_command_at_speed(const PolarState& state, const ClfParams& params,
+                                 double v_r) noexcept {
+  const BodyCommand plain = clf_command(state, params);
+  const double own = params.k_r1 * state.r / (params.k_r2 + state.r);
+  const double scale = own > 0.0 ? v_r / own : 0.0;
+  return {scale * plain.v_x, scale * plain.v_y, scale * plain.yaw_rate};
+}
+
+BodyCommand saturate_command(const BodyCommand& u, double max_forward_speed,
+                             double max_lateral_speed, double max_yaw_rate) noexcept {
+  if (!u.is_finite()) return {};
+  const double ratio =
+      std::max({std::abs(u.v_x) / max_forward_speed, std::abs(u.v_y) / max_lateral_speed,
+                std::abs(u.yaw_rate) / max_yaw_rate});
+  if (!(ratio > 1.0)) return u;
+  return {u.v_x / ratio, u.v_y / ratio, u.yaw_rate / ratio};
+}
+
+BodyCommand ramp_command(const BodyCommand& previous, const BodyCommand& wanted, double dt,
+                         double max_acceleration, double max_yaw_acceleration) noexcept {
+  double k = 1.0;
+  const auto fit = [&](double change, double rate) {
+    if (rate > 0.0 && std::abs(change) > rate * dt) k = std::min(k, rate * dt / std::abs(change));
+  };
+  fit(wanted.v_x - previous.v_x, max_acceleration);
+  fit(wanted.v_y - previous.v_y, max_acceleration);
+  fit(wanted.yaw_rate - previous.yaw_rate, max_yaw_acceleration);
+  return {previous.v_x + k * (wanted.v_x - previous.v_x),
+          previous.v_y + k * (wanted.v_y - previous.v_y),
+          previous.yaw_rate + k * (wanted.yaw_rate - previous.yaw_rate)};
+}
+
 double fov_penalized_distance(const PolarState& state, const ClfParams& params,
                               double k_fov) noexcept {
   return lyapunov(state, params) +

@@ -24,6 +24,19 @@ ValidationError RolloutParams::validate() const {
   if (auto e = require_positive("RolloutParams.max_step_turn", max_step_turn)) return e;
   if (auto e = require_non_negative("RolloutParams.turn_rate", turn_rate)) return e;
   if (auto e = require_non_negative("RolloutParams.turn_speed", turn_speed)) return e;
+  if (auto e = require_non_negative("RolloutParams.cruise_speed", cruise_speed)) return e;
+  for (const auto& [name, value] : {std::pair{"RolloutParams.max_forward_speed", max_forward_speed},
+                                    std::pair{"RolloutParams.max_lateral_speed", max_lateral_speed},
+                                    std::pair{"RolloutParams.max_yaw_rate", max_yaw_rate}}) {
+    if (!(value > 0.0)) {
+      return std::string(name) + " = " + format_value(value) + " is invalid: must be > 0";
+    }
+  }
+  if (auto e = require_non_negative("RolloutParams.max_acceleration", max_acceleration)) return e;
+  if (auto e = require_non_negative("RolloutParams.max_yaw_acceleration", max_yaw_acceleration))
+    return e;
+  if (!initial_command.is_finite())
+    return std::string("RolloutParams.initial_command is invalid: must be finite");
   return std::nullopt;
 }
 
@@ -253,6 +266,80 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
   out.end = RolloutEnd::kStepCap;
 }
 
+/// [rad] the largest heading change of one held step of a shaped turn into view.
+constexpr double kTurnStep = 0.05;
+
+/// The shaped rollout: the reactive loop's tick, one held command per step
+/// (see RolloutParams::shaped()).
+void rollout_shaped(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
+                    const RolloutParams& params, Rollout& out, const RolloutObserver& keep_going) {
+  Pose2 pose = start;
+  BodyCommand previous = params.initial_command;
+  bool turning = false;
+  double t = 0.0;
+  double length = 0.0;
+  for (std::size_t step = 0; step < params.max_steps; ++step) {
+    const PolarState s = polar_state(pose, p_WT);
+    const bool may_turn = params.turn_rate > 0.0;
+    turning = may_turn && turn_in_place(s.delta, clf_params, turning, previous.yaw_rate,
+                                        params.max_yaw_acceleration);
+    BodyCommand wanted;
+    if (turning) {
+      wanted = turn_into_view_command(s, params.turn_rate, params.turn_speed);
+    } else {
+      wanted = params.cruise_speed > 0.0 ? clf_command_at_speed(s, clf_params, params.cruise_speed)
+                                         : clf_command(s, clf_params);
+      wanted = saturate_command(wanted, params.max_forward_speed, params.max_lateral_speed,
+                                params.max_yaw_rate);
+    }
+    // The step: at most step_duration, max_step_length of path and the
+    // distance to the target less half the tolerance.
+    const double speed = std::max({wanted.speed(), previous.speed(), 1e-9});
+    const double reach =
+        std::min(params.max_step_length, std::max(s.r - 0.5 * params.tolerance, 0.25 * s.r));
+    double h = std::min(params.step_duration, reach / speed);
+    // ... turning at most max_step_turn, and a turn into view ends on a
+    // step's end (where the reactive loop ends it, to within its tick).
+    const double yaw = std::max(std::abs(wanted.yaw_rate), std::abs(previous.yaw_rate));
+    if (yaw > 0.0) h = std::min(h, params.max_step_turn / yaw);
+    if (turning && std::abs(wanted.yaw_rate) > 0.0) {
+      // A held command's arc bends the walking turn's straight line towards
+      // the target (the loop re-reads delta at every tick): at most
+      // kTurnStep per step keeps that within millimetres.
+      h = std::min(h, kTurnStep / std::abs(wanted.yaw_rate));
+      const double braking =
+          params.max_yaw_acceleration > 0.0
+              ? previous.yaw_rate * previous.yaw_rate / (2.0 * params.max_yaw_acceleration)
+              : 0.0;
+      const double left =
+          std::abs(s.delta) - (fov_half_angle(clf_params) - clf_params.fov_hysteresis) - braking;
+      h = std::min(h, std::max(left, 1e-3) / std::abs(wanted.yaw_rate));
+    }
+    const BodyCommand end =
+        ramp_command(previous, wanted, h, params.max_acceleration, params.max_yaw_acceleration);
+    BodyCommand held{0.5 * (previous.v_x + end.v_x), 0.5 * (previous.v_y + end.v_y),
+                     0.5 * (previous.yaw_rate + end.yaw_rate)};
+    const double held_speed = held.speed();
+    bool at_cap = false;
+    if (length + held_speed * h >= params.max_length) {
+      h = (params.max_length - length) / held_speed;
+      at_cap = true;
+    }
+    RolloutSample& last = out.samples.back();
+    last.command = held;
+    last.turning = turning;
+    pose = integrate_constant_command(pose, held, h);
+    t += h;
+    length = at_cap ? params.max_length : length + held_speed * h;
+    out.samples.push_back(
+        make_rollout_sample(t, length, pose, held, p_WT, clf_params, params.annotate));
+    previous = end;
+    out.final_command = end;
+    if (ended(out, params, at_cap, keep_going)) return;
+  }
+  out.end = RolloutEnd::kStepCap;
+}
+
 }  // namespace
 
 RolloutSample make_rollout_sample(double t, double length, const Pose2& pose,
@@ -284,12 +371,16 @@ void rollout_into(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,
     out.end = RolloutEnd::kInvalidInput;
     return;
   }
+  out.final_command = params.initial_command;
   if (ended(out, params, false, keep_going)) return;
-  if (params.mode == CommandMode::kContinuous) {
+  if (params.shaped()) {
+    rollout_shaped(start, p_WT, clf_params, params, out, keep_going);
+  } else if (params.mode == CommandMode::kContinuous) {
     rollout_continuous(start, p_WT, clf_params, params, out, keep_going);
   } else {
     rollout_piecewise(start, p_WT, clf_params, params, out, keep_going);
   }
+  if (!params.shaped()) out.final_command = out.samples.back().command;
 }
 
 Rollout rollout(const Pose2& start_WB, Vec2 p_WT, const ClfParams& clf_params,

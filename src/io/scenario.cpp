@@ -399,6 +399,9 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
       bind(p, s, "turn_in_place", &P::turn_in_place, "-",
            "Steer rolls out the reactive loop's (walking) turn into the FoV, its time in the "
            "cost (false: the CLF alone)"),
+      bind(p, s, "model_reactive", &P::model_reactive, "-",
+           "Steer rolls out the reactive loop's cruise speed, limits and ramp (reactive.max_*) "
+           "from each node's command (false: the law itself)"),
       bind(p, s, "lower_bound_pruning", &P::lower_bound_pruning, "-",
            "skip ChooseParent/ReWire candidates whose cost bound cannot win (same tree)"),
       bind(p, s, "clearance_margin", &P::clearance_margin, "m",

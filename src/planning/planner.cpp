@@ -31,6 +31,9 @@ ValidationError PlannerParams::validate() const {
   if (auto e = require_in_range("PlannerParams.kappa", kappa, 1e-6, 20.0)) return e;
   if (auto e = require_in_range("PlannerParams.steer_tolerance", steer_tolerance, 1e-6, 0.5))
     return e;
+  if (auto e = require_non_negative("PlannerParams.ramp_acceleration", ramp_acceleration)) return e;
+  if (auto e = require_non_negative("PlannerParams.ramp_yaw_acceleration", ramp_yaw_acceleration))
+    return e;
   if (auto e = require_in_range("PlannerParams.goal_tolerance", goal_tolerance, 1e-6, 5.0))
     return e;
   if (auto e = require_in_range("PlannerParams.rollout_step", rollout_step, 1e-4, 1.0)) return e;
@@ -105,6 +108,16 @@ ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf,
   // The reactive loop's motion: a turn in place into the field of view first.
   steer_params_.turn_rate = params.turn_in_place ? robot.turn_in_place_rate : 0.0;
   steer_params_.turn_speed = params.turn_in_place ? robot.turn_walk_speed : 0.0;
+  if (params.model_reactive) {
+    // The command the reactive loop makes of the law away from the goal: its
+    // braking law's cruise speed, the robot's limits and the command ramp.
+    steer_params_.cruise_speed = std::min(robot.max_forward_speed, 0.999 * clf.k_r1);
+    steer_params_.max_forward_speed = robot.max_forward_speed;
+    steer_params_.max_lateral_speed = robot.max_lateral_speed;
+    steer_params_.max_yaw_rate = robot.max_yaw_rate;
+    steer_params_.max_acceleration = params.ramp_acceleration;
+    steer_params_.max_yaw_acceleration = params.ramp_yaw_acceleration;
+  }
   throw_if_invalid(steer_params_.validate());
 }
 
@@ -188,6 +201,8 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
                  node_traversability(start.position()));
   levels_.clear();
   levels_.push_back(root_level_);
+  commands_.clear();
+  commands_.push_back(start_command_);
   index_.reset(g.origin, {g.origin.x + g.size_x(), g.origin.y + g.size_y()}, params_.index_cell);
   index_.insert(0, start.position());
   goal_nodes_.clear();
@@ -226,8 +241,8 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   // its first edge that the map now blocks.
   NodeId parent = 0;
   for (std::size_t i = first_unreached; i < previous.wayposes.size(); ++i) {
-    if (!connect(tree_.node(parent).pose, levels_[static_cast<std::size_t>(parent)],
-                 previous.wayposes[i].position(), params_.max_steer_length, true, edge_a_)) {
+    if (!connect(start_of(parent), previous.wayposes[i].position(), params_.max_steer_length, true,
+                 edge_a_)) {
       if (i == first_unreached) {
         start_tree(robot, goal, seed);
         return status;
@@ -243,6 +258,12 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   anchored_ = true;
   update_best();
   return status;
+}
+
+void ClfRrtStar::set_start_command(const BodyCommand& command) {
+  if (!command.is_finite())
+    throw std::invalid_argument("ClfRrtStar::set_start_command: the command is not finite");
+  start_command_ = command;
 }
 
 void ClfRrtStar::set_route(std::span<const Vec2> route) {
@@ -313,11 +334,13 @@ double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutS
   return d + t;
 }
 
-bool ClfRrtStar::connect(const Pose2& from, double level, Vec2 to, double max_length,
-                         bool must_reach, Edge& out, double max_cost) {
+bool ClfRrtStar::connect(const Start& start, Vec2 to, double max_length, bool must_reach, Edge& out,
+                         double max_cost) {
   if (!(max_cost > 0.0)) return false;  // every edge has a positive cost
+  const Pose2& from = start.pose;
   clf::RolloutParams rp = steer_params_;
   rp.max_length = max_length;
+  rp.initial_command = start.command;
   ++stats_.rollouts;
   // While the rollout grows, the cost of every segment but the last (whose
   // end the snap below may still move) is final and only adds up: once it
@@ -367,7 +390,8 @@ bool ClfRrtStar::connect(const Pose2& from, double level, Vec2 to, double max_le
   if (!(out.cost() < max_cost)) return false;
   out.samples.clear();
   for (const auto& sample : rollout_.samples) out.samples.push_back(sample.pose);
-  out.level = level;
+  out.level = start.level;
+  out.command = rollout_.final_command;
   return collision_free(out.samples, out.level);
 }
 
@@ -376,6 +400,7 @@ NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
   const NodeId id = tree_.add_node(parent, edge.samples, edge.distance, edge.traversability,
                                    node_traversability(p));
   levels_.push_back(edge.level);
+  commands_.push_back(edge.command);
   index_.insert(id, p);
   if ((p - goal_).norm() <= params_.goal_tolerance) {
     goal_nodes_.push_back(id);
@@ -462,8 +487,7 @@ void ClfRrtStar::iterate() {
       position_of);
   if (nearest == kNoNode || (anchored_ && nearest == 0)) return;
   // Extend(kappa).
-  if (!connect(tree_.node(nearest).pose, levels_[static_cast<std::size_t>(nearest)], target,
-               params_.kappa, false, edge_a_)) {
+  if (!connect(start_of(nearest), target, params_.kappa, false, edge_a_)) {
     ++stats_.extends_blocked;
     return;
   }
@@ -492,8 +516,7 @@ void ClfRrtStar::iterate() {
   for (const auto& [bound, id] : candidates_) {
     if (prune && bound >= best) break;
     ++stats_.parent_steers;
-    if (!connect(tree_.node(id).pose, levels_[static_cast<std::size_t>(id)], p_new,
-                 params_.max_steer_length, true, edge_b_,
+    if (!connect(start_of(id), p_new, params_.max_steer_length, true, edge_b_,
                  prune ? best - tree_.node(id).cost : std::numeric_limits<double>::infinity())) {
       continue;
     }
@@ -530,8 +553,8 @@ void ClfRrtStar::iterate() {
 void ClfRrtStar::rewire(NodeId from, NodeId target) {
   Edge edge;
   ++stats_.rewire_steers;
-  if (!connect(tree_.node(from).pose, levels_[static_cast<std::size_t>(from)],
-               tree_.node(target).pose.position(), params_.max_steer_length, true, edge,
+  if (!connect(start_of(from), tree_.node(target).pose.position(), params_.max_steer_length, true,
+               edge,
                params_.lower_bound_pruning ? tree_.node(target).cost - tree_.node(from).cost
                                            : std::numeric_limits<double>::infinity())) {
     return;
@@ -556,8 +579,7 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
     for (NodeId child : tree_.node(pending[i].id).children) {
       if (pending.size() >= params_.max_rewire_subtree) return;
       Edge e;
-      const Pose2 start = pending[i].edge.samples.back();
-      if (!connect(start, pending[i].edge.level, tree_.node(child).pose.position(),
+      if (!connect(pending[i].edge.end(), tree_.node(child).pose.position(),
                    params_.max_steer_length, true, e,
                    tree_.node(child).cost + 1e-9 - pending[i].cost))
         return;
@@ -572,6 +594,7 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
     const Vec2 old_position = tree_.node(p.id).pose.position();
     tree_.set_edge(p.id, p.parent, p.edge.samples, p.edge.distance, p.edge.traversability);
     levels_[static_cast<std::size_t>(p.id)] = p.edge.level;
+    commands_[static_cast<std::size_t>(p.id)] = p.edge.command;
     index_.move(p.id, old_position, tree_.node(p.id).pose.position());
     consider_goal(p.id);
   }
@@ -701,6 +724,7 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
   const std::size_t n = tree_.size();
   if (n == 0) return std::nullopt;
   if (levels_.size() != n) return std::string("clearance levels do not match the tree size");
+  if (commands_.size() != n) return std::string("node commands do not match the tree size");
   // The clearance ratchet, recomputed from the root down: the root's level
   // from the map, every edge tested from its parent's recomputed level.
   const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;

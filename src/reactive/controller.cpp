@@ -103,12 +103,8 @@ ReactiveController::ReactiveController(const ReactiveParams& params, const clf::
 }
 
 BodyCommand ReactiveController::saturate(const BodyCommand& u) const noexcept {
-  if (!u.is_finite()) return {};
-  const double ratio = std::max({std::abs(u.v_x) / robot_.max_forward_speed,
-                                 std::abs(u.v_y) / robot_.max_lateral_speed,
-                                 std::abs(u.yaw_rate) / robot_.max_yaw_rate});
-  if (!(ratio > 1.0)) return u;
-  return {u.v_x / ratio, u.v_y / ratio, u.yaw_rate / ratio};
+  return clf::saturate_command(u, robot_.max_forward_speed, robot_.max_lateral_speed,
+                               robot_.max_yaw_rate);
 }
 
 ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, double now,
@@ -171,24 +167,19 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     out.waypose_index = index_;
     return stop(StopCause::kArrived);
   }
-  // Field of view (Remark III.2): turn in place until well inside it.
-  turning_ = clf::turn_in_place(s.delta, clf_, turning_);
-  if (turning_ && params_.max_yaw_acceleration > 0.0) {
-    // The ramp brakes the turn over w^2 / (2 a) more: end it that much early,
-    // so that the heading the plan's turn reaches is the one walked from.
-    const double left = std::abs(s.delta) - (clf::fov_half_angle(clf_) - clf_.fov_hysteresis);
-    const double rate = previous_.yaw_rate;
-    if (rate * s.delta > 0.0 && left <= rate * rate / (2.0 * params_.max_yaw_acceleration))
-      turning_ = false;
-  }
+  // Field of view (Remark III.2): turn into it until well inside, ending
+  // early by the ramp's braking angle (the rule Steer rolls out too).
+  turning_ =
+      clf::turn_in_place(s.delta, clf_, turning_, previous_.yaw_rate, params_.max_yaw_acceleration);
   out.stop_cause = StopCause::kNone;
   if (turning_) {
     out.behavior = Behavior::kTurnInPlace;
     // The walking turn: yaw into the view and walk straight at the target
     // meanwhile (clf::turn_into_view_command, as the planner's Steer does).
-    out.command = ramped_and_safe(
-        clf::turn_into_view_command(s, robot_.turn_in_place_rate, robot_.turn_walk_speed), pose,
-        *plan, now, out.safety_active);
+    // (Pure pursuit, a baseline that never walks sideways, turns in place.)
+    const double walk = params_.tracker == Tracker::kClf ? robot_.turn_walk_speed : 0.0;
+    out.command = ramped_and_safe(clf::turn_into_view_command(s, robot_.turn_in_place_rate, walk),
+                                  pose, *plan, now, out.safety_active);
     return out;
   }
   // The path length left: to the current waypose, along the wayposes, and
@@ -213,11 +204,7 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     // command is scaled so that v_r is the law's k_r1 R / (k_r2 + R) at the
     // range R, and the robot walks the curve the planner rolled out (scaling
     // v_r alone would bend it: less turning per metre).
-    const BodyCommand plain = clf::clf_command(s, clf_);
-    const double v_r = clf_.k_r1 * s.r / (clf_.k_r2 + s.r);
-    const double wanted = clf_.k_r1 * range / (clf_.k_r2 + range);
-    const double scale = v_r > 0.0 ? wanted / v_r : 0.0;
-    u = saturate({scale * plain.v_x, scale * plain.v_y, scale * plain.yaw_rate});
+    u = saturate(clf::clf_command_at_speed(s, clf_, clf_.k_r1 * range / (clf_.k_r2 + range)));
   } else {
     u = pure_pursuit(pose, *plan, range);
   }
@@ -253,22 +240,11 @@ BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pos
 }
 
 BodyCommand ReactiveController::ramp(const BodyCommand& u, double now) noexcept {
-  BodyCommand out = u;
   // From rest (the start, or after a stop) the first step is one tick long.
   const double dt =
       std::isnan(previous_time_) ? 1.0 / params_.rate : std::clamp(now - previous_time_, 0.0, 0.1);
-  // The change is scaled as a whole (not clamped per component), so that
-  // it keeps its direction: the command moves straight towards the law's.
-  double k = 1.0;
-  const auto fit = [&](double change, double rate) {
-    if (rate > 0.0 && std::abs(change) > rate * dt) k = std::min(k, rate * dt / std::abs(change));
-  };
-  fit(u.v_x - previous_.v_x, params_.max_acceleration);
-  fit(u.v_y - previous_.v_y, params_.max_acceleration);
-  fit(u.yaw_rate - previous_.yaw_rate, params_.max_yaw_acceleration);
-  out.v_x = previous_.v_x + k * (u.v_x - previous_.v_x);
-  out.v_y = previous_.v_y + k * (u.v_y - previous_.v_y);
-  out.yaw_rate = previous_.yaw_rate + k * (u.yaw_rate - previous_.yaw_rate);
+  const BodyCommand out =
+      clf::ramp_command(previous_, u, dt, params_.max_acceleration, params_.max_yaw_acceleration);
   previous_ = out;
   previous_time_ = now;
   return out;

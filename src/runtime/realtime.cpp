@@ -105,6 +105,7 @@ struct Shared {
   double plan_time{-std::numeric_limits<double>::infinity()};
   std::shared_ptr<const planning::Plan> following;  ///< plan the reactive loop follows ...
   std::size_t waypose_index{0};                     ///< ... and its target there.
+  BodyCommand command;                              ///< ... and its last command.
   std::size_t goal_index{0};                        ///< mission goal (reactive -> planning).
   std::vector<system::CycleRecord> field_measures;  ///< global layer's progress (-> reactive).
   /// Plans the reactive loop let go of (reactive -> planning), so that their
@@ -159,10 +160,12 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
       std::shared_ptr<const planning::Plan> following;
       std::size_t waypose = 0;
       std::size_t goal_index = 0;
+      BodyCommand command;
       {
         const std::lock_guard<std::mutex> lock(shared.mutex);
         following = shared.following;
         waypose = shared.waypose_index;
+        command = shared.command;
         goal_index = shared.goal_index;
       }
       {
@@ -182,6 +185,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
       stop.cancel = &done;
       system::CycleRecord cycle;
       handed.reset();
+      planning.set_robot_command(command);
       auto plan = planning.run(t, pose->pose, goals[goal_index], following, waypose, stop,
                                root.derive(100 + cycles.size()).seed(), cycle, hand_over);
       // The cycle's exact plan is its last improvement, already handed over:
@@ -272,6 +276,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
         const std::lock_guard<std::mutex> lock(shared.mutex);
         shared.following = plan;
         shared.waypose_index = out.waypose_index;
+        shared.command = out.command;
         shared.goal_index = mission.goal_index();
       }
       r.sim_time = t;

@@ -71,10 +71,20 @@ std::optional<map::GridMap> coarse_world(const SimConfig& c) {
 }
 }  // namespace
 
+namespace {
+/// The planner's params with the reactive loop's ramp, which Steer rolls out.
+planning::PlannerParams planner_params(const SimConfig& c) {
+  planning::PlannerParams p = c.planner;
+  p.ramp_acceleration = c.reactive.max_acceleration;
+  p.ramp_yaw_acceleration = c.reactive.max_yaw_acceleration;
+  return p;
+}
+}  // namespace
+
 PlanningCycle::PlanningCycle(const SimConfig& config)
     : c_(config),
       coarse_world_(coarse_world(config)),
-      planner_(config.planner, config.clf, config.robot),
+      planner_(planner_params(config), config.clf, config.robot),
       builder_(config.map),
       planner_goal_(config.goals.empty() ? config.start.position() : config.goals.front()) {
   if (config.global.enabled && config.turning == Turning::kNone) {
@@ -234,6 +244,7 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
                         (unsolved_root_->position() - estimate.position()).norm() < 0.15 &&
                         std::abs(angle_difference(unsolved_root_->theta, estimate.theta)) < 0.15 &&
                         (unsolved_goal_ - sub->goal).norm() < 1e-6;
+    planner_.set_start_command(robot_command_);
     const planning::PlanStatus ready =
         resume ? planning::PlanStatus::kExact
         : keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)

@@ -91,6 +91,7 @@ SimResult run_lockstep(const SimConfig& c) {
       planning::StopCondition stop = c.system.cycle_stop();
       stop.max_iterations = c.system.planner_iterations;
       CycleRecord cycle;
+      planning.set_robot_command(last_out.command);
       auto fresh = planning.run(t, estimate, mission.current_goal(), plan, last_out.waypose_index,
                                 stop, root.derive(100 + cycle_index).seed(), cycle);
       if (fresh) {

@@ -217,9 +217,11 @@ TEST(Escape, StartInCollisionHasItsOwnStatus) {
 // (d) Starts with the normal clearance: the trees are the ones of the planner
 // before the ratchet (values recorded with it, same seed, same inputs).
 TEST(Escape, NormalStartsGiveTheSameTreesAsBefore) {
-  // Recorded with Steer's CLF alone (before the turn into the field of view).
+  // Recorded with Steer's CLF alone (before the turn into the field of view
+  // and the reactive loop's shaping).
   PlannerParams recorded;
   recorded.turn_in_place = false;
+  recorded.model_reactive = false;
   struct Expected {
     Pose2 start;
     Vec2 goal;

@@ -669,8 +669,9 @@ TEST(Planner, ARouteThroughASlitIsFoundMoreOften) {
 // walk at full speed; with turn_walk_speed 0 it is the paper's turn in place.
 TEST(Planner, AGoalBehindStartsWithATurnIntoViewThatCostsItsTime) {
   Fixture f;
-  const PlannerParams params;  // turn_in_place is the default
+  PlannerParams params;  // turn_in_place is the default
   ASSERT_TRUE(params.turn_in_place);
+  params.model_reactive = false;  // the turn's closed form (the shaped one: Rollout.Shaped*)
   for (const double walk : {0.2, 0.0}) {
     RobotParams robot;
     robot.turn_walk_speed = walk;
@@ -717,6 +718,30 @@ TEST(Planner, AGoalBehindStartsWithATurnIntoViewThatCostsItsTime) {
   }
 }
 
+// With model_reactive, Steer's first edges start their ramp from the
+// robot's command: walking sideways already, the first samples keep going
+// sideways; from rest they start along the law's direction.
+TEST(Planner, TheStartCommandIsWhereTheRampOfTheFirstEdgesStarts) {
+  Fixture f;
+  PlannerParams params;
+  params.model_reactive = true;
+  ClfRrtStar planner(params, clf::ClfParams{}, RobotParams{});
+  EXPECT_THROW(planner.set_start_command({NAN, 0.0, 0.0}), std::invalid_argument);
+  const Pose2 start{-3.0, 0.0, 0.0};
+  const auto first_step = [&](const BodyCommand& command) {
+    planner.set_start_command(command);
+    EXPECT_EQ(planner.reset(f.local, start, {-1.0, 0.0}, 3), PlanStatus::kExact);
+    const Plan p = planner.solve(iterations(200));
+    EXPECT_EQ(p.status, PlanStatus::kExact);
+    EXPECT_FALSE(planner.check_invariants());
+    return p.trajectory.at(1).position() - start.position();
+  };
+  const Vec2 at_rest = first_step({});
+  const Vec2 sideways = first_step({0.0, 0.2, 0.0});
+  EXPECT_NEAR(at_rest.y, 0.0, 0.02);  // straight at the goal ahead
+  EXPECT_GT(sideways.y, 0.01);        // still drifting left
+}
+
 TEST(Planner, AnEmptyRouteSamplesAsWithoutOne) {
   Fixture f;
   const auto grow = [&](bool set_empty) {
@@ -748,21 +773,25 @@ namespace {
 
 /// The contract of every planner configuration (issue 12, item 8): the edge
 /// metric x the FoV-penalised distance x the traversability gap x Steer's
-/// turn in place, on undulating ground with the wall and the box.
-using Config = std::tuple<EdgeCostMetric, double, double, bool>;
+/// motion model (0: the CLF alone, 1: with the walking turn into view, 2:
+/// also the reactive loop's cruise speed and ramp), on undulating ground with
+/// the wall and the box.
+using Config = std::tuple<EdgeCostMetric, double, double, int>;
 std::string config_name(const Config& c) {
   std::string name = std::get<0>(c) == EdgeCostMetric::kArcLength ? "arc_length" : "lyapunov";
   name += std::get<1>(c) > 0.0 ? "_fov" : "_plain";
   name += std::isfinite(std::get<2>(c)) ? "_gap" : "_nogap";
-  name += std::get<3>(c) ? "_turn" : "_noturn";
+  name += std::get<3>(c) == 0 ? "_noturn" : std::get<3>(c) == 1 ? "_turn" : "_reactive";
   return name;
 }
 class PlannerContract : public ::testing::TestWithParam<Config> {};
 
 TEST_P(PlannerContract, ExactCollisionFreeConsistentMonotoneAndDeterministic) {
   PlannerParams params;
-  std::tie(params.metric, params.fov_penalty, params.traversability_gap, params.turn_in_place) =
-      GetParam();
+  int model = 0;
+  std::tie(params.metric, params.fov_penalty, params.traversability_gap, model) = GetParam();
+  params.turn_in_place = model >= 1;
+  params.model_reactive = model == 2;
   map::GridMap global = scene();
   const map::LayerId e = global.layer_id(map::layers::kElevation);
   const map::GridGeometry& g = global.geometry();
@@ -809,7 +838,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::Values(EdgeCostMetric::kArcLength, EdgeCostMetric::kLyapunov),
                        ::testing::Values(0.0, 2.0),
                        ::testing::Values(std::numeric_limits<double>::infinity(), 0.05),
-                       ::testing::Bool()),
+                       ::testing::Values(0, 1, 2)),
     [](const auto& param_info) { return config_name(param_info.param); });
 
 }  // namespace

@@ -7,8 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <clfnav/clf/rollout.hpp>
+#include <clfnav/core/angle.hpp>
 #include <clfnav/core/kinematics.hpp>
 #include <clfnav/core/pose.hpp>
+#include <clfnav/core/random.hpp>
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/reactive/controller.hpp>
@@ -27,16 +30,17 @@ map::GridMap scene() {
   });
 }
 
-/// The largest distance of the kinematic robot, tracking CLF-RRT* plans with
-/// @p params from rest (10 seeds, starts facing 0.1-1 rad off the goal), to
-/// each plan's dense trajectory.
-double farthest_from_the_plan(const ReactiveParams& params) {
+/// The largest distance of the kinematic robot, tracking CLF-RRT* plans made
+/// with @p planner_params with the controller's @p params from rest (10 seeds, starts facing 0.1-1
+/// rad off the goal), to each plan's dense trajectory.
+double farthest_from_the_plan(const ReactiveParams& params,
+                              const planning::PlannerParams& planner_params) {
   const map::GridMap global = scene();
   const map::LocalMap local =
       map::LocalMapBuilder(map::LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
   double worst = 0.0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    planning::ClfRrtStar planner(planning::PlannerParams{}, clf::ClfParams{}, RobotParams{});
+    planning::ClfRrtStar planner(planner_params, clf::ClfParams{}, RobotParams{});
     const Pose2 start{-3.0, 0.5 * static_cast<double>(seed % 3), 0.1 * static_cast<double>(seed)};
     EXPECT_EQ(planner.reset(local, start, {3.0, 0.5}, seed), planning::PlanStatus::kExact);
     planning::StopCondition stop;
@@ -60,22 +64,96 @@ double farthest_from_the_plan(const ReactiveParams& params) {
   return worst;
 }
 
-// Measured (issue 12, item 2, which asks for 0.1 m), with Steer's walking
-// turn into the field of view: 0.228 m with the default 0.4 m waypose
-// tolerance (the robot turns to the next waypose that early: it cuts the
-// corner), 0.153 m with 0.1 m, 0.047 m with 0.05 m and no command ramp. What
-// remains is the ramp, which rounds every corner of the plan (the command
-// jumps where one edge ends and the next begins): with the ramp and a 0.03 m
-// tolerance, 0.224 m. Before the walking turn: 0.194, 0.136 and 0.045 m.
+// Measured (issue 12, item 2, which asks for 0.1 m). With Steer rolling
+// out the reactive loop's cruise, ramp and walking turn into view
+// (planner.model_reactive) and a 0.05 m waypose tolerance: 0.050 m. With
+// Steer's CLF alone and the same tolerance, 0.206 m: the ramp rounds every
+// corner of the plan. The defaults (the CLF alone, 0.4 m, which turns early
+// and cuts corners): 0.228 m. Without the ramp on either side, 0.047 m.
 TEST(Tracking, TheKinematicRobotWalksThePlannedTrajectory) {
-  EXPECT_LE(farthest_from_the_plan(ReactiveParams{}), 0.25);
+  EXPECT_LE(farthest_from_the_plan(ReactiveParams{}, planning::PlannerParams{}), 0.25);
   ReactiveParams close;
-  close.waypose_tolerance = 0.1;
-  EXPECT_LE(farthest_from_the_plan(close), 0.17);
   close.waypose_tolerance = 0.05;
-  close.max_acceleration = 0.0;
-  close.max_yaw_acceleration = 0.0;
-  EXPECT_LE(farthest_from_the_plan(close), 0.06);
+  planning::PlannerParams modelled;
+  modelled.model_reactive = true;
+  EXPECT_LE(farthest_from_the_plan(close, modelled), 0.1);
+  EXPECT_GT(farthest_from_the_plan(close, planning::PlannerParams{}), 0.15);
+  ReactiveParams no_ramp = close;
+  no_ramp.max_acceleration = 0.0;
+  no_ramp.max_yaw_acceleration = 0.0;
+  planning::PlannerParams plain;
+  plain.ramp_acceleration = 0.0;
+  plain.ramp_yaw_acceleration = 0.0;
+  EXPECT_LE(farthest_from_the_plan(no_ramp, plain), 0.06);
+}
+
+// One motion model (issue 12, item 2): Steer's rollout of an edge chain,
+// each edge starting from the command the one before ends with, is what the
+// reactive controller walks on the kinematic robot along it (300 Hz ticks,
+// its ramp, the walking turn into view, wayposes passed by progress), from
+// random starts towards random targets ahead, aside and behind.
+TEST(Tracking, SteerRollsOutWhatTheReactiveLoopWalks) {
+  planning::PlannerParams modelled;
+  modelled.model_reactive = true;
+  const planning::ClfRrtStar planner(modelled, clf::ClfParams{}, RobotParams{});
+  clf::RolloutParams steer = planner.steer_params();
+  ASSERT_TRUE(steer.shaped());
+  ASSERT_GT(steer.turn_speed, 0.0);
+  Rng rng(1216);
+  double worst = 0.0;
+  std::size_t turns = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Pose2 start{0.0, 0.0, rng.uniform(-kPi, kPi)};
+    std::vector<Vec2> targets;
+    Vec2 at = start.position();
+    for (int k = 0; k < 3; ++k) {
+      const double bearing = rng.uniform(-kPi, kPi);
+      const double r = rng.uniform(0.8, 2.5);
+      at = at + Vec2{r * std::cos(bearing), r * std::sin(bearing)};
+      targets.push_back(at);
+    }
+    auto plan = std::make_shared<planning::Plan>();
+    plan->status = planning::PlanStatus::kExact;
+    plan->continues_for = 100.0;  // a sub-goal: the robot walks on at cruise speed
+    plan->wayposes.push_back(start);
+    plan->trajectory.push_back(start);
+    plan->waypose_samples.push_back(0);
+    Pose2 from = start;
+    steer.initial_command = {};
+    for (const Vec2& target : targets) {
+      steer.max_length = 20.0;
+      const clf::Rollout r = clf::rollout(from, target, clf::ClfParams{}, steer);
+      ASSERT_EQ(r.end, clf::RolloutEnd::kReachedTarget) << "trial " << trial;
+      for (std::size_t i = 1; i < r.samples.size(); ++i) {
+        plan->trajectory.push_back(r.samples[i].pose);
+        turns += r.samples[i - 1].turning ? 1 : 0;
+      }
+      from = r.end_pose();
+      plan->wayposes.push_back(from);
+      plan->waypose_samples.push_back(plan->trajectory.size() - 1);
+      steer.initial_command = r.final_command;
+    }
+    ReactiveParams params;
+    params.waypose_tolerance = 0.05;
+    ReactiveController controller(params, clf::ClfParams{}, RobotParams{});
+    const std::shared_ptr<const planning::Plan> shared = plan;
+    Pose2 pose = start;
+    double t = 0.0;
+    ReactiveOutput out;
+    for (int k = 0; k < 300 * 60; ++k) {
+      out = controller.tick(pose, t, t, shared, t);
+      if (out.stop_cause == StopCause::kArrived) break;
+      pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+      t += 1.0 / 300.0;
+      worst = std::max(worst, distance_to_path(plan->trajectory, pose.position()));
+    }
+    EXPECT_EQ(out.stop_cause, StopCause::kArrived) << "trial " << trial;
+  }
+  EXPECT_GT(turns, 40u);  // walking turns into view are exercised
+  // Measured: 0.066 m, on edges of up to 2.5 m walked sideways at the
+  // lateral limit (300 Hz ticks against held steps of at most 0.1 m and
+  // 0.2 rad, 0.05 rad in a turn into view). Steer's CLF alone: 0.36 m.
+  EXPECT_LE(worst, 0.08);
 }
 
 }  // namespace

@@ -83,6 +83,34 @@ struct PolarState {
 [[nodiscard]] BodyCommand turn_into_view_command(const PolarState& state, double turn_rate,
                                                  double walk_speed) noexcept;
 
+/// The field-of-view rule with the command ramp: turn_in_place(), and a turn
+/// under way ends early by the angle the ramp still turns while it brakes
+/// the yaw rate, w^2 / (2 @p max_yaw_acceleration) with w = @p yaw_rate (the
+/// command now, turning towards delta), so that the robot walks on from the
+/// heading the rule aims at. @p max_yaw_acceleration 0: no ramp.
+[[nodiscard]] bool turn_in_place(double delta, const ClfParams& params, bool turning,
+                                 double yaw_rate, double max_yaw_acceleration) noexcept;
+
+/// The law's command (clf_command) scaled as a whole so that its radial
+/// speed is @p v_r [m/s]: a time scaling of the CLF's vector field, whose
+/// integral curves stay the same. The zero command at r = 0.
+[[nodiscard]] BodyCommand clf_command_at_speed(const PolarState& state, const ClfParams& params,
+                                               double v_r) noexcept;
+
+/// @p u scaled down as a whole, only when a component exceeds its limit
+/// [m/s, m/s, rad/s] (so that it keeps its direction); non-finite: zero.
+[[nodiscard]] BodyCommand saturate_command(const BodyCommand& u, double max_forward_speed,
+                                           double max_lateral_speed, double max_yaw_rate) noexcept;
+
+/// The command ramp: @p previous moved towards @p wanted over @p dt [s], the
+/// change scaled as a whole (not clamped per component, so the command moves
+/// straight towards the wanted one) so that v_x and v_y change at most
+/// @p max_acceleration [m/s^2] and the yaw rate @p max_yaw_acceleration
+/// [rad/s^2]; a limit of 0 does not limit.
+[[nodiscard]] BodyCommand ramp_command(const BodyCommand& previous, const BodyCommand& wanted,
+                                       double dt, double max_acceleration,
+                                       double max_yaw_acceleration) noexcept;
+
 /// The FoV-penalised distance of the remark in Section IV-B-2:
 /// d = ell + k_fov * max(|delta| - pi/(2 beta), 0); @p k_fov [m^2/rad] >= 0.
 [[nodiscard]] double fov_penalized_distance(const PolarState& state, const ClfParams& params,

@@ -56,6 +56,30 @@ struct RolloutParams {
   /// at its end, same position, command (0, 0, +-turn_rate) held from the
   /// sample before. >= 0.
   double turn_speed{0.0};
+  /// The reactive loop's shaping of the law, so that Steer rolls out what
+  /// the robot walks (issue 12, item 2). @p cruise_speed > 0 [m/s]: the law's
+  /// command is scaled as a whole to v_r = cruise_speed (the reactive speed
+  /// law away from the goal; clf_command_at_speed) and saturated by the
+  /// max_* limits (the turn into view is not scaled). max_acceleration or
+  /// max_yaw_acceleration > 0: the applied command follows that through the
+  /// ramp (ramp_command), from initial_command, and the turn ends early by
+  /// the ramp's braking angle. Any of these makes the rollout a sequence of
+  /// held commands (exact arcs, each at most step_duration and
+  /// max_step_length long, and at most the distance left to the target
+  /// less half the tolerance), in either mode; each holds the ramp's
+  /// mid-step value. All 0: the law itself.
+  double cruise_speed{0.0};
+  double max_forward_speed{std::numeric_limits<double>::infinity()};  ///< [m/s] > 0.
+  double max_lateral_speed{std::numeric_limits<double>::infinity()};  ///< [m/s] > 0.
+  double max_yaw_rate{std::numeric_limits<double>::infinity()};       ///< [rad/s] > 0.
+  double max_acceleration{0.0};      ///< [m/s^2] >= 0 (0: no ramp).
+  double max_yaw_acceleration{0.0};  ///< [rad/s^2] >= 0 (0: no ramp).
+  BodyCommand initial_command{};     ///< the command applied just before the start.
+
+  /// True when cruise_speed or a ramp shapes the law.
+  [[nodiscard]] bool shaped() const noexcept {
+    return cruise_speed > 0.0 || max_acceleration > 0.0 || max_yaw_acceleration > 0.0;
+  }
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
@@ -88,6 +112,9 @@ struct RolloutSample {
 struct Rollout {
   std::vector<RolloutSample> samples;  ///< first is the start; never empty after rollout().
   RolloutEnd end{RolloutEnd::kInvalidInput};
+  /// The ramp's command after the last sample (the next rollout's
+  /// initial_command); shaped rollouts only, else the last sample's command.
+  BodyCommand final_command{};
 
   /// Total path length [m] (0 when empty).
   [[nodiscard]] double length() const noexcept {

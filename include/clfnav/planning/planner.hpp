@@ -147,6 +147,12 @@ class ClfRrtStar {
   /// kStartInCollision / kInvalidGoal (with reason()) or kExact meaning "ready".
   PlanStatus reset(const map::LocalMap& local, const Pose2& start, Vec2 goal, std::uint64_t seed);
 
+  /// The command the robot walks with at the start of the next reset() or
+  /// warm_start() (the reactive loop's last command; zero: at rest). Steer's
+  /// first edges start their ramp from it (PlannerParams::model_reactive).
+  /// Throws std::invalid_argument when it is not finite.
+  void set_start_command(const BodyCommand& command);
+
   /// Warm start (Sec. VI-E): a new tree rooted at @p robot that keeps the
   /// previous best path from its first unreached waypose
   /// (@p first_unreached, an index into previous.wayposes, >= 1) as a branch:
@@ -207,14 +213,31 @@ class ClfRrtStar {
   /// ell units for a tree of @p m nodes.
   [[nodiscard]] double near_radius(std::size_t m) const noexcept;
 
+  /// The rollout Steer and Extend use (the reactive loop's motion model; its
+  /// initial_command and max_length are set per edge).
+  [[nodiscard]] const clf::RolloutParams& steer_params() const noexcept { return steer_params_; }
+
  private:
+  /// Where an edge starts: a pose, its clearance level q and the command
+  /// the robot has there (the ramp's state).
+  struct Start {
+    Pose2 pose;
+    double level{0.0};
+    BodyCommand command;
+  };
   struct Edge {
     std::vector<Pose2> samples;
     double distance{0.0};
     double traversability{0.0};
-    double level{0.0};  ///< [m] clearance level q after the last sample (the child's).
+    double level{0.0};    ///< [m] clearance level q after the last sample (the child's).
+    BodyCommand command;  ///< the command at the last sample (the child's).
     [[nodiscard]] double cost() const noexcept { return distance + traversability; }
+    [[nodiscard]] Start end() const { return {samples.back(), level, command}; }
   };
+  [[nodiscard]] Start start_of(NodeId id) const {
+    const auto i = static_cast<std::size_t>(id);
+    return {tree_.node(id).pose, levels_[i], commands_[i]};
+  }
 
   PlanStatus validate_endpoints(const Pose2& start, Vec2 goal);
   PlanStatus remember(PlanStatus status);
@@ -222,13 +245,13 @@ class ClfRrtStar {
   void iterate();
   Vec2 sample();
   [[nodiscard]] double distance(const Pose2& from, Vec2 to) const noexcept;
-  /// Rolls out from @p from (whose clearance level is @p level) to @p to;
+  /// Rolls out from @p start to @p to;
   /// false when it collides, (when
   /// @p must_reach) stops short of the steer tolerance, or when its cost
   /// (distance + k_t T) reaches @p max_cost, which stops the rollout as soon
   /// as the part already walked costs that much (before the collision test).
-  bool connect(const Pose2& from, double level, Vec2 to, double max_length, bool must_reach,
-               Edge& out, double max_cost = std::numeric_limits<double>::infinity());
+  bool connect(const Start& start, Vec2 to, double max_length, bool must_reach, Edge& out,
+               double max_cost = std::numeric_limits<double>::infinity());
   /// True when every sample passes the ratchet from @p level (the parent's
   /// q); @p level returns with the q after the last sample.
   bool collision_free(std::span<const Pose2> samples, double& level) const noexcept;
@@ -265,8 +288,10 @@ class ClfRrtStar {
   std::string reason_;
   PlannerStats stats_;
   bool ready_{false};
-  double root_level_{0.0};      ///< [m] q of the root: max(F, c(root) - 1e-3).
-  std::vector<double> levels_;  ///< [m] q of every node, by NodeId.
+  double root_level_{0.0};             ///< [m] q of the root: max(F, c(root) - 1e-3).
+  std::vector<double> levels_;         ///< [m] q of every node, by NodeId.
+  std::vector<BodyCommand> commands_;  ///< the robot's command at every node, by NodeId.
+  BodyCommand start_command_;          ///< ... at the root (set_start_command).
   PlanStatus last_status_{PlanStatus::kInvalidStart};
   bool warm_started_{false};
   bool anchored_{false};  ///< warm-started: the root's only child is the kept waypose.

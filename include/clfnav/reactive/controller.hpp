@@ -52,6 +52,9 @@ struct ReactiveParams {
   double rate{300.0};     ///< [Hz] tick rate (the runner's), [1, 10000].
   /// [m] advance to the next waypose within this distance, or once the
   /// robot's progress along the plan's trajectory has passed it, (0, 5].
+  /// With planner.model_reactive, 0.05 makes the robot turn where each
+  /// planned edge ends (docs/reactive.md: the plan is then walked within
+  /// 0.05 m), not yet the default.
   double waypose_tolerance{0.4};
   /// [rad] ... or, for a plan without waypose samples (hand-made), when the
   /// waypose lies this far behind (|delta|, about 150 deg), (pi/2, pi].

@@ -72,6 +72,13 @@ class PlanningCycle {
                                             const planning::StopCondition& stop, std::uint64_t seed,
                                             CycleRecord& record, const PlanSink& improved = {});
 
+  /// The command the robot walks with now (the reactive loop's last output):
+  /// the next run()'s trees start their ramp from it
+  /// (planning::PlannerParams::model_reactive). Non-finite: at rest.
+  void set_robot_command(const BodyCommand& command) noexcept {
+    robot_command_ = command.is_finite() ? command : BodyCommand{};
+  }
+
   /// Forget the sub-goal held for hysteresis (a mission goal was reached).
   void goal_reached() noexcept {
     previous_subgoal_.reset();
@@ -124,6 +131,7 @@ class PlanningCycle {
   std::vector<Vec2> subgoals_;
   std::vector<Vec2> turns_;
   Vec2 planner_goal_;
+  BodyCommand robot_command_;  ///< set_robot_command()
 };
 
 /// Goals in order, with the no-progress watchdog of the mission FSM.
