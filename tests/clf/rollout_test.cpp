@@ -215,13 +215,21 @@ TEST(Rollout, ReusedBufferGivesIdenticalResult) {
   EXPECT_EQ(out.end_pose(), first_end);
 }
 
+/// A rollout that turns into the field of view at 0.4 rad/s walking at
+/// @p walk (0: in place), in @p mode.
+RolloutParams turning(CommandMode mode, double walk) {
+  RolloutParams p;
+  p.mode = mode;
+  p.turn_rate = 0.4;
+  p.turn_speed = walk;
+  return p;
+}
+
 TEST(Rollout, TurnsInPlaceIntoTheFieldOfViewFirstAsTheReactiveLoopDoes) {
   const ClfParams clf;
   const double fov = fov_half_angle(clf);
   for (CommandMode mode : {CommandMode::kContinuous, CommandMode::kPiecewiseConstant}) {
-    RolloutParams p;
-    p.mode = mode;
-    p.turn_rate = 0.4;
+    const RolloutParams p = turning(mode, 0.0);
     const Pose2 start{0.0, 0.0, 0.0};
     const Vec2 behind{-2.0, 1.0};  // delta = 2.68 rad, outside +-1.31
     const Rollout r = rollout(start, behind, clf, p);
@@ -262,10 +270,7 @@ TEST(Rollout, TheWalkingTurnGoesStraightAtTheTargetWhileItTurns) {
   const ClfParams clf;
   const double fov = fov_half_angle(clf);
   for (CommandMode mode : {CommandMode::kContinuous, CommandMode::kPiecewiseConstant}) {
-    RolloutParams p;
-    p.mode = mode;
-    p.turn_rate = 0.4;
-    p.turn_speed = 0.2;
+    RolloutParams p = turning(mode, 0.2);
     p.max_step_length = 0.1;
     const Pose2 start{0.0, 0.0, 0.0};
     const Vec2 behind{-2.0, 1.0};  // delta = 2.68 rad, outside +-1.31

@@ -30,6 +30,30 @@ map::GridMap scene() {
   });
 }
 
+/// Walks @p plan with the controller's @p params on the kinematic robot from
+/// @p start (300 Hz ticks, exact integration of each held command) until it
+/// arrives or @p seconds pass; returns the largest distance to the plan's
+/// dense trajectory, and in @p arrived whether it arrived.
+double walk(const ReactiveParams& params, const std::shared_ptr<const planning::Plan>& plan,
+            const Pose2& start, int seconds, bool& arrived) {
+  ReactiveController controller(params, clf::ClfParams{}, RobotParams{});
+  Pose2 pose = start;
+  double t = 0.0;
+  double worst = 0.0;
+  arrived = false;
+  for (int k = 0; k < 300 * seconds; ++k) {
+    const ReactiveOutput out = controller.tick(pose, t, t, plan, t);
+    if (out.stop_cause == StopCause::kArrived) {
+      arrived = true;
+      break;
+    }
+    pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+    t += 1.0 / 300.0;
+    worst = std::max(worst, distance_to_path(plan->trajectory, pose.position()));
+  }
+  return worst;
+}
+
 /// The largest distance of the kinematic robot, tracking CLF-RRT* plans made
 /// with @p planner_params with the controller's @p params from rest (10 seeds, starts facing 0.1-1
 /// rad off the goal), to each plan's dense trajectory.
@@ -48,18 +72,9 @@ double farthest_from_the_plan(const ReactiveParams& params,
     const auto plan = std::make_shared<const planning::Plan>(planner.solve(stop));
     EXPECT_EQ(plan->status, planning::PlanStatus::kExact);
     EXPECT_EQ(plan->waypose_samples.size(), plan->wayposes.size());
-    ReactiveController controller(params, clf::ClfParams{}, RobotParams{});
-    Pose2 pose = start;
-    double t = 0.0;
-    ReactiveOutput out;
-    for (int k = 0; k < 300 * 120; ++k) {
-      out = controller.tick(pose, t, t, plan, t);
-      if (out.stop_cause == StopCause::kArrived) break;
-      pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
-      t += 1.0 / 300.0;
-      worst = std::max(worst, distance_to_path(plan->trajectory, pose.position()));
-    }
-    EXPECT_EQ(out.stop_cause, StopCause::kArrived) << "seed " << seed;
+    bool arrived = false;
+    worst = std::max(worst, walk(params, plan, start, 120, arrived));
+    EXPECT_TRUE(arrived) << "seed " << seed;
   }
   return worst;
 }
@@ -135,19 +150,9 @@ TEST(Tracking, SteerRollsOutWhatTheReactiveLoopWalks) {
     }
     ReactiveParams params;
     params.waypose_tolerance = 0.05;
-    ReactiveController controller(params, clf::ClfParams{}, RobotParams{});
-    const std::shared_ptr<const planning::Plan> shared = plan;
-    Pose2 pose = start;
-    double t = 0.0;
-    ReactiveOutput out;
-    for (int k = 0; k < 300 * 60; ++k) {
-      out = controller.tick(pose, t, t, shared, t);
-      if (out.stop_cause == StopCause::kArrived) break;
-      pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
-      t += 1.0 / 300.0;
-      worst = std::max(worst, distance_to_path(plan->trajectory, pose.position()));
-    }
-    EXPECT_EQ(out.stop_cause, StopCause::kArrived) << "trial " << trial;
+    bool arrived = false;
+    worst = std::max(worst, walk(params, plan, start, 60, arrived));
+    EXPECT_TRUE(arrived) << "trial " << trial;
   }
   EXPECT_GT(turns, 40u);  // walking turns into view are exercised
   // Measured: 0.066 m, on edges of up to 2.5 m walked sideways at the
