@@ -57,13 +57,20 @@ BodyCommand turn_into_view_command(const PolarState& state, double turn_rate,
           direction * turn_rate};
 }
 
+double turn_angle_left(double delta, const ClfParams& params) noexcept {
+  return std::abs(delta) - (fov_half_angle(params) - params.fov_hysteresis);
+}
+
+double ramp_braking_angle(double yaw_rate, double max_yaw_acceleration) noexcept {
+  return max_yaw_acceleration > 0.0 ? yaw_rate * yaw_rate / (2.0 * max_yaw_acceleration) : 0.0;
+}
+
 bool turn_in_place(double delta, const ClfParams& params, bool turning, double yaw_rate,
                    double max_yaw_acceleration) noexcept {
   bool turn = turn_in_place(delta, params, turning);
-  if (turn && turning && max_yaw_acceleration > 0.0 && yaw_rate * delta > 0.0) {
-    const double left = std::abs(delta) - (fov_half_angle(params) - params.fov_hysteresis);
-    if (left <= yaw_rate * yaw_rate / (2.0 * max_yaw_acceleration)) turn = false;
-  }
+  if (turn && turning && max_yaw_acceleration > 0.0 && yaw_rate * delta > 0.0 &&
+      turn_angle_left(delta, params) <= ramp_braking_angle(yaw_rate, max_yaw_acceleration))
+    turn = false;
   return turn;
 }
 

@@ -121,8 +121,7 @@ double turn_into_view(Vec2 p_WT, const ClfParams& clf_params, const RolloutParam
   const PolarState s = polar_state(last.pose, p_WT);
   if (!turn_in_place(s.delta, clf_params, false)) return 0.0;
   const double direction = s.delta > 0.0 ? 1.0 : -1.0;
-  double duration = (std::abs(s.delta) - (fov_half_angle(clf_params) - clf_params.fov_hysteresis)) /
-                    params.turn_rate;
+  double duration = turn_angle_left(s.delta, clf_params) / params.turn_rate;
   double walked = params.turn_speed * duration;
   if (walked > 0.0) {
     const double to_target = std::max(0.0, s.r - 0.5 * params.tolerance);
@@ -307,12 +306,8 @@ void rollout_shaped(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
       // the target (the loop re-reads delta at every tick): at most
       // kTurnStep per step keeps that within millimetres.
       h = std::min(h, kTurnStep / std::abs(wanted.yaw_rate));
-      const double braking =
-          params.max_yaw_acceleration > 0.0
-              ? previous.yaw_rate * previous.yaw_rate / (2.0 * params.max_yaw_acceleration)
-              : 0.0;
-      const double left =
-          std::abs(s.delta) - (fov_half_angle(clf_params) - clf_params.fov_hysteresis) - braking;
+      const double left = turn_angle_left(s.delta, clf_params) -
+                          ramp_braking_angle(previous.yaw_rate, params.max_yaw_acceleration);
       h = std::min(h, std::max(left, 1e-3) / std::abs(wanted.yaw_rate));
     }
     const BodyCommand end =

@@ -105,7 +105,7 @@ ClfRrtStar::ClfRrtStar(const PlannerParams& params, const clf::ClfParams& clf,
   steer_params_.max_step_length = params.rollout_step_length;
   steer_params_.min_step_fraction = params.rollout_tail_fraction;
   steer_params_.max_step_turn = params.rollout_step_turn;
-  // The reactive loop's motion: a turn in place into the field of view first.
+  // The reactive loop's motion: the (walking) turn into the field of view first.
   steer_params_.turn_rate = params.turn_in_place ? robot.turn_in_place_rate : 0.0;
   steer_params_.turn_speed = params.turn_in_place ? robot.turn_walk_speed : 0.0;
   if (params.model_reactive) {

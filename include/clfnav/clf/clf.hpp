@@ -83,6 +83,16 @@ struct PolarState {
 [[nodiscard]] BodyCommand turn_into_view_command(const PolarState& state, double turn_rate,
                                                  double walk_speed) noexcept;
 
+/// [rad] how far a turn into the field of view at @p delta still has to go
+/// before turn_in_place() ends it: |delta| - (pi/(2 beta) - fov_hysteresis)
+/// (<= 0 once there).
+[[nodiscard]] double turn_angle_left(double delta, const ClfParams& params) noexcept;
+
+/// [rad] the angle the command ramp still turns while it brakes @p yaw_rate
+/// [rad/s] to 0 at @p max_yaw_acceleration [rad/s^2]: w^2 / (2 a); 0 without
+/// a ramp (@p max_yaw_acceleration 0).
+[[nodiscard]] double ramp_braking_angle(double yaw_rate, double max_yaw_acceleration) noexcept;
+
 /// The field-of-view rule with the command ramp: turn_in_place(), and a turn
 /// under way ends early by the angle the ramp still turns while it brakes
 /// the yaw rate, w^2 / (2 @p max_yaw_acceleration) with w = @p yaw_rate (the
