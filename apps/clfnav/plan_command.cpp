@@ -40,6 +40,7 @@ nlohmann::json plan_json(const planning::Plan& plan, std::uint64_t seed) {
   j["distance_cost"] = plan.distance_cost;
   j["traversability_cost"] = plan.traversability_cost;
   j["iterations"] = plan.iterations;
+  j["stopped"] = std::string(planning::to_string(plan.stopped));
   j["tree_size"] = plan.tree_size;
   j["time_to_first_solution_s"] = std::isnan(plan.time_to_first_solution)
                                       ? nlohmann::json(nullptr)

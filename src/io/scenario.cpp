@@ -317,7 +317,8 @@ std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {
                 "(0, 10]"),
            bind(p, s, "lookahead", &P::lookahead, "m", "pure pursuit's look-ahead, (0, 5]"),
            bind(p, s, "waypose_tolerance", &P::waypose_tolerance, "m",
-                "advance to the next waypose within this distance, (0, 5]"),
+                "advance to the next waypose within this distance (pure pursuit: at least "
+                "lookahead), (0, 5]"),
            bind(p, s, "behind_angle", &P::behind_angle, "rad",
                 "... or when it lies this far behind (abs(delta)), (pi/2, pi]"),
            bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
@@ -363,6 +364,9 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
            "(without one: in the sector), [0, 1]"),
       bind(p, s, "route_sigma", &P::route_sigma, "m",
            "standard deviation of route samples, (0, 10]"),
+      bind(p, s, "domain_radius", &P::domain_radius, "m",
+           "a node whose Extend was blocked takes only samples this close (dynamic domain; "
+           "0: off), [0, 50]"),
       bind(p, s, "kappa", &P::kappa, "m", "path-length cap of Extend, (0, 20]"),
       bind(p, s, "steer_tolerance", &P::steer_tolerance, "m",
            "Steer ends this close to its target, (0, 0.5]"),

@@ -29,6 +29,7 @@ ValidationError PlannerParams::validate() const {
   if (auto e = require_in_range("PlannerParams.sector_half_angle", sector_half_angle, 1e-6, kPi))
     return e;
   if (auto e = require_in_range("PlannerParams.kappa", kappa, 1e-6, 20.0)) return e;
+  if (auto e = require_in_range("PlannerParams.domain_radius", domain_radius, 0.0, 50.0)) return e;
   if (auto e = require_in_range("PlannerParams.steer_tolerance", steer_tolerance, 1e-6, 0.5))
     return e;
   if (auto e = require_non_negative("PlannerParams.ramp_acceleration", ramp_acceleration)) return e;
@@ -68,6 +69,26 @@ ValidationError PlannerParams::validate() const {
   if (auto e = require_in_range("PlannerParams.clearance_margin", clearance_margin, 0.0, 1.0))
     return e;
   return std::nullopt;
+}
+
+std::string_view to_string(StopReason s) noexcept {
+  switch (s) {
+    case StopReason::kNotRun:
+      return "not_run";
+    case StopReason::kIterations:
+      return "iterations";
+    case StopReason::kTime:
+      return "time";
+    case StopReason::kCost:
+      return "cost";
+    case StopReason::kConverged:
+      return "converged";
+    case StopReason::kCancelled:
+      return "cancelled";
+    case StopReason::kTreeFull:
+      return "tree_full";
+  }
+  return "unknown";
 }
 
 std::string_view to_string(PlanStatus s) noexcept {
@@ -203,6 +224,8 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   levels_.push_back(root_level_);
   commands_.clear();
   commands_.push_back(start_command_);
+  domains_.clear();
+  domains_.push_back(std::numeric_limits<double>::infinity());
   index_.reset(g.origin, {g.origin.x + g.size_x(), g.origin.y + g.size_y()}, params_.index_cell);
   index_.insert(0, start.position());
   goal_nodes_.clear();
@@ -401,6 +424,7 @@ NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
                                    node_traversability(p));
   levels_.push_back(edge.level);
   commands_.push_back(edge.command);
+  domains_.push_back(std::numeric_limits<double>::infinity());
   index_.insert(id, p);
   if ((p - goal_).norm() <= params_.goal_tolerance) {
     goal_nodes_.push_back(id);
@@ -470,25 +494,42 @@ Vec2 ClfRrtStar::sample() {
 
 void ClfRrtStar::iterate() {
   if (tree_.size() >= params_.max_nodes) return;
-  const Vec2 target = sample();
-  if (!map::is_walkable(local_->class_at(target))) {
-    ++stats_.samples_rejected;
-    return;
-  }
   const auto position_of = [this](NodeId id) {
     return tree_.node(id).pose.position();
   };
-  const NodeId nearest = index_.nearest(
-      target,
-      [&](NodeId id) {
-        return anchored_ && id == 0 ? std::numeric_limits<double>::infinity()
-                                    : distance(tree_.node(id).pose, target);
-      },
-      position_of);
-  if (nearest == kNoNode || (anchored_ && nearest == 0)) return;
+  // Dynamic domain (Yershova et al., ICRA 2005): a node whose Extend was
+  // blocked only takes samples within domain_radius of it; a sample whose
+  // nearest node is farther is drawn again (at most kMaxDraws times, so an
+  // iteration stays bounded). Without it, a node facing an obstacle (a tight
+  // start in front of a pillar) keeps the large region of samples nearest to
+  // it under ell and spends most iterations on rollouts that are blocked.
+  constexpr int kMaxDraws = 64;
+  Vec2 target;
+  NodeId nearest = kNoNode;
+  for (int draw = 0;; ++draw) {
+    if (draw == kMaxDraws) return;
+    target = sample();
+    if (!map::is_walkable(local_->class_at(target))) {
+      ++stats_.samples_rejected;
+      return;
+    }
+    nearest = index_.nearest(
+        target,
+        [&](NodeId id) {
+          return anchored_ && id == 0 ? std::numeric_limits<double>::infinity()
+                                      : distance(tree_.node(id).pose, target);
+        },
+        position_of);
+    if (nearest == kNoNode || (anchored_ && nearest == 0)) return;
+    if ((target - position_of(nearest)).norm() <= domains_[static_cast<std::size_t>(nearest)])
+      break;
+    ++stats_.samples_outside_domain;
+  }
   // Extend(kappa).
   if (!connect(start_of(nearest), target, params_.kappa, false, edge_a_)) {
     ++stats_.extends_blocked;
+    if (params_.domain_radius > 0.0)
+      domains_[static_cast<std::size_t>(nearest)] = params_.domain_radius;
     return;
   }
   const Vec2 p_new = edge_a_.samples.back().position();
@@ -667,24 +708,35 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_start_).count();
   };
   publish(0.0);
-  bool cancelled = false;
+  StopReason stopped = StopReason::kIterations;
   // Convergence watch: the cost to beat by stall_fraction and since when.
   double stall_cost = std::numeric_limits<double>::infinity();
   std::size_t stall_since = 0;
   for (std::size_t i = 0; i < stop.max_iterations; ++i) {
     if (stop.cancel != nullptr && stop.cancel->load(std::memory_order_relaxed)) {
-      cancelled = true;
+      stopped = StopReason::kCancelled;
       break;
     }
-    if ((i & 15U) == 0 && elapsed() >= stop.time_budget) break;
+    if ((i & 15U) == 0 && elapsed() >= stop.time_budget) {
+      stopped = StopReason::kTime;
+      break;
+    }
+    if (tree_.size() >= params_.max_nodes) {  // no iteration can add a node
+      stopped = StopReason::kTreeFull;
+      break;
+    }
     if (best_goal_node_ != kNoNode) {
       const double cost = tree_.node(best_goal_node_).cost;
-      if (cost <= stop.cost_threshold) break;
+      if (cost <= stop.cost_threshold) {
+        stopped = StopReason::kCost;
+        break;
+      }
       if (stop.stall_iterations > 0) {
         if (cost < stall_cost * (1.0 - stop.stall_fraction) || !std::isfinite(stall_cost)) {
           stall_cost = cost;
           stall_since = i;
         } else if (i - stall_since >= stop.stall_iterations) {
+          stopped = StopReason::kConverged;
           break;
         }
       }
@@ -694,6 +746,7 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
     if (best_goal_node_ != kNoNode && tree_.node(best_goal_node_).cost < published_cost_)
       publish(elapsed());
   }
+  const bool cancelled = stopped == StopReason::kCancelled;
   tree_.compact();
   Plan plan;
   if (best_goal_node_ != kNoNode) {
@@ -716,6 +769,7 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
                            std::to_string(iterations_) + " iterations");
     }
   }
+  plan.stopped = stopped;
   published_.store(std::make_shared<const Plan>(plan));
   return plan;
 }

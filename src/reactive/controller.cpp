@@ -146,13 +146,18 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   // Advance past wayposes that are reached, or that the robot's progress
   // along the plan's trajectory has passed (a plan without its waypose
   // samples: that lie behind, by bearing).
+  // Pure pursuit steers at a point lookahead ahead on the path, so a waypose
+  // closer than that is behind its carrot: reached.
+  const double reach = params_.tracker == Tracker::kPurePursuit
+                           ? std::max(params_.waypose_tolerance, params_.lookahead)
+                           : params_.waypose_tolerance;
   const bool by_progress = plan->waypose_samples.size() == w.size() && plan->trajectory.size() >= 2;
   if (by_progress) update_progress(pose, plan->trajectory);
   while (index_ + 1 < w.size()) {
     const clf::PolarState s = clf::polar_state(pose, w[index_].position());
     const bool passed = by_progress ? progress_ >= plan->waypose_samples[index_]
                                     : std::abs(s.delta) >= params_.behind_angle;
-    if (s.r <= params_.waypose_tolerance || passed) {
+    if (s.r <= reach || passed) {
       ++index_;
     } else {
       break;

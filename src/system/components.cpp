@@ -168,18 +168,52 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
       return mission::Subgoal{turn->representative, false, {}};
     }
   }
-  // Follow the corridor: the branch closest to the heading, not the way back.
+  // Follow the corridor: the branch closest to the heading, not the way back
+  // (the branch nearest the reverse of travel, when it lies within 90 deg of
+  // it). No fixed cone: a robot that overshot a corner sees the corridor's
+  // continuation more than 120 deg from where it was walking.
+  const mission::Branch* back = nullptr;
+  double back_error = kPi / 2;
+  for (const auto& b : branches) {
+    const double e = std::abs(angle_difference(b.bearing, travel + kPi));
+    if (e < back_error) {
+      back_error = e;
+      back = &b;
+    }
+  }
   const mission::Branch* ahead = nullptr;
   double best = kTwoPi;
   for (const auto& b : branches) {
     const double e = std::abs(angle_difference(b.bearing, travel));
-    if (e < best && e < deg_to_rad(120.0)) {
+    if (&b != back && e < best) {
       best = e;
       ahead = &b;
     }
   }
-  if (ahead == nullptr) return std::nullopt;
-  return mission::Subgoal{ahead->representative, false, {}};
+  if (ahead != nullptr) return mission::Subgoal{ahead->representative, false, {}};
+  // A robot that overshot a corner sees the corridor it came from and the
+  // one it turns into as one branch round the corner's inner side: go to the
+  // end of that arc farthest from the way back, if it lies at least 60 deg
+  // from it (else the ring shows the way back alone: a dead end).
+  std::optional<Vec2> corner;
+  for (const auto& b : branches) {
+    for (const double side : {-1.0, 1.0}) {
+      // The arc's end candidate, or the first free one inwards of it.
+      for (double in = 0.0; in < 0.5 * b.extent; in += c_.branches.step) {
+        const double end = b.bearing + side * (0.5 * b.extent - in);
+        if (std::abs(angle_difference(end, travel + kPi)) < kPi / 3) break;
+        const double e = std::abs(angle_difference(end, travel));
+        if (e >= best) break;
+        const Vec2 at = p + c_.branches.radius * Vec2{std::cos(end), std::sin(end)};
+        if (!local_.is_free(at, footprint + c_.branches.margin)) continue;
+        best = e;
+        corner = at;
+        break;
+      }
+    }
+  }
+  if (corner) return mission::Subgoal{*corner, false, {}};
+  return std::nullopt;
 }
 
 std::shared_ptr<const planning::Plan> PlanningCycle::run(

@@ -218,10 +218,11 @@ TEST(Escape, StartInCollisionHasItsOwnStatus) {
 // before the ratchet (values recorded with it, same seed, same inputs).
 TEST(Escape, NormalStartsGiveTheSameTreesAsBefore) {
   // Recorded with Steer's CLF alone (before the turn into the field of view
-  // and the reactive loop's shaping).
+  // and the reactive loop's shaping) and without the dynamic domain.
   PlannerParams recorded;
   recorded.turn_in_place = false;
   recorded.model_reactive = false;
+  recorded.domain_radius = 0.0;
   struct Expected {
     Pose2 start;
     Vec2 goal;

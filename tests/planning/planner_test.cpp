@@ -590,7 +590,7 @@ TEST(Planner, GoldenPlanCostForSeed7) {
   ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
   const Plan p = f.planner.solve(iterations(3000));
   ASSERT_EQ(p.status, PlanStatus::kExact);
-  EXPECT_NEAR(p.cost, 11.721199337339, 1e-9);
+  EXPECT_NEAR(p.cost, 12.02142577769683, 1e-9);
 }
 
 // Lower-bound pruning (ChooseParent, ReWire, and rollouts stopped once their
@@ -742,6 +742,41 @@ TEST(Planner, TheStartCommandIsWhereTheRampOfTheFirstEdgesStarts) {
   EXPECT_GT(sideways.y, 0.01);        // still drifting left
 }
 
+// Dynamic domain (PlannerParams::domain_radius): facing the wall from 0.4 m,
+// most samples are nearest to the root under ell and its Extends walk into
+// the wall. Once blocked, the root takes only samples within the domain
+// radius, so the iterations grow the nodes that can: more nodes in the same
+// iterations, on every seed, with the invariants kept. Off, no sample is
+// drawn again.
+TEST(Planner, TheDynamicDomainGrowsTheTreeAwayFromAWallAhead) {
+  Fixture f;
+  const Pose2 start{-0.6, 0.25, 0.0};
+  const auto grow = [&](double radius, std::uint64_t seed) {
+    PlannerParams params;
+    params.domain_radius = radius;
+    ClfRrtStar planner(params, clf::ClfParams{}, RobotParams{});
+    EXPECT_EQ(planner.reset(f.local, start, {3.0, 0.5}, seed), PlanStatus::kExact);
+    planner.solve(iterations(150));
+    EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
+    if (radius == 0.0) {
+      EXPECT_EQ(planner.stats().samples_outside_domain, 0u);
+    } else {
+      EXPECT_GT(planner.stats().samples_outside_domain, 0u);
+    }
+    return planner.tree().size();
+  };
+  std::size_t on = 0;
+  std::size_t off = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const std::size_t with = grow(PlannerParams{}.domain_radius, seed);
+    const std::size_t without = grow(0.0, seed);
+    EXPECT_GE(with, without) << "seed " << seed;
+    on += with;
+    off += without;
+  }
+  EXPECT_GT(on, off + off / 2) << on << " nodes against " << off;
+}
+
 TEST(Planner, AnEmptyRouteSamplesAsWithoutOne) {
   Fixture f;
   const auto grow = [&](bool set_empty) {
@@ -840,6 +875,51 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(std::numeric_limits<double>::infinity(), 0.05),
                        ::testing::Values(0, 1, 2)),
     [](const auto& param_info) { return config_name(param_info.param); });
+
+}  // namespace
+}  // namespace clfnav::planning
+
+namespace clfnav::planning {
+namespace {
+
+// solve() says why it ended, and a full tree ends it at once (before, it
+// spun through the whole budget with nothing left to add).
+TEST(Planner, SolveSaysWhyItStopped) {
+  Fixture f;
+  ClfRrtStar unset(f.params, clf::ClfParams{}, RobotParams{});
+  EXPECT_EQ(unset.solve(iterations(10)).stopped, StopReason::kNotRun);
+  ClfRrtStar planner(f.params, clf::ClfParams{}, RobotParams{});
+  ASSERT_EQ(planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
+  EXPECT_EQ(planner.solve(iterations(50)).stopped, StopReason::kIterations);
+  StopCondition cost;
+  cost.cost_threshold = std::numeric_limits<double>::infinity();
+  cost.max_iterations = 100000;
+  const Plan first = planner.solve(cost);  // ends at the first exact path
+  ASSERT_EQ(first.status, PlanStatus::kExact);
+  EXPECT_EQ(first.stopped, StopReason::kCost);
+  StopCondition stall;
+  stall.stall_iterations = 20;
+  stall.stall_fraction = 0.5;
+  EXPECT_EQ(planner.solve(stall).stopped, StopReason::kConverged);
+  StopCondition time;
+  time.time_budget = 0.0;
+  EXPECT_EQ(planner.solve(time).stopped, StopReason::kTime);
+  std::atomic<bool> cancel{true};
+  StopCondition cancelled;
+  cancelled.cancel = &cancel;
+  EXPECT_EQ(planner.solve(cancelled).stopped, StopReason::kCancelled);
+
+  PlannerParams small = f.params;
+  small.max_nodes = 30;
+  ClfRrtStar full(small, clf::ClfParams{}, RobotParams{});
+  ASSERT_EQ(full.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
+  const Plan p = full.solve(iterations(1000000));
+  EXPECT_EQ(p.stopped, StopReason::kTreeFull);
+  EXPECT_EQ(full.tree().size(), 30u);
+  EXPECT_LT(full.iterations(), 1000000u);  // it did not run the whole budget
+  EXPECT_EQ(to_string(StopReason::kTreeFull), "tree_full");
+  EXPECT_EQ(to_string(StopReason::kConverged), "converged");
+}
 
 }  // namespace
 }  // namespace clfnav::planning

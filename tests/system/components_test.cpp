@@ -10,6 +10,8 @@
 #include <clfnav/system/components.hpp>
 #include <clfnav/system/lockstep.hpp>
 
+#include "support/floor_world.hpp"
+
 namespace clfnav::system {
 namespace {
 
@@ -171,6 +173,45 @@ TEST(TrueWorld, ClearanceIsTheDistanceToBlockedSquaresNearObstacles) {
     }
   }
   EXPECT_GT(exact, 50u);
+}
+
+}  // namespace
+}  // namespace clfnav::system
+
+namespace clfnav::system {
+namespace {
+
+// A turn mission round an L corner (a 2.5 m corridor east, then south): a
+// robot that walked past the corner to 0.35 m from the end wall sees the way
+// it came and the way on as one branch round the corner's inner side. The
+// cycle still goes on, to the end of that branch's arc away from the way
+// back (the continuation south), not to "no usable goal" (found on
+// spiral_maze under noise, seed 36: 20 s without a plan in such a corner).
+TEST(PlanningCycle, ATurnMissionGoesOnFromACornerItOvershot) {
+  const map::GridMap w = test::centred_floor([](Vec2 c) {
+    const bool east = std::abs(c.y) < 1.25 && c.x < 1.25;
+    const bool south = std::abs(c.x) < 1.25 && c.y < 1.25;
+    return !(east || south);
+  });
+  SimConfig c;
+  c.world = &w;
+  c.start = {-4.0, 0.0, 0.0};
+  c.goals = {{0.0, -5.0}};
+  c.turning = Turning::kLeft;
+  c.map.side = 9.0;
+  PlanningCycle cycle(c);
+  planning::StopCondition stop;
+  stop.max_iterations = 150;
+  CycleRecord record;
+  double t = 0.0;
+  std::shared_ptr<const planning::Plan> plan;
+  for (double x = -4.0; x <= 0.9 + 1e-9; x += 0.1, t += 0.2) {
+    plan = cycle.run(t, {x, 0.0, 0.0}, c.goals.front(), nullptr, 0, stop, 1, record);
+  }
+  ASSERT_TRUE(plan != nullptr) << cycle.last_plan().reason;
+  EXPECT_TRUE(record.subgoal);
+  EXPECT_LT(record.goal.y, -1.0) << record.goal.x << ", " << record.goal.y;
+  EXPECT_LT(std::abs(record.goal.x), 1.25);
 }
 
 }  // namespace

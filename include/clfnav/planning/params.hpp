@@ -47,17 +47,22 @@ struct PlannerParams {
   /// to its cruise speed min(max_forward_speed, 0.999 k_r1) (the braking
   /// speed law away from the goal), saturated by the robot's limits, and
   /// through the command ramp below, from the command the robot has at the
-  /// edge's start (each node keeps it). false (the default): the law itself
-  /// (the paper's edges; the ramp then rounds every corner of a plan the
-  /// robot walks). On, with reactive.waypose_tolerance 0.05, the robot walks
-  /// its plans within 0.05 m, but narrow passages suffer (docs/reactive.md,
-  /// "What is planned is what is walked"), so it is not the default yet.
-  bool model_reactive{false};
+  /// edge's start (each node keeps it). With reactive.waypose_tolerance
+  /// 0.05 the robot walks its plans within 0.05 m (docs/reactive.md, "What
+  /// is planned is what is walked"). false: the law itself (the paper's
+  /// edges; the ramp then rounds every corner of a plan the robot walks).
+  bool model_reactive{true};
   /// [m/s^2] the reactive loop's ramp of v_x, v_y (reactive.max_acceleration;
   /// the system sets it from there), >= 0 (0: none).
   double ramp_acceleration{1.0};
   /// [rad/s^2] ... of the yaw rate (reactive.max_yaw_acceleration), >= 0.
   double ramp_yaw_acceleration{1.0};
+  /// [m] dynamic domain (Yershova et al. 2005): once an Extend from a node
+  /// is blocked, the node only takes samples within this distance of it
+  /// (others are drawn again), so iterations go to the nodes that can grow.
+  /// One Extend length (kappa) by default; 0: off (the plain Voronoi bias of
+  /// RRT*). [0, 50].
+  double domain_radius{1.5};
   double kappa{1.5};             ///< [m] path-length cap of Extend, (0, 20].
   double steer_tolerance{0.03};  ///< [m] Steer ends this close to the target position, (0, 0.5].
   double goal_tolerance{0.3};    ///< [m] a node this close to the goal reaches it, (0, 5].

@@ -56,27 +56,10 @@
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/node_index.hpp>
 #include <clfnav/planning/params.hpp>
+#include <clfnav/planning/plan.hpp>
 #include <clfnav/planning/tree.hpp>
 
 namespace clfnav::planning {
-
-/// Outcome of a planning call; never converted to bool.
-enum class PlanStatus {
-  kExact,         ///< a path reaches the goal within goal_tolerance.
-  kApproximate,   ///< no path reaches the goal; the path to the closest reachable node.
-  kNoSolution,    ///< the tree never got closer to the goal than the start.
-  kInvalidStart,  ///< start not finite or outside the local map.
-  kInvalidGoal,   ///< goal not finite, outside the local map or in collision.
-  kCancelled,     ///< cancelled before any path reached the goal.
-  /// The start's footprint disc touches a blocked cell (LocalMap::is_free is
-  /// false); the reason names the clearance and the footprint. Last, so that
-  /// the numbers of the others (wire format) do not change.
-  kStartInCollision,
-};
-
-/// "exact", "approximate", "no_solution", "invalid_start", "invalid_goal",
-/// "cancelled", "start_in_collision".
-[[nodiscard]] std::string_view to_string(PlanStatus s) noexcept;
 
 /// When solve() stops: whichever comes first.
 struct StopCondition {
@@ -93,42 +76,12 @@ struct StopCondition {
   double stall_fraction{0.01};  ///< [1] smallest relative improvement that counts, [0, 1).
 };
 
-/// An immutable planning result.
-struct Plan {
-  PlanStatus status{PlanStatus::kNoSolution};
-  std::string reason;  ///< empty for kExact; else why, for a person.
-  std::vector<Pose2>
-      wayposes;  ///< root, ..., last node (the robot steers to each position in turn).
-  std::vector<Pose2> trajectory;  ///< the dense CLF trajectory through the wayposes.
-  /// Index into trajectory of each waypose (the trajectory passes through
-  /// them); empty for a hand-made plan.
-  std::vector<std::size_t> waypose_samples;
-  /// [m] how far the mission goes on past this plan's goal (0: the goal is
-  /// final). Set by the system when the goal is a sub-goal, so the reactive
-  /// loop does not slow down towards it.
-  double continues_for{0.0};
-  double cost{0.0};
-  double distance_cost{0.0};
-  double traversability_cost{0.0};
-  std::size_t iterations{0};
-  std::size_t tree_size{0};
-  double time_to_first_solution{
-      std::numeric_limits<double>::quiet_NaN()};  ///< [s] since the start of the solve() that found
-                                                  ///< it; NaN if none.
-  std::vector<std::pair<double, double>>
-      cost_history;  ///< ([s] since the start of the solve() that found it, cost) per improvement
-                     ///< since reset().
-  Vec2 goal{};
-  /// The clearance of the local map the plan was made on (set by the system
-  /// for the reactive loop's safety filter; null: no filter).
-  std::shared_ptr<const map::ClearanceGrid> clearance;
-};
-
 /// Work counters of a planner since its last reset (what bounds the speed).
 struct PlannerStats {
   std::size_t rollouts{0};          ///< closed-loop rollouts (Extend + Steer).
   std::size_t samples_rejected{0};  ///< samples on blocked cells.
   std::size_t extends_blocked{0};   ///< Extend trajectories in collision.
+  std::size_t samples_outside_domain{0};  ///< samples drawn again (dynamic domain).
   std::size_t parent_steers{0};     ///< ChooseParent steers (after lower-bound pruning).
   std::size_t rewire_steers{0};     ///< ReWire steers (after lower-bound pruning).
   std::size_t rewires{0};           ///< committed rewires.
@@ -290,6 +243,7 @@ class ClfRrtStar {
   bool ready_{false};
   double root_level_{0.0};             ///< [m] q of the root: max(F, c(root) - 1e-3).
   std::vector<double> levels_;         ///< [m] q of every node, by NodeId.
+  std::vector<double> domains_;        ///< [m] dynamic domain of every node (inf: none).
   std::vector<BodyCommand> commands_;  ///< the robot's command at every node, by NodeId.
   BodyCommand start_command_;          ///< ... at the root (set_start_command).
   PlanStatus last_status_{PlanStatus::kInvalidStart};
