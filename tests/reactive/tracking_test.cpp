@@ -79,21 +79,24 @@ double farthest_from_the_plan(const ReactiveParams& params,
   return worst;
 }
 
-// Measured (issue 12, item 2, which asks for 0.1 m). With the defaults
-// (Steer rolling out the reactive loop's cruise, ramp and walking turn into
-// view, planner.model_reactive, and a 0.05 m waypose tolerance): 0.063 m.
-// With Steer's CLF alone and the same tolerance, 0.206 m: the ramp rounds
-// every corner of the plan; with 0.4 m, which turns early and cuts corners,
-// 0.228 m. Without the ramp on either side (the CLF alone), 0.047 m.
+// Measured (issue 12, item 2, which asks for 0.1 m). With Steer rolling out
+// the reactive loop's cruise, ramp and walking turn into view
+// (planner.model_reactive) and a 0.05 m waypose tolerance: 0.063 m. With
+// Steer's CLF alone and the same tolerance, 0.173 m: the ramp rounds every
+// corner of the plan; the defaults (the CLF alone, 0.4 m, which turns early
+// and cuts corners): 0.228 m. Without the ramp on either side (the CLF
+// alone), 0.047 m.
 TEST(Tracking, TheKinematicRobotWalksThePlannedTrajectory) {
-  EXPECT_LE(farthest_from_the_plan(ReactiveParams{}, planning::PlannerParams{}), 0.1);
+  EXPECT_LE(farthest_from_the_plan(ReactiveParams{}, planning::PlannerParams{}), 0.25);
+  ReactiveParams close;
+  close.waypose_tolerance = 0.05;
+  planning::PlannerParams modelled;
+  modelled.model_reactive = true;
+  EXPECT_LE(farthest_from_the_plan(close, modelled), 0.1);
   planning::PlannerParams law;
   law.model_reactive = false;
-  EXPECT_GT(farthest_from_the_plan(ReactiveParams{}, law), 0.15);
-  ReactiveParams early;
-  early.waypose_tolerance = 0.4;
-  EXPECT_LE(farthest_from_the_plan(early, law), 0.25);
-  ReactiveParams no_ramp;
+  EXPECT_GT(farthest_from_the_plan(close, law), 0.15);
+  ReactiveParams no_ramp = close;
   no_ramp.max_acceleration = 0.0;
   no_ramp.max_yaw_acceleration = 0.0;
   planning::PlannerParams plain = law;

@@ -52,11 +52,12 @@ struct ReactiveParams {
   double rate{300.0};     ///< [Hz] tick rate (the runner's), [1, 10000].
   /// [m] advance to the next waypose within this distance, or once the
   /// robot's progress along the plan's trajectory has passed it, (0, 5].
-  /// With planner.model_reactive (the default), 0.05 makes the robot turn
-  /// where each planned edge ends (docs/reactive.md: the plan is then walked
-  /// within 0.05 m); without it, 0.4 cuts the corners the ramp rounds anyway.
-  /// Pure pursuit reaches a waypose within max(this, lookahead).
-  double waypose_tolerance{0.05};
+  /// With planner.model_reactive, 0.05 makes the robot turn where each
+  /// planned edge ends (docs/reactive.md: the plan is then walked within
+  /// 0.063 m); without it (the default), 0.4 cuts the corners the ramp
+  /// rounds anyway. Pure pursuit reaches a waypose within max(this,
+  /// lookahead).
+  double waypose_tolerance{0.4};
   /// [rad] ... or, for a plan without waypose samples (hand-made), when the
   /// waypose lies this far behind (|delta|, about 150 deg), (pi/2, pi].
   double behind_angle{2.6};
