@@ -197,6 +197,7 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
   // from it (else the ring shows the way back alone: a dead end).
   std::optional<Vec2> corner;
   for (const auto& b : branches) {
+    const double ring = (b.representative - p).norm();  // the ring's radius (maybe shrunk)
     for (const double side : {-1.0, 1.0}) {
       // The arc's end candidate, or the first free one inwards of it.
       for (double in = 0.0; in < 0.5 * b.extent; in += c_.branches.step) {
@@ -204,7 +205,7 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
         if (std::abs(angle_difference(end, travel + kPi)) < kPi / 3) break;
         const double e = std::abs(angle_difference(end, travel));
         if (e >= best) break;
-        const Vec2 at = p + c_.branches.radius * Vec2{std::cos(end), std::sin(end)};
+        const Vec2 at = p + ring * Vec2{std::cos(end), std::sin(end)};
         if (!local_.is_free(at, footprint + c_.branches.margin)) continue;
         best = e;
         corner = at;

@@ -777,6 +777,45 @@ TEST(Planner, TheDynamicDomainGrowsTheTreeAwayFromAWallAhead) {
   EXPECT_GT(on, off + off / 2) << on << " nodes against " << off;
 }
 
+// solve() says why it ended, and a full tree ends it at once (before, it
+// spun through the whole budget with nothing left to add).
+TEST(Planner, SolveSaysWhyItStopped) {
+  Fixture f;
+  ClfRrtStar unset(f.params, clf::ClfParams{}, RobotParams{});
+  EXPECT_EQ(unset.solve(iterations(10)).stopped, StopReason::kNotRun);
+  ClfRrtStar planner(f.params, clf::ClfParams{}, RobotParams{});
+  ASSERT_EQ(planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
+  EXPECT_EQ(planner.solve(iterations(50)).stopped, StopReason::kIterations);
+  StopCondition cost;
+  cost.cost_threshold = std::numeric_limits<double>::infinity();
+  cost.max_iterations = 100000;
+  const Plan first = planner.solve(cost);  // ends at the first exact path
+  ASSERT_EQ(first.status, PlanStatus::kExact);
+  EXPECT_EQ(first.stopped, StopReason::kCost);
+  StopCondition stall;
+  stall.stall_iterations = 20;
+  stall.stall_fraction = 0.5;
+  EXPECT_EQ(planner.solve(stall).stopped, StopReason::kConverged);
+  StopCondition time;
+  time.time_budget = 0.0;
+  EXPECT_EQ(planner.solve(time).stopped, StopReason::kTime);
+  std::atomic<bool> cancel{true};
+  StopCondition cancelled;
+  cancelled.cancel = &cancel;
+  EXPECT_EQ(planner.solve(cancelled).stopped, StopReason::kCancelled);
+
+  PlannerParams small = f.params;
+  small.max_nodes = 30;
+  ClfRrtStar full(small, clf::ClfParams{}, RobotParams{});
+  ASSERT_EQ(full.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
+  const Plan p = full.solve(iterations(1000000));
+  EXPECT_EQ(p.stopped, StopReason::kTreeFull);
+  EXPECT_EQ(full.tree().size(), 30u);
+  EXPECT_LT(full.iterations(), 1000000u);  // it did not run the whole budget
+  EXPECT_EQ(to_string(StopReason::kTreeFull), "tree_full");
+  EXPECT_EQ(to_string(StopReason::kConverged), "converged");
+}
+
 TEST(Planner, AnEmptyRouteSamplesAsWithoutOne) {
   Fixture f;
   const auto grow = [&](bool set_empty) {
@@ -875,51 +914,6 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(std::numeric_limits<double>::infinity(), 0.05),
                        ::testing::Values(0, 1, 2)),
     [](const auto& param_info) { return config_name(param_info.param); });
-
-}  // namespace
-}  // namespace clfnav::planning
-
-namespace clfnav::planning {
-namespace {
-
-// solve() says why it ended, and a full tree ends it at once (before, it
-// spun through the whole budget with nothing left to add).
-TEST(Planner, SolveSaysWhyItStopped) {
-  Fixture f;
-  ClfRrtStar unset(f.params, clf::ClfParams{}, RobotParams{});
-  EXPECT_EQ(unset.solve(iterations(10)).stopped, StopReason::kNotRun);
-  ClfRrtStar planner(f.params, clf::ClfParams{}, RobotParams{});
-  ASSERT_EQ(planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
-  EXPECT_EQ(planner.solve(iterations(50)).stopped, StopReason::kIterations);
-  StopCondition cost;
-  cost.cost_threshold = std::numeric_limits<double>::infinity();
-  cost.max_iterations = 100000;
-  const Plan first = planner.solve(cost);  // ends at the first exact path
-  ASSERT_EQ(first.status, PlanStatus::kExact);
-  EXPECT_EQ(first.stopped, StopReason::kCost);
-  StopCondition stall;
-  stall.stall_iterations = 20;
-  stall.stall_fraction = 0.5;
-  EXPECT_EQ(planner.solve(stall).stopped, StopReason::kConverged);
-  StopCondition time;
-  time.time_budget = 0.0;
-  EXPECT_EQ(planner.solve(time).stopped, StopReason::kTime);
-  std::atomic<bool> cancel{true};
-  StopCondition cancelled;
-  cancelled.cancel = &cancel;
-  EXPECT_EQ(planner.solve(cancelled).stopped, StopReason::kCancelled);
-
-  PlannerParams small = f.params;
-  small.max_nodes = 30;
-  ClfRrtStar full(small, clf::ClfParams{}, RobotParams{});
-  ASSERT_EQ(full.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
-  const Plan p = full.solve(iterations(1000000));
-  EXPECT_EQ(p.stopped, StopReason::kTreeFull);
-  EXPECT_EQ(full.tree().size(), 30u);
-  EXPECT_LT(full.iterations(), 1000000u);  // it did not run the whole budget
-  EXPECT_EQ(to_string(StopReason::kTreeFull), "tree_full");
-  EXPECT_EQ(to_string(StopReason::kConverged), "converged");
-}
 
 }  // namespace
 }  // namespace clfnav::planning

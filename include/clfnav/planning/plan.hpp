@@ -51,7 +51,6 @@ enum class StopReason {
 /// "tree_full".
 [[nodiscard]] std::string_view to_string(StopReason s) noexcept;
 
-
 /// An immutable planning result.
 struct Plan {
   PlanStatus status{PlanStatus::kNoSolution};

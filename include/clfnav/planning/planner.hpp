@@ -78,15 +78,15 @@ struct StopCondition {
 
 /// Work counters of a planner since its last reset (what bounds the speed).
 struct PlannerStats {
-  std::size_t rollouts{0};          ///< closed-loop rollouts (Extend + Steer).
-  std::size_t samples_rejected{0};  ///< samples on blocked cells.
-  std::size_t extends_blocked{0};   ///< Extend trajectories in collision.
+  std::size_t rollouts{0};                ///< closed-loop rollouts (Extend + Steer).
+  std::size_t samples_rejected{0};        ///< samples on blocked cells.
+  std::size_t extends_blocked{0};         ///< Extend trajectories in collision.
   std::size_t samples_outside_domain{0};  ///< samples drawn again (dynamic domain).
-  std::size_t parent_steers{0};     ///< ChooseParent steers (after lower-bound pruning).
-  std::size_t rewire_steers{0};     ///< ReWire steers (after lower-bound pruning).
-  std::size_t rewires{0};           ///< committed rewires.
-  std::size_t resteered{0};         ///< descendant edges re-steered by committed rewires.
-  std::size_t warm_cut{0};          ///< warm starts whose kept branch the map cut after its prefix.
+  std::size_t parent_steers{0};           ///< ChooseParent steers (after lower-bound pruning).
+  std::size_t rewire_steers{0};           ///< ReWire steers (after lower-bound pruning).
+  std::size_t rewires{0};                 ///< committed rewires.
+  std::size_t resteered{0};               ///< descendant edges re-steered by committed rewires.
+  std::size_t warm_cut{0};  ///< warm starts whose kept branch the map cut after its prefix.
 };
 
 /// The planner. Not thread-safe except latest(), which any thread may call.
