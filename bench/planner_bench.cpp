@@ -2,9 +2,11 @@
 // of one iteration as the tree grows (1k, 10k, 100k nodes).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include <clfnav/core/random.hpp>
 #include <clfnav/io/scenario.hpp>
 #include <clfnav/planning/planner.hpp>
 
@@ -40,9 +42,12 @@ void report(benchmark::State& state, const planning::ClfRrtStar& planner) {
 }
 
 /// Iterations per second from a fresh tree, 2000 iterations per repetition.
+/// range(0) = 1: with the reactive loop's model in Steer (model_reactive).
 void BM_PlannerIterations(benchmark::State& state, const char* scenario) {
   const Problem p = problem(scenario);
-  planning::ClfRrtStar planner(planning::PlannerParams{}, clf::ClfParams{}, RobotParams{});
+  planning::PlannerParams params;
+  params.model_reactive = state.range(0) != 0;
+  planning::ClfRrtStar planner(params, clf::ClfParams{}, RobotParams{});
   std::uint64_t seed = 1;
   for (auto _ : state) {
     state.PauseTiming();
@@ -56,10 +61,55 @@ void BM_PlannerIterations(benchmark::State& state, const char* scenario) {
   report(state, planner);
 }
 BENCHMARK_CAPTURE(BM_PlannerIterations, indoor, "indoor_cluttered_a.yaml")
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgNames({"model_reactive"})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PlannerIterations, outdoor, "outdoor_undulating_2.yaml")
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgNames({"model_reactive"})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PlannerIterations, wave, "wave_field.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlannerIterations, wave, "wave_field.yaml")
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgNames({"model_reactive"})
+    ->Unit(benchmark::kMillisecond);
+
+/// The planner's own Extend (kappa of its Steer, from random poses towards
+/// random targets) with the CLF alone (0) or the reactive loop's model (1:
+/// cruise speed, the robot's limits, the command ramp). samples_per_edge: each
+/// sample is a collision and cost check.
+void BM_PlannerExtend(benchmark::State& state) {
+  planning::PlannerParams params;
+  params.model_reactive = state.range(0) != 0;
+  const clf::ClfParams clf;
+  const planning::ClfRrtStar planner(params, clf, RobotParams{});
+  clf::RolloutParams rp = planner.steer_params();
+  rp.max_length = params.kappa;
+  Rng rng(1234);
+  struct Query {
+    Pose2 pose;
+    Vec2 target;
+  };
+  std::vector<Query> queries(256);
+  for (Query& q : queries) {
+    q.pose = {rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-3.14, 3.14)};
+    q.target = {rng.uniform(-4, 4), rng.uniform(-4, 4)};
+  }
+  clf::Rollout out;
+  std::size_t i = 0;
+  double samples = 0.0;
+  for (auto _ : state) {
+    const Query& q = queries[i++ & 255U];
+    clf::rollout_into(q.pose, q.target, clf, rp, out);
+    samples += static_cast<double>(out.samples.size());
+    benchmark::DoNotOptimize(out.samples.data());
+  }
+  state.counters["samples_per_edge"] = samples / static_cast<double>(state.iterations());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_PlannerExtend)->Arg(0)->Arg(1)->ArgNames({"model_reactive"});
 
 /// The cost of one more iteration on a tree grown to range(0) nodes.
 void BM_IterationAtTreeSize(benchmark::State& state) {

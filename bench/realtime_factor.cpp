@@ -6,16 +6,21 @@
 // the same cores.
 //
 // Usage: realtime_factor [SCENARIO_DIR] [--seconds S] [--repeats R] [--iterations N,...]
-//                        [--stall K,...]
+//                        [--stall K,...] [--set KEY=VALUE ...] [--vs KEY=VALUE ...]
 // Every (iterations, stall) pair is a column: N iterations per cycle at most,
 // a cycle ending after K iterations without a 1 % improvement (0: never).
 // --seconds inf simulates whole missions (up to each scenario's time limit).
+// --set overrides a scenario key for every column (as the CLI's --set); each
+// --vs "KEY=VALUE [KEY=VALUE ...]" adds the same columns again with those
+// overrides on top, interleaved with the others, so that configurations are
+// compared side by side.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -49,6 +54,8 @@ int main(int argc, char** argv) {
   int repeats = 3;
   std::vector<std::size_t> budgets{150};
   std::vector<std::size_t> stalls{40, 0};
+  std::vector<std::string> sets;
+  std::vector<std::string> variants{""};  // "" : the scenario as loaded (with --set)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seconds" && i + 1 < argc) {
@@ -59,12 +66,16 @@ int main(int argc, char** argv) {
       budgets = parse_list(argv[++i]);
     } else if (a == "--stall" && i + 1 < argc) {
       stalls = parse_list(argv[++i]);
+    } else if (a == "--set" && i + 1 < argc) {
+      sets.emplace_back(argv[++i]);
+    } else if (a == "--vs" && i + 1 < argc) {
+      variants.emplace_back(argv[++i]);
     } else if (!a.empty() && a[0] != '-') {
       dir = a;
     } else {
       std::fprintf(stderr,
                    "usage: realtime_factor [DIR] [--seconds S] [--repeats R] [--iterations N,...] "
-                   "[--stall K,...]\n");
+                   "[--stall K,...] [--set K=V ...] [--vs K=V ...]\n");
       return 2;
     }
   }
@@ -77,27 +88,66 @@ int main(int argc, char** argv) {
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.path().extension() == ".yaml") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
-  std::vector<std::pair<std::size_t, std::size_t>> columns;  // (iterations, stall)
-  for (std::size_t b : budgets)
-    for (std::size_t k : stalls) columns.emplace_back(b, k);
+  for (const std::string& kv : sets) {
+    if (kv.find('=') == std::string::npos) {
+      std::fprintf(stderr, "realtime_factor: --set takes KEY=VALUE, got '%s'\n", kv.c_str());
+      return 2;
+    }
+  }
+  for (std::size_t v = 1; v < variants.size(); ++v) {
+    if (variants[v].find('=') == std::string::npos) {
+      std::fprintf(stderr, "realtime_factor: --vs takes KEY=VALUE, got '%s'\n",
+                   variants[v].c_str());
+      return 2;
+    }
+  }
+  struct Column {
+    std::size_t iterations, stall, variant;
+  };
+  std::vector<Column> columns;
+  for (std::size_t v = 0; v < variants.size(); ++v)
+    for (std::size_t b : budgets)
+      for (std::size_t k : stalls) columns.push_back({b, k, v});
+  // Applies one or more space-separated KEY=VALUE overrides.
+  const auto apply = [](clfnav::io::Scenario& s, const std::string& overrides) {
+    std::size_t at = 0;
+    while (at < overrides.size()) {
+      const std::size_t end = std::min(overrides.find(' ', at), overrides.size());
+      const std::string_view kv = std::string_view(overrides).substr(at, end - at);
+      const std::size_t eq = kv.find('=');
+      if (eq != std::string_view::npos)
+        clfnav::io::apply_override(s, kv.substr(0, eq), kv.substr(eq + 1));
+      at = end + 1;
+    }
+  };
   std::printf("| scenario |");
-  for (const auto& [b, k] : columns)
-    std::printf(" x real time, %zu it/cycle, stall %zu | planner share |", b, k);
+  for (const Column& c : columns) {
+    std::printf(" x real time, %zu it/cycle, stall %zu%s%s | planner share |", c.iterations,
+                c.stall, c.variant > 0 ? ", " : "", variants[c.variant].c_str());
+  }
   std::printf("\n| --- |");
   for (std::size_t k = 0; k < columns.size(); ++k) std::printf(" --- | --- |");
   std::printf("\n");
   for (const std::string& file : files) {
-    const clfnav::io::Scenario s = clfnav::io::load_scenario(file);
-    const clfnav::io::LoadedWorld world = clfnav::io::load_world(s);
+    clfnav::io::Scenario s = clfnav::io::load_scenario(file);
+    for (const std::string& kv : sets) apply(s, kv);
+    std::vector<clfnav::io::Scenario> scenes(variants.size(), s);
+    std::vector<clfnav::io::LoadedWorld> worlds;
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      if (v > 0) apply(scenes[v], variants[v]);
+      worlds.push_back(clfnav::io::load_world(scenes[v]));
+    }
     std::printf("| %s |", s.name.c_str());
     std::vector<std::vector<double>> factors(columns.size()), shares(columns.size());
     // Repeats interleave the columns, so that they share the machine's moods.
     for (int r = 0; r < repeats; ++r) {
       for (std::size_t col = 0; col < columns.size(); ++col) {
-        clfnav::system::SimConfig c = clfnav::io::make_sim_config(s, world, s.seed);
-        c.system.time_limit = std::min(seconds, s.time_limit);
-        c.system.planner_iterations = columns[col].first;
-        c.system.planner_stall_iterations = columns[col].second;
+        const clfnav::io::Scenario& scene = scenes[columns[col].variant];
+        clfnav::system::SimConfig c =
+            clfnav::io::make_sim_config(scene, worlds[columns[col].variant], scene.seed);
+        c.system.time_limit = std::min(seconds, scene.time_limit);
+        c.system.planner_iterations = columns[col].iterations;
+        c.system.planner_stall_iterations = columns[col].stall;
         const auto t0 = std::chrono::steady_clock::now();
         const clfnav::system::SimResult res = clfnav::system::run_lockstep(c);
         const double wall =

@@ -32,7 +32,20 @@ struct PlanOptions {
   std::vector<std::string> overrides;
 };
 
-nlohmann::json plan_json(const planning::Plan& plan, std::uint64_t seed) {
+nlohmann::json stats_json(const planning::PlannerStats& st) {
+  return {{"rollouts", st.rollouts},
+          {"samples_rejected", st.samples_rejected},
+          {"extends_blocked", st.extends_blocked},
+          {"samples_outside_domain", st.samples_outside_domain},
+          {"parent_steers", st.parent_steers},
+          {"rewire_steers", st.rewire_steers},
+          {"rewires", st.rewires},
+          {"resteered", st.resteered},
+          {"warm_cut", st.warm_cut}};
+}
+
+nlohmann::json plan_json(const planning::Plan& plan, const planning::PlannerStats& stats,
+                         std::uint64_t seed) {
   nlohmann::json j;
   j["status"] = std::string(planning::to_string(plan.status));
   j["reason"] = plan.reason;
@@ -53,6 +66,7 @@ nlohmann::json plan_json(const planning::Plan& plan, std::uint64_t seed) {
   j["wayposes"] = wayposes;
   j["goal"] = {plan.goal.x, plan.goal.y};
   j["seed"] = seed;
+  j["stats"] = stats_json(stats);
   return j;
 }
 
@@ -120,7 +134,7 @@ int run_plan(const PlanOptions& o) {
   const map::LocalMap& local = cycle.local_map();
   const planning::ClfRrtStar& planner = cycle.planner();
   const Vec2 goal = record.goal;
-  const nlohmann::json j = plan_json(plan, seed);
+  const nlohmann::json j = plan_json(plan, planner.stats(), seed);
   if (o.json.empty()) {
     std::cout << j.dump(2) << "\n";
   } else {

@@ -14,7 +14,8 @@ ValidationError ClfParams::validate() const {
         std::pair{"ClfParams.k_delta2", k_delta2}}) {
     if (auto error = require_positive(name, value)) return error;
   }
-  return require_in_range("ClfParams.fov_hysteresis", fov_hysteresis, 0.0, 1.0);
+  if (auto e = require_in_range("ClfParams.fov_hysteresis", fov_hysteresis, 0.0, 1.0)) return e;
+  return require_in_range("ClfParams.fov_min_range", fov_min_range, 0.0, 5.0);
 }
 
 PolarState polar_state(const Pose2& pose_WB, Vec2 p_WT) noexcept {
@@ -65,9 +66,17 @@ double ramp_braking_angle(double yaw_rate, double max_yaw_acceleration) noexcept
   return max_yaw_acceleration > 0.0 ? yaw_rate * yaw_rate / (2.0 * max_yaw_acceleration) : 0.0;
 }
 
-bool turn_in_place(double delta, const ClfParams& params, bool turning, double yaw_rate,
-                   double max_yaw_acceleration) noexcept {
-  bool turn = turn_in_place(delta, params, turning);
+bool turn_in_place(const PolarState& state, const ClfParams& params, bool turning,
+                   TargetPhase phase) noexcept {
+  if (!turning && phase == TargetPhase::kUnderWay && !(state.r > params.fov_min_range))
+    return false;
+  return turn_in_place(state.delta, params, turning);
+}
+
+bool turn_in_place(const PolarState& state, const ClfParams& params, bool turning,
+                   TargetPhase phase, double yaw_rate, double max_yaw_acceleration) noexcept {
+  const double delta = state.delta;
+  bool turn = turn_in_place(state, params, turning, phase);
   if (turn && turning && max_yaw_acceleration > 0.0 && yaw_rate * delta > 0.0 &&
       turn_angle_left(delta, params) <= ramp_braking_angle(yaw_rate, max_yaw_acceleration))
     turn = false;

@@ -104,36 +104,18 @@ bool ended(Rollout& out, const RolloutParams& params, bool at_cap,
   return false;
 }
 
-/// With params.turn_rate > 0 and the target outside the field of view of
-/// the last sample: the turn into it (until |delta| is fov_hysteresis
-/// inside), walking straight at the target at params.turn_speed meanwhile
-/// (clf::turn_into_view_command: r falls at turn_speed, the bearing stays,
-/// the heading turns at turn_rate). Samples along it at most max_step_length
-/// and step_duration apart (one at its end for a turn in place), each with
-/// the turn's command at its own delta. The turn ends early once r reaches
-/// the tolerance or the path reaches max_length (@p at_cap). Returns the
-/// time it took (0: none).
-double turn_into_view(Vec2 p_WT, const ClfParams& clf_params, const RolloutParams& params,
-                      Rollout& out, bool& at_cap) noexcept {
-  at_cap = false;
-  if (!(params.turn_rate > 0.0)) return 0.0;
+/// The walking turn into view from the last sample (its pose @p s from the
+/// target), of @p duration [s] and @p walked [m] of path: the heading turns
+/// at params.turn_rate towards the target (@p direction, +-1) while the
+/// robot walks straight at it at params.turn_speed (r falls, the bearing of
+/// the target stays). Exact, so its samples are spaced only for the checks
+/// along it: at most max_step_length and min(step_duration, 10 dt) apart (one
+/// at its end for a turn in place), each with the turn's command at its own
+/// delta but the last, which has the law's.
+void append_walking_turn(const PolarState& s, double duration, double walked, double direction,
+                         Vec2 p_WT, const ClfParams& clf_params, const RolloutParams& params,
+                         Rollout& out) {
   RolloutSample& last = out.samples.back();
-  const PolarState s = polar_state(last.pose, p_WT);
-  if (!turn_in_place(s.delta, clf_params, false)) return 0.0;
-  const double direction = s.delta > 0.0 ? 1.0 : -1.0;
-  double duration = turn_angle_left(s.delta, clf_params) / params.turn_rate;
-  double walked = params.turn_speed * duration;
-  if (walked > 0.0) {
-    const double to_target = std::max(0.0, s.r - 0.5 * params.tolerance);
-    const double to_cap = params.max_length - last.length;
-    if (walked > to_target) walked = to_target;
-    if (walked >= to_cap) {
-      walked = to_cap;
-      at_cap = true;
-    }
-    duration = walked / params.turn_speed;
-  }
-  if (!(duration > 0.0)) return 0.0;
   const Pose2 from = last.pose;
   const Vec2 towards = s.r > 0.0 ? (1.0 / s.r) * (p_WT - from.position()) : Vec2{0.0, 0.0};
   const double t0 = last.t;
@@ -151,16 +133,55 @@ double turn_into_view(Vec2 p_WT, const ClfParams& clf_params, const RolloutParam
     const double f = static_cast<double>(i) / static_cast<double>(pieces);
     const Pose2 pose{from.x + f * walked * towards.x, from.y + f * walked * towards.y,
                      wrap_angle(from.theta + direction * f * duration * params.turn_rate)};
-    const PolarState here = polar_state(pose, p_WT);
     RolloutSample sample =
         make_rollout_sample(t0 + f * duration, length0 + f * walked, pose,
                             clf_command(pose, p_WT, clf_params), p_WT, clf_params, params.annotate);
     if (i < pieces) {
       sample.turning = true;
-      sample.command = turn_into_view_command(here, params.turn_rate, params.turn_speed);
+      sample.command =
+          turn_into_view_command(polar_state(pose, p_WT), params.turn_rate, params.turn_speed);
     }
     out.samples.push_back(sample);
   }
+}
+
+/// The length [m] a walking turn of @p duration [s] from the last sample
+/// (target at @p s) walks: turn_speed duration, but at most to half the
+/// tolerance short of the target and to the path-length cap (@p at_cap set
+/// then); @p duration shrinks to match.
+double walking_turn_length(const PolarState& s, const RolloutParams& params, const Rollout& out,
+                           double& duration, bool& at_cap) noexcept {
+  at_cap = false;
+  double walked = params.turn_speed * duration;
+  if (!(walked > 0.0)) return 0.0;
+  const double to_target = std::max(0.0, s.r - 0.5 * params.tolerance);
+  const double to_cap = params.max_length - out.samples.back().length;
+  if (walked > to_target) walked = to_target;
+  if (walked >= to_cap) {
+    walked = to_cap;
+    at_cap = true;
+  }
+  duration = walked / params.turn_speed;
+  return walked;
+}
+
+/// With params.turn_rate > 0 and the target outside the field of view of
+/// the last sample: the turn into it (until |delta| is fov_hysteresis
+/// inside, clf::turn_into_view_command; append_walking_turn). The turn ends
+/// early once r reaches the tolerance or the path reaches max_length
+/// (@p at_cap). Returns the time it took (0: none).
+double turn_into_view(Vec2 p_WT, const ClfParams& clf_params, const RolloutParams& params,
+                      Rollout& out, bool& at_cap) {
+  at_cap = false;
+  if (!(params.turn_rate > 0.0)) return 0.0;
+  const PolarState s = polar_state(out.samples.back().pose, p_WT);
+  const TargetPhase phase = out.samples.size() == 1 ? TargetPhase::kNew : TargetPhase::kUnderWay;
+  if (!turn_in_place(s, clf_params, false, phase)) return 0.0;
+  double duration = turn_angle_left(s.delta, clf_params) / params.turn_rate;
+  const double walked = walking_turn_length(s, params, out, duration, at_cap);
+  if (!(duration > 0.0)) return 0.0;
+  append_walking_turn(s, duration, walked, s.delta > 0.0 ? 1.0 : -1.0, p_WT, clf_params, params,
+                      out);
   return duration;
 }
 
@@ -268,6 +289,43 @@ void rollout_piecewise(const Pose2& start, Vec2 p_WT, const ClfParams& clf_param
 /// [rad] the largest heading change of one held step of a shaped turn into view.
 constexpr double kTurnStep = 0.05;
 
+/// The mean over a step of @p h [s] of the command the ramp moves from
+/// @p previous to @p end (its value after the step): the straight line
+/// between them, reached at tau = the largest change over its rate (<= h)
+/// and held after that, so mean = previous + (end - previous)(1 - tau/2h).
+/// A held command with this mean moves the robot as the ramp does on a
+/// straight line and turns it by the same angle.
+BodyCommand ramp_mean(const BodyCommand& previous, const BodyCommand& end, double h,
+                      const RolloutParams& params) noexcept {
+  double tau = 0.0;
+  const auto reach = [&tau](double change, double rate) {
+    if (rate > 0.0) tau = std::max(tau, std::abs(change) / rate);
+  };
+  const BodyCommand d{end.v_x - previous.v_x, end.v_y - previous.v_y,
+                      end.yaw_rate - previous.yaw_rate};
+  reach(d.v_x, params.max_acceleration);
+  reach(d.v_y, params.max_acceleration);
+  reach(d.yaw_rate, params.max_yaw_acceleration);
+  // Without a ramp on a component the change is immediate (tau 0 for it).
+  const double f = h > 0.0 ? 1.0 - 0.5 * std::min(tau, h) / h : 0.5;
+  return {previous.v_x + f * d.v_x, previous.v_y + f * d.v_y, previous.yaw_rate + f * d.yaw_rate};
+}
+
+/// True when the command ramp holds the turn's command @p wanted: the yaw
+/// rate has reached turn_rate and the velocity, which only rotates with the
+/// body (at turn_rate), is within one such step's reach of it, so that the
+/// ramp follows it from then on.
+bool ramp_follows_turn(const BodyCommand& previous, const BodyCommand& wanted,
+                       const RolloutParams& params) noexcept {
+  const double h = kTurnStep / params.turn_rate;
+  const auto within = [h](double change, double rate) {
+    return !(rate > 0.0) || std::abs(change) <= rate * h;
+  };
+  return std::abs(wanted.yaw_rate - previous.yaw_rate) <= 1e-12 * params.turn_rate &&
+         within(wanted.v_x - previous.v_x, params.max_acceleration) &&
+         within(wanted.v_y - previous.v_y, params.max_acceleration);
+}
+
 /// The shaped rollout: the reactive loop's tick, one held command per step
 /// (see RolloutParams::shaped()).
 void rollout_shaped(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
@@ -280,11 +338,38 @@ void rollout_shaped(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
   for (std::size_t step = 0; step < params.max_steps; ++step) {
     const PolarState s = polar_state(pose, p_WT);
     const bool may_turn = params.turn_rate > 0.0;
-    turning = may_turn && turn_in_place(s.delta, clf_params, turning, previous.yaw_rate,
-                                        params.max_yaw_acceleration);
+    turning = may_turn && turn_in_place(s, clf_params, turning,
+                                        step == 0 ? TargetPhase::kNew : TargetPhase::kUnderWay,
+                                        previous.yaw_rate, params.max_yaw_acceleration);
     BodyCommand wanted;
     if (turning) {
       wanted = turn_into_view_command(s, params.turn_rate, params.turn_speed);
+      if (ramp_follows_turn(previous, wanted, params)) {
+        // The ramp holds the turn's command (which only rotates with the
+        // body, slower than the ramp can follow): the walking turn is exact,
+        // up to where the rule ends it with the ramp's braking angle.
+        double duration = (turn_angle_left(s.delta, clf_params) -
+                           ramp_braking_angle(wanted.yaw_rate, params.max_yaw_acceleration)) /
+                          params.turn_rate;
+        bool at_cap = false;
+        const double walked = walking_turn_length(s, params, out, duration, at_cap);
+        if (duration > kTurnStep / params.turn_rate) {
+          append_walking_turn(s, duration, walked, wanted.yaw_rate > 0.0 ? 1.0 : -1.0, p_WT,
+                              clf_params, params, out);
+          RolloutSample& end = out.samples.back();
+          pose = end.pose;
+          t = end.t;
+          length = end.length;
+          previous =
+              turn_into_view_command(polar_state(pose, p_WT), params.turn_rate, params.turn_speed);
+          end.command = previous;
+          end.turning = true;
+          out.final_command = previous;
+          if (ended(out, params, at_cap, keep_going)) return;
+          turning = false;  // the rule ends the turn here (it did not end early)
+          continue;
+        }
+      }
     } else {
       wanted = params.cruise_speed > 0.0 ? clf_command_at_speed(s, clf_params, params.cruise_speed)
                                          : clf_command(s, clf_params);
@@ -301,6 +386,14 @@ void rollout_shaped(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
     // step's end (where the reactive loop ends it, to within its tick).
     const double yaw = std::max(std::abs(wanted.yaw_rate), std::abs(previous.yaw_rate));
     if (yaw > 0.0) h = std::min(h, params.max_step_turn / yaw);
+    // ... and the bearing of the target turning at most that much: close to
+    // the target a sideways step swings it, and with it the command the loop
+    // re-reads at every tick (and its field-of-view rule).
+    const auto across = [&s](const BodyCommand& u) {
+      return std::abs(u.v_y * std::cos(s.delta) - u.v_x * std::sin(s.delta));
+    };
+    const double swing = std::max(across(wanted), across(previous));
+    if (swing > 0.0) h = std::min(h, params.max_step_turn * s.r / swing);
     if (turning && std::abs(wanted.yaw_rate) > 0.0) {
       // A held command's arc bends the walking turn's straight line towards
       // the target (the loop re-reads delta at every tick): at most
@@ -312,8 +405,7 @@ void rollout_shaped(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
     }
     const BodyCommand end =
         ramp_command(previous, wanted, h, params.max_acceleration, params.max_yaw_acceleration);
-    BodyCommand held{0.5 * (previous.v_x + end.v_x), 0.5 * (previous.v_y + end.v_y),
-                     0.5 * (previous.yaw_rate + end.yaw_rate)};
+    const BodyCommand held = ramp_mean(previous, end, h, params);
     const double held_speed = held.speed();
     bool at_cap = false;
     if (length + held_speed * h >= params.max_length) {

@@ -405,7 +405,8 @@ std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
            "cost (false: the CLF alone)"),
       bind(p, s, "model_reactive", &P::model_reactive, "-",
            "Steer rolls out the reactive loop's cruise speed, limits and ramp (reactive.max_*) "
-           "from each node's command (false: the law itself)"),
+           "from each node's command (false: the law itself; then use "
+           "reactive.waypose_tolerance 0.4)"),
       bind(p, s, "lower_bound_pruning", &P::lower_bound_pruning, "-",
            "skip ChooseParent/ReWire candidates whose cost bound cannot win (same tree)"),
       bind(p, s, "clearance_margin", &P::clearance_margin, "m",
@@ -433,7 +434,10 @@ std::vector<Binding> clf_bindings(clf::ClfParams& p) {
       bind(p, s, "k_delta2", &clf::ClfParams::k_delta2, "m", "distance of half angular gain, > 0"),
       bind(p, s, "fov_hysteresis", &clf::ClfParams::fov_hysteresis, "rad",
            "a turn in place into the FoV (planner and reactive loop) ends this far inside it, "
-           "[0, 1]")};
+           "[0, 1]"),
+      bind(p, s, "fov_min_range", &clf::ClfParams::fov_min_range, "m",
+           "... and begins only farther than this from the target, [0, 5] (0: the angle "
+           "alone)")};
 }
 
 std::vector<Binding> robot_bindings(sim::AlipParams& a, RobotParams& r) {

@@ -314,24 +314,96 @@ double ClfRrtStar::clearance_normal() const noexcept {
   return robot_.footprint_radius + half_diagonal + params_.clearance_margin;
 }
 
+namespace {
+
+/// Calls @p visit(cell clearance) for every cell of @p local that the segment
+/// @p a -> @p b passes through, in order (Amanatides and Woo's traversal; a
+/// cell it only touches at a corner counts as well); 0 outside the map. Stops
+/// and returns false once @p visit does.
+template <class Visit>
+bool for_each_cell_on_segment(const map::LocalMap& local, Vec2 a, Vec2 b, Visit&& visit) {
+  const map::GridGeometry& g = local.geometry();
+  const std::span<const float> clearance = local.clearance();
+  const double inv = 1.0 / g.resolution;
+  const double ax = (a.x - g.origin.x) * inv;
+  const double ay = (a.y - g.origin.y) * inv;
+  const double dx = (b.x - a.x) * inv;
+  const double dy = (b.y - a.y) * inv;
+  // As GridGeometry::cell_of: a point within 1e-9 of a cell boundary is on it.
+  const auto cell = [](double u) {
+    return std::floor(u + 1e-9);
+  };
+  long cx = static_cast<long>(cell(ax));
+  long cy = static_cast<long>(cell(ay));
+  const long ex = static_cast<long>(cell(ax + dx));
+  const long ey = static_cast<long>(cell(ay + dy));
+  const auto value = [&](long x, long y) {
+    if (x < 0 || y < 0 || x >= g.width || y >= g.height) return 0.0;
+    return static_cast<double>(
+        clearance[static_cast<std::size_t>(y) * static_cast<std::size_t>(g.width) +
+                  static_cast<std::size_t>(x)]);
+  };
+  if (!visit(value(cx, cy))) return false;
+  const long step_x = dx > 0.0 ? 1 : -1;
+  const long step_y = dy > 0.0 ? 1 : -1;
+  const double inf = std::numeric_limits<double>::infinity();
+  // Parameter t in [0, 1] along the segment at the next x and y boundaries.
+  const double delta_x = dx != 0.0 ? std::abs(1.0 / dx) : inf;
+  const double delta_y = dy != 0.0 ? std::abs(1.0 / dy) : inf;
+  double next_x = dx != 0.0 ? ((dx > 0.0 ? cell(ax) + 1.0 : cell(ax)) - ax) / dx : inf;
+  double next_y = dy != 0.0 ? ((dy > 0.0 ? cell(ay) + 1.0 : cell(ay)) - ay) / dy : inf;
+  // At most the cells between the two ends (a corner crossing visits both).
+  for (long left = std::abs(ex - cx) + std::abs(ey - cy); left > 0; --left) {
+    if (std::abs(next_x - next_y) <= 1e-12) {
+      // Through a corner: the two side cells as well.
+      if (!visit(value(cx + step_x, cy)) || !visit(value(cx, cy + step_y))) return false;
+      cx += step_x;
+      cy += step_y;
+      next_x += delta_x;
+      next_y += delta_y;
+      --left;
+    } else if (next_x < next_y) {
+      cx += step_x;
+      next_x += delta_x;
+    } else {
+      cy += step_y;
+      next_y += delta_y;
+    }
+    if (!visit(value(cx, cy))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 bool ClfRrtStar::collision_free(std::span<const Pose2> samples, double& level) const noexcept {
   const double r = clearance_normal();
   // Once the level has reached N it stays (the normal requirement; for a
   // start with normal clearance, the whole tree) and this is the plain test.
   double q = level;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    // Every point between two samples is within half their spacing of one.
-    double spacing = 0.0;
-    if (i > 0)
-      spacing = std::max(spacing, (samples[i].position() - samples[i - 1].position()).norm());
-    if (i + 1 < samples.size())
-      spacing = std::max(spacing, (samples[i + 1].position() - samples[i].position()).norm());
-    const double required = std::min(r + 0.5 * spacing, q);
-    const double clearance = static_cast<double>(local_->clearance_at(samples[i].position()));
-    if (!(clearance > required)) return false;
+  double required = 0.0;
+  const auto passes = [&](double clearance) {
+    if (!(clearance > std::min(required, q))) return false;
     // Leaving a tight start: the clearance may not fall below the largest
     // one seen so far (less 1 mm) until that reaches N.
     if (q < r) q = std::max(q, clearance - 1e-3);
+    return true;
+  };
+  // Every cell each chord between samples passes through is tested (a
+  // walking turn's samples lie up to max_step_length apart): a point in a
+  // cell is within half a diagonal of its centre, which N includes. A held
+  // command's arc leaves its chord by at most its sagitta, L |dtheta| / 8
+  // (the velocity turns with the heading), which the chord's cells add.
+  if (samples.size() == 1) {
+    required = r;
+    if (!passes(static_cast<double>(local_->clearance_at(samples[0].position())))) return false;
+  }
+  for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
+    const Vec2 a = samples[i].position();
+    const Vec2 b = samples[i + 1].position();
+    const double turn = std::abs(angle_difference(samples[i + 1].theta, samples[i].theta));
+    required = r + 0.125 * (b - a).norm() * std::min(turn, kPi);
+    if (!for_each_cell_on_segment(*local_, a, b, passes)) return false;
   }
   level = q;
   return true;

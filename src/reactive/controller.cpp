@@ -174,8 +174,11 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   }
   // Field of view (Remark III.2): turn into it until well inside, ending
   // early by the ramp's braking angle (the rule Steer rolls out too).
-  turning_ =
-      clf::turn_in_place(s.delta, clf_, turning_, previous_.yaw_rate, params_.max_yaw_acceleration);
+  const clf::TargetPhase phase =
+      out.target == last_target_ ? clf::TargetPhase::kUnderWay : clf::TargetPhase::kNew;
+  last_target_ = out.target;
+  turning_ = clf::turn_in_place(s, clf_, turning_, phase, previous_.yaw_rate,
+                                params_.max_yaw_acceleration);
   out.stop_cause = StopCause::kNone;
   if (turning_) {
     out.behavior = Behavior::kTurnInPlace;

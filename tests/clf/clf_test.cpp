@@ -289,5 +289,34 @@ TEST(FieldOfView, TurnInPlaceStartsOutsideAndEndsHysteresisInside) {
   EXPECT_NE(p.validate()->find("ClfParams.fov_hysteresis = 1.5"), std::string::npos);
 }
 
+// Close to the target no turn into view begins (the bearing swings there
+// with every centimetre); one under way ends by the angle alone.
+TEST(FieldOfView, ATurnBeginsOnlyBeyondTheMinimumRange) {
+  ClfParams p;
+  const double fov = fov_half_angle(p);
+  const double behind = fov + 0.3;
+  EXPECT_FALSE(
+      turn_in_place(PolarState{0.5 * p.fov_min_range, behind}, p, false, TargetPhase::kUnderWay));
+  EXPECT_FALSE(
+      turn_in_place(PolarState{p.fov_min_range, -behind}, p, false, TargetPhase::kUnderWay));
+  EXPECT_TRUE(
+      turn_in_place(PolarState{p.fov_min_range + 1e-6, behind}, p, false, TargetPhase::kUnderWay));
+  EXPECT_TRUE(
+      turn_in_place(PolarState{0.5 * p.fov_min_range, behind}, p, true, TargetPhase::kUnderWay));
+  EXPECT_FALSE(
+      turn_in_place(PolarState{0.5 * p.fov_min_range, 0.1}, p, true, TargetPhase::kUnderWay));
+  // At a new target (an edge's start) a turn begins at any range.
+  EXPECT_TRUE(
+      turn_in_place(PolarState{0.5 * p.fov_min_range, behind}, p, false, TargetPhase::kNew));
+  // The ramp's rule keeps it.
+  EXPECT_FALSE(turn_in_place(PolarState{0.5 * p.fov_min_range, behind}, p, false,
+                             TargetPhase::kUnderWay, 0.0, 1.0));
+  EXPECT_TRUE(turn_in_place(PolarState{2.0, behind}, p, false, TargetPhase::kUnderWay, 0.0, 1.0));
+  p.fov_min_range = 0.0;
+  EXPECT_TRUE(turn_in_place(PolarState{0.01, behind}, p, false, TargetPhase::kUnderWay));
+  p.fov_min_range = -0.1;
+  EXPECT_NE(p.validate()->find("ClfParams.fov_min_range = -0.1"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace clfnav::clf

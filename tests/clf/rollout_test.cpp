@@ -326,6 +326,89 @@ TEST(Rollout, TheWalkingTurnGoesStraightAtTheTargetWhileItTurns) {
   EXPECT_NE(bad.validate()->find("RolloutParams.turn_speed"), std::string::npos);
 }
 
+/// Steer's shaped rollout with the planner's defaults: cruise at 0.7 m/s,
+/// the robot's limits, a 1 m/s^2 and 1 rad/s^2 ramp, the walking turn.
+RolloutParams shaped() {
+  RolloutParams p;
+  p.mode = CommandMode::kPiecewiseConstant;
+  p.step_duration = 0.5;
+  p.dt = 0.5;
+  p.max_step_length = 0.1;
+  p.max_step_turn = 0.2;
+  p.turn_rate = 0.35;
+  p.turn_speed = 0.2;
+  p.cruise_speed = 0.7;
+  p.max_forward_speed = 0.7;
+  p.max_lateral_speed = 0.2;
+  p.max_yaw_rate = 0.5;
+  p.max_acceleration = 1.0;
+  p.max_yaw_acceleration = 1.0;
+  return p;
+}
+
+// Each held step of a shaped rollout has the mean of the ramp over it, also
+// when the ramp reaches its command within the step: from rest straight
+// ahead, the path is exactly 0.5 a t^2 up to cruise speed, then 0.7 m/s.
+TEST(Rollout, ShapedStepsMoveAsTheRampDoes) {
+  const ClfParams clf;
+  RolloutParams p = shaped();
+  p.max_length = 3.0;
+  const Rollout r = rollout({0.0, 0.0, 0.0}, {10.0, 0.0}, clf, p);
+  ASSERT_EQ(r.end, RolloutEnd::kMaxLength);
+  const double v = 0.7;
+  const double t_cruise = v / p.max_acceleration;
+  std::size_t across = 0;  // steps in which the ramp reaches cruise speed
+  for (std::size_t i = 1; i < r.samples.size(); ++i) {
+    const double t = r.samples[i].t;
+    const double expected =
+        t <= t_cruise ? 0.5 * p.max_acceleration * t * t : 0.5 * v * t_cruise + v * (t - t_cruise);
+    EXPECT_NEAR(r.samples[i].length, expected, 1e-9) << "sample " << i << " at " << t << " s";
+    EXPECT_NEAR(r.samples[i].pose.x, expected, 1e-9);
+    if (r.samples[i - 1].t < t_cruise && t > t_cruise) ++across;
+  }
+  EXPECT_EQ(across, 1u);
+  EXPECT_NEAR(r.final_command.v_x, v, 1e-12);
+}
+
+// Once the ramp holds the walking turn's command, the shaped rollout walks
+// the turn exactly (straight at the target, the heading at turn_rate) in
+// a few samples, and ends it where the rule with the ramp's braking angle
+// does.
+TEST(Rollout, TheShapedWalkingTurnIsExactOnceTheRampFollowsIt) {
+  const ClfParams clf;
+  const RolloutParams p = shaped();
+  const Pose2 start{0.0, 0.0, 0.0};
+  const Vec2 behind{-2.0, 1.0};  // delta = 2.68 rad
+  const Rollout r = rollout(start, behind, clf, p);
+  ASSERT_EQ(r.end, RolloutEnd::kReachedTarget);
+  std::size_t turning = 0;
+  std::size_t straight = 0;
+  for (std::size_t i = 1; i < r.samples.size(); ++i) {
+    const RolloutSample& a = r.samples[i - 1];
+    const RolloutSample& b = r.samples[i];
+    if (!a.turning) continue;
+    ++turning;
+    if (std::abs(a.command.yaw_rate - p.turn_rate) > 1e-12) continue;  // ramping in
+    if (!b.turning) continue;
+    // The bearing of the target stays, r falls at turn_speed.
+    const PolarState sa = polar_state(a.pose, behind);
+    const PolarState sb = polar_state(b.pose, behind);
+    EXPECT_NEAR(wrap_angle(sb.delta + b.pose.theta), wrap_angle(sa.delta + a.pose.theta), 1e-9);
+    EXPECT_NEAR(sa.r - sb.r, p.turn_speed * (b.t - a.t), 1e-9);
+    EXPECT_NEAR(angle_difference(b.pose.theta, a.pose.theta), p.turn_rate * (b.t - a.t), 1e-9);
+    ++straight;
+  }
+  EXPECT_GE(straight, 5u);
+  // Ramping in takes steps of 0.05 rad; the rest is pieces of 0.1 m / 0.5 s.
+  EXPECT_LE(turning, 25u);
+  // The turn ends where the rule ends it under the ramp.
+  std::size_t last = 0;
+  while (r.samples[last + 1].turning) ++last;
+  const RolloutSample& end = r.samples[last + 1];
+  const PolarState s = polar_state(end.pose, behind);
+  EXPECT_NEAR(turn_angle_left(s.delta, clf), ramp_braking_angle(p.turn_rate, 1.0), 1e-9);
+}
+
 TEST(Rollout, EndNames) {
   EXPECT_EQ(to_string(RolloutEnd::kReachedTarget), "reached_target");
   EXPECT_EQ(to_string(RolloutEnd::kMaxLength), "max_length");

@@ -482,6 +482,9 @@ TEST(ClipGoal, PullsAFarGoalOntoTheLocalMapBorder) {
 // y < 0): round the box on the plateau or down the slope is the same length,
 // and the path goes the low way. (With |C_e - z_r| every cell below the robot
 // cost the same as level ground, and the slope's cost sent it over the top.)
+// 6000 iterations: with Steer's model of the reactive loop (the default) a
+// node's command is part of its state, fewer subtree rewires succeed, and
+// 3000 found the low way on 1 of the 3 seeds (the CLF alone: 3 of 3).
 TEST(Planner, GoesTheLowWayRoundABoxOnAPlateauEdge) {
   map::GridMap m({0.05, {-6.0, -6.0}, 240, 240});
   const map::LayerId e = m.add_layer(map::layers::kElevation, 0.0f);
@@ -497,7 +500,7 @@ TEST(Planner, GoesTheLowWayRoundABoxOnAPlateauEdge) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     ClfRrtStar planner{PlannerParams{}, clf::ClfParams{}, RobotParams{}};
     ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {3.0, 0.0}, seed), PlanStatus::kExact);
-    const Plan p = planner.solve(iterations(3000));
+    const Plan p = planner.solve(iterations(6000));
     ASSERT_EQ(p.status, PlanStatus::kExact);
     double y_at_box = 0.0;
     double best = 1e9;
@@ -590,7 +593,7 @@ TEST(Planner, GoldenPlanCostForSeed7) {
   ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
   const Plan p = f.planner.solve(iterations(3000));
   ASSERT_EQ(p.status, PlanStatus::kExact);
-  EXPECT_NEAR(p.cost, 11.721199337339, 1e-9);
+  EXPECT_NEAR(p.cost, 11.662571899432807, 1e-9);
 }
 
 // Lower-bound pruning (ChooseParent, ReWire, and rollouts stopped once their
@@ -642,11 +645,11 @@ map::GridMap slit_scene(double width) {
 }
 
 // The narrow-passage problem of RRTs: a slit that leaves the planner a few
-// centimetres of lateral room (0.9 m wide: the edges need 0.2 + 0.15 m plus
-// half a cell diagonal and half the sample gap from the wall). Samples near a
+// centimetres of lateral room (0.8 m wide: every cell an edge passes through
+// needs 0.2 + 0.15 m plus half a cell diagonal from the wall). Samples near a
 // route through it (as the global layer gives) find it far more often.
 TEST(Planner, ARouteThroughASlitIsFoundMoreOften) {
-  const map::GridMap global = slit_scene(0.9);
+  const map::GridMap global = slit_scene(0.8);
   const map::LocalMap local =
       map::LocalMapBuilder(map::LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
   const std::vector<Vec2> route{{-3.0, 1.0}, {-0.5, 0.0}, {0.5, 0.0}, {3.0, -1.0}};
@@ -659,7 +662,7 @@ TEST(Planner, ARouteThroughASlitIsFoundMoreOften) {
       if (planner.solve(iterations(300)).status == PlanStatus::kExact) ++found[guided];
     }
   }
-  // Measured: 5 of 20 without the route, 15 of 20 with it.
+  // Measured: 7 of 20 without the route, 16 of 20 with it.
   EXPECT_GE(found[1], 12);
   EXPECT_GE(found[1], found[0] + 6);
 }

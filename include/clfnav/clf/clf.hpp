@@ -35,9 +35,17 @@ struct ClfParams {
   /// [rad] a turn in place into the field of view (turn_in_place()) goes on
   /// until |delta| is this far inside it, [0, 1] (not in the paper's table).
   double fov_hysteresis{0.17};
+  /// [m] ... and, once the robot walks towards a target, begins only
+  /// farther than this from it: closer, the law walks the last piece
+  /// (sideways, or backwards, for a few centimetres). An edge to a target
+  /// behind still starts with its turn (clf::TargetPhase). There the bearing swings with every
+  /// centimetre of offset, so a turn would hinge on millimetres between the plan and the walk;
+  /// about one step of the biped at full speed (0.7 m/s x 0.3 s), [0, 5]
+  /// (not in the paper; 0: the angle alone).
+  double fov_min_range{0.2};
 
-  /// Empty when every gain is finite and > 0 and fov_hysteresis in [0, 1];
-  /// else names the field and value.
+  /// Empty when every gain is finite and > 0, fov_hysteresis in [0, 1] and
+  /// fov_min_range in [0, 5]; else names the field and value.
   [[nodiscard]] ValidationError validate() const;
 };
 
@@ -74,6 +82,20 @@ struct PolarState {
 /// fov_hysteresis. Returns whether it turns in place at @p delta.
 [[nodiscard]] bool turn_in_place(double delta, const ClfParams& params, bool turning) noexcept;
 
+/// Where a rollout or the reactive loop is on its way to a target, for the
+/// range rule of the field of view (ClfParams::fov_min_range).
+enum class TargetPhase {
+  kNew,       ///< the target has just become the one walked to (an edge's start).
+  kUnderWay,  ///< the robot has walked towards it since.
+};
+
+/// The same at the polar state @p state, with the range rule: on its way
+/// (@p phase kUnderWay) a turn begins only while r > fov_min_range; at a
+/// new target it begins at any range, so that an edge to a target behind
+/// always starts with its turn. A turn under way ends by the angle alone.
+[[nodiscard]] bool turn_in_place(const PolarState& state, const ClfParams& params, bool turning,
+                                 TargetPhase phase) noexcept;
+
 /// The motion into the field of view (Remark III.2, with walking): yaw
 /// towards the target at @p turn_rate [rad/s] and walk straight at it at
 /// @p walk_speed [m/s], so that r_dot = -walk_speed and delta_dot =
@@ -93,13 +115,15 @@ struct PolarState {
 /// a ramp (@p max_yaw_acceleration 0).
 [[nodiscard]] double ramp_braking_angle(double yaw_rate, double max_yaw_acceleration) noexcept;
 
-/// The field-of-view rule with the command ramp: turn_in_place(), and a turn
-/// under way ends early by the angle the ramp still turns while it brakes
-/// the yaw rate, w^2 / (2 @p max_yaw_acceleration) with w = @p yaw_rate (the
-/// command now, turning towards delta), so that the robot walks on from the
-/// heading the rule aims at. @p max_yaw_acceleration 0: no ramp.
-[[nodiscard]] bool turn_in_place(double delta, const ClfParams& params, bool turning,
-                                 double yaw_rate, double max_yaw_acceleration) noexcept;
+/// The field-of-view rule with the command ramp: turn_in_place() at
+/// @p state (with the range rule of @p phase), and a turn under way ends
+/// early by the angle the ramp still turns while it brakes the yaw rate,
+/// w^2 / (2 @p max_yaw_acceleration) with w = @p yaw_rate (the command now,
+/// turning towards delta), so that the robot walks on from the heading the
+/// rule aims at. @p max_yaw_acceleration 0: no ramp.
+[[nodiscard]] bool turn_in_place(const PolarState& state, const ClfParams& params, bool turning,
+                                 TargetPhase phase, double yaw_rate,
+                                 double max_yaw_acceleration) noexcept;
 
 /// The law's command (clf_command) scaled as a whole so that its radial
 /// speed is @p v_r [m/s]: a time scaling of the CLF's vector field, whose

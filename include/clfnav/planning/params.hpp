@@ -48,13 +48,11 @@ struct PlannerParams {
   /// speed law away from the goal), saturated by the robot's limits, and
   /// through the command ramp below, from the command the robot has at the
   /// edge's start (each node keeps it). With reactive.waypose_tolerance
-  /// 0.05 the robot walks its plans within 0.063 m and the suite is faster
-  /// (docs/reactive.md, "What is planned is what is walked"), but the shaped
-  /// rollouts cost lockstep speed (outdoor scenes 83-87x real time against
-  /// 114-122x), below issue 11's 100x bar, so it is not the default yet.
-  /// false (the default): the law itself (the paper's edges; the ramp then
-  /// rounds every corner of a plan the robot walks).
-  bool model_reactive{false};
+  /// 0.05 (the default) the robot walks its plans within 0.057 m
+  /// (docs/reactive.md, "What is planned is what is walked"). false: the law
+  /// itself (the paper's edges; the ramp then rounds every corner of a plan
+  /// the robot walks, by up to 0.17 m; use waypose_tolerance 0.4 with it).
+  bool model_reactive{true};
   /// [m/s^2] the reactive loop's ramp of v_x, v_y (reactive.max_acceleration;
   /// the system sets it from there), >= 0 (0: none).
   double ramp_acceleration{1.0};

@@ -52,12 +52,12 @@ struct ReactiveParams {
   double rate{300.0};     ///< [Hz] tick rate (the runner's), [1, 10000].
   /// [m] advance to the next waypose within this distance, or once the
   /// robot's progress along the plan's trajectory has passed it, (0, 5].
-  /// With planner.model_reactive, 0.05 makes the robot turn where each
-  /// planned edge ends (docs/reactive.md: the plan is then walked within
-  /// 0.063 m); without it (the default), 0.4 cuts the corners the ramp
-  /// rounds anyway. Pure pursuit reaches a waypose within max(this,
-  /// lookahead).
-  double waypose_tolerance{0.4};
+  /// 0.05 (with planner.model_reactive, the default) makes the robot turn
+  /// where each planned edge ends: it walks its plans within 0.057 m
+  /// (docs/reactive.md). Steer's CLF alone (model_reactive false) wants 0.4,
+  /// which cuts the corners the ramp rounds anyway. Pure pursuit reaches a
+  /// waypose within max(this, lookahead).
+  double waypose_tolerance{0.05};
   /// [rad] ... or, for a plan without waypose samples (hand-made), when the
   /// waypose lies this far behind (|delta|, about 150 deg), (pi/2, pi].
   double behind_angle{2.6};
@@ -146,6 +146,9 @@ class ReactiveController {
   std::size_t index_{1};
   std::size_t progress_{0};  ///< nearest trajectory segment so far (the robot's progress).
   bool turning_{false};
+  /// The target of the last walking tick (NaN: none): a different one is new
+  /// (clf::TargetPhase), where a turn into view may begin at any range.
+  Vec2 last_target_{NAN, NAN};
 };
 
 }  // namespace clfnav::reactive
