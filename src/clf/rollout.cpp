@@ -386,14 +386,6 @@ void rollout_shaped(const Pose2& start, Vec2 p_WT, const ClfParams& clf_params,
     // step's end (where the reactive loop ends it, to within its tick).
     const double yaw = std::max(std::abs(wanted.yaw_rate), std::abs(previous.yaw_rate));
     if (yaw > 0.0) h = std::min(h, params.max_step_turn / yaw);
-    // ... and the bearing of the target turning at most that much: close to
-    // the target a sideways step swings it, and with it the command the loop
-    // re-reads at every tick (and its field-of-view rule).
-    const auto across = [&s](const BodyCommand& u) {
-      return std::abs(u.v_y * std::cos(s.delta) - u.v_x * std::sin(s.delta));
-    };
-    const double swing = std::max(across(wanted), across(previous));
-    if (swing > 0.0) h = std::min(h, params.max_step_turn * s.r / swing);
     if (turning && std::abs(wanted.yaw_rate) > 0.0) {
       // A held command's arc bends the walking turn's straight line towards
       // the target (the loop re-reads delta at every tick): at most

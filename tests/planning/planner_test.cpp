@@ -593,7 +593,7 @@ TEST(Planner, GoldenPlanCostForSeed7) {
   ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
   const Plan p = f.planner.solve(iterations(3000));
   ASSERT_EQ(p.status, PlanStatus::kExact);
-  EXPECT_NEAR(p.cost, 11.662571899432807, 1e-9);
+  EXPECT_NEAR(p.cost, 11.661112789715487, 1e-9);
 }
 
 // Lower-bound pruning (ChooseParent, ReWire, and rollouts stopped once their

@@ -79,24 +79,24 @@ double farthest_from_the_plan(const ReactiveParams& params,
   return worst;
 }
 
-// Measured (issue 12, item 2, which asks for 0.1 m). With Steer rolling out
-// the reactive loop's cruise, ramp and walking turn into view
-// (planner.model_reactive) and a 0.05 m waypose tolerance: 0.063 m. With
-// Steer's CLF alone and the same tolerance, 0.173 m: the ramp rounds every
-// corner of the plan; the defaults (the CLF alone, 0.4 m, which turns early
-// and cuts corners): 0.228 m. Without the ramp on either side (the CLF
-// alone), 0.047 m.
+// Measured (issue 12, item 2, which asks for 0.1 m). The defaults: Steer
+// rolls out the reactive loop's cruise, ramp and walking turn into view
+// (planner.model_reactive) and the waypose tolerance is 0.05 m: 0.059 m.
+// With Steer's CLF alone and the same tolerance, 0.192 m: the ramp rounds
+// every corner of the plan; the CLF alone with 0.4 m (the defaults before,
+// which turn early and cut corners): 0.263 m. Without the ramp on either
+// side (the CLF alone), 0.045 m.
 TEST(Tracking, TheKinematicRobotWalksThePlannedTrajectory) {
-  EXPECT_LE(farthest_from_the_plan(ReactiveParams{}, planning::PlannerParams{}), 0.25);
-  ReactiveParams close;
-  close.waypose_tolerance = 0.05;
-  planning::PlannerParams modelled;
-  modelled.model_reactive = true;
-  EXPECT_LE(farthest_from_the_plan(close, modelled), 0.1);
+  const ReactiveParams defaults;
+  ASSERT_TRUE(planning::PlannerParams{}.model_reactive);
+  EXPECT_LE(farthest_from_the_plan(defaults, planning::PlannerParams{}), 0.1);
   planning::PlannerParams law;
   law.model_reactive = false;
-  EXPECT_GT(farthest_from_the_plan(close, law), 0.15);
-  ReactiveParams no_ramp = close;
+  EXPECT_GT(farthest_from_the_plan(defaults, law), 0.15);
+  ReactiveParams early = defaults;
+  early.waypose_tolerance = 0.4;
+  EXPECT_GT(farthest_from_the_plan(early, law), 0.2);
+  ReactiveParams no_ramp = defaults;
   no_ramp.max_acceleration = 0.0;
   no_ramp.max_yaw_acceleration = 0.0;
   planning::PlannerParams plain = law;
@@ -158,9 +158,10 @@ TEST(Tracking, SteerRollsOutWhatTheReactiveLoopWalks) {
     EXPECT_TRUE(arrived) << "trial " << trial;
   }
   EXPECT_GT(turns, 40u);  // walking turns into view are exercised
-  // Measured: 0.066 m, on edges of up to 2.5 m walked sideways at the
+  // Measured: 0.052 m, on edges of up to 2.5 m walked sideways at the
   // lateral limit (300 Hz ticks against held steps of at most 0.1 m and
-  // 0.2 rad, 0.05 rad in a turn into view). Steer's CLF alone: 0.36 m.
+  // 0.2 rad; the walking turn in closed form once the ramp holds it).
+  // Steer's CLF alone: 0.36 m.
   EXPECT_LE(worst, 0.08);
 }
 

@@ -48,7 +48,7 @@ struct PlannerParams {
   /// speed law away from the goal), saturated by the robot's limits, and
   /// through the command ramp below, from the command the robot has at the
   /// edge's start (each node keeps it). With reactive.waypose_tolerance
-  /// 0.05 (the default) the robot walks its plans within 0.057 m
+  /// 0.05 (the default) the robot walks its plans within 0.059 m
   /// (docs/reactive.md, "What is planned is what is walked"). false: the law
   /// itself (the paper's edges; the ramp then rounds every corner of a plan
   /// the robot walks, by up to 0.17 m; use waypose_tolerance 0.4 with it).

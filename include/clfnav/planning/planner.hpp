@@ -16,15 +16,16 @@
 /// and every descendant's cost is propagated).
 ///
 /// Clearance (ObstacleFree). With F = footprint_radius + half a cell diagonal
-/// (LocalMap::is_free) and N = F + clearance_margin, sample i of an edge
-/// normally needs a clearance above N_i = N + half the larger distance to its
-/// neighbouring samples. A start with less than N (a tight start) gets out
-/// through a ratchet that is local to the start: every node n carries a
-/// clearance level q(n), and so does every sample along an edge:
+/// (LocalMap::is_free) and N = F + clearance_margin, every cell that the
+/// chord between two samples of an edge passes through normally needs a
+/// clearance above N_i = N + the sagitta of the held command's arc,
+/// L |dtheta| / 8. A start with less than N (a tight start) gets out through
+/// a ratchet that is local to the start: every node n carries a clearance
+/// level q(n), and so does every cell along an edge:
 ///   - root: q = max(F, c(root) - 1e-3), c the clearance at a position;
-///   - along an edge from parent p, starting from q = q(p), sample i is valid
-///     when c_i > min(N_i, q); then, while q < N, q = max(q, c_i - 1e-3)
-///     (once q >= N it no longer changes);
+///   - along an edge from parent p, starting from q = q(p), each cell in
+///     order is valid when c > min(N_i, q); then, while q < N,
+///     q = max(q, c - 1e-3) (once q >= N it no longer changes);
 ///   - the child's q is the value after the edge's last sample.
 /// So a path may run with less than the normal clearance only while its
 /// clearance does not decrease (by more than 1 mm) from the largest one it

@@ -53,7 +53,7 @@ struct ReactiveParams {
   /// [m] advance to the next waypose within this distance, or once the
   /// robot's progress along the plan's trajectory has passed it, (0, 5].
   /// 0.05 (with planner.model_reactive, the default) makes the robot turn
-  /// where each planned edge ends: it walks its plans within 0.057 m
+  /// where each planned edge ends: it walks its plans within 0.059 m
   /// (docs/reactive.md). Steer's CLF alone (model_reactive false) wants 0.4,
   /// which cuts the corners the ramp rounds anyway. Pure pursuit reaches a
   /// waypose within max(this, lookahead).
