@@ -3,8 +3,8 @@
 #include <limits>
 
 #include <clfnav/core/angle.hpp>
+#include <clfnav/map/segment.hpp>
 #include <clfnav/mission/subgoal.hpp>
-#include <clfnav/planning/planner.hpp>
 
 namespace clfnav::mission {
 
@@ -56,8 +56,7 @@ namespace {
 
 double candidate_cost(const map::LocalMap& local, Vec2 from, Vec2 at, Vec2 final_goal,
                       const SubgoalParams& p) {
-  return (at - from).norm() +
-         p.k_traversability * planning::segment_traversability(local, from, at) +
+  return (at - from).norm() + p.k_traversability * map::segment_traversability(local, from, at) +
          (final_goal - at).norm();
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include <clfnav/core/angle.hpp>
+#include <clfnav/map/segment.hpp>
 #include <clfnav/planning/planner.hpp>
 
 namespace clfnav::planning {
@@ -314,68 +315,6 @@ double ClfRrtStar::clearance_normal() const noexcept {
   return robot_.footprint_radius + half_diagonal + params_.clearance_margin;
 }
 
-namespace {
-
-/// Calls @p visit(cell clearance) for every cell of @p local that the segment
-/// @p a -> @p b passes through, in order (Amanatides and Woo's traversal; a
-/// cell it only touches at a corner counts as well); 0 outside the map. Stops
-/// and returns false once @p visit does.
-template <class Visit>
-bool for_each_cell_on_segment(const map::LocalMap& local, Vec2 a, Vec2 b, Visit&& visit) {
-  const map::GridGeometry& g = local.geometry();
-  const std::span<const float> clearance = local.clearance();
-  const double inv = 1.0 / g.resolution;
-  const double ax = (a.x - g.origin.x) * inv;
-  const double ay = (a.y - g.origin.y) * inv;
-  const double dx = (b.x - a.x) * inv;
-  const double dy = (b.y - a.y) * inv;
-  // As GridGeometry::cell_of: a point within 1e-9 of a cell boundary is on it.
-  const auto cell = [](double u) {
-    return std::floor(u + 1e-9);
-  };
-  long cx = static_cast<long>(cell(ax));
-  long cy = static_cast<long>(cell(ay));
-  const long ex = static_cast<long>(cell(ax + dx));
-  const long ey = static_cast<long>(cell(ay + dy));
-  const auto value = [&](long x, long y) {
-    if (x < 0 || y < 0 || x >= g.width || y >= g.height) return 0.0;
-    return static_cast<double>(
-        clearance[static_cast<std::size_t>(y) * static_cast<std::size_t>(g.width) +
-                  static_cast<std::size_t>(x)]);
-  };
-  if (!visit(value(cx, cy))) return false;
-  const long step_x = dx > 0.0 ? 1 : -1;
-  const long step_y = dy > 0.0 ? 1 : -1;
-  const double inf = std::numeric_limits<double>::infinity();
-  // Parameter t in [0, 1] along the segment at the next x and y boundaries.
-  const double delta_x = dx != 0.0 ? std::abs(1.0 / dx) : inf;
-  const double delta_y = dy != 0.0 ? std::abs(1.0 / dy) : inf;
-  double next_x = dx != 0.0 ? ((dx > 0.0 ? cell(ax) + 1.0 : cell(ax)) - ax) / dx : inf;
-  double next_y = dy != 0.0 ? ((dy > 0.0 ? cell(ay) + 1.0 : cell(ay)) - ay) / dy : inf;
-  // At most the cells between the two ends (a corner crossing visits both).
-  for (long left = std::abs(ex - cx) + std::abs(ey - cy); left > 0; --left) {
-    if (std::abs(next_x - next_y) <= 1e-12) {
-      // Through a corner: the two side cells as well.
-      if (!visit(value(cx + step_x, cy)) || !visit(value(cx, cy + step_y))) return false;
-      cx += step_x;
-      cy += step_y;
-      next_x += delta_x;
-      next_y += delta_y;
-      --left;
-    } else if (next_x < next_y) {
-      cx += step_x;
-      next_x += delta_x;
-    } else {
-      cy += step_y;
-      next_y += delta_y;
-    }
-    if (!visit(value(cx, cy))) return false;
-  }
-  return true;
-}
-
-}  // namespace
-
 bool ClfRrtStar::collision_free(std::span<const Pose2> samples, double& level) const noexcept {
   const double r = clearance_normal();
   // Once the level has reached N it stays (the normal requirement; for a
@@ -403,7 +342,8 @@ bool ClfRrtStar::collision_free(std::span<const Pose2> samples, double& level) c
     const Vec2 b = samples[i + 1].position();
     const double turn = std::abs(angle_difference(samples[i + 1].theta, samples[i].theta));
     required = r + 0.125 * (b - a).norm() * std::min(turn, kPi);
-    if (!for_each_cell_on_segment(*local_, a, b, passes)) return false;
+    if (!map::for_each_cell_on_segment(local_->geometry(), local_->clearance(), a, b, passes))
+      return false;
   }
   level = q;
   return true;
@@ -422,8 +362,8 @@ double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutS
     // the path the robot could have walked at full speed meanwhile.
     if (a.turning) d = (b.t - a.t) * robot_.max_forward_speed;
   }
-  const double t = params_.k_t *
-                   segment_traversability(*local_, a.pose.position(), b.pose.position(), integrand);
+  const double t = params_.k_t * map::segment_traversability(*local_, a.pose.position(),
+                                                             b.pose.position(), integrand);
   distance += d;
   traversability += t;
   return d + t;
@@ -931,7 +871,7 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
     if (node.edge_traversability < 0.0)
       return "edge of node " + std::to_string(i) + " has a negative traversability";
     // The incremental sums of connect() against the reference integral.
-    const double integral = params_.k_t * traversability_integral(*local_, edge);
+    const double integral = params_.k_t * map::traversability_integral(*local_, edge);
     if (std::abs(node.edge_traversability - integral) > 1e-9 * (1.0 + integral)) {
       return "edge of node " + std::to_string(i) + ": traversability " +
              format_value(node.edge_traversability) + " != k_t T of its path " +
@@ -939,56 +879,6 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
     }
   }
   return std::nullopt;
-}
-
-double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b,
-                              double& integrand) noexcept {
-  const map::GridGeometry& g = local.geometry();
-  const std::span<const float> cost = local.cost();
-  // Walk in cell units: one division per segment, not two per point.
-  const double inv = 1.0 / g.resolution;
-  const double ax = (a.x - g.origin.x) * inv;
-  const double ay = (a.y - g.origin.y) * inv;
-  const auto at = [&](double gx, double gy) {
-    // As GridGeometry::cell_of: a point within 1e-9 of a cell boundary is on it.
-    const double fx = std::floor(gx + 1e-9);
-    const double fy = std::floor(gy + 1e-9);
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height)) return 0.0;
-    const float c = cost[static_cast<std::size_t>(fy) * static_cast<std::size_t>(g.width) +
-                         static_cast<std::size_t>(fx)];
-    return std::isfinite(c) ? static_cast<double>(c) : 0.0;
-  };
-  if (std::isnan(integrand)) integrand = at(ax, ay);
-  const double len = (b - a).norm();
-  if (!(len > 0.0)) return 0.0;
-  const int n = std::max(1, static_cast<int>(std::ceil(len / g.resolution)));
-  const double step_x = (b.x - a.x) * inv / n;
-  const double step_y = (b.y - a.y) * inv / n;
-  double total = 0.0;
-  double previous = integrand;
-  for (int k = 1; k <= n; ++k) {
-    const double current = at(ax + k * step_x, ay + k * step_y);
-    total += previous + current;
-    previous = current;
-  }
-  integrand = previous;
-  return 0.5 * total * len / n;
-}
-
-double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b) noexcept {
-  double integrand = std::numeric_limits<double>::quiet_NaN();
-  return segment_traversability(local, a, b, integrand);
-}
-
-double traversability_integral(const map::LocalMap& local,
-                               std::span<const Pose2> samples) noexcept {
-  double total = 0.0;
-  double integrand = std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t i = 1; i < samples.size(); ++i) {
-    total +=
-        segment_traversability(local, samples[i - 1].position(), samples[i].position(), integrand);
-  }
-  return total;
 }
 
 std::optional<std::string> start_collision(const map::LocalMap& local, Vec2 start,

@@ -137,7 +137,8 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     return out;
   }
   const auto& w = plan->wayposes;
-  if (plan.get() != plan_) {
+  const bool new_plan = plan.get() != plan_;
+  if (new_plan) {
     // A new plan: its waypose 0 is where the robot was when it was planned.
     plan_ = plan.get();
     index_ = 1;
@@ -174,8 +175,12 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   }
   // Field of view (Remark III.2): turn into it until well inside, ending
   // early by the ramp's braking angle (the rule Steer rolls out too).
-  const clf::TargetPhase phase =
-      out.target == last_target_ ? clf::TargetPhase::kUnderWay : clf::TargetPhase::kNew;
+  // A target is new on a new plan (Steer rolled its first edge from the
+  // robot as a new target, even when a warm start kept the same waypose) or
+  // when the index moves on.
+  const clf::TargetPhase phase = new_plan || !(out.target == last_target_)
+                                     ? clf::TargetPhase::kNew
+                                     : clf::TargetPhase::kUnderWay;
   last_target_ = out.target;
   turning_ = clf::turn_in_place(s, clf_, turning_, phase, previous_.yaw_rate,
                                 params_.max_yaw_acceleration);

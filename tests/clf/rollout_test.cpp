@@ -409,6 +409,41 @@ TEST(Rollout, TheShapedWalkingTurnIsExactOnceTheRampFollowsIt) {
   EXPECT_NEAR(turn_angle_left(s.delta, clf), ramp_braking_angle(p.turn_rate, 1.0), 1e-9);
 }
 
+// The range rule (ClfParams::fov_min_range) in Steer: an edge to a target
+// behind starts with its turn whatever the range, and no turn begins later
+// within the range; without the rule some random edges begin one there.
+TEST(Rollout, ATurnBeginsWithinTheMinimumRangeOnlyAtTheStart) {
+  const RolloutParams p = shaped();
+  ClfParams clf;
+  const Rollout near = rollout({0.0, 0.0, 0.0}, {-0.15, 0.02}, clf, p);
+  EXPECT_TRUE(near.samples.front().turning);
+  EXPECT_EQ(near.end, RolloutEnd::kReachedTarget);
+  for (const double min_range : {clf.fov_min_range, 0.0}) {
+    clf.fov_min_range = min_range;
+    Rng rng(2024);
+    std::size_t begun_close = 0;
+    std::size_t begun = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+      const Pose2 start{0.0, 0.0, rng.uniform(-kPi, kPi)};
+      const Vec2 target{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)};
+      RolloutParams q = p;
+      q.initial_command = {rng.uniform(0.0, 0.7), rng.uniform(-0.2, 0.2), rng.uniform(-0.3, 0.3)};
+      const Rollout r = rollout(start, target, clf, q);
+      for (std::size_t i = 1; i < r.samples.size(); ++i) {
+        if (!r.samples[i].turning || r.samples[i - 1].turning) continue;
+        ++begun;
+        if (polar_state(r.samples[i].pose, target).r <= 0.2) ++begun_close;
+      }
+    }
+    if (min_range > 0.0) {
+      EXPECT_EQ(begun_close, 0u);
+    } else {
+      EXPECT_GT(begun_close, 0u);
+    }
+    EXPECT_GT(begun, 0u);
+  }
+}
+
 TEST(Rollout, EndNames) {
   EXPECT_EQ(to_string(RolloutEnd::kReachedTarget), "reached_target");
   EXPECT_EQ(to_string(RolloutEnd::kMaxLength), "max_length");

@@ -9,6 +9,7 @@
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/random.hpp>
 #include <clfnav/map/local_map.hpp>
+#include <clfnav/map/segment.hpp>
 #include <clfnav/planning/planner.hpp>
 
 #include "support/floor_world.hpp"
@@ -364,17 +365,18 @@ TEST(Traversability, LineIntegralDoesNotDependOnTheSampling) {
     }
     return poses;
   };
-  const double coarse = traversability_integral(local, arc(40));
-  const double fine = traversability_integral(local, arc(2000));
+  const double coarse = map::traversability_integral(local, arc(40));
+  const double fine = map::traversability_integral(local, arc(2000));
   EXPECT_NEAR(coarse, fine, 0.01 * fine);
   // On a straight line the integral is the mean integrand times the length.
   const std::vector<Pose2> line{{-3.0, 0.0, 0.0}, {3.0, 0.0, 0.0}};
   double mean = 0.0;
   for (int i = 0; i <= 600; ++i) mean += local.cost_at({-3.0 + 0.01 * i, 0.0}) / 601.0;
-  EXPECT_NEAR(traversability_integral(local, line), 6.0 * mean, 0.02 * 6.0 * mean);
+  EXPECT_NEAR(map::traversability_integral(local, line), 6.0 * mean, 0.02 * 6.0 * mean);
   const std::vector<Pose2> split{
       {-3.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {0.5, 0.0, 0.0}, {3.0, 0.0, 0.0}};
-  EXPECT_NEAR(traversability_integral(local, split), traversability_integral(local, line), 1e-3);
+  EXPECT_NEAR(map::traversability_integral(local, split), map::traversability_integral(local, line),
+              1e-3);
 }
 
 TEST(Traversability, MatchesANaiveIntegralOfTheMapLookUps) {
@@ -417,7 +419,7 @@ TEST(Traversability, MatchesANaiveIntegralOfTheMapLookUps) {
       }
     }
     // Look-ups may differ only for points within rounding of a cell border.
-    EXPECT_NEAR(traversability_integral(local, poly), naive, 1e-3 * (1.0 + naive))
+    EXPECT_NEAR(map::traversability_integral(local, poly), naive, 1e-3 * (1.0 + naive))
         << "trial " << trial;
   }
 }

@@ -298,3 +298,38 @@ TEST(Controller, BrakingArrivesAtRestAndSoonerThanTheRemainingPathLaw) {
 
 }  // namespace
 }  // namespace clfnav::reactive
+
+namespace clfnav::reactive {
+namespace {
+
+// The range rule of the field of view (clf.fov_min_range), as Steer applies
+// it: on the way to a waypose no turn into view begins within 0.2 m of it;
+// at a new target (the index moved on, or a new plan) one begins at any
+// range.
+TEST(Controller, BeginsNoTurnCloseToAWayposeOnTheWayButAtANewTarget) {
+  for (const double min_range : {0.2, 0.0}) {
+    clf::ClfParams clf;
+    clf.fov_min_range = min_range;
+    ReactiveController c(ReactiveParams{}, clf, RobotParams{});
+    const std::vector<Pose2> w{{-1.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {3.0, 0.0, 0.0}};
+    const auto plan = plan_of(w);
+    double t = 1.0;
+    // Walking at the waypose (0, 0) from 1 m before it.
+    EXPECT_EQ(c.tick({-1.0, 0.0, 0.0}, t, t, plan, t).behavior, Behavior::kWalk);
+    // The robot finds itself 0.15 m from it, the waypose 100 deg to its left.
+    const Pose2 beside{0.15 * std::sin(deg_to_rad(10.0)), -0.15 * std::cos(deg_to_rad(10.0)), 0.0};
+    t += 1.0 / 300.0;
+    const ReactiveOutput on_the_way = c.tick(beside, t, t, plan, t);
+    ASSERT_EQ(on_the_way.waypose_index, 1u);
+    EXPECT_EQ(on_the_way.behavior, min_range > 0.0 ? Behavior::kWalk : Behavior::kTurnInPlace)
+        << "min range " << min_range;
+    // A new plan with the same waypose: a new target, so the turn begins.
+    t += 1.0 / 300.0;
+    const ReactiveOutput fresh = c.tick(beside, t, t, plan_of(w), t);
+    EXPECT_EQ(fresh.waypose_index, 1u);
+    EXPECT_EQ(fresh.behavior, Behavior::kTurnInPlace) << "min range " << min_range;
+  }
+}
+
+}  // namespace
+}  // namespace clfnav::reactive

@@ -66,8 +66,12 @@ struct RolloutParams {
   /// the ramp's braking angle. Any of these makes the rollout a sequence of
   /// held commands (exact arcs, each at most step_duration and
   /// max_step_length long, and at most the distance left to the target
-  /// less half the tolerance), in either mode; each holds the ramp's
-  /// mid-step value. All 0: the law itself.
+  /// less half the tolerance), in either mode; each holds the ramp's mean
+  /// over its step. Once the ramp holds a walking turn's command, the turn
+  /// is walked in closed form (straight at the target, sampled only for the
+  /// checks along it). The range rule of the field of view
+  /// (ClfParams::fov_min_range) treats the first step as a new target
+  /// (clf::TargetPhase). All 0: the law itself.
   double cruise_speed{0.0};
   double max_forward_speed{std::numeric_limits<double>::infinity()};  ///< [m/s] > 0.
   double max_lateral_speed{std::numeric_limits<double>::infinity()};  ///< [m/s] > 0.

@@ -51,7 +51,7 @@ struct PlannerParams {
   /// 0.05 (the default) the robot walks its plans within 0.059 m
   /// (docs/reactive.md, "What is planned is what is walked"). false: the law
   /// itself (the paper's edges; the ramp then rounds every corner of a plan
-  /// the robot walks, by up to 0.17 m; use waypose_tolerance 0.4 with it).
+  /// the robot walks, by up to 0.19 m; use waypose_tolerance 0.4 with it).
   bool model_reactive{true};
   /// [m/s^2] the reactive loop's ramp of v_x, v_y (reactive.max_acceleration;
   /// the system sets it from there), >= 0 (0: none).

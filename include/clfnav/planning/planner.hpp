@@ -26,7 +26,7 @@
 ///   - along an edge from parent p, starting from q = q(p), each cell in
 ///     order is valid when c > min(N_i, q); then, while q < N,
 ///     q = max(q, c - 1e-3) (once q >= N it no longer changes);
-///   - the child's q is the value after the edge's last sample.
+///   - the child's q is the value after the edge's last cell.
 /// So a path may run with less than the normal clearance only while its
 /// clearance does not decrease (by more than 1 mm) from the largest one it
 /// has had; as soon as it has had N + 1 mm its descendants need the normal
@@ -159,7 +159,7 @@ class ClfRrtStar {
   /// edge starts at its parent and ends at its child, is collision-free
   /// under the clearance ratchet (q recomputed from the root down), and
   /// (arc-length metric) costs at least its path length, and its traversability
-  /// is k_t T of its path (traversability_integral).
+  /// is k_t T of its path (map::traversability_integral).
   /// Returns the first violation, or nothing.
   [[nodiscard]] std::optional<std::string> check_invariants() const;
 
@@ -183,7 +183,7 @@ class ClfRrtStar {
     std::vector<Pose2> samples;
     double distance{0.0};
     double traversability{0.0};
-    double level{0.0};    ///< [m] clearance level q after the last sample (the child's).
+    double level{0.0};    ///< [m] clearance level q after the last cell (the child's).
     BodyCommand command;  ///< the command at the last sample (the child's).
     [[nodiscard]] double cost() const noexcept { return distance + traversability; }
     [[nodiscard]] Start end() const { return {samples.back(), level, command}; }
@@ -207,12 +207,12 @@ class ClfRrtStar {
   bool connect(const Start& start, Vec2 to, double max_length, bool must_reach, Edge& out,
                double max_cost = std::numeric_limits<double>::infinity());
   /// True when every sample passes the ratchet from @p level (the parent's
-  /// q); @p level returns with the q after the last sample.
+  /// q); @p level returns with the q after the last cell.
   bool collision_free(std::span<const Pose2> samples, double& level) const noexcept;
   /// Adds the distance part and k_t T of the rollout segment @p a -> @p b to
   /// @p distance and @p traversability; returns their sum.
   /// @p integrand chains the cost integrand from segment to segment (see
-  /// segment_traversability).
+  /// map::segment_traversability).
   double segment_cost(const clf::RolloutSample& a, const clf::RolloutSample& b, double& distance,
                       double& traversability, double& integrand) const noexcept;
   double node_traversability(Vec2 p) const noexcept;
@@ -260,24 +260,6 @@ class ClfRrtStar {
   std::vector<std::pair<double, NodeId>> candidates_;
   std::chrono::steady_clock::time_point solve_start_;
 };
-
-/// T of the straight segment @p a -> @p b: the trapezoid rule on the cost
-/// integrand resampled every cell (the summand of traversability_integral).
-[[nodiscard]] double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b) noexcept;
-
-/// The same along a polyline: @p integrand holds the integrand at @p a (NaN:
-/// look it up) and returns with the one at @p b, so that consecutive segments
-/// share their end points' look-ups.
-double segment_traversability(const map::LocalMap& local, Vec2 a, Vec2 b,
-                              double& integrand) noexcept;
-
-/// The traversability T of a trajectory (paper Sec. IV-B-3) as a line
-/// integral of the local map's cost integrand over arc length: the polyline
-/// through @p samples is resampled every cell and integrated by the
-/// trapezoid rule, so T does not depend on the rollout's step. Unknown
-/// (NaN) integrand values count as 0.
-[[nodiscard]] double traversability_integral(const map::LocalMap& local,
-                                             std::span<const Pose2> samples) noexcept;
 
 /// Why a robot at @p start is in collision on @p local for a disc of radius
 /// @p footprint [m] (the reason of PlanStatus::kStartInCollision), or nothing

@@ -146,8 +146,9 @@ class ReactiveController {
   std::size_t index_{1};
   std::size_t progress_{0};  ///< nearest trajectory segment so far (the robot's progress).
   bool turning_{false};
-  /// The target of the last walking tick (NaN: none): a different one is new
-  /// (clf::TargetPhase), where a turn into view may begin at any range.
+  /// The target of the last walking tick (NaN: none): a different one, or
+  /// any on a new plan, is new (clf::TargetPhase), where a turn into view may
+  /// begin at any range.
   Vec2 last_target_{NAN, NAN};
 };
 
