@@ -329,21 +329,19 @@ TEST(Rollout, TheWalkingTurnGoesStraightAtTheTargetWhileItTurns) {
 /// Steer's shaped rollout with the planner's defaults: cruise at 0.7 m/s,
 /// the robot's limits, a 1 m/s^2 and 1 rad/s^2 ramp, the walking turn.
 RolloutParams shaped() {
-  RolloutParams p;
-  p.mode = CommandMode::kPiecewiseConstant;
-  p.step_duration = 0.5;
-  p.dt = 0.5;
-  p.max_step_length = 0.1;
-  p.max_step_turn = 0.2;
-  p.turn_rate = 0.35;
-  p.turn_speed = 0.2;
-  p.cruise_speed = 0.7;
-  p.max_forward_speed = 0.7;
-  p.max_lateral_speed = 0.2;
-  p.max_yaw_rate = 0.5;
-  p.max_acceleration = 1.0;
-  p.max_yaw_acceleration = 1.0;
-  return p;
+  return {.dt = 0.5,
+          .mode = CommandMode::kPiecewiseConstant,
+          .step_duration = 0.5,
+          .max_step_length = 0.1,
+          .max_step_turn = 0.2,
+          .turn_rate = 0.35,
+          .turn_speed = 0.2,
+          .cruise_speed = 0.7,
+          .max_forward_speed = 0.7,
+          .max_lateral_speed = 0.2,
+          .max_yaw_rate = 0.5,
+          .max_acceleration = 1.0,
+          .max_yaw_acceleration = 1.0};
 }
 
 // Each held step of a shaped rollout has the mean of the ramp over it, also
