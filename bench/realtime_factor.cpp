@@ -34,6 +34,18 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
+/// The space-separated words of @p text (one --vs may hold several KEY=VALUE).
+std::vector<std::string> split_overrides(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = std::min(text.find(' ', at), text.size());
+    if (end > at) out.push_back(text.substr(at, end - at));
+    at = end + 1;
+  }
+  return out;
+}
+
 std::vector<std::size_t> parse_list(const std::string& text) {
   std::vector<std::size_t> out;
   std::size_t at = 0;
@@ -88,16 +100,15 @@ int main(int argc, char** argv) {
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.path().extension() == ".yaml") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
-  for (const std::string& kv : sets) {
+  // Every override is KEY=VALUE (a --vs may hold several, space-separated).
+  std::vector<std::string> words;
+  for (const auto* groups : {&sets, &variants})
+    for (const std::string& group : *groups)
+      for (std::string& kv : split_overrides(group)) words.push_back(std::move(kv));
+  for (const std::string& kv : words) {
     if (kv.find('=') == std::string::npos) {
-      std::fprintf(stderr, "realtime_factor: --set takes KEY=VALUE, got '%s'\n", kv.c_str());
-      return 2;
-    }
-  }
-  for (std::size_t v = 1; v < variants.size(); ++v) {
-    if (variants[v].find('=') == std::string::npos) {
-      std::fprintf(stderr, "realtime_factor: --vs takes KEY=VALUE, got '%s'\n",
-                   variants[v].c_str());
+      std::fprintf(stderr, "realtime_factor: --set and --vs take KEY=VALUE, got '%s'\n",
+                   kv.c_str());
       return 2;
     }
   }
@@ -108,16 +119,11 @@ int main(int argc, char** argv) {
   for (std::size_t v = 0; v < variants.size(); ++v)
     for (std::size_t b : budgets)
       for (std::size_t k : stalls) columns.push_back({b, k, v});
-  // Applies one or more space-separated KEY=VALUE overrides.
-  const auto apply = [](clfnav::io::Scenario& s, const std::string& overrides) {
-    std::size_t at = 0;
-    while (at < overrides.size()) {
-      const std::size_t end = std::min(overrides.find(' ', at), overrides.size());
-      const std::string_view kv = std::string_view(overrides).substr(at, end - at);
+  const auto apply = [](clfnav::io::Scenario& scene, const std::string& overrides) {
+    for (const std::string& kv : split_overrides(overrides)) {
       const std::size_t eq = kv.find('=');
-      if (eq != std::string_view::npos)
-        clfnav::io::apply_override(s, kv.substr(0, eq), kv.substr(eq + 1));
-      at = end + 1;
+      clfnav::io::apply_override(scene, std::string_view(kv).substr(0, eq),
+                                 std::string_view(kv).substr(eq + 1));
     }
   };
   std::printf("| scenario |");
@@ -134,7 +140,7 @@ int main(int argc, char** argv) {
     std::vector<clfnav::io::Scenario> scenes(variants.size(), s);
     std::vector<clfnav::io::LoadedWorld> worlds;
     for (std::size_t v = 0; v < variants.size(); ++v) {
-      if (v > 0) apply(scenes[v], variants[v]);
+      apply(scenes[v], variants[v]);
       worlds.push_back(clfnav::io::load_world(scenes[v]));
     }
     std::printf("| %s |", s.name.c_str());
