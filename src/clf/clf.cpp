@@ -7,15 +7,7 @@
 namespace clfnav::clf {
 
 ValidationError ClfParams::validate() const {
-  for (const auto& [name, value] :
-       {std::pair{"ClfParams.alpha", alpha}, std::pair{"ClfParams.beta", beta},
-        std::pair{"ClfParams.gamma", gamma}, std::pair{"ClfParams.k_r1", k_r1},
-        std::pair{"ClfParams.k_r2", k_r2}, std::pair{"ClfParams.k_delta1", k_delta1},
-        std::pair{"ClfParams.k_delta2", k_delta2}}) {
-    if (auto error = require_positive(name, value)) return error;
-  }
-  if (auto e = require_in_range("ClfParams.fov_hysteresis", fov_hysteresis, 0.0, 1.0)) return e;
-  return require_in_range("ClfParams.fov_min_range", fov_min_range, 0.0, 5.0);
+  return validate_fields(*this);
 }
 
 PolarState polar_state(const Pose2& pose_WB, Vec2 p_WT) noexcept {

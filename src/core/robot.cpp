@@ -3,21 +3,13 @@
 namespace clfnav {
 
 ValidationError RobotParams::validate() const {
-  if (auto e = require_in_range("RobotParams.footprint_radius", footprint_radius, 0.0, 2.0))
-    return e;
-  if (auto e = require_in_range("RobotParams.max_forward_speed", max_forward_speed, 1e-6, 5.0))
-    return e;
-  if (auto e = require_in_range("RobotParams.max_lateral_speed", max_lateral_speed, 1e-6, 5.0))
-    return e;
-  if (auto e = require_in_range("RobotParams.max_yaw_rate", max_yaw_rate, 1e-6, 10.0)) return e;
-  if (auto e = require_in_range("RobotParams.turn_in_place_rate", turn_in_place_rate, 1e-6,
-                                max_yaw_rate)) {
-    return e;
+  if (auto e = validate_fields(*this)) return e;
+  if (turn_in_place_rate > max_yaw_rate) {
+    return range_error(kSection, "turn_in_place_rate", turn_in_place_rate,
+                       open_closed(0, max_yaw_rate));
   }
-  if (auto e = require_in_range("RobotParams.turn_walk_speed", turn_walk_speed, 0.0,
-                                max_lateral_speed)) {
-    return e;
-  }
+  if (turn_walk_speed > max_lateral_speed)
+    return range_error(kSection, "turn_walk_speed", turn_walk_speed, closed(0, max_lateral_speed));
   return std::nullopt;
 }
 

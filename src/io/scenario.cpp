@@ -39,52 +39,19 @@ std::optional<Mission> parse_mission(std::string_view text) noexcept {
 namespace {
 
 /// Error raised while parsing one value; the caller adds file, line and key.
-struct ValueError {
-  std::string message;
-};
-
-std::optional<double> parse_real(std::string_view s) {
-  if (s == "inf" || s == ".inf" || s == "+inf" || s == ".Inf" || s == "Infinity") {
-    return std::numeric_limits<double>::infinity();
-  }
-  if (s == "-inf" || s == "-.inf" || s == "-Infinity")
-    return -std::numeric_limits<double>::infinity();
-  double v = 0.0;
-  const char* begin = s.data();
-  if (!s.empty() && *begin == '+') ++begin;
-  const auto r = std::from_chars(begin, s.data() + s.size(), v);
-  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || std::isnan(v))
-    return std::nullopt;
-  return v;
-}
+using ValueError = FieldValueError;
 
 std::string scalar_text(const YAML::Node& node) {
-  if (!node.IsScalar()) throw ValueError{"expected a single value"};
+  if (!node.IsScalar()) throw ValueError("expected a single value");
   return node.Scalar();
 }
 
 double as_real(const YAML::Node& node) {
-  const std::string text = scalar_text(node);
-  const auto v = parse_real(text);
-  if (!v) throw ValueError{"'" + text + "' is not a number"};
-  return *v;
+  return parse_field_value<double>(scalar_text(node));
 }
 
 int as_int(const YAML::Node& node) {
-  const std::string text = scalar_text(node);
-  int v = 0;
-  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size()) {
-    throw ValueError{"'" + text + "' is not an integer"};
-  }
-  return v;
-}
-
-bool as_bool(const YAML::Node& node) {
-  const std::string text = scalar_text(node);
-  if (text == "true" || text == "yes" || text == "on") return true;
-  if (text == "false" || text == "no" || text == "off") return false;
-  throw ValueError{"'" + text + "' is not true or false"};
+  return parse_field_value<int>(scalar_text(node));
 }
 
 std::uint64_t as_seed(const YAML::Node& node) {
@@ -92,499 +59,68 @@ std::uint64_t as_seed(const YAML::Node& node) {
   std::uint64_t v = 0;
   const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
   if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size()) {
-    throw ValueError{"'" + text + "' is not a non-negative integer"};
+    throw ValueError("'" + text + "' is not a non-negative integer");
   }
   return v;
 }
 
 std::vector<double> as_reals(const YAML::Node& node, std::size_t count) {
   if (!node.IsSequence() || node.size() != count) {
-    throw ValueError{"expected a list of " + std::to_string(count) + " numbers"};
+    throw ValueError("expected a list of " + std::to_string(count) + " numbers");
   }
   std::vector<double> out;
   for (const auto& item : node) {
     const double v = as_real(item);
-    if (!std::isfinite(v)) throw ValueError{"values must be finite"};
+    if (!std::isfinite(v)) throw ValueError("values must be finite");
     out.push_back(v);
   }
   return out;
 }
 
-/// One settable parameter: its key, documentation, and how to set it.
-struct Binding {
-  std::string key;
-  std::string unit;
-  std::string doc;
-  std::string default_text;
-  std::string validated_name;  ///< the name its struct's validate() uses ("ClfParams.alpha").
-  std::function<void(const YAML::Node&)> set;
-};
-
-/// How each parameter type is read and how its default is printed.
-template <class V>
-V parse_value(const YAML::Node& n);
-template <>
-double parse_value<double>(const YAML::Node& n) {
-  return as_real(n);
-}
-template <>
-int parse_value<int>(const YAML::Node& n) {
-  return as_int(n);
-}
-template <>
-bool parse_value<bool>(const YAML::Node& n) {
-  return as_bool(n);
-}
-template <>
-std::size_t parse_value<std::size_t>(const YAML::Node& n) {
-  const int v = as_int(n);
-  if (v < 0) throw ValueError{"must be >= 0"};
-  return static_cast<std::size_t>(v);
+/// The fields of every part of a parameter section (robot: RobotParams and
+/// AlipParams), in order.
+template <class... P>
+std::vector<FieldEntry> section_entries(P&... parts) {
+  std::vector<FieldEntry> out;
+  (
+      [&] {
+        for (FieldEntry& e : field_entries(parts)) out.push_back(std::move(e));
+      }(),
+      ...);
+  return out;
 }
 
-std::string default_text(double v) {
-  return format_value(v);
-}
-std::string default_text(int v) {
-  return std::to_string(v);
-}
-std::string default_text(bool v) {
-  return v ? "true" : "false";
-}
-std::string default_text(std::size_t v) {
-  return std::to_string(v);
+/// The first validate() error of the parts of a section.
+template <class... P>
+ValidationError section_error(const P&... parts) {
+  ValidationError error;
+  ((error = error ? error : parts.validate()), ...);
+  return error;
 }
 
-/// Binds field @p member of @p target under @p key; the default printed in
-/// the docs is the one of a default-constructed T.
-template <class T, class V>
-Binding bind(T& target, std::string_view struct_name, std::string key, V T::*member,
-             std::string unit, std::string doc) {
-  const T defaults{};
-  return {key,
-          std::move(unit),
-          std::move(doc),
-          default_text(defaults.*member),
-          std::string(struct_name) + "." + key,
-          [&target, member](const YAML::Node& n) {
-            target.*member = parse_value<V>(n);
-          }};
+/// Calls f(name, title, parts...) for every parameter section of a scenario,
+/// in the order of docs/scenario.md. The one list of sections: the reader,
+/// --set, the ROS names and the docs all iterate it.
+template <class S, class F>
+void for_each_section(S& s, F&& f) {
+  f("clf", "`clf` (paper Table I)", s.clf);
+  f("robot", "`robot`", s.robot, s.alip);
+  f("map", "`map`", s.map);
+  f("planner", "`planner` (CLF-RRT*, paper Sec. IV)", s.planner);
+  f("system", "`system` (the two loops, paper Sec. V)", s.system);
+  f("reactive", "`reactive` (the 300 Hz loop, paper Sec. V-C)", s.reactive);
+  f("global", "`global` (map memory, cost-to-go and recoveries; beyond the paper)", s.global);
+  f("subgoal", "`subgoal` (the sub-goal finder's arc, paper Sec. V-B-3)", s.subgoal);
+  f("branches", "`branches` (intersections of turn missions, paper Sec. VI-E)", s.branches);
 }
 
-/// Binds an enumeration @p target to the names in @p choices; the default
-/// printed in the docs is the name of its current value.
-template <class E>
-Binding bind_choice(E& target, std::string_view struct_name, std::string key, std::string doc,
-                    std::vector<std::pair<std::string, E>> choices) {
+std::string section_names() {
   std::string names;
-  for (const auto& [name, value] : choices) names += (names.empty() ? "" : " or ") + name;
-  std::string current;
-  for (const auto& [name, value] : choices) {
-    if (value == target) current = name;
-  }
-  return {key,
-          "-",
-          std::move(doc),
-          current,
-          std::string(struct_name) + "." + key,
-          [&target, choices = std::move(choices), names](const YAML::Node& n) {
-            const std::string text = scalar_text(n);
-            for (const auto& [name, value] : choices) {
-              if (name == text) {
-                target = value;
-                return;
-              }
-            }
-            throw ValueError{"'" + text + "' is not " + names};
-          }};
-}
-
-std::vector<Binding> system_bindings(system::SystemParams& p) {
-  using P = system::SystemParams;
-  const char* s = "SystemParams";
-  return {
-      bind(p, s, "planner_rate", &P::planner_rate, "Hz", "planning cycles per second, (0, 100]"),
-      bind(p, s, "planner_iterations", &P::planner_iterations, "-",
-           "CLF-RRT* iterations per cycle in lockstep runs (real time: 0.8 of the period), "
-           ">= 1"),
-      bind(p, s, "planner_stall_iterations", &P::planner_stall_iterations, "-",
-           "a cycle ends early once its path improved by less than planner_stall_fraction "
-           "for this many iterations (0: never)"),
-      bind(p, s, "planner_stall_fraction", &P::planner_stall_fraction, "1",
-           "relative improvement that counts for planner_stall_iterations, [0, 1)"),
-      bind(p, s, "warm_start", &P::warm_start, "-",
-           "keep the path to the current waypose between cycles (Sec. VI-E)"),
-      bind(p, s, "follow_tolerance", &P::follow_tolerance, "m",
-           "a cycle warm-starts only while the robot's estimate is this close to the previous "
-           "plan's trajectory (farther, pushed or slipped: a fresh tree), > 0"),
-      bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
-           "a mission goal is reached this close, (0, 5]"),
-      bind(p, s, "no_progress_time", &P::no_progress_time, "s",
-           "fail when the goal got no 0.25 m closer for this long, > 0"),
-      bind(p, s, "no_plan_time", &P::no_plan_time, "s",
-           "fail when no plan was published for this long, > 0"),
-      bind(p, s, "pose_noise", &P::pose_noise, "m",
-           "std dev of the pose estimate per axis (heading: this / 1 m rad), >= 0"),
-      bind(p, s, "stop_speed", &P::stop_speed, "m/s",
-           "below this, > 1 m from the goal, a stop-and-go event starts, > 0")};
-}
-
-std::vector<Binding> global_bindings(system::GlobalParams& p) {
-  using P = system::GlobalParams;
-  const char* s = "GlobalParams";
-  return {
-      bind(p, s, "enabled", &P::enabled, "-",
-           "sub-goals from the global cost-to-go (false: the paper's straight-line rule)"),
-      bind(p, s, "prior_map", &P::prior_map, "-",
-           "seed the map memory with the world map (else unseen space is optimistic)"),
-      bind(p, s, "resolution", &P::resolution, "m",
-           "memory cells of about this size (whole world cells, no coarser than half the "
-           "footprint radius), (0, 5]"),
-      bind(p, s, "map_border", &P::map_border, "m",
-           "edge of each local map not written to memory, [0, 5]"),
-      bind(p, s, "margin_penalty", &P::margin_penalty, "1",
-           "extra cost per metre where the clearance is below footprint + "
-           "planner.clearance_margin, >= 0"),
-      bind(p, s, "unknown_penalty", &P::unknown_penalty, "1",
-           "extra cost per metre on unseen cells, >= 0"),
-      bind(p, s, "k_traversability", &P::k_traversability, "1/m",
-           "weight of the terrain term k_s C_s + (C_e - e_ref) per metre, >= 0"),
-      bind(p, s, "recovery_time", &P::recovery_time, "s",
-           "no cost-to-go progress for this long (robot staying put) starts a recovery, > 0"),
-      bind(p, s, "recovery_progress", &P::recovery_progress, "m",
-           "decrease of the cost-to-go that counts as progress, > 0"),
-      bind(p, s, "recovery_radius", &P::recovery_radius, "m",
-           "a robot that walked this far from where it stalled is not stuck, > 0"),
-      bind(p, s, "mark_radius", &P::mark_radius, "m",
-           "radius of the disc a recovery marks as blocked, (0, 5]"),
-      bind(p, s, "backout_distance", &P::backout_distance, "m",
-           "how far back along the walked path a back-out goes, [0, 20]"),
-      bind(p, s, "max_recoveries", &P::max_recoveries, "-", "recoveries per mission goal, >= 0"),
-      bind(p, s, "replan_period", &P::replan_period, "s",
-           "the field is repaired and the goal chosen anew this often (sooner when the "
-           "choice is no longer usable), (0, 60]")};
-}
-
-std::vector<Binding> subgoal_bindings(mission::SubgoalParams& p) {
-  using P = mission::SubgoalParams;
-  const char* s = "SubgoalParams";
-  return {bind(p, s, "radius", &P::radius, "m",
-               "radius of the arc of sub-goal candidates (kept inside the local map), (0, 10]"),
-          bind(p, s, "step", &P::step, "rad", "spacing of the candidates, (0, 1]"),
-          bind(p, s, "half_view", &P::half_view, "rad",
-               "candidates within this of the goal bearing, (0, pi]"),
-          bind(p, s, "k_traversability", &P::k_traversability, "1",
-               "weight of the straight-line traversability in the cost-to-come, >= 0"),
-          bind(p, s, "hysteresis", &P::hysteresis, "m",
-               "keep the previous sub-goal unless a candidate is this much cheaper, >= 0"),
-          bind(p, s, "margin", &P::margin, "m",
-               "clearance beyond the footprint for a candidate to be free, >= 0")};
-}
-
-std::vector<Binding> branch_bindings(mission::BranchParams& p) {
-  using P = mission::BranchParams;
-  const char* s = "BranchParams";
-  return {bind(p, s, "radius", &P::radius, "m",
-               "radius of the ring of branch candidates (kept inside the local map), (0, 10]"),
-          bind(p, s, "step", &P::step, "rad", "spacing of the ring candidates, (0, 1]"),
-          bind(p, s, "link_distance", &P::link_distance, "m",
-               "single-linkage cut: candidates closer than this join a branch, > 0"),
-          bind(p, s, "min_width", &P::min_width, "m",
-               "branches whose arc on the ring is shorter are dropped, >= 0"),
-          bind(p, s, "margin", &P::margin, "m",
-               "clearance beyond the footprint for a candidate to be free, >= 0")};
-}
-
-std::vector<Binding> reactive_bindings(reactive::ReactiveParams& p) {
-  using P = reactive::ReactiveParams;
-  const char* s = "ReactiveParams";
-  std::vector<Binding> b{
-      bind_choice(
-          p.tracker, s, "tracker",
-          "clf (the CLF law towards the current waypose) or pure_pursuit (baseline)",
-          {{"clf", reactive::Tracker::kClf}, {"pure_pursuit", reactive::Tracker::kPurePursuit}}),
-      bind_choice(p.speed_range, s, "speed_range",
-                  "v_r: full speed until the braking distance of the path left (braking), "
-                  "from the path length left (remaining_path) or from the distance to the "
-                  "waypose (waypose, as printed)",
-                  {{"braking", reactive::SpeedRange::kBraking},
-                   {"remaining_path", reactive::SpeedRange::kRemainingPath},
-                   {"waypose", reactive::SpeedRange::kWaypose}})};
-  for (Binding& x : std::vector<Binding>{
-           bind(p, s, "rate", &P::rate, "Hz", "reactive ticks per second, [1, 10000]"),
-           bind(p, s, "braking_deceleration", &P::braking_deceleration, "m/s^2",
-                "b of the braking speed law, v_r <= sqrt(2 b (path left - goal_tolerance)), "
-                "(0, 10]"),
-           bind(p, s, "lookahead", &P::lookahead, "m", "pure pursuit's look-ahead, (0, 5]"),
-           bind(p, s, "waypose_tolerance", &P::waypose_tolerance, "m",
-                "advance to the next waypose within this distance (pure pursuit: at least "
-                "lookahead), (0, 5]"),
-           bind(p, s, "behind_angle", &P::behind_angle, "rad",
-                "... or when it lies this far behind (abs(delta)), (pi/2, pi]"),
-           bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
-                "stop within this distance of the plan's last waypose, (0, 5]"),
-           bind(p, s, "max_pose_age", &P::max_pose_age, "s",
-                "older poses give a stop command (watchdog), > 0"),
-           bind(p, s, "max_acceleration", &P::max_acceleration, "m/s^2",
-                "largest change rate of v_x, v_y while walking or turning (0: off), >= 0"),
-           bind(p, s, "max_yaw_acceleration", &P::max_yaw_acceleration, "rad/s^2",
-                "largest change rate of the yaw rate (0: off), >= 0"),
-           bind(p, s, "max_plan_age", &P::max_plan_age, "s",
-                "older plans give a stop command, > 0"),
-           bind(
-               p.safety, "SafetyParams", "filter", &reactive::SafetyParams::filter, "-",
-               "the CBF safety filter on the clearance of the plan's local map (docs/reactive.md)"),
-           bind(p.safety, "SafetyParams", "barrier_rate", &reactive::SafetyParams::barrier_rate,
-                "1/s",
-                "gamma of dh/dt >= -gamma h: the clearance barrier decays no faster, "
-                "(0, 100]"),
-           bind(p.safety, "SafetyParams", "barrier_margin", &reactive::SafetyParams::barrier_margin,
-                "m", "clearance the filter keeps beyond the footprint disc, [0, 1]"),
-           bind(p.safety, "SafetyParams", "barrier_influence",
-                &reactive::SafetyParams::barrier_influence, "m",
-                "obstacles farther than this beyond the barrier margin are ignored, > 0")})
-    b.push_back(std::move(x));
-  return b;
-}
-
-std::vector<Binding> planner_bindings(planning::PlannerParams& p) {
-  using P = planning::PlannerParams;
-  const char* s = "PlannerParams";
-  std::vector<Binding> b{
-      bind(p, s, "goal_bias", &P::goal_bias, "1", "probability of sampling the goal, [0, 1]"),
-      bind(p, s, "gaussian_probability", &P::gaussian_probability, "1",
-           "probability of a Gaussian sample around the best path (or goal), [0, 1]"),
-      bind(p, s, "gaussian_sigma", &P::gaussian_sigma, "m", "std dev of Gaussian samples, (0, 10]"),
-      bind(p, s, "sector_probability", &P::sector_probability, "1",
-           "probability of a sample in the sector towards the goal, [0, 1]"),
-      bind(p, s, "sector_half_angle", &P::sector_half_angle, "rad",
-           "half-angle of that sector, (0, pi]"),
-      bind(p, s, "route_probability", &P::route_probability, "1",
-           "probability of a sample near the global layer's way through the local map "
-           "(without one: in the sector), [0, 1]"),
-      bind(p, s, "route_sigma", &P::route_sigma, "m",
-           "standard deviation of route samples, (0, 10]"),
-      bind(p, s, "domain_radius", &P::domain_radius, "m",
-           "a node whose Extend was blocked takes only samples this close (dynamic domain; "
-           "0: off), [0, 50]"),
-      bind(p, s, "kappa", &P::kappa, "m", "path-length cap of Extend, (0, 20]"),
-      bind(p, s, "steer_tolerance", &P::steer_tolerance, "m",
-           "Steer ends this close to its target, (0, 0.5]"),
-      bind(p, s, "goal_tolerance", &P::goal_tolerance, "m",
-           "a node this close to the goal reaches it, (0, 5]"),
-      bind(p, s, "rollout_step", &P::rollout_step, "s",
-           "longest hold of one command in an edge, (0, 1]"),
-      bind(p, s, "rollout_step_length", &P::rollout_step_length, "m",
-           "longest path of one held command, (0, 1]"),
-      bind(p, s, "rollout_tail_fraction", &P::rollout_tail_fraction, "1",
-           "near the target a held command covers at least this fraction of the distance left "
-           "(0: plain rollout_step), [0, 1)"),
-      bind(p, s, "rollout_step_turn", &P::rollout_step_turn, "rad",
-           "... while it turns at most this much, (0, pi]"),
-      bind(p, s, "rollout_sample", &P::rollout_sample, "s",
-           "longest time between trajectory samples, (0, rollout_step]"),
-      bind(p, s, "max_steer_length", &P::max_steer_length, "m",
-           "Steer gives up after this path length, (0, 50]"),
-      bind(p, s, "eta", &P::eta, "m^2",
-           "near-set constant of L(m) = eta (log m / m)^(2/xi) (ell is a squared distance), > 0"),
-      bind(p, s, "xi", &P::xi, "1", "dimension in L(m), [1, 100]"),
-      bind(p, s, "max_near_ell", &P::max_near_ell, "m^2", "cap of L(m), > 0"),
-      bind(p, s, "traversability_gap", &P::traversability_gap, "m",
-           "T_k: largest traversability difference of near nodes (inf: off), > 0"),
-      bind(p, s, "k_t", &P::k_t, "1", "weight of traversability in c = d + k_t T, >= 0"),
-      bind(p, s, "lateral_weight", &P::lateral_weight, "1",
-           "lateral walking costs this many times forward walking, [1, 100]"),
-      bind(p, s, "fov_penalty", &P::fov_penalty, "m^2/rad",
-           "k_delta of the FoV-penalised distance (0: plain ell), >= 0"),
-      bind(p, s, "max_rewire_subtree", &P::max_rewire_subtree, "-",
-           "rewires re-steer at most this many descendants, >= 1"),
-      bind(p, s, "max_nodes", &P::max_nodes, "-", "tree size cap, >= 2"),
-      bind(p, s, "index_cell", &P::index_cell, "m", "bucket size of the spatial index, (0, 10]"),
-      bind(p, s, "turn_in_place", &P::turn_in_place, "-",
-           "Steer rolls out the reactive loop's (walking) turn into the FoV, its time in the "
-           "cost (false: the CLF alone)"),
-      bind(p, s, "model_reactive", &P::model_reactive, "-",
-           "Steer rolls out the reactive loop's cruise speed, limits and ramp (reactive.max_*) "
-           "from each node's command (false: the law itself; then use "
-           "reactive.waypose_tolerance 0.4)"),
-      bind(p, s, "lower_bound_pruning", &P::lower_bound_pruning, "-",
-           "skip ChooseParent/ReWire candidates whose cost bound cannot win (same tree)"),
-      bind(p, s, "clearance_margin", &P::clearance_margin, "m",
-           "edges keep this clearance beyond the footprint; a start with less leaves through "
-           "clearances that do not decrease until they reach it, [0, 1]")};
-  b.push_back(bind_choice(p.metric, "PlannerParams", "metric",
-                          "distance part of edge costs: arc_length (trajectory length) or "
-                          "lyapunov (ell, as printed in the paper)",
-                          {{"arc_length", planning::EdgeCostMetric::kArcLength},
-                           {"lyapunov", planning::EdgeCostMetric::kLyapunov}}));
-  return b;
-}
-
-std::vector<Binding> clf_bindings(clf::ClfParams& p) {
-  const char* s = "ClfParams";
-  return {
-      bind(p, s, "alpha", &clf::ClfParams::alpha, "1",
-           "yaw penalty in J = v_y^2 + alpha omega^2, > 0"),
-      bind(p, s, "beta", &clf::ClfParams::beta, "1",
-           "angular scale; field of view +-pi/(2 beta), > 0"),
-      bind(p, s, "gamma", &clf::ClfParams::gamma, "m", "heading weight in ell, > 0"),
-      bind(p, s, "k_r1", &clf::ClfParams::k_r1, "m/s", "asymptotic radial speed, > 0"),
-      bind(p, s, "k_r2", &clf::ClfParams::k_r2, "m", "distance of half radial speed, > 0"),
-      bind(p, s, "k_delta1", &clf::ClfParams::k_delta1, "rad/s", "angular feedback gain, > 0"),
-      bind(p, s, "k_delta2", &clf::ClfParams::k_delta2, "m", "distance of half angular gain, > 0"),
-      bind(p, s, "fov_hysteresis", &clf::ClfParams::fov_hysteresis, "rad",
-           "a turn in place into the FoV (planner and reactive loop) ends this far inside it, "
-           "[0, 1]"),
-      bind(p, s, "fov_min_range", &clf::ClfParams::fov_min_range, "m",
-           "... and begins only farther than this from the target, [0, 5] (0: the angle "
-           "alone)")};
-}
-
-std::vector<Binding> robot_bindings(sim::AlipParams& a, RobotParams& r) {
-  const char* sa = "AlipParams";
-  const char* sr = "RobotParams";
-  return {
-      bind(r, sr, "footprint_radius", &RobotParams::footprint_radius, "m",
-           "disc checked against obstacles, [0, 2]"),
-      bind(r, sr, "max_forward_speed", &RobotParams::max_forward_speed, "m/s",
-           "largest |v_x|, (0, 5]"),
-      bind(r, sr, "max_lateral_speed", &RobotParams::max_lateral_speed, "m/s",
-           "largest |v_y|, (0, 5]"),
-      bind(r, sr, "max_yaw_rate", &RobotParams::max_yaw_rate, "rad/s",
-           "largest |yaw rate|, (0, 10]"),
-      bind(r, sr, "turn_in_place_rate", &RobotParams::turn_in_place_rate, "rad/s",
-           "yaw rate of a turn into the field of view, (0, max_yaw_rate]"),
-      bind(r, sr, "turn_walk_speed", &RobotParams::turn_walk_speed, "m/s",
-           "walking speed straight at the target during that turn (0: turn in place), "
-           "[0, max_lateral_speed]"),
-      bind(a, sa, "gravity", &sim::AlipParams::gravity, "m/s^2", "g of the ALIP model, (0, 100]"),
-      bind(a, sa, "com_height", &sim::AlipParams::com_height, "m",
-           "centre-of-mass height H, (0, 10]"),
-      bind(a, sa, "step_duration", &sim::AlipParams::step_duration, "s",
-           "nominal step time tau, (0, 5]"),
-      bind(a, sa, "step_time_jitter", &sim::AlipParams::step_time_jitter, "s",
-           "uniform +-jitter of each step's duration, [0, tau/2]"),
-      bind(a, sa, "foot_placement_noise", &sim::AlipParams::foot_placement_noise, "m",
-           "std dev of the foot error per axis, [0, 1]"),
-      bind(a, sa, "push_probability", &sim::AlipParams::push_probability, "1",
-           "probability that a step starts with a push (0: off), [0, 1]"),
-      bind(a, sa, "push_speed", &sim::AlipParams::push_speed, "m/s",
-           "velocity a push adds in a random direction, [0, 2]")};
-}
-
-std::vector<Binding> map_bindings(map::LocalMapParams& m) {
-  const char* sl = "LocalMapParams";
-  const char* st = "TerrainParams";
-  map::TerrainParams& t = m.terrain;
-  return {bind(m, sl, "side", &map::LocalMapParams::side, "m",
-               "side of the robot-centric local map, (0, 20]"),
-          bind(m, sl, "glass_wall_cleanup", &map::LocalMapParams::glass_wall_cleanup, "-",
-               "shadow cells behind obstacles seen from the robot"),
-          bind(m, sl, "cell_size", &map::LocalMapParams::cell_size, "m",
-               "a world with finer cells is coarsened by floor(cell_size / resolution) "
-               "(blocked or unknown when any merged cell is; 0: footprint_radius / 3), [0, 1]"),
-          bind(t, st, "smoothing_radius", &map::TerrainParams::smoothing_radius, "m",
-               "radius of the elevation smoothing disc, [0, 2]"),
-          bind(t, st, "min_known_fraction", &map::TerrainParams::min_known_fraction, "1",
-               "fraction of known disc cells for a cell to stay known, [0, 1]"),
-          bind(t, st, "max_slope", &map::TerrainParams::max_slope, "1",
-               "steeper cells are obstacles (rise over run), > 0"),
-          bind(t, st, "max_step_height", &map::TerrainParams::max_step_height, "m",
-               "larger jumps to a neighbour are obstacles, > 0"),
-          bind(t, st, "max_elevation", &map::TerrainParams::max_elevation, "m",
-               "higher cells are obstacles (inf: off; indoor worlds recommend one)"),
-          bind(t, st, "min_hole_radius", &map::TerrainParams::min_hole_radius, "m",
-               "unknown regions at least this wide are holes, [0, 10]"),
-          bind(t, st, "k_s", &map::TerrainParams::k_s, "m",
-               "weight of slope in the traversability integrand, >= 0"),
-          bind(t, st, "k_r", &map::TerrainParams::k_r, "1",
-               "weight of the height relative to the robot, C_e - z_r, >= 0"),
-          bind(t, st, "unknown_cost", &map::TerrainParams::unknown_cost, "m",
-               "added cost of cells of unknown raw elevation, >= 0"),
-          bind(t, st, "blocked_cost", &map::TerrainParams::blocked_cost, "m",
-               "cost shown on blocked cells, >= 0")};
-}
-
-std::vector<Binding> generator_bindings(GeneratorParams& params) {
-  using namespace worlds;
-  return std::visit(
-      [](auto& p) -> std::vector<Binding> {
-        using T = std::decay_t<decltype(p)>;
-        if constexpr (std::is_same_v<T, WaveFieldParams>) {
-          const char* s = "wave_field";
-          return {
-              bind(p, s, "size_x", &T::size_x, "m", "extent along x, [2, 200]"),
-              bind(p, s, "size_y", &T::size_y, "m", "extent along y, [2, 200]"),
-              bind(p, s, "amplitude", &T::amplitude, "m",
-                   "valley-to-crest height of the humps, [0, 5]"),
-              bind(p, s, "wavelength", &T::wavelength, "m", "crest-to-crest distance, [0.5, 100]"),
-              bind(p, s, "ripple", &T::ripple, "m",
-                   "valley-to-crest height of the orthogonal ripple, [0, 2]"),
-              bind(p, s, "ripple_wavelength", &T::ripple_wavelength, "m",
-                   "ripple wavelength, [0.5, 100]"),
-              bind(p, s, "noise", &T::noise, "m", "half-width of uniform noise, [0, 0.5]")};
-        } else if constexpr (std::is_same_v<T, OutdoorParams>) {
-          const char* s = "outdoor";
-          return {bind(p, s, "size_x", &T::size_x, "m", "extent along x, [2, 200]"),
-                  bind(p, s, "size_y", &T::size_y, "m", "extent along y, [2, 200]"),
-                  bind(p, s, "humps", &T::humps, "-", "number of Gaussian humps, [0, 1000]"),
-                  bind(p, s, "hump_height", &T::hump_height, "m", "largest hump peak, [0, 5]"),
-                  bind(p, s, "hump_sigma", &T::hump_sigma, "m",
-                       "largest hump standard deviation, [0.1, 20]"),
-                  bind(p, s, "rocks", &T::rocks, "-", "narrow 0.6 m rocks (obstacles), [0, 1000]"),
-                  bind(p, s, "unknown_fraction", &T::unknown_fraction, "1",
-                       "fraction of unknown cells, [0, 0.5]"),
-                  bind(p, s, "unknown_patches", &T::unknown_patches, "1/m^2",
-                       "unknown discs (radius 0.05-0.3 m) per square metre, [0, 10]"),
-                  bind(p, s, "noise", &T::noise, "m", "half-width of uniform noise, [0, 0.5]")};
-        } else if constexpr (std::is_same_v<T, IndoorParams>) {
-          const char* s = "indoor_lab";
-          return {bind(p, s, "size_x", &T::size_x, "m", "room extent along x, [4, 200]"),
-                  bind(p, s, "size_y", &T::size_y, "m", "room extent along y, [4, 200]"),
-                  bind(p, s, "boxes", &T::boxes, "-", "number of boxes, [0, 1000]"),
-                  bind(p, s, "box_height", &T::box_height, "m", "box height, [0.05, 5]"),
-                  bind(p, s, "holes", &T::holes, "-", "number of unknown pits, [0, 1000]"),
-                  bind(p, s, "wall_height", &T::wall_height, "m", "outer wall height, [0.1, 10]"),
-                  bind(p, s, "clear_radius", &T::clear_radius, "m",
-                       "kept free around start and goal, [0, 10]")};
-        } else if constexpr (std::is_same_v<T, CorridorParams>) {
-          const char* s = "plus_corridors";
-          return {
-              bind(p, s, "size_x", &T::size_x, "m", "extent along x, [6, 200]"),
-              bind(p, s, "size_y", &T::size_y, "m", "extent along y, [6, 200]"),
-              bind(p, s, "width", &T::width, "m", "corridor width, [0.5, 10]"),
-              bind(p, s, "crossings", &T::crossings, "-", "number of crossing corridors, [1, 20]"),
-              bind(p, s, "wall_height", &T::wall_height, "m", "wall height, [0.1, 10]")};
-        } else if constexpr (std::is_same_v<T, FourBlockParams>) {
-          const char* s = "four_block_loop";
-          return {bind(p, s, "width", &T::width, "m", "corridor width, [0.8, 5]"),
-                  bind(p, s, "wall_height", &T::wall_height, "m", "block height, [0.1, 10]")};
-        } else if constexpr (std::is_same_v<T, SpiralParams>) {
-          const char* s = "spiral_maze";
-          return {bind(p, s, "size", &T::size, "m", "side of the maze, [8, 200]"),
-                  bind(p, s, "corridor", &T::corridor, "m", "corridor width, [0.8, 10]"),
-                  bind(p, s, "wall_thickness", &T::wall_thickness, "m", "wall thickness, [0.1, 2]"),
-                  bind(p, s, "wall_height", &T::wall_height, "m", "wall height, [0.1, 10]")};
-        } else {
-          const char* s = "glass_loop";
-          return {bind(p, s, "width", &T::width, "m", "corridor width, [0.8, 5]"),
-                  bind(p, s, "wall_thickness", &T::wall_thickness, "m",
-                       "glass wall thickness, [0.1, 1]"),
-                  bind(p, s, "wall_height", &T::wall_height, "m", "wall height, [0.1, 10]")};
-        }
-      },
-      params);
-}
-
-std::optional<GeneratorParams> generator_defaults(std::string_view name) {
-  if (name == "wave_field") return worlds::WaveFieldParams{};
-  if (name == "outdoor") return worlds::OutdoorParams{};
-  if (name == "indoor_lab") return worlds::IndoorParams{};
-  if (name == "plus_corridors") return worlds::CorridorParams{};
-  if (name == "four_block_loop") return worlds::FourBlockParams{};
-  if (name == "spiral_maze") return worlds::SpiralParams{};
-  if (name == "glass_loop") return worlds::GlassLoopParams{};
-  return std::nullopt;
+  Scenario s;
+  for_each_section(s, [&](std::string_view name, std::string_view, auto&...) {
+    names += (names.empty() ? "" : ", ") + std::string(name);
+  });
+  return names;
 }
 
 /// Parses one file, remembering where each key was for error messages.
@@ -607,26 +143,26 @@ class Parser {
     try {
       f();
     } catch (const ValueError& e) {
-      error(node, key, e.message);
+      error(node, key, e.what());
     }
   }
 
   /// Applies a mapping of parameters to bindings; records where each was set.
   void apply_section(const YAML::Node& node, std::string_view section,
-                     const std::vector<Binding>& bindings) {
+                     const std::vector<FieldEntry>& bindings) {
     if (!node.IsMap()) error(node, section, "expected a mapping of parameters");
     for (const auto& entry : node) {
       const std::string key = entry.first.Scalar();
       const auto it = std::find_if(bindings.begin(), bindings.end(),
-                                   [&](const Binding& b) { return b.key == key; });
-      const std::string full = std::string(section) + "." + key;
+                                   [&](const FieldEntry& b) { return b.key == key; });
+      const std::string full = field_name(section, key);
       if (it == bindings.end()) {
         std::string known;
         for (const auto& b : bindings) known += (known.empty() ? "" : ", ") + b.key;
         error(entry.first, full, "unknown key (known: " + known + ")");
       }
-      guarded(entry.second, full, [&] { it->set(entry.second); });
-      where_[it->validated_name] = {full, entry.second};
+      guarded(entry.second, full, [&] { it->set(scalar_text(entry.second)); });
+      where_[full] = {full, entry.second};
     }
   }
 
@@ -678,7 +214,7 @@ void parse_world(Parser& parser, const YAML::Node& node, WorldSpec& world) {
   if (has_generator) {
     parser.guarded(node["generator"], "world.generator",
                    [&] { world.generator = scalar_text(node["generator"]); });
-    const auto defaults = generator_defaults(world.generator);
+    const auto defaults = worlds::generator_defaults(world.generator);
     if (!defaults) {
       std::string known;
       for (auto n : worlds::generator_names())
@@ -688,7 +224,8 @@ void parse_world(Parser& parser, const YAML::Node& node, WorldSpec& world) {
     }
     world.generator_params = *defaults;
     if (node["params"]) {
-      const std::vector<Binding> b = generator_bindings(world.generator_params);
+      const std::vector<FieldEntry> b =
+          std::visit([](auto& p) { return field_entries(p); }, world.generator_params);
       parser.apply_section(node["params"], "world.params", b);
       std::visit([&](const auto& p) { parser.check(p.validate(), "world.params", node["params"]); },
                  world.generator_params);
@@ -750,14 +287,15 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
   Scenario s;
   s.source = std::string(name);
   s.name = std::filesystem::path(std::string(name)).stem().string();
-  static const char* const kKeys[] = {
-      "name", "world", "start", "goal",    "goals",  "problem",  "mission", "seed",    "time_limit",
-      "clf",  "robot", "map",   "planner", "system", "reactive", "global",  "subgoal", "branches"};
+  std::vector<std::string> keys{"name",    "world",   "start", "goal",      "goals",
+                                "problem", "mission", "seed",  "time_limit"};
+  for_each_section(
+      s, [&](std::string_view section, std::string_view, auto&...) { keys.emplace_back(section); });
   for (const auto& entry : root) {
     const std::string key = entry.first.Scalar();
-    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
       std::string known;
-      for (const char* k : kKeys) known += (known.empty() ? "" : ", ") + std::string(k);
+      for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
       parser.error(entry.first, key, "unknown key (known: " + known + ")");
     }
   }
@@ -828,44 +366,13 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
     if (!(s.time_limit > 0.0 && s.time_limit <= 1e6))
       parser.error(root["time_limit"], "time_limit", "must be in (0, 1e6] s");
   }
-  if (root["clf"]) {
-    parser.apply_section(root["clf"], "clf", clf_bindings(s.clf));
-    parser.check(s.clf.validate(), "clf", root["clf"]);
-  }
-  if (root["robot"]) {
-    parser.apply_section(root["robot"], "robot", robot_bindings(s.alip, s.robot));
-    parser.check(s.alip.validate(), "robot", root["robot"]);
-    parser.check(s.robot.validate(), "robot", root["robot"]);
-  }
-  if (root["map"]) {
-    parser.apply_section(root["map"], "map", map_bindings(s.map));
-    parser.check(s.map.validate(), "map", root["map"]);
-    s.max_elevation_set = static_cast<bool>(root["map"]["max_elevation"]);
-  }
-  if (root["planner"]) {
-    parser.apply_section(root["planner"], "planner", planner_bindings(s.planner));
-    parser.check(s.planner.validate(), "planner", root["planner"]);
-  }
-  if (root["system"]) {
-    parser.apply_section(root["system"], "system", system_bindings(s.system));
-    parser.check(s.system.validate(), "system", root["system"]);
-  }
-  if (root["reactive"]) {
-    parser.apply_section(root["reactive"], "reactive", reactive_bindings(s.reactive));
-    parser.check(s.reactive.validate(), "reactive", root["reactive"]);
-  }
-  if (root["global"]) {
-    parser.apply_section(root["global"], "global", global_bindings(s.global));
-    parser.check(s.global.validate(), "global", root["global"]);
-  }
-  if (root["subgoal"]) {
-    parser.apply_section(root["subgoal"], "subgoal", subgoal_bindings(s.subgoal));
-    parser.check(s.subgoal.validate(), "subgoal", root["subgoal"]);
-  }
-  if (root["branches"]) {
-    parser.apply_section(root["branches"], "branches", branch_bindings(s.branches));
-    parser.check(s.branches.validate(), "branches", root["branches"]);
-  }
+  for_each_section(s, [&](std::string_view section, std::string_view, auto&... parts) {
+    const YAML::Node node = root[std::string(section)];
+    if (!node) return;
+    parser.apply_section(node, section, section_entries(parts...));
+    parser.check(section_error(parts...), section, node);
+  });
+  s.max_elevation_set = root["map"] && root["map"]["max_elevation"];
   return s;
 }
 
@@ -876,48 +383,44 @@ Scenario load_scenario(const std::string& path) {
 
 void apply_override(Scenario& s, std::string_view dotted_key, std::string_view value) {
   const std::size_t dot = dotted_key.find('.');
-  const std::string section(dotted_key.substr(0, dot));
-  const std::string key(dot == std::string_view::npos ? "" : dotted_key.substr(dot + 1));
-  std::vector<Binding> bindings;
-  if (section == "clf") {
-    bindings = clf_bindings(s.clf);
-  } else if (section == "robot") {
-    bindings = robot_bindings(s.alip, s.robot);
-  } else if (section == "map") {
-    bindings = map_bindings(s.map);
-  } else if (section == "planner") {
-    bindings = planner_bindings(s.planner);
-  } else if (section == "system") {
-    bindings = system_bindings(s.system);
-  } else if (section == "reactive") {
-    bindings = reactive_bindings(s.reactive);
-  } else if (section == "global") {
-    bindings = global_bindings(s.global);
-  } else if (section == "subgoal") {
-    bindings = subgoal_bindings(s.subgoal);
-  } else if (section == "branches") {
-    bindings = branch_bindings(s.branches);
-  } else {
+  const std::string_view section = dotted_key.substr(0, dot);
+  const std::string_view key =
+      dot == std::string_view::npos ? std::string_view{} : dotted_key.substr(dot + 1);
+  bool found_section = false;
+  for_each_section(s, [&](std::string_view name, std::string_view, auto&... parts) {
+    if (name != section) return;
+    found_section = true;
+    const std::vector<FieldEntry> entries = section_entries(parts...);
+    const auto it = std::find_if(entries.begin(), entries.end(),
+                                 [&](const FieldEntry& e) { return e.key == key; });
+    if (it == entries.end()) {
+      fail(dotted_key,
+           "unknown key '" + std::string(key) + "' in section '" + std::string(section) + "'");
+    }
+    try {
+      it->set(value);
+    } catch (const ValueError& e) {
+      fail(dotted_key, e.what());
+    }
+  });
+  if (!found_section) {
     fail(dotted_key,
-         "unknown section '" + section +
-             "' (known: clf, robot, map, planner, system, reactive, global, subgoal, branches)");
+         "unknown section '" + std::string(section) + "' (known: " + section_names() + ")");
   }
-  const auto it = std::find_if(bindings.begin(), bindings.end(),
-                               [&](const Binding& b) { return b.key == key; });
-  if (it == bindings.end())
-    fail(dotted_key, "unknown key '" + key + "' in section '" + section + "'");
-  try {
-    it->set(YAML::Node(std::string(value)));
-  } catch (const ValueError& e) {
-    fail(dotted_key, e.message);
-  }
-  if (key == "max_elevation") s.max_elevation_set = true;
-  for (const ValidationError& e :
-       {s.clf.validate(), s.alip.validate(), s.robot.validate(), s.map.validate(),
-        s.planner.validate(), s.system.validate(), s.reactive.validate(), s.global.validate(),
-        s.subgoal.validate(), s.branches.validate()}) {
-    if (e) fail(dotted_key, *e);
-  }
+  if (section == "map" && key == "max_elevation") s.max_elevation_set = true;
+  for_each_section(s, [&](std::string_view, std::string_view, auto&... parts) {
+    if (const ValidationError e = section_error(parts...)) fail(dotted_key, *e);
+  });
+}
+
+std::vector<std::string> parameter_names(char separator) {
+  std::vector<std::string> names;
+  Scenario s;
+  for_each_section(s, [&](std::string_view name, std::string_view, auto&... parts) {
+    for (const FieldEntry& e : section_entries(parts...))
+      names.push_back(std::string(name) + separator + e.key);
+  });
+  return names;
 }
 
 system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world, std::uint64_t seed) {
@@ -955,25 +458,7 @@ LoadedWorld load_world(const Scenario& s) {
   std::optional<Pose2> start = s.start;
   std::vector<Vec2> goals = s.goals;
   if (!s.world.generator.empty()) {
-    worlds::World w = std::visit(
-        [&](const auto& p) -> worlds::World {
-          using T = std::decay_t<decltype(p)>;
-          if constexpr (std::is_same_v<T, worlds::WaveFieldParams>)
-            return worlds::wave_field(p, s.world.common, seed);
-          else if constexpr (std::is_same_v<T, worlds::OutdoorParams>)
-            return worlds::outdoor(p, s.world.common, seed);
-          else if constexpr (std::is_same_v<T, worlds::IndoorParams>)
-            return worlds::indoor_lab(p, s.world.common, seed);
-          else if constexpr (std::is_same_v<T, worlds::CorridorParams>)
-            return worlds::plus_corridors(p, s.world.common, seed);
-          else if constexpr (std::is_same_v<T, worlds::FourBlockParams>)
-            return worlds::four_block_loop(p, s.world.common, seed);
-          else if constexpr (std::is_same_v<T, worlds::SpiralParams>)
-            return worlds::spiral_maze(p, s.world.common, seed);
-          else
-            return worlds::glass_loop(p, s.world.common, seed);
-        },
-        s.world.generator_params);
+    worlds::World w = worlds::generate(s.world.generator_params, s.world.common, seed);
     if (!start) start = w.start;
     if (goals.empty()) goals = w.goals;
     if (!s.max_elevation_set) out.map_params.terrain.max_elevation = w.recommended_max_elevation;
@@ -1076,9 +561,16 @@ std::string scenario_schema_markdown() {
         "return_to_start |\n"
         "| `seed` | integer | 1 | seed of every random choice of the run |\n"
         "| `time_limit` | number | 600 | simulated-time limit of a run [s], (0, 1e6] |\n"
-        "| `clf`, `robot`, `map`, `planner`, `system`, `reactive`, `global` | mapping | defaults | "
-        "parameter "
-        "overrides (below) |\n\n"
+     << "| ";
+  {
+    Scenario sections;
+    bool first_section = true;
+    for_each_section(sections, [&](std::string_view name, std::string_view, auto&...) {
+      md << (first_section ? "`" : ", `") << name << '`';
+      first_section = false;
+    });
+  }
+  md << " | mapping | defaults | parameter overrides (below) |\n\n"
         "## `world`\n\n"
         "Either `generator` (one of ";
   bool first = true;
@@ -1099,38 +591,25 @@ std::string scenario_schema_markdown() {
         "boxes\n"
         "and walls obstacles as a whole; it applies unless the scenario sets "
         "`map.max_elevation`.\n\n";
-  const auto table = [&](const std::string& title, const std::vector<Binding>& bindings) {
-    md << "### " << title << "\n\n| key | unit | default | meaning |\n| --- | --- | --- | --- |\n";
-    for (const Binding& b : bindings) {
-      md << "| `" << b.key << "` | " << b.unit << " | " << b.default_text << " | " << b.doc
-         << " |\n";
+  const auto table = [&](const std::string& title, const std::vector<FieldEntry>& entries) {
+    md << "### " << title
+       << "\n\n| key | unit | default | range | meaning |\n| --- | --- | --- | --- | --- |\n";
+    for (const FieldEntry& e : entries) {
+      md << "| `" << e.key << "` | " << e.unit << " | " << e.default_text << " | " << e.range
+         << " | " << e.doc << " |\n";
     }
     md << "\n";
   };
   for (auto n : worlds::generator_names()) {
-    GeneratorParams p = *generator_defaults(n);
-    table("`world.params` for `" + std::string(n) + "`", generator_bindings(p));
+    worlds::GeneratorParams p = *worlds::generator_defaults(n);
+    table("`world.params` for `" + std::string(n) + "`",
+          std::visit([](auto& q) { return field_entries(q); }, p));
   }
   md << "## Parameter sections\n\n";
-  clf::ClfParams c;
-  table("`clf` (paper Table I)", clf_bindings(c));
-  sim::AlipParams a;
-  RobotParams r;
-  table("`robot`", robot_bindings(a, r));
-  map::LocalMapParams m;
-  table("`map`", map_bindings(m));
-  planning::PlannerParams pl;
-  table("`planner` (CLF-RRT*, paper Sec. IV)", planner_bindings(pl));
-  system::SystemParams sy;
-  table("`system` (the two loops, paper Sec. V)", system_bindings(sy));
-  reactive::ReactiveParams re;
-  table("`reactive` (the 300 Hz loop, paper Sec. V-C)", reactive_bindings(re));
-  system::GlobalParams gl;
-  table("`global` (map memory, cost-to-go and recoveries; beyond the paper)", global_bindings(gl));
-  mission::SubgoalParams sg;
-  table("`subgoal` (the sub-goal finder's arc, paper Sec. V-B-3)", subgoal_bindings(sg));
-  mission::BranchParams br;
-  table("`branches` (intersections of turn missions, paper Sec. VI-E)", branch_bindings(br));
+  Scenario s;
+  for_each_section(s, [&](std::string_view, std::string_view title, auto&... parts) {
+    table(std::string(title), section_entries(parts...));
+  });
   return md.str();
 }
 

@@ -10,11 +10,7 @@
 namespace clfnav::map {
 
 ValidationError LocalMapParams::validate() const {
-  if (!(side > 0.0 && side <= 20.0)) {
-    return "LocalMapParams.side = " + format_value(side) + " is invalid: must be in (0, 20]";
-  }
-  if (auto e = require_in_range("LocalMapParams.cell_size", cell_size, 0.0, 1.0)) return e;
-  return terrain.validate();
+  return validate_fields(*this);
 }
 
 bool LocalMap::disc_clear_of_blocked_squares(Vec2 p_W, double radius) const noexcept {

@@ -9,22 +9,7 @@
 namespace clfnav::map {
 
 ValidationError TerrainParams::validate() const {
-  if (auto e = require_in_range("TerrainParams.smoothing_radius", smoothing_radius, 0.0, 2.0))
-    return e;
-  if (auto e = require_in_range("TerrainParams.min_known_fraction", min_known_fraction, 0.0, 1.0))
-    return e;
-  if (auto e = require_positive("TerrainParams.max_slope", max_slope)) return e;
-  if (auto e = require_positive("TerrainParams.max_step_height", max_step_height)) return e;
-  if (std::isnan(max_elevation)) {
-    return std::string("TerrainParams.max_elevation = nan is invalid: must be a number (inf: off)");
-  }
-  if (auto e = require_in_range("TerrainParams.min_hole_radius", min_hole_radius, 0.0, 10.0))
-    return e;
-  if (auto e = require_non_negative("TerrainParams.k_s", k_s)) return e;
-  if (auto e = require_non_negative("TerrainParams.k_r", k_r)) return e;
-  if (auto e = require_non_negative("TerrainParams.unknown_cost", unknown_cost)) return e;
-  if (auto e = require_non_negative("TerrainParams.blocked_cost", blocked_cost)) return e;
-  return std::nullopt;
+  return validate_fields(*this);
 }
 
 std::string_view to_string(CellClass c) noexcept {

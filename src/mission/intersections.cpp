@@ -10,12 +10,7 @@
 namespace clfnav::mission {
 
 ValidationError BranchParams::validate() const {
-  if (auto e = require_in_range("BranchParams.radius", radius, 1e-3, 10.0)) return e;
-  if (auto e = require_in_range("BranchParams.step", step, 1e-4, 1.0)) return e;
-  if (auto e = require_positive("BranchParams.link_distance", link_distance)) return e;
-  if (auto e = require_non_negative("BranchParams.min_width", min_width)) return e;
-  if (auto e = require_non_negative("BranchParams.margin", margin)) return e;
-  return std::nullopt;
+  return validate_fields(*this);
 }
 
 std::vector<std::size_t> single_linkage(const std::vector<Vec2>& points, double link_distance) {

@@ -9,13 +9,7 @@
 namespace clfnav::mission {
 
 ValidationError SubgoalParams::validate() const {
-  if (auto e = require_in_range("SubgoalParams.radius", radius, 1e-3, 10.0)) return e;
-  if (auto e = require_in_range("SubgoalParams.step", step, 1e-4, 1.0)) return e;
-  if (auto e = require_in_range("SubgoalParams.half_view", half_view, 1e-3, kPi + 1e-6)) return e;
-  if (auto e = require_non_negative("SubgoalParams.k_traversability", k_traversability)) return e;
-  if (auto e = require_non_negative("SubgoalParams.hysteresis", hysteresis)) return e;
-  if (auto e = require_non_negative("SubgoalParams.margin", margin)) return e;
-  return std::nullopt;
+  return validate_fields(*this);
 }
 
 bool segment_free(const map::LocalMap& local, Vec2 a, Vec2 b, double footprint) noexcept {

@@ -11,65 +11,16 @@
 namespace clfnav::planning {
 
 ValidationError PlannerParams::validate() const {
-  const auto probability = [](std::string_view f, double v) {
-    return require_in_range(f, v, 0.0, 1.0);
-  };
-  if (auto e = probability("PlannerParams.goal_bias", goal_bias)) return e;
-  if (auto e = probability("PlannerParams.gaussian_probability", gaussian_probability)) return e;
-  if (auto e = probability("PlannerParams.sector_probability", sector_probability)) return e;
-  if (auto e = probability("PlannerParams.route_probability", route_probability)) return e;
+  if (auto e = validate_fields(*this)) return e;
   const double total = goal_bias + gaussian_probability + sector_probability + route_probability;
   if (total > 1.0 + 1e-12) {
-    return "PlannerParams.goal_bias + gaussian_probability + sector_probability + "
-           "route_probability = " +
+    return "planner.goal_bias + gaussian_probability + sector_probability + route_probability = " +
            format_value(total) + " is invalid: must be <= 1";
   }
-  if (auto e = require_in_range("PlannerParams.route_sigma", route_sigma, 1e-6, 10.0)) return e;
-  if (auto e = require_in_range("PlannerParams.gaussian_sigma", gaussian_sigma, 1e-6, 10.0))
-    return e;
-  if (auto e = require_in_range("PlannerParams.sector_half_angle", sector_half_angle, 1e-6, kPi))
-    return e;
-  if (auto e = require_in_range("PlannerParams.kappa", kappa, 1e-6, 20.0)) return e;
-  if (auto e = require_in_range("PlannerParams.domain_radius", domain_radius, 0.0, 50.0)) return e;
-  if (auto e = require_in_range("PlannerParams.steer_tolerance", steer_tolerance, 1e-6, 0.5))
-    return e;
-  if (auto e = require_non_negative("PlannerParams.ramp_acceleration", ramp_acceleration)) return e;
-  if (auto e = require_non_negative("PlannerParams.ramp_yaw_acceleration", ramp_yaw_acceleration))
-    return e;
-  if (auto e = require_in_range("PlannerParams.goal_tolerance", goal_tolerance, 1e-6, 5.0))
-    return e;
-  if (auto e = require_in_range("PlannerParams.rollout_step", rollout_step, 1e-4, 1.0)) return e;
-  if (auto e =
-          require_in_range("PlannerParams.rollout_step_length", rollout_step_length, 1e-4, 1.0))
-    return e;
-  if (auto e = require_fraction("PlannerParams.rollout_tail_fraction", rollout_tail_fraction))
-    return e;
-  if (auto e = require_in_range("PlannerParams.rollout_step_turn", rollout_step_turn, 1e-4, kPi))
-    return e;
-  if (auto e = require_in_range("PlannerParams.rollout_sample", rollout_sample, 1e-4, rollout_step))
-    return e;
-  if (auto e = require_in_range("PlannerParams.max_steer_length", max_steer_length, 1e-3, 50.0))
-    return e;
-  if (auto e = require_positive("PlannerParams.eta", eta)) return e;
-  if (auto e = require_in_range("PlannerParams.xi", xi, 1.0, 100.0)) return e;
-  if (auto e = require_positive("PlannerParams.max_near_ell", max_near_ell)) return e;
-  if (!(traversability_gap > 0.0)) {
-    return "PlannerParams.traversability_gap = " + format_value(traversability_gap) +
-           " is invalid: must be > 0";
-  }
-  if (auto e = require_non_negative("PlannerParams.k_t", k_t)) return e;
-  if (auto e = require_non_negative("PlannerParams.fov_penalty", fov_penalty)) return e;
-  if (auto e = require_in_range("PlannerParams.lateral_weight", lateral_weight, 1.0, 100.0))
-    return e;
-  if (max_rewire_subtree < 1)
-    return std::string("PlannerParams.max_rewire_subtree = 0 is invalid: must be >= 1");
-  if (max_nodes < 2) {
-    return "PlannerParams.max_nodes = " + std::to_string(max_nodes) + " is invalid: must be >= 2";
-  }
-  if (auto e = require_in_range("PlannerParams.index_cell", index_cell, 1e-3, 10.0)) return e;
-  if (auto e = require_in_range("PlannerParams.clearance_margin", clearance_margin, 0.0, 1.0))
-    return e;
-  return std::nullopt;
+  if (rollout_sample > rollout_step)
+    return range_error(kSection, "rollout_sample", rollout_sample, open_closed(0, rollout_step));
+  if (auto e = require_non_negative("planner.ramp_acceleration", ramp_acceleration)) return e;
+  return require_non_negative("planner.ramp_yaw_acceleration", ramp_yaw_acceleration);
 }
 
 std::string_view to_string(StopReason s) noexcept {

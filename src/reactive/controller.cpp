@@ -8,24 +8,7 @@
 namespace clfnav::reactive {
 
 ValidationError ReactiveParams::validate() const {
-  if (auto e = require_in_range("ReactiveParams.lookahead", lookahead, 1e-3, 5.0)) return e;
-  if (auto e = require_in_range("ReactiveParams.rate", rate, 1.0, 10000.0)) return e;
-  if (auto e = require_in_range("ReactiveParams.waypose_tolerance", waypose_tolerance, 1e-6, 5.0))
-    return e;
-  if (auto e = require_in_range("ReactiveParams.behind_angle", behind_angle, kPi / 2 + 1e-9, kPi))
-    return e;
-  if (auto e = require_in_range("ReactiveParams.goal_tolerance", goal_tolerance, 1e-6, 5.0))
-    return e;
-  if (auto e = require_positive("ReactiveParams.max_pose_age", max_pose_age)) return e;
-  if (auto e = require_non_negative("ReactiveParams.max_acceleration", max_acceleration)) return e;
-  if (auto e = require_non_negative("ReactiveParams.max_yaw_acceleration", max_yaw_acceleration))
-    return e;
-  if (auto e = require_positive("ReactiveParams.max_plan_age", max_plan_age)) return e;
-  if (auto e =
-          require_in_range("ReactiveParams.braking_deceleration", braking_deceleration, 1e-3, 10.0))
-    return e;
-  if (auto e = safety.validate()) return e;
-  return std::nullopt;
+  return validate_fields(*this);
 }
 
 std::string_view to_string(Tracker t) noexcept {

@@ -8,10 +8,7 @@
 namespace clfnav::reactive {
 
 ValidationError SafetyParams::validate() const {
-  if (auto e = require_in_range("SafetyParams.barrier_rate", barrier_rate, 1e-6, 100.0)) return e;
-  if (auto e = require_in_range("SafetyParams.barrier_margin", barrier_margin, 0.0, 1.0)) return e;
-  if (auto e = require_positive("SafetyParams.barrier_influence", barrier_influence)) return e;
-  return std::nullopt;
+  return validate_fields(*this);
 }
 
 namespace {

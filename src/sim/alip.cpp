@@ -8,20 +8,11 @@
 namespace clfnav::sim {
 
 ValidationError AlipParams::validate() const {
-  if (auto e = require_in_range("AlipParams.gravity", gravity, 1e-6, 100.0)) return e;
-  if (auto e = require_in_range("AlipParams.com_height", com_height, 1e-6, 10.0)) return e;
-  if (auto e = require_in_range("AlipParams.step_duration", step_duration, 1e-6, 5.0)) return e;
-  if (auto e = require_in_range("AlipParams.step_time_jitter", step_time_jitter, 0.0,
-                                0.5 * step_duration)) {
-    return e;
+  if (auto e = validate_fields(*this)) return e;
+  if (step_time_jitter > 0.5 * step_duration) {
+    return range_error(kSection, "step_time_jitter", step_time_jitter,
+                       closed(0, 0.5 * step_duration));
   }
-  if (auto e =
-          require_in_range("AlipParams.foot_placement_noise", foot_placement_noise, 0.0, 1.0)) {
-    return e;
-  }
-  if (auto e = require_in_range("AlipParams.push_probability", push_probability, 0.0, 1.0))
-    return e;
-  if (auto e = require_in_range("AlipParams.push_speed", push_speed, 0.0, 2.0)) return e;
   return std::nullopt;
 }
 

@@ -105,7 +105,7 @@ double PlanningCycle::travel_direction(const Pose2& estimate) {
   double along = 0.0;
   for (std::size_t i = history_.size(); i-- > 1;) {
     along += (history_[i] - history_[i - 1]).norm();
-    if (along >= 1.0) {
+    if (along >= c_.branches.travel_history) {
       history_.erase(history_.begin(), history_.begin() + static_cast<std::ptrdiff_t>(i - 1));
       const Vec2 d = p - history_.front();
       return std::atan2(d.y, d.x);
@@ -115,10 +115,11 @@ double PlanningCycle::travel_direction(const Pose2& estimate) {
 }
 
 /// The planner's goal in a turn mission: keep the branch committed to at the
-/// last intersection until within 1 m of it, then walk on in its direction
-/// for 1 m; at a new intersection (three or more branches, 2.5 m past the
-/// last decision) commit to the left-most (right-most) branch, and decide
-/// again within those 2.5 m if the ring shows more branches than it did; elsewhere follow the
+/// last intersection until within branches.reach_distance of it, then walk on
+/// in its direction for branches.travel_history; at a new intersection (three
+/// or more branches, branches.decision_spacing past the last decision) commit
+/// to the left-most (right-most) branch, and decide again within that
+/// distance if the ring shows more branches than it did; elsewhere follow the
 /// branch closest to the direction of travel @p travel (an omnidirectional robot's heading need not
 /// be it) that is not the way back. In a hall (one branch round more than half the ring, or an open
 /// ring: no corridor to follow) the mission's checkpoint
@@ -127,21 +128,21 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
                                                          double travel) {
   const double footprint = c_.robot.footprint_radius;
   const Vec2 p = pose.position();
-  if (committed_turn_ &&
-      ((*committed_turn_ - p).norm() < 1.0 || !local_.is_free(*committed_turn_, footprint))) {
+  if (committed_turn_ && ((*committed_turn_ - p).norm() < c_.branches.reach_distance ||
+                          !local_.is_free(*committed_turn_, footprint))) {
     // Reached: the branch taken is the direction of travel from now on,
-    // until the walked path says so itself (1 m of it lies in the branch).
+    // until the walked path says so itself (travel_history of it lies in the branch).
     turned_ = std::make_pair(p, committed_bearing_);
     committed_turn_.reset();
   }
-  if (turned_ && (turned_->first - p).norm() > 1.0) turned_.reset();
+  if (turned_ && (turned_->first - p).norm() > c_.branches.travel_history) turned_.reset();
   if (turned_) travel = turned_->second;
   const auto branches = mission::detect_branches(local_, p, footprint, c_.branches);
   const bool left = c_.turning == Turning::kLeft;
   // Near the last decision the ring may show a branch it did not show then
   // (a robot walking fast decides on the first ring that shows three): with
   // more branches, decide again as from the approach.
-  if (last_decision_ && (*last_decision_ - p).norm() <= 2.5 &&
+  if (last_decision_ && (*last_decision_ - p).norm() <= c_.branches.decision_spacing &&
       branches.size() > decided_branches_ && branches.size() >= 3) {
     if (const auto turn = mission::choose_turn(branches, decision_travel_, left)) {
       committed_turn_ = turn->representative;
@@ -156,7 +157,7 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
   if (branches.size() == 1 && (branches.front().open || branches.front().extent > kPi)) {
     return mission::find_subgoal(local_, pose, goal, footprint, c_.subgoal, previous_subgoal_);
   }
-  const bool fresh = !last_decision_ || (*last_decision_ - p).norm() > 2.5;
+  const bool fresh = !last_decision_ || (*last_decision_ - p).norm() > c_.branches.decision_spacing;
   if (branches.size() >= 3 && fresh) {
     if (const auto turn = mission::choose_turn(branches, travel, left)) {
       committed_turn_ = turn->representative;
@@ -193,8 +194,9 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
   if (ahead != nullptr) return mission::Subgoal{ahead->representative, false, {}};
   // A robot that overshot a corner sees the corridor it came from and the
   // one it turns into as one branch round the corner's inner side: go to the
-  // end of that arc farthest from the way back, if it lies at least 60 deg
-  // from it (else the ring shows the way back alone: a dead end).
+  // end of that arc farthest from the way back, if it lies at least
+  // branches.corner_min_angle from it (else the ring shows the way back
+  // alone: a dead end).
   std::optional<Vec2> corner;
   for (const auto& b : branches) {
     const double ring = (b.representative - p).norm();  // the ring's radius (maybe shrunk)
@@ -202,7 +204,7 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
       // The arc's end candidate, or the first free one inwards of it.
       for (double in = 0.0; in < 0.5 * b.extent; in += c_.branches.step) {
         const double end = b.bearing + side * (0.5 * b.extent - in);
-        if (std::abs(angle_difference(end, travel + kPi)) < kPi / 3) break;
+        if (std::abs(angle_difference(end, travel + kPi)) < c_.branches.corner_min_angle) break;
         const double e = std::abs(angle_difference(end, travel));
         if (e >= best) break;
         const Vec2 at = p + ring * Vec2{std::cos(end), std::sin(end)};
@@ -275,10 +277,12 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
         distance_to_path(previous->trajectory, estimate.position()) <= c_.system.follow_tolerance;
     // A tree that found nothing yet keeps growing while the robot stands
     // still at its root (anytime across cycles), instead of starting over.
-    const bool resume = !keep && unsolved_root_ &&
-                        (unsolved_root_->position() - estimate.position()).norm() < 0.15 &&
-                        std::abs(angle_difference(unsolved_root_->theta, estimate.theta)) < 0.15 &&
-                        (unsolved_goal_ - sub->goal).norm() < 1e-6;
+    const bool resume =
+        !keep && unsolved_root_ &&
+        (unsolved_root_->position() - estimate.position()).norm() < c_.system.resume_distance &&
+        std::abs(angle_difference(unsolved_root_->theta, estimate.theta)) <
+            c_.system.resume_angle &&
+        (unsolved_goal_ - sub->goal).norm() < 1e-6;
     planner_.set_start_command(robot_command_);
     const planning::PlanStatus ready =
         resume ? planning::PlanStatus::kExact

@@ -16,19 +16,7 @@ constexpr double kBackoutTimeout = 10.0;  ///< [s] a back-out goal is given up a
 }  // namespace
 
 ValidationError GlobalParams::validate() const {
-  if (auto e = require_in_range("GlobalParams.resolution", resolution, 1e-3, 5.0)) return e;
-  if (auto e = require_in_range("GlobalParams.map_border", map_border, 0.0, 5.0)) return e;
-  if (auto e = require_non_negative("GlobalParams.margin_penalty", margin_penalty)) return e;
-  if (auto e = require_non_negative("GlobalParams.unknown_penalty", unknown_penalty)) return e;
-  if (auto e = require_non_negative("GlobalParams.k_traversability", k_traversability)) return e;
-  if (auto e = require_positive("GlobalParams.recovery_time", recovery_time)) return e;
-  if (auto e = require_positive("GlobalParams.recovery_progress", recovery_progress)) return e;
-  if (auto e = require_positive("GlobalParams.recovery_radius", recovery_radius)) return e;
-  if (auto e = require_in_range("GlobalParams.mark_radius", mark_radius, 1e-3, 5.0)) return e;
-  if (auto e = require_in_range("GlobalParams.backout_distance", backout_distance, 0.0, 20.0))
-    return e;
-  if (auto e = require_in_range("GlobalParams.replan_period", replan_period, 1e-3, 60.0)) return e;
-  return std::nullopt;
+  return validate_fields(*this);
 }
 
 global::FieldParams GlobalParams::field_params(double footprint, double margin,

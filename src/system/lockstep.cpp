@@ -10,18 +10,9 @@
 namespace clfnav::system {
 
 ValidationError SystemParams::validate() const {
-  if (auto e = require_in_range("SystemParams.planner_rate", planner_rate, 1e-3, 100.0)) return e;
-  if (planner_iterations < 1)
-    return std::string("SystemParams.planner_iterations = 0 is invalid: must be >= 1");
-  if (auto e = require_fraction("SystemParams.planner_stall_fraction", planner_stall_fraction))
-    return e;
-  if (auto e = require_in_range("SystemParams.goal_tolerance", goal_tolerance, 1e-3, 5.0)) return e;
-  if (auto e = require_in_range("SystemParams.time_limit", time_limit, 1e-3, 1e6)) return e;
-  if (auto e = require_positive("SystemParams.no_progress_time", no_progress_time)) return e;
-  if (auto e = require_positive("SystemParams.no_plan_time", no_plan_time)) return e;
-  if (auto e = require_non_negative("SystemParams.pose_noise", pose_noise)) return e;
-  if (auto e = require_positive("SystemParams.stop_speed", stop_speed)) return e;
-  if (auto e = require_positive("SystemParams.follow_tolerance", follow_tolerance)) return e;
+  if (auto e = validate_fields(*this)) return e;
+  if (!open_closed(0, 1e6).contains(time_limit))
+    return range_error("", "time_limit", time_limit, open_closed(0, 1e6));
   return std::nullopt;
 }
 

@@ -70,81 +70,10 @@ void carve(map::GridMap& m, Vec2 a, Vec2 b, double width) {
   });
 }
 
-ValidationError check_all(std::initializer_list<ValidationError> errors) {
-  for (const auto& e : errors) {
-    if (e) return e;
-  }
-  return std::nullopt;
-}
-
-ValidationError require_count(std::string_view field, int value, int lo, int hi) {
-  if (value >= lo && value <= hi) return std::nullopt;
-  return std::string(field) + " = " + std::to_string(value) + " is invalid: must be in [" +
-         std::to_string(lo) + ", " + std::to_string(hi) + "]";
-}
-
 }  // namespace
 
 ValidationError CommonParams::validate() const {
-  return require_in_range("world.resolution", resolution, 0.01, 1.0);
-}
-
-ValidationError WaveFieldParams::validate() const {
-  return check_all({require_in_range("wave_field.size_x", size_x, 2, 200),
-                    require_in_range("wave_field.size_y", size_y, 2, 200),
-                    require_in_range("wave_field.amplitude", amplitude, 0, 5),
-                    require_in_range("wave_field.wavelength", wavelength, 0.5, 100),
-                    require_in_range("wave_field.ripple", ripple, 0, 2),
-                    require_in_range("wave_field.ripple_wavelength", ripple_wavelength, 0.5, 100),
-                    require_in_range("wave_field.noise", noise, 0, 0.5)});
-}
-
-ValidationError OutdoorParams::validate() const {
-  return check_all({require_in_range("outdoor.size_x", size_x, 2, 200),
-                    require_in_range("outdoor.size_y", size_y, 2, 200),
-                    require_count("outdoor.humps", humps, 0, 1000),
-                    require_in_range("outdoor.hump_height", hump_height, 0, 5),
-                    require_in_range("outdoor.hump_sigma", hump_sigma, 0.1, 20),
-                    require_count("outdoor.rocks", rocks, 0, 1000),
-                    require_in_range("outdoor.unknown_fraction", unknown_fraction, 0, 0.5),
-                    require_in_range("outdoor.unknown_patches", unknown_patches, 0, 10),
-                    require_in_range("outdoor.noise", noise, 0, 0.5)});
-}
-
-ValidationError IndoorParams::validate() const {
-  return check_all({require_in_range("indoor_lab.size_x", size_x, 4, 200),
-                    require_in_range("indoor_lab.size_y", size_y, 4, 200),
-                    require_count("indoor_lab.boxes", boxes, 0, 1000),
-                    require_in_range("indoor_lab.box_height", box_height, 0.05, 5),
-                    require_count("indoor_lab.holes", holes, 0, 1000),
-                    require_in_range("indoor_lab.wall_height", wall_height, 0.1, 10),
-                    require_in_range("indoor_lab.clear_radius", clear_radius, 0, 10)});
-}
-
-ValidationError CorridorParams::validate() const {
-  return check_all({require_in_range("plus_corridors.size_x", size_x, 6, 200),
-                    require_in_range("plus_corridors.size_y", size_y, 6, 200),
-                    require_in_range("plus_corridors.width", width, 0.5, 10),
-                    require_count("plus_corridors.crossings", crossings, 1, 20),
-                    require_in_range("plus_corridors.wall_height", wall_height, 0.1, 10)});
-}
-
-ValidationError FourBlockParams::validate() const {
-  return check_all({require_in_range("four_block_loop.width", width, 0.8, 5),
-                    require_in_range("four_block_loop.wall_height", wall_height, 0.1, 10)});
-}
-
-ValidationError SpiralParams::validate() const {
-  return check_all({require_in_range("spiral_maze.size", size, 8, 200),
-                    require_in_range("spiral_maze.corridor", corridor, 0.8, 10),
-                    require_in_range("spiral_maze.wall_thickness", wall_thickness, 0.1, 2),
-                    require_in_range("spiral_maze.wall_height", wall_height, 0.1, 10)});
-}
-
-ValidationError GlassLoopParams::validate() const {
-  return check_all({require_in_range("glass_loop.width", width, 0.8, 5),
-                    require_in_range("glass_loop.wall_thickness", wall_thickness, 0.1, 1),
-                    require_in_range("glass_loop.wall_height", wall_height, 0.1, 10)});
+  return validate_fields(*this);
 }
 
 World wave_field(const WaveFieldParams& p, const CommonParams& c, std::uint64_t seed) {
@@ -377,11 +306,50 @@ World glass_loop(const GlassLoopParams& p, const CommonParams& c, std::uint64_t)
   return w;
 }
 
+namespace {
+template <std::size_t... I>
+std::vector<std::string_view> names_of(std::index_sequence<I...>) {
+  return {std::variant_alternative_t<I, GeneratorParams>::kName...};
+}
+}  // namespace
+
 const std::vector<std::string_view>& generator_names() {
-  static const std::vector<std::string_view> kNames{
-      "wave_field",      "outdoor",     "indoor_lab", "plus_corridors",
-      "four_block_loop", "spiral_maze", "glass_loop"};
+  static const std::vector<std::string_view> kNames =
+      names_of(std::make_index_sequence<std::variant_size_v<GeneratorParams>>{});
   return kNames;
+}
+
+std::optional<GeneratorParams> generator_defaults(std::string_view name) {
+  const auto& names = generator_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] != name) continue;
+    // The i-th alternative, value-initialised (its defaults).
+    return [&]<std::size_t... I>(std::index_sequence<I...>) {
+      static const GeneratorParams kDefaults[] = {GeneratorParams{std::in_place_index<I>}...};
+      return kDefaults[i];
+    }
+    (std::make_index_sequence<std::variant_size_v<GeneratorParams>>{});
+  }
+  return std::nullopt;
+}
+
+std::string_view generator_name(const GeneratorParams& params) {
+  return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::kName; }, params);
+}
+
+World generate(const GeneratorParams& params, const CommonParams& common, std::uint64_t seed) {
+  struct Run {
+    const CommonParams& c;
+    std::uint64_t seed;
+    World operator()(const WaveFieldParams& p) const { return wave_field(p, c, seed); }
+    World operator()(const OutdoorParams& p) const { return outdoor(p, c, seed); }
+    World operator()(const IndoorParams& p) const { return indoor_lab(p, c, seed); }
+    World operator()(const CorridorParams& p) const { return plus_corridors(p, c, seed); }
+    World operator()(const FourBlockParams& p) const { return four_block_loop(p, c, seed); }
+    World operator()(const SpiralParams& p) const { return spiral_maze(p, c, seed); }
+    World operator()(const GlassLoopParams& p) const { return glass_loop(p, c, seed); }
+  };
+  return std::visit(Run{common, seed}, params);
 }
 
 }  // namespace clfnav::worlds

@@ -27,13 +27,13 @@ TEST(ClfParams, ValidationNamesTheFieldAndValue) {
   ClfParams p;
   p.alpha = 0.0;
   ASSERT_TRUE(p.validate());
-  EXPECT_EQ(*p.validate(), "ClfParams.alpha = 0 is invalid: must be finite and > 0");
+  EXPECT_EQ(*p.validate(), "clf.alpha = 0 is invalid: must be finite and > 0");
   p = {};
   p.k_delta2 = -3.0;
-  EXPECT_EQ(*p.validate(), "ClfParams.k_delta2 = -3 is invalid: must be finite and > 0");
+  EXPECT_EQ(*p.validate(), "clf.k_delta2 = -3 is invalid: must be finite and > 0");
   p = {};
   p.beta = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(p.validate()->find("ClfParams.beta = nan"), std::string::npos);
+  EXPECT_NE(p.validate()->find("clf.beta = nan"), std::string::npos);
 }
 
 TEST(PolarState, DistanceAndRelativeBearing) {
@@ -286,7 +286,7 @@ TEST(FieldOfView, TurnInPlaceStartsOutsideAndEndsHysteresisInside) {
   EXPECT_FALSE(turn_in_place(fov - p.fov_hysteresis - 1e-6, p, true));
   EXPECT_FALSE(turn_in_place(0.0, p, true));
   p.fov_hysteresis = 1.5;
-  EXPECT_NE(p.validate()->find("ClfParams.fov_hysteresis = 1.5"), std::string::npos);
+  EXPECT_NE(p.validate()->find("clf.fov_hysteresis = 1.5"), std::string::npos);
 }
 
 // Close to the target no turn into view begins (the bearing swings there
@@ -315,7 +315,7 @@ TEST(FieldOfView, ATurnBeginsOnlyBeyondTheMinimumRange) {
   p.fov_min_range = 0.0;
   EXPECT_TRUE(turn_in_place(PolarState{0.01, behind}, p, false, TargetPhase::kUnderWay));
   p.fov_min_range = -0.1;
-  EXPECT_NE(p.validate()->find("ClfParams.fov_min_range = -0.1"), std::string::npos);
+  EXPECT_NE(p.validate()->find("clf.fov_min_range = -0.1"), std::string::npos);
 }
 
 }  // namespace

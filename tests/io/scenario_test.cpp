@@ -71,7 +71,7 @@ TEST(Scenario, ErrorsNameTheKeyAndLine) {
       error_of("world: {generator: wave_field}\nspeed: 3\n").find("s.yaml:2: speed: unknown key"),
       std::string::npos);
   EXPECT_NE(error_of("world: {generator: wave_field}\nclf:\n  alpha: -1\n")
-                .find("s.yaml:3: clf.alpha: ClfParams.alpha = -1 is invalid"),
+                .find("s.yaml:3: clf.alpha: clf.alpha = -1 is invalid"),
             std::string::npos);
   EXPECT_NE(error_of("world: {generator: wave_field}\nclf:\n  alfa: 2\n")
                 .find("s.yaml:3: clf.alfa: unknown key (known: alpha"),
@@ -80,14 +80,14 @@ TEST(Scenario, ErrorsNameTheKeyAndLine) {
                 .find("s.yaml:3: map.side: 'abc' is not a number"),
             std::string::npos);
   EXPECT_NE(error_of("world: {generator: wave_field}\nmap:\n  side: 50\n")
-                .find("s.yaml:3: map.side: LocalMapParams.side = 50"),
+                .find("s.yaml:3: map.side: map.side = 50"),
             std::string::npos);
   EXPECT_NE(error_of("world: {generator: wave_field}\nrobot:\n  step_duration: 0.2\n  "
                      "step_time_jitter: 0.15\n")
                 .find("s.yaml:4: robot.step_time_jitter"),
             std::string::npos);
   EXPECT_NE(error_of("world:\n  generator: wave_field\n  params: {amplitude: -2}\n")
-                .find("s.yaml:3: world.params.amplitude: wave_field.amplitude = -2"),
+                .find("s.yaml:3: world.params.amplitude: world.params.amplitude = -2"),
             std::string::npos);
   EXPECT_NE(
       error_of("world: {generator: lava}\n").find("unknown generator 'lava' (known: wave_field"),
@@ -181,7 +181,7 @@ branches: {min_width: 0.5, link_distance: 0.3}
     apply_override(s, "branches.min_width", "-1");
     ADD_FAILURE() << "no error";
   } catch (const FormatError& e) {
-    EXPECT_NE(std::string(e.what()).find("BranchParams.min_width = -1"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("branches.min_width = -1"), std::string::npos)
         << e.what();
   }
   EXPECT_THROW((void)parse_scenario("subgoal: {radius: 0}\n", "bad.yaml", ""), FormatError);

@@ -31,7 +31,7 @@ TEST(LocalMapParams, Validation) {
   LocalMapParams p;
   EXPECT_FALSE(p.validate());
   p.side = 25.0;
-  EXPECT_NE(p.validate()->find("LocalMapParams.side = 25"), std::string::npos);
+  EXPECT_NE(p.validate()->find("map.side = 25"), std::string::npos);
   EXPECT_THROW(LocalMapBuilder{p}, ParameterError);
   p = {};
   p.terrain.max_slope = -1.0;

@@ -382,10 +382,10 @@ TEST(TerrainParams, Validation) {
   TerrainParams p;
   EXPECT_FALSE(p.validate());
   p.max_slope = 0.0;
-  EXPECT_NE(p.validate()->find("TerrainParams.max_slope = 0"), std::string::npos);
+  EXPECT_NE(p.validate()->find("map.max_slope = 0"), std::string::npos);
   p = {};
   p.k_r = -1.0;
-  EXPECT_NE(p.validate()->find("TerrainParams.k_r = -1"), std::string::npos);
+  EXPECT_NE(p.validate()->find("map.k_r = -1"), std::string::npos);
   EXPECT_EQ(to_string(CellClass::kShadow), "shadow");
 }
 

@@ -43,7 +43,7 @@ TEST(PlannerParams, Validation) {
   PlannerParams p;
   EXPECT_FALSE(p.validate());
   p.kappa = 0.0;
-  EXPECT_NE(p.validate()->find("PlannerParams.kappa = 0"), std::string::npos);
+  EXPECT_NE(p.validate()->find("planner.kappa = 0"), std::string::npos);
   p = {};
   p.goal_bias = 0.6;
   p.gaussian_probability = 0.6;

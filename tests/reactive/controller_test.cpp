@@ -27,7 +27,7 @@ TEST(ReactiveParams, Validation) {
   ReactiveParams p;
   EXPECT_FALSE(p.validate());
   p.max_pose_age = 0.0;
-  EXPECT_NE(p.validate()->find("ReactiveParams.max_pose_age = 0"), std::string::npos);
+  EXPECT_NE(p.validate()->find("reactive.max_pose_age = 0"), std::string::npos);
   EXPECT_THROW((ReactiveController{p, clf::ClfParams{}, RobotParams{}}), ParameterError);
 }
 
@@ -293,7 +293,7 @@ TEST(Controller, BrakingArrivesAtRestAndSoonerThanTheRemainingPathLaw) {
   EXPECT_LT(braking_time, 0.75 * remaining_time);
   ReactiveParams bad;
   bad.braking_deceleration = 0.0;
-  EXPECT_NE(bad.validate()->find("ReactiveParams.braking_deceleration = 0"), std::string::npos);
+  EXPECT_NE(bad.validate()->find("reactive.braking_deceleration = 0"), std::string::npos);
 }
 
 }  // namespace

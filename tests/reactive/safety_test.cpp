@@ -33,10 +33,10 @@ TEST(SafetyParams, Validation) {
   SafetyParams p;
   EXPECT_FALSE(p.validate());
   p.barrier_rate = 0.0;
-  EXPECT_NE(p.validate()->find("SafetyParams.barrier_rate = 0"), std::string::npos);
+  EXPECT_NE(p.validate()->find("reactive.barrier_rate = 0"), std::string::npos);
   ReactiveParams r;
   r.safety.barrier_margin = -1.0;
-  EXPECT_NE(r.validate()->find("SafetyParams.barrier_margin = -1"), std::string::npos);
+  EXPECT_NE(r.validate()->find("reactive.barrier_margin = -1"), std::string::npos);
 }
 
 TEST(SafetyFilter, KeepsACommandThatMeetsTheConstraints) {

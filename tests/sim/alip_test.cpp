@@ -20,10 +20,10 @@ TEST(AlipParams, DefaultsAndValidation) {
   EXPECT_FALSE(p.validate());
   EXPECT_NEAR(p.rho(), std::sqrt(9.81 / 0.8), 1e-15);
   p.com_height = 0.0;
-  EXPECT_NE(p.validate()->find("AlipParams.com_height = 0"), std::string::npos);
+  EXPECT_NE(p.validate()->find("robot.com_height = 0"), std::string::npos);
   p = {};
   p.step_time_jitter = 0.2;  // more than tau / 2
-  EXPECT_NE(p.validate()->find("AlipParams.step_time_jitter = 0.2"), std::string::npos);
+  EXPECT_NE(p.validate()->find("robot.step_time_jitter = 0.2"), std::string::npos);
   p = {};
   p.foot_placement_noise = -0.1;
   EXPECT_TRUE(p.validate());
@@ -171,7 +171,7 @@ TEST(AlipRobot, PushesAddTheirVelocityAfterTheFootIsPlaced) {
   EXPECT_GT(pushed.state().pose.position().norm(), 0.01);
   EXPECT_EQ(calm.state().pose.position(), Vec2{});
   p.push_speed = 3.0;
-  EXPECT_NE(p.validate()->find("AlipParams.push_speed = 3"), std::string::npos);
+  EXPECT_NE(p.validate()->find("robot.push_speed = 3"), std::string::npos);
 }
 
 TEST(AlipRollout, ClfWalksTheBipedToTheTarget) {

@@ -46,7 +46,7 @@ TEST(GlobalParams, ValidatesEveryField) {
   GlobalParams p;
   p.resolution = 0.0;
   ASSERT_TRUE(p.validate());
-  EXPECT_NE(p.validate()->find("GlobalParams.resolution"), std::string::npos);
+  EXPECT_NE(p.validate()->find("global.resolution"), std::string::npos);
   p = {};
   p.recovery_time = -1.0;
   EXPECT_TRUE(p.validate());

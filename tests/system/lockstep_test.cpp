@@ -63,7 +63,7 @@ TEST(Lockstep, ConvergedCyclesEndEarly) {
   EXPECT_EQ(converging.collisions, 0u);
   SystemParams bad;
   bad.planner_stall_fraction = 1.0;
-  EXPECT_NE(bad.validate()->find("SystemParams.planner_stall_fraction = 1"), std::string::npos);
+  EXPECT_NE(bad.validate()->find("system.planner_stall_fraction = 1"), std::string::npos);
 }
 
 /// FNV-1a over the bits of everything a run records: the true trajectory,

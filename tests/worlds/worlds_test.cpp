@@ -209,7 +209,7 @@ TEST(Worlds, ParameterErrorsNameTheField) {
     (void)wave_field(p, {}, 0);
     FAIL();
   } catch (const ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("wave_field.amplitude = -1"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("world.params.amplitude = -1"), std::string::npos);
   }
   CommonParams c;
   c.resolution = 0.0;

@@ -17,35 +17,54 @@
 /// to_body_command(), which sets yaw_rate = -omega.
 
 #include <clfnav/core/command.hpp>
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/validate.hpp>
 
 namespace clfnav::clf {
 
 /// Parameters of the CLF and its feedback; defaults are the paper's Table I.
+/// Each field's unit, range and meaning are in fields() (core/fields.hpp).
 struct ClfParams {
-  double alpha{10.0};     ///< [s^2 m^2/rad^2 ~ 1] yaw penalty in J = v_y^2 + alpha omega^2 (eq.
-                          ///< optimization), > 0.
-  double beta{1.2};       ///< [1] angular scale; field of view is +-pi/(2 beta), > 0.
-  double gamma{1.0};      ///< [m] weight of the heading term in ell (eq. CLFDistance), > 0.
-  double k_r1{1.0};       ///< [m/s] asymptotic radial speed of v_r (eq. NewCLFConditions1), > 0.
-  double k_r2{5.0};       ///< [m] distance at which v_r reaches half of k_r1, > 0.
-  double k_delta1{0.1};   ///< [rad/s] gain of the angular feedback v_delta, > 0.
-  double k_delta2{10.0};  ///< [m] distance at which v_delta reaches half of its gain, > 0.
-  /// [rad] a turn in place into the field of view (turn_in_place()) goes on
-  /// until |delta| is this far inside it, [0, 1] (not in the paper's table).
+  double alpha{10.0};
+  double beta{1.2};
+  double gamma{1.0};
+  double k_r1{1.0};
+  double k_r2{5.0};
+  double k_delta1{0.1};
+  double k_delta2{10.0};
   double fov_hysteresis{0.17};
-  /// [m] ... and, once the robot walks towards a target, begins only
-  /// farther than this from it: closer, the law walks the last piece
-  /// (sideways, or backwards, for a few centimetres). An edge to a target
-  /// behind still starts with its turn (clf::TargetPhase). There the bearing swings with every
-  /// centimetre of offset, so a turn would hinge on millimetres between the plan and the walk;
-  /// about one step of the biped at full speed (0.7 m/s x 0.3 s), [0, 5]
-  /// (not in the paper; 0: the angle alone).
+  /// Within fov_min_range of its target the law walks the last piece
+  /// (sideways, or backwards, for a few centimetres) instead of turning: there
+  /// the bearing swings with every centimetre of offset, so a turn would hinge
+  /// on millimetres between the plan and the walk. 0.2 m is about one step of
+  /// the biped at full speed (0.7 m/s x 0.3 s). An edge to a target behind
+  /// still starts with its turn (clf::TargetPhase).
   double fov_min_range{0.2};
 
-  /// Empty when every gain is finite and > 0, fov_hysteresis in [0, 1] and
-  /// fov_min_range in [0, 5]; else names the field and value.
+  static constexpr std::string_view kSection = "clf";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.number("alpha", p.alpha, "1", positive(),
+             "yaw penalty in J = v_y^2 + alpha omega^2 (eq. optimization; s^2 m^2/rad^2)");
+    v.number("beta", p.beta, "1", positive(), "angular scale; field of view +-pi/(2 beta)");
+    v.number("gamma", p.gamma, "m", positive(),
+             "weight of the heading term in ell (eq. CLFDistance)");
+    v.number("k_r1", p.k_r1, "m/s", positive(),
+             "asymptotic radial speed of v_r (eq. NewCLFConditions1)");
+    v.number("k_r2", p.k_r2, "m", positive(), "distance at which v_r reaches half of k_r1");
+    v.number("k_delta1", p.k_delta1, "rad/s", positive(), "gain of the angular feedback v_delta");
+    v.number("k_delta2", p.k_delta2, "m", positive(),
+             "distance at which v_delta reaches half of its gain");
+    v.number("fov_hysteresis", p.fov_hysteresis, "rad", closed(0, 1),
+             "a turn into the field of view (planner and reactive loop) ends this far inside it "
+             "(not in the paper's table)");
+    v.number("fov_min_range", p.fov_min_range, "m", closed(0, 5),
+             "... and, on the way to a target, begins only farther than this from it (not in "
+             "the paper; 0: the angle alone)");
+  }
+
+  /// Empty when every field is in its range; else names the field and value.
   [[nodiscard]] ValidationError validate() const;
 };
 

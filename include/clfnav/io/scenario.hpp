@@ -38,11 +38,8 @@ enum class Mission {
 [[nodiscard]] std::string_view to_string(Mission m) noexcept;
 [[nodiscard]] std::optional<Mission> parse_mission(std::string_view text) noexcept;
 
-/// The parameters of one generator.
-using GeneratorParams =
-    std::variant<worlds::WaveFieldParams, worlds::OutdoorParams, worlds::IndoorParams,
-                 worlds::CorridorParams, worlds::FourBlockParams, worlds::SpiralParams,
-                 worlds::GlassLoopParams>;
+/// The parameters of one generator (the registry of worlds::GeneratorParams).
+using GeneratorParams = worlds::GeneratorParams;
 
 /// Where the world comes from: a generator or a map file.
 struct WorldSpec {
@@ -95,6 +92,11 @@ struct Scenario {
 /// Sets one parameter "section.key" (e.g. "clf.alpha", "planner.kappa") from
 /// text, as the CLI's --set does; throws FormatError naming the key.
 void apply_override(Scenario& scenario, std::string_view dotted_key, std::string_view value);
+
+/// The name of every parameter a scenario, `--set` or a ROS node sets:
+/// "section<separator>key" ("planner.kappa"; the ROS node's private parameters
+/// are "~planner/kappa", separator '/'), in the order of docs/scenario.md.
+[[nodiscard]] std::vector<std::string> parameter_names(char separator = '.');
 
 /// A scenario's world, ready to run.
 struct LoadedWorld {

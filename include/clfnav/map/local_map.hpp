@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/validate.hpp>
 #include <clfnav/map/grid.hpp>
@@ -16,15 +17,27 @@
 
 namespace clfnav::map {
 
-/// Parameters of the local map.
+/// Parameters of the local map (fields() gives units, ranges and meanings).
 struct LocalMapParams {
-  double side{8.0};                ///< [m] side of the square, (0, 20] (paper: 8 m in simulation).
-  bool glass_wall_cleanup{false};  ///< cast rays from the robot and shadow cells behind obstacles.
-  /// [m] cells the planner needs at most, [0, 1]: a world map with finer cells
-  /// is coarsened (see coarsen()) by coarsening_factor() before cropping.
-  /// 0: a third of the robot's footprint radius (resolved by the system).
+  double side{8.0};  // paper: 8 m in simulation
+  bool glass_wall_cleanup{false};
+  /// Cells the planner needs at most: a world map with finer cells is
+  /// coarsened (see coarsen()) by coarsening_factor() before cropping. 0: a
+  /// third of the robot's footprint radius (resolved by the system).
   double cell_size{0.0};
-  TerrainParams terrain;  ///< derived-layer parameters.
+  TerrainParams terrain;
+
+  static constexpr std::string_view kSection = "map";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.number("side", p.side, "m", open_closed(0, 20), "side of the robot-centric local map");
+    v.boolean("glass_wall_cleanup", p.glass_wall_cleanup,
+              "shadow cells behind obstacles seen from the robot (Bresenham rays)");
+    v.number("cell_size", p.cell_size, "m", closed(0, 1),
+             "a world with finer cells is coarsened by floor(cell_size / resolution) (blocked or "
+             "unknown when any merged cell is; 0: footprint_radius / 3)");
+    TerrainParams::fields(p.terrain, v);
+  }
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

@@ -14,30 +14,50 @@
 #include <span>
 #include <string_view>
 
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/validate.hpp>
 #include <clfnav/map/grid.hpp>
 
 namespace clfnav::map {
 
-/// Parameters of the derived layers.
+/// Parameters of the derived layers (fields() gives units, ranges and meanings).
 struct TerrainParams {
-  double smoothing_radius{0.1};  ///< [m] radius of the smoothing disc, [0, 2].
-  double min_known_fraction{
-      0.2};  ///< [1] a cell stays known when at least this fraction of its disc is known, [0, 1].
-  double max_slope{
-      1.0};  ///< [1] rise over run (over +-smoothing_radius); steeper cells are obstacles, > 0.
-  double max_step_height{
-      0.3};  ///< [m] a raw height jump to a neighbour above this is an obstacle, > 0.
-  double max_elevation{
-      std::numeric_limits<double>::infinity()};  ///< [m] absolute elevation above which a cell is
-                                                 ///< an obstacle (inf: off).
-  double min_hole_radius{0.25};  ///< [m] unknown regions (after smoothing) this wide or wider are
-                                 ///< holes; smaller ones are walkable unknowns, [0, 10].
-  double k_s{1.0};  ///< [m] weight of the slope C_s in the traversability integrand, >= 0.
-  double k_r{1.0};  ///< [1] weight of the height relative to the robot, C_e - z_r, >= 0.
-  double unknown_cost{
-      2.0};  ///< [m] cost added on walkable cells whose raw elevation is unknown, >= 0.
-  double blocked_cost{10.0};  ///< [m] cost value stored on blocked cells (display only), >= 0.
+  double smoothing_radius{0.1};
+  double min_known_fraction{0.2};
+  double max_slope{1.0};  // rise over run, over +-smoothing_radius
+  double max_step_height{0.3};
+  double max_elevation{std::numeric_limits<double>::infinity()};
+  /// Unknown regions (after smoothing) at least min_hole_radius wide are
+  /// holes; smaller ones are walkable unknowns.
+  double min_hole_radius{0.25};
+  double k_s{1.0};
+  double k_r{1.0};
+  double unknown_cost{2.0};
+  double blocked_cost{10.0};  // display only
+
+  static constexpr std::string_view kSection = "map";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.number("smoothing_radius", p.smoothing_radius, "m", closed(0, 2),
+             "radius of the elevation smoothing disc");
+    v.number("min_known_fraction", p.min_known_fraction, "1", closed(0, 1),
+             "a cell stays known when at least this fraction of its disc is known");
+    v.number("max_slope", p.max_slope, "1", positive(),
+             "steeper cells are obstacles (rise over run)");
+    v.number("max_step_height", p.max_step_height, "m", positive(),
+             "a larger raw height jump to a neighbour is an obstacle");
+    v.number("max_elevation", p.max_elevation, "m", any_number(),
+             "higher cells are obstacles (inf: off; indoor worlds recommend one)");
+    v.number("min_hole_radius", p.min_hole_radius, "m", closed(0, 10),
+             "unknown regions at least this wide are holes");
+    v.number("k_s", p.k_s, "m", non_negative(), "weight of slope in the traversability integrand");
+    v.number("k_r", p.k_r, "1", non_negative(),
+             "weight of the height relative to the robot, C_e - z_r");
+    v.number("unknown_cost", p.unknown_cost, "m", non_negative(),
+             "cost added on walkable cells of unknown raw elevation");
+    v.number("blocked_cost", p.blocked_cost, "m", non_negative(),
+             "cost shown on blocked cells (display only)");
+  }
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

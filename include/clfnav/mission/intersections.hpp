@@ -10,23 +10,53 @@
 
 #include <vector>
 
+#include <clfnav/core/angle.hpp>
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/validate.hpp>
 #include <clfnav/map/local_map.hpp>
 
 namespace clfnav::mission {
 
-/// Parameters of the branch detection.
+/// Parameters of the branch detection and of the turn missions that use it
+/// (fields() gives units, ranges and meanings).
 struct BranchParams {
-  double radius{1.8};  ///< [m] ring radius (kept inside the local map): about a corridor width, so
-                       ///< that side branches show only near their intersection, (0, 10].
-  double step{0.035};  ///< [rad] spacing of the ring candidates (about 2 deg), (0, 1].
-  double link_distance{
-      0.25};  ///< [m] single-linkage cut: candidates closer than this join a cluster, > 0.
-  double min_width{0.6};  ///< [m] branches whose arc on the ring from first to last candidate is
-                          ///< shorter are dropped, >= 0.
-  double margin{
-      0.1};  ///< [m] extra clearance beyond the footprint for a candidate to be free, >= 0.
+  /// About a corridor width, so that side branches show only near their
+  /// intersection.
+  double radius{1.8};
+  double step{0.035};  // about 2 deg
+  double link_distance{0.25};
+  double min_width{0.6};
+  double margin{0.1};
+  double travel_history{1.0};
+  double reach_distance{1.0};
+  double decision_spacing{2.5};
+  double corner_min_angle{kPi / 3};
+
+  static constexpr std::string_view kSection = "branches";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.number("radius", p.radius, "m", open_closed(0, 10),
+             "radius of the ring of branch candidates (kept inside the local map)");
+    v.number("step", p.step, "rad", open_closed(0, 1), "spacing of the ring candidates");
+    v.number("link_distance", p.link_distance, "m", positive(),
+             "single-linkage cut: candidates closer than this join a branch");
+    v.number("min_width", p.min_width, "m", non_negative(),
+             "branches whose arc on the ring is shorter are dropped");
+    v.number("margin", p.margin, "m", non_negative(),
+             "clearance beyond the footprint for a candidate to be free");
+    v.number("travel_history", p.travel_history, "m", positive(),
+             "turn missions: the direction of travel is that of the last this much walked path "
+             "(after a turn: the branch taken, until this much was walked in it)");
+    v.number("reach_distance", p.reach_distance, "m", positive(),
+             "... the branch committed to at an intersection is reached this close");
+    v.number("decision_spacing", p.decision_spacing, "m", positive(),
+             "... a new intersection is this far from the last decision (closer, a ring that "
+             "shows more branches decides again)");
+    v.number("corner_min_angle", p.corner_min_angle, "rad", open_closed(0, kPi),
+             "... past a corner, the end of the one branch round it is taken when it lies at "
+             "least this far from the way back (else a dead end)");
+  }
 
   [[nodiscard]] ValidationError validate() const;
 };

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <clfnav/core/angle.hpp>
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/validate.hpp>
 #include <clfnav/global/cost_to_go.hpp>
@@ -18,16 +19,30 @@
 
 namespace clfnav::mission {
 
-/// Parameters of the sub-goal finder.
+/// Parameters of the sub-goal finder (fields() gives units, ranges and meanings).
 struct SubgoalParams {
-  double radius{3.0};     ///< [m] arc radius R (kept inside the local map), (0, 10].
-  double step{0.035};     ///< [rad] spacing of the candidates (about 2 deg), (0, 1].
-  double half_view{kPi};  ///< [rad] candidates within +-this of the goal bearing, (0, pi].
-  double k_traversability{
-      1.0};  ///< [1] weight of the straight-line traversability in the cost-to-come, >= 0.
-  double hysteresis{
-      0.5};  ///< [m] keep the previous sub-goal unless a candidate is cheaper by this, >= 0.
-  double margin{0.1};  ///< [m] extra clearance beyond the footprint, >= 0.
+  double radius{3.0};
+  double step{0.035};  // about 2 deg
+  double half_view{kPi};
+  double k_traversability{1.0};
+  double hysteresis{0.5};
+  double margin{0.1};
+
+  static constexpr std::string_view kSection = "subgoal";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.number("radius", p.radius, "m", open_closed(0, 10),
+             "radius R of the arc of sub-goal candidates (kept inside the local map)");
+    v.number("step", p.step, "rad", open_closed(0, 1), "spacing of the candidates");
+    v.number("half_view", p.half_view, "rad", open_closed(0, kPi),
+             "candidates within this of the goal bearing");
+    v.number("k_traversability", p.k_traversability, "1", non_negative(),
+             "weight of the straight-line traversability in the cost-to-come");
+    v.number("hysteresis", p.hysteresis, "m", non_negative(),
+             "keep the previous sub-goal unless a candidate is this much cheaper");
+    v.number("margin", p.margin, "m", non_negative(),
+             "clearance beyond the footprint for a candidate to be free");
+  }
 
   [[nodiscard]] ValidationError validate() const;
 };

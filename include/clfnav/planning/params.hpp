@@ -2,10 +2,12 @@
 /// @file
 /// Parameters of the omnidirectional CLF-RRT* (paper Sec. IV, Algorithms 1-3).
 
+#include <array>
 #include <cstddef>
 #include <limits>
 
 #include <clfnav/core/angle.hpp>
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/validate.hpp>
 
 namespace clfnav::planning {
@@ -19,21 +21,23 @@ enum class EdgeCostMetric {
                ///< T.
 };
 
+/// YAML names of EdgeCostMetric.
+inline constexpr std::array<Choice<EdgeCostMetric>, 2> kEdgeCostMetricNames{
+    {{"arc_length", EdgeCostMetric::kArcLength}, {"lyapunov", EdgeCostMetric::kLyapunov}}};
+
 /// Parameters of the planner; every length in metres, every ell in m^2.
+/// fields() gives each one's unit, range and meaning.
 struct PlannerParams {
   // Sampling (Sec. IV-B-1), all seeded.
-  double goal_bias{0.15};  ///< probability of sampling the goal, [0, 1].
-  double gaussian_probability{
-      0.25};  ///< probability of a Gaussian sample around the best path (or the goal), [0, 1].
-  double gaussian_sigma{0.5};  ///< [m] standard deviation of Gaussian samples, (0, 10].
-  double sector_probability{
-      0.25};  ///< probability of a sample in the sector towards the goal, [0, 1].
-  /// Probability of a sample near the route set by set_route() (the global
-  /// layer's way to the goal); without a route, a sample in the sector. [0, 1].
+  double goal_bias{0.15};
+  double gaussian_probability{0.25};
+  double gaussian_sigma{0.5};
+  double sector_probability{0.25};
+  /// Route samples lie near the route set by set_route() (the global layer's
+  /// way to the goal); without a route, a route sample is a sector sample.
   double route_probability{0.15};
-  double route_sigma{0.1};  ///< [m] standard deviation of route samples, (0, 10].
-  double sector_half_angle{
-      kPi / 4};  ///< [rad] half-angle of that sector around the start-goal bearing, (0, pi].
+  double route_sigma{0.1};
+  double sector_half_angle{kPi / 4};
   // Extension and steering (Sec. IV-B-7).
   /// Steer and Extend roll out the robot's motion as the reactive loop makes
   /// it: the turn into the field of view (clf::turn_into_view_command, at
@@ -53,58 +57,125 @@ struct PlannerParams {
   /// itself (the paper's edges; the ramp then rounds every corner of a plan
   /// the robot walks, by up to 0.19 m; use waypose_tolerance 0.4 with it).
   bool model_reactive{true};
-  /// [m/s^2] the reactive loop's ramp of v_x, v_y (reactive.max_acceleration;
-  /// the system sets it from there), >= 0 (0: none).
+  /// [m/s^2] the reactive loop's ramp of v_x, v_y; not a field: the system
+  /// sets it from reactive.max_acceleration. >= 0 (0: none).
   double ramp_acceleration{1.0};
-  /// [rad/s^2] ... of the yaw rate (reactive.max_yaw_acceleration), >= 0.
+  /// [rad/s^2] ... of the yaw rate (from reactive.max_yaw_acceleration), >= 0.
   double ramp_yaw_acceleration{1.0};
-  /// [m] dynamic domain (Yershova et al. 2005): once an Extend from a node
-  /// is blocked, the node only takes samples within this distance of it
-  /// (others are drawn again), so iterations go to the nodes that can grow.
-  /// One Extend length (kappa) by default; 0: off (the plain Voronoi bias of
-  /// RRT*). [0, 50].
+  /// Dynamic domain (Yershova et al. 2005): once an Extend from a node is
+  /// blocked, the node only takes samples within domain_radius of it (others
+  /// are drawn again), so iterations go to the nodes that can grow. One
+  /// Extend length (kappa) by default; 0: off (the plain Voronoi bias of RRT*).
   double domain_radius{1.5};
-  double kappa{1.5};             ///< [m] path-length cap of Extend, (0, 20].
-  double steer_tolerance{0.03};  ///< [m] Steer ends this close to the target position, (0, 0.5].
-  double goal_tolerance{0.3};    ///< [m] a node this close to the goal reaches it, (0, 5].
-  double rollout_step{
-      0.5};  ///< [s] the closed loop holds each command at most this long (exact arcs), (0, 1].
-  double rollout_step_length{0.1};  ///< [m] ... and at most this much path, (0, 1].
-  double rollout_tail_fraction{
-      0.5};  ///< [1] near the target, where v_r ~ k_r1 r / k_r2 is slow, a held command covers
-             ///< at least this fraction of the distance r left (fewer, equally exact arcs), [0, 1).
-  double rollout_step_turn{0.2};  ///< [rad] ... as long as it turns at most this much, (0, pi].
-  double rollout_sample{0.5};  ///< [s] largest time between trajectory samples, (0, rollout_step].
-  double max_steer_length{6.0};  ///< [m] Steer gives up after this path length, (0, 50].
+  double kappa{1.5};
+  double steer_tolerance{0.03};
+  double goal_tolerance{0.3};
+  double rollout_step{0.5};  // exact arcs
+  double rollout_step_length{0.1};
+  /// Near the target, where v_r ~ k_r1 r / k_r2 is slow, a held command
+  /// covers at least rollout_tail_fraction of the distance r left (fewer,
+  /// equally exact arcs).
+  double rollout_tail_fraction{0.5};
+  double rollout_step_turn{0.2};
+  double rollout_sample{0.5};
+  double max_steer_length{6.0};
   // Near sets (Sec. IV-B-5): L(m) = eta (log m / m)^(2/xi) in ell units. The
   // paper's L = eta (log m / m)^(1/xi) is a radius; ell is a squared distance,
   // so the radius enters squared, which keeps the near sets at O(log m) nodes.
-  double eta{10.0};          ///< [m^2] near-set constant, > 0.
-  double xi{3.0};            ///< dimension of the space, >= 1.
-  double max_near_ell{1.0};  ///< [m^2] cap of L(m) for small trees, > 0.
-  double traversability_gap{
-      std::numeric_limits<double>::infinity()};  ///< T_k: largest |T(n) - T(n_i)| between near
-                                                 ///< nodes, > 0.
+  double eta{10.0};
+  double xi{3.0};
+  double max_near_ell{1.0};
+  double traversability_gap{std::numeric_limits<double>::infinity()};
   // Costs (Sec. IV-B-3, IV-B-4).
-  double k_t{0.5};  ///< [1] weight of traversability in c = d + k_t T, >= 0.
-  EdgeCostMetric metric{EdgeCostMetric::kArcLength};  ///< distance part of edge costs.
-  double lateral_weight{2.0};  ///< [1] w: lateral walking costs w times forward walking (Sec.
-                               ///< III-A: it takes more effort), >= 1.
-  double fov_penalty{0.0};     ///< [m^2/rad] k_delta of the FoV-penalised distance for nearest/near
-                               ///< (0: plain ell), >= 0.
+  double k_t{0.5};
+  EdgeCostMetric metric{EdgeCostMetric::kArcLength};
+  double lateral_weight{2.0};  // Sec. III-A: lateral walking takes more effort
+  double fov_penalty{0.0};
   // Rewiring and limits.
-  std::size_t max_rewire_subtree{256};  ///< rewires re-steer at most this many descendants, >= 1.
-  std::size_t max_nodes{200000};        ///< tree size cap, >= 2.
-  double index_cell{0.4};               ///< [m] bucket size of the spatial index, (0, 10].
+  std::size_t max_rewire_subtree{256};
+  std::size_t max_nodes{200000};
+  double index_cell{0.4};
   /// ChooseParent and ReWire skip candidates whose cost lower bound cannot
   /// win, and stop rollouts once their cost cannot (planner.hpp); off gives
   /// the same tree with more steering (a reference for tests and benchmarks).
   bool lower_bound_pruning{true};
-  /// [m] edges keep this much clearance beyond the footprint (a biped's
-  /// tracking error), [0, 1]. A start with less leaves through clearances
-  /// that do not decrease until they have reached it (the ratchet of
-  /// planner.hpp); the rest of the tree keeps the margin.
+  /// Edges keep clearance_margin beyond the footprint (a biped's tracking
+  /// error). A start with less leaves through clearances that do not decrease
+  /// until they have reached it (the ratchet of planner.hpp); the rest of the
+  /// tree keeps the margin.
   double clearance_margin{0.15};
+
+  static constexpr std::string_view kSection = "planner";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.number("goal_bias", p.goal_bias, "1", closed(0, 1), "probability of sampling the goal");
+    v.number("gaussian_probability", p.gaussian_probability, "1", closed(0, 1),
+             "probability of a Gaussian sample around the best path (or goal)");
+    v.number("gaussian_sigma", p.gaussian_sigma, "m", open_closed(0, 10),
+             "std dev of Gaussian samples");
+    v.number("sector_probability", p.sector_probability, "1", closed(0, 1),
+             "probability of a sample in the sector towards the goal (the four probabilities sum "
+             "to at most 1)");
+    v.number("sector_half_angle", p.sector_half_angle, "rad", open_closed(0, kPi),
+             "half-angle of that sector around the start-goal bearing");
+    v.number("route_probability", p.route_probability, "1", closed(0, 1),
+             "probability of a sample near the global layer's way through the local map "
+             "(without one: in the sector)");
+    v.number("route_sigma", p.route_sigma, "m", open_closed(0, 10),
+             "standard deviation of route samples");
+    v.number("domain_radius", p.domain_radius, "m", closed(0, 50),
+             "a node whose Extend was blocked takes only samples this close (dynamic domain; "
+             "0: off)");
+    v.number("kappa", p.kappa, "m", open_closed(0, 20), "path-length cap of Extend");
+    v.number("steer_tolerance", p.steer_tolerance, "m", open_closed(0, 0.5),
+             "Steer ends this close to its target");
+    v.number("goal_tolerance", p.goal_tolerance, "m", open_closed(0, 5),
+             "a node this close to the goal reaches it");
+    v.number("rollout_step", p.rollout_step, "s", open_closed(0, 1),
+             "longest hold of one command in an edge");
+    v.number("rollout_step_length", p.rollout_step_length, "m", open_closed(0, 1),
+             "longest path of one held command");
+    v.number("rollout_tail_fraction", p.rollout_tail_fraction, "1", closed_open(0, 1),
+             "near the target a held command covers at least this fraction of the distance left "
+             "(0: plain rollout_step)");
+    v.number("rollout_step_turn", p.rollout_step_turn, "rad", open_closed(0, kPi),
+             "... while it turns at most this much");
+    v.number("rollout_sample", p.rollout_sample, "s", open_closed(0, 1),
+             "longest time between trajectory samples, at most rollout_step");
+    v.number("max_steer_length", p.max_steer_length, "m", open_closed(0, 50),
+             "Steer gives up after this path length");
+    v.number("eta", p.eta, "m^2", positive(),
+             "near-set constant of L(m) = eta (log m / m)^(2/xi) (ell is a squared distance)");
+    v.number("xi", p.xi, "1", closed(1, 100), "dimension in L(m)");
+    v.number("max_near_ell", p.max_near_ell, "m^2", positive(), "cap of L(m) for small trees");
+    v.number("traversability_gap", p.traversability_gap, "m", positive_or_inf(),
+             "T_k: largest traversability difference of near nodes (inf: off)");
+    v.number("k_t", p.k_t, "1", non_negative(), "weight of traversability in c = d + k_t T");
+    v.choice("metric", p.metric, kEdgeCostMetricNames,
+             "distance part of edge costs: arc_length (effort-weighted trajectory length) or "
+             "lyapunov (ell, as printed in the paper)");
+    v.number("lateral_weight", p.lateral_weight, "1", closed(1, 100),
+             "lateral walking costs this many times forward walking");
+    v.number("fov_penalty", p.fov_penalty, "m^2/rad", non_negative(),
+             "k_delta of the FoV-penalised distance for nearest/near (0: plain ell)");
+    v.number("max_rewire_subtree", p.max_rewire_subtree, "-", at_least(1),
+             "rewires re-steer at most this many descendants");
+    v.number("max_nodes", p.max_nodes, "-", at_least(2), "tree size cap");
+    v.number("index_cell", p.index_cell, "m", open_closed(0, 10),
+             "bucket size of the spatial index");
+    v.boolean("turn_in_place", p.turn_in_place,
+              "Steer rolls out the reactive loop's (walking) turn into the FoV, its time in the "
+              "cost (false: the CLF alone)");
+    v.boolean("model_reactive", p.model_reactive,
+              "Steer rolls out the reactive loop's cruise speed, limits and ramp (reactive.max_*) "
+              "from each node's command (false: the law itself; then use "
+              "reactive.waypose_tolerance 0.4)");
+    v.boolean("lower_bound_pruning", p.lower_bound_pruning,
+              "skip ChooseParent/ReWire candidates whose cost bound cannot win (same tree)");
+    v.number("clearance_margin", p.clearance_margin, "m", closed(0, 1),
+             "edges keep this clearance beyond the footprint; a start with less leaves through "
+             "clearances that do not decrease until they reach it");
+  }
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

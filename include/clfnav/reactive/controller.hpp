@@ -8,13 +8,16 @@
 /// ramps it, and stops on a stale pose or a missing plan. On a stale plan a robot inside the
 /// filter's barrier backs away instead (kWalk with safety_active, its target its own position).
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <memory>
 #include <string_view>
 
 #include <clfnav/clf/clf.hpp>
+#include <clfnav/core/angle.hpp>
 #include <clfnav/core/command.hpp>
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/robot.hpp>
 #include <clfnav/core/validate.hpp>
@@ -40,38 +43,71 @@ enum class SpeedRange {
 };
 [[nodiscard]] std::string_view to_string(SpeedRange s) noexcept;
 
-/// Parameters of the reactive loop.
+/// YAML names of Tracker.
+inline constexpr std::array<Choice<Tracker>, 2> kTrackerNames{
+    {{"clf", Tracker::kClf}, {"pure_pursuit", Tracker::kPurePursuit}}};
+/// YAML names of SpeedRange.
+inline constexpr std::array<Choice<SpeedRange>, 3> kSpeedRangeNames{
+    {{"braking", SpeedRange::kBraking},
+     {"remaining_path", SpeedRange::kRemainingPath},
+     {"waypose", SpeedRange::kWaypose}}};
+
+/// Parameters of the reactive loop (fields() gives units, ranges and meanings).
 struct ReactiveParams {
-  Tracker tracker{Tracker::kClf};                ///< how plans are followed.
-  SpeedRange speed_range{SpeedRange::kBraking};  ///< what v_r is computed from.
-  /// [m/s^2] b of the braking speed law: v_r <= sqrt(2 b (L - goal_tolerance))
-  /// on the path length L left, (0, 10]; keep it below the ramp's
-  /// max_acceleration, or the ramp, not b, sets the braking.
+  Tracker tracker{Tracker::kClf};
+  SpeedRange speed_range{SpeedRange::kBraking};
+  /// Keep braking_deceleration below the ramp's max_acceleration, or the
+  /// ramp, not b, sets the braking.
   double braking_deceleration{0.5};
-  double lookahead{0.8};  ///< [m] pure pursuit's look-ahead distance, (0, 5].
-  double rate{300.0};     ///< [Hz] tick rate (the runner's), [1, 10000].
-  /// [m] advance to the next waypose within this distance, or once the
-  /// robot's progress along the plan's trajectory has passed it, (0, 5].
+  double lookahead{0.8};
+  double rate{300.0};  // the runner's tick rate
   /// 0.05 (with planner.model_reactive, the default) makes the robot turn
   /// where each planned edge ends: it walks its plans within 0.059 m
   /// (docs/reactive.md). Steer's CLF alone (model_reactive false) wants 0.4,
   /// which cuts the corners the ramp rounds anyway. Pure pursuit reaches a
-  /// waypose within max(this, lookahead).
+  /// waypose within max(waypose_tolerance, lookahead).
   double waypose_tolerance{0.05};
-  /// [rad] ... or, for a plan without waypose samples (hand-made), when the
-  /// waypose lies this far behind (|delta|, about 150 deg), (pi/2, pi].
-  double behind_angle{2.6};
-  double goal_tolerance{
-      0.15};                 ///< [m] stop within this distance of the plan's last waypose, (0, 5].
-  double max_pose_age{0.1};  ///< [s] older poses give a stop command (watchdog), > 0.
-  /// [m/s^2] largest change rate of v_x and v_y between walking / turning
-  /// commands (0: off), >= 0. Stop commands are never ramped.
+  double behind_angle{2.6};  // about 150 deg
+  double goal_tolerance{0.15};
+  double max_pose_age{0.1};
+  /// Stop commands are never ramped.
   double max_acceleration{1.0};
-  double max_yaw_acceleration{1.0};  ///< [rad/s^2] the same for the yaw rate (0: off), >= 0.
-  double max_plan_age{3.0};          ///< [s] plans older than this give a stop command, > 0.
+  double max_yaw_acceleration{1.0};
+  double max_plan_age{3.0};
   /// The CBF safety filter on the clearance of the plan's local map
   /// (safety.hpp), applied to walking and turning commands before the ramp.
   SafetyParams safety;
+
+  static constexpr std::string_view kSection = "reactive";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.choice("tracker", p.tracker, kTrackerNames,
+             "clf (the CLF law towards the current waypose) or pure_pursuit (baseline)");
+    v.choice("speed_range", p.speed_range, kSpeedRangeNames,
+             "v_r: full speed until the braking distance of the path left (braking), from the "
+             "path length left (remaining_path) or from the distance to the waypose (waypose, as "
+             "printed)");
+    v.number("rate", p.rate, "Hz", closed(1, 10000), "reactive ticks per second");
+    v.number("braking_deceleration", p.braking_deceleration, "m/s^2", open_closed(0, 10),
+             "b of the braking speed law, v_r <= sqrt(2 b (path left - goal_tolerance))");
+    v.number("lookahead", p.lookahead, "m", open_closed(0, 5), "pure pursuit's look-ahead");
+    v.number("waypose_tolerance", p.waypose_tolerance, "m", open_closed(0, 5),
+             "advance to the next waypose within this distance, or once the progress along the "
+             "plan passed it (pure pursuit: at least lookahead)");
+    v.number("behind_angle", p.behind_angle, "rad", open_closed(kPi / 2, kPi),
+             "... or, for a plan without waypose samples, when it lies this far behind "
+             "(abs(delta))");
+    v.number("goal_tolerance", p.goal_tolerance, "m", open_closed(0, 5),
+             "stop within this distance of the plan's last waypose");
+    v.number("max_pose_age", p.max_pose_age, "s", positive(),
+             "older poses give a stop command (watchdog)");
+    v.number("max_acceleration", p.max_acceleration, "m/s^2", non_negative(),
+             "largest change rate of v_x, v_y while walking or turning (0: off)");
+    v.number("max_yaw_acceleration", p.max_yaw_acceleration, "rad/s^2", non_negative(),
+             "largest change rate of the yaw rate (0: off)");
+    v.number("max_plan_age", p.max_plan_age, "s", positive(), "older plans give a stop command");
+    SafetyParams::fields(p.safety, v);
+  }
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

@@ -23,19 +23,35 @@
 #include <optional>
 #include <span>
 
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/validate.hpp>
 #include <clfnav/map/clearance_grid.hpp>
 
 namespace clfnav::reactive {
 
-/// Parameters of the safety filter.
+/// Parameters of the safety filter (fields() gives units, ranges and meanings).
 struct SafetyParams {
-  bool filter{true};         ///< filter the commands (off: the CLF command as it is).
-  double barrier_rate{2.0};  ///< [1/s] gamma: h may decay no faster than exp(-gamma t), (0, 100].
-  double barrier_margin{0.05};    ///< [m] clearance kept beyond the footprint disc, [0, 1].
-  double barrier_influence{0.6};  ///< [m] obstacles farther than this beyond the margin are ignored
-                                  ///< (their constraint cannot bind at walking speeds), > 0.
+  bool filter{true};
+  double barrier_rate{2.0};
+  double barrier_margin{0.05};
+  /// Obstacles farther than barrier_influence beyond the margin are ignored:
+  /// their constraint cannot bind at walking speeds.
+  double barrier_influence{0.6};
+
+  /// Its fields live in the reactive loop's section.
+  static constexpr std::string_view kSection = "reactive";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.boolean("filter", p.filter,
+              "the CBF safety filter on the clearance of the plan's local map (docs/reactive.md)");
+    v.number("barrier_rate", p.barrier_rate, "1/s", open_closed(0, 100),
+             "gamma of dh/dt >= -gamma h: the clearance barrier decays no faster");
+    v.number("barrier_margin", p.barrier_margin, "m", closed(0, 1),
+             "clearance the filter keeps beyond the footprint disc");
+    v.number("barrier_influence", p.barrier_influence, "m", positive(),
+             "obstacles farther than this beyond the barrier margin are ignored");
+  }
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

@@ -11,25 +11,41 @@
 #include <cstdint>
 
 #include <clfnav/core/command.hpp>
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/random.hpp>
 #include <clfnav/core/validate.hpp>
 
 namespace clfnav::sim {
 
-/// Parameters of the ALIP robot.
+/// Parameters of the ALIP robot (fields() gives units, ranges and meanings).
 struct AlipParams {
-  double gravity{9.81};              ///< [m/s^2] g, (0, 100].
-  double com_height{0.8};            ///< [m] H, centre-of-mass height, (0, 10].
-  double step_duration{0.3};         ///< [s] tau, nominal swing time, (0, 5].
-  double step_time_jitter{0.0};      ///< [s] each step lasts tau + U(-j, j); [0, tau/2]. 0: off.
-  double foot_placement_noise{0.0};  ///< [m] std dev of the foot error per axis, [0, 1]. 0: off.
-  /// Probability that a step starts with a push, [0, 1]. 0: off. A push adds
-  /// push_speed in a uniformly random world direction to the CoM velocity
-  /// just after touchdown, once the foot has been placed for the old
+  double gravity{9.81};
+  double com_height{0.8};
+  double step_duration{0.3};
+  double step_time_jitter{0.0};
+  double foot_placement_noise{0.0};
+  /// A push adds push_speed in a uniformly random world direction to the CoM
+  /// velocity just after touchdown, once the foot has been placed for the old
   /// velocity, so the step unfolds off its plan.
   double push_probability{0.0};
-  double push_speed{0.3};  ///< [m/s] size of a push, [0, 2].
+  double push_speed{0.3};
+
+  static constexpr std::string_view kSection = "robot";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.number("gravity", p.gravity, "m/s^2", open_closed(0, 100), "g of the ALIP model");
+    v.number("com_height", p.com_height, "m", open_closed(0, 10), "centre-of-mass height H");
+    v.number("step_duration", p.step_duration, "s", open_closed(0, 5), "nominal step time tau");
+    v.number("step_time_jitter", p.step_time_jitter, "s", closed(0, 2.5),
+             "each step lasts tau + U(-j, j), j at most tau/2 (0: off)");
+    v.number("foot_placement_noise", p.foot_placement_noise, "m", closed(0, 1),
+             "std dev of the foot error per axis (0: off)");
+    v.number("push_probability", p.push_probability, "1", closed(0, 1),
+             "probability that a step starts with a push (0: off)");
+    v.number("push_speed", p.push_speed, "m/s", closed(0, 2),
+             "velocity a push adds in a random direction");
+  }
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/validate.hpp>
 #include <clfnav/global/cost_to_go.hpp>
@@ -36,31 +37,61 @@
 
 namespace clfnav::system {
 
-/// Parameters of the global layer.
+/// Parameters of the global layer (fields() gives units, ranges and meanings).
 struct GlobalParams {
-  bool enabled{true};      ///< choose sub-goals from the cost-to-go field (false: the paper's
-                           ///< straight-line cost-to-goal).
-  bool prior_map{false};   ///< seed the memory with the world map (the ROS node: the map topic).
-  double resolution{0.1};  ///< [m] memory cells of about this size (whole world cells; no
-                           ///< coarser than half the footprint radius), (0, 5].
-  double map_border{0.3};  ///< [m] edge of each local map not written to memory, [0, 5].
-  double margin_penalty{50.0};  ///< [1] extra cost per metre where the clearance is below
-                                ///< footprint + planner.clearance_margin (the band the local
-                                ///< planner only walks to leave a tight start), >= 0.
-  double unknown_penalty{1.0};  ///< [1] extra cost per metre on unseen cells, >= 0.
-  double k_traversability{
-      1.0};                    ///< [1/m] weight of the terrain term k_s C_s + (C_e - e_ref), >= 0.
-  double recovery_time{10.0};  ///< [s] no cost-to-go progress for this long starts a recovery, > 0.
-  double recovery_progress{0.5};  ///< [m] decrease of the cost-to-go that counts as progress, > 0.
-  double recovery_radius{
-      2.0};                 ///< [m] ... while the robot stayed within this of where it was, > 0.
-  double mark_radius{0.4};  ///< [m] radius of the disc a recovery marks as blocked, (0, 5].
-  double backout_distance{
-      1.5};  ///< [m] how far back along the walked path a back-out goes, [0, 20].
-  std::size_t max_recoveries{20};  ///< recoveries per mission goal, >= 0.
-  double replan_period{1.0};  ///< [s] the field is repaired and the goal chosen anew this often
-                              ///< (sooner when the choice is no longer usable), as move_base /
-                              ///< Nav2 run their global planner slower than the local one, (0, 60].
+  bool enabled{true};
+  bool prior_map{false};  // the ROS node: the map topic
+  double resolution{0.1};
+  double map_border{0.3};
+  /// The band below footprint + planner.clearance_margin is the one the local
+  /// planner only walks to leave a tight start.
+  double margin_penalty{50.0};
+  double unknown_penalty{1.0};
+  double k_traversability{1.0};
+  double recovery_time{10.0};
+  double recovery_progress{0.5};
+  double recovery_radius{2.0};
+  double mark_radius{0.4};
+  double backout_distance{1.5};
+  std::size_t max_recoveries{20};
+  /// As move_base / Nav2 run their global planner slower than the local one.
+  double replan_period{1.0};
+
+  static constexpr std::string_view kSection = "global";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.boolean("enabled", p.enabled,
+              "sub-goals from the global cost-to-go (false: the paper's straight-line rule)");
+    v.boolean("prior_map", p.prior_map,
+              "seed the map memory with the world map (else unseen space is optimistic)");
+    v.number("resolution", p.resolution, "m", open_closed(0, 5),
+             "memory cells of about this size (whole world cells, no coarser than half the "
+             "footprint radius)");
+    v.number("map_border", p.map_border, "m", closed(0, 5),
+             "edge of each local map not written to memory");
+    v.number("margin_penalty", p.margin_penalty, "1", non_negative(),
+             "extra cost per metre where the clearance is below footprint + "
+             "planner.clearance_margin");
+    v.number("unknown_penalty", p.unknown_penalty, "1", non_negative(),
+             "extra cost per metre on unseen cells");
+    v.number("k_traversability", p.k_traversability, "1/m", non_negative(),
+             "weight of the terrain term k_s C_s + (C_e - e_ref) per metre");
+    v.number("recovery_time", p.recovery_time, "s", positive(),
+             "no cost-to-go progress for this long (robot staying put) starts a recovery");
+    v.number("recovery_progress", p.recovery_progress, "m", positive(),
+             "decrease of the cost-to-go that counts as progress");
+    v.number("recovery_radius", p.recovery_radius, "m", positive(),
+             "a robot that walked this far from where it stalled is not stuck");
+    v.number("mark_radius", p.mark_radius, "m", open_closed(0, 5),
+             "radius of the disc a recovery marks as blocked");
+    v.number("backout_distance", p.backout_distance, "m", closed(0, 20),
+             "how far back along the walked path a back-out goes");
+    v.number("max_recoveries", p.max_recoveries, "-", non_negative(),
+             "recoveries per mission goal");
+    v.number("replan_period", p.replan_period, "s", open_closed(0, 60),
+             "the field is repaired and the goal chosen anew this often (sooner when the choice "
+             "is no longer usable)");
+  }
 
   [[nodiscard]] ValidationError validate() const;
   /// The field's parameters for a robot of @p footprint [m] whose planner keeps
