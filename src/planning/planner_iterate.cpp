@@ -1,0 +1,160 @@
+// One iteration of ClfRrtStar (paper Sec. IV, Algorithm 1): Sample (goal bias,
+// Gaussian around the best path, route, sector, uniform), Nearest with the
+// dynamic domain, Extend(kappa), ChooseParent (Algorithm 2) over the near-to
+// set, and the near-from set handed to ReWire (Algorithm 3, planner_rewire.cpp).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include <clfnav/planning/planner.hpp>
+
+namespace clfnav::planning {
+
+Vec2 ClfRrtStar::sample() {
+  const map::GridGeometry& g = local_->geometry();
+  const Vec2 root = tree_.node(0).pose.position();
+  const double u = rng_.uniform01();
+  Vec2 p;
+  if (u < params_.goal_bias) {
+    p = goal_;
+  } else if (u < params_.goal_bias + params_.gaussian_probability) {
+    Vec2 center = goal_;
+    if (best_goal_node_ != kNoNode) {
+      // Around a random node of the best path.
+      const auto path = tree_.path_to(best_goal_node_);
+      center = tree_.node(path[rng_.uniform_index(path.size())]).pose.position();
+    }
+    p = {rng_.normal(center.x, params_.gaussian_sigma),
+         rng_.normal(center.y, params_.gaussian_sigma)};
+  } else if (u < params_.goal_bias + params_.gaussian_probability + params_.route_probability &&
+             !route_.empty()) {
+    // Near a point drawn uniformly by length along the route.
+    const double at = rng_.uniform(0.0, route_length_.back());
+    const auto k = static_cast<std::size_t>(
+        std::upper_bound(route_length_.begin(), route_length_.end(), at) - route_length_.begin());
+    Vec2 center = route_.back();
+    if (k < route_.size()) {
+      const double piece = route_length_[k] - route_length_[k - 1];
+      const double f = piece > 0.0 ? (at - route_length_[k - 1]) / piece : 0.0;
+      center = route_[k - 1] + f * (route_[k] - route_[k - 1]);
+    }
+    p = {rng_.normal(center.x, params_.route_sigma), rng_.normal(center.y, params_.route_sigma)};
+  } else if (u < params_.goal_bias + params_.gaussian_probability + params_.route_probability +
+                     params_.sector_probability) {
+    const Vec2 d = goal_ - root;
+    const double bearing =
+        std::atan2(d.y, d.x) + rng_.uniform(-params_.sector_half_angle, params_.sector_half_angle);
+    const double radius = rng_.uniform(0.0, d.norm() + 1.0);
+    p = root + radius * Vec2{std::cos(bearing), std::sin(bearing)};
+  } else {
+    p = {rng_.uniform(g.origin.x, g.origin.x + g.size_x()),
+         rng_.uniform(g.origin.y, g.origin.y + g.size_y())};
+  }
+  const double eps = 1e-6;
+  return {std::clamp(p.x, g.origin.x + eps, g.origin.x + g.size_x() - eps),
+          std::clamp(p.y, g.origin.y + eps, g.origin.y + g.size_y() - eps)};
+}
+
+void ClfRrtStar::iterate() {
+  if (tree_.size() >= params_.max_nodes) return;
+  const auto position_of = [this](NodeId id) {
+    return tree_.node(id).pose.position();
+  };
+  // Dynamic domain (Yershova et al., ICRA 2005): a node whose Extend was
+  // blocked only takes samples within domain_radius of it; a sample whose
+  // nearest node is farther is drawn again (at most kMaxDraws times, so an
+  // iteration stays bounded). Without it, a node facing an obstacle (a tight
+  // start in front of a pillar) keeps the large region of samples nearest to
+  // it under ell and spends most iterations on rollouts that are blocked.
+  constexpr int kMaxDraws = 64;
+  Vec2 target;
+  NodeId nearest = kNoNode;
+  for (int draw = 0;; ++draw) {
+    if (draw == kMaxDraws) return;
+    target = sample();
+    if (!map::is_walkable(local_->class_at(target))) {
+      ++stats_.samples_rejected;
+      return;
+    }
+    nearest = index_.nearest(
+        target,
+        [&](NodeId id) {
+          return anchored_ && id == 0 ? std::numeric_limits<double>::infinity()
+                                      : distance(tree_.node(id).pose, target);
+        },
+        position_of);
+    if (nearest == kNoNode || (anchored_ && nearest == 0)) return;
+    if ((target - position_of(nearest)).norm() <= domains_[static_cast<std::size_t>(nearest)])
+      break;
+    ++stats_.samples_outside_domain;
+  }
+  // Extend(kappa).
+  if (!connect(start_of(nearest), target, params_.kappa, false, edge_a_)) {
+    ++stats_.extends_blocked;
+    if (params_.domain_radius > 0.0)
+      domains_[static_cast<std::size_t>(nearest)] = params_.domain_radius;
+    return;
+  }
+  const Vec2 p_new = edge_a_.samples.back().position();
+  if ((p_new - tree_.node(nearest).pose.position()).norm() < 1e-3) return;
+  const double t_new = node_traversability(p_new);
+  const double L = near_radius(tree_.size());
+  const double search = std::sqrt(2.0 * L);
+  const auto lower_bound = [this](Vec2 a, Vec2 b) {
+    const double r = (a - b).norm();
+    return params_.metric == EdgeCostMetric::kLyapunov ? 0.5 * r * r : r;
+  };
+  // ChooseParent (Algorithm 2) over the near-to set, best lower bound first.
+  candidates_.clear();
+  index_.within(p_new, search, position_of, [&](NodeId id) {
+    if (id == nearest || (anchored_ && id == 0)) return;
+    const Node& n = tree_.node(id);
+    if (distance(n.pose, p_new) > L) return;
+    if (std::abs(n.node_traversability - t_new) > params_.traversability_gap) return;
+    candidates_.emplace_back(n.cost + lower_bound(n.pose.position(), p_new), id);
+  });
+  std::sort(candidates_.begin(), candidates_.end());
+  NodeId parent = nearest;
+  double best = tree_.node(nearest).cost + edge_a_.cost();
+  const bool prune = params_.lower_bound_pruning;
+  for (const auto& [bound, id] : candidates_) {
+    if (prune && bound >= best) break;
+    ++stats_.parent_steers;
+    if (!connect(start_of(id), p_new, params_.max_steer_length, true, edge_b_,
+                 prune ? best - tree_.node(id).cost : std::numeric_limits<double>::infinity())) {
+      continue;
+    }
+    const double c = tree_.node(id).cost + edge_b_.cost();
+    if (c < best) {
+      best = c;
+      parent = id;
+      std::swap(edge_a_, edge_b_);
+    }
+  }
+  const NodeId added = insert(parent, edge_a_);
+  // ReWire (Algorithm 3) over the near-from set, skipping the new node's ancestors.
+  candidates_.clear();
+  const Pose2 pose_new = tree_.node(added).pose;
+  const double cost_new = tree_.node(added).cost;
+  index_.within(p_new, search, position_of, [&](NodeId id) {
+    if (id == added || id == parent || id == 0) return;
+    const Node& n = tree_.node(id);
+    if (distance(pose_new, n.pose.position()) > L) return;
+    if (std::abs(n.node_traversability - t_new) > params_.traversability_gap) return;
+    if (prune && cost_new + lower_bound(p_new, n.pose.position()) >= n.cost) return;
+    candidates_.emplace_back(n.cost, id);
+  });
+  if (!candidates_.empty()) {
+    std::vector<NodeId> ancestors = tree_.path_to(added);
+    std::sort(ancestors.begin(), ancestors.end());
+    for (const auto& [unused, id] : candidates_) {
+      if (std::binary_search(ancestors.begin(), ancestors.end(), id)) continue;
+      rewire(added, id);
+    }
+  }
+}
+
+}  // namespace clfnav::planning
