@@ -82,7 +82,7 @@ MUTANTS = [
      "return (hi - lo) * (both != 0 ? 0.5 * inv_span : inv_span);",
      "return (hi - lo) * (both != 0 ? inv_span : inv_span);",
      "the central difference not halved"),
-    ("repair_no_dilation", "src/global/cost_to_go.cpp",
+    ("repair_no_dilation", "src/global/cost_to_go_repair.cpp",
      "const int r = flipped[k] != 0 ? reach_ : 0;",
      "const int r = 0;",
      "the field repair forgets the clearances round a flipped cell"),

@@ -1,3 +1,13 @@
+// CostToGoField, the build (beyond the paper: the global layer): the
+// clearances (a stencil scattered from the rims of the blocked regions), the
+// per-metre weights, and the 8-connected Dijkstra from the goal, by buckets of
+// half a cell (exact) or, when the weights span too many buckets, with the
+// radix heap; reading the values and the descent path. The rest of the field:
+//   cost_to_go_repair.cpp   the exact incremental repair after map changes;
+//   cost_to_go_lazy.cpp     the lazy repair focused on the robot;
+//   cost_to_come.cpp        CostToCome within the local map;
+//   cost_to_go_internal.hpp what they share.
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -5,99 +15,24 @@
 
 #include <clfnav/global/cost_to_go.hpp>
 
+#include "global/cost_to_go_internal.hpp"
 #include "global/radix_heap.hpp"
 
 namespace clfnav::global {
 
-namespace {
+using detail::blocked_at;
+using detail::edge_distance;
+using detail::kInf;
+using detail::kInfF;
+using detail::square_distance;
+using detail::Steps;
 
-constexpr float kInfF = std::numeric_limits<float>::infinity();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+namespace {
 
 /// The heap of the field's searches, kept warm between calls (one per thread).
 detail::RadixHeap& field_heap() {
   thread_local detail::RadixHeap heap;
   return heap;
-}
-
-/// The repairs' persistent binary min-heap over CostToGoField::pending_, with
-/// the interface of detail::RadixHeap that propagate() uses (any push order).
-template <class Entry>
-class PendingHeap {
- public:
-  explicit PendingHeap(std::vector<Entry>& v) : v_(v) {}
-  [[nodiscard]] bool empty() const noexcept { return v_.empty(); }
-  void push(double key, std::int32_t cell) {
-    v_.push_back({key, cell});
-    std::push_heap(v_.begin(), v_.end(), greater);
-  }
-  detail::RadixHeap::Item pop() {
-    std::pop_heap(v_.begin(), v_.end(), greater);
-    const Entry e = v_.back();
-    v_.pop_back();
-    return {detail::RadixHeap::key_of(e.key), e.cell};
-  }
-
- private:
-  static bool greater(const Entry& a, const Entry& b) noexcept { return a.key > b.key; }
-  std::vector<Entry>& v_;
-};
-
-/// The 8-connected steps out of padded cell @p u of value @p vu: @p relax(u, v,
-/// value through u) for every passable neighbour v (diagonals only past two
-/// passable orthogonal cells). A step costs its length times the mean of the two
-/// weights; out of an impassable cell (only the goal's is ever expanded) it
-/// takes the neighbour's weight.
-struct Steps {
-  std::int32_t orth[4];  ///< E, N, W, S
-  std::int32_t diag[4];  ///< NE, NW, SW, SE
-  double half_orth;
-  double half_diag;
-  Steps(std::int32_t stride, double res)
-      : orth{1, stride, -1, -stride},
-        diag{stride + 1, stride - 1, -stride - 1, -stride + 1},
-        half_orth(0.5 * res),
-        half_diag(0.5 * (res * std::sqrt(2.0))) {}
-
-  template <class Relax>
-  void expand(std::int32_t u, double vu, const float* pw, Relax&& relax) const {
-    const float wu = pw[u];
-    const bool special = !(wu < std::numeric_limits<float>::infinity());
-    bool open[4];
-    for (int k = 0; k < 4; ++k) {
-      const std::int32_t v = u + orth[k];
-      const float wv = pw[v];
-      open[k] = wv < std::numeric_limits<float>::infinity();
-      if (!open[k]) continue;
-      relax(u, v, vu + half_orth * (static_cast<double>(special ? wv : wu) + wv));
-    }
-    for (int k = 0; k < 4; ++k) {
-      if (!open[k] || !open[(k + 1) & 3]) continue;
-      const std::int32_t v = u + diag[k];
-      const float wv = pw[v];
-      if (!(wv < std::numeric_limits<float>::infinity())) continue;
-      relax(u, v, vu + half_diag * (static_cast<double>(special ? wv : wu) + wv));
-    }
-  }
-};
-
-[[nodiscard]] bool blocked_at(std::span<const Knowledge> k, std::size_t i) noexcept {
-  return k[i] == Knowledge::kBlocked;
-}
-
-/// res * hypot(max(|i| - 1/2, 0), max(|j| - 1/2, 0)): distance from a cell centre to the
-/// square of the cell (i, j) cells away.
-[[nodiscard]] double square_distance(double res, int i, int j) noexcept {
-  const double a = std::max(std::abs(i) - 0.5, 0.0);
-  const double b = std::max(std::abs(j) - 0.5, 0.0);
-  return res * std::hypot(a, b);
-}
-
-/// Distance from the centre of cell (x, y) to the nearest cell outside a w x h grid (which
-/// counts as blocked): the same value as square_distance() to that cell.
-[[nodiscard]] double edge_distance(double res, int x, int y, int w, int h) noexcept {
-  const int m = std::min(std::min(x, w - 1 - x), std::min(y, h - 1 - y));
-  return res * (m + 0.5);  // square_distance(res, m + 1, 0): hypot(a, 0) is exactly a
 }
 
 }  // namespace
@@ -232,131 +167,6 @@ void CostToGoField::compute_clearance_and_weights(const MapMemory& memory) {
   }
 }
 
-template <bool kTrack, class Heap>
-double CostToGoField::propagate(Heap& heap, bool bounded) {
-  const Steps steps(stride_, geometry_.resolution);
-  float* const pw = padded_weight_.data();
-  double* const pv = padded_value_.data();
-  std::int32_t* const parent = parent_.data();
-  const auto relax = [&](std::int32_t u, std::int32_t v, double nv) {
-    if (nv < pv[v]) {
-      pv[v] = nv;
-      parent[v] = u;
-      if constexpr (kTrack) {
-        if (touched_[v] != stamp_) {
-          touched_[v] = stamp_;
-          touched_list_.push_back(v);
-        }
-      }
-      heap.push(nv, v);
-    }
-  };
-  double bound = bounded ? focus_bound() : kInf;
-  std::size_t pops = 0;
-  while (!heap.empty()) {
-    const detail::RadixHeap::Item item = heap.pop();
-    const std::int32_t u = item.value;
-    const double vu = pv[u];
-    if (detail::RadixHeap::key_of(vu) != item.key) continue;  // stale
-    if (bounded) {
-      // The focus values only fall as the search goes on: refresh the bound now and then.
-      if ((++pops & 63U) == 0) bound = focus_bound();
-      if (vu > bound) {
-        bound = focus_bound();
-        if (vu > bound) {
-          heap.push(vu, u);  // not relaxed: it stays pending
-          return vu;
-        }
-      }
-    }
-    steps.expand(u, vu, pw, relax);
-  }
-  return kInf;
-}
-
-double CostToGoField::focus_bound() const noexcept {
-  if (focus_.empty()) return kInf;
-  double least = kInf;
-  for (const std::int32_t p : focus_) least = std::min(least, padded_value_[p]);
-  return least + focus_slack_;
-}
-
-void CostToGoField::set_focus(Vec2 p, double radius, double slack) {
-  focus_.clear();
-  focus_slack_ = std::max(0.0, slack);
-  if (!valid_ || !p.is_finite()) return;
-  const double res = geometry_.resolution;
-  const int k = static_cast<int>(std::ceil(std::max(radius, 0.0) / res));
-  const map::CellIndex c = geometry_.cell_of(p);
-  for (int dy = -k; dy <= k; ++dy) {
-    for (int dx = -k; dx <= k; ++dx) {
-      const map::CellIndex q{c.x + dx, c.y + dy};
-      // Every cell the disc touches (the cell holding p always).
-      if (!geometry_.contains(q) ||
-          (geometry_.center(q) - p).norm() > radius + 0.5 * std::sqrt(2.0) * res)
-        continue;
-      focus_.push_back((q.y + 1) * stride_ + q.x + 1);
-    }
-  }
-  if (focus_.empty()) focus_.push_back(goal_cell_);  // outside the memory: the goal
-}
-
-bool CostToGoField::has_pending() const noexcept {
-  for (const Pending& e : pending_) {
-    if (detail::RadixHeap::key_of(padded_value_[e.cell]) == detail::RadixHeap::key_of(e.key))
-      return true;
-  }
-  return false;
-}
-
-void CostToGoField::settle() {
-  if (!valid_ || pending_.empty()) return;
-  if (stamp_ > std::numeric_limits<std::uint32_t>::max() - 4) {
-    std::fill(region_.begin(), region_.end(), 0);
-    std::fill(invalid_.begin(), invalid_.end(), 0);
-    std::fill(touched_.begin(), touched_.end(), 0);
-    stamp_ = 0;
-  }
-  ++stamp_;
-  touched_list_.clear();
-  finish(false);
-}
-
-std::size_t CostToGoField::finish(bool bounded) {
-  PendingHeap<Pending> heap(pending_);
-  settled_bound_ = propagate<true>(heap, bounded);
-  if (pending_.size() > 2 * padded_value_.size() + 1024) {
-    // Many stale entries: keep the live ones, once each (marked with a stamp
-    // no repair has used yet, then given back the current one).
-    std::vector<Pending> live;
-    for (const Pending& e : pending_) {
-      if (detail::RadixHeap::key_of(padded_value_[e.cell]) == detail::RadixHeap::key_of(e.key) &&
-          touched_[e.cell] != stamp_ + 1) {
-        touched_[e.cell] = stamp_ + 1;
-        live.push_back(e);
-      }
-    }
-    for (const Pending& e : live) touched_[e.cell] = stamp_;
-    pending_ = std::move(live);
-    std::make_heap(pending_.begin(), pending_.end(),
-                   [](const Pending& x, const Pending& y) { return x.key > y.key; });
-  }
-  const int w = geometry_.width;
-  const std::int32_t s = stride_;
-  bool any = false;
-  for (const std::int32_t p : touched_list_) {
-    const int y = p / s - 1;
-    const int x = p % s - 1;
-    double& out = value_[static_cast<std::size_t>(y) * w + x];
-    if (detail::RadixHeap::key_of(out) != detail::RadixHeap::key_of(padded_value_[p])) {
-      out = padded_value_[p];
-      any = true;
-    }
-  }
-  if (any) ++revision_;
-  return touched_list_.size();
-}
-
 bool CostToGoField::propagate_buckets() {
   // Every weight is >= 1, so every step costs >= res: with buckets of res / 2 a step from
   // bucket k lands in bucket k + 2 or later (k + 1 at worst after rounding), so the cells
@@ -463,207 +273,6 @@ bool CostToGoField::compute(const MapMemory& memory, Vec2 goal) {
   return true;
 }
 
-std::size_t CostToGoField::repair(const MapMemory& memory, std::span<const std::uint32_t> changed) {
-  if (!valid_) return 0;
-  const map::GridGeometry& g = memory.geometry();
-  if (g.width != geometry_.width || g.height != geometry_.height ||
-      g.resolution != geometry_.resolution || g.origin != geometry_.origin) {
-    throw std::invalid_argument(
-        "CostToGoField::repair: the memory's geometry differs from the field's");
-  }
-  const int w = geometry_.width;
-  const int h = geometry_.height;
-  const std::size_t n = geometry_.cell_count();
-  for (const std::uint32_t c : changed) {
-    if (c >= n) {
-      throw std::invalid_argument("CostToGoField::repair: changed cell " + std::to_string(c) +
-                                  " is outside the memory");
-    }
-  }
-  // Nothing changed: continue a lazy propagation only when the focus needs more of it.
-  if (changed.empty() && (!has_pending() || settled_bound_ > focus_bound())) return 0;
-  const std::size_t padded = padded_value_.size();
-  if (touched_.size() != padded) {
-    region_.assign(padded, 0);
-    invalid_.assign(padded, 0);
-    touched_.assign(padded, 0);
-  }
-  if (stamp_ > std::numeric_limits<std::uint32_t>::max() - 4) {
-    std::fill(region_.begin(), region_.end(), 0);
-    std::fill(invalid_.begin(), invalid_.end(), 0);
-    std::fill(touched_.begin(), touched_.end(), 0);
-    stamp_ = 0;
-  }
-  const std::uint32_t stamp = ++stamp_;
-  const std::int32_t s = stride_;
-  const auto pad = [&](int x, int y) {
-    return (y + 1) * s + x + 1;
-  };
-  const std::span<const Knowledge> know = memory.knowledge();
-  const double res = geometry_.resolution;
-  const double cap = params_.footprint + params_.margin + res;
-
-  // 1. Clearances and weights of the changed cells and, around a cell that
-  // became blocked or unblocked, of every cell within the stencil's reach
-  // (clearance depends on nothing else; base_ is +inf exactly on the cells
-  // that were blocked when last weighed; read them all before any is rewritten).
-  std::vector<std::int32_t> increased, decreased, opened, closed;
-  bool goal_changed = false;
-  std::vector<std::uint8_t> flipped(changed.size());
-  for (std::size_t k = 0; k < changed.size(); ++k) {
-    flipped[k] = blocked_at(know, changed[k]) != !(base_[changed[k]] < kInfF) ? 1 : 0;
-  }
-  for (std::size_t k = 0; k < changed.size(); ++k) {
-    const std::uint32_t c = changed[k];
-    const int cx = static_cast<int>(c % static_cast<std::uint32_t>(w));
-    const int cy = static_cast<int>(c / static_cast<std::uint32_t>(w));
-    const int r = flipped[k] != 0 ? reach_ : 0;
-    for (int y = std::max(cy - r, 0); y <= std::min(cy + r, h - 1); ++y) {
-      for (int x = std::max(cx - r, 0); x <= std::min(cx + r, w - 1); ++x) {
-        const std::int32_t p = pad(x, y);
-        if (region_[p] == stamp) continue;
-        region_[p] = stamp;
-        const std::size_t i = static_cast<std::size_t>(y) * w + x;
-        float clear = 0.0f;
-        if (!blocked_at(know, i)) {
-          clear = static_cast<float>(std::min(edge_distance(res, x, y, w, h), cap));
-          for (const Offset& o : stencil_) {
-            const int nx = x + o.dx;
-            const int ny = y + o.dy;
-            if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-            if (blocked_at(know, static_cast<std::size_t>(ny) * w + nx)) {
-              clear = std::min(clear, o.distance);
-            }
-          }
-        }
-        clearance_[i] = clear;
-        const float old_w = weight_[i];
-        const float new_w = cell_weight(memory, i, clear, base_[i]);
-        if (new_w == old_w) continue;
-        weight_[i] = new_w;
-        padded_weight_[p] = new_w;
-        if (p == goal_cell_) goal_changed = true;
-        if (new_w > old_w) {
-          increased.push_back(p);
-          if (!(new_w < kInfF)) closed.push_back(p);
-        } else {
-          decreased.push_back(p);
-          if (!(old_w < kInfF)) opened.push_back(p);
-        }
-      }
-    }
-  }
-  if (increased.empty() && decreased.empty() && (!has_pending() || settled_bound_ > focus_bound()))
-    return 0;
-
-  float* const pw = padded_weight_.data();
-  double* const pv = padded_value_.data();
-  std::int32_t* const parent = parent_.data();
-  const std::int32_t orth[4] = {1, s, -1, -s};
-  const std::int32_t diag[4] = {s + 1, s - 1, -s - 1, -s + 1};
-  const std::int32_t all8[8] = {1, s, -1, -s, s + 1, s - 1, -s - 1, -s + 1};
-  touched_list_.clear();
-  const auto touch = [&](std::int32_t p) {
-    if (touched_[p] != stamp) {
-      touched_[p] = stamp;
-      touched_list_.push_back(p);
-    }
-  };
-
-  // 2. Invalidate the cells whose weight rose, the cells whose step to their parent cut a
-  // corner that closed, and all their descendants (the goal keeps 0).
-  std::vector<std::int32_t> queue;
-  const auto seed = [&](std::int32_t p) {
-    if (p != goal_cell_ && invalid_[p] != stamp) {
-      invalid_[p] = stamp;
-      queue.push_back(p);
-    }
-  };
-  for (const std::int32_t p : increased) seed(p);
-  for (const std::int32_t o : closed) {
-    for (int k = 0; k < 4; ++k) {
-      const std::int32_t a = o + orth[k];
-      const std::int32_t b = o + orth[(k + 1) & 3];
-      if (parent[a] == b) seed(a);
-      if (parent[b] == a) seed(b);
-    }
-  }
-  if (goal_changed) {
-    for (const std::int32_t d : all8) {
-      if (parent[goal_cell_ + d] == goal_cell_) seed(goal_cell_ + d);
-    }
-  }
-  for (std::size_t q = 0; q < queue.size(); ++q) {
-    const std::int32_t u = queue[q];
-    for (const std::int32_t d : all8) {
-      if (parent[u + d] == u) seed(u + d);
-    }
-  }
-  for (const std::int32_t u : queue) {
-    pv[u] = kInf;
-    parent[u] = -1;
-    touch(u);
-  }
-
-  // The cheapest value of @p u from its neighbours' current values (u passable).
-  const double half_orth = 0.5 * res;
-  const double half_diag = 0.5 * (res * std::sqrt(2.0));
-  const auto best_from_neighbours = [&](std::int32_t u) {
-    const float wu = pw[u];
-    double best = kInf;
-    std::int32_t best_parent = -1;
-    bool open[4];
-    const auto consider = [&](std::int32_t v, double half) {
-      float wv = pw[v];
-      if (v == goal_cell_ && !(wv < kInfF)) wv = wu;
-      const double vv = pv[v];
-      if (!(wv < kInfF) || !(vv < kInf)) return;
-      const double nv = vv + half * (static_cast<double>(wv) + static_cast<double>(wu));
-      if (nv < best) {
-        best = nv;
-        best_parent = v;
-      }
-    };
-    for (int k = 0; k < 4; ++k) {
-      const std::int32_t v = u + orth[k];
-      open[k] = pw[v] < kInfF;
-      consider(v, half_orth);
-    }
-    for (int k = 0; k < 4; ++k) {
-      if (open[k] && open[(k + 1) & 3]) consider(u + diag[k], half_diag);
-    }
-    pv[u] = best;
-    parent[u] = best_parent;
-  };
-
-  // The repair's heap holds what earlier lazy repairs left pending; entries of
-  // invalidated cells are stale now (their value is +inf), and they are re-seeded.
-  PendingHeap<Pending> heap(pending_);
-  // 3. Tentative values of the invalidated cells from their valid neighbours.
-  for (const std::int32_t u : queue) {
-    if (!(pw[u] < kInfF)) continue;
-    best_from_neighbours(u);
-    if (pv[u] < kInf) heap.push(pv[u], u);
-  }
-  // 4. Cells that became cheaper: their value from their neighbours, then they propagate.
-  for (const std::int32_t u : decreased) {
-    if (u == goal_cell_ || invalid_[u] == stamp) continue;
-    best_from_neighbours(u);
-    touch(u);
-    if (pv[u] < kInf) heap.push(pv[u], u);
-  }
-  // A cell that opened lets its orthogonal neighbours step diagonally past it.
-  for (const std::int32_t o : opened) {
-    for (const std::int32_t d : orth) {
-      const std::int32_t v = o + d;
-      if (pw[v] < kInfF && pv[v] < kInf) heap.push(pv[v], v);
-    }
-  }
-  if (goal_changed) heap.push(0.0, goal_cell_);
-  // 5. Ordinary propagation (up to the focus' bound when there is one).
-  return finish(!focus_.empty());
-}
-
 double CostToGoField::at(Vec2 p) const noexcept {
   if (!valid_) return kInf;
   const auto c = geometry_.cell_at(p);
@@ -685,125 +294,6 @@ std::vector<Vec2> CostToGoField::path_from(Vec2 p, std::size_t max_points) const
     if (u < 0) break;
   }
   return path;
-}
-
-// ------------------------------------------------------------------ CostToCome
-
-bool CostToCome::compute(const CostToGoField& field, Vec2 from, const map::GridGeometry& window) {
-  field_ = &field;
-  const map::GridGeometry& g = field.geometry();
-  x0_ = y0_ = w_ = h_ = 0;
-  value_.clear();
-  if (field.weight_.size() != g.cell_count() || g.cell_count() == 0) return false;
-  if (!std::isfinite(from.x) || !std::isfinite(from.y)) return false;
-  const auto start = g.cell_at(from);
-  if (!start) return false;
-  // The window in memory cells: those whose centres lie inside it.
-  const auto inside_x = [&](int x) {
-    const double cx = g.origin.x + (x + 0.5) * g.resolution;
-    const int wx = window.cell_of({cx, window.origin.y}).x;
-    return wx >= 0 && wx < window.width;
-  };
-  const auto inside_y = [&](int y) {
-    const double cy = g.origin.y + (y + 0.5) * g.resolution;
-    const int wy = window.cell_of({window.origin.x, cy}).y;
-    return wy >= 0 && wy < window.height;
-  };
-  int x1 = -1;
-  int y1 = -1;
-  x0_ = g.width;
-  y0_ = g.height;
-  for (int x = 0; x < g.width; ++x) {
-    if (inside_x(x)) {
-      x0_ = std::min(x0_, x);
-      x1 = x;
-    }
-  }
-  for (int y = 0; y < g.height; ++y) {
-    if (inside_y(y)) {
-      y0_ = std::min(y0_, y);
-      y1 = y;
-    }
-  }
-  if (x1 < x0_ || y1 < y0_) {
-    x0_ = y0_ = 0;
-    return true;  // the window holds no memory cell: nothing is reached
-  }
-  w_ = x1 - x0_ + 1;
-  h_ = y1 - y0_ + 1;
-  value_.assign(static_cast<std::size_t>(w_) * h_, kInf);
-  if (start->x < x0_ || start->x > x1 || start->y < y0_ || start->y > y1) return true;
-
-  const std::span<const float> weight = field.weight_;
-  const std::span<const float> base = field.base_;
-  const std::span<const float> clear = field.clearance_;
-  const double band = field.params_.margin_penalty;
-  // Per-metre cost of a cell for the search; escape cells (impassable, not blocked) are
-  // charged the most the band charges, base + margin_penalty.
-  const auto cost_of = [&](std::size_t i) -> double {
-    if (weight[i] < kInfF) return weight[i];
-    return static_cast<double>(base[i]) + band;  // +inf on blocked cells
-  };
-  const int gw = g.width;
-  const auto mem = [&](int x, int y) {
-    return static_cast<std::size_t>(y) * gw + x;
-  };
-  const auto local = [&](int x, int y) {
-    return static_cast<std::size_t>(y - y0_) * w_ + (x - x0_);
-  };
-  const double half_orth = 0.5 * g.resolution;
-  const double half_diag = 0.5 * (g.resolution * std::sqrt(2.0));
-  thread_local detail::RadixHeap heap;
-  heap.clear();
-  value_[local(start->x, start->y)] = 0.0;
-  heap.push(0.0, static_cast<std::int32_t>(local(start->x, start->y)));
-  constexpr int kDx[8] = {1, 0, -1, 0, 1, -1, -1, 1};
-  constexpr int kDy[8] = {0, 1, 0, -1, 1, 1, -1, -1};
-  while (!heap.empty()) {
-    const detail::RadixHeap::Item item = heap.pop();
-    const double vu = value_[static_cast<std::size_t>(item.value)];
-    if (detail::RadixHeap::key_of(vu) != item.key) continue;
-    const int ux = x0_ + item.value % w_;
-    const int uy = y0_ + item.value / w_;
-    const std::size_t iu = mem(ux, uy);
-    const bool passable_u = weight[iu] < kInfF;
-    const double wu = cost_of(iu);
-    const auto enterable = [&](int x, int y) {
-      if (x < 0 || y < 0 || x >= g.width || y >= g.height) return false;
-      const std::size_t i = mem(x, y);
-      return passable_u ? weight[i] < kInfF : clear[i] > 0.0f;
-    };
-    for (int k = 0; k < 8; ++k) {
-      const int vx = ux + kDx[k];
-      const int vy = uy + kDy[k];
-      if (vx < x0_ || vy < y0_ || vx > x1 || vy > y1) continue;
-      const std::size_t iv = mem(vx, vy);
-      double wv;
-      if (weight[iv] < kInfF) {
-        wv = weight[iv];
-      } else if (!passable_u && clear[iv] > 0.0f && clear[iv] >= clear[iu]) {
-        wv = cost_of(iv);
-      } else {
-        continue;
-      }
-      if (k >= 4 && (!enterable(ux + kDx[k], uy) || !enterable(ux, uy + kDy[k]))) continue;
-      const double wuu = wu < kInf ? wu : wv;
-      const double nv = vu + (k < 4 ? half_orth : half_diag) * (wuu + wv);
-      double& out = value_[local(vx, vy)];
-      if (nv < out) {
-        out = nv;
-        heap.push(nv, static_cast<std::int32_t>(local(vx, vy)));
-      }
-    }
-  }
-  return true;
-}
-
-double CostToCome::at(Vec2 p) const noexcept {
-  if (field_ == nullptr || value_.empty()) return kInf;
-  const auto c = field_->geometry().cell_at(p);
-  if (!c || c->x < x0_ || c->y < y0_ || c->x >= x0_ + w_ || c->y >= y0_ + h_) return kInf;
-  return value_[static_cast<std::size_t>(c->y - y0_) * w_ + (c->x - x0_)];
 }
 
 }  // namespace clfnav::global
