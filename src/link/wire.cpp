@@ -101,6 +101,10 @@ class Reader {
     for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(u8()) << (8 * i);
     return std::bit_cast<double>(v);
   }
+  /// Reads one double into each of @p fields, in order.
+  void f64s(std::initializer_list<double*> fields) noexcept {
+    for (double* f : fields) *f = f64();
+  }
 
  private:
   std::span<const std::uint8_t> in_;
@@ -167,6 +171,21 @@ constexpr double kMaxPosition = 1e6;  ///< [m]
 constexpr double kMaxSpeed = 20.0;    ///< [m/s]
 constexpr double kMaxYawRate = 50.0;  ///< [rad/s]
 
+/// Decodes a datagram of @p type: its frame (check_frame), then @p body(r, p)
+/// reads the payload into the packet and returns what is wrong with its values
+/// (kNone: nothing). Sets @p error; the packet only when nothing is wrong.
+template <class Packet, class Body>
+std::optional<Packet> decode(std::span<const std::uint8_t> bytes, PacketType type, std::size_t size,
+                             WireError& error, Body body) noexcept {
+  error = WireError::kNone;
+  Reader r(bytes);
+  Packet p;
+  if (!check_frame(bytes, type, size, r, p.sequence, p.timestamp, error)) return std::nullopt;
+  error = body(r, p);
+  if (error != WireError::kNone) return std::nullopt;
+  return p;
+}
+
 }  // namespace
 
 std::array<std::uint8_t, kStateSize> encode(const StatePacket& p) noexcept {
@@ -201,72 +220,48 @@ std::array<std::uint8_t, kCommandSize> encode(const CommandPacket& p) noexcept {
 
 std::optional<StatePacket> decode_state(std::span<const std::uint8_t> bytes,
                                         WireError& error) noexcept {
-  error = WireError::kNone;
-  Reader r(bytes);
-  StatePacket p;
-  if (!check_frame(bytes, PacketType::kState, kStateSize, r, p.sequence, p.timestamp, error))
-    return std::nullopt;
-  p.x = r.f64();
-  p.y = r.f64();
-  p.z = r.f64();
-  p.qw = r.f64();
-  p.qx = r.f64();
-  p.qy = r.f64();
-  p.qz = r.f64();
-  const std::uint32_t flags = r.u32();
-  const std::uint32_t reserved = r.u32();
-  p.has_velocity = (flags & 1U) != 0;
-  p.v_x = r.f64();
-  p.v_y = r.f64();
-  p.yaw_rate = r.f64();
-  if (!finite({p.timestamp, p.x, p.y, p.z, p.qw, p.qx, p.qy, p.qz, p.v_x, p.v_y, p.yaw_rate})) {
-    error = WireError::kNotFinite;
-    return std::nullopt;
-  }
-  const double qn = p.qw * p.qw + p.qx * p.qx + p.qy * p.qy + p.qz * p.qz;
-  if ((flags & ~1U) != 0 || reserved != 0 || std::abs(p.x) > kMaxPosition || std::abs(p.y) > kMaxPosition ||
-      std::abs(p.z) > kMaxPosition || qn < 0.81 || qn > 1.21 || std::abs(p.v_x) > kMaxSpeed ||
-      std::abs(p.v_y) > kMaxSpeed || std::abs(p.yaw_rate) > kMaxYawRate) {
-    error = WireError::kImplausible;
-    return std::nullopt;
-  }
-  return p;
+  return decode<StatePacket>(
+      bytes, PacketType::kState, kStateSize, error, [](Reader& r, StatePacket& p) {
+        r.f64s({&p.x, &p.y, &p.z, &p.qw, &p.qx, &p.qy, &p.qz});
+        const std::uint32_t flags = r.u32();
+        const std::uint32_t reserved = r.u32();
+        p.has_velocity = (flags & 1U) != 0;
+        r.f64s({&p.v_x, &p.v_y, &p.yaw_rate});
+        if (!finite({p.timestamp, p.x, p.y, p.z, p.qw, p.qx, p.qy, p.qz, p.v_x, p.v_y, p.yaw_rate}))
+          return WireError::kNotFinite;
+        const double qn = p.qw * p.qw + p.qx * p.qx + p.qy * p.qy + p.qz * p.qz;
+        if ((flags & ~1U) != 0 || reserved != 0 || std::abs(p.x) > kMaxPosition ||
+            std::abs(p.y) > kMaxPosition || std::abs(p.z) > kMaxPosition || qn < 0.81 ||
+            qn > 1.21 || std::abs(p.v_x) > kMaxSpeed || std::abs(p.v_y) > kMaxSpeed ||
+            std::abs(p.yaw_rate) > kMaxYawRate)
+          return WireError::kImplausible;
+        return WireError::kNone;
+      });
 }
 
 std::optional<CommandPacket> decode_command(std::span<const std::uint8_t> bytes,
                                             WireError& error) noexcept {
-  error = WireError::kNone;
-  Reader r(bytes);
-  CommandPacket p;
-  if (!check_frame(bytes, PacketType::kCommand, kCommandSize, r, p.sequence, p.timestamp, error))
-    return std::nullopt;
-  const std::uint8_t behavior = r.u8();
-  p.planner_status = r.u8();
-  p.stop_cause = r.u8();
-  std::uint32_t reserved = r.u8();
-  p.waypose_index = r.u32();
-  p.v_x = r.f64();
-  p.v_y = r.f64();
-  p.yaw_rate = r.f64();
-  p.torso_yaw = r.f64();
-  p.waypose_x = r.f64();
-  p.waypose_y = r.f64();
-  p.waypose_theta = r.f64();
-  p.state_sequence = r.u32();
-  reserved |= r.u32();
-  if (!finite({p.timestamp, p.v_x, p.v_y, p.yaw_rate, p.torso_yaw, p.waypose_x, p.waypose_y,
-               p.waypose_theta})) {
-    error = WireError::kNotFinite;
-    return std::nullopt;
-  }
-  if (behavior > 2 || reserved != 0 || std::abs(p.v_x) > kMaxSpeed || std::abs(p.v_y) > kMaxSpeed ||
-      std::abs(p.yaw_rate) > kMaxYawRate || std::abs(p.waypose_x) > kMaxPosition ||
-      std::abs(p.waypose_y) > kMaxPosition) {
-    error = WireError::kImplausible;
-    return std::nullopt;
-  }
-  p.behavior = static_cast<WireBehavior>(behavior);
-  return p;
+  return decode<CommandPacket>(
+      bytes, PacketType::kCommand, kCommandSize, error, [](Reader& r, CommandPacket& p) {
+        const std::uint8_t behavior = r.u8();
+        p.planner_status = r.u8();
+        p.stop_cause = r.u8();
+        std::uint32_t reserved = r.u8();
+        p.waypose_index = r.u32();
+        r.f64s({&p.v_x, &p.v_y, &p.yaw_rate, &p.torso_yaw, &p.waypose_x, &p.waypose_y,
+                &p.waypose_theta});
+        p.state_sequence = r.u32();
+        reserved |= r.u32();
+        if (!finite({p.timestamp, p.v_x, p.v_y, p.yaw_rate, p.torso_yaw, p.waypose_x, p.waypose_y,
+                     p.waypose_theta}))
+          return WireError::kNotFinite;
+        if (behavior > 2 || reserved != 0 || std::abs(p.v_x) > kMaxSpeed ||
+            std::abs(p.v_y) > kMaxSpeed || std::abs(p.yaw_rate) > kMaxYawRate ||
+            std::abs(p.waypose_x) > kMaxPosition || std::abs(p.waypose_y) > kMaxPosition)
+          return WireError::kImplausible;
+        p.behavior = static_cast<WireBehavior>(behavior);
+        return WireError::kNone;
+      });
 }
 
 bool SequenceFilter::accept(std::uint32_t sequence) noexcept {
