@@ -1,6 +1,8 @@
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -83,54 +85,56 @@ TEST(Wire, RoundTripsBothPacketsBitForBit) {
   EXPECT_EQ(encode(*c), c_bytes);
 }
 
-TEST(Wire, RefusesEachKindOfBadPacketWithItsCause) {
+/// Why decode_state() refuses @p bytes (kNone: it accepts them).
+WireError state_refusal(std::span<const std::uint8_t> bytes) {
   WireError e = WireError::kNone;
-  auto bytes = encode(state());
+  return decode_state(bytes, e) ? WireError::kNone : e;
+}
+
+/// Why decode_command() refuses @p bytes (kNone: it accepts them).
+WireError command_refusal(std::span<const std::uint8_t> bytes) {
+  WireError e = WireError::kNone;
+  return decode_command(bytes, e) ? WireError::kNone : e;
+}
+
+/// @p bytes with byte @p at replaced by @p value.
+template <std::size_t N>
+std::array<std::uint8_t, N> with_byte(std::array<std::uint8_t, N> bytes, std::size_t at,
+                                      unsigned value) {
+  bytes[at] = static_cast<std::uint8_t>(value);
+  return bytes;
+}
+
+TEST(Wire, RefusesEachKindOfBadPacketWithItsCause) {
+  const auto bytes = encode(state());
   // Truncated, padded, empty.
-  EXPECT_FALSE(decode_state(std::span(bytes).first(kStateSize - 1), e));
-  EXPECT_EQ(e, WireError::kSize);
-  EXPECT_FALSE(decode_state({}, e));
-  EXPECT_EQ(e, WireError::kSize);
+  EXPECT_EQ(state_refusal(std::span(bytes).first(kStateSize - 1)), WireError::kSize);
+  EXPECT_EQ(state_refusal({}), WireError::kSize);
   // A command where a state is expected.
-  EXPECT_FALSE(decode_state(encode(command()), e));
-  EXPECT_EQ(e, WireError::kType);
+  EXPECT_EQ(state_refusal(encode(command())), WireError::kType);
   // Corrupted payload: the CRC catches it.
-  auto corrupt = bytes;
-  corrupt[40] ^= 0x10;
-  EXPECT_FALSE(decode_state(corrupt, e));
-  EXPECT_EQ(e, WireError::kChecksum);
-  auto magic = bytes;
-  magic[0] = 'X';
-  EXPECT_FALSE(decode_state(magic, e));
-  EXPECT_EQ(e, WireError::kBadMagic);
-  auto version = bytes;
-  version[4] = 2;
-  EXPECT_FALSE(decode_state(version, e));
-  EXPECT_EQ(e, WireError::kBadVersion);
+  EXPECT_EQ(state_refusal(with_byte(bytes, 40, bytes[40] ^ 0x10U)), WireError::kChecksum);
+  EXPECT_EQ(state_refusal(with_byte(bytes, 0, 'X')), WireError::kBadMagic);
+  EXPECT_EQ(state_refusal(with_byte(bytes, 4, 2)), WireError::kBadVersion);
   // Well-framed but NaN, or implausible: refused after the CRC passes.
   StatePacket nan = state();
   nan.x = NAN;
-  EXPECT_FALSE(decode_state(encode(nan), e));
-  EXPECT_EQ(e, WireError::kNotFinite);
+  EXPECT_EQ(state_refusal(encode(nan)), WireError::kNotFinite);
   StatePacket far = state();
   far.y = 1e9;
-  EXPECT_FALSE(decode_state(encode(far), e));
-  EXPECT_EQ(e, WireError::kImplausible);
+  EXPECT_EQ(state_refusal(encode(far)), WireError::kImplausible);
   StatePacket zero_q = state();
   zero_q.qw = zero_q.qx = zero_q.qy = zero_q.qz = 0.0;
-  EXPECT_FALSE(decode_state(encode(zero_q), e));
-  EXPECT_EQ(e, WireError::kImplausible);
+  EXPECT_EQ(state_refusal(encode(zero_q)), WireError::kImplausible);
   CommandPacket fast = command();
   fast.v_x = 100.0;
-  EXPECT_FALSE(decode_command(encode(fast), e));
-  EXPECT_EQ(e, WireError::kImplausible);
+  EXPECT_EQ(command_refusal(encode(fast)), WireError::kImplausible);
   auto behavior = encode(command());
   behavior[kHeaderSize] = 9;  // no such behaviour; fix the CRC so only the value is wrong
   const std::uint32_t crc = crc32(std::span(behavior).first(kCommandSize - 4));
   for (int i = 0; i < 4; ++i)
     behavior[kCommandSize - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
-  EXPECT_FALSE(decode_command(behavior, e));
-  EXPECT_EQ(e, WireError::kImplausible);
+  EXPECT_EQ(command_refusal(behavior), WireError::kImplausible);
 }
 
 // Every single-bit error anywhere in a packet is detected (CRC-32 detects
