@@ -9,77 +9,64 @@ set(CLFNAV_TEST_ENV
   "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
   "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 
-# clfnav_add_test(module name): tests/<module>/<name>_test.cpp -> <module>_<name>_test
-function(clfnav_add_test module name)
-  set(target ${module}_${name}_test)
-  add_executable(${target} ${module}/${name}_test.cpp)
-  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
-  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  clfnav_set_warnings(${target})
-  target_compile_definitions(${target} PRIVATE
-    CLFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CLFNAV_SHARED_DATA_DIR="${CLFNAV_SHARED_DATA_DIR}")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module}
-    ENVIRONMENT "${CLFNAV_TEST_ENV}")
+# clfnav_add_tests(module LINK targets... TESTS names...): for each name,
+# tests/<module>/<name>_test.cpp -> <module>_<name>_test, linked to the targets.
+function(clfnav_add_tests module)
+  cmake_parse_arguments(ARG "" "" "LINK;TESTS" ${ARGN})
+  foreach(name IN LISTS ARG_TESTS)
+    set(target ${module}_${name}_test)
+    add_executable(${target} ${module}/${name}_test.cpp)
+    target_link_libraries(${target} PRIVATE ${ARG_LINK} GTest::gtest_main GTest::gmock)
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    clfnav_set_warnings(${target})
+    target_compile_definitions(${target} PRIVATE
+      CLFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      CLFNAV_SHARED_DATA_DIR="${CLFNAV_SHARED_DATA_DIR}")
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module}
+      ENVIRONMENT "${CLFNAV_TEST_ENV}")
+  endforeach()
 endfunction()
 
-clfnav_add_test(core angle clfnav::core)
-clfnav_add_test(core random clfnav::core)
-clfnav_add_test(core kinematics clfnav::core)
-clfnav_add_test(core validate clfnav::core)
-clfnav_add_test(core snapshot clfnav::core)
-clfnav_add_test(clf clf clfnav::clf)
-clfnav_add_test(clf claims clfnav::clf)
-clfnav_add_test(clf rollout clfnav::clf)
-clfnav_add_test(sim alip clfnav::sim)
-clfnav_add_test(viz canvas clfnav::viz)
-clfnav_add_test(map grid clfnav::map)
-clfnav_add_test(map terrain clfnav::map)
-clfnav_add_test(map raycast clfnav::map)
-clfnav_add_test(map local_map clfnav::map)
-clfnav_add_test(map segment clfnav::map)
-clfnav_add_test(worlds worlds clfnav::worlds)
-clfnav_add_test(global memory clfnav::global)
-clfnav_add_test(global cost_to_go clfnav::global)
-clfnav_add_test(io formats clfnav::io PNG::PNG)
-clfnav_add_test(io scenario clfnav::io)
-clfnav_add_test(planning planner clfnav::planning)
-clfnav_add_test(planning escape clfnav::planning)
-clfnav_add_test(reactive controller clfnav::reactive)
-clfnav_add_test(reactive safety clfnav::reactive)
-clfnav_add_test(reactive tracking clfnav::reactive clfnav::planning)
-clfnav_add_test(mission subgoal clfnav::mission)
-clfnav_add_test(mission intersections clfnav::mission clfnav::worlds)
-clfnav_add_test(system lockstep clfnav::system clfnav::worlds)
-clfnav_add_test(system components clfnav::system)
-clfnav_add_test(system global_layer clfnav::system)
-clfnav_add_test(runtime realtime clfnav::runtime)
-clfnav_add_test(runtime udp clfnav::runtime)
-clfnav_add_test(link wire clfnav::link)
+clfnav_add_tests(core LINK clfnav::core TESTS angle random kinematics validate snapshot)
+clfnav_add_tests(clf LINK clfnav::clf TESTS clf claims rollout)
+clfnav_add_tests(sim LINK clfnav::sim TESTS alip)
+clfnav_add_tests(viz LINK clfnav::viz TESTS canvas)
+clfnav_add_tests(map LINK clfnav::map TESTS grid terrain raycast local_map segment)
+clfnav_add_tests(worlds LINK clfnav::worlds TESTS worlds)
+clfnav_add_tests(global LINK clfnav::global TESTS memory cost_to_go)
+clfnav_add_tests(io LINK clfnav::io PNG::PNG TESTS formats)
+clfnav_add_tests(io LINK clfnav::io TESTS scenario)
+clfnav_add_tests(planning LINK clfnav::planning TESTS planner escape)
+clfnav_add_tests(reactive LINK clfnav::reactive TESTS controller safety)
+clfnav_add_tests(reactive LINK clfnav::reactive clfnav::planning TESTS tracking)
+clfnav_add_tests(mission LINK clfnav::mission TESTS subgoal)
+clfnav_add_tests(mission LINK clfnav::mission clfnav::worlds TESTS intersections)
+clfnav_add_tests(system LINK clfnav::system clfnav::worlds TESTS lockstep)
+clfnav_add_tests(system LINK clfnav::system TESTS components global_layer)
+clfnav_add_tests(runtime LINK clfnav::runtime TESTS realtime udp)
+clfnav_add_tests(link LINK clfnav::link TESTS wire)
+
+# clfnav_add_cli_test(name script [TIMEOUT seconds] [ARGS -Dvar=value...]): runs
+# tests/apps/<script> (cmake -P) with CLFNAV, the tool, and WORK, a folder of its own.
+function(clfnav_add_cli_test name script)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "ARGS" ${ARGN})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}
+            ${ARG_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/${script})
+  set_tests_properties(${name} PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
+  if(ARG_TIMEOUT)
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  endif()
+endfunction()
 
 if(CLFNAV_BUILD_APPS)
-  add_test(NAME cli_steer
-    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_steer
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/steer_cli_test.cmake)
-  set_tests_properties(cli_steer PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
-  add_test(NAME cli_map
-    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_map
-            -DSOURCE=${PROJECT_SOURCE_DIR} -DSHARED=${CLFNAV_SHARED_DATA_DIR}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/map_cli_test.cmake)
-  set_tests_properties(cli_map PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
-  add_test(NAME cli_plan
-    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plan
-            -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/plan_cli_test.cmake)
-  set_tests_properties(cli_plan PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}")
-  add_test(NAME real_map_referees
-    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/real_map_referees
-            -DSOURCE=${PROJECT_SOURCE_DIR} -DSHARED=${CLFNAV_SHARED_DATA_DIR}
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/real_map_referees_test.cmake)
-  set_tests_properties(real_map_referees PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}" TIMEOUT 900)
-  add_test(NAME cli_simulate
-    COMMAND ${CMAKE_COMMAND} -DCLFNAV=$<TARGET_FILE:clfnav_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_simulate
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/simulate_cli_test.cmake)
-  set_tests_properties(cli_simulate PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}" TIMEOUT 900)
+  clfnav_add_cli_test(cli_steer steer_cli_test.cmake)
+  clfnav_add_cli_test(cli_map map_cli_test.cmake
+    ARGS -DSOURCE=${PROJECT_SOURCE_DIR} -DSHARED=${CLFNAV_SHARED_DATA_DIR})
+  clfnav_add_cli_test(cli_plan plan_cli_test.cmake ARGS -DSOURCE=${PROJECT_SOURCE_DIR})
+  clfnav_add_cli_test(real_map_referees real_map_referees_test.cmake TIMEOUT 900
+    ARGS -DSOURCE=${PROJECT_SOURCE_DIR} -DSHARED=${CLFNAV_SHARED_DATA_DIR})
+  clfnav_add_cli_test(cli_simulate simulate_cli_test.cmake TIMEOUT 900)
   add_test(NAME cli_serve_robot
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/serve_robot_test.sh $<TARGET_FILE:clfnav_cli>
             ${PROJECT_SOURCE_DIR}/scenarios/turtlebot3_world.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_serve_robot)
