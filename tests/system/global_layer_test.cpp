@@ -9,6 +9,7 @@
 #include <clfnav/system/lockstep.hpp>
 
 #include "support/floor_world.hpp"
+#include "support/sim_config.hpp"
 
 namespace clfnav::system {
 namespace {
@@ -24,10 +25,7 @@ map::GridMap u_pocket() {
 }
 
 SimConfig pocket_config(const map::GridMap& w) {
-  SimConfig c;
-  c.world = &w;
-  c.start = {3.0, 10.0, 0.0};
-  c.goals = {{27.0, 10.0}};
+  SimConfig c = test::sim_config(w, {3.0, 10.0, 0.0}, {{27.0, 10.0}});
   c.system.time_limit = 300.0;
   c.map.side = 8.0;
   c.seed = 5;
@@ -40,6 +38,16 @@ GlobalLayer prior_layer(const map::GridMap& w, const SimConfig& c) {
   gp.prior_map = true;
   return GlobalLayer(gp, w, c.map.terrain, c.robot.footprint_radius, 0.35);
 }
+
+/// The robot halfway to the pocket, where the local map (8 m) does not see the
+/// pocket's bottom, and the prior layer.
+struct HalfwayToThePocket {
+  const map::GridMap w = u_pocket();
+  const SimConfig c = pocket_config(w);
+  GlobalLayer layer = prior_layer(w, c);
+  const Pose2 pose{8.0, 10.0, 0.0};
+  const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
+};
 
 TEST(GlobalParams, ValidatesEveryField) {
   EXPECT_FALSE(GlobalParams{}.validate());
@@ -56,12 +64,8 @@ TEST(GlobalParams, ValidatesEveryField) {
 }
 
 TEST(FieldSubgoal, LeadsRoundThePocketWhereTheStraightLineLeadsIn) {
-  const map::GridMap w = u_pocket();
-  const SimConfig c = pocket_config(w);
-  GlobalLayer layer = prior_layer(w, c);
-  // Halfway to the pocket, the local map (8 m) does not see the pocket's bottom.
-  const Pose2 pose{8.0, 10.0, 0.0};
-  const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
+  HalfwayToThePocket halfway;
+  auto& [w, c, layer, pose, local] = halfway;
   layer.update(local, pose, c.goals.front(), 1.5);
   const auto field = layer.choose(local, pose, c.goals.front(), c.subgoal, std::nullopt);
   ASSERT_TRUE(field);
@@ -129,11 +133,8 @@ TEST(FieldSubgoal, FinalGoalOnlyWhenItsRouteStaysInTheLocalMap) {
 }
 
 TEST(FieldSubgoal, AChoiceIsKeptForTheReplanPeriodWhileUsable) {
-  const map::GridMap w = u_pocket();
-  const SimConfig c = pocket_config(w);
-  GlobalLayer layer = prior_layer(w, c);
-  const Pose2 pose{8.0, 10.0, 0.0};
-  const map::LocalMap local = map::LocalMapBuilder(c.map).build(w, pose);
+  HalfwayToThePocket halfway;
+  auto& [w, c, layer, pose, local] = halfway;
   const auto at = [&](double t, const Pose2& q, const map::LocalMap& l) {
     layer.update(l, q, c.goals.front(), 1.5);
     return layer.choose(l, q, c.goals.front(), c.subgoal, std::nullopt, t);
@@ -161,10 +162,7 @@ TEST(FieldSubgoal, AChoiceIsKeptForTheReplanPeriodWhileUsable) {
 
 TEST(PlanningCycle, AStartInCollisionHasItsOwnStatus) {
   map::GridMap w = test::floor_world(12.0, 8.0, test::Box{5.0, 7.0, 3.0, 5.0});
-  SimConfig c;
-  c.world = &w;
-  c.start = {6.0, 4.0, 0.0};  // inside the box
-  c.goals = {{10.0, 4.0}};
+  SimConfig c = test::sim_config(w, {6.0, 4.0, 0.0}, {{10.0, 4.0}});  // start inside the box
   PlanningCycle cycle(c);
   CycleRecord record;
   planning::StopCondition stop;
@@ -183,10 +181,7 @@ TEST(PlanningCycle, AFineWorldIsPlannedOnCellsOfAThirdOfTheFootprint) {
   w.add_layer(map::layers::kObstacle, 0.0f);
   test::add_box(w, {5.0, 6.0, 3.0, 5.0});
   const auto cell_of_cycle = [&](double footprint, double cell_size) {
-    SimConfig c;
-    c.world = &w;
-    c.start = {2.0, 4.0, 0.0};
-    c.goals = {{10.0, 4.0}};
+    SimConfig c = test::sim_config(w, {2.0, 4.0, 0.0}, {{10.0, 4.0}});
     c.robot.footprint_radius = footprint;
     c.map.cell_size = cell_size;
     PlanningCycle cycle(c);
@@ -259,10 +254,7 @@ TEST(MissionProgress, LearningThatTheWayIsLongerIsProgressWhileExploring) {
 
 TEST(GlobalRecovery, AStuckRobotWithoutAPlanBacksOutAlongItsWalkedPath) {
   const map::GridMap w = test::floor_world(20.0, 10.0);
-  SimConfig c;
-  c.world = &w;
-  c.start = {2.0, 5.0, 0.0};
-  c.goals = {{18.0, 5.0}};
+  SimConfig c = test::sim_config(w, {2.0, 5.0, 0.0}, {{18.0, 5.0}});
   GlobalLayer layer = prior_layer(w, c);
   const map::LocalMapBuilder builder(c.map);
   const Vec2 goal = c.goals.front();
@@ -337,10 +329,7 @@ TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
   map::GridMap w = test::floor_world(24.0, 20.0);
   test::add_box(w, {12.0, 12.5, -1.0, 9.75});
   test::add_box(w, {12.0, 12.5, 10.25, 17.0});
-  SimConfig c;
-  c.world = &w;
-  c.start = {6.0, 10.0, 0.0};
-  c.goals = {{18.0, 10.0}};
+  SimConfig c = test::sim_config(w, {6.0, 10.0, 0.0}, {{18.0, 10.0}});
   c.system.time_limit = 400.0;
   c.system.no_progress_time = 60.0;
   c.global.prior_map = true;

@@ -7,6 +7,7 @@
 #include <clfnav/worlds/worlds.hpp>
 
 #include "support/floor_world.hpp"
+#include "support/sim_config.hpp"
 
 namespace clfnav::system {
 namespace {
@@ -17,10 +18,7 @@ map::GridMap world() {
 }
 
 SimConfig config(const map::GridMap& w) {
-  SimConfig c;
-  c.world = &w;
-  c.start = {2.0, 5.0, 0.0};
-  c.goals = {{11.0, 5.0}};
+  SimConfig c = test::sim_config(w, {2.0, 5.0, 0.0}, {{11.0, 5.0}});
   c.system.time_limit = 200.0;
   c.seed = 3;
   return c;
@@ -177,10 +175,8 @@ namespace {
 // checkpoints only tell when the loop is complete).
 TEST(Lockstep, TurnLeftMissionLoopsAroundABlock) {
   const worlds::World w = worlds::four_block_loop({}, {}, 0);
-  SimConfig c;
-  c.world = &w.map;
-  c.start = {-10.0, 0.0, 0.0};
-  c.goals = {{-7.0, 4.5}, {-14.0, 4.5}, {-14.0, 0.0}, {-10.0, 0.0}};
+  SimConfig c = test::sim_config(w.map, {-10.0, 0.0, 0.0},
+                                 {{-7.0, 4.5}, {-14.0, 4.5}, {-14.0, 0.0}, {-10.0, 0.0}});
   c.turning = Turning::kLeft;
   c.map.side = 9.0;
   c.map.terrain.max_elevation = w.recommended_max_elevation;
