@@ -2,31 +2,36 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <clfnav/map/terrain.hpp>
 
 namespace clfnav::app {
 
+namespace {
+
+/// Every layer and its name, in the order of all_map_layers().
+constexpr std::pair<MapLayer, std::string_view> kLayerNames[] = {
+    {MapLayer::kElevation, "elevation"}, {MapLayer::kSlope, "slope"},
+    {MapLayer::kObstacle, "obstacle"},   {MapLayer::kClearance, "clearance"},
+    {MapLayer::kCost, "cost"},
+};
+
+}  // namespace
+
 std::string_view to_string(MapLayer layer) noexcept {
-  switch (layer) {
-    case MapLayer::kElevation:
-      return "elevation";
-    case MapLayer::kSlope:
-      return "slope";
-    case MapLayer::kObstacle:
-      return "obstacle";
-    case MapLayer::kClearance:
-      return "clearance";
-    case MapLayer::kCost:
-      return "cost";
+  for (const auto& [l, name] : kLayerNames) {
+    if (l == layer) return name;
   }
   return "unknown";
 }
 
 const std::vector<MapLayer>& all_map_layers() {
-  static const std::vector<MapLayer> kAll{MapLayer::kElevation, MapLayer::kSlope,
-                                          MapLayer::kObstacle, MapLayer::kClearance,
-                                          MapLayer::kCost};
+  static const std::vector<MapLayer> kAll = [] {
+    std::vector<MapLayer> all;
+    for (const auto& [l, name] : kLayerNames) all.push_back(l);
+    return all;
+  }();
   return kAll;
 }
 
