@@ -118,19 +118,21 @@ int run_map(const MapOptions& o) {
       ++counts[static_cast<int>(cls[i])];
       raw_unknown += std::isnan(raw[i]) ? 1 : 0;
     }
-    nlohmann::json j;
-    j["input"] = o.input;
-    j["kind"] = in.kind;
-    j["width"] = g.width;
-    j["height"] = g.height;
-    j["resolution"] = g.resolution;
-    j["origin"] = {g.origin.x, g.origin.y};
-    j["layers"] = in.map.layer_names();
-    j["free"] = counts[static_cast<int>(map::CellClass::kFree)];
-    j["obstacle"] = counts[static_cast<int>(map::CellClass::kObstacle)];
-    j["unknown"] = raw_unknown;
-    j["hole"] = counts[static_cast<int>(map::CellClass::kHole)];
-    j["unknown_walkable"] = counts[static_cast<int>(map::CellClass::kUnknown)];
+    const auto count = [&](map::CellClass c) {
+      return counts[static_cast<int>(c)];
+    };
+    nlohmann::json j = {{"input", o.input},
+                        {"kind", in.kind},
+                        {"width", g.width},
+                        {"height", g.height},
+                        {"resolution", g.resolution},
+                        {"origin", {g.origin.x, g.origin.y}},
+                        {"layers", in.map.layer_names()},
+                        {"free", count(map::CellClass::kFree)},
+                        {"obstacle", count(map::CellClass::kObstacle)},
+                        {"unknown", raw_unknown},
+                        {"hole", count(map::CellClass::kHole)},
+                        {"unknown_walkable", count(map::CellClass::kUnknown)}};
     if (in.start) j["start"] = {in.start->x, in.start->y, in.start->theta};
     nlohmann::json goals = nlohmann::json::array();
     for (const Vec2& goal : in.goals) goals.push_back({goal.x, goal.y});
