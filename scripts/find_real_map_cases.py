@@ -257,25 +257,36 @@ def cmd_greedy(a):
           f'distance left {math.dist(where, t):.1f} m')
 
 
+def print_until(findings, count):
+    """Prints the lines of `findings`, a generator (the search stops with it), until `count`
+    are printed."""
+    shown = 0
+    for line in findings:
+        print(line)
+        shown += 1
+        if shown >= count:
+            break
+
+
 def cmd_scen(a):
     g = load(a.map, a.resolution)
     lines = open(a.scen).read().split('\n')[1:]
-    shown = 0
-    for i, line in enumerate(lines):
-        f = line.split('\t')
-        if len(f) < 9 or float(f[8]) * a.resolution < a.min_length:
-            continue
-        sx, sy, gx, gy = (int(v) for v in f[4:8])
-        s = g.centre(g.h - 1 - sy, sx)
-        t = g.centre(g.h - 1 - gy, gx)
-        out, where, walked = greedy(g, s, t, a.side, a.radius)
-        print(f'index {i}: length {float(f[8]) * a.resolution:.1f} m, start ({s[0]:.1f}, '
-              f'{s[1]:.1f}) goal ({t[0]:.1f}, {t[1]:.1f}), model {out} at '
-              f'({where[0]:.1f}, {where[1]:.1f}) after {walked:.0f} m, start clearance '
-              f'{g.clearance(*s):.2f} m')
-        shown += 1
-        if shown >= a.count:
-            break
+
+    def findings():
+        for i, line in enumerate(lines):
+            f = line.split('\t')
+            if len(f) < 9 or float(f[8]) * a.resolution < a.min_length:
+                continue
+            sx, sy, gx, gy = (int(v) for v in f[4:8])
+            s = g.centre(g.h - 1 - sy, sx)
+            t = g.centre(g.h - 1 - gy, gx)
+            out, where, walked = greedy(g, s, t, a.side, a.radius)
+            yield (f'index {i}: length {float(f[8]) * a.resolution:.1f} m, start ({s[0]:.1f}, '
+                   f'{s[1]:.1f}) goal ({t[0]:.1f}, {t[1]:.1f}), model {out} at '
+                   f'({where[0]:.1f}, {where[1]:.1f}) after {walked:.0f} m, start clearance '
+                   f'{g.clearance(*s):.2f} m')
+
+    print_until(findings(), a.count)
 
 
 def narrow_street(g, r, c):
@@ -293,37 +304,37 @@ def cmd_tight(a):
     g = load(a.map, a.resolution)
     limit = a.radius + a.margin + 0.5 * math.sqrt(2) * g.res
     box = [float(v) for v in a.box.split(',')] if a.box else None
-    found = 0
     order = [(r, c) for r in range(g.h) for c in range(g.w)]
     random.Random(a.seed).shuffle(order)
-    for r, c in order:
-        if g.occ[r][c]:
-            continue
-        x, y = g.centre(r, c)
-        if box and not (box[0] <= x <= box[2] and box[1] <= y <= box[3]):
-            continue
-        cl = g.clearance(x, y, 1.5)
-        if not (a.radius < cl < limit):
-            continue
-        if a.narrow and not narrow_street(g, r, c):
-            continue
-        # open space within 3 m, reachable in a straight line
-        ok = None
-        for k in range(0, 360, 10):
-            b = math.radians(k)
-            for dist in (1.5, 2.0, 2.5, 3.0):
-                q = (x + dist * math.cos(b), y + dist * math.sin(b))
-                if g.clearance(*q, 1.5) >= 1.0 and g.segment_free((x, y), q, a.radius - 1e-3):
-                    ok = q
+
+    def findings():
+        for r, c in order:
+            if g.occ[r][c]:
+                continue
+            x, y = g.centre(r, c)
+            if box and not (box[0] <= x <= box[2] and box[1] <= y <= box[3]):
+                continue
+            cl = g.clearance(x, y, 1.5)
+            if not (a.radius < cl < limit):
+                continue
+            if a.narrow and not narrow_street(g, r, c):
+                continue
+            # open space within 3 m, reachable in a straight line
+            ok = None
+            for k in range(0, 360, 10):
+                b = math.radians(k)
+                for dist in (1.5, 2.0, 2.5, 3.0):
+                    q = (x + dist * math.cos(b), y + dist * math.sin(b))
+                    if g.clearance(*q, 1.5) >= 1.0 and g.segment_free((x, y), q, a.radius - 1e-3):
+                        ok = q
+                        break
+                if ok:
                     break
             if ok:
-                break
-        if ok:
-            print(f'({x:.3f}, {y:.3f}) clearance {cl:.3f} m < {limit:.3f} m; open space at '
-                  f'({ok[0]:.1f}, {ok[1]:.1f})')
-            found += 1
-            if found >= a.count:
-                break
+                yield (f'({x:.3f}, {y:.3f}) clearance {cl:.3f} m < {limit:.3f} m; open space at '
+                       f'({ok[0]:.1f}, {ok[1]:.1f})')
+
+    print_until(findings(), a.count)
 
 
 def cmd_pairs(a):
@@ -331,19 +342,19 @@ def cmd_pairs(a):
     rnd = random.Random(a.seed)
     free = g.inflated(a.radius + 0.3)
     cells = [(r, c) for r in range(g.h) for c in range(g.w) if not free[r][c]]
-    found = 0
-    for _ in range(a.tries):
-        s = g.centre(*rnd.choice(cells))
-        t = g.centre(*rnd.choice(cells))
-        if math.dist(s, t) < a.min_dist or g.segment_free(s, t, a.radius):
-            continue
-        out, where, walked = greedy(g, s, t, a.side, a.radius)
-        if out != 'reached':
-            print(f'start ({s[0]:.2f}, {s[1]:.2f}) goal ({t[0]:.2f}, {t[1]:.2f}): model {out} at '
-                  f'({where[0]:.2f}, {where[1]:.2f}) after {walked:.0f} m')
-            found += 1
-            if found >= a.count:
-                break
+
+    def findings():
+        for _ in range(a.tries):
+            s = g.centre(*rnd.choice(cells))
+            t = g.centre(*rnd.choice(cells))
+            if math.dist(s, t) < a.min_dist or g.segment_free(s, t, a.radius):
+                continue
+            out, where, walked = greedy(g, s, t, a.side, a.radius)
+            if out != 'reached':
+                yield (f'start ({s[0]:.2f}, {s[1]:.2f}) goal ({t[0]:.2f}, {t[1]:.2f}): model '
+                       f'{out} at ({where[0]:.2f}, {where[1]:.2f}) after {walked:.0f} m')
+
+    print_until(findings(), a.count)
 
 
 def cmd_clearance(a):
