@@ -21,6 +21,8 @@
 #include <clfnav/viz/canvas.hpp>
 #include <clfnav/viz/path.hpp>
 
+#include "fields.hpp"
+
 namespace py = pybind11;
 using namespace clfnav;
 
@@ -123,18 +125,26 @@ PYBIND11_MODULE(clfnav, m) {
       "SI units, REP-103 frames (x forward, y left, yaw CCW); poses are (x, y, theta).";
 
   // --- CLF (Sec. III) --------------------------------------------------------
-  py::class_<clf::ClfParams>(m, "ClfParams", "CLF parameters; defaults are the paper's Table I.")
-      .def(py::init<>())
-      .def_readwrite("alpha", &clf::ClfParams::alpha, "yaw penalty in J = v_y^2 + alpha omega^2")
-      .def_readwrite("beta", &clf::ClfParams::beta, "angular scale; FoV is +-pi/(2 beta)")
-      .def_readwrite("gamma", &clf::ClfParams::gamma, "[m] heading weight in ell")
-      .def_readwrite("k_r1", &clf::ClfParams::k_r1, "[m/s] asymptotic radial speed")
-      .def_readwrite("k_r2", &clf::ClfParams::k_r2, "[m] distance of half radial speed")
-      .def_readwrite("k_delta1", &clf::ClfParams::k_delta1, "[rad/s] angular feedback gain")
-      .def_readwrite("k_delta2", &clf::ClfParams::k_delta2, "[m] distance of half angular gain")
-      .def(
-          "validate", [](const clf::ClfParams& p) { throw_if_invalid(p.validate()); },
-          "Raises ValueError naming the field when a value is invalid.");
+  // Every parameter struct, one attribute per field (python/fields.hpp).
+  python::bind_params<clf::ClfParams>(m, "ClfParams",
+                                      "CLF parameters (scenario section clf); defaults are the "
+                                      "paper's Table I.");
+  python::bind_params<RobotParams>(m, "RobotParams", "Footprint and command limits (robot).");
+  python::bind_params<sim::AlipParams>(m, "AlipParams", "The ALIP biped (robot).");
+  python::bind_params<map::LocalMapParams>(m, "LocalMapParams",
+                                           "Local map and derived layers (map).");
+  python::bind_params<planning::PlannerParams>(m, "PlannerParams", "CLF-RRT* (planner).");
+  python::bind_params<reactive::ReactiveParams>(
+      m, "ReactiveParams", "The 300 Hz loop and its safety filter (reactive).");
+  python::bind_params<system::SystemParams>(m, "SystemParams", "The two loops (system).");
+  python::bind_params<system::GlobalParams>(m, "GlobalParams",
+                                            "Map memory, cost-to-go, recoveries (global).");
+  python::bind_params<mission::SubgoalParams>(m, "SubgoalParams", "The sub-goal finder (subgoal).");
+  python::bind_params<mission::BranchParams>(m, "BranchParams",
+                                             "Intersections and turn missions (branches).");
+  m.def(
+      "parameter_names", [] { return io::parameter_names(); },
+      "Every 'section.key' a scenario, simulate(overrides=...) and clfnav --set take.");
 
   m.def(
       "polar_state",
@@ -265,15 +275,6 @@ PYBIND11_MODULE(clfnav, m) {
           py::arg("point"), py::arg("radius"));
 
   // --- planner (Sec. IV) -----------------------------------------------------
-  py::class_<planning::PlannerParams>(m, "PlannerParams", "CLF-RRT* parameters (docs/scenario.md).")
-      .def(py::init<>())
-      .def_readwrite("kappa", &planning::PlannerParams::kappa)
-      .def_readwrite("goal_bias", &planning::PlannerParams::goal_bias)
-      .def_readwrite("k_t", &planning::PlannerParams::k_t)
-      .def_readwrite("goal_tolerance", &planning::PlannerParams::goal_tolerance)
-      .def_readwrite("clearance_margin", &planning::PlannerParams::clearance_margin)
-      .def_readwrite("max_nodes", &planning::PlannerParams::max_nodes);
-
   py::class_<planning::Plan>(m, "Plan", "An immutable planning result.")
       .def_property_readonly(
           "status",

@@ -93,6 +93,8 @@ Navigator::Navigator(const std::string& scenario,
 
 Navigator::~Navigator() { impl_->stop_mission(); }
 
+std::vector<std::string> Navigator::parameter_names() { return io::parameter_names('/'); }
+
 void Navigator::set_map(const Grid& grid) {
   if (grid.width <= 0 || grid.height <= 0 ||
       grid.elevation.size() != static_cast<std::size_t>(grid.width) * grid.height ||

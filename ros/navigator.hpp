@@ -54,6 +54,11 @@ class Navigator {
             const std::vector<std::pair<std::string, std::string>>& params);
   ~Navigator();
   Navigator(const Navigator&) = delete;
+
+  /// Every parameter the node takes besides its own: "section/key" (read as
+  /// the private ~section/key), one per field of clfnav's parameter structs,
+  /// in the order of docs/scenario.md.
+  [[nodiscard]] static std::vector<std::string> parameter_names();
   Navigator& operator=(const Navigator&) = delete;
 
   /// The map missions plan in (latched: a new map restarts the mission).

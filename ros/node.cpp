@@ -12,6 +12,7 @@
 // Parameters: ~scenario (a scenario YAML for the defaults) and every
 //             scenario key as ~section/key (e.g. ~planner/kappa), with the
 //             same names and defaults as the scenario files (docs/scenario.md).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -57,9 +58,20 @@ std::string to_text(const XmlRpc::XmlRpcValue& v) {
   }
 }
 
-/// Every ~section/key parameter as ("section.key", value).
+/// Every ~section/key parameter as ("section.key", value): the names of
+/// Navigator::parameter_names(), and any other ~a/b (a typo: the navigator
+/// rejects it, naming the key, instead of ignoring it).
 std::vector<std::pair<std::string, std::string>> scenario_params(const ros::NodeHandle& pnh) {
   std::vector<std::pair<std::string, std::string>> out;
+  const std::vector<std::string> known = clfnav_ros::Navigator::parameter_names();
+  const auto dotted = [](std::string name) {
+    name[name.find('/')] = '.';
+    return name;
+  };
+  for (const std::string& name : known) {
+    XmlRpc::XmlRpcValue v;
+    if (pnh.getParam(name, v)) out.emplace_back(dotted(name), to_text(v));
+  }
   std::vector<std::string> names;
   ros::param::getParamNames(names);
   const std::string prefix = pnh.getNamespace() + "/";
@@ -68,9 +80,9 @@ std::vector<std::pair<std::string, std::string>> scenario_params(const ros::Node
     const std::string rest = name.substr(prefix.size());
     const std::size_t slash = rest.find('/');
     if (slash == std::string::npos || rest.find('/', slash + 1) != std::string::npos) continue;
+    if (std::find(known.begin(), known.end(), rest) != known.end()) continue;
     XmlRpc::XmlRpcValue v;
-    if (!ros::param::get(name, v)) continue;
-    out.emplace_back(rest.substr(0, slash) + "." + rest.substr(slash + 1), to_text(v));
+    if (ros::param::get(name, v)) out.emplace_back(dotted(rest), to_text(v));
   }
   return out;
 }

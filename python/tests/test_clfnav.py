@@ -39,6 +39,35 @@ def test_bad_parameters_raise_value_errors_naming_the_field():
         clfnav.clf_command((0, 0, 0), (1, 1), p)
 
 
+SECTION_CLASSES = {
+    "clf": ["ClfParams"], "robot": ["RobotParams", "AlipParams"], "map": ["LocalMapParams"],
+    "planner": ["PlannerParams"], "system": ["SystemParams"], "reactive": ["ReactiveParams"],
+    "global": ["GlobalParams"], "subgoal": ["SubgoalParams"], "branches": ["BranchParams"],
+}
+
+
+def test_every_scenario_parameter_is_an_attribute_of_its_params_class():
+    names = clfnav.parameter_names()
+    assert len(names) > 120
+    for name in names:
+        section, key = name.split(".")
+        owners = [c for c in SECTION_CLASSES[section] if hasattr(getattr(clfnav, c)(), key)]
+        assert len(owners) == 1, name
+    p = clfnav.PlannerParams()
+    p.kappa = 1.25
+    p.metric = "lyapunov"
+    assert (p.kappa, p.metric) == (1.25, "lyapunov")
+    assert "(0, 20]" in clfnav.PlannerParams.kappa.__doc__
+    with pytest.raises(ValueError, match="is not arc_length or lyapunov"):
+        p.metric = "euclid"
+    with pytest.raises(TypeError, match="kappa"):
+        p.kappa = "long"
+    p.kappa = -1.0
+    with pytest.raises(ValueError, match="planner.kappa = -1"):
+        p.validate()
+    assert "barrier_rate=2" in repr(clfnav.ReactiveParams())
+
+
 def box_world():
     elevation = np.zeros((120, 160), dtype=np.float32)  # 8 x 6 m at 0.05 m
     obstacle = np.zeros_like(elevation)

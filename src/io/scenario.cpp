@@ -413,13 +413,19 @@ void apply_override(Scenario& s, std::string_view dotted_key, std::string_view v
   });
 }
 
-std::vector<std::string> parameter_names(char separator) {
-  std::vector<std::string> names;
-  Scenario s;
+std::vector<std::pair<std::string, FieldEntry>> parameter_fields(Scenario& s) {
+  std::vector<std::pair<std::string, FieldEntry>> out;
   for_each_section(s, [&](std::string_view name, std::string_view, auto&... parts) {
-    for (const FieldEntry& e : section_entries(parts...))
-      names.push_back(std::string(name) + separator + e.key);
+    for (FieldEntry& e : section_entries(parts...))
+      out.emplace_back(std::string(name), std::move(e));
   });
+  return out;
+}
+
+std::vector<std::string> parameter_names(char separator) {
+  Scenario s;
+  std::vector<std::string> names;
+  for (const auto& [section, e] : parameter_fields(s)) names.push_back(section + separator + e.key);
   return names;
 }
 

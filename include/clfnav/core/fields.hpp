@@ -201,10 +201,11 @@ template <class Names>
 /// parameters and docs/scenario.md all work from these.
 struct FieldEntry {
   std::string key;
-  std::string unit;          ///< "m", "rad/s", "1" (dimensionless), "-" (count, flag, name).
-  std::string range;         ///< Range::text(), the choices, or "true or false".
-  std::string doc;           ///< one line.
-  std::string default_text;  ///< the value of a default-constructed struct.
+  std::string unit;             ///< "m", "rad/s", "1" (dimensionless), "-" (count, flag, name).
+  std::string range;            ///< Range::text(), the choices, or "true or false".
+  std::optional<Range> bounds;  ///< a number's range (none for flags and choices).
+  std::string doc;              ///< one line.
+  std::string default_text;     ///< the value of a default-constructed struct.
   std::function<void(std::string_view)> set;  ///< throws FieldValueError.
   std::function<std::string()> get;
 };
@@ -218,7 +219,7 @@ struct FieldBinder {
   void number(std::string_view key, auto& value, std::string_view unit, Range range,
               std::string_view doc) {
     using T = std::decay_t<decltype(value)>;
-    out.push_back({std::string(key), std::string(unit), range.text(), std::string(doc),
+    out.push_back({std::string(key), std::string(unit), range.text(), range, std::string(doc),
                    field_value_text(value),
                    [&value](std::string_view text) { value = parse_field_value<T>(text); },
                    [&value] {
@@ -226,7 +227,7 @@ struct FieldBinder {
                    }});
   }
   void boolean(std::string_view key, bool& value, std::string_view doc) {
-    out.push_back({std::string(key), "-", "true or false", std::string(doc),
+    out.push_back({std::string(key), "-", "true or false", std::nullopt, std::string(doc),
                    field_value_text(value),
                    [&value](std::string_view text) { value = parse_field_value<bool>(text); },
                    [&value] {
@@ -238,23 +239,23 @@ struct FieldBinder {
     for (const auto& c : names) {
       if (c.value == value) current = c.name;
     }
-    out.push_back({std::string(key), "-", choice_list(names), std::string(doc), current,
-                   [&value, &names](std::string_view text) {
-                     for (const auto& c : names) {
-                       if (c.name == text) {
-                         value = c.value;
-                         return;
-                       }
-                     }
-                     throw FieldValueError("'" + std::string(text) + "' is not " +
-                                           choice_list(names));
-                   },
-                   [&value, &names] {
-                     for (const auto& c : names) {
-                       if (c.value == value) return std::string(c.name);
-                     }
-                     return std::string("?");
-                   }});
+    out.push_back(
+        {std::string(key), "-", choice_list(names), std::nullopt, std::string(doc), current,
+         [&value, &names](std::string_view text) {
+           for (const auto& c : names) {
+             if (c.name == text) {
+               value = c.value;
+               return;
+             }
+           }
+           throw FieldValueError("'" + std::string(text) + "' is not " + choice_list(names));
+         },
+         [&value, &names] {
+           for (const auto& c : names) {
+             if (c.value == value) return std::string(c.name);
+           }
+           return std::string("?");
+         }});
   }
 };
 }  // namespace detail

@@ -9,10 +9,12 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
 #include <clfnav/clf/clf.hpp>
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/robot.hpp>
 #include <clfnav/io/map_formats.hpp>
@@ -92,6 +94,10 @@ struct Scenario {
 /// Sets one parameter "section.key" (e.g. "clf.alpha", "planner.kappa") from
 /// text, as the CLI's --set does; throws FormatError naming the key.
 void apply_override(Scenario& scenario, std::string_view dotted_key, std::string_view value);
+
+/// Every parameter of @p s as (section, its field bound to @p s), in the
+/// order of docs/scenario.md; @p s must outlive the entries.
+[[nodiscard]] std::vector<std::pair<std::string, FieldEntry>> parameter_fields(Scenario& s);
 
 /// The name of every parameter a scenario, `--set` or a ROS node sets:
 /// "section<separator>key" ("planner.kappa"; the ROS node's private parameters
