@@ -112,7 +112,7 @@ int run_map(const MapOptions& o) {
   if (o.info) {
     std::size_t counts[6] = {};
     std::size_t raw_unknown = 0;
-    const auto cls = in.map.layer(in.map.layer_id("class"));
+    const auto cls = in.map.layer(in.map.layer_id(map::layers::kClass));
     const auto raw = in.map.layer(in.map.layer_id(map::layers::kElevation));
     for (std::size_t i = 0; i < cls.size(); ++i) {
       ++counts[static_cast<int>(cls[i])];

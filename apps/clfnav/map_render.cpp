@@ -86,7 +86,7 @@ viz::Bounds map_extent(const map::GridMap& m) noexcept {
 
 viz::Bounds map_view(const map::GridMap& m, std::span<const Vec2> points, double pad) {
   const map::GridGeometry& g = m.geometry();
-  const auto classes = m.layer(m.layer_id("class"));
+  const auto classes = m.layer(m.layer_id(map::layers::kClass));
   int lo_x = g.width, hi_x = -1, lo_y = g.height, hi_y = -1;
   for (int y = 0; y < g.height; ++y) {
     for (int x = 0; x < g.width; ++x) {
@@ -126,7 +126,7 @@ viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::Gr
   const viz::PixelRect bar{rect.left + rect.width - kBar + 6.0, rect.top + 30.0, kBar - 10.0,
                            rect.height - 80.0};
   if (layer == MapLayer::kObstacle) {
-    const auto classes = m.layer(m.layer_id("class"));
+    const auto classes = m.layer(m.layer_id(map::layers::kClass));
     viz::ColorRaster raster{g.width, g.height, {}};
     raster.pixels.reserve(classes.size());
     for (float v : classes)
@@ -148,7 +148,7 @@ viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::Gr
     // "unknown" grey so that their placeholder values do not set the scale.
     std::vector<float> values(m.layer(m.layer_id(name)).begin(), m.layer(m.layer_id(name)).end());
     if (layer == MapLayer::kCost || layer == MapLayer::kSlope) {
-      const auto classes = m.layer(m.layer_id("class"));
+      const auto classes = m.layer(m.layer_id(map::layers::kClass));
       for (std::size_t i = 0; i < values.size(); ++i) {
         if (!map::is_walkable(static_cast<map::CellClass>(static_cast<int>(classes[i])))) {
           values[i] = std::numeric_limits<float>::quiet_NaN();

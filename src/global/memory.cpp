@@ -83,9 +83,9 @@ void MapMemory::seed_from_prior(const map::GridMap& world) {
     }
     return world.layer(*id);
   };
-  const std::span<const float> cls = layer("class");
-  const std::span<const float> elev = layer("elevation_smoothed");
-  const std::span<const float> slope = layer("slope");
+  const std::span<const float> cls = layer(map::layers::kClass);
+  const std::span<const float> elev = layer(map::layers::kElevationSmoothed);
+  const std::span<const float> slope = layer(map::layers::kSlope);
   for (int my = 0; my < geometry_.height; ++my) {
     for (int mx = 0; mx < geometry_.width; ++mx) {
       bool blocked = false;

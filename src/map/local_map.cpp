@@ -52,15 +52,15 @@ GridMap LocalMap::to_grid_map() const {
     const LayerId id = m.add_layer(name);
     std::copy(values.begin(), values.end(), m.layer(id).begin());
   };
-  put("elevation_raw", raw_);
-  put("elevation", smoothed_);
-  put("slope", slope_);
-  const LayerId cls = m.add_layer("class");
+  put(layers::kElevation, raw_);
+  put(layers::kElevationSmoothed, smoothed_);
+  put(layers::kSlope, slope_);
+  const LayerId cls = m.add_layer(layers::kClass);
   for (std::size_t i = 0; i < classes_.size(); ++i) {
     m.layer(cls)[i] = static_cast<float>(classes_[i]);
   }
-  put("clearance", clearance_);
-  put("cost", cost_);
+  put(layers::kClearance, clearance_);
+  put(layers::kCost, cost_);
   return m;
 }
 
@@ -231,11 +231,11 @@ void compute_derived_layers(GridMap& map, const TerrainParams& params) {
   const GridGeometry& g = map.geometry();
   const LayerId elevation_id = map.layer_id(layers::kElevation);
   const std::optional<LayerId> obstacle_id = map.find_layer(layers::kObstacle);
-  const LayerId smoothed = map.ensure_layer("elevation_smoothed");
-  const LayerId slope = map.ensure_layer("slope");
-  const LayerId cls = map.ensure_layer("class");
-  const LayerId clearance = map.ensure_layer("clearance");
-  const LayerId cost = map.ensure_layer("cost");
+  const LayerId smoothed = map.ensure_layer(layers::kElevationSmoothed);
+  const LayerId slope = map.ensure_layer(layers::kSlope);
+  const LayerId cls = map.ensure_layer(layers::kClass);
+  const LayerId clearance = map.ensure_layer(layers::kClearance);
+  const LayerId cost = map.ensure_layer(layers::kCost);
   std::vector<CellClass> classes(g.cell_count());
   std::span<const float> obstacle;
   if (obstacle_id) obstacle = map.layer(*obstacle_id);

@@ -176,9 +176,21 @@ TEST(LocalMap, ExportsItsLayers) {
   const GridMap global = hilly_map();
   const LocalMap local = LocalMapBuilder(LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
   const GridMap m = local.to_grid_map();
-  for (const char* name : {"elevation_raw", "elevation", "slope", "class", "clearance", "cost"}) {
+  // The names of compute_derived_layers(): one vocabulary for both.
+  GridMap derived = global;
+  compute_derived_layers(derived, LocalMapParams{}.terrain);
+  for (const std::string_view name :
+       {layers::kElevation, layers::kElevationSmoothed, layers::kSlope, layers::kClass,
+        layers::kClearance, layers::kCost}) {
     EXPECT_TRUE(m.has_layer(name)) << name;
+    EXPECT_TRUE(derived.has_layer(name)) << name;
   }
+  // The raw elevation is the input's at the robot's cell; the smoothed one its own.
+  const Vec2 at{0.5, 0.5};
+  EXPECT_EQ(m.at(m.layer_id(layers::kElevation), m.geometry().cell_of(at)),
+            global.at(global.layer_id(layers::kElevation), global.geometry().cell_of(at)));
+  EXPECT_EQ(m.at(m.layer_id(layers::kElevationSmoothed), m.geometry().cell_of(at)),
+            local.elevation()[local.geometry().linear(local.geometry().cell_of(at))]);
   const auto n = local.counts();
   EXPECT_EQ(n.free + n.unknown + n.blocked, local.geometry().cell_count());
   EXPECT_GT(n.blocked, 0u);

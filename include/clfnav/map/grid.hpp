@@ -92,11 +92,23 @@ struct LayerId {
   friend constexpr bool operator==(LayerId, LayerId) noexcept = default;
 };
 
-/// Standard layer names.
+/// Standard layer names: the input layers every map has, and the derived
+/// layers compute_derived_layers() and LocalMap::to_grid_map() write.
 namespace layers {
-inline constexpr std::string_view kElevation = "elevation";  ///< [m] NaN: unknown.
-inline constexpr std::string_view kObstacle =
-    "obstacle";  ///< 1: explicit obstacle, 0: none, NaN: unknown.
+/// [m] the elevation as measured; NaN: unknown.
+inline constexpr std::string_view kElevation = "elevation";
+/// 1: explicit obstacle, 0: none, NaN: unknown.
+inline constexpr std::string_view kObstacle = "obstacle";
+/// [m] the elevation smoothed over TerrainParams::smoothing_radius.
+inline constexpr std::string_view kElevationSmoothed = "elevation_smoothed";
+/// [1] rise over run of the smoothed elevation.
+inline constexpr std::string_view kSlope = "slope";
+/// CellClass as a float.
+inline constexpr std::string_view kClass = "class";
+/// [m] distance to the nearest blocked cell.
+inline constexpr std::string_view kClearance = "clearance";
+/// [m] the traversability integrand (TerrainParams::blocked_cost on blocked cells).
+inline constexpr std::string_view kCost = "cost";
 }  // namespace layers
 
 /// A grid geometry with named float layers of one value per cell.

@@ -105,8 +105,9 @@ class LocalMap {
   };
   [[nodiscard]] Counts counts() const noexcept;
 
-  /// The layers as a GridMap (elevation_raw, elevation, slope, class,
-  /// clearance, cost), for drawing and export.
+  /// The layers as a GridMap with the names of compute_derived_layers()
+  /// (layers::kElevation: the raw elevation, kElevationSmoothed, kSlope,
+  /// kClass, kClearance, kCost), for drawing and export.
   [[nodiscard]] GridMap to_grid_map() const;
 
  private:
@@ -164,8 +165,8 @@ class LocalMapBuilder {
 
 /// Computes the derived layers of a whole grid map (smoothed elevation,
 /// slope, class, clearance, cost) in place, adding them as layers named
-/// "elevation_smoothed", "slope", "class" (CellClass as float), "clearance"
-/// and "cost". Used for drawing and statistics of global maps.
+/// layers::kElevationSmoothed, kSlope, kClass (CellClass as float), kClearance
+/// and kCost. Used for drawing and statistics of global maps.
 void compute_derived_layers(GridMap& map, const TerrainParams& params);
 
 }  // namespace clfnav::map
