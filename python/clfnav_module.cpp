@@ -370,7 +370,7 @@ PYBIND11_MODULE(clfnav, m) {
           t.push_back(sample.t);
         }
         py::dict d;
-        d["status"] = r.status;
+        d["status"] = std::string(system::to_string(r.status));
         d["reason"] = r.reason;
         d["mission_completed"] = r.mission_completed;
         d["sim_time_s"] = r.sim_time;

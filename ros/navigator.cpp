@@ -151,10 +151,10 @@ bool Navigator::set_goal(double x, double y, std::string& why) {
       options.cancel = &s.cancel;
       runtime::RealtimeStats stats;
       const system::SimResult r = runtime::run_realtime(config, truth, s, s.clock, options, stats);
-      status = r.status;
+      status = system::to_string(r.status);
       reason = r.reason;
     } catch (const std::exception& e) {
-      status = "invalid";
+      status = system::to_string(system::RunStatus::kInvalid);
       reason = e.what();
     }
     s.send(reactive::ReactiveOutput{}, 0.0);  // leave the robot standing

@@ -107,7 +107,7 @@ int run_serve(const LinkOptions& o) {
   const link::LinkCounters counters = robot.counters();
   nlohmann::json j;
   j["scenario"] = run->scenario.name;
-  j["status"] = r.status;
+  j["status"] = system::to_string(r.status);
   j["reason"] = r.reason;
   j["mission_completed"] = r.mission_completed;
   j["goals_reached"] = r.goals_reached;
@@ -122,9 +122,11 @@ int run_serve(const LinkOptions& o) {
   j["link"] = counters_json(counters);
   write_json(o.out, "summary.json", j);
   std::printf("%s\n", j.dump().c_str());
-  if (r.status == "completed" || r.status == "cancelled") return kExitOk;
-  std::fprintf(stderr, "clfnav serve: %s: %s\n", r.status.c_str(), r.reason.c_str());
-  return r.status == "invalid" ? kExitUsage : kExitNoPlan;
+  if (r.status == system::RunStatus::kCompleted || r.status == system::RunStatus::kCancelled)
+    return kExitOk;
+  std::fprintf(stderr, "clfnav serve: %s: %s\n", std::string(system::to_string(r.status)).c_str(),
+               r.reason.c_str());
+  return r.status == system::RunStatus::kInvalid ? kExitUsage : kExitNoPlan;
 }
 
 int run_robot(const LinkOptions& o) {

@@ -49,7 +49,7 @@ void write_summary(const std::string& path, const io::Scenario& s, const system:
   j["mode"] = realtime != nullptr ? "realtime" : "lockstep";
   j["reached_goal"] = r.reached_goal;
   j["mission_completed"] = r.mission_completed;
-  j["status"] = r.status;
+  j["status"] = system::to_string(r.status);
   j["reason"] = r.reason;
   j["sim_time_s"] = r.sim_time;
   j["wall_time_s"] = wall;
@@ -274,9 +274,10 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
   write_csvs(out_dir, r);
   map::GridMap truth = world.map;
   map::compute_derived_layers(truth, config.map.terrain);
-  draw_run(out_dir + "/run.png", truth, world, r,
-           fmt::format("{}: {} in {:.1f} s, {:.1f} m, {} collisions", scenario.name, r.status,
-                       r.sim_time, r.distance_travelled, r.collisions));
+  draw_run(
+      out_dir + "/run.png", truth, world, r,
+      fmt::format("{}: {} in {:.1f} s, {:.1f} m, {} collisions", scenario.name,
+                  system::to_string(r.status), r.sim_time, r.distance_travelled, r.collisions));
   draw_commands(out_dir + "/commands.png", r, config.robot);
   if (options.animate) {
     write_animation(
@@ -293,8 +294,9 @@ int run_simulate(const SimulateOptions& o) {
       simulate_scenario(o.scenario, o.seed, o.overrides, o.out, o.run);
   std::printf("%s\n%s\n", (o.out + "/run.png").c_str(), (o.out + "/commands.png").c_str());
   if (o.run.animate) std::printf("%s\n", (o.out + "/run.mp4").c_str());
-  if (outcome.result.status != "completed") {
-    std::fprintf(stderr, "clfnav simulate: %s: %s\n", outcome.result.status.c_str(),
+  if (outcome.result.status != system::RunStatus::kCompleted) {
+    std::fprintf(stderr, "clfnav simulate: %s: %s\n",
+                 std::string(system::to_string(outcome.result.status)).c_str(),
                  outcome.result.reason.c_str());
     return kExitNoPlan;
   }

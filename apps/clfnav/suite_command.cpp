@@ -79,7 +79,7 @@ int run_suite(const SuiteOptions& o) {
             simulate_scenario(path, std::to_string(row.seed), o.overrides,
                               fmt::format("{}/{}_seed{}", o.out, row.scenario, row.seed));
         const auto& r = out.result;
-        row.status = r.status;
+        row.status = system::to_string(r.status);
         row.reason = r.reason;
         row.sim_time = r.sim_time;
         row.wall_time = out.wall_time;
@@ -152,13 +152,13 @@ int run_suite(const SuiteOptions& o) {
         r.scenario, r.seed,
         r.status == "completed" || r.reason.empty() ? r.status : r.status + ": " + r.reason,
         r.sim_time, r.wall_time, r.wall_time > 0.0 ? r.sim_time / r.wall_time : 0.0, r.distance,
-        r.collisions,
-        std::isfinite(r.min_clearance) ? fmt::format("{:.2f}", r.min_clearance) : "-", r.max_dvx,
-        r.max_dyaw_rate, r.mean_switch_jump, r.max_switch_jump, r.stop_and_go);
+        r.collisions, std::isfinite(r.min_clearance) ? fmt::format("{:.2f}", r.min_clearance) : "-",
+        r.max_dvx, r.max_dyaw_rate, r.mean_switch_jump, r.max_switch_jump, r.stop_and_go);
   }
   // One line per scenario over its seeds.
-  md += "\n| scenario | runs | completed | mean time [s] | mean distance [m] | collisions | mean x "
-        "real time |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  md +=
+      "\n| scenario | runs | completed | mean time [s] | mean distance [m] | collisions | mean x "
+      "real time |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   for (std::size_t i = 0; i < rows.size(); i += seeds) {
     std::size_t n_done = 0, n_coll = 0;
     double time = 0.0, dist = 0.0, factor = 0.0;

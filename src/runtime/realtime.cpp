@@ -4,6 +4,7 @@
 
 #include <clfnav/core/angle.hpp>
 #include <clfnav/runtime/realtime.hpp>
+#include <clfnav/system/navigator.hpp>
 
 namespace clfnav::runtime {
 
@@ -91,13 +92,6 @@ void SimulatedRobot::write(system::SimResult& r) const {
 
 namespace {
 
-system::SimResult invalid(std::string reason) {
-  system::SimResult r;
-  r.status = "invalid";
-  r.reason = std::move(reason);
-  return r;
-}
-
 /// What the two loops share, under one short lock.
 struct Shared {
   std::mutex mutex;
@@ -123,7 +117,8 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
     throw ParameterError("RealtimeOptions.planner_budget = " +
                          format_value(options.planner_budget) + " is invalid: must be in (0, 1]");
   const std::vector<Vec2> goals = system::mission_goals(c);
-  if (auto why = system::check_mission(c, truth, goals)) return invalid(std::move(*why));
+  if (auto why = system::check_mission(c, truth, goals))
+    return system::invalid_run(std::move(*why), system::RunMode::kRealtime);
 
   Shared shared;
   std::atomic<bool> done{false};
@@ -131,6 +126,8 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
   system::PlanningCycle planning(c);
   std::vector<system::CycleRecord> cycles;
   system::SimResult r;
+  r.mode = system::RunMode::kRealtime;
+  std::optional<system::RunStatus> status;
   stats = RealtimeStats{};
 
   // The planning loop.
@@ -283,16 +280,16 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
       if (event == system::MissionProgress::Event::kCompleted) {
         r.reached_goal = true;
         r.mission_completed = true;
-        r.status = "completed";
+        status = system::RunStatus::kCompleted;
       } else if (event == system::MissionProgress::Event::kFailed) {
-        r.status = "failed";  // the reason is written after the join
+        status = system::RunStatus::kFailed;  // the reason is written after the join
       } else if (t > c.system.time_limit) {
-        r.status = "timeout";
+        status = system::RunStatus::kTimeout;
       } else if (options.cancel != nullptr && options.cancel->load()) {
-        r.status = "cancelled";
+        status = system::RunStatus::kCancelled;
         r.reason = "the run was cancelled";
       }
-      if (!r.status.empty()) done.store(true);
+      if (status) done.store(true);
     }
   };
 
@@ -303,11 +300,12 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
   }                          // the planner thread is stopped and joined here
 
   r.goals_reached = mission.goal_index();
-  if (r.status == "timeout") {
-    r.reason = "time limit of " + format_value(c.system.time_limit) + " s reached with " +
-               std::to_string(r.goals_reached) + " of " + std::to_string(goals.size()) + " goals";
+  r.status = status.value_or(system::RunStatus::kTimeout);
+  if (r.status == system::RunStatus::kTimeout) {
+    r.reason = system::timeout_reason(c.system.time_limit, r.goals_reached, goals.size(),
+                                      system::RunMode::kRealtime);
   }
-  if (r.status == "failed") {
+  if (r.status == system::RunStatus::kFailed) {
     r.reason =
         mission.failure_reason(cycles.empty() ? "none" : planning::to_string(cycles.back().status));
   }
@@ -330,7 +328,7 @@ system::SimResult simulate_realtime(const system::SimConfig& c, const RealtimeOp
   robot.start();
   system::SimResult r = run_realtime(c, truth, robot, clock, options, stats);
   robot.stop();
-  if (r.status == "invalid") return r;
+  if (r.status == system::RunStatus::kInvalid) return r;
   robot.write(r);
   // The planner goal in force at each trajectory sample.
   std::size_t i = 0;

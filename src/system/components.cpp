@@ -470,6 +470,7 @@ void TruthMetrics::add(Vec2 position, double clearance) {
 }
 
 void TruthMetrics::write(SimResult& r) const {
+  r.true_path_measured = true;
   r.distance_travelled = distance_;
   r.min_clearance = min_clearance_;
   r.collisions = collisions_;

@@ -244,7 +244,7 @@ TEST(Scenario, TheTurnMissionCrossesAnOpenHall) {
   const LoadedWorld w = load_world(s);
   for (std::uint64_t seed : {51u, 52u}) {
     const system::SimResult r = system::run_lockstep(make_sim_config(s, w, seed));
-    EXPECT_EQ(r.status, "completed") << "seed " << seed << ": " << r.reason;
+    EXPECT_EQ(r.status, system::RunStatus::kCompleted) << "seed " << seed << ": " << r.reason;
     EXPECT_EQ(r.collisions, 0u) << "seed " << seed;
     ASSERT_FALSE(r.turns.empty()) << "seed " << seed;
     // The decision at the T (33, 12), up the left branch.

@@ -37,7 +37,7 @@ TEST(Realtime, SimulatedRobotReachesTheGoalWithTheLoopsAtTheirRates) {
   const system::SimConfig c = config(w);
   RealtimeStats stats;
   const system::SimResult r = simulate_realtime(c, {}, stats);
-  ASSERT_EQ(r.status, "completed") << r.reason;
+  ASSERT_EQ(r.status, system::RunStatus::kCompleted) << r.reason;
   EXPECT_EQ(r.collisions, 0u);
   EXPECT_GT(r.distance_travelled, 3.0);
   EXPECT_GT(r.cycles.size(), 3u);
@@ -120,7 +120,7 @@ TEST(Realtime, SilentRobotGetsStopCommandsWithinThePoseAge) {
   FadingRobot robot(clock, c.start, 0.8);
   RealtimeStats stats;
   const system::SimResult r = run_realtime(c, truth, robot, clock, {}, stats);
-  EXPECT_EQ(r.status, "timeout");
+  EXPECT_EQ(r.status, system::RunStatus::kTimeout);
   // The robot never moved, so every command after the pose went silent is a stop.
   EXPECT_GT(robot.last_moving_.load(), 0.2) << "the loops never commanded motion";
   EXPECT_LT(robot.last_moving_.load(), 0.8 + c.reactive.max_pose_age + 0.02);
@@ -142,10 +142,10 @@ TEST(Realtime, CancelEndsTheRunAndInvalidGoalsAreRefused) {
   options.cancel = &cancel;
   RealtimeStats stats;
   const system::SimResult r = simulate_realtime(c, options, stats);
-  EXPECT_EQ(r.status, "cancelled");
+  EXPECT_EQ(r.status, system::RunStatus::kCancelled);
   EXPECT_LT(r.sim_time, 1.0);
   c.goals = {{3.7, 4.0}};  // inside the box
-  EXPECT_EQ(simulate_realtime(c, {}, stats).status, "invalid");
+  EXPECT_EQ(simulate_realtime(c, {}, stats).status, system::RunStatus::kInvalid);
   options.planner_budget = 1.5;
   EXPECT_THROW((void)simulate_realtime(config(w), options, stats), ParameterError);
 }

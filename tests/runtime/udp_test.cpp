@@ -143,7 +143,7 @@ TEST(UdpRobotLink, FaultyThenSilentRobotGetsStopCommandsInTime) {
   const system::SimResult r = run_realtime(c, truth, link, clock, {}, stats);
   stop.store(true);
   peer.join();
-  EXPECT_EQ(r.status, "timeout");
+  EXPECT_EQ(r.status, system::RunStatus::kTimeout);
   const link::LinkCounters counters = link.counters();
   EXPECT_GT(counters.accepted, 40u);
   EXPECT_GT(counters.refused[static_cast<std::size_t>(link::WireError::kChecksum)], 0u);

@@ -309,13 +309,13 @@ TEST(GlobalLayerSystem, CompletesTheUPocketWithAndWithoutAPriorMap) {
   SimConfig c = pocket_config(w);
   c.global.prior_map = true;
   const SimResult prior = run_lockstep(c);
-  EXPECT_EQ(prior.status, "completed") << prior.reason;
+  EXPECT_EQ(prior.status, RunStatus::kCompleted) << prior.reason;
   EXPECT_EQ(prior.collisions, 0u);
   ASSERT_TRUE(prior.memory);
   ASSERT_TRUE(prior.field);
   c.global.prior_map = false;
   const SimResult explore = run_lockstep(c);
-  EXPECT_EQ(explore.status, "completed") << explore.reason;
+  EXPECT_EQ(explore.status, RunStatus::kCompleted) << explore.reason;
   EXPECT_EQ(explore.collisions, 0u);
   // Exploring sees less than the whole world, and walks at least as far.
   EXPECT_LT(explore.memory->seen_count(), explore.memory->geometry().cell_count());
@@ -324,7 +324,7 @@ TEST(GlobalLayerSystem, CompletesTheUPocketWithAndWithoutAPriorMap) {
   c.global.enabled = false;
   c.system.no_progress_time = 30.0;
   const SimResult straight = run_lockstep(c);
-  EXPECT_NE(straight.status, "completed");
+  EXPECT_NE(straight.status, RunStatus::kCompleted);
   EXPECT_FALSE(straight.memory);
 }
 
@@ -347,7 +347,7 @@ TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
   c.global.margin_penalty = 0.0;
   c.seed = 9;
   const SimResult r = run_lockstep(c);
-  EXPECT_EQ(r.status, "completed") << r.reason;
+  EXPECT_EQ(r.status, RunStatus::kCompleted) << r.reason;
   EXPECT_EQ(r.collisions, 0u);
   ASSERT_FALSE(r.recoveries.empty());
   EXPECT_EQ(r.recoveries.front().reason, "narrow passage");
@@ -362,7 +362,7 @@ TEST(GlobalLayerSystem, RecoversFromAPassageTheLocalPlannerCannotTake) {
   // for a "no progress" recovery on some seeds: 2-3 of seeds 1-10.)
   c.global.margin_penalty = GlobalParams{}.margin_penalty;
   const SimResult aware = run_lockstep(c);
-  EXPECT_EQ(aware.status, "completed") << aware.reason;
+  EXPECT_EQ(aware.status, RunStatus::kCompleted) << aware.reason;
   for (const RecoveryRecord& rec : aware.recoveries) {
     EXPECT_NE(rec.reason, "narrow passage") << "at " << rec.position.x << ", " << rec.position.y;
   }

@@ -29,7 +29,7 @@ SimConfig config(const map::GridMap& w) {
 TEST(Lockstep, ReachesTheGoalAroundTheBoxWithoutCollisions) {
   const map::GridMap w = world();
   const SimResult r = run_lockstep(config(w));
-  EXPECT_EQ(r.status, "completed") << r.reason;
+  EXPECT_EQ(r.status, RunStatus::kCompleted) << r.reason;
   EXPECT_TRUE(r.reached_goal);
   EXPECT_EQ(r.collisions, 0u);
   EXPECT_GT(r.min_clearance, 0.0);
@@ -47,8 +47,8 @@ TEST(Lockstep, ConvergedCyclesEndEarly) {
   const SimResult converging = run_lockstep(c);
   c.system.planner_stall_iterations = 0;
   const SimResult full = run_lockstep(c);
-  ASSERT_EQ(converging.status, "completed") << converging.reason;
-  ASSERT_EQ(full.status, "completed") << full.reason;
+  ASSERT_EQ(converging.status, RunStatus::kCompleted) << converging.reason;
+  ASSERT_EQ(full.status, RunStatus::kCompleted) << full.reason;
   const auto total = [](const SimResult& r) {
     std::size_t n = 0;
     for (const CycleRecord& cycle : r.cycles) {
@@ -123,7 +123,7 @@ TEST(Lockstep, InvalidStartOrGoalEndsWithAReason) {
   SimConfig c = config(w);
   c.start = {5.5, 5.0, 0.0};  // inside the box
   const SimResult r = run_lockstep(c);
-  EXPECT_EQ(r.status, "invalid");
+  EXPECT_EQ(r.status, RunStatus::kInvalid);
   EXPECT_NE(r.reason.find("in collision"), std::string::npos);
   c = config(w);
   c.goals = {{50.0, 5.0}};
@@ -143,7 +143,7 @@ TEST(Lockstep, CompletesUnderNoiseJitterAndPushes) {
   for (std::uint64_t seed : {3u, 4u, 5u}) {
     c.seed = seed;
     const SimResult r = run_lockstep(c);
-    EXPECT_EQ(r.status, "completed") << "seed " << seed << ": " << r.reason;
+    EXPECT_EQ(r.status, RunStatus::kCompleted) << "seed " << seed << ": " << r.reason;
     EXPECT_EQ(r.collisions, 0u) << "seed " << seed;
   }
 }
@@ -161,7 +161,7 @@ TEST(Lockstep, UnreachableGoalFailsWithinTheTimeLimit) {
   SimConfig c = config(w);
   c.system.no_progress_time = 15.0;
   const SimResult r = run_lockstep(c);
-  EXPECT_NE(r.status, "completed");
+  EXPECT_NE(r.status, RunStatus::kCompleted);
   EXPECT_FALSE(r.reason.empty());
   EXPECT_EQ(r.collisions, 0u);
 }
@@ -187,7 +187,7 @@ TEST(Lockstep, TurnLeftMissionLoopsAroundABlock) {
   c.system.time_limit = 600.0;
   c.seed = 35;
   const SimResult r = run_lockstep(c);
-  EXPECT_EQ(r.status, "completed") << r.reason;
+  EXPECT_EQ(r.status, RunStatus::kCompleted) << r.reason;
   EXPECT_EQ(r.goals_reached, 4u);
   EXPECT_EQ(r.collisions, 0u);
   EXPECT_GE(r.turns.size(), 3u);

@@ -22,6 +22,7 @@
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/sim/alip.hpp>
 #include <clfnav/system/components.hpp>
+#include <clfnav/system/run_status.hpp>
 
 namespace clfnav::system {
 
@@ -96,9 +97,13 @@ struct CommandSample {
 struct SimResult {
   bool reached_goal{false};       ///< the final goal was reached.
   bool mission_completed{false};  ///< every goal was reached in order.
-  std::string status;             ///< "completed", "failed", "timeout" or "invalid".
-  std::string reason;             ///< for a person; empty when completed.
-  double sim_time{0.0};
+  RunStatus status{RunStatus::kInvalid};
+  std::string reason;  ///< for a person; empty when completed.
+  RunMode mode{RunMode::kLockstep};
+  double sim_time{0.0};  ///< [s] of the last reactive tick: simulated (lockstep) or wall time.
+  /// distance_travelled, collisions and min_clearance were measured on the
+  /// true path (not by a runner that sees pose estimates only: serve).
+  bool true_path_measured{false};
   double distance_travelled{0.0};
   std::size_t collisions{0};  ///< entries of the true footprint into blocked cells.
   double min_clearance{0.0};  ///< [m] smallest clearance minus footprint along the true path.
@@ -123,9 +128,9 @@ struct SimResult {
   std::size_t stop_and_go_events{0};
 };
 
-/// Runs the system in lockstep simulated time. Throws ParameterError for
-/// invalid parameters; bad starts and goals end the run with status
-/// "invalid" and a reason.
+/// Runs the system (a Navigator, navigator.hpp) with the simulated biped in
+/// lockstep simulated time. Throws ParameterError for invalid parameters;
+/// bad starts and goals end the run with status kInvalid and a reason.
 [[nodiscard]] SimResult run_lockstep(const SimConfig& config);
 
 /// Moves what @p planning learnt (sub-goals, turns, recoveries, the global

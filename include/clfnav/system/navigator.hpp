@@ -1,0 +1,142 @@
+#pragma once
+/// @file
+/// The reactive planning system of the paper's Sec. V as one object that
+/// both schedulers drive: the lockstep runner (system::run_lockstep, one
+/// simulated clock) and the real-time runner (runtime::run_realtime, two
+/// threads). It owns what a run is made of — the planning cycle with the
+/// global layer, the reactive controller, the mission's progress, the
+/// command metrics and the run's record — and offers a plan step and a
+/// react step; a scheduler owns only the clock, the threads, the locks and
+/// the deadlines. It has no threads and does no I/O.
+///
+/// The plan step and the react step touch disjoint state: a scheduler may
+/// run them on two threads at once, each step on one thread at a time, and
+/// carry what one step hands the other (ReactiveState one way, the plan and
+/// the CycleRecord the other) under its own lock.
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <clfnav/core/random.hpp>
+#include <clfnav/reactive/controller.hpp>
+#include <clfnav/system/components.hpp>
+#include <clfnav/system/lockstep.hpp>
+#include <clfnav/system/run_status.hpp>
+
+namespace clfnav::system {
+
+/// Where the reactive step stands, as the next plan step needs it.
+struct ReactiveState {
+  std::shared_ptr<const planning::Plan> following;  ///< the plan the robot follows (null: none) ...
+  std::size_t waypose_index{0};                     ///< ... its current target there ...
+  BodyCommand command;                              ///< ... and the last command.
+  std::size_t goal_index{0};                        ///< the mission goal the robot is at.
+};
+
+/// What a plan step made.
+struct PlanStep {
+  std::shared_ptr<const planning::Plan> plan;  ///< the new plan (null: none worth following).
+  CycleRecord cycle;
+};
+
+/// The result of a run that could not start.
+[[nodiscard]] SimResult invalid_run(std::string reason, RunMode mode);
+
+/// Why a run timed out: "<simulated-time|time> limit of T s reached with I of N goals".
+[[nodiscard]] std::string timeout_reason(double limit, std::size_t reached, std::size_t goals,
+                                         RunMode mode);
+
+class Navigator {
+ public:
+  /// @p config must outlive the object, and its start and goals pass
+  /// check_mission() (else the run is invalid_run()); throws ParameterError
+  /// for invalid parameters. @p mode: the
+  /// clock the scheduler keeps (named in the record and the reasons).
+  Navigator(const SimConfig& config, RunMode mode);
+
+  // --- the plan step (the planning loop) --------------------------------
+
+  /// One planning cycle at time @p t from the pose estimate @p estimate,
+  /// towards the goal of @p state (which must be before the last goal's
+  /// end: state.goal_index < goals().size()), following on from the plan the
+  /// robot follows there. @p stop is the scheduler's budget; @p improved as
+  /// PlanningCycle::run. The cycle is recorded.
+  PlanStep plan(double t, const Pose2& estimate, const ReactiveState& state,
+                const planning::StopCondition& stop, const PlanningCycle::PlanSink& improved = {});
+  /// The planning cycle (for the plan step's thread: e.g. the tree to draw).
+  [[nodiscard]] const PlanningCycle& planning() const noexcept { return planning_; }
+
+  // --- the react step (the reactive loop) -------------------------------
+
+  /// A plan step's plan, published at time @p t, for the react steps from now
+  /// on. Returns the plan it replaces (a real-time scheduler frees it on the
+  /// planning thread).
+  std::shared_ptr<const planning::Plan> take_plan(std::shared_ptr<const planning::Plan> plan,
+                                                  double t) noexcept;
+  /// A plan step's global-layer measure (@p cycle.has_field): the mission's
+  /// progress follows the cost-to-go.
+  void field_measure(const CycleRecord& cycle) noexcept;
+  /// One reactive tick at time @p t from the pose estimate @p estimate
+  /// measured at @p measured_at (the controller's watchdog stops the robot on
+  /// a stale one). @p position, where the robot is for the mission's progress
+  /// and the walk-and-stop count (the true position in simulation, the
+  /// estimate in real time; nothing when unknown). Ends the run when the
+  /// mission completes or fails.
+  reactive::ReactiveOutput react(double t, const Pose2& estimate, double measured_at,
+                                 std::optional<Vec2> position);
+  /// Records the wall time a tick took [us].
+  void tick_took(double us) { tick_us_.push_back(us); }
+  /// Room for @p ticks reactive ticks (a real-time tick does not allocate).
+  void reserve(std::size_t ticks);
+  /// What the next plan step needs from the react steps.
+  [[nodiscard]] ReactiveState reactive_state() const;
+  /// The plan the react steps follow (null before the first).
+  [[nodiscard]] const std::shared_ptr<const planning::Plan>& following() const noexcept {
+    return plan_;
+  }
+
+  // --- the end --------------------------------------------------------------
+
+  /// Ends the run with @p status (kTimeout, kCancelled: the scheduler's
+  /// decision) unless it has ended already.
+  void stop(RunStatus status) noexcept;
+  /// The run has ended: completed, failed or stopped.
+  [[nodiscard]] bool done() const noexcept { return status_.has_value(); }
+  [[nodiscard]] std::optional<RunStatus> status() const noexcept { return status_; }
+  /// The mission's goals (SimConfig::goals, and the start when returning to it).
+  [[nodiscard]] const std::vector<Vec2>& goals() const noexcept { return goals_; }
+  /// The planner goal of the last cycle (trajectory samples).
+  [[nodiscard]] Vec2 planner_goal() const noexcept { return planning_.planner_goal(); }
+
+  /// After both steps have stopped: the result (a run not ended otherwise
+  /// timed out), with the status's reason. The object is not used afterwards.
+  [[nodiscard]] SimResult finish();
+
+ private:
+  const SimConfig& c_;
+  RunMode mode_;
+  std::vector<Vec2> goals_;
+  Rng root_;
+  // The plan step's state.
+  PlanningCycle planning_;
+  std::vector<CycleRecord> cycles_;
+  std::size_t goal_seen_{0};  ///< the goal index of the last plan step.
+  // The react step's state.
+  reactive::ReactiveController controller_;
+  MissionProgress mission_;
+  CommandMetrics command_metrics_;
+  std::shared_ptr<const planning::Plan> plan_;
+  double plan_time_{-std::numeric_limits<double>::infinity()};
+  reactive::ReactiveOutput last_;
+  std::vector<CommandSample> commands_;
+  std::vector<double> tick_us_;
+  double time_{0.0};
+  std::optional<RunStatus> status_;
+};
+
+}  // namespace clfnav::system
