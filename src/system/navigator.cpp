@@ -4,6 +4,10 @@
 
 namespace clfnav::system {
 
+namespace {
+
+/// Moves what @p planning learnt (sub-goals, turns, recoveries, the global
+/// layer's memory and field, the last tree) into @p r (after r.sim_time is set).
 void collect_planning_record(PlanningCycle&& planning, SimResult& r) {
   r.subgoals = planning.subgoals();
   r.turns = planning.turns();
@@ -20,6 +24,8 @@ void collect_planning_record(PlanningCycle&& planning, SimResult& r) {
     r.field = std::make_shared<const global::CostToGoField>(g->release_field());
   }
 }
+
+}  // namespace
 
 SimResult invalid_run(std::string reason, RunMode mode) {
   SimResult r;

@@ -3,8 +3,9 @@
 /// The real-time runner of the reactive planning system (paper Sec. V): the
 /// planning loop (default 5 Hz, a wall-time budget per cycle) and the
 /// reactive loop (default 300 Hz) as two std::jthread loops at fixed rates
-/// (absolute deadlines, no drift), exchanging the plan as an immutable
-/// snapshot and the reactive loop's progress under a short lock. The loops
+/// (absolute deadlines, no drift) that drive one system::Navigator (its plan
+/// step and its react step), exchanging the plan as an immutable snapshot
+/// and the reactive loop's progress under a short lock. The loops
 /// talk to a robot through RobotLink: the simulated ALIP biped in its own
 /// thread (SimulatedRobot), or a UDP peer. The core library stays free of
 /// threads; this module owns them.
@@ -18,10 +19,9 @@
 #include <thread>
 #include <vector>
 
-#include <clfnav/core/random.hpp>
-#include <clfnav/sim/alip.hpp>
 #include <clfnav/system/components.hpp>
 #include <clfnav/system/lockstep.hpp>
+#include <clfnav/system/simulated_biped.hpp>
 
 namespace clfnav::runtime {
 
@@ -96,17 +96,12 @@ class SimulatedRobot final : public RobotLink {
  private:
   void loop(const std::stop_token& token);
 
-  const system::SimConfig& c_;
-  const system::TrueWorld& truth_;
   RunClock clock_;
   double rate_;
-  sim::AlipRobot robot_;
-  Rng noise_;
-  std::mutex mutex_;  ///< guards command_ and pose_.
+  std::mutex mutex_;  ///< guards the walk, command_ and pose_.
+  system::SimulatedBiped biped_;
   BodyCommand command_{};
   std::optional<StampedPose> pose_;
-  system::TruthMetrics metrics_;
-  std::vector<system::TrajectorySample> trajectory_;
   std::jthread thread_;
 };
 
@@ -125,11 +120,11 @@ struct RealtimeOptions {
 };
 
 /// Runs the planning and reactive loops in real time against @p robot until
-/// the mission completes or fails, c.system.time_limit passes, or
-/// options.cancel is set. Mission progress follows the pose estimates (all
-/// a real robot gives). @p truth supplies the goal checks. Throws
-/// ParameterError for invalid parameters; bad starts and goals give status
-/// "invalid".
+/// the mission completes or fails, c.system.time_limit passes (kTimeout), or
+/// options.cancel is set (kCancelled). Mission progress follows the pose
+/// estimates (all a real robot gives). @p truth supplies the goal checks.
+/// Throws ParameterError for invalid parameters; bad starts and goals give
+/// status kInvalid.
 [[nodiscard]] system::SimResult run_realtime(const system::SimConfig& c,
                                              const system::TrueWorld& truth, RobotLink& robot,
                                              const RunClock& clock, const RealtimeOptions& options,

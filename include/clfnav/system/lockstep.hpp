@@ -133,11 +133,6 @@ struct SimResult {
 /// bad starts and goals end the run with status kInvalid and a reason.
 [[nodiscard]] SimResult run_lockstep(const SimConfig& config);
 
-/// Moves what @p planning learnt (sub-goals, turns, recoveries, the global
-/// layer's memory and field, the last tree) into @p r: both runners end so,
-/// and the cycle is not used afterwards.
-void collect_planning_record(PlanningCycle&& planning, SimResult& r);
-
 /// The edges of @p tree as polylines (for drawing).
 [[nodiscard]] std::vector<std::vector<Vec2>> tree_edges(const planning::Tree& tree);
 
