@@ -26,6 +26,7 @@ find_package(PkgConfig REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-png cairo-svg)
 
 if(CLFNAV_SANITIZE)
@@ -48,7 +49,9 @@ clfnav_add_module(planning DEPENDS clfnav_clf clfnav_map)
 clfnav_add_module(global DEPENDS clfnav_map)
 clfnav_add_module(reactive DEPENDS clfnav_clf clfnav_map)
 clfnav_add_module(mission DEPENDS clfnav_map clfnav_global)
-clfnav_add_module(system DEPENDS clfnav_planning clfnav_reactive clfnav_mission clfnav_sim clfnav_global)
+# system writes run records as JSON with nlohmann (header-only, private: not in the installed interface).
+clfnav_add_module(system DEPENDS clfnav_planning clfnav_reactive clfnav_mission clfnav_sim clfnav_global
+                  PRIVATE_DEPENDS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 clfnav_add_module(link DEPENDS clfnav_core)
 clfnav_add_module(runtime DEPENDS clfnav_system clfnav_link Threads::Threads)
 clfnav_add_module(io DEPENDS clfnav_map clfnav_worlds clfnav_clf clfnav_sim clfnav_planning clfnav_system PRIVATE_DEPENDS yaml-cpp PNG::PNG)

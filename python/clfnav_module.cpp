@@ -3,6 +3,7 @@
 // (Sec. V-B), the anytime CLF-RRT* (Sec. IV, Alg. 1-3), the lockstep
 // simulator (Sec. V, VI-A), and PNG output drawn by the library itself.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -18,6 +19,7 @@
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/system/lockstep.hpp>
+#include <clfnav/system/run_record.hpp>
 #include <clfnav/viz/canvas.hpp>
 #include <clfnav/viz/path.hpp>
 
@@ -359,26 +361,23 @@ PYBIND11_MODULE(clfnav, m) {
         const io::LoadedWorld world = io::load_world(s);
         const system::SimConfig config = io::make_sim_config(s, world, sd);
         system::SimResult r;
+        const auto t0 = std::chrono::steady_clock::now();
         {
           py::gil_scoped_release release;
           r = system::run_lockstep(config);
         }
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // The run record as summary.json has it (docs/run_record.md), with the trajectory.
+        const std::string record =
+            system::to_json(system::make_run_record(config, r, s.name, wall));
+        py::dict d = py::module_::import("json").attr("loads")(record);
         std::vector<Pose2> poses;
         std::vector<double> t;
         for (const auto& sample : r.trajectory) {
           poses.push_back(sample.pose);
           t.push_back(sample.t);
         }
-        py::dict d;
-        d["status"] = std::string(system::to_string(r.status));
-        d["reason"] = r.reason;
-        d["mission_completed"] = r.mission_completed;
-        d["sim_time_s"] = r.sim_time;
-        d["distance_travelled_m"] = r.distance_travelled;
-        d["collisions"] = r.collisions;
-        d["min_clearance_m"] = r.min_clearance;
-        d["planner_cycles"] = r.cycles.size();
-        d["stop_and_go_events"] = r.stop_and_go_events;
         d["t"] = py::array_t<double>(static_cast<py::ssize_t>(t.size()), t.data());
         d["trajectory"] = poses_to_numpy(poses);
         return d;
@@ -386,8 +385,9 @@ PYBIND11_MODULE(clfnav, m) {
       py::arg("scenario"), py::arg("seed") = py::none(),
       py::arg("overrides") = std::vector<std::string>{},
       "Runs a scenario YAML in lockstep simulated time (planner 5 Hz, reactive loop 300 Hz, "
-      "ALIP biped). overrides are 'section.key=value' strings as clfnav's --set. Returns a dict "
-      "of the summary with 't' and 'trajectory' ((N, 3) true poses).");
+      "ALIP biped). overrides are 'section.key=value' strings as clfnav's --set. Returns the run "
+      "record as a dict (the keys of summary.json, docs/run_record.md) with 't' and 'trajectory' "
+      "((N, 3) true poses).");
 
   py::register_exception<ParameterError>(m, "ParameterError", PyExc_ValueError);
   py::register_exception<io::FormatError>(m, "FormatError", PyExc_ValueError);

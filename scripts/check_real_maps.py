@@ -353,7 +353,8 @@ def main(argv):
             return row
         row['completed'] = summary.get('status') == 'completed'
         row['reason'] = summary.get('reason', '')
-        row['distance'] = summary.get('distance_travelled_m', float('nan'))
+        distance = summary.get('distance_travelled_m')  # null when the robot never walked
+        row['distance'] = float('nan') if distance is None else distance
         row['summary_clearance'] = summary.get('min_clearance_m')
         row['radius'] = m['radius']
         try:

@@ -15,6 +15,12 @@ def load(path):
         return {(r["scenario"], r["seed"]): r for r in json.load(f)["runs"]}
 
 
+def value(run, key):
+    """A run record's number (docs/run_record.md); 0 when null or absent (a run not started)."""
+    v = run.get(key)
+    return 0 if v is None else v
+
+
 def main(argv):
     if len(argv) < 2 or any("=" not in a for a in argv[1:]):
         print(__doc__, file=sys.stderr)
@@ -24,18 +30,18 @@ def main(argv):
     rows = [
         ("runs", lambda rs: f"{len(rs)}"),
         ("completed", lambda rs: f"{sum(r['status'] == 'completed' for r in rs)}"),
-        ("collisions", lambda rs: f"{sum(r['collisions'] for r in rs)}"),
-        ("mean mission time [s]", lambda rs: f"{statistics.mean(r['sim_time_s'] for r in rs):.1f}"),
+        ("collisions", lambda rs: f"{sum(value(r, 'collisions') for r in rs)}"),
+        ("mean mission time [s]", lambda rs: f"{statistics.mean(value(r, 'time_s') for r in rs):.1f}"),
         ("mean max abs dv_x between ticks [m/s]",
-         lambda rs: f"{statistics.mean(r['max_abs_dvx'] for r in rs):.3f}"),
+         lambda rs: f"{statistics.mean(value(r, 'max_abs_dvx') for r in rs):.3f}"),
         ("mean max abs d yaw rate between ticks [rad/s]",
-         lambda rs: f"{statistics.mean(r['max_abs_dyaw_rate'] for r in rs):.3f}"),
+         lambda rs: f"{statistics.mean(value(r, 'max_abs_dyaw_rate') for r in rs):.3f}"),
         ("mean command jump at a waypose switch",
-         lambda rs: f"{statistics.mean(r['waypose_switch_jump_mean'] for r in rs):.3f}"),
+         lambda rs: f"{statistics.mean(value(r, 'waypose_switch_jump_mean') for r in rs):.3f}"),
         ("mean largest jump at a waypose switch",
-         lambda rs: f"{statistics.mean(r['waypose_switch_jump_max'] for r in rs):.3f}"),
+         lambda rs: f"{statistics.mean(value(r, 'waypose_switch_jump_max') for r in rs):.3f}"),
         ("mean stop-and-go events per run",
-         lambda rs: f"{statistics.mean(r['stop_and_go_events'] for r in rs):.1f}"),
+         lambda rs: f"{statistics.mean(value(r, 'stop_and_go_events') for r in rs):.1f}"),
     ]
     print("| measure (over the " + str(len(shared)) + " runs all variants share) | " +
           " | ".join(n for n, _ in variants) + " |")

@@ -1,6 +1,7 @@
 #include "clfnav/link_commands.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -9,10 +10,11 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <clfnav/link/wire.hpp>
 #include <clfnav/runtime/udp.hpp>
+#include <clfnav/system/navigator.hpp>
+#include <clfnav/system/run_record.hpp>
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/plan_command.hpp"
@@ -41,22 +43,13 @@ runtime::Endpoint endpoint_option(const std::string& option, const std::string& 
   }
 }
 
-nlohmann::json counters_json(const link::LinkCounters& c) {
-  nlohmann::json refused = nlohmann::json::object();
-  for (std::size_t i = 1; i < c.refused.size(); ++i) {
-    refused[std::string(link::to_string(static_cast<link::WireError>(i)))] = c.refused[i];
+/// summary.json in @p out_dir (when set) and one line on stdout.
+void write_record(const std::string& out_dir, const system::RunRecord& record) {
+  if (!out_dir.empty()) {
+    ensure_directory(out_dir);
+    std::ofstream(out_dir + "/summary.json") << system::to_json(record) << "\n";
   }
-  return {{"received", c.received},
-          {"accepted", c.accepted},
-          {"refused", refused},
-          {"refused_total", c.refused_total()},
-          {"timeouts", c.timeouts}};
-}
-
-void write_json(const std::string& out_dir, const std::string& name, const nlohmann::json& j) {
-  if (out_dir.empty()) return;
-  ensure_directory(out_dir);
-  std::ofstream(out_dir + "/" + name) << j.dump(2) << "\n";
+  std::printf("%s\n", system::to_json(record, -1).c_str());
 }
 
 struct LinkOptions {
@@ -100,28 +93,16 @@ int run_serve(const LinkOptions& o) {
   runtime::RealtimeOptions options;
   options.cancel = &g_interrupted;
   runtime::RealtimeStats stats;
+  const auto t0 = std::chrono::steady_clock::now();
   const system::SimResult r =
       runtime::run_realtime(run->config, world, robot, clock, options, stats);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Leave the robot standing: the reactive loop has ended.
   for (int k = 0; k < 3; ++k) robot.send(reactive::ReactiveOutput{}, clock.now());
-  const link::LinkCounters counters = robot.counters();
-  nlohmann::json j;
-  j["scenario"] = run->scenario.name;
-  j["status"] = system::to_string(r.status);
-  j["reason"] = r.reason;
-  j["mission_completed"] = r.mission_completed;
-  j["goals_reached"] = r.goals_reached;
-  j["time_s"] = r.sim_time;
-  j["planner_cycles"] = r.cycles.size();
-  j["reactive_ticks"] = r.commands.size();
-  j["reactive_missed_deadlines"] = stats.missed_deadlines;
-  j["commands_sent"] = robot.commands_sent();
-  std::size_t stops = 0;
-  for (const auto& c : r.commands) stops += c.behavior == reactive::Behavior::kStop ? 1 : 0;
-  j["stop_commands"] = stops;
-  j["link"] = counters_json(counters);
-  write_json(o.out, "summary.json", j);
-  std::printf("%s\n", j.dump().c_str());
+  system::RunRecord record = system::make_run_record(run->config, r, run->scenario.name, wall);
+  if (r.status != system::RunStatus::kInvalid) record.timing = runtime::loop_timing(stats);
+  record.link = runtime::link_record("serve", robot.counters(), robot.commands_sent());
+  write_record(o.out, record);
   if (r.status == system::RunStatus::kCompleted || r.status == system::RunStatus::kCancelled)
     return kExitOk;
   std::fprintf(stderr, "clfnav serve: %s: %s\n", std::string(system::to_string(r.status)).c_str(),
@@ -225,27 +206,25 @@ int run_robot(const LinkOptions& o) {
     }
   }
   robot.stop();
-  system::SimResult truth_result;
-  robot.write(truth_result);
-  nlohmann::json j;
-  j["scenario"] = run->scenario.name;
-  j["status"] = status;
-  j["mission_completed"] = completed;
-  j["goals_reached"] = mission.goal_index();
-  j["time_s"] = t;
-  j["distance_travelled_m"] = truth_result.distance_travelled;
-  j["collisions"] = truth_result.collisions;
-  j["min_clearance_m"] = std::isfinite(truth_result.min_clearance)
-                             ? nlohmann::json(truth_result.min_clearance)
-                             : nlohmann::json(nullptr);
-  j["states_sent"] = states_sent;
-  j["commands_applied"] = commands_applied;
-  j["link"] = counters_json(counters);
-  write_json(o.out, "summary.json", j);
-  std::printf("%s\n", j.dump().c_str());
-  if (status == "completed" || status == "cancelled") return kExitOk;
-  std::fprintf(stderr, "clfnav robot: %s with %zu of %zu goals\n", status.c_str(),
-               mission.goal_index(), goals.size());
+  system::SimResult r;
+  robot.write(r);
+  r.mode = system::RunMode::kRealtime;
+  r.status = status == "completed"   ? system::RunStatus::kCompleted
+             : status == "cancelled" ? system::RunStatus::kCancelled
+                                     : system::RunStatus::kTimeout;
+  r.reached_goal = r.mission_completed = completed;
+  r.goals_reached = mission.goal_index();
+  r.sim_time = t;
+  if (r.status == system::RunStatus::kTimeout)
+    r.reason = system::timeout_reason(c.system.time_limit, r.goals_reached, goals.size(),
+                                      system::RunMode::kRealtime);
+  system::RunRecord record = system::make_run_record(c, r, run->scenario.name, t);
+  record.link = runtime::link_record("robot", counters, states_sent);
+  write_record(o.out, record);
+  (void)commands_applied;
+  if (r.status == system::RunStatus::kCompleted || r.status == system::RunStatus::kCancelled)
+    return kExitOk;
+  std::fprintf(stderr, "clfnav robot: %s\n", r.reason.c_str());
   return kExitNoPlan;
 }
 

@@ -8,7 +8,6 @@
 #include <memory>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <clfnav/io/scenario.hpp>
 #include <clfnav/runtime/realtime.hpp>
@@ -31,97 +30,6 @@ struct SimulateOptions {
   std::vector<std::string> overrides;
   RunOptions run;
 };
-
-std::pair<double, double> median_p99(std::vector<double> v) {
-  if (v.empty()) return {0.0, 0.0};
-  std::sort(v.begin(), v.end());
-  const auto at = [&](double q) {
-    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-  };
-  return {at(0.5), at(0.99)};
-}
-
-void write_summary(const std::string& path, const io::Scenario& s, const system::SimResult& r,
-                   double wall, std::uint64_t seed, const runtime::RealtimeStats* realtime) {
-  nlohmann::json j;
-  j["scenario"] = s.name;
-  j["seed"] = seed;
-  j["mode"] = realtime != nullptr ? "realtime" : "lockstep";
-  j["reached_goal"] = r.reached_goal;
-  j["mission_completed"] = r.mission_completed;
-  j["status"] = system::to_string(r.status);
-  j["reason"] = r.reason;
-  j["sim_time_s"] = r.sim_time;
-  j["wall_time_s"] = wall;
-  j["distance_travelled_m"] = r.distance_travelled;
-  j["collisions"] = r.collisions;
-  j["min_clearance_m"] =
-      std::isfinite(r.min_clearance) ? nlohmann::json(r.min_clearance) : nlohmann::json(nullptr);
-  j["goals_reached"] = r.goals_reached;
-  j["planner_cycles"] = r.cycles.size();
-  std::vector<double> cycle_ms;
-  for (const auto& c : r.cycles) cycle_ms.push_back(c.wall_ms);
-  const auto [cm, c99] = median_p99(cycle_ms);
-  j["planner_cycle_ms"] = {{"median", cm}, {"p99", c99}};
-  std::vector<double> cycle_iterations;
-  for (const auto& c : r.cycles) cycle_iterations.push_back(static_cast<double>(c.iterations));
-  const auto [im, i99] = median_p99(cycle_iterations);
-  j["planner_iterations"] = {{"median", im}, {"p99", i99}};
-  nlohmann::json statuses = nlohmann::json::object();
-  for (const auto& c : r.cycles) {
-    const std::string name(planning::to_string(c.status));
-    statuses[name] = statuses.value(name, 0) + 1;
-  }
-  j["planner_statuses"] = statuses;
-  j["reactive_ticks"] = r.commands.size();
-  const auto [tm, t99] = median_p99(r.tick_us);
-  j["reactive_tick_us"] = {{"median", tm}, {"p99", t99}};
-  if (realtime != nullptr) {
-    const auto [lm, l99] = median_p99(realtime->tick_lateness_us);
-    j["reactive_jitter_us"] = {{"median", lm}, {"p99", l99}};
-    const auto [pm, p99] = median_p99(realtime->tick_period_us);
-    j["reactive_period_us"] = {{"median", pm}, {"p99", p99}};
-    j["reactive_missed_deadlines"] = realtime->missed_deadlines;
-  }
-  j["max_abs_dvx"] = r.max_abs_dvx;
-  j["max_abs_dvy"] = r.max_abs_dvy;
-  j["max_abs_dyaw_rate"] = r.max_abs_dyaw_rate;
-  j["waypose_switch_jumps"] = r.waypose_switch_jumps;
-  j["stop_and_go_events"] = r.stop_and_go_events;
-  nlohmann::json global = nullptr;
-  if (r.memory) {
-    global = nlohmann::json::object();
-    global["prior_map"] = s.global.prior_map;
-    global["memory_cells"] = r.memory->geometry().cell_count();
-    global["memory_resolution_m"] = r.memory->geometry().resolution;
-    global["memory_seen_fraction"] =
-        static_cast<double>(r.memory->seen_count()) /
-        static_cast<double>(std::max<std::size_t>(1, r.memory->geometry().cell_count()));
-    std::size_t backouts = 0;
-    double spent = 0.0;
-    nlohmann::json reasons = nlohmann::json::object();
-    nlohmann::json list = nlohmann::json::array();
-    for (const system::RecoveryRecord& rec : r.recoveries) {
-      backouts += rec.backed_out ? 1 : 0;
-      spent += rec.duration;
-      reasons[rec.reason] = reasons.value(rec.reason, 0) + 1;
-      list.push_back({{"t_s", rec.t},
-                      {"duration_s", rec.duration},
-                      {"position", {rec.position.x, rec.position.y}},
-                      {"marked", {rec.marked.x, rec.marked.y}},
-                      {"marked_blocked", rec.marks},
-                      {"backed_out", rec.backed_out},
-                      {"reason", rec.reason}});
-    }
-    global["recoveries"] = {{"count", r.recoveries.size()},
-                            {"backouts", backouts},
-                            {"time_s", spent},
-                            {"reasons", reasons},
-                            {"list", list}};
-  }
-  j["global"] = global;
-  std::ofstream(path) << j.dump(2) << "\n";
-}
 
 void write_csvs(const std::string& dir, const system::SimResult& r) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> traj(
@@ -263,14 +171,18 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
   ensure_directory(out_dir);
   const auto t0 = std::chrono::steady_clock::now();
   runtime::RealtimeStats stats;
-  SimulationOutcome outcome{scenario.name, seed,
+  SimulationOutcome outcome{scenario.name,
+                            seed,
                             options.realtime ? runtime::simulate_realtime(config, {}, stats)
                                              : system::run_lockstep(config),
-                            0.0};
+                            0.0,
+                            {}};
   outcome.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const system::SimResult& r = outcome.result;
-  write_summary(out_dir + "/summary.json", scenario, r, outcome.wall_time, seed,
-                options.realtime ? &stats : nullptr);
+  outcome.record = system::make_run_record(config, r, scenario.name, outcome.wall_time);
+  if (options.realtime && r.status != system::RunStatus::kInvalid)
+    outcome.record.timing = runtime::loop_timing(stats);
+  std::ofstream(out_dir + "/summary.json") << system::to_json(outcome.record) << "\n";
   write_csvs(out_dir, r);
   map::GridMap truth = world.map;
   map::compute_derived_layers(truth, config.map.terrain);

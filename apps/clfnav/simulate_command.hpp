@@ -13,6 +13,7 @@
 
 #include <clfnav/io/scenario.hpp>
 #include <clfnav/system/lockstep.hpp>
+#include <clfnav/system/run_record.hpp>
 
 namespace clfnav::app {
 
@@ -21,7 +22,8 @@ struct SimulationOutcome {
   std::string name;
   std::uint64_t seed{0};
   system::SimResult result;
-  double wall_time{0.0};  ///< [s]
+  double wall_time{0.0};     ///< [s]
+  system::RunRecord record;  ///< as summary.json has it.
 };
 
 /// A scenario ready to run: its world and the system's configuration

@@ -32,15 +32,52 @@ struct SuiteOptions {
   std::vector<std::string> overrides;
 };
 
+/// One run of the suite: its record, or why it could not run.
 struct Row {
-  std::string scenario;
+  enum class Kind { kRun, kUnsupported, kError };
+  std::string scenario;  ///< the file's stem (the run's folder is SCENARIO_seedN).
   std::uint64_t seed{0};
-  std::string status;
-  std::string reason;
-  double sim_time{0.0}, wall_time{0.0}, distance{0.0}, min_clearance{NAN};
-  std::size_t collisions{0}, goals_reached{0};
-  double max_dvx{0.0}, max_dyaw_rate{0.0}, max_switch_jump{0.0}, mean_switch_jump{0.0};
-  std::size_t stop_and_go{0};
+  Kind kind{Kind::kRun};
+  std::string problem;  ///< why a run is unsupported or failed with an error.
+  system::RunRecord record;
+
+  [[nodiscard]] bool completed() const {
+    return kind == Kind::kRun && record.status == system::RunStatus::kCompleted;
+  }
+  [[nodiscard]] std::size_t collisions() const { return record.collisions.value_or(0); }
+  [[nodiscard]] double distance() const { return record.distance_travelled_m.value_or(0.0); }
+  [[nodiscard]] double real_time_factor() const {
+    return record.wall_time_s > 0.0 ? record.time_s / record.wall_time_s : 0.0;
+  }
+  [[nodiscard]] std::string status() const {
+    if (kind == Kind::kUnsupported) return "unsupported";
+    if (kind == Kind::kError) return "error";
+    return std::string(system::to_string(record.status));
+  }
+  [[nodiscard]] const std::string& reason() const {
+    return kind == Kind::kRun ? record.reason : problem;
+  }
+  /// The waypose switch jumps' mean and largest.
+  [[nodiscard]] std::pair<double, double> switch_jumps() const {
+    double mean = 0.0, largest = 0.0;
+    for (const double jump : record.waypose_switch_jumps) {
+      largest = std::max(largest, jump);
+      mean += jump / static_cast<double>(record.waypose_switch_jumps.size());
+    }
+    return {mean, largest};
+  }
+  /// suite.json's row: the run record (its scenario the file's stem) and the
+  /// switch jumps' mean and largest; or why the run could not run.
+  [[nodiscard]] nlohmann::json to_json() const {
+    if (kind != Kind::kRun)
+      return {{"scenario", scenario}, {"seed", seed}, {"status", status()}, {"reason", problem}};
+    nlohmann::json row = nlohmann::json::parse(system::to_json(record, -1));
+    row["scenario"] = scenario;
+    const auto [mean, largest] = switch_jumps();
+    row["waypose_switch_jump_mean"] = mean;
+    row["waypose_switch_jump_max"] = largest;
+    return row;
+  }
 };
 
 int run_suite(const SuiteOptions& o) {
@@ -78,31 +115,16 @@ int run_suite(const SuiteOptions& o) {
         const SimulationOutcome out =
             simulate_scenario(path, std::to_string(row.seed), o.overrides,
                               fmt::format("{}/{}_seed{}", o.out, row.scenario, row.seed));
-        const auto& r = out.result;
-        row.status = system::to_string(r.status);
-        row.reason = r.reason;
-        row.sim_time = r.sim_time;
-        row.wall_time = out.wall_time;
-        row.distance = r.distance_travelled;
-        row.min_clearance = r.min_clearance;
-        row.collisions = r.collisions;
-        row.goals_reached = r.goals_reached;
-        row.max_dvx = r.max_abs_dvx;
-        row.max_dyaw_rate = r.max_abs_dyaw_rate;
-        row.stop_and_go = r.stop_and_go_events;
-        for (double jump : r.waypose_switch_jumps) {
-          row.max_switch_jump = std::max(row.max_switch_jump, jump);
-          row.mean_switch_jump += jump / static_cast<double>(r.waypose_switch_jumps.size());
-        }
+        row.record = out.record;
       } catch (const UsageError& e) {
-        row.status = "unsupported";
-        row.reason = e.what();
+        row.kind = Row::Kind::kUnsupported;
+        row.problem = e.what();
       } catch (const io::FormatError& e) {
-        row.status = "unsupported";
-        row.reason = e.what();
+        row.kind = Row::Kind::kUnsupported;
+        row.problem = e.what();
       } catch (const std::exception& e) {
-        row.status = "error";
-        row.reason = e.what();
+        row.kind = Row::Kind::kError;
+        row.problem = e.what();
       }
       const std::size_t n = ++done;
       if (terminal) {
@@ -125,35 +147,21 @@ int run_suite(const SuiteOptions& o) {
       "switch jump mean / max | stop-and-go |\n"
       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const Row& r : rows) {
-    nlohmann::json row;
-    row["scenario"] = r.scenario;
-    row["seed"] = r.seed;
-    row["status"] = r.status;
-    row["reason"] = r.reason;
-    row["sim_time_s"] = r.sim_time;
-    row["wall_time_s"] = r.wall_time;
-    row["distance_travelled_m"] = r.distance;
-    row["collisions"] = r.collisions;
-    row["min_clearance_m"] =
-        std::isfinite(r.min_clearance) ? nlohmann::json(r.min_clearance) : nlohmann::json(nullptr);
-    row["goals_reached"] = r.goals_reached;
-    row["max_abs_dvx"] = r.max_dvx;
-    row["max_abs_dyaw_rate"] = r.max_dyaw_rate;
-    row["waypose_switch_jump_mean"] = r.mean_switch_jump;
-    row["waypose_switch_jump_max"] = r.max_switch_jump;
-    row["stop_and_go_events"] = r.stop_and_go;
-    j["runs"].push_back(row);
-    if (r.status != "unsupported") ++supported;
-    if (r.status == "completed") ++completed;
-    collisions += r.collisions;
+    j["runs"].push_back(r.to_json());
+    if (r.kind != Row::Kind::kUnsupported) ++supported;
+    if (r.completed()) ++completed;
+    collisions += r.collisions();
+    const system::RunRecord& rec = r.record;
+    const auto [mean_jump, max_jump] = r.switch_jumps();
     md += fmt::format(
         "| {} | {} | {} | {:.1f} | {:.2f} | {:.0f} | {:.1f} | {} | {} | {:.3f} | {:.3f} | {:.3f} / "
         "{:.3f} | {} |\n",
         r.scenario, r.seed,
-        r.status == "completed" || r.reason.empty() ? r.status : r.status + ": " + r.reason,
-        r.sim_time, r.wall_time, r.wall_time > 0.0 ? r.sim_time / r.wall_time : 0.0, r.distance,
-        r.collisions, std::isfinite(r.min_clearance) ? fmt::format("{:.2f}", r.min_clearance) : "-",
-        r.max_dvx, r.max_dyaw_rate, r.mean_switch_jump, r.max_switch_jump, r.stop_and_go);
+        r.completed() || r.reason().empty() ? r.status() : r.status() + ": " + r.reason(),
+        rec.time_s, rec.wall_time_s, r.real_time_factor(), r.distance(),
+        rec.collisions ? fmt::format("{}", *rec.collisions) : "-",
+        rec.min_clearance_m ? fmt::format("{:.2f}", *rec.min_clearance_m) : "-", rec.max_abs_dvx,
+        rec.max_abs_dyaw_rate, mean_jump, max_jump, rec.stop_and_go_events);
   }
   // One line per scenario over its seeds.
   md +=
@@ -163,12 +171,11 @@ int run_suite(const SuiteOptions& o) {
     std::size_t n_done = 0, n_coll = 0;
     double time = 0.0, dist = 0.0, factor = 0.0;
     for (std::size_t k = i; k < i + seeds; ++k) {
-      n_done += rows[k].status == "completed" ? 1 : 0;
-      n_coll += rows[k].collisions;
-      time += rows[k].sim_time / static_cast<double>(seeds);
-      dist += rows[k].distance / static_cast<double>(seeds);
-      factor += (rows[k].wall_time > 0.0 ? rows[k].sim_time / rows[k].wall_time : 0.0) /
-                static_cast<double>(seeds);
+      n_done += rows[k].completed() ? 1 : 0;
+      n_coll += rows[k].collisions();
+      time += rows[k].record.time_s / static_cast<double>(seeds);
+      dist += rows[k].distance() / static_cast<double>(seeds);
+      factor += rows[k].real_time_factor() / static_cast<double>(seeds);
     }
     md += fmt::format("| {} | {} | {} | {:.1f} | {:.1f} | {} | {:.0f} |\n", rows[i].scenario, seeds,
                       n_done, time, dist, n_coll, factor);

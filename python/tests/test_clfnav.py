@@ -78,6 +78,10 @@ def test_simulator_runs_a_scenario_file():
     out = clfnav.simulate(str(SOURCE / "scenarios" / "turtlebot3_world.yaml"))
     assert out["status"] == "completed", out["reason"]
     assert out["collisions"] == 0
+    # The run record, with summary.json's keys (docs/run_record.md).
+    assert out["mode"] == "lockstep"
+    assert out["time_s"] > 0 and "sim_time_s" not in out
+    assert out["planner_cycles"] > 0 and out["reactive_jitter_us"] is None
     assert out["trajectory"].shape[1] == 3
     with pytest.raises(ValueError):
         clfnav.simulate(str(SOURCE / "scenarios" / "turtlebot3_world.yaml"), overrides=["nonsense"])

@@ -70,6 +70,11 @@ void SimulatedRobot::write(system::SimResult& r) const {
   biped_.write(r);
 }
 
+system::LoopTiming loop_timing(const RealtimeStats& stats) {
+  return {system::quantiles(stats.tick_lateness_us), system::quantiles(stats.tick_period_us),
+          stats.missed_deadlines};
+}
+
 // --- run_realtime ----------------------------------------------------------
 
 namespace {

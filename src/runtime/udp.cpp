@@ -86,6 +86,21 @@ std::size_t UdpSocket::receive(std::span<std::uint8_t> buffer, double timeout_s,
   return static_cast<std::size_t>(n);
 }
 
+system::LinkRecord link_record(std::string end, const link::LinkCounters& counters,
+                               std::uint64_t sent) {
+  system::LinkRecord r;
+  r.end = std::move(end);
+  r.received = counters.received;
+  r.accepted = counters.accepted;
+  for (std::size_t i = 1; i < counters.refused.size(); ++i) {
+    r.refused.emplace_back(link::to_string(static_cast<link::WireError>(i)), counters.refused[i]);
+  }
+  r.refused_total = counters.refused_total();
+  r.timeouts = counters.timeouts;
+  r.sent = sent;
+  return r;
+}
+
 // --- UdpRobotLink ----------------------------------------------------------
 
 UdpRobotLink::UdpRobotLink(const Endpoint& bind, const Endpoint& peer, const RunClock& clock,

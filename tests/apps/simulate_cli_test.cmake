@@ -12,13 +12,20 @@ foreach(f summary.json trajectory.csv commands.csv run.png commands.png run.mp4)
   endif()
 endforeach()
 file(READ ${WORK}/out/summary.json s)
-expect_json_fields("${s}" "summary.json" reached_goal mission_completed status reason sim_time_s wall_time_s
-                   distance_travelled_m collisions min_clearance_m planner_cycles planner_cycle_ms reactive_ticks
-                   reactive_tick_us max_abs_dvx max_abs_dvy max_abs_dyaw_rate waypose_switch_jumps
-                   stop_and_go_events)
+# The run record's keys (docs/run_record.md).
+expect_json_fields("${s}" "summary.json" scenario seed mode status reason reached_goal mission_completed
+                   goals goals_reached time_s wall_time_s distance_travelled_m collisions min_clearance_m
+                   planner_cycles planner_cycle_ms planner_iterations planner_statuses reactive_ticks
+                   reactive_tick_us reactive_jitter_us reactive_period_us reactive_missed_deadlines
+                   stop_commands max_abs_dvx max_abs_dvy max_abs_dyaw_rate waypose_switch_jumps
+                   stop_and_go_events global link)
 string(JSON status GET "${s}" status)
 string(JSON collisions GET "${s}" collisions)
-if(NOT status STREQUAL "completed" OR NOT collisions EQUAL 0)
+string(JSON mode GET "${s}" mode)
+string(JSON jitter TYPE "${s}" reactive_jitter_us)
+string(JSON link TYPE "${s}" link)
+if(NOT status STREQUAL "completed" OR NOT collisions EQUAL 0 OR NOT mode STREQUAL "lockstep"
+   OR NOT jitter STREQUAL "NULL" OR NOT link STREQUAL "NULL")
   message(FATAL_ERROR "room run: ${s}")
 endif()
 # The global layer's record: memory, recoveries (count, back-outs, time, reasons, list).

@@ -21,6 +21,7 @@
 
 #include <clfnav/system/components.hpp>
 #include <clfnav/system/lockstep.hpp>
+#include <clfnav/system/run_record.hpp>
 #include <clfnav/system/simulated_biped.hpp>
 
 namespace clfnav::runtime {
@@ -111,6 +112,9 @@ struct RealtimeStats {
   std::vector<double> tick_period_us;    ///< between consecutive tick starts.
   std::size_t missed_deadlines{0};       ///< ticks that started a whole period late.
 };
+
+/// @p stats as the run record has them (median and p99).
+[[nodiscard]] system::LoopTiming loop_timing(const RealtimeStats& stats);
 
 /// Options of the real-time runner.
 struct RealtimeOptions {

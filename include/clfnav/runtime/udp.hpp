@@ -20,6 +20,7 @@
 
 #include <clfnav/link/wire.hpp>
 #include <clfnav/runtime/realtime.hpp>
+#include <clfnav/system/run_record.hpp>
 
 namespace clfnav::runtime {
 
@@ -54,6 +55,11 @@ class UdpSocket {
  private:
   int fd_{-1};
 };
+
+/// The run record's section of one end of the link (@p end: "serve" or
+/// "robot"): @p counters and the @p sent datagrams.
+[[nodiscard]] system::LinkRecord link_record(std::string end, const link::LinkCounters& counters,
+                                             std::uint64_t sent);
 
 /// Options of UdpRobotLink.
 struct UdpLinkOptions {
