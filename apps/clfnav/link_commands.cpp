@@ -11,9 +11,7 @@
 
 #include <fmt/format.h>
 
-#include <clfnav/link/wire.hpp>
 #include <clfnav/runtime/udp.hpp>
-#include <clfnav/system/navigator.hpp>
 #include <clfnav/system/run_record.hpp>
 
 #include "clfnav/cli_util.hpp"
@@ -43,15 +41,6 @@ runtime::Endpoint endpoint_option(const std::string& option, const std::string& 
   }
 }
 
-/// summary.json in @p out_dir (when set) and one line on stdout.
-void write_record(const std::string& out_dir, const system::RunRecord& record) {
-  if (!out_dir.empty()) {
-    ensure_directory(out_dir);
-    std::ofstream(out_dir + "/summary.json") << system::to_json(record) << "\n";
-  }
-  std::printf("%s\n", system::to_json(record, -1).c_str());
-}
-
 struct LinkOptions {
   std::string scenario;
   std::string bind;
@@ -77,6 +66,26 @@ void add_common(CLI::App* cmd, LinkOptions& o, const char* bind_default, const c
       ->type_name("KEY=VALUE");
 }
 
+/// Writes @p record (summary.json in @p out_dir when set, one line on
+/// stdout) and gives the exit code of its status.
+int finish(const char* program, const std::string& out_dir, const system::RunRecord& record) {
+  if (!out_dir.empty()) {
+    ensure_directory(out_dir);
+    std::ofstream(out_dir + "/summary.json") << system::to_json(record) << "\n";
+  }
+  std::printf("%s\n", system::to_json(record, -1).c_str());
+  if (record.status == system::RunStatus::kCompleted ||
+      record.status == system::RunStatus::kCancelled)
+    return kExitOk;
+  std::fprintf(stderr, "clfnav %s: %s: %s\n", program,
+               std::string(system::to_string(record.status)).c_str(), record.reason.c_str());
+  return record.status == system::RunStatus::kInvalid ? kExitUsage : kExitNoPlan;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 int run_serve(const LinkOptions& o) {
   const runtime::Endpoint bind = endpoint_option("--bind", o.bind);
   const runtime::Endpoint peer = endpoint_option("--peer", o.peer);
@@ -96,18 +105,11 @@ int run_serve(const LinkOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const system::SimResult r =
       runtime::run_realtime(run->config, world, robot, clock, options, stats);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // Leave the robot standing: the reactive loop has ended.
-  for (int k = 0; k < 3; ++k) robot.send(reactive::ReactiveOutput{}, clock.now());
-  system::RunRecord record = system::make_run_record(run->config, r, run->scenario.name, wall);
+  system::RunRecord record =
+      system::make_run_record(run->config, r, run->scenario.name, seconds_since(t0));
   if (r.status != system::RunStatus::kInvalid) record.timing = runtime::loop_timing(stats);
   record.link = runtime::link_record("serve", robot.counters(), robot.commands_sent());
-  write_record(o.out, record);
-  if (r.status == system::RunStatus::kCompleted || r.status == system::RunStatus::kCancelled)
-    return kExitOk;
-  std::fprintf(stderr, "clfnav serve: %s: %s\n", std::string(system::to_string(r.status)).c_str(),
-               r.reason.c_str());
-  return r.status == system::RunStatus::kInvalid ? kExitUsage : kExitNoPlan;
+  return finish("serve", o.out, record);
 }
 
 int run_robot(const LinkOptions& o) {
@@ -119,113 +121,17 @@ int run_robot(const LinkOptions& o) {
   const std::unique_ptr<PreparedRun> run = prepare_run(o.scenario, o.seed, o.overrides);
   const system::SimConfig& c = run->config;
   const system::TrueWorld truth(run->world.map, c.map.terrain, c.robot.footprint_radius);
-  const std::vector<Vec2> goals = system::mission_goals(c);
-  if (auto why = system::check_mission(c, truth, goals)) throw UsageError(o.scenario + ": " + *why);
   install_signal_handlers();
   const runtime::RunClock clock;
-  runtime::UdpSocket socket(bind);
-  runtime::SimulatedRobot robot(c, truth, clock);
-  robot.start();
+  runtime::UdpRobotEnd robot(c, truth, bind, peer, clock, {o.timeout, o.rate, &g_interrupted});
   std::fprintf(stderr, "clfnav robot: %s: commands on %s, states to %s\n",
-               run->scenario.name.c_str(), socket.local().to_string().c_str(),
+               run->scenario.name.c_str(), robot.local().to_string().c_str(),
                peer.to_string().c_str());
-  system::MissionProgress mission(goals, c.system.goal_tolerance, c.system.no_progress_time,
-                                  c.turning != system::Turning::kNone);
-  link::LinkCounters counters;
-  link::SequenceFilter filter;
-  std::array<std::uint8_t, 2048> buffer{};
-  const double period = 1.0 / o.rate;
-  double next_send = 0.0;
-  double last_command = 0.0;
-  bool silent = false;
-  bool completed = false;
-  std::uint32_t sequence = 0;
-  std::uint64_t states_sent = 0, commands_applied = 0;
-  double t = 0.0;
-  std::string status = "timeout";
-  while (true) {
-    t = clock.now();
-    if (g_interrupted.load()) {
-      status = "cancelled";
-      break;
-    }
-    if (t > c.system.time_limit) break;
-    const std::size_t n = socket.receive(buffer, std::max(0.0, next_send - t));
-    t = clock.now();
-    if (n > 0) {
-      ++counters.received;
-      link::WireError error = link::WireError::kSize;
-      std::optional<link::CommandPacket> cmd;
-      if (n <= buffer.size()) cmd = link::decode_command({buffer.data(), n}, error);
-      if (cmd && !filter.accept(cmd->sequence)) {
-        error = link::WireError::kSequence;
-        cmd.reset();
-      }
-      if (cmd) {
-        ++counters.accepted;
-        reactive::ReactiveOutput out;
-        out.command = cmd->behavior == link::WireBehavior::kStop ? BodyCommand{} : cmd->command();
-        robot.send(out, t);
-        ++commands_applied;
-        last_command = t;
-        silent = false;
-        if (completed && cmd->behavior == link::WireBehavior::kStop) {
-          status = "completed";
-          break;
-        }
-      } else {
-        counters.refuse(error);
-      }
-    }
-    if (completed && silent) {
-      status = "completed";  // the planner finished and went quiet
-      break;
-    }
-    if (!silent && t - last_command > o.timeout) {
-      // The planner went silent: stand still until it is back.
-      silent = true;
-      ++counters.timeouts;
-      filter.reset();
-      robot.send(reactive::ReactiveOutput{}, t);
-    }
-    if (t >= next_send) {
-      next_send = t + period;
-      if (const auto pose = robot.latest_pose()) {
-        link::StatePacket s;
-        s.sequence = ++sequence;
-        s.timestamp = pose->t;
-        s.x = pose->pose.x;
-        s.y = pose->pose.y;
-        s.set_yaw(pose->pose.theta);
-        const auto bytes = link::encode(s);
-        if (socket.send_to(peer, bytes)) ++states_sent;
-        if (!completed &&
-            mission.update(t, pose->pose.position()) == system::MissionProgress::Event::kCompleted)
-          completed = true;
-      }
-    }
-  }
-  robot.stop();
-  system::SimResult r;
-  robot.write(r);
-  r.mode = system::RunMode::kRealtime;
-  r.status = status == "completed"   ? system::RunStatus::kCompleted
-             : status == "cancelled" ? system::RunStatus::kCancelled
-                                     : system::RunStatus::kTimeout;
-  r.reached_goal = r.mission_completed = completed;
-  r.goals_reached = mission.goal_index();
-  r.sim_time = t;
-  if (r.status == system::RunStatus::kTimeout)
-    r.reason = system::timeout_reason(c.system.time_limit, r.goals_reached, goals.size(),
-                                      system::RunMode::kRealtime);
-  system::RunRecord record = system::make_run_record(c, r, run->scenario.name, t);
-  record.link = runtime::link_record("robot", counters, states_sent);
-  write_record(o.out, record);
-  (void)commands_applied;
-  if (r.status == system::RunStatus::kCompleted || r.status == system::RunStatus::kCancelled)
-    return kExitOk;
-  std::fprintf(stderr, "clfnav robot: %s\n", r.reason.c_str());
-  return kExitNoPlan;
+  const auto t0 = std::chrono::steady_clock::now();
+  const system::SimResult r = robot.run();
+  system::RunRecord record = system::make_run_record(c, r, run->scenario.name, seconds_since(t0));
+  record.link = runtime::link_record("robot", robot.counters(), robot.states_sent());
+  return finish("robot", o.out, record);
 }
 
 }  // namespace

@@ -268,6 +268,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
     std::jthread reactive_thread([&](const std::stop_token& token) { loops.reactive_loop(token); });
     reactive_thread.join();  // returns once the reactive loop ended the run
   }                          // the planner thread is stopped and joined here
+  robot.stand_still(clock.now());
   return loops.finish();
 }
 

@@ -190,6 +190,10 @@ void UdpRobotLink::send(const reactive::ReactiveOutput& out, double t) {
   if (socket_.send_to(peer_, bytes)) ++sent_;
 }
 
+void UdpRobotLink::stand_still(double t) {
+  for (int k = 0; k < 3; ++k) send(reactive::ReactiveOutput{}, t);
+}
+
 link::LinkCounters UdpRobotLink::counters() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return counters_;

@@ -35,7 +35,10 @@ SimResult invalid_run(std::string reason, RunMode mode) {
   return r;
 }
 
-std::string timeout_reason(double limit, std::size_t reached, std::size_t goals, RunMode mode) {
+std::string stop_reason(RunStatus status, double limit, std::size_t reached, std::size_t goals,
+                        RunMode mode) {
+  if (status == RunStatus::kCancelled) return "the run was cancelled";
+  if (status != RunStatus::kTimeout) return {};
   return std::string(mode == RunMode::kLockstep ? "simulated-time" : "time") + " limit of " +
          format_value(limit) + " s reached with " + std::to_string(reached) + " of " +
          std::to_string(goals) + " goals";
@@ -119,21 +122,11 @@ SimResult Navigator::finish() {
   r.mission_completed = r.reached_goal;
   r.goals_reached = mission_.goal_index();
   r.sim_time = time_;
-  switch (r.status) {
-    case RunStatus::kFailed:
-      r.reason = mission_.failure_reason(
-          cycles_.empty() ? "none" : planning::to_string(cycles_.back().status));
-      break;
-    case RunStatus::kTimeout:
-      r.reason = timeout_reason(c_.system.time_limit, r.goals_reached, goals_.size(), mode_);
-      break;
-    case RunStatus::kCancelled:
-      r.reason = "the run was cancelled";
-      break;
-    case RunStatus::kCompleted:
-    case RunStatus::kInvalid:
-      break;
-  }
+  r.reason =
+      r.status == RunStatus::kFailed
+          ? mission_.failure_reason(cycles_.empty() ? "none"
+                                                    : planning::to_string(cycles_.back().status))
+          : stop_reason(r.status, c_.system.time_limit, r.goals_reached, goals_.size(), mode_);
   command_metrics_.write(r);
   r.commands = std::move(commands_);
   r.tick_us = std::move(tick_us_);

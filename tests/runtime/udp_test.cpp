@@ -163,5 +163,68 @@ TEST(UdpRobotLink, FaultyThenSilentRobotGetsStopCommandsInTime) {
   EXPECT_GT(stopped_late, 100u);
 }
 
+// Both ends of the link in one process over loopback: the planner's
+// (run_realtime over a UdpRobotLink) and the robot's (UdpRobotEnd, the
+// simulated biped), as `clfnav serve` and `clfnav robot` run them.
+TEST(UdpRobotEnd, TheTwoEndsCompleteAMissionOverLoopback) {
+  const map::GridMap w = test::floor_world(8.0, 6.0, test::Box{3.5, 4.0, 3.2, 4.5});
+  system::SimConfig c;
+  c.world = &w;
+  c.start = {1.5, 3.0, 0.0};
+  c.goals = {{5.0, 3.0}};
+  c.clf.k_r2 = 1.0;  // walk briskly: the test runs in wall time
+  c.system.time_limit = 40.0;
+  c.seed = 5;
+  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
+  const RunClock clock;
+  const Endpoint robot_at = [] {
+    const UdpSocket probe(loopback_any());  // a free port, released at once
+    return probe.local();
+  }();
+  UdpRobotLink link(loopback_any(), robot_at, clock);
+  UdpRobotEnd robot(c, truth, robot_at, link.local(), clock);
+  system::SimResult walked;
+  std::thread robot_thread([&] { walked = robot.run(); });
+  RealtimeStats stats;
+  const system::SimResult planned = run_realtime(c, truth, link, clock, {}, stats);
+  robot_thread.join();
+  EXPECT_EQ(planned.status, system::RunStatus::kCompleted) << planned.reason;
+  EXPECT_FALSE(planned.true_path_measured);  // the planner sees pose estimates only
+  EXPECT_EQ(link.counters().refused_total(), 0u);
+  EXPECT_EQ(walked.status, system::RunStatus::kCompleted) << walked.reason;
+  EXPECT_TRUE(walked.mission_completed);
+  EXPECT_TRUE(walked.true_path_measured);
+  EXPECT_EQ(walked.collisions, 0u);
+  EXPECT_GT(walked.distance_travelled, 3.0);
+  EXPECT_FALSE(walked.trajectory.empty());
+  EXPECT_GT(robot.states_sent(), 100u);
+  EXPECT_GT(robot.counters().accepted, 100u);
+  EXPECT_EQ(robot.counters().refused_total(), 0u);
+}
+
+TEST(UdpRobotEnd, RefusesABadGoalAndStopsWhenCancelled) {
+  const map::GridMap w = test::floor_world(8.0, 6.0, test::Box{3.5, 4.0, 3.2, 4.5});
+  system::SimConfig c;
+  c.world = &w;
+  c.start = {1.5, 3.0, 0.0};
+  c.goals = {{3.7, 4.0}};  // inside the box
+  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
+  const RunClock clock;
+  UdpSocket planner(loopback_any());
+  UdpRobotEnd bad(c, truth, loopback_any(), planner.local(), clock);
+  const system::SimResult invalid = bad.run();
+  EXPECT_EQ(invalid.status, system::RunStatus::kInvalid);
+  EXPECT_NE(invalid.reason.find("in collision"), std::string::npos) << invalid.reason;
+  c.goals = {{5.0, 3.0}};
+  const std::atomic<bool> cancel{true};
+  UdpRobotEnd cancelled(c, truth, loopback_any(), planner.local(), clock,
+                        {.command_timeout = 0.2, .rate = 200.0, .cancel = &cancel});
+  const system::SimResult r = cancelled.run();
+  EXPECT_EQ(r.status, system::RunStatus::kCancelled);
+  EXPECT_EQ(r.reason, "the run was cancelled");
+  EXPECT_THROW(UdpRobotEnd(c, truth, loopback_any(), planner.local(), clock, {.rate = 0.0}),
+               ParameterError);
+}
+
 }  // namespace
 }  // namespace clfnav::runtime

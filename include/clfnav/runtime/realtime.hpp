@@ -68,6 +68,8 @@ class RobotLink {
                      const std::shared_ptr<const planning::Plan>& /*plan*/,
                      const std::vector<std::vector<Vec2>>& /*tree*/) {}
   [[nodiscard]] virtual bool wants_tree() const { return false; }
+  /// After the loops have ended: leave the robot standing (a stop command).
+  virtual void stand_still(double t) { send(reactive::ReactiveOutput{}, t); }
 };
 
 /// The simulated ALIP biped behind a RobotLink (paper Sec. VI-A): its own
@@ -125,10 +127,9 @@ struct RealtimeOptions {
 
 /// Runs the planning and reactive loops in real time against @p robot until
 /// the mission completes or fails, c.system.time_limit passes (kTimeout), or
-/// options.cancel is set (kCancelled). Mission progress follows the pose
-/// estimates (all a real robot gives). @p truth supplies the goal checks.
-/// Throws ParameterError for invalid parameters; bad starts and goals give
-/// status kInvalid.
+/// options.cancel is set (kCancelled), and then leaves it standing. Mission progress follows the
+/// pose estimates (all a real robot gives). @p truth supplies the goal checks. Throws
+/// ParameterError for invalid parameters; bad starts and goals give status kInvalid.
 [[nodiscard]] system::SimResult run_realtime(const system::SimConfig& c,
                                              const system::TrueWorld& truth, RobotLink& robot,
                                              const RunClock& clock, const RealtimeOptions& options,

@@ -1,12 +1,15 @@
 #pragma once
 /// @file
 /// The UDP side of the wire format (link/wire.hpp): a small POSIX datagram
-/// socket, and UdpRobotLink, the RobotLink through which the real-time
-/// runner talks to a robot on the other end (paper Sec. VI-B/C: poses in,
-/// commands out). A receive thread validates every datagram (size, magic,
-/// version, CRC, finite values, plausible ranges, sequence moving forward),
-/// counts and drops bad ones, and stamps good ones with the local clock, so
-/// the reactive loop's watchdog turns a silent robot into stop commands.
+/// socket; the two ends of the link: UdpRobotLink, the RobotLink through
+/// which the real-time runner talks to a robot on the other end (paper
+/// Sec. VI-B/C: poses in, commands out), and UdpRobotEnd, the simulated
+/// robot on that other end (commands in, poses out). Both validate every
+/// datagram (size, magic, version, CRC, finite values, plausible ranges,
+/// sequence moving forward) and count and drop bad ones. UdpRobotLink's
+/// receive thread stamps good states with the local clock, so the reactive
+/// loop's watchdog turns a silent robot into stop commands; UdpRobotEnd
+/// stands still when the planner goes silent.
 
 #include <atomic>
 #include <cstdint>
@@ -79,6 +82,8 @@ class UdpRobotLink final : public RobotLink {
   std::optional<StampedPose> latest_pose() override;
   void send(const reactive::ReactiveOutput& out, double t) override;
   void planner_status(planning::PlanStatus status) override;
+  /// Three stop commands (a datagram may be lost).
+  void stand_still(double t) override;
 
   /// A consistent copy of the counters.
   [[nodiscard]] link::LinkCounters counters() const;
@@ -100,6 +105,56 @@ class UdpRobotLink final : public RobotLink {
   std::atomic<std::uint64_t> sent_{0};
   std::uint32_t command_sequence_{0};  ///< reactive thread only.
   std::jthread thread_;
+};
+
+/// Options of UdpRobotEnd.
+struct UdpRobotOptions {
+  double command_timeout{0.2};  ///< [s] stand still after this long without a valid command, > 0.
+  double rate{200.0};           ///< [Hz] state packets, (0, 2000].
+  /// When set, the run also stops once this is set (e.g. by a signal handler).
+  const std::atomic<bool>* cancel{nullptr};
+};
+
+/// The robot end of the link (UdpRobotLink is the planner's): the simulated
+/// ALIP biped of a scenario (SimulatedRobot) behind the wire format, as the
+/// paper's whole-body simulator was. Commands arrive on the bound socket and
+/// are applied at the next touchdown; states go to the peer at the options'
+/// rate. Without a valid command for command_timeout it stands still until
+/// one comes. The mission's progress follows the states it sends.
+class UdpRobotEnd {
+ public:
+  /// @p config and @p truth as for run_lockstep; binds @p bind (throws
+  /// std::runtime_error when it cannot) and sends states to @p peer;
+  /// timestamps on @p clock. Throws ParameterError for invalid options.
+  UdpRobotEnd(const system::SimConfig& config, const system::TrueWorld& truth, const Endpoint& bind,
+              const Endpoint& peer, const RunClock& clock, UdpRobotOptions options = {});
+
+  /// Walks until the mission's goals are reached and then a stop command
+  /// arrives or the planner goes silent (kCompleted), c.system.time_limit
+  /// passes (kTimeout) or options.cancel is set (kCancelled); kInvalid, at
+  /// once, for a bad start or goal. The result has the true path and its
+  /// measures, no planning cycles and no commands. Call once.
+  [[nodiscard]] system::SimResult run();
+
+  [[nodiscard]] Endpoint local() const { return socket_.local(); }
+  /// After run(): the link's counters and the states sent.
+  [[nodiscard]] const link::LinkCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] std::uint64_t states_sent() const noexcept { return states_sent_; }
+
+ private:
+  /// Sends the newest pose estimate; returns it (nothing before the first).
+  std::optional<StampedPose> send_state();
+
+  const system::SimConfig& c_;
+  const system::TrueWorld& truth_;
+  RunClock clock_;
+  UdpRobotOptions options_;
+  UdpSocket socket_;
+  Endpoint peer_;
+  SimulatedRobot robot_;
+  link::LinkCounters counters_;
+  std::uint32_t sequence_{0};
+  std::uint64_t states_sent_{0};
 };
 
 }  // namespace clfnav::runtime

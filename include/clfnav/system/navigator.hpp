@@ -47,9 +47,11 @@ struct PlanStep {
 /// The result of a run that could not start.
 [[nodiscard]] SimResult invalid_run(std::string reason, RunMode mode);
 
-/// Why a run timed out: "<simulated-time|time> limit of T s reached with I of N goals".
-[[nodiscard]] std::string timeout_reason(double limit, std::size_t reached, std::size_t goals,
-                                         RunMode mode);
+/// The reason of a run stopped with @p status: for kTimeout "<simulated-time
+/// or time> limit of @p limit s reached with @p reached of @p goals goals", for
+/// kCancelled "the run was cancelled"; empty for the others.
+[[nodiscard]] std::string stop_reason(RunStatus status, double limit, std::size_t reached,
+                                      std::size_t goals, RunMode mode);
 
 class Navigator {
  public:

@@ -1,0 +1,123 @@
+#include <algorithm>
+#include <array>
+
+#include <clfnav/runtime/udp.hpp>
+#include <clfnav/system/navigator.hpp>
+
+namespace clfnav::runtime {
+
+UdpRobotEnd::UdpRobotEnd(const system::SimConfig& config, const system::TrueWorld& truth,
+                         const Endpoint& bind, const Endpoint& peer, const RunClock& clock,
+                         UdpRobotOptions options)
+    : c_(config),
+      truth_(truth),
+      clock_(clock),
+      options_(options),
+      socket_(bind),
+      peer_(peer),
+      robot_(config, truth, clock) {
+  if (!(options.command_timeout > 0.0))
+    throw ParameterError("UdpRobotOptions.command_timeout must be > 0");
+  if (!(options.rate > 0.0 && options.rate <= 2000.0))
+    throw ParameterError("UdpRobotOptions.rate = " + format_value(options.rate) +
+                         " Hz is invalid: must be in (0, 2000]");
+}
+
+std::optional<StampedPose> UdpRobotEnd::send_state() {
+  const std::optional<StampedPose> pose = robot_.latest_pose();
+  if (!pose) return pose;
+  link::StatePacket s;
+  s.sequence = ++sequence_;
+  s.timestamp = pose->t;
+  s.x = pose->pose.x;
+  s.y = pose->pose.y;
+  s.set_yaw(pose->pose.theta);
+  const auto bytes = link::encode(s);
+  if (socket_.send_to(peer_, bytes)) ++states_sent_;
+  return pose;
+}
+
+system::SimResult UdpRobotEnd::run() {
+  system::validate_config(c_);
+  const std::vector<Vec2> goals = system::mission_goals(c_);
+  if (auto why = system::check_mission(c_, truth_, goals))
+    return system::invalid_run(std::move(*why), system::RunMode::kRealtime);
+  robot_.start();
+  // The planner is the judge of failure; this end only sees the goals reached.
+  system::MissionProgress mission(goals, c_.system.goal_tolerance, c_.system.no_progress_time,
+                                  c_.turning != system::Turning::kNone);
+  link::SequenceFilter filter;
+  std::array<std::uint8_t, 2048> buffer{};
+  const double period = 1.0 / options_.rate;
+  double next_send = 0.0;
+  double last_command = 0.0;
+  bool silent = false;
+  bool reached = false;
+  double t = 0.0;
+  system::RunStatus status = system::RunStatus::kTimeout;
+  while (true) {
+    t = clock_.now();
+    if (options_.cancel != nullptr && options_.cancel->load()) {
+      status = system::RunStatus::kCancelled;
+      break;
+    }
+    if (t > c_.system.time_limit) break;
+    const std::size_t n = socket_.receive(buffer, std::max(0.0, next_send - t));
+    t = clock_.now();
+    if (n > 0) {
+      ++counters_.received;
+      link::WireError error = link::WireError::kSize;
+      std::optional<link::CommandPacket> cmd;
+      if (n <= buffer.size()) cmd = link::decode_command({buffer.data(), n}, error);
+      if (cmd && !filter.accept(cmd->sequence)) {
+        error = link::WireError::kSequence;
+        cmd.reset();
+      }
+      if (cmd) {
+        ++counters_.accepted;
+        reactive::ReactiveOutput out;
+        out.command = cmd->behavior == link::WireBehavior::kStop ? BodyCommand{} : cmd->command();
+        robot_.send(out, t);
+        last_command = t;
+        silent = false;
+        if (reached && cmd->behavior == link::WireBehavior::kStop) {
+          status = system::RunStatus::kCompleted;
+          break;
+        }
+      } else {
+        counters_.refuse(error);
+      }
+    }
+    if (reached && silent) {
+      status = system::RunStatus::kCompleted;  // the planner finished and went quiet
+      break;
+    }
+    if (!silent && t - last_command > options_.command_timeout) {
+      // The planner went silent: stand still until it is back.
+      silent = true;
+      ++counters_.timeouts;
+      filter.reset();
+      robot_.send(reactive::ReactiveOutput{}, t);
+    }
+    if (t >= next_send) {
+      next_send = t + period;
+      const std::optional<StampedPose> pose = send_state();
+      if (pose && !reached &&
+          mission.update(t, pose->pose.position()) == system::MissionProgress::Event::kCompleted)
+        reached = true;
+    }
+  }
+  robot_.stop();
+  system::SimResult r;
+  robot_.write(r);
+  r.mode = system::RunMode::kRealtime;
+  r.status = status;
+  r.reached_goal = r.mission_completed = reached;
+  r.goals_reached = mission.goal_index();
+  r.sim_time = t;
+  r.reason = system::stop_reason(status, c_.system.time_limit, r.goals_reached, goals.size(),
+                                 system::RunMode::kRealtime);
+  return r;
+}
+
+}  // namespace clfnav::runtime
