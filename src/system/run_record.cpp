@@ -20,18 +20,17 @@ Quantiles quantiles(std::vector<double> values) {
 
 RunRecord make_run_record(const SimConfig& config, const SimResult& r, std::string scenario,
                           double wall_time_s) {
-  RunRecord record;
-  record.scenario = std::move(scenario);
-  record.seed = config.seed;
-  record.mode = r.mode;
-  record.status = r.status;
-  record.reason = r.reason;
-  record.reached_goal = r.reached_goal;
-  record.mission_completed = r.mission_completed;
-  record.goals = mission_goals(config).size();
-  record.goals_reached = r.goals_reached;
-  record.time_s = r.sim_time;
-  record.wall_time_s = wall_time_s;
+  RunRecord record{.scenario = std::move(scenario),
+                   .seed = config.seed,
+                   .mode = r.mode,
+                   .status = r.status,
+                   .reason = r.reason,
+                   .reached_goal = r.reached_goal,
+                   .mission_completed = r.mission_completed,
+                   .goals = mission_goals(config).size(),
+                   .goals_reached = r.goals_reached,
+                   .time_s = r.sim_time,
+                   .wall_time_s = wall_time_s};
   if (r.true_path_measured) {
     record.distance_travelled_m = r.distance_travelled;
     record.collisions = r.collisions;

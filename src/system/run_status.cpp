@@ -1,29 +1,24 @@
+#include <array>
 #include <ostream>
 
 #include <clfnav/system/run_status.hpp>
 
 namespace clfnav::system {
 
+namespace {
+/// In RunStatus's order.
+constexpr std::array<std::string_view, 5> kStatusNames{"completed", "failed", "timeout",
+                                                       "cancelled", "invalid"};
+}  // namespace
+
 std::string_view to_string(RunStatus s) noexcept {
-  switch (s) {
-    case RunStatus::kCompleted:
-      return "completed";
-    case RunStatus::kFailed:
-      return "failed";
-    case RunStatus::kTimeout:
-      return "timeout";
-    case RunStatus::kCancelled:
-      return "cancelled";
-    case RunStatus::kInvalid:
-      return "invalid";
-  }
-  return "invalid";
+  const auto i = static_cast<std::size_t>(s);
+  return i < kStatusNames.size() ? kStatusNames[i] : "invalid";
 }
 
 std::optional<RunStatus> parse_run_status(std::string_view text) noexcept {
-  for (const RunStatus s : {RunStatus::kCompleted, RunStatus::kFailed, RunStatus::kTimeout,
-                            RunStatus::kCancelled, RunStatus::kInvalid}) {
-    if (to_string(s) == text) return s;
+  for (std::size_t i = 0; i < kStatusNames.size(); ++i) {
+    if (kStatusNames[i] == text) return static_cast<RunStatus>(i);
   }
   return std::nullopt;
 }

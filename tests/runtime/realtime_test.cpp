@@ -6,24 +6,18 @@
 #include <clfnav/runtime/realtime.hpp>
 #include <clfnav/system/components.hpp>
 
-#include "support/floor_world.hpp"
+#include "support/mission.hpp"
 
 namespace clfnav::runtime {
 namespace {
 
-/// 8 x 6 m flat floor with a small box beside the straight line.
 map::GridMap world() {
-  return test::floor_world(8.0, 6.0, test::Box{3.5, 4.0, 3.2, 4.5});
+  return test::box_floor();
 }
 
 system::SimConfig config(const map::GridMap& w) {
-  system::SimConfig c;
-  c.world = &w;
-  c.start = {1.5, 3.0, 0.0};
-  c.goals = {{5.0, 3.0}};
+  system::SimConfig c = test::box_floor_mission(w, 5, 40.0);
   c.clf.k_r2 = 1.0;  // walk briskly: the test runs in wall time
-  c.system.time_limit = 40.0;
-  c.seed = 5;
   return c;
 }
 

@@ -9,6 +9,7 @@
 #include <clfnav/runtime/udp.hpp>
 
 #include "support/floor_world.hpp"
+#include "support/mission.hpp"
 
 namespace clfnav::runtime {
 namespace {
@@ -167,14 +168,9 @@ TEST(UdpRobotLink, FaultyThenSilentRobotGetsStopCommandsInTime) {
 // (run_realtime over a UdpRobotLink) and the robot's (UdpRobotEnd, the
 // simulated biped), as `clfnav serve` and `clfnav robot` run them.
 TEST(UdpRobotEnd, TheTwoEndsCompleteAMissionOverLoopback) {
-  const map::GridMap w = test::floor_world(8.0, 6.0, test::Box{3.5, 4.0, 3.2, 4.5});
-  system::SimConfig c;
-  c.world = &w;
-  c.start = {1.5, 3.0, 0.0};
-  c.goals = {{5.0, 3.0}};
+  const map::GridMap w = test::box_floor();
+  system::SimConfig c = test::box_floor_mission(w, 5, 40.0);
   c.clf.k_r2 = 1.0;  // walk briskly: the test runs in wall time
-  c.system.time_limit = 40.0;
-  c.seed = 5;
   const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
   const RunClock clock;
   const Endpoint robot_at = [] {
@@ -203,10 +199,8 @@ TEST(UdpRobotEnd, TheTwoEndsCompleteAMissionOverLoopback) {
 }
 
 TEST(UdpRobotEnd, RefusesABadGoalAndStopsWhenCancelled) {
-  const map::GridMap w = test::floor_world(8.0, 6.0, test::Box{3.5, 4.0, 3.2, 4.5});
-  system::SimConfig c;
-  c.world = &w;
-  c.start = {1.5, 3.0, 0.0};
+  const map::GridMap w = test::box_floor();
+  system::SimConfig c = test::box_floor_mission(w, 1, 60.0);
   c.goals = {{3.7, 4.0}};  // inside the box
   const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
   const RunClock clock;

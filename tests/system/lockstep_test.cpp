@@ -7,6 +7,7 @@
 #include <clfnav/worlds/worlds.hpp>
 
 #include "support/floor_world.hpp"
+#include "support/mission.hpp"
 
 namespace clfnav::system {
 namespace {
@@ -17,13 +18,7 @@ map::GridMap world() {
 }
 
 SimConfig config(const map::GridMap& w) {
-  SimConfig c;
-  c.world = &w;
-  c.start = {2.0, 5.0, 0.0};
-  c.goals = {{11.0, 5.0}};
-  c.system.time_limit = 200.0;
-  c.seed = 3;
-  return c;
+  return test::mission(w, {2.0, 5.0, 0.0}, {11.0, 5.0}, 3, 200.0);
 }
 
 TEST(Lockstep, ReachesTheGoalAroundTheBoxWithoutCollisions) {

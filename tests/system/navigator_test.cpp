@@ -8,24 +8,17 @@
 #include <clfnav/system/navigator.hpp>
 #include <clfnav/system/simulated_biped.hpp>
 
-#include "support/floor_world.hpp"
+#include "support/mission.hpp"
 
 namespace clfnav::system {
 namespace {
 
-/// 8 x 6 m flat floor with a small box beside the straight line.
 map::GridMap world() {
-  return test::floor_world(8.0, 6.0, test::Box{3.5, 4.0, 3.2, 4.5});
+  return test::box_floor();
 }
 
 SimConfig config(const map::GridMap& w) {
-  SimConfig c;
-  c.world = &w;
-  c.start = {1.5, 3.0, 0.0};
-  c.goals = {{5.0, 3.0}};
-  c.system.time_limit = 60.0;
-  c.seed = 11;
-  return c;
+  return test::box_floor_mission(w, 11, 60.0);
 }
 
 planning::StopCondition budget(const SimConfig& c) {
@@ -37,13 +30,18 @@ planning::StopCondition budget(const SimConfig& c) {
 constexpr double kTick = 1.0 / 300.0;
 constexpr int kTicksPerCycle = 60;  // 5 Hz planning, 300 Hz reactive
 
-// The lockstep scheduler's way: both steps on one thread and one clock, the
-// plan handed over at once.
-TEST(Navigator, DrivesAMissionFromOneThread) {
+/// A mission on the small floor and the simulated biped that walks it.
+class NavigatorRun : public ::testing::Test {
+ protected:
   const map::GridMap w = world();
   const SimConfig c = config(w);
-  const TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
-  SimulatedBiped robot(c, truth);
+  const TrueWorld truth{w, c.map.terrain, c.robot.footprint_radius};
+  SimulatedBiped robot{c, truth};
+};
+
+// The lockstep scheduler's way: both steps on one thread and one clock, the
+// plan handed over at once.
+TEST_F(NavigatorRun, DrivesAMissionFromOneThread) {
   Navigator navigator(c, RunMode::kLockstep);
   ASSERT_EQ(navigator.goals().size(), 1u);
   BodyCommand command;
@@ -81,11 +79,7 @@ TEST(Navigator, DrivesAMissionFromOneThread) {
 // The real-time scheduler's way: the plan step on a thread of its own,
 // running while the react steps go on; what crosses between them (the
 // ReactiveState one way, the PlanStep the other) under the scheduler's lock.
-TEST(Navigator, DrivesAMissionFromTwoThreads) {
-  const map::GridMap w = world();
-  const SimConfig c = config(w);
-  const TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
-  SimulatedBiped robot(c, truth);
+TEST_F(NavigatorRun, DrivesAMissionFromTwoThreads) {
   Navigator navigator(c, RunMode::kRealtime);
   std::mutex mutex;
   std::condition_variable wake;

@@ -10,7 +10,7 @@
 #include <clfnav/system/run_record.hpp>
 #include <clfnav/system/run_status.hpp>
 
-#include "support/floor_world.hpp"
+#include "support/mission.hpp"
 
 namespace clfnav::system {
 namespace {
@@ -84,17 +84,11 @@ std::set<std::string> keys(const nlohmann::json& j) {
 }
 
 SimConfig config(const map::GridMap& w) {
-  SimConfig c;
-  c.world = &w;
-  c.start = {1.5, 3.0, 0.0};
-  c.goals = {{5.0, 3.0}};
-  c.system.time_limit = 60.0;
-  c.seed = 7;
-  return c;
+  return test::box_floor_mission(w, 7, 60.0);
 }
 
 TEST(RunRecord, ALockstepRunHasEveryKeyWithNullsForWhatItDoesNotMeasure) {
-  const map::GridMap w = test::floor_world(8.0, 6.0, test::Box{3.5, 4.0, 3.2, 4.5});
+  const map::GridMap w = test::box_floor();
   const SimConfig c = config(w);
   const SimResult r = run_lockstep(c);
   ASSERT_EQ(r.status, RunStatus::kCompleted) << r.reason;
@@ -156,7 +150,7 @@ TEST(RunRecord, ARealTimeLinkEndWithoutTheTruePathWritesNulls) {
 }
 
 TEST(RunRecord, AnInvalidRunHasNoTruePath) {
-  const map::GridMap w = test::floor_world(8.0, 6.0, test::Box{3.5, 4.0, 3.2, 4.5});
+  const map::GridMap w = test::box_floor();
   SimConfig c = config(w);
   c.goals = {{3.7, 4.0}};  // inside the box
   const SimResult r = run_lockstep(c);

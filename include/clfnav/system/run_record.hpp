@@ -70,22 +70,22 @@ struct RunRecord {
   double time_s{0.0};       ///< [s] the run's time: simulated (lockstep) or wall (real time).
   double wall_time_s{0.0};  ///< [s] wall time of the whole run.
   /// The true path (nothing when the program sees pose estimates only: serve).
-  std::optional<double> distance_travelled_m;
-  std::optional<std::size_t> collisions;
-  std::optional<double> min_clearance_m;  ///< also nothing when not finite (no sample).
+  std::optional<double> distance_travelled_m{};
+  std::optional<std::size_t> collisions{};
+  std::optional<double> min_clearance_m{};  ///< also nothing when not finite (no sample).
   std::size_t planner_cycles{0};
-  Quantiles planner_cycle_ms;
-  Quantiles planner_iterations;
-  std::vector<std::pair<std::string, std::size_t>> planner_statuses;  ///< cycles per PlanStatus.
+  Quantiles planner_cycle_ms{};
+  Quantiles planner_iterations{};
+  std::vector<std::pair<std::string, std::size_t>> planner_statuses{};  ///< cycles per PlanStatus.
   std::size_t reactive_ticks{0};
-  Quantiles reactive_tick_us;
-  std::size_t stop_commands{0};      ///< reactive ticks whose behaviour was stop.
-  std::optional<LoopTiming> timing;  ///< real time only.
+  Quantiles reactive_tick_us{};
+  std::size_t stop_commands{0};        ///< reactive ticks whose behaviour was stop.
+  std::optional<LoopTiming> timing{};  ///< real time only.
   double max_abs_dvx{0.0}, max_abs_dvy{0.0}, max_abs_dyaw_rate{0.0};
-  std::vector<double> waypose_switch_jumps;
+  std::vector<double> waypose_switch_jumps{};
   std::size_t stop_and_go_events{0};
-  std::optional<GlobalRecord> global;  ///< when the global layer ran.
-  std::optional<LinkRecord> link;      ///< the ends of the UDP link.
+  std::optional<GlobalRecord> global{};  ///< when the global layer ran.
+  std::optional<LinkRecord> link{};      ///< the ends of the UDP link.
 };
 
 /// The record of @p r, a run of @p config (seed, goals, global layer) on the

@@ -1,0 +1,38 @@
+#pragma once
+// The missions of the runner tests (lockstep, Navigator, real time, UDP):
+// a go-to-goal configuration of the system, and the small world most of
+// them walk.
+#include <cstdint>
+
+#include <clfnav/system/lockstep.hpp>
+
+#include "support/floor_world.hpp"
+
+namespace clfnav::test {
+
+/// The system going from @p start to @p goal on @p world (which must
+/// outlive the configuration) within @p time_limit [s], seeded with @p seed.
+inline system::SimConfig mission(const map::GridMap& world, Pose2 start, Vec2 goal,
+                                 std::uint64_t seed, double time_limit) {
+  system::SimConfig c;
+  c.world = &world;
+  c.start = start;
+  c.goals = {goal};
+  c.system.time_limit = time_limit;
+  c.seed = seed;
+  return c;
+}
+
+/// 8 x 6 m flat floor with a small box beside the straight line of
+/// box_floor_mission().
+inline map::GridMap box_floor() {
+  return floor_world(8.0, 6.0, Box{3.5, 4.0, 3.2, 4.5});
+}
+
+/// From (1.5, 3) to (5, 3) on box_floor() @p world.
+inline system::SimConfig box_floor_mission(const map::GridMap& world, std::uint64_t seed,
+                                           double time_limit) {
+  return mission(world, {1.5, 3.0, 0.0}, {5.0, 3.0}, seed, time_limit);
+}
+
+}  // namespace clfnav::test
