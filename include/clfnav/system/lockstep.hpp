@@ -6,7 +6,9 @@
 /// towards the current waypose) and the ALIP biped (commands read at each
 /// touchdown), all scheduled on one clock, so a run is reproducible from its seed.
 /// Only the local map reaches the planner; collisions are measured on the
-/// robot's true trajectory against the true world.
+/// robot's true trajectory against the true world. The system is a
+/// Navigator (navigator.hpp) and the robot a SimulatedBiped
+/// (simulated_biped.hpp); run_lockstep is their clock.
 
 #include <cstdint>
 #include <memory>

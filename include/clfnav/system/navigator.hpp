@@ -7,7 +7,9 @@
 /// global layer, the reactive controller, the mission's progress, the
 /// command metrics and the run's record — and offers a plan step and a
 /// react step; a scheduler owns only the clock, the threads, the locks and
-/// the deadlines. It has no threads and does no I/O.
+/// the deadlines. It has no threads and does no I/O. The robot is not part
+/// of it: the pose estimates come from the robot, with their noise
+/// (SimulatedBiped's pose-noise model in simulation, shared by both runners).
 ///
 /// The plan step and the react step touch disjoint state: a scheduler may
 /// run them on two threads at once, each step on one thread at a time, and
@@ -57,17 +59,16 @@ class Navigator {
  public:
   /// @p config must outlive the object, and its start and goals pass
   /// check_mission() (else the run is invalid_run()); throws ParameterError
-  /// for invalid parameters. @p mode: the
-  /// clock the scheduler keeps (named in the record and the reasons).
+  /// for invalid parameters. @p mode: the clock the scheduler keeps (named
+  /// in the result and the reasons).
   Navigator(const SimConfig& config, RunMode mode);
 
   // --- the plan step (the planning loop) --------------------------------
 
   /// One planning cycle at time @p t from the pose estimate @p estimate,
-  /// towards the goal of @p state (which must be before the last goal's
-  /// end: state.goal_index < goals().size()), following on from the plan the
-  /// robot follows there. @p stop is the scheduler's budget; @p improved as
-  /// PlanningCycle::run. The cycle is recorded.
+  /// towards the goal of @p state (state.goal_index < goals().size()),
+  /// following on from the plan the robot follows there. @p stop is the scheduler's budget; @p
+  /// improved as PlanningCycle::run. The cycle is recorded.
   PlanStep plan(double t, const Pose2& estimate, const ReactiveState& state,
                 const planning::StopCondition& stop, const PlanningCycle::PlanSink& improved = {});
   /// The planning cycle (for the plan step's thread: e.g. the tree to draw).
