@@ -43,6 +43,8 @@ clfnav_add_tests(mission LINK clfnav::mission TESTS subgoal)
 clfnav_add_tests(mission LINK clfnav::mission clfnav::worlds TESTS intersections)
 clfnav_add_tests(system LINK clfnav::system clfnav::worlds TESTS lockstep)
 clfnav_add_tests(system LINK clfnav::system TESTS components global_layer)
+clfnav_add_tests(system LINK clfnav::system nlohmann_json::nlohmann_json TESTS run_record)
+clfnav_add_tests(system LINK clfnav::system Threads::Threads TESTS navigator)
 clfnav_add_tests(runtime LINK clfnav::runtime TESTS realtime udp)
 clfnav_add_tests(link LINK clfnav::link TESTS wire)
 

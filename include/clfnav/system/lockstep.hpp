@@ -6,7 +6,9 @@
 /// towards the current waypose) and the ALIP biped (commands read at each
 /// touchdown), all scheduled on one clock, so a run is reproducible from its seed.
 /// Only the local map reaches the planner; collisions are measured on the
-/// robot's true trajectory against the true world.
+/// robot's true trajectory against the true world. The system is a
+/// Navigator (navigator.hpp) and the robot a SimulatedBiped
+/// (simulated_biped.hpp); run_lockstep is their clock.
 
 #include <cstdint>
 #include <memory>
@@ -23,6 +25,7 @@
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/sim/alip.hpp>
 #include <clfnav/system/components.hpp>
+#include <clfnav/system/run_status.hpp>
 
 namespace clfnav::system {
 
@@ -139,9 +142,13 @@ struct CommandSample {
 struct SimResult {
   bool reached_goal{false};       ///< the final goal was reached.
   bool mission_completed{false};  ///< every goal was reached in order.
-  std::string status;             ///< "completed", "failed", "timeout" or "invalid".
-  std::string reason;             ///< for a person; empty when completed.
-  double sim_time{0.0};
+  RunStatus status{RunStatus::kInvalid};
+  std::string reason;  ///< for a person; empty when completed.
+  RunMode mode{RunMode::kLockstep};
+  double sim_time{0.0};  ///< [s] of the last reactive tick: simulated (lockstep) or wall time.
+  /// distance_travelled, collisions and min_clearance were measured on the
+  /// true path (not by a runner that sees pose estimates only: serve).
+  bool true_path_measured{false};
   double distance_travelled{0.0};
   std::size_t collisions{0};  ///< entries of the true footprint into blocked cells.
   double min_clearance{0.0};  ///< [m] smallest clearance minus footprint along the true path.
@@ -166,15 +173,10 @@ struct SimResult {
   std::size_t stop_and_go_events{0};
 };
 
-/// Runs the system in lockstep simulated time. Throws ParameterError for
-/// invalid parameters; bad starts and goals end the run with status
-/// "invalid" and a reason.
+/// Runs the system (a Navigator, navigator.hpp) with the simulated biped in
+/// lockstep simulated time. Throws ParameterError for invalid parameters;
+/// bad starts and goals end the run with status kInvalid and a reason.
 [[nodiscard]] SimResult run_lockstep(const SimConfig& config);
-
-/// Moves what @p planning learnt (sub-goals, turns, recoveries, the global
-/// layer's memory and field, the last tree) into @p r: both runners end so,
-/// and the cycle is not used afterwards.
-void collect_planning_record(PlanningCycle&& planning, SimResult& r);
 
 /// The edges of @p tree as polylines (for drawing).
 [[nodiscard]] std::vector<std::vector<Vec2>> tree_edges(const planning::Tree& tree);
