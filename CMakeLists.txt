@@ -54,13 +54,15 @@ clfnav_add_module(system DEPENDS clfnav_planning clfnav_reactive clfnav_mission 
                   PRIVATE_DEPENDS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 clfnav_add_module(link DEPENDS clfnav_core)
 clfnav_add_module(runtime DEPENDS clfnav_system clfnav_link Threads::Threads)
-clfnav_add_module(io DEPENDS clfnav_map clfnav_worlds clfnav_clf clfnav_sim clfnav_planning clfnav_system PRIVATE_DEPENDS yaml-cpp PNG::PNG)
+clfnav_add_module(io DEPENDS clfnav_map PRIVATE_DEPENDS yaml-cpp PNG::PNG)
+# Scenario files on top: the YAML archive of every parameter section, --set, the schema, worlds.
+clfnav_add_module(scenario DEPENDS clfnav_io clfnav_worlds clfnav_system PRIVATE_DEPENDS yaml-cpp)
 clfnav_add_module(viz DEPENDS clfnav_core PRIVATE_DEPENDS PkgConfig::CAIRO)
 
 # The umbrella target users link: clfnav::clfnav.
 add_library(clfnav INTERFACE)
 add_library(clfnav::clfnav ALIAS clfnav)
-target_link_libraries(clfnav INTERFACE clfnav_core clfnav_clf clfnav_sim clfnav_map clfnav_worlds clfnav_global clfnav_planning clfnav_reactive clfnav_mission clfnav_system clfnav_link clfnav_runtime clfnav_io clfnav_viz)
+target_link_libraries(clfnav INTERFACE clfnav_core clfnav_clf clfnav_sim clfnav_map clfnav_worlds clfnav_global clfnav_planning clfnav_reactive clfnav_mission clfnav_system clfnav_link clfnav_runtime clfnav_io clfnav_scenario clfnav_viz)
 install(TARGETS clfnav EXPORT clfnavTargets)
 
 if(CLFNAV_BUILD_APPS)

@@ -26,8 +26,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <clfnav/io/scenario.hpp>
 #include <clfnav/planning/planner.hpp>
+#include <clfnav/scenario/scenario.hpp>
 
 namespace {
 
@@ -53,9 +53,9 @@ struct Run {
 };
 
 Problem make_problem(const std::string& scenario) {
-  const io::Scenario s =
-      io::load_scenario(std::string(CLFNAV_SOURCE_DIR) + "/scenarios/" + scenario);
-  const io::LoadedWorld w = io::load_world(s);
+  const scenario::Scenario s =
+      scenario::load_scenario(std::string(CLFNAV_SOURCE_DIR) + "/scenarios/" + scenario);
+  const scenario::LoadedWorld w = scenario::load_world(s);
   map::LocalMapParams mp = w.map_params;
   mp.side = 8.0;
   Problem p{s.name,

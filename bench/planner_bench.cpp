@@ -7,8 +7,8 @@
 #include <benchmark/benchmark.h>
 
 #include <clfnav/core/random.hpp>
-#include <clfnav/io/scenario.hpp>
 #include <clfnav/planning/planner.hpp>
+#include <clfnav/scenario/scenario.hpp>
 
 namespace {
 
@@ -21,9 +21,9 @@ struct Problem {
 };
 
 Problem problem(const std::string& scenario) {
-  const io::Scenario s =
-      io::load_scenario(std::string(CLFNAV_SOURCE_DIR) + "/scenarios/" + scenario);
-  const io::LoadedWorld w = io::load_world(s);
+  const scenario::Scenario s =
+      scenario::load_scenario(std::string(CLFNAV_SOURCE_DIR) + "/scenarios/" + scenario);
+  const scenario::LoadedWorld w = scenario::load_world(s);
   map::LocalMapParams mp = w.map_params;
   mp.side = 8.0;
   Problem p{map::LocalMapBuilder(mp).build(w.map, w.start), w.start, {}};

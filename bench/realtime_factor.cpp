@@ -24,7 +24,7 @@
 #include <utility>
 #include <vector>
 
-#include <clfnav/io/scenario.hpp>
+#include <clfnav/scenario/scenario.hpp>
 #include <clfnav/system/lockstep.hpp>
 
 namespace {
@@ -119,11 +119,11 @@ int main(int argc, char** argv) {
   for (std::size_t v = 0; v < variants.size(); ++v)
     for (std::size_t b : budgets)
       for (std::size_t k : stalls) columns.push_back({b, k, v});
-  const auto apply = [](clfnav::io::Scenario& scene, const std::string& overrides) {
+  const auto apply = [](clfnav::scenario::Scenario& scene, const std::string& overrides) {
     for (const std::string& kv : split_overrides(overrides)) {
       const std::size_t eq = kv.find('=');
-      clfnav::io::apply_override(scene, std::string_view(kv).substr(0, eq),
-                                 std::string_view(kv).substr(eq + 1));
+      clfnav::scenario::apply_override(scene, std::string_view(kv).substr(0, eq),
+                                       std::string_view(kv).substr(eq + 1));
     }
   };
   std::printf("| scenario |");
@@ -135,22 +135,22 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < columns.size(); ++k) std::printf(" --- | --- |");
   std::printf("\n");
   for (const std::string& file : files) {
-    clfnav::io::Scenario s = clfnav::io::load_scenario(file);
+    clfnav::scenario::Scenario s = clfnav::scenario::load_scenario(file);
     for (const std::string& kv : sets) apply(s, kv);
-    std::vector<clfnav::io::Scenario> scenes(variants.size(), s);
-    std::vector<clfnav::io::LoadedWorld> worlds;
+    std::vector<clfnav::scenario::Scenario> scenes(variants.size(), s);
+    std::vector<clfnav::scenario::LoadedWorld> worlds;
     for (std::size_t v = 0; v < variants.size(); ++v) {
       apply(scenes[v], variants[v]);
-      worlds.push_back(clfnav::io::load_world(scenes[v]));
+      worlds.push_back(clfnav::scenario::load_world(scenes[v]));
     }
     std::printf("| %s |", s.name.c_str());
     std::vector<std::vector<double>> factors(columns.size()), shares(columns.size());
     // Repeats interleave the columns, so that they share the machine's moods.
     for (int r = 0; r < repeats; ++r) {
       for (std::size_t col = 0; col < columns.size(); ++col) {
-        const clfnav::io::Scenario& scene = scenes[columns[col].variant];
+        const clfnav::scenario::Scenario& scene = scenes[columns[col].variant];
         clfnav::system::SimConfig c =
-            clfnav::io::make_sim_config(scene, worlds[columns[col].variant], scene.seed);
+            clfnav::scenario::make_sim_config(scene, worlds[columns[col].variant], scene.seed);
         c.system.time_limit = std::min(seconds, scene.time_limit);
         c.system.planner_iterations = columns[col].iterations;
         c.system.planner_stall_iterations = columns[col].stall;

@@ -7,7 +7,7 @@ endif()
 
 foreach(name pgm png ros_yaml movingai_map movingai_scen csv scenario)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE clfnav::io)
+  target_link_libraries(fuzz_${name} PRIVATE clfnav::io clfnav::scenario)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   clfnav_set_warnings(fuzz_${name})

@@ -5,13 +5,13 @@
 #include <span>
 #include <string_view>
 
-#include <clfnav/io/scenario.hpp>
+#include <clfnav/scenario/scenario.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   [[maybe_unused]] const std::string_view text(reinterpret_cast<const char*>(data), size);
   [[maybe_unused]] const std::span<const std::uint8_t> bytes(data, size);
   try {
-    (void)clfnav::io::parse_scenario(text, "fuzz.yaml", "");
+    (void)clfnav::scenario::parse_scenario(text, "fuzz.yaml", "");
   } catch (const clfnav::io::FormatError&) {
   }
   return 0;

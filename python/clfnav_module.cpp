@@ -15,9 +15,9 @@
 
 #include <clfnav/clf/clf.hpp>
 #include <clfnav/clf/rollout.hpp>
-#include <clfnav/io/scenario.hpp>
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/planner.hpp>
+#include <clfnav/scenario/scenario.hpp>
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/system/run_record.hpp>
 #include <clfnav/viz/canvas.hpp>
@@ -145,7 +145,7 @@ PYBIND11_MODULE(clfnav, m) {
   python::bind_params<mission::BranchParams>(m, "BranchParams",
                                              "Intersections and turn missions (branches).");
   m.def(
-      "parameter_names", [] { return io::parameter_names(); },
+      "parameter_names", [] { return scenario::parameter_names(); },
       "Every 'section.key' a scenario, simulate(overrides=...) and clfnav --set take.");
 
   m.def(
@@ -212,7 +212,7 @@ PYBIND11_MODULE(clfnav, m) {
            "A map from an elevation array [m] (NaN: unknown) and an optional obstacle array "
            "(1: obstacle).")
       .def_static(
-          "load", [](const std::string& path) { return io::load_map_input(path, {}).map; },
+          "load", [](const std::string& path) { return scenario::load_map_input(path, {}).map; },
           py::arg("path"), "Loads a scenario, ROS map YAML, Moving AI .map, heightmap or CSV grid.")
       .def_property_readonly("resolution",
                              [](const map::GridMap& g) { return g.geometry().resolution; })
@@ -351,16 +351,16 @@ PYBIND11_MODULE(clfnav, m) {
   m.def(
       "simulate",
       [](const std::string& scenario_path, py::object seed, std::vector<std::string> overrides) {
-        io::Scenario s = io::load_scenario(scenario_path);
+        scenario::Scenario s = scenario::load_scenario(scenario_path);
         for (const std::string& o : overrides) {
           const std::size_t eq = o.find('=');
           if (eq == std::string::npos)
             throw py::value_error("override '" + o + "' is not KEY=VALUE");
-          io::apply_override(s, o.substr(0, eq), o.substr(eq + 1));
+          scenario::apply_override(s, o.substr(0, eq), o.substr(eq + 1));
         }
         const std::uint64_t sd = seed.is_none() ? s.seed : seed.cast<std::uint64_t>();
-        const io::LoadedWorld world = io::load_world(s);
-        const system::SimConfig config = io::make_sim_config(s, world, sd);
+        const scenario::LoadedWorld world = scenario::load_world(s);
+        const system::SimConfig config = scenario::make_sim_config(s, world, sd);
         system::SimResult r;
         const auto t0 = std::chrono::steady_clock::now();
         {

@@ -2,7 +2,7 @@
 # node is its own C++17 target that sees clfnav only through the ROS-free
 # navigator.hpp; navigator.cpp is C++20 like the rest of clfnav.
 add_library(clfnav_ros_navigator STATIC navigator.cpp)
-target_link_libraries(clfnav_ros_navigator PRIVATE clfnav::runtime clfnav::io)
+target_link_libraries(clfnav_ros_navigator PRIVATE clfnav::runtime clfnav::scenario)
 clfnav_set_warnings(clfnav_ros_navigator)
 
 add_executable(clfnav_node node.cpp)

@@ -10,15 +10,15 @@
 #include <stdexcept>
 #include <thread>
 
-#include <clfnav/io/scenario.hpp>
 #include <clfnav/runtime/realtime.hpp>
+#include <clfnav/scenario/scenario.hpp>
 
 namespace clfnav_ros {
 
 using namespace clfnav;
 
 struct Navigator::Impl final : runtime::RobotLink {
-  io::Scenario scenario;
+  scenario::Scenario scenario;
   mutable std::mutex mutex;  ///< guards everything below but the mission thread.
   std::optional<map::GridMap> map;
   std::optional<std::pair<Pose2, std::chrono::steady_clock::time_point>> pose;
@@ -84,16 +84,20 @@ Navigator::Navigator(const std::string& scenario,
                      const std::vector<std::pair<std::string, std::string>>& params)
     : impl_(std::make_unique<Impl>()) {
   try {
-    if (!scenario.empty()) impl_->scenario = io::load_scenario(scenario);
-    for (const auto& [key, value] : params) io::apply_override(impl_->scenario, key, value);
+    if (!scenario.empty()) impl_->scenario = scenario::load_scenario(scenario);
+    for (const auto& [key, value] : params) scenario::apply_override(impl_->scenario, key, value);
   } catch (const std::exception& e) {
     throw std::invalid_argument(e.what());
   }
 }
 
-Navigator::~Navigator() { impl_->stop_mission(); }
+Navigator::~Navigator() {
+  impl_->stop_mission();
+}
 
-std::vector<std::string> Navigator::parameter_names() { return io::parameter_names('/'); }
+std::vector<std::string> Navigator::parameter_names() {
+  return scenario::parameter_names('/');
+}
 
 void Navigator::set_map(const Grid& grid) {
   if (grid.width <= 0 || grid.height <= 0 ||
@@ -142,11 +146,11 @@ bool Navigator::set_goal(double x, double y, std::string& why) {
   impl_->clock = runtime::RunClock();
   impl_->mission = std::jthread([this, x, y, start = *start] {
     Impl& s = *impl_;
-    io::LoadedWorld world{*s.map, start, {{x, y}}, s.scenario.map};
+    scenario::LoadedWorld world{*s.map, start, {{x, y}}, s.scenario.map};
     system::SimConfig config;
     std::string status, reason;
     try {
-      config = io::make_sim_config(s.scenario, world, s.scenario.seed);
+      config = scenario::make_sim_config(s.scenario, world, s.scenario.seed);
       config.goals = {{x, y}};
       const system::TrueWorld truth(world.map, config.map.terrain, config.robot.footprint_radius);
       runtime::RealtimeOptions options;
@@ -170,7 +174,9 @@ bool Navigator::set_goal(double x, double y, std::string& why) {
   return true;
 }
 
-void Navigator::cancel() { impl_->stop_mission(); }
+void Navigator::cancel() {
+  impl_->stop_mission();
+}
 
 void Navigator::on_command(std::function<void(const Command&)> callback) {
   const std::lock_guard<std::mutex> lock(impl_->mutex);
@@ -187,7 +193,11 @@ PlanView Navigator::plan_view() const {
   return impl_->view;
 }
 
-double Navigator::reactive_rate() const { return impl_->scenario.reactive.rate; }
-double Navigator::planner_rate() const { return impl_->scenario.system.planner_rate; }
+double Navigator::reactive_rate() const {
+  return impl_->scenario.reactive.rate;
+}
+double Navigator::planner_rate() const {
+  return impl_->scenario.system.planner_rate;
+}
 
 }  // namespace clfnav_ros

@@ -35,7 +35,7 @@ clfnav_add_tests(map LINK clfnav::map TESTS grid terrain raycast local_map segme
 clfnav_add_tests(worlds LINK clfnav::worlds TESTS worlds)
 clfnav_add_tests(global LINK clfnav::global TESTS memory cost_to_go)
 clfnav_add_tests(io LINK clfnav::io PNG::PNG TESTS formats)
-clfnav_add_tests(io LINK clfnav::io TESTS scenario parameters)
+clfnav_add_tests(scenario LINK clfnav::scenario TESTS scenario parameters)
 clfnav_add_tests(planning LINK clfnav::planning TESTS planner escape)
 clfnav_add_tests(reactive LINK clfnav::reactive TESTS controller safety)
 clfnav_add_tests(reactive LINK clfnav::reactive clfnav::planning TESTS tracking)

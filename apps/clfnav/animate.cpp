@@ -14,7 +14,7 @@
 
 namespace clfnav::app {
 
-viz::Bounds run_view(const map::GridMap& truth, const io::LoadedWorld& world,
+viz::Bounds run_view(const map::GridMap& truth, const scenario::LoadedWorld& world,
                      const system::SimResult& r) {
   std::vector<Vec2> points{world.start.position()};
   points.insert(points.end(), world.goals.begin(), world.goals.end());
@@ -23,7 +23,7 @@ viz::Bounds run_view(const map::GridMap& truth, const io::LoadedWorld& world,
 }
 
 void write_animation(const std::string& path, const map::GridMap& truth,
-                     const io::LoadedWorld& world, const system::SimResult& r,
+                     const scenario::LoadedWorld& world, const system::SimResult& r,
                      const std::string& title, double frame_dt, int fps) {
   if (r.trajectory.empty()) throw std::runtime_error("animation: the run has no trajectory");
   const viz::Bounds view = run_view(truth, world, r);

@@ -10,9 +10,9 @@
 
 #include <clfnav/global/cost_to_go.hpp>
 #include <clfnav/global/memory.hpp>
-#include <clfnav/io/scenario.hpp>
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/params.hpp>
+#include <clfnav/scenario/scenario.hpp>
 #include <clfnav/system/global_layer.hpp>
 
 #include "clfnav/cli_util.hpp"
@@ -37,7 +37,8 @@ struct MapOptions {
   std::string footprint{"0.2"};
 };
 
-void draw_overlays(viz::Axes& axes, const io::MapInput& in, const std::optional<Pose2>& pose) {
+void draw_overlays(viz::Axes& axes, const scenario::MapInput& in,
+                   const std::optional<Pose2>& pose) {
   if (in.start) {
     axes.dot(in.start->position(), 5.0, {0.1, 0.6, 0.1});
     axes.arrow(in.start->position(), in.start->theta, 0.8, {0.1, 0.6, 0.1}, 2.0);
@@ -105,7 +106,7 @@ int run_map(const MapOptions& o) {
     field_goal = Vec2{p[0], p[1]};
   }
 
-  io::MapInput in = io::load_map_input(o.input, file);
+  scenario::MapInput in = scenario::load_map_input(o.input, file);
   map::compute_derived_layers(in.map, in.map_params.terrain);
   const map::GridGeometry& g = in.map.geometry();
 
@@ -242,7 +243,7 @@ std::function<int()> add_schema_command(CLI::App& app) {
   app.add_subcommand(
       "schema", "Print the scenario-file reference (Markdown; docs/scenario.md is its output)");
   return [] {
-    std::cout << io::scenario_schema_markdown();
+    std::cout << scenario::scenario_schema_markdown();
     return kExitOk;
   };
 }

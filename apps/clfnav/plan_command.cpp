@@ -9,8 +9,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <clfnav/io/scenario.hpp>
 #include <clfnav/planning/planner.hpp>
+#include <clfnav/scenario/scenario.hpp>
 #include <clfnav/system/components.hpp>
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/viz/path.hpp>
@@ -108,7 +108,7 @@ int run_plan(const PlanOptions& o) {
   if (!o.time_budget.empty() && !o.iterations.empty()) {
     throw UsageError("--time-budget and --iterations: give one, not both");
   }
-  io::Scenario scenario = io::load_scenario(o.scenario);
+  scenario::Scenario scenario = scenario::load_scenario(o.scenario);
   apply_overrides(scenario, o.overrides);
   planning::StopCondition stop;
   if (!o.iterations.empty()) {
@@ -122,10 +122,10 @@ int run_plan(const PlanOptions& o) {
     require_positive_option("--time-budget", stop.time_budget);
   }
   const std::uint64_t seed = parse_seed(o.seed, scenario.seed);
-  const io::LoadedWorld world = io::load_world(scenario);
+  const scenario::LoadedWorld world = scenario::load_world(scenario);
   // The same goal choice as simulate, serve and the ROS node: one planning
   // cycle of the system (local map, global layer or sub-goal finder, CLF-RRT*).
-  const system::SimConfig config = io::make_sim_config(scenario, world, seed);
+  const system::SimConfig config = scenario::make_sim_config(scenario, world, seed);
   system::PlanningCycle cycle(config);
   system::CycleRecord record;
   (void)cycle.run(0.0, world.start, system::mission_goals(config).front(), nullptr, 0, stop, seed,

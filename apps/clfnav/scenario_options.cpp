@@ -8,11 +8,11 @@
 
 namespace clfnav::app {
 
-void apply_overrides(io::Scenario& scenario, const std::vector<std::string>& overrides) {
+void apply_overrides(scenario::Scenario& scenario, const std::vector<std::string>& overrides) {
   for (const std::string& kv : overrides) {
     const std::size_t eq = kv.find('=');
     if (eq == std::string::npos) throw UsageError(fmt::format("--set: '{}' must be KEY=VALUE", kv));
-    io::apply_override(scenario, kv.substr(0, eq), kv.substr(eq + 1));
+    scenario::apply_override(scenario, kv.substr(0, eq), kv.substr(eq + 1));
   }
 }
 

@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include <clfnav/io/scenario.hpp>
 #include <clfnav/runtime/realtime.hpp>
+#include <clfnav/scenario/scenario.hpp>
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/viz/path.hpp>
 
@@ -49,8 +49,9 @@ void write_csvs(const std::string& dir, const system::SimResult& r) {
   }
 }
 
-void draw_run(const std::string& path, const map::GridMap& truth, const io::LoadedWorld& world,
-              const system::SimResult& r, const std::string& title) {
+void draw_run(const std::string& path, const map::GridMap& truth,
+              const scenario::LoadedWorld& world, const system::SimResult& r,
+              const std::string& title) {
   const viz::Bounds view = run_view(truth, world, r);
   const double aspect = (view.y_max - view.y_min) / (view.x_max - view.x_min);
   const int w = 1200;
@@ -151,12 +152,12 @@ std::unique_ptr<PreparedRun> prepare_run(const std::string& scenario_path,
                                          const std::string& seed_text,
                                          const std::vector<std::string>& overrides) {
   auto run = std::make_unique<PreparedRun>();
-  io::Scenario& scenario = run->scenario;
-  scenario = io::load_scenario(scenario_path);
+  scenario::Scenario& scenario = run->scenario;
+  scenario = scenario::load_scenario(scenario_path);
   apply_overrides(scenario, overrides);
   run->seed = parse_seed(seed_text, scenario.seed);
-  run->world = io::load_world(scenario);
-  run->config = io::make_sim_config(scenario, run->world, run->seed);
+  run->world = scenario::load_world(scenario);
+  run->config = scenario::make_sim_config(scenario, run->world, run->seed);
   return run;
 }
 
@@ -164,8 +165,8 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
                                     const std::vector<std::string>& overrides,
                                     const std::string& out_dir, const RunOptions& options) {
   const std::unique_ptr<PreparedRun> run = prepare_run(scenario_path, seed_text, overrides);
-  const io::Scenario& scenario = run->scenario;
-  const io::LoadedWorld& world = run->world;
+  const scenario::Scenario& scenario = run->scenario;
+  const scenario::LoadedWorld& world = run->world;
   const system::SimConfig& config = run->config;
   const std::uint64_t seed = run->seed;
   ensure_directory(out_dir);

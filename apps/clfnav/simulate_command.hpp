@@ -11,7 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include <clfnav/io/scenario.hpp>
+#include <clfnav/scenario/scenario.hpp>
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/system/run_record.hpp>
 
@@ -29,8 +29,8 @@ struct SimulationOutcome {
 /// A scenario ready to run: its world and the system's configuration
 /// (config.world points into world, so the object does not move).
 struct PreparedRun {
-  io::Scenario scenario;
-  io::LoadedWorld world{map::GridMap({0.05, {0, 0}, 1, 1}), {}, {}, {}};
+  scenario::Scenario scenario;
+  scenario::LoadedWorld world{map::GridMap({0.05, {0, 0}, 1, 1}), {}, {}, {}};
   system::SimConfig config;
   std::uint64_t seed{0};
 };

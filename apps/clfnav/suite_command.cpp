@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include <clfnav/io/scenario.hpp>
+#include <clfnav/scenario/scenario.hpp>
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/plan_command.hpp"
@@ -110,7 +110,7 @@ int run_suite(const SuiteOptions& o) {
       Row& row = rows[i];
       row.scenario = std::filesystem::path(path).stem().string();
       try {
-        const io::Scenario s = io::load_scenario(path);
+        const scenario::Scenario s = scenario::load_scenario(path);
         row.seed = s.seed + k;
         const SimulationOutcome out =
             simulate_scenario(path, std::to_string(row.seed), o.overrides,

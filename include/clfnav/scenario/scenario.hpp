@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Scenario files: one YAML file describes a run (the world, the start, the
+/// Scenario files (the scenario module, on top of io's file formats): one
+/// YAML file describes a run (the world, the start, the
 /// goals, the mission, parameter overrides and the seed). The schema, with
 /// every parameter's unit and default, is docs/scenario.md, generated from the
 /// same field tables that parse the files (scenario_schema_markdown()).
@@ -25,7 +26,9 @@
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/worlds/worlds.hpp>
 
-namespace clfnav::io {
+namespace clfnav::scenario {
+
+using io::MapFileOptions;
 
 /// What the robot is asked to do.
 enum class Mission {
@@ -141,4 +144,4 @@ struct MapInput {
 /// The Markdown reference of every scenario key, unit and default.
 [[nodiscard]] std::string scenario_schema_markdown();
 
-}  // namespace clfnav::io
+}  // namespace clfnav::scenario

@@ -7,10 +7,12 @@
 
 #include <gtest/gtest.h>
 
-#include <clfnav/io/scenario.hpp>
+#include <clfnav/scenario/scenario.hpp>
 
-namespace clfnav::io {
+namespace clfnav::scenario {
 namespace {
+
+using io::FormatError;
 
 const std::string kSource = CLFNAV_SOURCE_DIR;
 
@@ -165,4 +167,4 @@ TEST(Parameters, EveryDefaultIsInItsRangeAndReadsBackAsItsText) {
 }
 
 }  // namespace
-}  // namespace clfnav::io
+}  // namespace clfnav::scenario

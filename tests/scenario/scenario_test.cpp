@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
-#include <clfnav/io/scenario.hpp>
+#include <clfnav/scenario/scenario.hpp>
 #include <clfnav/system/lockstep.hpp>
 
-namespace clfnav::io {
+namespace clfnav::scenario {
 namespace {
+
+using io::FormatError;
 
 const std::string kSource = CLFNAV_SOURCE_DIR;
 const std::string kShared = CLFNAV_SHARED_DATA_DIR;
@@ -181,8 +183,7 @@ branches: {min_width: 0.5, link_distance: 0.3}
     apply_override(s, "branches.min_width", "-1");
     ADD_FAILURE() << "no error";
   } catch (const FormatError& e) {
-    EXPECT_NE(std::string(e.what()).find("branches.min_width = -1"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("branches.min_width = -1"), std::string::npos) << e.what();
   }
   EXPECT_THROW((void)parse_scenario("subgoal: {radius: 0}\n", "bad.yaml", ""), FormatError);
 }
@@ -254,4 +255,4 @@ TEST(Scenario, TheTurnMissionCrossesAnOpenHall) {
 }
 
 }  // namespace
-}  // namespace clfnav::io
+}  // namespace clfnav::scenario
