@@ -76,7 +76,7 @@ Run run_ours(const Problem& p, std::uint64_t seed, double budget) {
   robot.footprint_radius = p.footprint;
   planning::ClfRrtStar planner(params, clf::ClfParams{}, robot);
   Run run;
-  if (planner.reset(p.local, p.start, p.goal, seed) != planning::PlanStatus::kExact) return run;
+  if (planner.reset(p.local, p.start, p.goal, seed) != planning::PlanStatus::kReady) return run;
   planning::StopCondition stop;
   stop.time_budget = budget;
   const auto t0 = std::chrono::steady_clock::now();

@@ -71,6 +71,8 @@ std::string_view to_string(PlanStatus s) noexcept {
       return "cancelled";
     case PlanStatus::kStartInCollision:
       return "start_in_collision";
+    case PlanStatus::kReady:
+      return "ready";
   }
   return "unknown";
 }
@@ -158,11 +160,11 @@ PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
   const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
   const double start_clearance = static_cast<double>(local_->clearance_at(start.position()));
   root_level_ = std::max(r + half_diagonal, start_clearance - 1e-3);
-  return PlanStatus::kExact;
+  return PlanStatus::kReady;
 }
 
 PlanStatus ClfRrtStar::remember(PlanStatus status) {
-  last_status_ = ready_ ? PlanStatus::kExact : status;
+  last_status_ = status;
   return status;
 }
 

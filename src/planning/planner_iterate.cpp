@@ -92,7 +92,7 @@ void ClfRrtStar::iterate() {
     ++stats_.samples_outside_domain;
   }
   // Extend(kappa).
-  if (!connect(start_of(nearest), target, params_.kappa, false, edge_a_)) {
+  if (!connect(start_of(nearest), target, params_.kappa, Reach::kUpToLength, edge_a_)) {
     ++stats_.extends_blocked;
     if (params_.domain_radius > 0.0)
       domains_[static_cast<std::size_t>(nearest)] = params_.domain_radius;
@@ -123,7 +123,7 @@ void ClfRrtStar::iterate() {
   for (const auto& [bound, id] : candidates_) {
     if (prune && bound >= best) break;
     ++stats_.parent_steers;
-    if (!connect(start_of(id), p_new, params_.max_steer_length, true, edge_b_,
+    if (!connect(start_of(id), p_new, params_.max_steer_length, Reach::kTarget, edge_b_,
                  prune ? best - tree_.node(id).cost : std::numeric_limits<double>::infinity())) {
       continue;
     }

@@ -15,8 +15,8 @@ namespace clfnav::planning {
 void ClfRrtStar::rewire(NodeId from, NodeId target) {
   Edge edge;
   ++stats_.rewire_steers;
-  if (!connect(start_of(from), tree_.node(target).pose.position(), params_.max_steer_length, true,
-               edge,
+  if (!connect(start_of(from), tree_.node(target).pose.position(), params_.max_steer_length,
+               Reach::kTarget, edge,
                params_.lower_bound_pruning ? tree_.node(target).cost - tree_.node(from).cost
                                            : std::numeric_limits<double>::infinity())) {
     return;
@@ -42,7 +42,7 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
       if (pending.size() >= params_.max_rewire_subtree) return;
       Edge e;
       if (!connect(pending[i].edge.end(), tree_.node(child).pose.position(),
-                   params_.max_steer_length, true, e,
+                   params_.max_steer_length, Reach::kTarget, e,
                    tree_.node(child).cost + 1e-9 - pending[i].cost))
         return;
       const double c = pending[i].cost + e.cost();

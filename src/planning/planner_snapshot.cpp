@@ -26,8 +26,8 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   // its first edge that the map now blocks.
   NodeId parent = 0;
   for (std::size_t i = first_unreached; i < previous.wayposes.size(); ++i) {
-    if (!connect(start_of(parent), previous.wayposes[i].position(), params_.max_steer_length, true,
-                 edge_a_)) {
+    if (!connect(start_of(parent), previous.wayposes[i].position(), params_.max_steer_length,
+                 Reach::kTarget, edge_a_)) {
       if (i == first_unreached) {
         start_tree(robot, goal, seed);
         return status;

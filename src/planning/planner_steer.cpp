@@ -85,7 +85,7 @@ double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutS
   return d + t;
 }
 
-bool ClfRrtStar::connect(const Start& start, Vec2 to, double max_length, bool must_reach, Edge& out,
+bool ClfRrtStar::connect(const Start& start, Vec2 to, double max_length, Reach reach, Edge& out,
                          double max_cost) {
   if (!(max_cost > 0.0)) return false;  // every edge has a positive cost
   const Pose2& from = start.pose;
@@ -122,7 +122,7 @@ bool ClfRrtStar::connect(const Start& start, Vec2 to, double max_length, bool mu
   }
   clf::rollout_into(from, to, clf_, rp, rollout_, keep_going);
   if (rollout_.end == clf::RolloutEnd::kStopped) return false;
-  if (must_reach && rollout_.end != clf::RolloutEnd::kReachedTarget) return false;
+  if (reach == Reach::kTarget && rollout_.end != clf::RolloutEnd::kReachedTarget) return false;
   if (rollout_.samples.size() < 2) return false;
   // Steer ends exactly at the target (paper Sec. IV-B-7): snap the last
   // sample, which is within steer_tolerance of it. The snapped piece is

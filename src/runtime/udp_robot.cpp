@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include <clfnav/runtime/udp.hpp>
 #include <clfnav/system/navigator.hpp>
@@ -43,9 +44,15 @@ system::SimResult UdpRobotEnd::run() {
   if (auto why = system::check_mission(c_, truth_, goals))
     return system::invalid_run(std::move(*why), system::RunMode::kRealtime);
   robot_.start();
-  // The planner is the judge of failure; this end only sees the goals reached.
-  system::MissionProgress mission(goals, c_.system.goal_tolerance, c_.system.no_progress_time,
-                                  c_.turning != system::Turning::kNone);
+  // The planner is the judge of failure; this end only sees the goals reached
+  // (it hears of no plan: no no-plan watchdog).
+  system::SystemParams rules = c_.system;
+  rules.no_plan_time = std::numeric_limits<double>::infinity();
+  system::MissionProgress mission(goals,
+                                  c_.turning != system::Turning::kNone
+                                      ? system::MissionProgress::GoalKind::kCheckpoint
+                                      : system::MissionProgress::GoalKind::kGoal,
+                                  rules);
   link::SequenceFilter filter;
   std::array<std::uint8_t, 2048> buffer{};
   const double period = 1.0 / options_.rate;

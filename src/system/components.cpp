@@ -9,20 +9,6 @@
 
 namespace clfnav::system {
 
-void validate_config(const SimConfig& c) {
-  throw_if_invalid(c.system.validate());
-  throw_if_invalid(c.clf.validate());
-  throw_if_invalid(c.robot.validate());
-  throw_if_invalid(c.alip.validate());
-  throw_if_invalid(c.map.validate());
-  throw_if_invalid(c.planner.validate());
-  throw_if_invalid(c.reactive.validate());
-  throw_if_invalid(c.subgoal.validate());
-  throw_if_invalid(c.branches.validate());
-  throw_if_invalid(c.global.validate());
-  if (c.world == nullptr) throw ParameterError("SimConfig.world is not set");
-}
-
 std::vector<Vec2> mission_goals(const SimConfig& c) {
   std::vector<Vec2> goals = c.goals;
   if (c.return_to_start) goals.push_back(c.start.position());
@@ -285,7 +271,7 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
         (unsolved_goal_ - sub->goal).norm() < 1e-6;
     planner_.set_start_command(robot_command_);
     const planning::PlanStatus ready =
-        resume ? planning::PlanStatus::kExact
+        resume ? planning::PlanStatus::kReady
         : keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)
                : planner_.reset(local_, estimate, sub->goal, seed);
     // Samples near the field's way through the local map find its narrow
@@ -313,7 +299,7 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
       });
     }
     const std::size_t before = resume ? planner_.iterations() : 0;
-    last_plan_ = ready == planning::PlanStatus::kExact ? planner_.solve(stop) : planner_.solve({});
+    last_plan_ = ready == planning::PlanStatus::kReady ? planner_.solve(stop) : planner_.solve({});
     planner_.set_on_improvement({});
     const planning::Plan& p = last_plan_;
     cycle.status = p.status;
@@ -343,14 +329,16 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
 
 // --- MissionProgress -------------------------------------------------------
 
-MissionProgress::MissionProgress(std::vector<Vec2> goals, double tolerance, double no_progress_time,
-                                 bool checkpoints, double no_plan_time)
+MissionProgress::MissionProgress(std::vector<Vec2> goals, GoalKind kind, const SystemParams& rules)
     : goals_(std::move(goals)),
-      checkpoints_(checkpoints),
-      tolerance_(checkpoints ? std::max(tolerance, 1.0) : tolerance),
-      no_progress_time_(no_progress_time),
+      checkpoints_(kind == GoalKind::kCheckpoint),
+      tolerance_(checkpoints_ ? std::max(rules.goal_tolerance, rules.checkpoint_tolerance)
+                              : rules.goal_tolerance),
+      no_progress_time_(rules.no_progress_time),
+      progress_distance_(rules.progress_distance),
+      checkpoint_tolerance_(rules.checkpoint_tolerance),
       best_distance_(std::numeric_limits<double>::infinity()),
-      no_plan_time_(no_plan_time) {
+      no_plan_time_(rules.no_plan_time) {
   if (goals_.empty()) throw ParameterError("MissionProgress: no goal");
 }
 
@@ -378,8 +366,9 @@ MissionProgress::Event MissionProgress::update(double t, Vec2 position) {
   // Checkpoint missions walk corridors that may lead away from the next
   // checkpoint first: walking on counts as progress there.
   const bool walked =
-      checkpoints_ && (!progress_position_ || (position - *progress_position_).norm() > 1.0);
-  const bool closer = !use_field_ && d < best_distance_ - 0.25;
+      checkpoints_ &&
+      (!progress_position_ || (position - *progress_position_).norm() > checkpoint_tolerance_);
+  const bool closer = !use_field_ && d < best_distance_ - progress_distance_;
   if (closer || walked) {
     best_distance_ = std::min(best_distance_, d);
     last_progress_time_ = t;
@@ -396,17 +385,17 @@ void MissionProgress::field_measure(double t, double value, std::uint64_t revisi
     revision_ = revision;
     return;
   }
-  if (value < best_value_ - 0.25) {
+  if (value < best_value_ - progress_distance_) {
     best_value_ = value;
     progress_value_ = value;
     last_progress_time_ = t;
   } else if (revision != revision_ && value > best_value_) {
     // The map showed something new that made the way longer: measure from
     // here. Exploring, the robot may learn faster than it walks (walls show
-    // up along a way thought open): a way found 0.25 m longer than at the
-    // last progress is progress too, as a way 0.25 m shorter is.
+    // up along a way thought open): a way found progress_distance longer than
+    // at the last progress is progress too, as a way that much shorter is.
     best_value_ = value;
-    if (!(value <= progress_value_ + 0.25)) {
+    if (!(value <= progress_value_ + progress_distance_)) {
       progress_value_ = value;
       last_progress_time_ = t;
     }

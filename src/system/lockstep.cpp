@@ -9,20 +9,6 @@
 
 namespace clfnav::system {
 
-ValidationError SystemParams::validate() const {
-  if (auto e = validate_fields(*this)) return e;
-  if (!open_closed(0, 1e6).contains(time_limit))
-    return range_error("", "time_limit", time_limit, open_closed(0, 1e6));
-  return std::nullopt;
-}
-
-planning::StopCondition SystemParams::cycle_stop() const noexcept {
-  planning::StopCondition stop;
-  stop.stall_iterations = planner_stall_iterations;
-  stop.stall_fraction = planner_stall_fraction;
-  return stop;
-}
-
 SimResult run_lockstep(const SimConfig& c) {
   validate_config(c);
   const TrueWorld truth(*c.world, c.map.terrain, c.robot.footprint_radius);

@@ -51,8 +51,10 @@ Navigator::Navigator(const SimConfig& config, RunMode mode)
       root_(config.seed),
       planning_(config),
       controller_(config.reactive, config.clf, config.robot),
-      mission_(goals_, config.system.goal_tolerance, config.system.no_progress_time,
-               config.turning != Turning::kNone, config.system.no_plan_time),
+      mission_(goals_,
+               config.turning != Turning::kNone ? MissionProgress::GoalKind::kCheckpoint
+                                                : MissionProgress::GoalKind::kGoal,
+               config.system),
       command_metrics_(config.system.stop_speed, goals_.back()) {}
 
 PlanStep Navigator::plan(double t, const Pose2& estimate, const ReactiveState& state,

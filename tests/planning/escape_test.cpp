@@ -91,7 +91,7 @@ TEST(Escape, TightStartBesideAWallOnlyRelaxesTheWayOut) {
   for (const std::uint64_t seed : {3, 4, 5}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
-    ASSERT_EQ(planner.reset(local, start, goal, seed), PlanStatus::kExact) << planner.reason();
+    ASSERT_EQ(planner.reset(local, start, goal, seed), PlanStatus::kReady) << planner.reason();
     const double normal = planner.clearance_normal();
     const double footprint = RobotParams{}.footprint_radius;
     const double c0 = clearance(local, start.position());
@@ -144,7 +144,7 @@ TEST(Escape, TightCorridorLeadsOutIntoOpenSpace) {
   const Pose2 start{-1.0, 0.01, 0.0};
   const Vec2 goal{2.5, 1.0};
   ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
-  ASSERT_EQ(planner.reset(local, start, goal, 5), PlanStatus::kExact) << planner.reason();
+  ASSERT_EQ(planner.reset(local, start, goal, 5), PlanStatus::kReady) << planner.reason();
   const double normal = planner.clearance_normal();
   const double footprint = RobotParams{}.footprint_radius;
   const double c0 = clearance(local, start.position());
@@ -168,7 +168,7 @@ TEST(Escape, TightCorridorLeadsOutIntoOpenSpace) {
   // from a pose in the open (normal clearance), the corridor is blocked for
   // it and the tree starts afresh.
   ASSERT_GE(p.wayposes.size(), 3u);
-  ASSERT_EQ(planner.warm_start(local, start, goal, 6, p, 1), PlanStatus::kExact);
+  ASSERT_EQ(planner.warm_start(local, start, goal, 6, p, 1), PlanStatus::kReady);
   EXPECT_TRUE(planner.warm_started());
   EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
   const Plan next = planner.solve(iterations(300));
@@ -177,7 +177,7 @@ TEST(Escape, TightCorridorLeadsOutIntoOpenSpace) {
   EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
   const Pose2 outside{-3.5, 0.01, 0.0};
   ASSERT_GT(clearance(local, outside.position()), normal + 0.1);
-  ASSERT_EQ(planner.warm_start(local, outside, goal, 7, p, 1), PlanStatus::kExact);
+  ASSERT_EQ(planner.warm_start(local, outside, goal, 7, p, 1), PlanStatus::kReady);
   EXPECT_FALSE(planner.warm_started());
 }
 
@@ -207,7 +207,7 @@ TEST(Escape, StartInCollisionHasItsOwnStatus) {
   }
   // One more cell away it is free: a tight start, not a collision.
   ASSERT_TRUE(local.is_free({-0.425, 0.01}, footprint));
-  EXPECT_EQ(planner.reset(local, {-0.425, 0.01, 0.0}, {-3.0, 0.0}, 1), PlanStatus::kExact);
+  EXPECT_EQ(planner.reset(local, {-0.425, 0.01, 0.0}, {-3.0, 0.0}, 1), PlanStatus::kReady);
   // Non-finite or outside starts keep invalid_start.
   EXPECT_EQ(planner.reset(local, {NAN, 0.0, 0.0}, {-3.0, 0.0}, 1), PlanStatus::kInvalidStart);
   EXPECT_EQ(planner.reset(local, {40.0, 0.0, 0.0}, {-3.0, 0.0}, 1), PlanStatus::kInvalidStart);
@@ -309,7 +309,7 @@ TEST(Escape, NormalStartsGiveTheSameTreesAsBefore) {
   for (const Expected& e : cases) {
     SCOPED_TRACE("start (" + format_value(e.start.x) + ", " + format_value(e.start.y) + ")");
     ClfRrtStar planner(recorded, clf::ClfParams{}, RobotParams{});
-    ASSERT_EQ(planner.reset(local, e.start, e.goal, e.seed), PlanStatus::kExact);
+    ASSERT_EQ(planner.reset(local, e.start, e.goal, e.seed), PlanStatus::kReady);
     ASSERT_GE(clearance(local, e.start.position()) - 1e-3, planner.clearance_normal());
     const Plan plan = planner.solve(iterations(1500));
     ASSERT_EQ(plan.status, PlanStatus::kExact);
@@ -319,7 +319,7 @@ TEST(Escape, NormalStartsGiveTheSameTreesAsBefore) {
       ASSERT_EQ(planner.clearance_level(static_cast<NodeId>(i)), planner.clearance_level(0));
     ASSERT_GE(plan.wayposes.size(), 3u);
     ASSERT_EQ(planner.warm_start(local, plan.wayposes[0], e.goal, e.seed + 100, plan, 1),
-              PlanStatus::kExact);
+              PlanStatus::kReady);
     EXPECT_TRUE(planner.warm_started());
     const Plan warm = planner.solve(iterations(300));
 #if defined(__x86_64__)
@@ -330,7 +330,7 @@ TEST(Escape, NormalStartsGiveTheSameTreesAsBefore) {
     EXPECT_EQ(planner.tree().hash(), e.warm_hash);
     // The first tree once more (warm_start replaced it).
     ClfRrtStar again(recorded, clf::ClfParams{}, RobotParams{});
-    ASSERT_EQ(again.reset(local, e.start, e.goal, e.seed), PlanStatus::kExact);
+    ASSERT_EQ(again.reset(local, e.start, e.goal, e.seed), PlanStatus::kReady);
     const Plan first = again.solve(iterations(1500));
     EXPECT_EQ(again.tree().size(), e.nodes);
     EXPECT_NEAR(first.cost, e.cost, 1e-12 * e.cost);
@@ -401,7 +401,7 @@ TEST(Escape, InvariantsHoldFromRandomTightStarts) {
     ++tested;
     SCOPED_TRACE("trial " + std::to_string(trial));
     ASSERT_EQ(planner.reset(local, start, goal, 100 + static_cast<std::uint64_t>(trial)),
-              PlanStatus::kExact);
+              PlanStatus::kReady);
     ASSERT_LT(planner.clearance_level(0), planner.clearance_normal());
     for (int round = 0; round < 8; ++round) {
       (void)planner.solve(iterations(150));
@@ -421,7 +421,7 @@ TEST(Escape, InvariantsHoldFromRandomTightStarts) {
     if (p.status == PlanStatus::kExact) ++exact;
     // A warm start along the plan keeps the invariants too.
     if (p.wayposes.size() >= 3) {
-      ASSERT_EQ(planner.warm_start(local, start, goal, 7, p, 1), PlanStatus::kExact);
+      ASSERT_EQ(planner.warm_start(local, start, goal, 7, p, 1), PlanStatus::kReady);
       (void)planner.solve(iterations(200));
       const auto warm_violation = planner.check_invariants();
       ASSERT_FALSE(warm_violation) << *warm_violation;

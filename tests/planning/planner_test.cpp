@@ -70,7 +70,7 @@ TEST(Planner, InvalidStartAndGoalHaveReasons) {
 
 TEST(Planner, FindsAnExactPathAroundTheWall) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kReady);
   const Plan p = f.planner.solve(iterations(3000));
   ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
   EXPECT_TRUE(p.reason.empty());
@@ -101,7 +101,7 @@ TEST(Planner, AStartInsideTheMarginCanLeaveButNotGetCloser) {
   const double start_clearance = static_cast<double>(f.local.clearance_at(start.position()));
   ASSERT_GT(start_clearance, 0.2);
   ASSERT_LT(start_clearance, 0.2 + f.params.clearance_margin);
-  ASSERT_EQ(f.planner.reset(f.local, start, {-3.0, 1.0}, 5), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, start, {-3.0, 1.0}, 5), PlanStatus::kReady);
   const Plan p = f.planner.solve(iterations(2000));
   ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
   for (const Pose2& q : p.trajectory)
@@ -112,13 +112,13 @@ TEST(Planner, AStartInsideTheMarginCanLeaveButNotGetCloser) {
   PlannerParams wide;
   wide.clearance_margin = 1.0;
   ClfRrtStar planner(wide, clf::ClfParams{}, RobotParams{});
-  ASSERT_EQ(planner.reset(f.local, start, {-3.0, 1.0}, 5), PlanStatus::kExact);
+  ASSERT_EQ(planner.reset(f.local, start, {-3.0, 1.0}, 5), PlanStatus::kReady);
   EXPECT_EQ(planner.solve(iterations(500)).status, PlanStatus::kExact);
 }
 
 TEST(Planner, TreeInvariantsHoldAfterEveryIteration) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, -1.0, 0.5}, {3.0, 1.5}, 11), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, -1.0, 0.5}, {3.0, 1.5}, 11), PlanStatus::kReady);
   for (int i = 0; i < 600; ++i) {
     (void)f.planner.solve(iterations(1));
     const auto violation = f.planner.check_invariants();
@@ -132,7 +132,7 @@ TEST(Planner, TreeInvariantsHoldAfterEveryIteration) {
 
 TEST(Planner, AnytimeCostNeverIncreases) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 3), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 3), PlanStatus::kReady);
   double previous = std::numeric_limits<double>::infinity();
   for (int round = 0; round < 10; ++round) {
     const Plan p = f.planner.solve(iterations(300));
@@ -152,9 +152,9 @@ TEST(Planner, SameSeedSameTree) {
   Fixture a;
   Fixture b;
   Fixture c;
-  ASSERT_EQ(a.planner.reset(a.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 5), PlanStatus::kExact);
-  ASSERT_EQ(b.planner.reset(b.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 5), PlanStatus::kExact);
-  ASSERT_EQ(c.planner.reset(c.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 6), PlanStatus::kExact);
+  ASSERT_EQ(a.planner.reset(a.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 5), PlanStatus::kReady);
+  ASSERT_EQ(b.planner.reset(b.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 5), PlanStatus::kReady);
+  ASSERT_EQ(c.planner.reset(c.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 6), PlanStatus::kReady);
   (void)a.planner.solve(iterations(1500));
   (void)b.planner.solve(iterations(1500));
   (void)c.planner.solve(iterations(1500));
@@ -164,7 +164,7 @@ TEST(Planner, SameSeedSameTree) {
 
 TEST(Planner, ConvergedCyclesStopEarlyButNeverWithoutASolution) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kReady);
   StopCondition stop = iterations(4000);
   stop.stall_iterations = 60;
   const Plan p = f.planner.solve(stop);
@@ -174,7 +174,7 @@ TEST(Planner, ConvergedCyclesStopEarlyButNeverWithoutASolution) {
   ASSERT_FALSE(p.cost_history.empty());
   // Same seed, same stop: the same tree.
   Fixture g;
-  ASSERT_EQ(g.planner.reset(g.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  ASSERT_EQ(g.planner.reset(g.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kReady);
   EXPECT_EQ(g.planner.solve(stop).iterations, p.iterations);
   EXPECT_EQ(g.planner.tree().hash(), f.planner.tree().hash());
   // Stalling needs a solution: towards an enclosed goal every iteration runs.
@@ -189,7 +189,7 @@ TEST(Planner, ConvergedCyclesStopEarlyButNeverWithoutASolution) {
   }
   const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {0.0, 0.0, 0.0});
   ClfRrtStar enclosed(PlannerParams{}, clf::ClfParams{}, RobotParams{});
-  ASSERT_EQ(enclosed.reset(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, 2), PlanStatus::kExact);
+  ASSERT_EQ(enclosed.reset(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, 2), PlanStatus::kReady);
   stop.max_iterations = 300;
   EXPECT_EQ(enclosed.solve(stop).iterations, 300u);
 }
@@ -198,7 +198,7 @@ TEST(Planner, StallFractionDecidesWhatCountsAsProgress) {
   // With stall_fraction 0.99 almost nothing counts: the cycle ends
   // stall_iterations after the first solution.
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kReady);
   StopCondition strict = iterations(4000);
   strict.stall_iterations = 60;
   strict.stall_fraction = 0.99;
@@ -206,7 +206,7 @@ TEST(Planner, StallFractionDecidesWhatCountsAsProgress) {
   ASSERT_EQ(p.status, PlanStatus::kExact);
   ASSERT_FALSE(p.cost_history.empty());
   Fixture g;
-  ASSERT_EQ(g.planner.reset(g.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  ASSERT_EQ(g.planner.reset(g.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kReady);
   StopCondition loose = strict;
   loose.stall_fraction = 0.0;
   EXPECT_GE(g.planner.solve(loose).iterations, p.iterations);
@@ -224,7 +224,7 @@ TEST(Planner, EnclosedGoalGivesAnApproximatePath) {
   }
   const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {0.0, 0.0, 0.0});
   ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
-  ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, 2), PlanStatus::kExact);
+  ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, 2), PlanStatus::kReady);
   const Plan p = planner.solve(iterations(1500));
   EXPECT_EQ(p.status, PlanStatus::kApproximate);
   EXPECT_NE(p.reason.find("closest reachable node"), std::string::npos);
@@ -233,7 +233,7 @@ TEST(Planner, EnclosedGoalGivesAnApproximatePath) {
 
 TEST(Planner, CancelStopsBeforeASolution) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 3), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 3), PlanStatus::kReady);
   std::atomic<bool> cancel{true};
   StopCondition stop;
   stop.cancel = &cancel;
@@ -244,7 +244,7 @@ TEST(Planner, CancelStopsBeforeASolution) {
 
 TEST(Planner, SnapshotsCanBeTakenFromAnotherThreadWhileSolving) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 9), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 9), PlanStatus::kReady);
   std::atomic<bool> done{false};
   std::size_t seen = 0;
   std::thread reader([&] {
@@ -267,7 +267,7 @@ TEST(Planner, SnapshotsCanBeTakenFromAnotherThreadWhileSolving) {
 
 TEST(Planner, WarmStartKeepsTheFirstUnreachedWayposeFixed) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kReady);
   Plan previous = f.planner.solve(iterations(3000));
   ASSERT_EQ(previous.status, PlanStatus::kExact);
   ASSERT_GE(previous.wayposes.size(), 3u);
@@ -278,7 +278,7 @@ TEST(Planner, WarmStartKeepsTheFirstUnreachedWayposeFixed) {
     const Vec2 step = 0.2 * (kept - robot.position());
     robot = {robot.x + step.x, robot.y + step.y, robot.theta};
     ASSERT_EQ(f.planner.warm_start(f.local, robot, {3.0, 0.5}, 10 + cycle, previous, 1),
-              PlanStatus::kExact);
+              PlanStatus::kReady);
     EXPECT_TRUE(f.planner.warm_started());
     const Plan next = f.planner.solve(iterations(300));
     ASSERT_EQ(next.status, PlanStatus::kExact);
@@ -306,7 +306,7 @@ map::LocalMap blocked_at(Vec2 blocked) {
 // blocked prefix starts afresh, a blocked later edge only cuts the branch.
 TEST(Planner, WarmStartDiscardsABlockedPrefixAndCutsABlockedLaterEdge) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 4), PlanStatus::kReady);
   const Plan previous = f.planner.solve(iterations(3000));
   ASSERT_EQ(previous.status, PlanStatus::kExact);
   ASSERT_GE(previous.wayposes.size(), 4u);
@@ -323,7 +323,7 @@ TEST(Planner, WarmStartDiscardsABlockedPrefixAndCutsABlockedLaterEdge) {
   // An obstacle at waypose k + 1 blocks the prefix, robot -> waypose k + 1.
   ASSERT_EQ(
       f.planner.warm_start(blocked_at(w[k + 1].position()), robot, {3.0, 0.5}, 5, previous, k + 1),
-      PlanStatus::kExact);
+      PlanStatus::kReady);
   EXPECT_FALSE(f.planner.warm_started());
   EXPECT_EQ(f.planner.tree().size(), 1u);
   // An obstacle at the last waypose but one blocks a later edge: the branch
@@ -331,7 +331,7 @@ TEST(Planner, WarmStartDiscardsABlockedPrefixAndCutsABlockedLaterEdge) {
   const std::size_t last = w.size() - 1;
   const map::LocalMap on_later = blocked_at(w[last - 1].position());
   ASSERT_EQ(f.planner.warm_start(on_later, robot, {3.0, 0.5}, 5, previous, k + 1),
-            PlanStatus::kExact);
+            PlanStatus::kReady);
   EXPECT_TRUE(f.planner.warm_started());
   EXPECT_EQ(f.planner.stats().warm_cut, 1u);
   EXPECT_EQ(f.planner.tree().size(), last - 1 - k);  // the root and wayposes k + 1 .. last - 2
@@ -501,7 +501,7 @@ TEST(Planner, GoesTheLowWayRoundABoxOnAPlateauEdge) {
   const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(m, {0.0, 0.0, 0.0});
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     ClfRrtStar planner{PlannerParams{}, clf::ClfParams{}, RobotParams{}};
-    ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {3.0, 0.0}, seed), PlanStatus::kExact);
+    ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {3.0, 0.0}, seed), PlanStatus::kReady);
     const Plan p = planner.solve(iterations(6000));
     ASSERT_EQ(p.status, PlanStatus::kExact);
     double y_at_box = 0.0;
@@ -558,7 +558,7 @@ TEST(Planner, EveryPointBetweenSamplesKeepsTheFootprintAndMarginClear) {
     for (std::uint64_t seed : {7u, 11u, 23u}) {
       PlannerParams params;
       ClfRrtStar planner{params, clf::ClfParams{}, robot};
-      ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, seed), PlanStatus::kExact);
+      ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, seed), PlanStatus::kReady);
       const Plan plan = planner.solve(iterations(1500));
       const double footprint_and_margin = robot.footprint_radius + params.clearance_margin;
       const double need = footprint_and_margin + 0.5 * std::sqrt(2.0) * local.geometry().resolution;
@@ -592,7 +592,7 @@ TEST(Planner, EveryPointBetweenSamplesKeepsTheFootprintAndMarginClear) {
 // bound that over-estimates, for one, prunes good parents and raises it).
 TEST(Planner, GoldenPlanCostForSeed7) {
   Fixture f;
-  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
+  ASSERT_EQ(f.planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kReady);
   const Plan p = f.planner.solve(iterations(3000));
   ASSERT_EQ(p.status, PlanStatus::kExact);
   EXPECT_NEAR(p.cost, 11.661112789715487, 1e-9);
@@ -611,8 +611,8 @@ TEST(Planner, LowerBoundPruningDoesNotChangeTheTree) {
       off.lower_bound_pruning = false;
       ClfRrtStar a{on, clf::ClfParams{}, RobotParams{}};
       ClfRrtStar b{off, clf::ClfParams{}, RobotParams{}};
-      ASSERT_EQ(a.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, seed), PlanStatus::kExact);
-      ASSERT_EQ(b.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, seed), PlanStatus::kExact);
+      ASSERT_EQ(a.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, seed), PlanStatus::kReady);
+      ASSERT_EQ(b.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, seed), PlanStatus::kReady);
       const Plan pa = a.solve(iterations(1500));
       const Plan pb = b.solve(iterations(1500));
       // Node for node: the same parent, pose and cost (to rounding: a
@@ -659,7 +659,7 @@ TEST(Planner, ARouteThroughASlitIsFoundMoreOften) {
   for (int guided = 0; guided < 2; ++guided) {
     for (std::uint64_t seed = 1; seed <= 20; ++seed) {
       ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
-      ASSERT_EQ(planner.reset(local, {-3.0, 1.0, 0.0}, {3.0, -1.0}, seed), PlanStatus::kExact);
+      ASSERT_EQ(planner.reset(local, {-3.0, 1.0, 0.0}, {3.0, -1.0}, seed), PlanStatus::kReady);
       if (guided == 1) planner.set_route(route);
       if (planner.solve(iterations(300)).status == PlanStatus::kExact) ++found[guided];
     }
@@ -683,7 +683,7 @@ TEST(Planner, AGoalBehindStartsWithATurnIntoViewThatCostsItsTime) {
     ClfRrtStar planner(params, clf::ClfParams{}, robot);
     // Facing +x at (-1, -3.5); the goal 2.5 m behind, the way free.
     const Pose2 start{-1.0, -3.5, 0.0};
-    ASSERT_EQ(planner.reset(f.local, start, {-3.5, -3.5}, 5), PlanStatus::kExact);
+    ASSERT_EQ(planner.reset(f.local, start, {-3.5, -3.5}, 5), PlanStatus::kReady);
     const Plan p = planner.solve(iterations(600));
     ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
     ASSERT_GE(p.trajectory.size(), 3u);
@@ -735,7 +735,7 @@ TEST(Planner, TheStartCommandIsWhereTheRampOfTheFirstEdgesStarts) {
   const Pose2 start{-3.0, 0.0, 0.0};
   const auto first_step = [&](const BodyCommand& command) {
     planner.set_start_command(command);
-    EXPECT_EQ(planner.reset(f.local, start, {-1.0, 0.0}, 3), PlanStatus::kExact);
+    EXPECT_EQ(planner.reset(f.local, start, {-1.0, 0.0}, 3), PlanStatus::kReady);
     const Plan p = planner.solve(iterations(200));
     EXPECT_EQ(p.status, PlanStatus::kExact);
     EXPECT_FALSE(planner.check_invariants());
@@ -760,7 +760,7 @@ TEST(Planner, TheDynamicDomainGrowsTheTreeAwayFromAWallAhead) {
     PlannerParams params;
     params.domain_radius = radius;
     ClfRrtStar planner(params, clf::ClfParams{}, RobotParams{});
-    EXPECT_EQ(planner.reset(f.local, start, {3.0, 0.5}, seed), PlanStatus::kExact);
+    EXPECT_EQ(planner.reset(f.local, start, {3.0, 0.5}, seed), PlanStatus::kReady);
     planner.solve(iterations(150));
     EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
     if (radius == 0.0) {
@@ -789,7 +789,7 @@ TEST(Planner, SolveSaysWhyItStopped) {
   ClfRrtStar unset(f.params, clf::ClfParams{}, RobotParams{});
   EXPECT_EQ(unset.solve(iterations(10)).stopped, StopReason::kNotRun);
   ClfRrtStar planner(f.params, clf::ClfParams{}, RobotParams{});
-  ASSERT_EQ(planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
+  ASSERT_EQ(planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kReady);
   EXPECT_EQ(planner.solve(iterations(50)).stopped, StopReason::kIterations);
   StopCondition cost;
   cost.cost_threshold = std::numeric_limits<double>::infinity();
@@ -812,7 +812,7 @@ TEST(Planner, SolveSaysWhyItStopped) {
   PlannerParams small = f.params;
   small.max_nodes = 30;
   ClfRrtStar full(small, clf::ClfParams{}, RobotParams{});
-  ASSERT_EQ(full.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kExact);
+  ASSERT_EQ(full.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 7), PlanStatus::kReady);
   const Plan p = full.solve(iterations(1000000));
   EXPECT_EQ(p.stopped, StopReason::kTreeFull);
   EXPECT_EQ(full.tree().size(), 30u);
@@ -825,7 +825,7 @@ TEST(Planner, AnEmptyRouteSamplesAsWithoutOne) {
   Fixture f;
   const auto grow = [&](bool set_empty) {
     ClfRrtStar planner(f.params, clf::ClfParams{}, RobotParams{});
-    EXPECT_EQ(planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 3), PlanStatus::kExact);
+    EXPECT_EQ(planner.reset(f.local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, 3), PlanStatus::kReady);
     if (set_empty) {
       planner.set_route(std::vector<Vec2>{{1.0, 1.0}, {5.0, 1.0}});
       planner.set_route({});  // cleared again
@@ -886,7 +886,7 @@ TEST_P(PlannerContract, ExactCollisionFreeConsistentMonotoneAndDeterministic) {
                       0.8 * static_cast<double>(seed)};
     const Vec2 goal{3.0, 0.5};
     ClfRrtStar planner(params, clf::ClfParams{}, robot);
-    ASSERT_EQ(planner.reset(local, start, goal, seed), PlanStatus::kExact);
+    ASSERT_EQ(planner.reset(local, start, goal, seed), PlanStatus::kReady);
     const Plan p = planner.solve(iterations(1500));
     ASSERT_EQ(p.status, PlanStatus::kExact) << "seed " << seed << ": " << p.reason;
     EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
@@ -906,7 +906,7 @@ TEST_P(PlannerContract, ExactCollisionFreeConsistentMonotoneAndDeterministic) {
       EXPECT_LT(p.cost_history[i].second, p.cost_history[i - 1].second);
     }
     ClfRrtStar again(params, clf::ClfParams{}, robot);
-    ASSERT_EQ(again.reset(local, start, goal, seed), PlanStatus::kExact);
+    ASSERT_EQ(again.reset(local, start, goal, seed), PlanStatus::kReady);
     (void)again.solve(iterations(1500));
     EXPECT_EQ(again.tree().hash(), planner.tree().hash());
   }

@@ -66,7 +66,7 @@ double farthest_from_the_plan(const ReactiveParams& params,
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     planning::ClfRrtStar planner(planner_params, clf::ClfParams{}, RobotParams{});
     const Pose2 start{-3.0, 0.5 * static_cast<double>(seed % 3), 0.1 * static_cast<double>(seed)};
-    EXPECT_EQ(planner.reset(local, start, {3.0, 0.5}, seed), planning::PlanStatus::kExact);
+    EXPECT_EQ(planner.reset(local, start, {3.0, 0.5}, seed), planning::PlanStatus::kReady);
     planning::StopCondition stop;
     stop.max_iterations = 1500;
     const auto plan = std::make_shared<const planning::Plan>(planner.solve(stop));

@@ -3,6 +3,7 @@
 // a go-to-goal configuration of the system, and the small world most of
 // them walk.
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -31,6 +32,18 @@ inline system::SimConfig mission(const map::GridMap& world, Pose2 start, Vec2 go
   c.system.time_limit = time_limit;
   c.seed = seed;
   return c;
+}
+
+/// The system parameters that judge a mission's progress: goals reached
+/// within @p goal_tolerance [m], failure after @p no_progress_time [s] without
+/// progress or @p no_plan_time [s] without a plan (inf: never).
+inline system::SystemParams rules(double goal_tolerance, double no_progress_time,
+                                  double no_plan_time = std::numeric_limits<double>::infinity()) {
+  system::SystemParams p;
+  p.goal_tolerance = goal_tolerance;
+  p.no_progress_time = no_progress_time;
+  p.no_plan_time = no_plan_time;
+  return p;
 }
 
 /// 8 x 6 m flat floor with a small box beside the straight line of

@@ -11,6 +11,7 @@
 #include <clfnav/system/lockstep.hpp>
 
 #include "support/floor_world.hpp"
+#include "support/mission.hpp"
 
 namespace clfnav::system {
 namespace {
@@ -18,18 +19,20 @@ namespace {
 using Event = MissionProgress::Event;
 
 TEST(MissionProgress, ReachesGoalsInOrderAndCompletes) {
-  MissionProgress m({{5.0, 0.0}, {5.0, 5.0}}, 0.5, 10.0, false);
+  MissionProgress m({{5.0, 0.0}, {5.0, 5.0}}, MissionProgress::GoalKind::kGoal,
+                    test::rules(0.5, 10.0));
   EXPECT_EQ(m.update(0.0, {0.0, 0.0}), Event::kNone);
   EXPECT_EQ(m.update(1.0, {5.0, 5.0}), Event::kNone);  // the second goal does not count first
   EXPECT_EQ(m.update(2.0, {4.7, 0.2}), Event::kGoalReached);
   EXPECT_EQ(m.goal_index(), 1u);
   EXPECT_EQ(m.current_goal(), (Vec2{5.0, 5.0}));
   EXPECT_EQ(m.update(3.0, {5.0, 4.6}), Event::kCompleted);
-  EXPECT_THROW(MissionProgress({}, 0.5, 10.0, false), ParameterError);
+  EXPECT_THROW(MissionProgress({}, MissionProgress::GoalKind::kGoal, test::rules(0.5, 10.0)),
+               ParameterError);
 }
 
 TEST(MissionProgress, FailsWithoutProgressAndSaysWhy) {
-  MissionProgress m({{10.0, 0.0}}, 0.5, 5.0, false);
+  MissionProgress m({{10.0, 0.0}}, MissionProgress::GoalKind::kGoal, test::rules(0.5, 5.0));
   EXPECT_EQ(m.update(0.0, {0.0, 0.0}), Event::kNone);
   EXPECT_EQ(m.update(4.0, {1.0, 0.0}), Event::kNone);  // 1 m closer: progress at t = 4
   // Circling at the same distance is no progress.
@@ -42,7 +45,7 @@ TEST(MissionProgress, FailsWithoutProgressAndSaysWhy) {
 }
 
 TEST(MissionProgress, FailsWhenNoPlanArrivesForTheSetTime) {
-  MissionProgress m({{10.0, 0.0}}, 0.5, 100.0, false, 3.0);
+  MissionProgress m({{10.0, 0.0}}, MissionProgress::GoalKind::kGoal, test::rules(0.5, 100.0, 3.0));
   EXPECT_EQ(m.update(0.0, {0.0, 0.0}), Event::kNone);
   m.plan_published(2.0);
   EXPECT_EQ(m.update(4.5, {0.5, 0.0}), Event::kNone);    // 2.5 s since the plan
@@ -53,7 +56,7 @@ TEST(MissionProgress, FailsWhenNoPlanArrivesForTheSetTime) {
 
 TEST(MissionProgress, ClocksStartWhenTheRobotIsFirstHeard) {
   // A planner that waited 60 s for its robot does not fail on the first pose.
-  MissionProgress m({{10.0, 0.0}}, 0.5, 5.0, false, 3.0);
+  MissionProgress m({{10.0, 0.0}}, MissionProgress::GoalKind::kGoal, test::rules(0.5, 5.0, 3.0));
   EXPECT_EQ(m.update(60.0, {0.0, 0.0}), Event::kNone);
   m.plan_published(60.5);
   EXPECT_EQ(m.update(62.0, {1.0, 0.0}), Event::kNone);
@@ -61,8 +64,9 @@ TEST(MissionProgress, ClocksStartWhenTheRobotIsFirstHeard) {
 
 TEST(MissionProgress, CheckpointsCountWalkingOnAndAWiderTolerance) {
   // A corridor that leads away from the checkpoint first.
-  MissionProgress corridor({{0.0, 5.0}}, 0.5, 5.0, true);
-  MissionProgress plain({{0.0, 5.0}}, 0.5, 5.0, false);
+  MissionProgress corridor({{0.0, 5.0}}, MissionProgress::GoalKind::kCheckpoint,
+                           test::rules(0.5, 5.0));
+  MissionProgress plain({{0.0, 5.0}}, MissionProgress::GoalKind::kGoal, test::rules(0.5, 5.0));
   for (int k = 0; k <= 20; ++k) {
     const double t = k;
     const Vec2 p{0.5 * t, 0.0};  // walking along x, never closer to (0, 5)

@@ -204,8 +204,8 @@ TEST(PlanningCycle, AFineWorldIsPlannedOnCellsOfAThirdOfTheFootprint) {
 TEST(MissionProgress, FieldMeasureCountsADetourAsProgress) {
   // Walking away from the goal round a pocket: the straight-line distance
   // grows while the cost-to-go falls.
-  MissionProgress plain({{10.0, 0.0}}, 0.5, 5.0, false);
-  MissionProgress field({{10.0, 0.0}}, 0.5, 5.0, false);
+  MissionProgress plain({{10.0, 0.0}}, MissionProgress::GoalKind::kGoal, test::rules(0.5, 5.0));
+  MissionProgress field({{10.0, 0.0}}, MissionProgress::GoalKind::kGoal, test::rules(0.5, 5.0));
   bool plain_failed = false;
   for (int k = 0; k <= 20; ++k) {
     const double t = k;
@@ -221,7 +221,7 @@ TEST(MissionProgress, FieldMeasureCountsADetourAsProgress) {
 }
 
 TEST(MissionProgress, AFieldThatGrewIsMeasuredFromItsNewValue) {
-  MissionProgress m({{10.0, 0.0}}, 0.5, 5.0, false);
+  MissionProgress m({{10.0, 0.0}}, MissionProgress::GoalKind::kGoal, test::rules(0.5, 5.0));
   EXPECT_EQ(m.update(0.0, {0.0, 0.0}), MissionProgress::Event::kNone);
   m.field_measure(0.0, 10.0, 1);
   m.field_measure(1.0, 30.0, 2);  // a wall was seen: the way is longer now
@@ -233,7 +233,7 @@ TEST(MissionProgress, AFieldThatGrewIsMeasuredFromItsNewValue) {
 TEST(MissionProgress, LearningThatTheWayIsLongerIsProgressWhileExploring) {
   // Walls keep showing up along a way thought open: the cost-to-go climbs
   // faster than walking lowers it. That is exploring, not being stuck.
-  MissionProgress m({{10.0, 0.0}}, 0.5, 5.0, false);
+  MissionProgress m({{10.0, 0.0}}, MissionProgress::GoalKind::kGoal, test::rules(0.5, 5.0));
   EXPECT_EQ(m.update(0.0, {0.0, 0.0}), MissionProgress::Event::kNone);
   m.field_measure(0.0, 10.0, 1);
   double value = 10.0;
@@ -243,7 +243,7 @@ TEST(MissionProgress, LearningThatTheWayIsLongerIsProgressWhileExploring) {
     ASSERT_EQ(m.update(0.5 * k, {0.0, 0.0}), MissionProgress::Event::kNone) << "t " << 0.5 * k;
   }
   // Small rises (below 0.25 m) are not learning: with them alone it fails.
-  MissionProgress n({{10.0, 0.0}}, 0.5, 5.0, false);
+  MissionProgress n({{10.0, 0.0}}, MissionProgress::GoalKind::kGoal, test::rules(0.5, 5.0));
   EXPECT_EQ(n.update(0.0, {0.0, 0.0}), MissionProgress::Event::kNone);
   n.field_measure(0.0, 10.0, 1);
   n.field_measure(1.0, 10.2, 2);

@@ -30,10 +30,13 @@ enum class PlanStatus {
   /// false); the reason names the clearance and the footprint. Last, so that
   /// the numbers of the others (wire format) do not change.
   kStartInCollision,
+  /// Not a plan's status: reset() or warm_start() set the problem up and
+  /// solve() may run. Last, as kStartInCollision.
+  kReady,
 };
 
 /// "exact", "approximate", "no_solution", "invalid_start", "invalid_goal",
-/// "cancelled", "start_in_collision".
+/// "cancelled", "start_in_collision", "ready".
 [[nodiscard]] std::string_view to_string(PlanStatus s) noexcept;
 
 /// Why a solve() ended.

@@ -98,7 +98,7 @@ class ClfRrtStar {
 
   /// Starts a new problem on @p local (which must outlive every solve) from
   /// @p start to @p goal with a fresh tree; returns kInvalidStart /
-  /// kStartInCollision / kInvalidGoal (with reason()) or kExact meaning "ready".
+  /// kStartInCollision / kInvalidGoal (with reason()) or kReady.
   PlanStatus reset(const map::LocalMap& local, const Pose2& start, Vec2 goal, std::uint64_t seed);
 
   /// The command the robot walks with at the start of the next reset() or
@@ -199,12 +199,16 @@ class ClfRrtStar {
   void iterate();
   Vec2 sample();
   [[nodiscard]] double distance(const Pose2& from, Vec2 to) const noexcept;
-  /// Rolls out from @p start to @p to;
-  /// false when it collides, (when
-  /// @p must_reach) stops short of the steer tolerance, or when its cost
+  /// Whether an edge must end at its target.
+  enum class Reach {
+    kUpToLength,  ///< Extend: the edge may stop at max_length short of the target.
+    kTarget,      ///< ChooseParent, ReWire, warm start: within steer_tolerance of it.
+  };
+  /// Rolls out from @p start to @p to; false when it collides, stops short of
+  /// the steer tolerance while @p reach is kTarget, or when its cost
   /// (distance + k_t T) reaches @p max_cost, which stops the rollout as soon
   /// as the part already walked costs that much (before the collision test).
-  bool connect(const Start& start, Vec2 to, double max_length, bool must_reach, Edge& out,
+  bool connect(const Start& start, Vec2 to, double max_length, Reach reach, Edge& out,
                double max_cost = std::numeric_limits<double>::infinity());
   /// True when every sample passes the ratchet from @p level (the parent's
   /// q); @p level returns with the q after the last cell.

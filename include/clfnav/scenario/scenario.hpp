@@ -23,7 +23,7 @@
 #include <clfnav/planning/params.hpp>
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/sim/alip.hpp>
-#include <clfnav/system/lockstep.hpp>
+#include <clfnav/system/config.hpp>
 #include <clfnav/worlds/worlds.hpp>
 
 namespace clfnav::scenario {

@@ -28,6 +28,7 @@
 #include <clfnav/mission/subgoal.hpp>
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/reactive/controller.hpp>
+#include <clfnav/system/config.hpp>
 #include <clfnav/system/global_layer.hpp>
 
 namespace clfnav::system {
@@ -139,19 +140,26 @@ class MissionProgress {
  public:
   enum class Event { kNone, kGoalReached, kCompleted, kFailed };
 
-  /// @p goals non-empty. Checkpoints of turn missions count as reached
-  /// within max(tolerance, 1 m) (a corridor's half-width), and there walking
-  /// 1 m on also counts as progress (a corridor may lead away first).
-  /// @p no_plan_time [s]: fail when no plan was published for this long.
-  MissionProgress(std::vector<Vec2> goals, double tolerance, double no_progress_time,
-                  bool checkpoints, double no_plan_time = std::numeric_limits<double>::infinity());
+  /// What the goals are.
+  enum class GoalKind {
+    kGoal,        ///< places to reach (within goal_tolerance).
+    kCheckpoint,  ///< checkpoints of a turn mission (below).
+  };
+
+  /// @p goals non-empty, judged by @p rules' goal_tolerance, no_progress_time,
+  /// progress_distance and no_plan_time (fail when no plan was published for
+  /// that long; inf: never). Checkpoints of turn missions count as reached
+  /// within max(goal_tolerance, checkpoint_tolerance) (a corridor's
+  /// half-width), and there walking checkpoint_tolerance on also counts as
+  /// progress (a corridor may lead away first).
+  MissionProgress(std::vector<Vec2> goals, GoalKind kind, const SystemParams& rules);
 
   /// A plan was published at time @p t.
   void plan_published(double t) noexcept { last_plan_ = t; }
 
   /// The global layer's cost-to-go at the robot, @p value [m], measured at
   /// time @p t on field revision @p revision. Once given, progress is the
-  /// cost-to-go falling by 0.25 m, not the straight-line distance (a detour
+  /// cost-to-go falling by progress_distance, not the straight-line distance (a detour
   /// round a pocket walks away from the goal); a field that grew (the robot
   /// saw a wall) is measured from its new value.
   void field_measure(double t, double value, std::uint64_t revision) noexcept;
@@ -172,6 +180,8 @@ class MissionProgress {
   bool checkpoints_;
   double tolerance_;
   double no_progress_time_;
+  double progress_distance_;
+  double checkpoint_tolerance_;
   std::size_t index_{0};
   double best_distance_;
   double last_progress_time_{0.0};
@@ -263,8 +273,5 @@ class TrueWorld {
 
 /// The mission's goals: c.goals, plus the start when returning to it.
 [[nodiscard]] std::vector<Vec2> mission_goals(const SimConfig& c);
-
-/// Throws ParameterError when any parameter set of @p c is invalid.
-void validate_config(const SimConfig& c);
 
 }  // namespace clfnav::system

@@ -1,0 +1,123 @@
+#pragma once
+/// @file
+/// The run configuration: what a run of the system needs (the true world,
+/// the mission, the seed and every module's parameters), and the system's own
+/// parameters. Both runners (lockstep.hpp, runtime/realtime.hpp) and the
+/// scenario files (scenario/scenario.hpp, make_sim_config) share it.
+
+#include <cstdint>
+#include <vector>
+
+#include <clfnav/clf/clf.hpp>
+#include <clfnav/core/fields.hpp>
+#include <clfnav/core/robot.hpp>
+#include <clfnav/map/local_map.hpp>
+#include <clfnav/mission/intersections.hpp>
+#include <clfnav/mission/subgoal.hpp>
+#include <clfnav/planning/planner.hpp>
+#include <clfnav/reactive/controller.hpp>
+#include <clfnav/sim/alip.hpp>
+#include <clfnav/system/global_layer.hpp>
+
+namespace clfnav::system {
+
+/// Parameters of the system and of the simulation around it (fields() gives
+/// units, ranges and meanings).
+struct SystemParams {
+  double planner_rate{5.0};
+  std::size_t planner_iterations{150};
+  std::size_t planner_stall_iterations{40};
+  double planner_stall_fraction{0.01};
+  bool warm_start{true};
+  /// The robot follows the previous plan (and a cycle warm-starts) while its
+  /// estimate is within follow_tolerance of the plan's trajectory; farther
+  /// (pushed, slipped), the tree starts afresh from where it is.
+  double follow_tolerance{0.1};
+  /// A tree that found nothing yet keeps growing across cycles while the
+  /// robot stands within resume_distance and resume_angle of its root.
+  double resume_distance{0.15};
+  double resume_angle{0.15};
+  double goal_tolerance{0.5};
+  /// [s] simulated-time limit, (0, 1e6]: not a field, a scenario's top-level
+  /// time_limit sets it.
+  double time_limit{600.0};
+  double no_progress_time{40.0};
+  double progress_distance{0.25};
+  double checkpoint_tolerance{1.0};
+  double no_plan_time{20.0};
+  double pose_noise{0.0};
+  double stop_speed{0.05};
+
+  static constexpr std::string_view kSection = "system";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.number("planner_rate", p.planner_rate, "Hz", open_closed(0, 100),
+             "planning cycles per second");
+    v.number("planner_iterations", p.planner_iterations, "-", at_least(1),
+             "CLF-RRT* iterations per cycle in lockstep runs (real time: 0.8 of the period)");
+    v.number("planner_stall_iterations", p.planner_stall_iterations, "-", non_negative(),
+             "a cycle ends early once its path improved by less than planner_stall_fraction "
+             "for this many iterations (0: never)");
+    v.number("planner_stall_fraction", p.planner_stall_fraction, "1", closed_open(0, 1),
+             "relative improvement that counts for planner_stall_iterations");
+    v.boolean("warm_start", p.warm_start,
+              "keep the path to the current waypose between cycles (Sec. VI-E)");
+    v.number("follow_tolerance", p.follow_tolerance, "m", positive(),
+             "a cycle warm-starts only while the robot's estimate is this close to the previous "
+             "plan's trajectory (farther, pushed or slipped: a fresh tree)");
+    v.number("resume_distance", p.resume_distance, "m", positive(),
+             "a tree that found no path yet grows on while the robot is this close to its root "
+             "...");
+    v.number("resume_angle", p.resume_angle, "rad", positive(), "... and turned less than this");
+    v.number("goal_tolerance", p.goal_tolerance, "m", open_closed(0, 5),
+             "a mission goal is reached this close");
+    v.number("no_progress_time", p.no_progress_time, "s", positive(),
+             "fail when the goal got no progress_distance closer for this long");
+    v.number("progress_distance", p.progress_distance, "m", positive(),
+             "what counts as progress towards the goal (straight line or cost-to-go)");
+    v.number("checkpoint_tolerance", p.checkpoint_tolerance, "m", positive(),
+             "turn missions reach their checkpoint goals at least this close, and walking this "
+             "far counts as progress");
+    v.number("no_plan_time", p.no_plan_time, "s", positive(),
+             "fail when no plan was published for this long");
+    v.number("pose_noise", p.pose_noise, "m", non_negative(),
+             "std dev of the pose estimate per axis (heading: this / 1 m rad)");
+    v.number("stop_speed", p.stop_speed, "m/s", positive(),
+             "below this, > 1 m from the goal, a stop-and-go event starts");
+  }
+
+  [[nodiscard]] ValidationError validate() const;
+  /// The convergence part of a cycle's stop condition (the runner adds its
+  /// iteration or time budget).
+  [[nodiscard]] planning::StopCondition cycle_stop() const noexcept;
+};
+
+/// Turn missions (Sec. VI-E): which way to turn at every intersection.
+enum class Turning { kNone, kLeft, kRight };
+
+/// Everything a run needs.
+struct SimConfig {
+  const map::GridMap* world{nullptr};  ///< the true global map (must have "elevation").
+  Pose2 start;
+  std::vector<Vec2> goals;      ///< in order (checkpoints of turn missions).
+  bool return_to_start{false};  ///< append the start as the last goal.
+  Turning turning{
+      Turning::kNone};  ///< turn missions pick the planner goal from the branches around the robot.
+  std::uint64_t seed{1};
+  clf::ClfParams clf;
+  RobotParams robot;
+  sim::AlipParams alip;
+  map::LocalMapParams map;
+  planning::PlannerParams planner;
+  reactive::ReactiveParams reactive;
+  mission::SubgoalParams subgoal;
+  mission::BranchParams branches;
+  SystemParams system;
+  GlobalParams global;
+};
+
+/// Throws ParameterError naming the first invalid parameter of @p c (or a
+/// missing world).
+void validate_config(const SimConfig& c);
+
+}  // namespace clfnav::system
