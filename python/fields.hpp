@@ -54,17 +54,13 @@ struct FieldAccess {
     if (k != key) return;
     found = true;
     if (get != nullptr) {
-      for (const auto& c : names) {
-        if (c.value == value) *get = py::str(std::string(c.name));
-      }
+      *get = py::str(std::string(choice_name(names, value)));
       return;
     }
     const auto text = cast<std::string>(k, "a name");
-    for (const auto& c : names) {
-      if (c.name == text) {
-        value = c.value;
-        return;
-      }
+    if (const auto v = parse_choice(names, text)) {
+      value = *v;
+      return;
     }
     throw py::value_error(std::string(k) + ": '" + text + "' is not " + choice_list(names));
   }

@@ -13,6 +13,7 @@
 //             scenario key as ~section/key (e.g. ~planner/kappa), with the
 //             same names and defaults as the scenario files (docs/scenario.md).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -87,6 +88,32 @@ std::vector<std::pair<std::string, std::string>> scenario_params(const ros::Node
   return out;
 }
 
+/// An RViz marker of @p points (x, y) in namespace @p ns: a LINE_LIST of
+/// lines @p scale wide or a SPHERE_LIST of spheres @p scale across, in
+/// colour @p rgba.
+visualization_msgs::Marker marker(const std_msgs::Header& header, const char* ns, int type,
+                                  double scale, const std::array<float, 4>& rgba,
+                                  const std::vector<std::array<double, 2>>& points) {
+  visualization_msgs::Marker m;
+  m.header = header;
+  m.ns = ns;
+  m.type = type;
+  m.scale.x = m.scale.y = m.scale.z = scale;
+  if (type == visualization_msgs::Marker::LINE_LIST) m.scale.y = m.scale.z = 0.0;
+  m.color.r = rgba[0];
+  m.color.g = rgba[1];
+  m.color.b = rgba[2];
+  m.color.a = rgba[3];
+  m.pose.orientation.w = 1.0;
+  for (const auto& p : points) {
+    geometry_msgs::Point q;
+    q.x = p[0];
+    q.y = p[1];
+    m.points.push_back(q);
+  }
+  return m;
+}
+
 class Node {
  public:
   explicit Node(ros::NodeHandle& nh, ros::NodeHandle& pnh)
@@ -115,8 +142,8 @@ class Node {
       status_.publish(s);
       ROS_INFO("clfnav: mission %s", s.data.c_str());
     });
-    timer_ = nh.createTimer(ros::Duration(1.0 / navigator_.planner_rate()), &Node::publish_plan,
-                            this);
+    timer_ =
+        nh.createTimer(ros::Duration(1.0 / navigator_.planner_rate()), &Node::publish_plan, this);
   }
   ~Node() { navigator_.cancel(); }  // the mission thread publishes through members
   Node(const Node&) = delete;
@@ -210,39 +237,12 @@ class Node {
     }
     path_.publish(path);
     visualization_msgs::MarkerArray markers;
-    visualization_msgs::Marker tree;
-    tree.header = path.header;
-    tree.ns = "clfnav_tree";
-    tree.type = visualization_msgs::Marker::LINE_LIST;
-    tree.scale.x = 0.01;
-    tree.color.r = 0.45f;
-    tree.color.g = 0.85f;
-    tree.color.b = 1.0f;
-    tree.color.a = 0.6f;
-    tree.pose.orientation.w = 1.0;
-    for (const auto& p : v.tree_segments) {
-      geometry_msgs::Point q;
-      q.x = p[0];
-      q.y = p[1];
-      tree.points.push_back(q);
-    }
-    markers.markers.push_back(tree);
-    visualization_msgs::Marker subgoals = tree;
-    subgoals.ns = "clfnav_subgoals";
-    subgoals.type = visualization_msgs::Marker::SPHERE_LIST;
-    subgoals.scale.x = subgoals.scale.y = subgoals.scale.z = 0.12;
-    subgoals.color.r = 0.1f;
-    subgoals.color.g = 0.8f;
-    subgoals.color.b = 0.2f;
-    subgoals.color.a = 1.0f;
-    subgoals.points.clear();
-    for (const auto& p : v.subgoals) {
-      geometry_msgs::Point q;
-      q.x = p[0];
-      q.y = p[1];
-      subgoals.points.push_back(q);
-    }
-    markers.markers.push_back(subgoals);
+    markers.markers.push_back(marker(path.header, "clfnav_tree",
+                                     visualization_msgs::Marker::LINE_LIST, 0.01,
+                                     {0.45f, 0.85f, 1.0f, 0.6f}, v.tree_segments));
+    markers.markers.push_back(marker(path.header, "clfnav_subgoals",
+                                     visualization_msgs::Marker::SPHERE_LIST, 0.12,
+                                     {0.1f, 0.8f, 0.2f, 1.0f}, v.subgoals));
     markers_.publish(markers);
   }
 

@@ -52,18 +52,31 @@ struct LinkOptions {
   double rate{200.0};
 };
 
-void add_common(CLI::App* cmd, LinkOptions& o, const char* bind_default, const char* peer_default) {
-  o.bind = bind_default;
-  o.peer = peer_default;
-  cmd->add_option("scenario", o.scenario, "Scenario YAML")->required();
-  cmd->add_option("--bind", o.bind, fmt::format("Local HOST:PORT (default {})", bind_default))
+/// One end of the link as a subcommand: its options (scenario, --bind,
+/// --peer, --out, --seed, --set and the silence timeout @p timeout_option of
+/// @p timeout_default seconds, described by @p timeout_help) into a new @p o.
+CLI::App* add_link_command(CLI::App& app, const char* name, const std::string& help,
+                           std::shared_ptr<LinkOptions>& o, const char* bind_default,
+                           const char* peer_default, const char* timeout_option,
+                           double timeout_default, const char* timeout_help) {
+  o = std::make_shared<LinkOptions>();
+  CLI::App* cmd = app.add_subcommand(name, help);
+  o->bind = bind_default;
+  o->peer = peer_default;
+  o->timeout = timeout_default;
+  cmd->add_option("scenario", o->scenario, "Scenario YAML")->required();
+  cmd->add_option("--bind", o->bind, fmt::format("Local HOST:PORT (default {})", bind_default))
       ->type_name("HOST:PORT");
-  cmd->add_option("--peer", o.peer, fmt::format("Peer HOST:PORT (default {})", peer_default))
+  cmd->add_option("--peer", o->peer, fmt::format("Peer HOST:PORT (default {})", peer_default))
       ->type_name("HOST:PORT");
-  cmd->add_option("--out", o.out, "Write summary.json here")->type_name("DIR");
-  cmd->add_option("--seed", o.seed, "Seed (default: the scenario's)")->type_name("N");
-  cmd->add_option("--set", o.overrides, "Override a parameter (repeatable)")
+  cmd->add_option("--out", o->out, "Write summary.json here")->type_name("DIR");
+  cmd->add_option("--seed", o->seed, "Seed (default: the scenario's)")->type_name("N");
+  cmd->add_option("--set", o->overrides, "Override a parameter (repeatable)")
       ->type_name("KEY=VALUE");
+  cmd->add_option(timeout_option, o->timeout,
+                  fmt::format("{} (default {})", timeout_help, timeout_default))
+      ->type_name("S");
+  return cmd;
 }
 
 /// Writes @p record (summary.json in @p out_dir when set, one line on
@@ -137,37 +150,32 @@ int run_robot(const LinkOptions& o) {
 }  // namespace
 
 std::function<int()> add_serve_command(CLI::App& app) {
-  auto o = std::make_shared<LinkOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "serve",
+  std::shared_ptr<LinkOptions> o;
+  add_link_command(
+      app, "serve",
       "Run the planning (5 Hz) and reactive (300 Hz) loops in real time against a robot over UDP "
       "(docs/wire.md): states in on --bind, commands out to --peer. Bad packets are counted and "
       "dropped; a robot silent for longer than reactive.max_pose_age gets stop commands. Ends when "
       "the mission completes or fails, at the scenario's time limit, or on SIGINT. Exit 3 when "
-      "the mission does not complete.");
-  add_common(cmd, *o, "127.0.0.1:31000", "127.0.0.1:30000");
-  cmd->add_option("--silence-timeout", o->timeout,
-                  "Seconds without a valid state that count as a link timeout (default 0.25)")
-      ->type_name("S");
+      "the mission does not complete.",
+      o, "127.0.0.1:31000", "127.0.0.1:30000", "--silence-timeout", 0.25,
+      "Seconds without a valid state that count as a link timeout");
   return [o] {
     return run_serve(*o);
   };
 }
 
 std::function<int()> add_robot_command(CLI::App& app) {
-  auto o = std::make_shared<LinkOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "robot",
+  std::shared_ptr<LinkOptions> o;
+  CLI::App* cmd = add_link_command(
+      app, "robot",
       "The simulated ALIP biped of a scenario behind the UDP wire format (docs/wire.md): "
       "commands in on --bind, states out to --peer at --rate. Stands still when no valid "
       "command arrives for --command-timeout. Ends once the mission's goals are reached and a "
       "stop command arrives, at the scenario's time limit, or on SIGINT; summary.json has the "
-      "true path's collisions. Exit 3 when the mission does not complete.");
-  add_common(cmd, *o, "127.0.0.1:30000", "127.0.0.1:31000");
-  o->timeout = 0.2;
-  cmd->add_option("--command-timeout", o->timeout,
-                  "Seconds without a valid command before standing still (default 0.2)")
-      ->type_name("S");
+      "true path's collisions. Exit 3 when the mission does not complete.",
+      o, "127.0.0.1:30000", "127.0.0.1:31000", "--command-timeout", 0.2,
+      "Seconds without a valid command before standing still");
   cmd->add_option("--rate", o->rate, "State packets per second (default 200)")->type_name("HZ");
   return [o] {
     return run_robot(*o);

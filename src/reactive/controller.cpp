@@ -11,27 +11,9 @@ ValidationError ReactiveParams::validate() const {
   return validate_fields(*this);
 }
 
-std::string_view to_string(Tracker t) noexcept {
-  switch (t) {
-    case Tracker::kClf:
-      return "clf";
-    case Tracker::kPurePursuit:
-      return "pure_pursuit";
-  }
-  return "unknown";
-}
+std::string_view to_string(Tracker t) noexcept { return choice_name(kTrackerNames, t); }
 
-std::string_view to_string(SpeedRange s) noexcept {
-  switch (s) {
-    case SpeedRange::kWaypose:
-      return "waypose";
-    case SpeedRange::kRemainingPath:
-      return "remaining_path";
-    case SpeedRange::kBraking:
-      return "braking";
-  }
-  return "unknown";
-}
+std::string_view to_string(SpeedRange s) noexcept { return choice_name(kSpeedRangeNames, s); }
 
 std::string_view to_string(Behavior b) noexcept {
   switch (b) {

@@ -20,27 +20,11 @@ using io::parse_map_format;
 using io::read_text_file;
 
 std::string_view to_string(Mission m) noexcept {
-  switch (m) {
-    case Mission::kGoToGoal:
-      return "go_to_goal";
-    case Mission::kWaypoints:
-      return "waypoints";
-    case Mission::kTurnLeft:
-      return "turn_left";
-    case Mission::kTurnRight:
-      return "turn_right";
-    case Mission::kReturnToStart:
-      return "return_to_start";
-  }
-  return "unknown";
+  return choice_name(kMissionNames, m);
 }
 
 std::optional<Mission> parse_mission(std::string_view text) noexcept {
-  for (Mission m : {Mission::kGoToGoal, Mission::kWaypoints, Mission::kTurnLeft,
-                    Mission::kTurnRight, Mission::kReturnToStart}) {
-    if (to_string(m) == text) return m;
-  }
-  return std::nullopt;
+  return parse_choice(kMissionNames, text);
 }
 
 namespace {
@@ -315,8 +299,7 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
     const auto m = parse_mission(mission_text);
     if (!m) {
       parser.error(root["mission"], "mission",
-                   "'" + mission_text +
-                       "' is not go_to_goal, waypoints, turn_left, turn_right or return_to_start");
+                   "'" + mission_text + "' is not " + choice_list(kMissionNames));
     }
     s.mission = *m;
   }

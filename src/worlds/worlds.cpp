@@ -24,6 +24,18 @@ map::GridMap make_map(Vec2 origin, double size_x, double size_y, double resoluti
   return m;
 }
 
+/// The world of generator P (its name, after validating @p p and @p c): a
+/// size_x x size_y m map at @p origin of floor elevation @p base [m], with the
+/// start and goals its designer suggests.
+template <class P>
+World new_world(const P& p, const CommonParams& c, Vec2 origin, double size_x, double size_y,
+                float base, Pose2 start, std::vector<Vec2> goals) {
+  throw_if_invalid(p.validate());
+  throw_if_invalid(c.validate());
+  return {std::string(P::kName), make_map(origin, size_x, size_y, c.resolution, base), start,
+          std::move(goals)};
+}
+
 /// Calls f(cell, centre) for every cell whose centre lies in the rectangle.
 template <class F>
 void for_rect(const map::GridGeometry& g, Vec2 lo, Vec2 hi, F&& f) {
@@ -77,12 +89,8 @@ ValidationError CommonParams::validate() const {
 }
 
 World wave_field(const WaveFieldParams& p, const CommonParams& c, std::uint64_t seed) {
-  throw_if_invalid(p.validate());
-  throw_if_invalid(c.validate());
-  World w{"wave_field",
-          make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
-          {1.0, 0.5 * p.size_y, 0.0},
-          {{p.size_x - 1.0, 0.5 * p.size_y}}};
+  World w = new_world(p, c, {0.0, 0.0}, p.size_x, p.size_y, 0.0f, {1.0, 0.5 * p.size_y, 0.0},
+                      {{p.size_x - 1.0, 0.5 * p.size_y}});
   Rng rng(seed);
   const map::LayerId e = w.map.layer_id(map::layers::kElevation);
   const map::GridGeometry& g = w.map.geometry();
@@ -99,12 +107,8 @@ World wave_field(const WaveFieldParams& p, const CommonParams& c, std::uint64_t 
 }
 
 World outdoor(const OutdoorParams& p, const CommonParams& c, std::uint64_t seed) {
-  throw_if_invalid(p.validate());
-  throw_if_invalid(c.validate());
-  World w{"outdoor",
-          make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
-          {2.0, 2.0, kPi / 4.0},
-          {{p.size_x - 2.0, p.size_y - 2.0}}};
+  World w = new_world(p, c, {0.0, 0.0}, p.size_x, p.size_y, 0.0f, {2.0, 2.0, kPi / 4.0},
+                      {{p.size_x - 2.0, p.size_y - 2.0}});
   Rng rng(seed);
   struct Hump {
     Vec2 center;
@@ -156,12 +160,8 @@ World outdoor(const OutdoorParams& p, const CommonParams& c, std::uint64_t seed)
 }
 
 World indoor_lab(const IndoorParams& p, const CommonParams& c, std::uint64_t seed) {
-  throw_if_invalid(p.validate());
-  throw_if_invalid(c.validate());
-  World w{"indoor_lab",
-          make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, 0.0f),
-          {1.5, 1.5, 0.0},
-          {{p.size_x - 1.5, p.size_y - 1.5}}};
+  World w = new_world(p, c, {0.0, 0.0}, p.size_x, p.size_y, 0.0f, {1.5, 1.5, 0.0},
+                      {{p.size_x - 1.5, p.size_y - 1.5}});
   w.recommended_max_elevation = 0.5 * p.box_height;
   Rng rng(seed);
   const auto wall = static_cast<float>(p.wall_height);
@@ -198,13 +198,9 @@ World indoor_lab(const IndoorParams& p, const CommonParams& c, std::uint64_t see
 }
 
 World plus_corridors(const CorridorParams& p, const CommonParams& c, std::uint64_t) {
-  throw_if_invalid(p.validate());
-  throw_if_invalid(c.validate());
   const double mid_y = 0.5 * p.size_y;
-  World w{"plus_corridors",
-          make_map({0.0, 0.0}, p.size_x, p.size_y, c.resolution, static_cast<float>(p.wall_height)),
-          {1.5, mid_y, 0.0},
-          {{p.size_x - 1.5, mid_y}}};
+  World w = new_world(p, c, {0.0, 0.0}, p.size_x, p.size_y, static_cast<float>(p.wall_height),
+                      {1.5, mid_y, 0.0}, {{p.size_x - 1.5, mid_y}});
   w.recommended_max_elevation = 0.5 * p.wall_height;
   const double margin = 0.5;
   carve(w.map, {margin + 0.5 * p.width, mid_y}, {p.size_x - margin - 0.5 * p.width, mid_y},
@@ -217,12 +213,9 @@ World plus_corridors(const CorridorParams& p, const CommonParams& c, std::uint64
 }
 
 World four_block_loop(const FourBlockParams& p, const CommonParams& c, std::uint64_t) {
-  throw_if_invalid(p.validate());
-  throw_if_invalid(c.validate());
-  World w{"four_block_loop",
-          make_map({-16.0, -2.0}, 18.0, 13.0, c.resolution, static_cast<float>(p.wall_height)),
-          {-10.0, 0.0, 0.0},
-          {{0.0, 0.0}, {0.0, 9.0}, {-14.0, 9.0}, {-14.0, 0.0}, {-10.0, 0.0}}};
+  World w = new_world(p, c, {-16.0, -2.0}, 18.0, 13.0, static_cast<float>(p.wall_height),
+                      {-10.0, 0.0, 0.0},
+                      {{0.0, 0.0}, {0.0, 9.0}, {-14.0, 9.0}, {-14.0, 0.0}, {-10.0, 0.0}});
   w.recommended_max_elevation = 0.5 * p.wall_height;
   // Perimeter corridors through the goals and a central cross.
   carve(w.map, {-14.0, 0.0}, {0.0, 0.0}, p.width);
@@ -235,12 +228,7 @@ World four_block_loop(const FourBlockParams& p, const CommonParams& c, std::uint
 }
 
 World spiral_maze(const SpiralParams& p, const CommonParams& c, std::uint64_t) {
-  throw_if_invalid(p.validate());
-  throw_if_invalid(c.validate());
-  World w{"spiral_maze",
-          make_map({0.0, 0.0}, p.size, p.size, c.resolution, static_cast<float>(p.wall_height)),
-          {},
-          {}};
+  World w = new_world(p, c, {0.0, 0.0}, p.size, p.size, static_cast<float>(p.wall_height), {}, {});
   w.recommended_max_elevation = 0.5 * p.wall_height;
   // A square spiral of corridor centre lines, shrinking by one pitch
   // (corridor + wall) every two legs.
@@ -279,14 +267,12 @@ World spiral_maze(const SpiralParams& p, const CommonParams& c, std::uint64_t) {
 }
 
 World glass_loop(const GlassLoopParams& p, const CommonParams& c, std::uint64_t) {
-  throw_if_invalid(p.validate());
-  throw_if_invalid(c.validate());
   // Free floor everywhere; thin walls: an outer ring 1.5 m inside the map
   // border and a hollow central block. Both sides of each wall read as free.
   constexpr double kSizeX = 22.0;
   constexpr double kSizeY = 16.0;
   constexpr double kMargin = 1.5;
-  World w{"glass_loop", make_map({0.0, 0.0}, kSizeX, kSizeY, c.resolution, 0.0f), {}, {}};
+  World w = new_world(p, c, {0.0, 0.0}, kSizeX, kSizeY, 0.0f, {}, {});
   w.recommended_max_elevation = 0.5 * p.wall_height;
   const auto wall = static_cast<float>(p.wall_height);
   const double t = p.wall_thickness;

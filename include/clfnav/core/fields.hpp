@@ -196,6 +196,25 @@ template <class Names>
   return out;
 }
 
+/// The name of @p value in @p names ("?" when it has none).
+template <class Names, class E>
+[[nodiscard]] constexpr std::string_view choice_name(const Names& names, E value) noexcept {
+  for (const auto& c : names) {
+    if (c.value == value) return c.name;
+  }
+  return "?";
+}
+
+/// The value named @p text in @p names; none when no choice has that name.
+template <class Names>
+[[nodiscard]] constexpr auto parse_choice(const Names& names, std::string_view text) noexcept
+    -> std::optional<std::decay_t<decltype(names.begin()->value)>> {
+  for (const auto& c : names) {
+    if (c.name == text) return c.value;
+  }
+  return std::nullopt;
+}
+
 /// One field of a parameter struct bound to an instance: what the docs print
 /// and how text sets and reads it. The scenario reader, `--set`, the ROS
 /// parameters and docs/scenario.md all work from these.
@@ -235,27 +254,19 @@ struct FieldBinder {
                    }});
   }
   void choice(std::string_view key, auto& value, const auto& names, std::string_view doc) {
-    std::string current;
-    for (const auto& c : names) {
-      if (c.value == value) current = c.name;
-    }
-    out.push_back(
-        {std::string(key), "-", choice_list(names), std::nullopt, std::string(doc), current,
-         [&value, &names](std::string_view text) {
-           for (const auto& c : names) {
-             if (c.name == text) {
-               value = c.value;
-               return;
-             }
-           }
-           throw FieldValueError("'" + std::string(text) + "' is not " + choice_list(names));
-         },
-         [&value, &names] {
-           for (const auto& c : names) {
-             if (c.value == value) return std::string(c.name);
-           }
-           return std::string("?");
-         }});
+    out.push_back({std::string(key), "-", choice_list(names), std::nullopt, std::string(doc),
+                   std::string(choice_name(names, value)),
+                   [&value, &names](std::string_view text) {
+                     const auto v = parse_choice(names, text);
+                     if (!v) {
+                       throw FieldValueError("'" + std::string(text) + "' is not " +
+                                             choice_list(names));
+                     }
+                     value = *v;
+                   },
+                   [&value, &names] {
+                     return std::string(choice_name(names, value));
+                   }});
   }
 };
 }  // namespace detail

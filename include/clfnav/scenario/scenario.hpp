@@ -6,6 +6,7 @@
 /// every parameter's unit and default, is docs/scenario.md, generated from the
 /// same field tables that parse the files (scenario_schema_markdown()).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -38,6 +39,14 @@ enum class Mission {
   kTurnRight,      ///< turn right at every intersection.
   kReturnToStart,  ///< reach each goal in order, then come back to the start.
 };
+
+/// YAML names of Mission.
+inline constexpr std::array<Choice<Mission>, 5> kMissionNames{
+    {{"go_to_goal", Mission::kGoToGoal},
+     {"waypoints", Mission::kWaypoints},
+     {"turn_left", Mission::kTurnLeft},
+     {"turn_right", Mission::kTurnRight},
+     {"return_to_start", Mission::kReturnToStart}}};
 
 /// "go_to_goal", "waypoints", "turn_left", "turn_right", "return_to_start".
 [[nodiscard]] std::string_view to_string(Mission m) noexcept;
