@@ -39,7 +39,9 @@ if(CLFNAV_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# Library modules, an acyclic chain: core <- clf <- sim, core <- map; viz on the side.
+# Library modules, an acyclic chain (docs/architecture.md): core <- clf <- sim; core <- map <- worlds,
+# global; clf + map <- planning, reactive; map + global <- mission; all of those <- system <- runtime;
+# map <- io <- scenario (with worlds, system); core <- link, viz.
 clfnav_add_module(core)
 clfnav_add_module(clf DEPENDS clfnav_core)
 clfnav_add_module(sim DEPENDS clfnav_clf)

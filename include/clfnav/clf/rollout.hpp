@@ -36,14 +36,13 @@ struct RolloutParams {
   std::size_t max_steps{200000};                 ///< cap on integration steps, >= 1.
   CommandMode mode{CommandMode::kContinuous};    ///< continuous or piecewise constant.
   double step_duration{0.3};  ///< [s] tau, the hold time in kPiecewiseConstant mode, (0, 10].
-  double max_step_length{
-      std::numeric_limits<double>::infinity()};  ///< [m] piecewise mode: a step also ends after
-                                                 ///< this much path (planner edges), > 0.
-  double min_step_fraction{0.0};  ///< piecewise mode: a step is stretched beyond step_duration to
-                                  ///< cover this fraction of the distance r left (the slow tail of
-                                  ///< v_r = k_r1 r / (k_r2 + r)), [0, 1); 0: never. A stretched
-                                  ///< step is sampled at its end only.
-  double max_step_turn{0.2};      ///< [rad] ... as long as it turns at most this much, > 0.
+  /// [m] piecewise mode: a step also ends after this much path (planner edges), > 0.
+  double max_step_length{std::numeric_limits<double>::infinity()};
+  /// piecewise mode: a step is stretched beyond step_duration to cover this fraction of the
+  /// distance r left (the slow tail of v_r = k_r1 r / (k_r2 + r)), [0, 1); 0: never. A
+  /// stretched step is sampled at its end only.
+  double min_step_fraction{0.0};
+  double max_step_turn{0.2};  ///< [rad] ... as long as it turns at most this much, > 0.
   bool annotate{true};  ///< fill every sample's delta and ell (false: only polar.r, for speed).
   /// [rad/s] outside the field of view (clf::turn_in_place) the robot turns
   /// at this rate into it, as the reactive loop does, then follows the law

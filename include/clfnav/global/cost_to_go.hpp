@@ -37,13 +37,15 @@ namespace clfnav::global {
 
 /// Parameters of the cost-to-go field.
 struct FieldParams {
-  double footprint{0.2};  ///< [m] robot disc radius: cells whose disc overlaps a blocked cell's
-                          ///< square are impassable, [0, 2].
-  double margin{0.15};    ///< [m] band beyond the footprint with a penalty (the system
-                          ///< uses the planner's clearance_margin), [0, 2].
-  double margin_penalty{50.0};   ///< [1] extra cost per metre in the band (clearance below
-                                 ///< footprint + margin): passable, but the local planner only
-                                 ///< walks it to leave a tight start, >= 0.
+  /// [m] robot disc radius: cells whose disc overlaps a blocked cell's square are impassable,
+  /// [0, 2].
+  double footprint{0.2};
+  /// [m] band beyond the footprint with a penalty (the system uses the planner's
+  /// clearance_margin), [0, 2].
+  double margin{0.15};
+  /// [1] extra cost per metre in the band (clearance below footprint + margin): passable, but
+  /// the local planner only walks it to leave a tight start, >= 0.
+  double margin_penalty{50.0};
   double unknown_penalty{1.0};   ///< [1] extra cost per metre on unseen cells, >= 0.
   double k_traversability{1.0};  ///< [1/m] weight of the terrain term, >= 0.
   double k_s{1.0};               ///< [m] weight of the slope C_s in the terrain term, >= 0.

@@ -104,12 +104,12 @@ enum class MapFormat { kAuto, kRos, kHeightmap, kMovingAi, kCsv };
 /// Options of load_map_file (resolution and origin are ignored by ROS maps,
 /// whose YAML carries them).
 struct MapFileOptions {
-  MapFormat format{MapFormat::kAuto};  ///< kAuto: by extension (.yaml/.yml ROS, .map Moving AI,
-                                       ///< .csv, .png/.pgm heightmap).
-  double resolution{0.05};             ///< [m/cell].
-  Vec2 origin;                         ///< [m].
-  double height_scale{1.0};            ///< [m] heightmaps only.
-  double height_offset{0.0};           ///< [m] heightmaps only.
+  /// kAuto: by extension (.yaml/.yml ROS, .map Moving AI, .csv, .png/.pgm heightmap).
+  MapFormat format{MapFormat::kAuto};
+  double resolution{0.05};    ///< [m/cell].
+  Vec2 origin;                ///< [m].
+  double height_scale{1.0};   ///< [m] heightmaps only.
+  double height_offset{0.0};  ///< [m] heightmaps only.
 };
 
 /// Parses "auto", "ros", "heightmap", "movingai", "csv"; nothing otherwise.

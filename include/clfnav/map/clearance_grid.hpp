@@ -17,8 +17,9 @@ namespace clfnav::map {
 /// The clearance at a point and its gradient.
 struct ClearanceSample {
   double clearance{0.0};  ///< [m] to the nearest blocked cell centre (the cell's value).
-  Vec2 gradient;          ///< [1] its gradient (central differences; unit length near an
-                          ///< obstacle, pointing away from it).
+  /// [1] its gradient (central differences; unit length near an obstacle, pointing away from
+  /// it).
+  Vec2 gradient;
 };
 
 /// The clearance layer of one local map, immutable once built.

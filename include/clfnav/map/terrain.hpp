@@ -65,12 +65,14 @@ struct TerrainParams {
 
 /// What a cell is, for walking.
 enum class CellClass : std::uint8_t {
-  kFree = 0,      ///< known and walkable.
-  kUnknown = 1,   ///< raw elevation unknown, but filled in by smoothing or in a patch narrower than
-                  ///< min_hole_radius; walkable at a cost.
+  kFree = 0,  ///< known and walkable.
+  /// raw elevation unknown, but filled in by smoothing or in a patch narrower than
+  /// min_hole_radius; walkable at a cost.
+  kUnknown = 1,
   kObstacle = 2,  ///< explicit obstacle, too steep, too high or a step too tall.
-  kHole = 3,  ///< in an unknown region (after smoothing) at least min_hole_radius wide (an unknown
-              ///< pit): not walkable.
+  /// in an unknown region (after smoothing) at least min_hole_radius wide (an unknown pit): not
+  /// walkable.
+  kHole = 3,
   kShadow = 4,   ///< behind an obstacle from the robot (glass-wall cleanup): not walkable.
   kOutside = 5,  ///< outside the source map: not walkable.
 };

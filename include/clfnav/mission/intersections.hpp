@@ -65,8 +65,9 @@ struct BranchParams {
 struct Branch {
   Vec2 representative;  ///< the middle candidate of the cluster.
   double bearing{0.0};  ///< [rad] world-frame bearing of the representative from the centre.
-  double width{0.0};    ///< [m] arc length on the ring from the cluster's first to its last
-                        ///< candidate (radius x extent).
+  /// [m] arc length on the ring from the cluster's first to its last candidate (radius x
+  /// extent).
+  double width{0.0};
   double extent{0.0};   ///< [rad] angle from the first to the last candidate, [0, 2 pi).
   std::size_t size{0};  ///< candidates in the cluster.
   bool open{false};     ///< every ring candidate is free: no walls around, no intersection.

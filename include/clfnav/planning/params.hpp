@@ -14,11 +14,12 @@ namespace clfnav::planning {
 
 /// What the distance part of an edge cost measures.
 enum class EdgeCostMetric {
-  kArcLength,  ///< effort-weighted length [m] of the CLF trajectory, integral of sqrt(v_x^2 + (w
-               ///< v_y)^2) dt with w = lateral_weight (default): additive, so RRT* converges to
-               ///< short, mostly forward paths.
-  kLyapunov,   ///< ell from the parent pose to the child position, as the paper prints c = d + k_t
-               ///< T.
+  /// effort-weighted length [m] of the CLF trajectory, integral of sqrt(v_x^2 + (w v_y)^2) dt
+  /// with w = lateral_weight (default): additive, so RRT* converges to short, mostly forward
+  /// paths.
+  kArcLength,
+  /// ell from the parent pose to the child position, as the paper prints c = d + k_t T.
+  kLyapunov,
 };
 
 /// YAML names of EdgeCostMetric.

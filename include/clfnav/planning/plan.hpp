@@ -74,12 +74,10 @@ struct Plan {
   std::size_t iterations{0};
   std::size_t tree_size{0};
   StopReason stopped{StopReason::kNotRun};  ///< why the solve() that made it ended.
-  double time_to_first_solution{
-      std::numeric_limits<double>::quiet_NaN()};  ///< [s] since the start of the solve() that found
-                                                  ///< it; NaN if none.
-  std::vector<std::pair<double, double>>
-      cost_history;  ///< ([s] since the start of the solve() that found it, cost) per improvement
-                     ///< since reset().
+  /// [s] since the start of the solve() that found it; NaN if none.
+  double time_to_first_solution{std::numeric_limits<double>::quiet_NaN()};
+  /// ([s] since the start of the solve() that found it, cost) per improvement since reset().
+  std::vector<std::pair<double, double>> cost_history;
   Vec2 goal{};
   /// The clearance of the local map the plan was made on (set by the system
   /// for the reactive loop's safety filter; null: no filter).

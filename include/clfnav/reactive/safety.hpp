@@ -67,9 +67,9 @@ struct VelocityConstraint {
 struct FilteredVelocity {
   Vec2 velocity;
   bool changed{false};
-  bool feasible{true};  ///< false: no velocity within the limits meets every constraint; the
-                        ///< result reaches the largest smallest slack found (exact for one
-                        ///< constraint) with the least change.
+  /// false: no velocity within the limits meets every constraint; the result reaches the
+  /// largest smallest slack found (exact for one constraint) with the least change.
+  bool feasible{true};
 };
 
 /// The minimal change of @p u0 (within the limits |v_x| <= limits.x,
