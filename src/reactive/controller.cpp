@@ -58,9 +58,9 @@ ReactiveController::ReactiveController(const ReactiveParams& params, const clf::
   if (params.safety.filter && params.max_acceleration > 0.0 &&
       braking > 1.5 * params.max_acceleration) {
     throw ParameterError(
-        "ReactiveParams.max_acceleration = " + format_value(params.max_acceleration) +
+        "reactive.max_acceleration = " + format_value(params.max_acceleration) +
         " is invalid with the safety filter: the barrier brakes at up to "
-        "SafetyParams.barrier_rate x max_forward_speed = " +
+        "reactive.barrier_rate x robot.max_forward_speed = " +
         format_value(braking) +
         " m/s^2, more than 1.5 x max_acceleration (lower barrier_rate, raise "
         "max_acceleration, set it to 0, or turn the filter off)");
