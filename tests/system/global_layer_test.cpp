@@ -135,9 +135,11 @@ TEST(FieldSubgoal, FinalGoalOnlyWhenItsRouteStaysInTheLocalMap) {
 TEST(FieldSubgoal, AChoiceIsKeptForTheReplanPeriodWhileUsable) {
   HalfwayToThePocket halfway;
   auto& [w, c, layer, pose, local] = halfway;
-  const auto at = [&](double t, const Pose2& q, const map::LocalMap& l) {
-    layer.update(l, q, c.goals.front(), 1.5);
-    return layer.choose(l, q, c.goals.front(), c.subgoal, std::nullopt, t);
+  // (A lambda names the members: clang 14 cannot capture structured bindings.)
+  const auto at = [&halfway](double t, const Pose2& q, const map::LocalMap& l) {
+    const Vec2 goal = halfway.c.goals.front();
+    halfway.layer.update(l, q, goal, 1.5);
+    return halfway.layer.choose(l, q, goal, halfway.c.subgoal, std::nullopt, t);
   };
   const auto first = at(0.0, pose, local);
   ASSERT_TRUE(first);
