@@ -19,7 +19,6 @@ struct FieldAccess {
   std::string_view key;
   py::object* get{nullptr};        ///< where a read puts the value.
   const py::handle* set{nullptr};  ///< the value a write takes.
-  bool found{false};
 
   /// The value to write as T; a TypeError naming the field when it is not one.
   template <class T>
@@ -33,26 +32,21 @@ struct FieldAccess {
 
   void number(std::string_view k, auto& value, std::string_view, Range, std::string_view) {
     if (k != key) return;
-    found = true;
     using T = std::decay_t<decltype(value)>;
     if (get != nullptr) {
       *get = py::cast(value);
-    } else {
-      value = cast<T>(k, std::is_integral_v<T> ? "an integer" : "a number");
+      return;
     }
+    const char* what = std::is_same_v<T, bool> ? "True or False"
+                       : std::is_integral_v<T> ? "an integer"
+                                               : "a number";
+    value = cast<T>(k, what);
   }
-  void boolean(std::string_view k, bool& value, std::string_view) {
-    if (k != key) return;
-    found = true;
-    if (get != nullptr) {
-      *get = py::cast(value);
-    } else {
-      value = cast<bool>(k, "True or False");
-    }
+  void boolean(std::string_view k, bool& value, std::string_view doc) {
+    number(k, value, {}, {}, doc);
   }
   void choice(std::string_view k, auto& value, const auto& names, std::string_view) {
     if (k != key) return;
-    found = true;
     if (get != nullptr) {
       *get = py::str(std::string(choice_name(names, value)));
       return;
