@@ -28,6 +28,8 @@ find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-png cairo-svg)
+# The link's keyed MAC (crypto_auth) and the OS random source for keys and sessions.
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 if(CLFNAV_SANITIZE)
   add_compile_options(-fsanitize=${CLFNAV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -54,8 +56,9 @@ clfnav_add_module(mission DEPENDS clfnav_map clfnav_global)
 # system writes run records as JSON with nlohmann (header-only, private: not in the installed interface).
 clfnav_add_module(system DEPENDS clfnav_planning clfnav_reactive clfnav_mission clfnav_sim clfnav_global
                   PRIVATE_DEPENDS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
-clfnav_add_module(link DEPENDS clfnav_core)
-clfnav_add_module(runtime DEPENDS clfnav_system clfnav_link Threads::Threads)
+clfnav_add_module(link DEPENDS clfnav_core PRIVATE_DEPENDS PkgConfig::SODIUM)
+clfnav_add_module(runtime DEPENDS clfnav_system clfnav_link Threads::Threads
+                  PRIVATE_DEPENDS PkgConfig::SODIUM)
 clfnav_add_module(io DEPENDS clfnav_map PRIVATE_DEPENDS yaml-cpp PNG::PNG)
 # Scenario files on top: the YAML archive of every parameter section, --set, the schema, worlds.
 clfnav_add_module(scenario DEPENDS clfnav_io clfnav_worlds clfnav_system PRIVATE_DEPENDS yaml-cpp)

@@ -73,6 +73,12 @@ if(CLFNAV_BUILD_APPS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/serve_robot_test.sh $<TARGET_FILE:clfnav_cli>
             ${PROJECT_SOURCE_DIR}/scenarios/turtlebot3_world.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_serve_robot)
   set_tests_properties(cli_serve_robot PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}" TIMEOUT 400)
+  add_test(NAME cli_serve_robot_authenticated
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/serve_robot_test.sh $<TARGET_FILE:clfnav_cli>
+            ${PROJECT_SOURCE_DIR}/scenarios/turtlebot3_world.yaml
+            ${CMAKE_CURRENT_BINARY_DIR}/cli_serve_robot_authenticated key)
+  set_tests_properties(cli_serve_robot_authenticated PROPERTIES LABELS apps
+                       ENVIRONMENT "${CLFNAV_TEST_ENV}" TIMEOUT 400)
 endif()
 
 # Installs the tree into a scratch prefix and builds a consumer project

@@ -48,6 +48,8 @@ struct LinkOptions {
   std::string out;
   std::string seed;
   std::vector<std::string> overrides;
+  std::string key_file;
+  bool any_port{false};
   double timeout{0.25};
   double rate{200.0};
 };
@@ -76,7 +78,37 @@ CLI::App* add_link_command(CLI::App& app, const char* name, const std::string& h
   cmd->add_option(timeout_option, o->timeout,
                   fmt::format("{} (default {})", timeout_help, timeout_default))
       ->type_name("S");
+  cmd->add_option("--key-file", o->key_file,
+                  "Authenticate every packet with the pre-shared key in FILE (version 2 of "
+                  "docs/wire.md; both ends need the same key; FILE must not be readable by group "
+                  "or others; `clfnav keygen FILE` makes one). Recommended on any interface but "
+                  "loopback")
+      ->type_name("FILE");
+  cmd->add_flag("--peer-any-port", o->any_port,
+                "Accept packets from any source port of --peer's address (default: only from "
+                "--peer itself)");
   return cmd;
+}
+
+/// The link's security from @p o (the key read now: a bad key file stops the
+/// program before anything binds) and a warning printer for @p program.
+runtime::LinkSecurity link_security(const LinkOptions& o) {
+  runtime::LinkSecurity s;
+  s.any_port = o.any_port;
+  if (!o.key_file.empty()) {
+    try {
+      s.key = runtime::read_key_file(o.key_file);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(fmt::format("--key-file: {}", e.what()));
+    }
+  }
+  return s;
+}
+
+runtime::LinkWarning link_warning(const char* program) {
+  return [program](const std::string& why) {
+    std::fprintf(stderr, "clfnav %s: warning: %s\n", program, why.c_str());
+  };
 }
 
 /// Writes @p record (summary.json in @p out_dir when set, one line on
@@ -103,15 +135,18 @@ int run_serve(const LinkOptions& o) {
   const runtime::Endpoint bind = endpoint_option("--bind", o.bind);
   const runtime::Endpoint peer = endpoint_option("--peer", o.peer);
   require_positive_option("--silence-timeout", o.timeout);
+  runtime::LinkSecurity security = link_security(o);
   const std::unique_ptr<PreparedRun> run = prepare_run(o.scenario, o.seed, o.overrides);
   const system::TrueWorld world(run->world.map, run->config.map.terrain,
                                 run->config.robot.footprint_radius);
   install_signal_handlers();
   const runtime::RunClock clock;
-  runtime::UdpRobotLink robot(bind, peer, clock, {o.timeout});
-  std::fprintf(stderr, "clfnav serve: %s: states on %s, commands to %s\n",
+  runtime::UdpRobotLink robot(bind, peer, clock,
+                              {o.timeout, std::move(security), link_warning("serve")});
+  std::fprintf(stderr, "clfnav serve: %s: states on %s from %s, commands to %s%s\n",
                run->scenario.name.c_str(), robot.local().to_string().c_str(),
-               peer.to_string().c_str());
+               robot.record().peer.c_str(), peer.to_string().c_str(),
+               robot.record().authenticated ? ", authenticated" : "");
   runtime::RealtimeOptions options;
   options.cancel = &g_interrupted;
   runtime::RealtimeStats stats;
@@ -121,7 +156,7 @@ int run_serve(const LinkOptions& o) {
   system::RunRecord record =
       system::make_run_record(run->config, r, run->scenario.name, seconds_since(t0));
   if (r.status != system::RunStatus::kInvalid) record.timing = runtime::loop_timing(stats);
-  record.link = runtime::link_record("serve", robot.counters(), robot.commands_sent());
+  record.link = robot.record();
   return finish("serve", o.out, record);
 }
 
@@ -131,23 +166,46 @@ int run_robot(const LinkOptions& o) {
   require_positive_option("--command-timeout", o.timeout);
   require_positive_option("--rate", o.rate);
   if (o.rate > 2000.0) throw UsageError("--rate: must be at most 2000 Hz");
+  runtime::LinkSecurity security = link_security(o);
   const std::unique_ptr<PreparedRun> run = prepare_run(o.scenario, o.seed, o.overrides);
   const system::SimConfig& c = run->config;
   const system::TrueWorld truth(run->world.map, c.map.terrain, c.robot.footprint_radius);
   install_signal_handlers();
   const runtime::RunClock clock;
-  runtime::UdpRobotEnd robot(c, truth, bind, peer, clock, {o.timeout, o.rate, &g_interrupted});
-  std::fprintf(stderr, "clfnav robot: %s: commands on %s, states to %s\n",
+  runtime::UdpRobotEnd robot(
+      c, truth, bind, peer, clock,
+      {o.timeout, o.rate, &g_interrupted, std::move(security), link_warning("robot")});
+  std::fprintf(stderr, "clfnav robot: %s: commands on %s from %s, states to %s%s\n",
                run->scenario.name.c_str(), robot.local().to_string().c_str(),
-               peer.to_string().c_str());
+               robot.record().peer.c_str(), peer.to_string().c_str(),
+               robot.record().authenticated ? ", authenticated" : "");
   const auto t0 = std::chrono::steady_clock::now();
   const system::SimResult r = robot.run();
   system::RunRecord record = system::make_run_record(c, r, run->scenario.name, seconds_since(t0));
-  record.link = runtime::link_record("robot", robot.counters(), robot.states_sent());
+  record.link = robot.record();
   return finish("robot", o.out, record);
 }
 
 }  // namespace
+
+std::function<int()> add_keygen_command(CLI::App& app) {
+  auto path = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "keygen",
+      "Write a new random key for the UDP link's --key-file to FILE (64 hexadecimal digits, mode "
+      "0600; an existing file is never overwritten). Copy it to the other end over a channel you "
+      "trust (scp, a provisioning tool), never over the link itself.");
+  cmd->add_option("file", *path, "Key file to create")->required()->type_name("FILE");
+  return [path] {
+    try {
+      runtime::write_key_file(*path);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
+    std::fprintf(stderr, "clfnav keygen: wrote a new key to %s (mode 0600)\n", path->c_str());
+    return kExitOk;
+  };
+}
 
 std::function<int()> add_serve_command(CLI::App& app) {
   std::shared_ptr<LinkOptions> o;

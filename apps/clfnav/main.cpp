@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   std::function<int()> run_suite = add_suite_command(app);
   std::function<int()> run_serve = add_serve_command(app);
   std::function<int()> run_robot = add_robot_command(app);
+  std::function<int()> run_keygen = add_keygen_command(app);
 
   try {
     app.parse(argc, argv);
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("suite")) return run_suite();
     if (app.got_subcommand("serve")) return run_serve();
     if (app.got_subcommand("robot")) return run_robot();
+    if (app.got_subcommand("keygen")) return run_keygen();
     std::fprintf(stderr, "clfnav: error: no verb given (try --help)\n");
     return kExitUsage;
   } catch (const UsageError& e) {

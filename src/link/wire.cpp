@@ -1,5 +1,10 @@
+#include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
+#include <stdexcept>
+
+#include <sodium.h>
 
 #include <clfnav/core/angle.hpp>
 #include <clfnav/link/wire.hpp>
@@ -10,20 +15,28 @@ std::string_view to_string(WireError e) noexcept {
   switch (e) {
     case WireError::kNone:
       return "none";
+    case WireError::kSource:
+      return "source";
     case WireError::kSize:
       return "size";
     case WireError::kBadMagic:
       return "magic";
     case WireError::kBadVersion:
       return "version";
+    case WireError::kUnauthenticated:
+      return "unauthenticated";
     case WireError::kType:
       return "type";
     case WireError::kChecksum:
       return "checksum";
+    case WireError::kTag:
+      return "tag";
     case WireError::kNotFinite:
       return "not_finite";
     case WireError::kImplausible:
       return "implausible";
+    case WireError::kStale:
+      return "stale";
     case WireError::kSequence:
       return "sequence";
   }
@@ -73,8 +86,16 @@ class Writer {
     const auto bits = std::bit_cast<std::uint64_t>(v);
     for (int i = 0; i < 8; ++i) u8(static_cast<std::uint8_t>(bits >> (8 * i)));
   }
+  void u64(std::uint64_t v) noexcept {
+    for (int i = 0; i < 8; ++i) u8(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
   /// Appends the CRC-32 of everything written so far.
   void crc() noexcept { u32(crc32(out_.first(at_))); }
+  /// Appends @p key's tag of everything written so far.
+  void tag(const Key& key) noexcept {
+    crypto_auth(out_.data() + at_, out_.data(), at_, key.bytes.data());
+    at_ += kTagSize;
+  }
 
  private:
   std::span<std::uint8_t> out_;
@@ -96,11 +117,12 @@ class Reader {
     for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(u8()) << (8 * i);
     return v;
   }
-  double f64() noexcept {
+  std::uint64_t u64() noexcept {
     std::uint64_t v = 0;
     for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(u8()) << (8 * i);
-    return std::bit_cast<double>(v);
+    return v;
   }
+  double f64() noexcept { return std::bit_cast<double>(u64()); }
   /// Reads one double into each of @p fields, in order.
   void f64s(std::initializer_list<double*> fields) noexcept {
     for (double* f : fields) *f = f64();
@@ -111,26 +133,63 @@ class Reader {
   std::size_t at_{0};
 };
 
-void header(Writer& w, PacketType type, std::uint32_t sequence, std::size_t size, double stamp) {
+/// The format a packet is framed in: version 1 (no key) or version 2 (with
+/// @p key and session words).
+struct Format {
+  const Key* key{nullptr};
+  [[nodiscard]] std::uint16_t version() const noexcept {
+    return key != nullptr ? kVersionAuthenticated : kVersion;
+  }
+  /// The size of a packet whose version-1 size is @p plain.
+  [[nodiscard]] std::size_t size(std::size_t plain) const noexcept {
+    return key != nullptr ? plain + 16 + kTagSize : plain;
+  }
+};
+
+void header(Writer& w, const Format& f, PacketType type, std::uint32_t sequence, std::size_t size,
+            double stamp, SessionWords words) {
   w.u32(kMagic);
-  w.u16(kVersion);
+  w.u16(f.version());
   w.u16(static_cast<std::uint16_t>(type));
   w.u32(sequence);
   w.u32(static_cast<std::uint32_t>(size));
   w.f64(stamp);
+  if (f.key != nullptr) {
+    w.u64(words.session);
+    w.u64(words.echo);
+  }
 }
 
-/// Checks the frame of a datagram of @p type; reads the header fields.
-bool check_frame(std::span<const std::uint8_t> bytes, PacketType type, std::size_t size, Reader& r,
-                 std::uint32_t& sequence, double& stamp, WireError& error) {
+/// Closes a packet: the tag (version 2), then the CRC-32 of all before it.
+void trailer(Writer& w, const Format& f) {
+  if (f.key != nullptr) w.tag(*f.key);
+  w.crc();
+}
+
+/// The refusal of a packet of @p version to a receiver expecting @p f's.
+WireError version_error(const Format& f, std::uint16_t version) {
+  return f.key != nullptr && version == kVersion ? WireError::kUnauthenticated
+                                                 : WireError::kBadVersion;
+}
+
+/// Checks the frame of a datagram of @p type in format @p f (its total size
+/// @p size); reads the header fields.
+bool check_frame(std::span<const std::uint8_t> bytes, const Format& f, PacketType type,
+                 std::size_t size, Reader& r, std::uint32_t& sequence, double& stamp,
+                 SessionWords& words, WireError& error) {
   if (bytes.size() != size) {
     error = WireError::kSize;
-    // A well-framed packet of the other type is a type error, not a size one.
+    // A well-framed packet of another version or of the other type is a
+    // version or type error, not a size one.
     if (bytes.size() >= 8) {
       Reader peek(bytes);
-      if (peek.u32() == kMagic && peek.u16() == kVersion &&
-          peek.u16() != static_cast<std::uint16_t>(type))
-        error = WireError::kType;
+      if (peek.u32() == kMagic) {
+        const std::uint16_t version = peek.u16();
+        if (version != f.version())
+          error = version_error(f, version);
+        else if (peek.u16() != static_cast<std::uint16_t>(type))
+          error = WireError::kType;
+      }
     }
     return false;
   }
@@ -138,8 +197,8 @@ bool check_frame(std::span<const std::uint8_t> bytes, PacketType type, std::size
     error = WireError::kBadMagic;
     return false;
   }
-  if (r.u16() != kVersion) {
-    error = WireError::kBadVersion;
+  if (const std::uint16_t version = r.u16(); version != f.version()) {
+    error = version_error(f, version);
     return false;
   }
   if (r.u16() != static_cast<std::uint16_t>(type)) {
@@ -152,10 +211,21 @@ bool check_frame(std::span<const std::uint8_t> bytes, PacketType type, std::size
     return false;
   }
   stamp = r.f64();
+  if (f.key != nullptr) {
+    words.session = r.u64();
+    words.echo = r.u64();
+  }
   Reader tail(bytes.subspan(size - 4));
   if (tail.u32() != crc32(bytes.first(size - 4))) {
     error = WireError::kChecksum;
     return false;
+  }
+  if (f.key != nullptr) {
+    const std::size_t tagged = size - 4 - kTagSize;
+    if (crypto_auth_verify(bytes.data() + tagged, bytes.data(), tagged, f.key->bytes.data()) != 0) {
+      error = WireError::kTag;
+      return false;
+    }
   }
   return true;
 }
@@ -171,39 +241,35 @@ constexpr double kMaxPosition = 1e6;  ///< [m]
 constexpr double kMaxSpeed = 20.0;    ///< [m/s]
 constexpr double kMaxYawRate = 50.0;  ///< [rad/s]
 
-/// Decodes a datagram of @p type: its frame (check_frame), then @p body(r, p)
-/// reads the payload into the packet and returns what is wrong with its values
-/// (kNone: nothing). Sets @p error; the packet only when nothing is wrong.
+/// Decodes a datagram of @p type in format @p f: its frame (check_frame),
+/// then @p body(r, p) reads the payload into the packet and returns what is
+/// wrong with its values (kNone: nothing). Sets @p error; the packet only
+/// when nothing is wrong.
 template <class Packet, class Body>
-std::optional<Packet> decode(std::span<const std::uint8_t> bytes, PacketType type, std::size_t size,
-                             WireError& error, Body body) noexcept {
+std::optional<Packet> decode(std::span<const std::uint8_t> bytes, const Format& f, PacketType type,
+                             std::size_t plain_size, SessionWords& words, WireError& error,
+                             Body body) noexcept {
   error = WireError::kNone;
   Reader r(bytes);
   Packet p;
-  if (!check_frame(bytes, type, size, r, p.sequence, p.timestamp, error)) return std::nullopt;
+  if (!check_frame(bytes, f, type, f.size(plain_size), r, p.sequence, p.timestamp, words, error))
+    return std::nullopt;
   error = body(r, p);
+  if (error == WireError::kNone && f.key != nullptr && words.session == 0)
+    error = WireError::kImplausible;  // 0 is "none"; no sender has it
   if (error != WireError::kNone) return std::nullopt;
   return p;
 }
 
-}  // namespace
-
-std::array<std::uint8_t, kStateSize> encode(const StatePacket& p) noexcept {
-  std::array<std::uint8_t, kStateSize> out{};
-  Writer w(out);
-  header(w, PacketType::kState, p.sequence, kStateSize, p.timestamp);
+/// The payloads, one writer and one reader per type (docs/wire.md).
+void write_state(Writer& w, const StatePacket& p) {
   for (double v : {p.x, p.y, p.z, p.qw, p.qx, p.qy, p.qz}) w.f64(v);
   w.u32(p.has_velocity ? 1U : 0U);
   w.u32(0);
   for (double v : {p.v_x, p.v_y, p.yaw_rate}) w.f64(v);
-  w.crc();
-  return out;
 }
 
-std::array<std::uint8_t, kCommandSize> encode(const CommandPacket& p) noexcept {
-  std::array<std::uint8_t, kCommandSize> out{};
-  Writer w(out);
-  header(w, PacketType::kCommand, p.sequence, kCommandSize, p.timestamp);
+void write_command(Writer& w, const CommandPacket& p) {
   w.u8(static_cast<std::uint8_t>(p.behavior));
   w.u8(p.planner_status);
   w.u8(p.stop_cause);
@@ -214,54 +280,146 @@ std::array<std::uint8_t, kCommandSize> encode(const CommandPacket& p) noexcept {
     w.f64(v);
   w.u32(p.state_sequence);
   w.u32(0);
-  w.crc();
+}
+
+WireError read_state(Reader& r, StatePacket& p) {
+  r.f64s({&p.x, &p.y, &p.z, &p.qw, &p.qx, &p.qy, &p.qz});
+  const std::uint32_t flags = r.u32();
+  const std::uint32_t reserved = r.u32();
+  p.has_velocity = (flags & 1U) != 0;
+  r.f64s({&p.v_x, &p.v_y, &p.yaw_rate});
+  if (!finite({p.timestamp, p.x, p.y, p.z, p.qw, p.qx, p.qy, p.qz, p.v_x, p.v_y, p.yaw_rate}))
+    return WireError::kNotFinite;
+  const double qn = p.qw * p.qw + p.qx * p.qx + p.qy * p.qy + p.qz * p.qz;
+  if ((flags & ~1U) != 0 || reserved != 0 || std::abs(p.x) > kMaxPosition ||
+      std::abs(p.y) > kMaxPosition || std::abs(p.z) > kMaxPosition || qn < 0.81 || qn > 1.21 ||
+      std::abs(p.v_x) > kMaxSpeed || std::abs(p.v_y) > kMaxSpeed ||
+      std::abs(p.yaw_rate) > kMaxYawRate)
+    return WireError::kImplausible;
+  return WireError::kNone;
+}
+
+WireError read_command(Reader& r, CommandPacket& p) {
+  const std::uint8_t behavior = r.u8();
+  p.planner_status = r.u8();
+  p.stop_cause = r.u8();
+  std::uint32_t reserved = r.u8();
+  p.waypose_index = r.u32();
+  r.f64s({&p.v_x, &p.v_y, &p.yaw_rate, &p.torso_yaw, &p.waypose_x, &p.waypose_y, &p.waypose_theta});
+  p.state_sequence = r.u32();
+  reserved |= r.u32();
+  if (!finite({p.timestamp, p.v_x, p.v_y, p.yaw_rate, p.torso_yaw, p.waypose_x, p.waypose_y,
+               p.waypose_theta}))
+    return WireError::kNotFinite;
+  if (behavior > 2 || reserved != 0 || std::abs(p.v_x) > kMaxSpeed || std::abs(p.v_y) > kMaxSpeed ||
+      std::abs(p.yaw_rate) > kMaxYawRate || std::abs(p.waypose_x) > kMaxPosition ||
+      std::abs(p.waypose_y) > kMaxPosition)
+    return WireError::kImplausible;
+  p.behavior = static_cast<WireBehavior>(behavior);
+  return WireError::kNone;
+}
+
+/// libsodium picks its implementations once, before its first use.
+const Key& ready(const Key& key) noexcept {
+  static const bool initialised = sodium_init() >= 0;
+  (void)initialised;
+  return key;
+}
+
+/// Encodes @p p of @p type into a packet of format @p f.
+template <std::size_t N, class Packet, class Payload>
+std::array<std::uint8_t, N> encode_as(const Packet& p, const Format& f, PacketType type,
+                                      SessionWords words, Payload payload) noexcept {
+  std::array<std::uint8_t, N> out{};
+  Writer w(out);
+  header(w, f, type, p.sequence, N, p.timestamp, words);
+  payload(w, p);
+  trailer(w, f);
   return out;
+}
+
+}  // namespace
+
+std::array<std::uint8_t, kStateSize> encode(const StatePacket& p) noexcept {
+  return encode_as<kStateSize>(p, Format{}, PacketType::kState, {}, write_state);
+}
+
+std::array<std::uint8_t, kCommandSize> encode(const CommandPacket& p) noexcept {
+  return encode_as<kCommandSize>(p, Format{}, PacketType::kCommand, {}, write_command);
+}
+
+std::array<std::uint8_t, kAuthStateSize> encode(const StatePacket& p, const Key& key,
+                                                SessionWords words) noexcept {
+  return encode_as<kAuthStateSize>(p, Format{&ready(key)}, PacketType::kState, words, write_state);
+}
+
+std::array<std::uint8_t, kAuthCommandSize> encode(const CommandPacket& p, const Key& key,
+                                                  SessionWords words) noexcept {
+  return encode_as<kAuthCommandSize>(p, Format{&ready(key)}, PacketType::kCommand, words,
+                                     write_command);
 }
 
 std::optional<StatePacket> decode_state(std::span<const std::uint8_t> bytes,
                                         WireError& error) noexcept {
-  return decode<StatePacket>(
-      bytes, PacketType::kState, kStateSize, error, [](Reader& r, StatePacket& p) {
-        r.f64s({&p.x, &p.y, &p.z, &p.qw, &p.qx, &p.qy, &p.qz});
-        const std::uint32_t flags = r.u32();
-        const std::uint32_t reserved = r.u32();
-        p.has_velocity = (flags & 1U) != 0;
-        r.f64s({&p.v_x, &p.v_y, &p.yaw_rate});
-        if (!finite({p.timestamp, p.x, p.y, p.z, p.qw, p.qx, p.qy, p.qz, p.v_x, p.v_y, p.yaw_rate}))
-          return WireError::kNotFinite;
-        const double qn = p.qw * p.qw + p.qx * p.qx + p.qy * p.qy + p.qz * p.qz;
-        if ((flags & ~1U) != 0 || reserved != 0 || std::abs(p.x) > kMaxPosition ||
-            std::abs(p.y) > kMaxPosition || std::abs(p.z) > kMaxPosition || qn < 0.81 ||
-            qn > 1.21 || std::abs(p.v_x) > kMaxSpeed || std::abs(p.v_y) > kMaxSpeed ||
-            std::abs(p.yaw_rate) > kMaxYawRate)
-          return WireError::kImplausible;
-        return WireError::kNone;
-      });
+  SessionWords none;
+  return decode<StatePacket>(bytes, Format{}, PacketType::kState, kStateSize, none, error,
+                             read_state);
 }
 
 std::optional<CommandPacket> decode_command(std::span<const std::uint8_t> bytes,
                                             WireError& error) noexcept {
-  return decode<CommandPacket>(
-      bytes, PacketType::kCommand, kCommandSize, error, [](Reader& r, CommandPacket& p) {
-        const std::uint8_t behavior = r.u8();
-        p.planner_status = r.u8();
-        p.stop_cause = r.u8();
-        std::uint32_t reserved = r.u8();
-        p.waypose_index = r.u32();
-        r.f64s({&p.v_x, &p.v_y, &p.yaw_rate, &p.torso_yaw, &p.waypose_x, &p.waypose_y,
-                &p.waypose_theta});
-        p.state_sequence = r.u32();
-        reserved |= r.u32();
-        if (!finite({p.timestamp, p.v_x, p.v_y, p.yaw_rate, p.torso_yaw, p.waypose_x, p.waypose_y,
-                     p.waypose_theta}))
-          return WireError::kNotFinite;
-        if (behavior > 2 || reserved != 0 || std::abs(p.v_x) > kMaxSpeed ||
-            std::abs(p.v_y) > kMaxSpeed || std::abs(p.yaw_rate) > kMaxYawRate ||
-            std::abs(p.waypose_x) > kMaxPosition || std::abs(p.waypose_y) > kMaxPosition)
-          return WireError::kImplausible;
-        p.behavior = static_cast<WireBehavior>(behavior);
-        return WireError::kNone;
-      });
+  SessionWords none;
+  return decode<CommandPacket>(bytes, Format{}, PacketType::kCommand, kCommandSize, none, error,
+                               read_command);
+}
+
+std::optional<StatePacket> decode_state(std::span<const std::uint8_t> bytes, const Key& key,
+                                        SessionWords& words, WireError& error) noexcept {
+  return decode<StatePacket>(bytes, Format{&ready(key)}, PacketType::kState, kStateSize, words,
+                             error, read_state);
+}
+
+std::optional<CommandPacket> decode_command(std::span<const std::uint8_t> bytes, const Key& key,
+                                            SessionWords& words, WireError& error) noexcept {
+  return decode<CommandPacket>(bytes, Format{&ready(key)}, PacketType::kCommand, kCommandSize,
+                               words, error, read_command);
+}
+
+Key parse_key(std::string_view text) {
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front())) != 0)
+    text.remove_prefix(1);
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())) != 0)
+    text.remove_suffix(1);
+  Key key;
+  if (text.size() != 2 * key.bytes.size())
+    throw std::invalid_argument("a key is 64 hexadecimal digits; this one has " +
+                                std::to_string(text.size()) + " characters");
+  const auto digit = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  for (std::size_t i = 0; i < key.bytes.size(); ++i) {
+    const int hi = digit(text[2 * i]);
+    const int lo = digit(text[2 * i + 1]);
+    if (hi < 0 || lo < 0)
+      throw std::invalid_argument("a key is 64 hexadecimal digits; character " +
+                                  std::to_string(2 * i + (hi < 0 ? 1 : 2)) + " is not one");
+    key.bytes[i] = static_cast<std::uint8_t>(hi * 16 + lo);
+  }
+  return key;
+}
+
+std::string key_text(const Key& key) {
+  static constexpr std::string_view kDigits = "0123456789abcdef";
+  std::string out;
+  out.reserve(2 * key.bytes.size());
+  for (std::uint8_t b : key.bytes) {
+    out.push_back(kDigits[b >> 4]);
+    out.push_back(kDigits[b & 0xFU]);
+  }
+  return out;
 }
 
 bool SequenceFilter::accept(std::uint32_t sequence) noexcept {
@@ -271,6 +429,26 @@ bool SequenceFilter::accept(std::uint32_t sequence) noexcept {
   }
   last_ = sequence;
   return true;
+}
+
+bool Session::retired(std::uint64_t session) const noexcept {
+  const std::size_t n = std::min(retired_count_, retired_.size());
+  return std::find(retired_.begin(), retired_.begin() + static_cast<std::ptrdiff_t>(n), session) !=
+         retired_.begin() + static_cast<std::ptrdiff_t>(n);
+}
+
+Session::Verdict Session::admit(SessionWords words, std::uint32_t sequence) noexcept {
+  if (retired(words.session)) return Verdict::kStale;
+  if (words.echo != 0 && words.echo != own_) return Verdict::kStale;  // made for another run
+  echo_ = words.session;  // heard: from now on our packets confirm it
+  if (words.echo == 0) return Verdict::kUnconfirmed;
+  if (current_ != words.session) {
+    // A new session of the peer (it restarted): the old one ends for good.
+    if (current_) retired_[retired_count_++ % retired_.size()] = *current_;
+    current_ = words.session;
+    filter_.reset();
+  }
+  return filter_.accept(sequence) ? Verdict::kFresh : Verdict::kReplayed;
 }
 
 std::uint64_t LinkCounters::refused_total() const noexcept {

@@ -86,26 +86,15 @@ std::size_t UdpSocket::receive(std::span<std::uint8_t> buffer, double timeout_s,
   return static_cast<std::size_t>(n);
 }
 
-system::LinkRecord link_record(std::string end, const link::LinkCounters& counters,
-                               std::uint64_t sent) {
-  system::LinkRecord r;
-  r.end = std::move(end);
-  r.received = counters.received;
-  r.accepted = counters.accepted;
-  for (std::size_t i = 1; i < counters.refused.size(); ++i) {
-    r.refused.emplace_back(link::to_string(static_cast<link::WireError>(i)), counters.refused[i]);
-  }
-  r.refused_total = counters.refused_total();
-  r.timeouts = counters.timeouts;
-  r.sent = sent;
-  return r;
-}
-
 // --- UdpRobotLink ----------------------------------------------------------
 
 UdpRobotLink::UdpRobotLink(const Endpoint& bind, const Endpoint& peer, const RunClock& clock,
                            UdpLinkOptions options)
-    : socket_(bind), peer_(peer), clock_(clock), options_(options) {
+    : socket_(bind),
+      peer_(peer),
+      clock_(clock),
+      options_(options),
+      gate_(peer, options_.security, options_.warn) {
   if (!(options.silence_timeout > 0.0))
     throw ParameterError("UdpLinkOptions.silence_timeout must be > 0");
   thread_ = std::jthread([this](const std::stop_token& token) { receive_loop(token); });
@@ -118,40 +107,25 @@ UdpRobotLink::~UdpRobotLink() {
 
 void UdpRobotLink::receive_loop(const std::stop_token& token) {
   std::array<std::uint8_t, 2048> buffer{};
-  link::SequenceFilter filter;
   double last_valid = clock_.now();
   bool silent = false;
   while (!token.stop_requested()) {
-    const std::size_t n = socket_.receive(buffer, 0.01);
+    Endpoint from;
+    const std::size_t n = socket_.receive(buffer, 0.01, &from);
     const double now = clock_.now();
+    const std::lock_guard<std::mutex> lock(mutex_);
     if (n > 0) {
-      link::WireError error = link::WireError::kNone;
-      const auto bytes = std::span<const std::uint8_t>(buffer.data(), std::min(n, buffer.size()));
-      std::optional<link::StatePacket> state =
-          n <= buffer.size() ? link::decode_state(bytes, error) : std::nullopt;
-      if (n > buffer.size()) error = link::WireError::kSize;
-      if (state && !filter.accept(state->sequence)) {
-        error = link::WireError::kSequence;
-        state.reset();
-      }
-      const std::lock_guard<std::mutex> lock(mutex_);
-      ++counters_.received;
-      if (state) {
-        ++counters_.accepted;
+      if (const std::optional<link::StatePacket> state = gate_.admit_state(buffer, n, from)) {
         pose_ = StampedPose{state->pose(), now};
         state_sequence_ = state->sequence;
         last_valid = now;
         silent = false;
-      } else {
-        counters_.refuse(error);
       }
     }
     if (!silent && now - last_valid > options_.silence_timeout) {
-      // The robot went silent: count it once, and accept a restarted sender.
+      // The robot went silent: count it once (a restarted sender is heard again).
       silent = true;
-      filter.reset();
-      const std::lock_guard<std::mutex> lock(mutex_);
-      ++counters_.timeouts;
+      gate_.peer_silent();
     }
   }
 }
@@ -180,14 +154,11 @@ void UdpRobotLink::send(const reactive::ReactiveOutput& out, double t) {
   p.yaw_rate = out.command.yaw_rate;
   p.waypose_x = out.target.x;
   p.waypose_y = out.target.y;
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    p.torso_yaw = pose_ ? pose_->pose.theta : 0.0;
-    p.state_sequence = state_sequence_;
-  }
   p.waypose_theta = out.target_theta;
-  const auto bytes = link::encode(p);
-  if (socket_.send_to(peer_, bytes)) ++sent_;
+  const std::lock_guard<std::mutex> lock(mutex_);
+  p.torso_yaw = pose_ ? pose_->pose.theta : 0.0;
+  p.state_sequence = state_sequence_;
+  if (socket_.send_to(peer_, gate_.frame(p))) ++sent_;
 }
 
 void UdpRobotLink::stand_still(double t) {
@@ -196,7 +167,12 @@ void UdpRobotLink::stand_still(double t) {
 
 link::LinkCounters UdpRobotLink::counters() const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  return counters_;
+  return gate_.counters();
+}
+
+system::LinkRecord UdpRobotLink::record() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return link_record("serve", gate_, sent_.load());
 }
 
 }  // namespace clfnav::runtime

@@ -16,7 +16,8 @@ UdpRobotEnd::UdpRobotEnd(const system::SimConfig& config, const system::TrueWorl
       options_(options),
       socket_(bind),
       peer_(peer),
-      robot_(config, truth, clock) {
+      robot_(config, truth, clock),
+      gate_(peer, options_.security, options_.warn) {
   if (!(options.command_timeout > 0.0))
     throw ParameterError("UdpRobotOptions.command_timeout must be > 0");
   if (!(options.rate > 0.0 && options.rate <= 2000.0))
@@ -33,8 +34,7 @@ std::optional<StampedPose> UdpRobotEnd::send_state() {
   s.x = pose->pose.x;
   s.y = pose->pose.y;
   s.set_yaw(pose->pose.theta);
-  const auto bytes = link::encode(s);
-  if (socket_.send_to(peer_, bytes)) ++states_sent_;
+  if (socket_.send_to(peer_, gate_.frame(s))) ++states_sent_;
   return pose;
 }
 
@@ -53,7 +53,6 @@ system::SimResult UdpRobotEnd::run() {
                                       ? system::MissionProgress::GoalKind::kCheckpoint
                                       : system::MissionProgress::GoalKind::kGoal,
                                   rules);
-  link::SequenceFilter filter;
   std::array<std::uint8_t, 2048> buffer{};
   const double period = 1.0 / options_.rate;
   double next_send = 0.0;
@@ -69,19 +68,11 @@ system::SimResult UdpRobotEnd::run() {
       break;
     }
     if (t > c_.system.time_limit) break;
-    const std::size_t n = socket_.receive(buffer, std::max(0.0, next_send - t));
+    Endpoint from;
+    const std::size_t n = socket_.receive(buffer, std::max(0.0, next_send - t), &from);
     t = clock_.now();
     if (n > 0) {
-      ++counters_.received;
-      link::WireError error = link::WireError::kSize;
-      std::optional<link::CommandPacket> cmd;
-      if (n <= buffer.size()) cmd = link::decode_command({buffer.data(), n}, error);
-      if (cmd && !filter.accept(cmd->sequence)) {
-        error = link::WireError::kSequence;
-        cmd.reset();
-      }
-      if (cmd) {
-        ++counters_.accepted;
+      if (const std::optional<link::CommandPacket> cmd = gate_.admit_command(buffer, n, from)) {
         reactive::ReactiveOutput out;
         out.command = cmd->behavior == link::WireBehavior::kStop ? BodyCommand{} : cmd->command();
         robot_.send(out, t);
@@ -91,8 +82,6 @@ system::SimResult UdpRobotEnd::run() {
           status = system::RunStatus::kCompleted;
           break;
         }
-      } else {
-        counters_.refuse(error);
       }
     }
     if (reached && silent) {
@@ -102,8 +91,7 @@ system::SimResult UdpRobotEnd::run() {
     if (!silent && t - last_command > options_.command_timeout) {
       // The planner went silent: stand still until it is back.
       silent = true;
-      ++counters_.timeouts;
-      filter.reset();
+      gate_.peer_silent();
       robot_.send(reactive::ReactiveOutput{}, t);
     }
     if (t >= next_send) {
@@ -125,6 +113,10 @@ system::SimResult UdpRobotEnd::run() {
   r.reason = system::stop_reason(status, c_.system.time_limit, r.goals_reached, goals.size(),
                                  system::RunMode::kRealtime);
   return r;
+}
+
+system::LinkRecord UdpRobotEnd::record() const {
+  return link_record("robot", gate_, states_sent_);
 }
 
 }  // namespace clfnav::runtime

@@ -114,9 +114,16 @@ json global_json(const GlobalRecord& g) {
 json link_json(const LinkRecord& l) {
   json refused = json::object();
   for (const auto& [cause, count] : l.refused) refused[cause] = count;
-  return {{"end", l.end},       {"received", l.received},           {"accepted", l.accepted},
-          {"refused", refused}, {"refused_total", l.refused_total}, {"timeouts", l.timeouts},
-          {"sent", l.sent}};
+  return {{"end", l.end},
+          {"received", l.received},
+          {"accepted", l.accepted},
+          {"refused", refused},
+          {"refused_total", l.refused_total},
+          {"timeouts", l.timeouts},
+          {"sent", l.sent},
+          {"peer", l.peer},
+          {"authenticated", l.authenticated},
+          {"unconfirmed", l.unconfirmed}};
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -203,6 +205,180 @@ TEST(SequenceFilter, OnlyNewerPacketsPassAcrossTheWrap) {
   EXPECT_FALSE(w.accept(0xFFFFFFFFU));
   w.reset();  // after a timeout a restarted sender is accepted
   EXPECT_TRUE(w.accept(1U));
+}
+
+// --- Version 2: authenticated packets -------------------------------------
+
+/// The test key of scripts/wire_seeds.py: bytes 0, 1, ..., 31.
+Key test_key() {
+  Key k;
+  for (std::size_t i = 0; i < k.bytes.size(); ++i) k.bytes[i] = static_cast<std::uint8_t>(i);
+  return k;
+}
+
+constexpr SessionWords kWords{0x1122334455667788ULL, 0x0102030405060708ULL};
+
+WireError keyed_state_refusal(std::span<const std::uint8_t> bytes, const Key& key) {
+  WireError e = WireError::kNone;
+  SessionWords w;
+  return decode_state(bytes, key, w, e) ? WireError::kNone : e;
+}
+
+TEST(WireAuthenticated, RoundTripsWithTheSessionWords) {
+  const Key key = test_key();
+  const auto s_bytes = encode(state(), key, kWords);
+  ASSERT_EQ(s_bytes.size(), kAuthStateSize);
+  EXPECT_EQ(s_bytes[4], 2);  // version 2
+  WireError e = WireError::kSize;
+  SessionWords words;
+  const auto s = decode_state(s_bytes, key, words, e);
+  ASSERT_TRUE(s) << to_string(e);
+  EXPECT_EQ(words, kWords);
+  EXPECT_EQ(s->x, 1.25);
+  EXPECT_EQ(s->yaw_rate, 0.2);
+  EXPECT_EQ(encode(*s, key, words), s_bytes);
+  const auto c_bytes = encode(command(), key, kWords);
+  ASSERT_EQ(c_bytes.size(), kAuthCommandSize);
+  const auto c = decode_command(c_bytes, key, words, e);
+  ASSERT_TRUE(c) << to_string(e);
+  EXPECT_EQ(c->state_sequence, 77u);
+  EXPECT_EQ(encode(*c, key, words), c_bytes);
+}
+
+TEST(WireAuthenticated, RefusesAnotherKeyAPlainPacketAndEveryFlippedBit) {
+  const Key key = test_key();
+  Key other = key;
+  other.bytes[31] ^= 0x01U;  // one bit of the key
+  const auto bytes = encode(state(), key, kWords);
+  EXPECT_EQ(keyed_state_refusal(bytes, key), WireError::kNone);
+  EXPECT_EQ(keyed_state_refusal(bytes, other), WireError::kTag);
+  // A plain packet to a keyed end, and a keyed packet to a plain end.
+  EXPECT_EQ(keyed_state_refusal(encode(state()), key), WireError::kUnauthenticated);
+  EXPECT_EQ(state_refusal(bytes), WireError::kBadVersion);
+  // Forged: a changed field with a recomputed CRC but no key fails the tag.
+  auto forged = bytes;
+  forged[kAuthHeaderSize] ^= 0x01U;
+  const std::uint32_t crc = crc32(std::span(forged).first(kAuthStateSize - 4));
+  for (int i = 0; i < 4; ++i)
+    forged[kAuthStateSize - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  EXPECT_EQ(keyed_state_refusal(forged, key), WireError::kTag);
+  // Noise anywhere, the tag included, is a checksum error (the CRC is last).
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    for (int bit = 0; bit < 8; ++bit) {
+      auto flipped = bytes;
+      flipped[i] = static_cast<std::uint8_t>(flipped[i] ^ (1U << bit));
+      const WireError e = keyed_state_refusal(flipped, key);
+      ASSERT_NE(e, WireError::kNone) << "byte " << i << " bit " << bit;
+      // Past magic, version and type, but for the size field: the CRC's.
+      if (i >= 8 && (i < 12 || i >= 16)) {
+        ASSERT_EQ(e, WireError::kChecksum) << "byte " << i << " bit " << bit;
+      }
+    }
+  }
+  // Session 0 is "none": no sender has it.
+  EXPECT_EQ(keyed_state_refusal(encode(state(), key, {0, 5}), key), WireError::kImplausible);
+}
+
+// The seeds were tagged by Python's hmac (HMAC-SHA-512 truncated to 32
+// bytes), not by libsodium: the two agree on every byte.
+TEST(WireAuthenticated, DecodesPacketsTaggedByAnIndependentHmac) {
+  const Key key = test_key();
+  const auto state_bytes = read_bytes(CLFNAV_SOURCE_DIR "/fuzz/corpus/wire/state_v2.bin");
+  WireError e = WireError::kNone;
+  SessionWords words;
+  const auto s = decode_state(state_bytes, key, words, e);
+  ASSERT_TRUE(s) << to_string(e);
+  EXPECT_EQ(words, kWords);
+  EXPECT_EQ(s->v_y, -0.1);
+  const auto again = encode(*s, key, words);
+  EXPECT_TRUE(std::equal(again.begin(), again.end(), state_bytes.begin(), state_bytes.end()));
+  const auto c = decode_command(read_bytes(CLFNAV_SOURCE_DIR "/fuzz/corpus/wire/command_v2.bin"),
+                                key, words, e);
+  ASSERT_TRUE(c) << to_string(e);
+  EXPECT_EQ(c->waypose_theta, -0.5);
+}
+
+TEST(Key, ParsesHexAndRefusesWithoutQuotingTheKey) {
+  const Key key = test_key();
+  const std::string text = key_text(key);
+  EXPECT_EQ(text.substr(0, 8), "00010203");
+  EXPECT_EQ(parse_key("  " + text + "\n").bytes, key.bytes);
+  std::string upper = text;
+  for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  EXPECT_EQ(parse_key(upper).bytes, key.bytes);
+  EXPECT_THROW((void)parse_key(text.substr(1)), std::invalid_argument);
+  try {
+    (void)parse_key(text.substr(0, 63) + "g");
+    FAIL() << "a non-hex digit was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("character 64"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find(text.substr(0, 16)), std::string::npos) << e.what();
+  }
+}
+
+using Verdict = Session::Verdict;
+
+TEST(Session, HandshakeThenFreshInOrderPackets) {
+  Session robot(0xAAULL);  // this end
+  EXPECT_EQ(robot.outgoing(), (SessionWords{0xAAULL, 0}));
+  // The planner (session 0xBB) has not heard the robot yet: held off, but heard.
+  EXPECT_EQ(robot.admit({0xBBULL, 0}, 1), Verdict::kUnconfirmed);
+  EXPECT_EQ(robot.outgoing(), (SessionWords{0xAAULL, 0xBBULL}));
+  // Once it echoes the robot's session its packets are acted on, in order.
+  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 2), Verdict::kFresh);
+  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 2), Verdict::kReplayed);
+  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 1), Verdict::kReplayed);
+  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 5), Verdict::kFresh);
+}
+
+TEST(Session, RefusesReplaysFromEarlierRunsAndEndedSessions) {
+  Session robot(0xAAULL);
+  // Recorded in an earlier run of this end (it echoes that run's session).
+  EXPECT_EQ(robot.admit({0xBBULL, 0x99ULL}, 100), Verdict::kStale);
+  EXPECT_EQ(robot.outgoing().echo, 0u);  // a stale packet is not echoed
+  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 1), Verdict::kFresh);
+  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 2), Verdict::kFresh);
+  // The planner restarts with session 0xCC: its sequence starts again.
+  EXPECT_EQ(robot.admit({0xCCULL, 0}, 1), Verdict::kUnconfirmed);
+  EXPECT_EQ(robot.outgoing().echo, 0xCCULL);
+  EXPECT_EQ(robot.admit({0xCCULL, 0xAAULL}, 2), Verdict::kFresh);
+  // The old session ended: its packets, even new-numbered ones, are replays.
+  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 3), Verdict::kStale);
+  EXPECT_EQ(robot.admit({0xBBULL, 0}, 3), Verdict::kStale);
+  EXPECT_EQ(robot.outgoing().echo, 0xCCULL);
+  EXPECT_EQ(robot.admit({0xCCULL, 0xAAULL}, 3), Verdict::kFresh);
+}
+
+// Property: with random interleavings of a live session, replays of it,
+// replays of an earlier run and of an ended session, only the live
+// session's new packets are ever fresh, and each sequence number once.
+TEST(Session, OnlyNewPacketsOfTheLiveSessionAreFreshUnderRandomReplays) {
+  Rng rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    Session end(7);
+    ASSERT_EQ(end.admit({20, 7}, 1), Verdict::kFresh);  // a session that will end
+    ASSERT_EQ(end.admit({30, 0}, 1), Verdict::kUnconfirmed);
+    ASSERT_EQ(end.admit({30, 7}, 2), Verdict::kFresh);  // 30 is live: 20 has ended
+    std::uint32_t next = 3;
+    std::vector<std::uint32_t> fresh{2};
+    for (int k = 0; k < 200; ++k) {
+      const double u = rng.uniform(0.0, 1.0);
+      if (u < 0.4) {
+        if (end.admit({30, 7}, next) == Verdict::kFresh) fresh.push_back(next);
+        ++next;
+      } else if (u < 0.6 && next > 1) {
+        const auto old = static_cast<std::uint32_t>(1 + rng.uniform_index(next - 1));
+        ASSERT_NE(end.admit({30, 7}, old), Verdict::kFresh);
+      } else if (u < 0.8) {
+        ASSERT_EQ(end.admit({30, 6}, next + 1000), Verdict::kStale);  // an earlier run
+      } else {
+        ASSERT_EQ(end.admit({20, 7}, next + 1000), Verdict::kStale);  // the ended session
+      }
+    }
+    // 1 was held off (unconfirmed); every later one is fresh once, in order.
+    for (std::size_t i = 0; i < fresh.size(); ++i) ASSERT_EQ(fresh[i], i + 2);
+    ASSERT_EQ(fresh.size(), next - 2);
+  }
 }
 
 }  // namespace

@@ -1,9 +1,13 @@
 #include <array>
 #include <atomic>
+#include <cstdio>
+#include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <clfnav/core/random.hpp>
 #include <clfnav/runtime/udp.hpp>
@@ -82,6 +86,184 @@ TEST(UdpRobotLink, CountsAndDropsEveryBadPacket) {
   send(robot, to, link::encode(state(1, 2.0)));
   settle();
   EXPECT_EQ(link.latest_pose()->pose.x, 2.0);
+}
+
+std::size_t refused(const link::LinkCounters& c, link::WireError e) {
+  return c.refused[static_cast<std::size_t>(e)];
+}
+
+/// Collects a link's warnings (they come from its receiving thread).
+struct Warnings {
+  std::mutex mutex;
+  std::vector<std::string> lines;
+  LinkWarning sink() {
+    return [this](const std::string& why) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      lines.push_back(why);
+    };
+  }
+  bool any(const std::string& part) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const std::string& l : lines) {
+      if (l.find(part) != std::string::npos) return true;
+    }
+    return false;
+  }
+};
+
+// A host that is not the robot cannot move the planner's pose: a state from
+// 127.0.0.2 (another loopback address) is refused under "source", counted,
+// and named once in a warning; --peer-any-port accepts another port of the
+// robot's address but still no other address.
+TEST(UdpRobotLink, RefusesStatesFromAnyoneButThePeer) {
+  UdpSocket robot(loopback_any());
+  UdpSocket spoofer(parse_endpoint("127.0.0.2:0"));
+  UdpSocket robot_other_port(loopback_any());
+  const RunClock clock;
+  Warnings warnings;
+  UdpLinkOptions options;
+  options.warn = warnings.sink();
+  UdpRobotLink link(loopback_any(), robot.local(), clock, options);
+  send(robot, link.local(), link::encode(state(1, 1.0)));
+  settle();
+  send(spoofer, link.local(), link::encode(state(2, 7.0)));
+  send(spoofer, link.local(), link::encode(state(3, 7.0)));
+  send(robot_other_port, link.local(), link::encode(state(4, 7.0)));
+  settle();
+  const link::LinkCounters c = link.counters();
+  EXPECT_EQ(c.accepted, 1u);
+  EXPECT_EQ(refused(c, link::WireError::kSource), 3u);
+  ASSERT_TRUE(link.latest_pose());
+  EXPECT_EQ(link.latest_pose()->pose.x, 1.0);  // never the spoofed 7.0
+  EXPECT_TRUE(warnings.any("refusing packets from 127.0.0.2:"));
+  EXPECT_EQ(link.record().peer, robot.local().to_string());
+
+  options.security.any_port = true;
+  UdpRobotLink any_port(loopback_any(), robot.local(), clock, options);
+  send(robot_other_port, any_port.local(), link::encode(state(1, 2.0)));
+  send(spoofer, any_port.local(), link::encode(state(2, 7.0)));
+  settle();
+  EXPECT_EQ(any_port.counters().accepted, 1u);
+  EXPECT_EQ(refused(any_port.counters(), link::WireError::kSource), 1u);
+  EXPECT_EQ(any_port.latest_pose()->pose.x, 2.0);
+  EXPECT_EQ(any_port.record().peer, "127.0.0.1:*");
+}
+
+/// A key with every byte @p b.
+link::Key key_of(std::uint8_t b) {
+  link::Key k;
+  k.bytes.fill(b);
+  return k;
+}
+
+/// Waits up to 0.5 s for a command on @p robot; decodes it with @p key.
+std::optional<link::CommandPacket> receive_command(UdpSocket& robot, const link::Key& key,
+                                                   link::SessionWords& words) {
+  std::array<std::uint8_t, 512> buffer{};
+  const std::size_t n = robot.receive(buffer, 0.5);
+  link::WireError e = link::WireError::kNone;
+  return link::decode_command({buffer.data(), n}, key, words, e);
+}
+
+// With a key, a packet from the right address is still refused when its tag
+// is another key's, when it is a replay (of this session, or recorded in an
+// earlier run), when a bit flipped or when it is plain; none moves the pose.
+TEST(UdpRobotLink, WithAKeyRefusesWrongTagsReplaysFlippedBitsAndPlainPackets) {
+  const link::Key key = key_of(0x5A);
+  UdpSocket robot(loopback_any());
+  const RunClock clock;
+  Warnings warnings;
+  UdpLinkOptions options;
+  options.security.key = key;
+  options.warn = warnings.sink();
+  UdpRobotLink link(loopback_any(), robot.local(), clock, options);
+  const Endpoint to = link.local();
+  // The handshake: the robot's first state is held off (it has not heard
+  // the planner), the planner's command echoes the robot's session, and
+  // from then on the robot's states echo the planner's and are acted on.
+  link::Session session(0x1234);
+  send(robot, to, link::encode(state(1, 1.0), key, session.outgoing()));
+  settle();
+  EXPECT_EQ(link.counters().unconfirmed, 1u);
+  EXPECT_FALSE(link.latest_pose());
+  link.send(reactive::ReactiveOutput{}, 0.0);
+  link::SessionWords words;
+  const auto cmd = receive_command(robot, key, words);
+  ASSERT_TRUE(cmd);
+  EXPECT_EQ(words.echo, 0x1234u);
+  ASSERT_EQ(session.admit(words, cmd->sequence), link::Session::Verdict::kFresh);
+  const auto good = link::encode(state(2, 1.5), key, session.outgoing());
+  send(robot, to, good);
+  settle();
+  ASSERT_TRUE(link.latest_pose());
+  EXPECT_EQ(link.latest_pose()->pose.x, 1.5);
+
+  send(robot, to, link::encode(state(3, 7.0), key_of(0x5B), session.outgoing()));  // other key
+  send(robot, to, good);                                                           // replayed
+  auto flipped = link::encode(state(4, 7.0), key, session.outgoing());
+  flipped[50] ^= 0x04U;
+  send(robot, to, flipped);
+  send(robot, to, link::encode(state(5, 7.0), key, {0x1234, words.session + 1}));  // earlier run
+  send(robot, to, link::encode(state(6, 7.0)));                                    // plain
+  settle();
+  const link::LinkCounters c = link.counters();
+  EXPECT_EQ(c.accepted, 1u);
+  EXPECT_EQ(refused(c, link::WireError::kTag), 1u);
+  EXPECT_EQ(refused(c, link::WireError::kSequence), 1u);
+  EXPECT_EQ(refused(c, link::WireError::kChecksum), 1u);
+  EXPECT_EQ(refused(c, link::WireError::kStale), 1u);
+  EXPECT_EQ(refused(c, link::WireError::kUnauthenticated), 1u);
+  EXPECT_EQ(link.latest_pose()->pose.x, 1.5);
+  EXPECT_TRUE(warnings.any("fail authentication"));
+  EXPECT_TRUE(warnings.any("replayed"));
+  EXPECT_TRUE(warnings.any("unauthenticated"));
+  EXPECT_TRUE(link.record().authenticated);
+}
+
+// Two ends with different keys, or a key on one end only, say so at once
+// (the first packets fail) instead of standing silent.
+TEST(UdpRobotLink, AKeyMismatchIsReportedByBothEnds) {
+  const map::GridMap w = test::floor_world(8.0, 6.0);
+  system::SimConfig c;
+  c.world = &w;
+  c.start = {1.5, 3.0, 0.0};
+  c.goals = {{6.5, 3.0}};
+  c.system.time_limit = 0.6;
+  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
+  for (const bool robot_has_key : {true, false}) {
+    const RunClock clock;  // each run's time limit counts from its own start
+    const Endpoint robot_at = [] {
+      const UdpSocket probe(loopback_any());
+      return probe.local();
+    }();
+    Warnings serve_says, robot_says;
+    UdpLinkOptions serve_options;
+    serve_options.security.key = key_of(1);
+    serve_options.warn = serve_says.sink();
+    UdpRobotLink link(loopback_any(), robot_at, clock, serve_options);
+    UdpRobotOptions robot_options;
+    if (robot_has_key) robot_options.security.key = key_of(2);
+    robot_options.warn = robot_says.sink();
+    UdpRobotEnd robot(c, truth, robot_at, link.local(), clock, robot_options);
+    system::SimResult walked;
+    std::thread robot_thread([&] { walked = robot.run(); });
+    RealtimeStats stats;
+    const system::SimResult planned = run_realtime(c, truth, link, clock, {}, stats);
+    robot_thread.join();
+    EXPECT_NE(planned.status, system::RunStatus::kCompleted);
+    EXPECT_EQ(link.counters().accepted, 0u);
+    EXPECT_EQ(robot.counters().accepted, 0u);
+    if (robot_has_key) {
+      EXPECT_TRUE(serve_says.any("do not have the same key")) << "robot_has_key " << robot_has_key;
+      EXPECT_TRUE(robot_says.any("do not have the same key"));
+      EXPECT_GT(refused(link.counters(), link::WireError::kTag), 0u);
+    } else {
+      EXPECT_TRUE(serve_says.any("the peer has none"));
+      EXPECT_TRUE(robot_says.any("the peer has a key and this end has none"));
+      EXPECT_GT(refused(link.counters(), link::WireError::kUnauthenticated), 0u);
+      EXPECT_GT(refused(robot.counters(), link::WireError::kBadVersion), 0u);
+    }
+  }
 }
 
 /// 8 x 6 m flat floor.
@@ -198,6 +380,99 @@ TEST(UdpRobotEnd, TheTwoEndsCompleteAMissionOverLoopback) {
   EXPECT_EQ(robot.counters().refused_total(), 0u);
 }
 
+// The same with a key on both ends: every packet authenticated, none
+// refused, a few held off until the handshake.
+TEST(UdpRobotEnd, TheTwoEndsCompleteAMissionWithAKey) {
+  const map::GridMap w = test::box_floor();
+  system::SimConfig c = test::box_floor_mission(w, 5, 40.0);
+  c.clf.k_r2 = 1.0;
+  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
+  const RunClock clock;
+  const Endpoint robot_at = [] {
+    const UdpSocket probe(loopback_any());
+    return probe.local();
+  }();
+  UdpLinkOptions serve_options;
+  serve_options.security.key = key_of(0x33);
+  UdpRobotLink link(loopback_any(), robot_at, clock, serve_options);
+  UdpRobotOptions robot_options;
+  robot_options.security.key = key_of(0x33);
+  UdpRobotEnd robot(c, truth, robot_at, link.local(), clock, robot_options);
+  system::SimResult walked;
+  std::thread robot_thread([&] { walked = robot.run(); });
+  RealtimeStats stats;
+  const system::SimResult planned = run_realtime(c, truth, link, clock, {}, stats);
+  robot_thread.join();
+  EXPECT_EQ(planned.status, system::RunStatus::kCompleted) << planned.reason;
+  EXPECT_EQ(walked.status, system::RunStatus::kCompleted) << walked.reason;
+  EXPECT_EQ(walked.collisions, 0u);
+  EXPECT_EQ(link.counters().refused_total(), 0u);
+  EXPECT_EQ(robot.counters().refused_total(), 0u);
+  EXPECT_GT(link.counters().accepted, 100u);
+  EXPECT_GT(robot.counters().accepted, 100u);
+  EXPECT_LT(link.counters().unconfirmed + robot.counters().unconfirmed, 20u);
+  EXPECT_TRUE(link.record().authenticated);
+  EXPECT_TRUE(robot.record().authenticated);
+}
+
+/// A fresh scratch path for a key file.
+std::string scratch_key_path(const std::string& name) {
+  const std::string path = ::testing::TempDir() + "clfnav_key_" + name;
+  std::remove(path.c_str());
+  return path;
+}
+
+TEST(KeyFile, KeygenWritesAPrivateKeyThatReadsBack) {
+  const std::string path = scratch_key_path("new");
+  write_key_file(path);
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  const link::Key key = read_key_file(path);
+  EXPECT_NE(key.bytes, link::Key{}.bytes);
+  EXPECT_THROW(write_key_file(path), std::runtime_error);  // never overwritten
+  const std::string other = scratch_key_path("other");
+  write_key_file(other);
+  EXPECT_NE(read_key_file(other).bytes, key.bytes);
+}
+
+/// The message read_key_file() throws for @p path.
+std::string key_file_error(const std::string& path) {
+  try {
+    (void)read_key_file(path);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(KeyFile, RefusesLoosePermissionsMissingFilesAndBadContents) {
+  const std::string path = scratch_key_path("loose");
+  write_key_file(path);
+  ASSERT_EQ(::chmod(path.c_str(), 0644), 0);
+  const std::string loose = key_file_error(path);
+  EXPECT_NE(loose.find("readable or writable by group or others (mode 0644)"), std::string::npos)
+      << loose;
+  EXPECT_NE(loose.find("chmod 600"), std::string::npos) << loose;
+  ASSERT_EQ(::chmod(path.c_str(), 0620), 0);
+  EXPECT_NE(key_file_error(path).find("mode 0620"), std::string::npos);
+  ASSERT_EQ(::chmod(path.c_str(), 0400), 0);
+  EXPECT_EQ(key_file_error(path), "");  // owner-only is fine
+  EXPECT_NE(key_file_error(path + ".missing").find("No such file"), std::string::npos);
+  const std::string bad = scratch_key_path("bad");
+  {
+    std::FILE* f = std::fopen(bad.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("not a key\n", f);
+    std::fclose(f);
+  }
+  ASSERT_EQ(::chmod(bad.c_str(), 0600), 0);
+  const std::string content = key_file_error(bad);
+  EXPECT_NE(content.find("64 hexadecimal digits"), std::string::npos) << content;
+  EXPECT_NE(content.find("clfnav keygen"), std::string::npos) << content;
+  EXPECT_NE(key_file_error(::testing::TempDir()).find("not a regular file"), std::string::npos);
+}
+
 TEST(UdpRobotEnd, RefusesABadGoalAndStopsWhenCancelled) {
   const map::GridMap w = test::box_floor();
   system::SimConfig c = test::box_floor_mission(w, 1, 60.0);
@@ -211,12 +486,15 @@ TEST(UdpRobotEnd, RefusesABadGoalAndStopsWhenCancelled) {
   EXPECT_NE(invalid.reason.find("in collision"), std::string::npos) << invalid.reason;
   c.goals = {{5.0, 3.0}};
   const std::atomic<bool> cancel{true};
-  UdpRobotEnd cancelled(c, truth, loopback_any(), planner.local(), clock,
-                        {.command_timeout = 0.2, .rate = 200.0, .cancel = &cancel});
+  UdpRobotOptions cancelling;
+  cancelling.cancel = &cancel;
+  UdpRobotEnd cancelled(c, truth, loopback_any(), planner.local(), clock, cancelling);
   const system::SimResult r = cancelled.run();
   EXPECT_EQ(r.status, system::RunStatus::kCancelled);
   EXPECT_EQ(r.reason, "the run was cancelled");
-  EXPECT_THROW(UdpRobotEnd(c, truth, loopback_any(), planner.local(), clock, {.rate = 0.0}),
+  UdpRobotOptions no_rate;
+  no_rate.rate = 0.0;
+  EXPECT_THROW(UdpRobotEnd(c, truth, loopback_any(), planner.local(), clock, no_rate),
                ParameterError);
 }
 

@@ -130,7 +130,8 @@ TEST(RunRecord, ARealTimeLinkEndWithoutTheTruePathWritesNulls) {
   record.status = RunStatus::kCancelled;
   record.reason = "the run was cancelled";
   record.timing = LoopTiming{{10.0, 50.0}, {3333.0, 3400.0}, 2};
-  record.link = LinkRecord{"serve", 100, 98, {{"checksum", 2}, {"size", 0}}, 2, 1, 300};
+  record.link = LinkRecord{"serve",           100,  98, {{"checksum", 2}, {"size", 0}}, 2, 1, 300,
+                           "127.0.0.1:30000", true, 4};
   const nlohmann::json j = nlohmann::json::parse(to_json(record));
   EXPECT_EQ(keys(j), kKeys);
   EXPECT_EQ(j["mode"], "realtime");
@@ -142,9 +143,13 @@ TEST(RunRecord, ARealTimeLinkEndWithoutTheTruePathWritesNulls) {
   EXPECT_EQ(j["reactive_jitter_us"]["p99"], 50.0);
   EXPECT_EQ(j["reactive_period_us"]["median"], 3333.0);
   EXPECT_EQ(j["reactive_missed_deadlines"], 2);
-  EXPECT_EQ(keys(j["link"]), (std::set<std::string>{"end", "received", "accepted", "refused",
-                                                    "refused_total", "timeouts", "sent"}));
+  EXPECT_EQ(keys(j["link"]),
+            (std::set<std::string>{"end", "received", "accepted", "refused", "refused_total",
+                                   "timeouts", "sent", "peer", "authenticated", "unconfirmed"}));
   EXPECT_EQ(j["link"]["end"], "serve");
+  EXPECT_EQ(j["link"]["peer"], "127.0.0.1:30000");
+  EXPECT_EQ(j["link"]["authenticated"], true);
+  EXPECT_EQ(j["link"]["unconfirmed"], 4);
   EXPECT_EQ(j["link"]["refused"]["checksum"], 2);
   EXPECT_EQ(j["link"]["sent"], 300);
 }

@@ -1,20 +1,25 @@
 #pragma once
 /// @file
 /// The UDP wire format between the planner (`clfnav serve`) and a robot's
-/// gait controller or simulator (`clfnav robot`), version 1 (docs/wire.md).
+/// gait controller or simulator (`clfnav robot`) (docs/wire.md): version 1,
+/// plain, and version 2, authenticated with a pre-shared key.
 /// The paper's planner got poses from, and sent commands to, Cassie's gait
 /// controller over UDP (Sec. VI-B, VI-C); the original's packets had no
 /// framing, timestamps or checks (REFERENCE.md Sec. 5). Here every packet is
 /// fixed-size little-endian with a magic number, version, type, sequence
 /// number, sender timestamp and a trailing CRC-32, and every received
-/// packet is validated before anything acts on it. Pure functions: no
-/// sockets, no clocks.
+/// packet is validated before anything acts on it. Version 2 adds the two
+/// ends' session numbers and a keyed MAC (libsodium's crypto_auth,
+/// HMAC-SHA-512-256) over the packet, and Session decides whether an
+/// authentic packet is fresh. Pure functions: no sockets, no clocks, no
+/// randomness (the caller draws session numbers and keys).
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include <clfnav/core/command.hpp>
@@ -22,8 +27,9 @@
 
 namespace clfnav::link {
 
-inline constexpr std::uint32_t kMagic = 0x4E464C43;  ///< "CLFN" as bytes on the wire.
-inline constexpr std::uint16_t kVersion = 1;
+inline constexpr std::uint32_t kMagic = 0x4E464C43;        ///< "CLFN" as bytes on the wire.
+inline constexpr std::uint16_t kVersion = 1;               ///< plain packets.
+inline constexpr std::uint16_t kVersionAuthenticated = 2;  ///< with session numbers and a tag.
 
 enum class PacketType : std::uint16_t { kState = 1, kCommand = 2 };
 
@@ -65,20 +71,53 @@ struct CommandPacket {
 inline constexpr std::size_t kHeaderSize = 24;
 inline constexpr std::size_t kStateSize = 116;
 inline constexpr std::size_t kCommandSize = 100;
+/// Version 2: the header adds the sender's session and the echo of the
+/// receiver's (2 x u64), and a 32-byte tag precedes the CRC.
+inline constexpr std::size_t kAuthHeaderSize = kHeaderSize + 16;
+inline constexpr std::size_t kTagSize = 32;
+inline constexpr std::size_t kAuthStateSize = kStateSize + 16 + kTagSize;      // 164
+inline constexpr std::size_t kAuthCommandSize = kCommandSize + 16 + kTagSize;  // 148
 
-/// Why a received datagram was refused.
+/// Why a received datagram was refused, in the order the checks run
+/// (docs/wire.md, "Validation").
 enum class WireError {
   kNone,
-  kSize,         ///< not the size of its type.
-  kBadMagic,     ///< not a clfnav packet.
-  kBadVersion,   ///< another version of the format.
-  kType,         ///< unknown or unexpected type.
-  kChecksum,     ///< CRC-32 mismatch (corrupted).
-  kNotFinite,    ///< a NaN or infinite field.
-  kImplausible,  ///< outside the plausible ranges (docs/wire.md).
-  kSequence,     ///< not newer than the last accepted packet (duplicate or reordered).
+  kSource,           ///< not sent by the configured peer (address, or address and port).
+  kSize,             ///< not the size of its type.
+  kBadMagic,         ///< not a clfnav packet.
+  kBadVersion,       ///< another version of the format (e.g. authenticated, to an end without key).
+  kUnauthenticated,  ///< a plain (version 1) packet to an end that requires a key.
+  kType,             ///< unknown or unexpected type.
+  kChecksum,         ///< CRC-32 mismatch (corrupted).
+  kTag,              ///< the MAC does not match: another key, or forged.
+  kNotFinite,        ///< a NaN or infinite field.
+  kImplausible,      ///< outside the plausible ranges (docs/wire.md).
+  kStale,            ///< authentic but not made for this run of the receiver (a replay).
+  kSequence,         ///< not newer than the last accepted packet (duplicate or reordered).
 };
+inline constexpr std::size_t kWireErrorCount = static_cast<std::size_t>(WireError::kSequence) + 1;
 [[nodiscard]] std::string_view to_string(WireError e) noexcept;
+
+/// A pre-shared key of the authenticated format.
+struct Key {
+  std::array<std::uint8_t, 32> bytes{};
+};
+
+/// Parses a key's text form: 64 hexadecimal digits (either case), white
+/// space around them ignored. Throws std::invalid_argument saying what is
+/// wrong, never quoting the key.
+[[nodiscard]] Key parse_key(std::string_view text);
+/// The text form of @p key: 64 lower-case hexadecimal digits.
+[[nodiscard]] std::string key_text(const Key& key);
+
+/// The session words of an authenticated packet: the sender's session number
+/// for this run (never 0) and the newest session number it has heard from
+/// the receiver (0 before it has heard any).
+struct SessionWords {
+  std::uint64_t session{0};
+  std::uint64_t echo{0};
+  friend bool operator==(const SessionWords&, const SessionWords&) = default;
+};
 
 /// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320) of @p bytes.
 [[nodiscard]] std::uint32_t crc32(std::span<const std::uint8_t> bytes) noexcept;
@@ -94,6 +133,24 @@ enum class WireError {
 [[nodiscard]] std::optional<CommandPacket> decode_command(std::span<const std::uint8_t> bytes,
                                                           WireError& error) noexcept;
 
+/// Version 2: the packet with @p words, tagged with @p key.
+[[nodiscard]] std::array<std::uint8_t, kAuthStateSize> encode(const StatePacket& p, const Key& key,
+                                                              SessionWords words) noexcept;
+[[nodiscard]] std::array<std::uint8_t, kAuthCommandSize> encode(const CommandPacket& p,
+                                                                const Key& key,
+                                                                SessionWords words) noexcept;
+
+/// Version 2: as the plain decoders, and the tag must be @p key's (checked
+/// after the CRC, so noise counts as kChecksum and a wrong key as kTag); a
+/// plain packet is kUnauthenticated. @p words receives the session words;
+/// whether the packet is fresh is Session's to judge.
+[[nodiscard]] std::optional<StatePacket> decode_state(std::span<const std::uint8_t> bytes,
+                                                      const Key& key, SessionWords& words,
+                                                      WireError& error) noexcept;
+[[nodiscard]] std::optional<CommandPacket> decode_command(std::span<const std::uint8_t> bytes,
+                                                          const Key& key, SessionWords& words,
+                                                          WireError& error) noexcept;
+
 /// Accepts only sequence numbers newer than the last accepted one, in
 /// serial-number arithmetic modulo 2^32 (newer: 1 to 2^31 - 1 ahead, so a
 /// wrap-around is newer). Receivers reset() it when the peer times out, so
@@ -107,12 +164,52 @@ class SequenceFilter {
   std::optional<std::uint32_t> last_;
 };
 
+/// The freshness rules of one end of an authenticated stream (docs/wire.md,
+/// "Sessions"). Each end has a session number for its run and echoes the
+/// newest one it has heard from its peer; a packet is acted on only when it
+/// echoes this end's number (so it was made after its sender heard this run:
+/// a packet recorded in an earlier run is stale), comes from a session not
+/// retired, and its sequence number moves forward within its session. A
+/// restarted peer has a new session: the first fresh packet of it retires
+/// the old one, whose packets are stale from then on. The sequence filter is
+/// never reset on silence, so nothing recorded can be replayed into a gap.
+class Session {
+ public:
+  /// What admit() decided about an authentic packet.
+  enum class Verdict {
+    kFresh,        ///< act on it.
+    kUnconfirmed,  ///< its sender has not heard this end yet (echo 0): hold off.
+    kStale,        ///< echoes another session, or its session was retired.
+    kReplayed,     ///< its sequence number does not move forward in its session.
+  };
+
+  /// @p own: this end's session number for this run, nonzero and
+  /// unpredictable (the caller draws it from the OS's random source).
+  explicit Session(std::uint64_t own) noexcept : own_(own) {}
+
+  /// The words to put in the next packet sent.
+  [[nodiscard]] SessionWords outgoing() const noexcept { return {own_, echo_}; }
+  /// Judges an authentic packet (its tag checked) with @p words and @p sequence.
+  [[nodiscard]] Verdict admit(SessionWords words, std::uint32_t sequence) noexcept;
+
+ private:
+  [[nodiscard]] bool retired(std::uint64_t session) const noexcept;
+
+  std::uint64_t own_;
+  std::uint64_t echo_{0};
+  std::optional<std::uint64_t> current_;  ///< the session of the packets acted on.
+  SequenceFilter filter_;                 ///< within current_.
+  std::array<std::uint64_t, 16> retired_{};
+  std::size_t retired_count_{0};
+};
+
 /// Counters a receiver keeps; every refused packet is counted by cause.
 struct LinkCounters {
   std::uint64_t received{0};  ///< datagrams read.
   std::uint64_t accepted{0};
-  std::array<std::uint64_t, 9> refused{};  ///< indexed by WireError.
-  std::uint64_t timeouts{0};               ///< times the peer went silent past the limit.
+  std::array<std::uint64_t, kWireErrorCount> refused{};  ///< indexed by WireError.
+  std::uint64_t timeouts{0};     ///< times the peer went silent past the limit.
+  std::uint64_t unconfirmed{0};  ///< authentic packets held off until the handshake (Session).
 
   void refuse(WireError e) noexcept { ++refused[static_cast<std::size_t>(e)]; }
   [[nodiscard]] std::uint64_t refused_total() const noexcept;

@@ -5,14 +5,16 @@
 /// which the real-time runner talks to a robot on the other end (paper
 /// Sec. VI-B/C: poses in, commands out), and UdpRobotEnd, the simulated
 /// robot on that other end (commands in, poses out). Both validate every
-/// datagram (size, magic, version, CRC, finite values, plausible ranges,
-/// sequence moving forward) and count and drop bad ones. UdpRobotLink's
+/// datagram through a LinkGate (source, size, magic, version, CRC, the tag
+/// when a key is set, finite values, plausible ranges, freshness, sequence
+/// moving forward) and count and drop bad ones. UdpRobotLink's
 /// receive thread stamps good states with the local clock, so the reactive
 /// loop's watchdog turns a silent robot into stop commands; UdpRobotEnd
 /// stands still when the planner goes silent.
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <span>
@@ -59,14 +61,95 @@ class UdpSocket {
   int fd_{-1};
 };
 
+/// Who may speak to one end of the link, and how (docs/wire.md, "Security").
+struct LinkSecurity {
+  /// Accept the peer's address from any source port (for robots whose
+  /// source port changes); by default only the peer's address and port.
+  bool any_port{false};
+  /// Set: authenticated packets (version 2) only, tagged with this key, in
+  /// both directions.
+  std::optional<link::Key> key;
+};
+
+/// Told once per refusal cause that points at a misconfiguration (another
+/// sender, a key on one end only, another key, a replay), with a sentence
+/// for the operator; called from the receiving thread.
+using LinkWarning = std::function<void(const std::string&)>;
+
+/// Reads the key in @p path (64 hexadecimal digits, docs/wire.md). Throws
+/// std::runtime_error naming the file when it cannot be read, is not a
+/// regular file, is readable or writable by group or others, or does not
+/// hold a key.
+[[nodiscard]] link::Key read_key_file(const std::string& path);
+
+/// Writes a new key from the OS's random source to @p path, created with
+/// mode 0600. Throws std::runtime_error when the file exists or cannot be
+/// written.
+void write_key_file(const std::string& path);
+
+/// A session number from the OS's random source, never 0 (link::Session).
+/// The one unseeded random choice of the project: it changes the bytes on
+/// the wire, never a result.
+[[nodiscard]] std::uint64_t random_session();
+
+/// What one end of the link does with every datagram it reads and writes
+/// (docs/wire.md, "Validation"): admits a packet only from the peer, well
+/// framed, intact, authentic when a key is set, with finite and plausible
+/// values, fresh and in order; counts every refusal by cause; frames the
+/// packets it sends in the same format. Not thread-safe: its owner locks.
+class LinkGate {
+ public:
+  /// @p peer: the other end; @p warn may be empty.
+  LinkGate(const Endpoint& peer, LinkSecurity security, LinkWarning warn = {});
+
+  /// The state packet in the first @p size bytes of @p datagram from
+  /// @p from (size > datagram.size(): truncated), or none when refused.
+  std::optional<link::StatePacket> admit_state(std::span<const std::uint8_t> datagram,
+                                               std::size_t size, const Endpoint& from);
+  /// Likewise for a command packet.
+  std::optional<link::CommandPacket> admit_command(std::span<const std::uint8_t> datagram,
+                                                   std::size_t size, const Endpoint& from);
+  /// The peer went silent past the limit: counts a timeout. A plain link
+  /// then accepts a restarted sender's sequence numbers again; an
+  /// authenticated one needs no reset (a restarted peer has a new session).
+  void peer_silent();
+
+  /// The datagram of @p p in this link's format (valid until the next call).
+  [[nodiscard]] std::span<const std::uint8_t> frame(const link::StatePacket& p);
+  [[nodiscard]] std::span<const std::uint8_t> frame(const link::CommandPacket& p);
+
+  [[nodiscard]] const link::LinkCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] bool authenticated() const noexcept { return security_.key.has_value(); }
+  /// Whom packets are accepted from: "HOST:PORT", or "HOST:*" (any_port).
+  [[nodiscard]] std::string peer_text() const;
+
+ private:
+  template <class Packet, class Plain, class Keyed>
+  std::optional<Packet> admit(std::span<const std::uint8_t> datagram, std::size_t size,
+                              const Endpoint& from, Plain plain, Keyed keyed);
+  [[nodiscard]] bool from_peer(const Endpoint& from) const noexcept;
+  void refuse(link::WireError e, std::span<const std::uint8_t> bytes, const Endpoint& from);
+
+  Endpoint peer_;
+  LinkSecurity security_;
+  LinkWarning warn_;
+  link::SequenceFilter filter_;  ///< plain links.
+  link::Session session_;        ///< authenticated links.
+  link::LinkCounters counters_;
+  std::array<bool, link::kWireErrorCount> warned_{};
+  std::array<std::uint8_t, link::kAuthStateSize> out_{};  ///< the largest packet.
+};
+
 /// The run record's section of one end of the link (@p end: "serve" or
 /// "robot"): @p counters and the @p sent datagrams.
-[[nodiscard]] system::LinkRecord link_record(std::string end, const link::LinkCounters& counters,
+[[nodiscard]] system::LinkRecord link_record(std::string end, const LinkGate& gate,
                                              std::uint64_t sent);
 
 /// Options of UdpRobotLink.
 struct UdpLinkOptions {
   double silence_timeout{0.25};  ///< [s] no valid state this long counts a timeout.
+  LinkSecurity security;         ///< who may send states; the commands' format.
+  LinkWarning warn;              ///< told of misconfigurations (LinkGate).
 };
 
 /// The robot behind UDP.
@@ -87,6 +170,8 @@ class UdpRobotLink final : public RobotLink {
 
   /// A consistent copy of the counters.
   [[nodiscard]] link::LinkCounters counters() const;
+  /// The run record's section of this end (link_record).
+  [[nodiscard]] system::LinkRecord record() const;
   [[nodiscard]] std::uint64_t commands_sent() const noexcept { return sent_.load(); }
   [[nodiscard]] Endpoint local() const { return socket_.local(); }
 
@@ -97,10 +182,10 @@ class UdpRobotLink final : public RobotLink {
   Endpoint peer_;
   RunClock clock_;
   UdpLinkOptions options_;
-  mutable std::mutex mutex_;  ///< guards pose_, state_sequence_ and counters_.
+  mutable std::mutex mutex_;  ///< guards pose_, state_sequence_ and gate_.
   std::optional<StampedPose> pose_;
   std::uint32_t state_sequence_{0};
-  link::LinkCounters counters_;
+  LinkGate gate_;
   std::atomic<std::uint8_t> planner_status_{0};
   std::atomic<std::uint64_t> sent_{0};
   std::uint32_t command_sequence_{0};  ///< reactive thread only.
@@ -113,6 +198,8 @@ struct UdpRobotOptions {
   double rate{200.0};           ///< [Hz] state packets, (0, 2000].
   /// When set, the run also stops once this is set (e.g. by a signal handler).
   const std::atomic<bool>* cancel{nullptr};
+  LinkSecurity security;  ///< who may send commands; the states' format.
+  LinkWarning warn;       ///< told of misconfigurations (LinkGate).
 };
 
 /// The robot end of the link (UdpRobotLink is the planner's): the simulated
@@ -137,8 +224,10 @@ class UdpRobotEnd {
   [[nodiscard]] system::SimResult run();
 
   [[nodiscard]] Endpoint local() const { return socket_.local(); }
-  /// After run(): the link's counters and the states sent.
-  [[nodiscard]] const link::LinkCounters& counters() const noexcept { return counters_; }
+  /// After run(): the link's counters, the run record's section of this end
+  /// and the states sent.
+  [[nodiscard]] const link::LinkCounters& counters() const noexcept { return gate_.counters(); }
+  [[nodiscard]] system::LinkRecord record() const;
   [[nodiscard]] std::uint64_t states_sent() const noexcept { return states_sent_; }
 
  private:
@@ -152,7 +241,7 @@ class UdpRobotEnd {
   UdpSocket socket_;
   Endpoint peer_;
   SimulatedRobot robot_;
-  link::LinkCounters counters_;
+  LinkGate gate_;
   std::uint32_t sequence_{0};
   std::uint64_t states_sent_{0};
 };

@@ -44,7 +44,10 @@ struct LinkRecord {
   std::vector<std::pair<std::string, std::uint64_t>> refused;  ///< per cause (link::WireError).
   std::uint64_t refused_total{0};
   std::uint64_t timeouts{0};
-  std::uint64_t sent{0};  ///< datagrams sent: commands (serve) or states (robot).
+  std::uint64_t sent{0};         ///< datagrams sent: commands (serve) or states (robot).
+  std::string peer;              ///< whom packets are accepted from: "HOST:PORT", or "HOST:*".
+  bool authenticated{false};     ///< version 2 packets with a key (docs/wire.md).
+  std::uint64_t unconfirmed{0};  ///< authentic packets held off until the handshake.
 };
 
 /// The global layer at the end of a run.
