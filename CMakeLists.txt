@@ -45,6 +45,17 @@ endif()
 # global; clf + map <- planning, reactive; map + global <- mission; all of those <- system <- runtime;
 # map <- io <- scenario (with worlds, system); core <- link, viz.
 clfnav_add_module(core)
+# The version and git commit of this build (core/version.hpp), refreshed at every build.
+set(CLFNAV_GIT_COMMIT "" CACHE STRING "The commit to report when building outside git (default: git's)")
+set(CLFNAV_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(clfnav_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CLFNAV_BUILD_INFO}
+          -DVERSION=${PROJECT_VERSION} -DCOMMIT=${CLFNAV_GIT_COMMIT}
+          -P ${PROJECT_SOURCE_DIR}/cmake/BuildInfo.cmake
+  BYPRODUCTS ${CLFNAV_BUILD_INFO}
+  COMMENT "clfnav build info" VERBATIM)
+target_sources(clfnav_core PRIVATE ${CLFNAV_BUILD_INFO})
+add_dependencies(clfnav_core clfnav_build_info)
 clfnav_add_module(clf DEPENDS clfnav_core)
 clfnav_add_module(sim DEPENDS clfnav_clf)
 clfnav_add_module(map DEPENDS clfnav_core)
@@ -115,6 +126,8 @@ if(NOT CLFNAV_BUILD_ROS STREQUAL "OFF" AND NOT (CLFNAV_BUILD_ROS STREQUAL "AUTO"
     set(Python3_EXECUTABLE /usr/bin/python3)
   endif()
   set(CATKIN_ENABLE_TESTING OFF CACHE BOOL "catkin's own test targets (clfnav has its own)")
+  # Install the node only, not catkin's workspace setup files (the Debian package).
+  set(CATKIN_INSTALL_INTO_PREFIX_ROOT FALSE)
   if(CLFNAV_BUILD_ROS STREQUAL "AUTO")
     find_package(catkin QUIET COMPONENTS roscpp geometry_msgs nav_msgs visualization_msgs std_msgs)
   else()
@@ -139,3 +152,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/clfnavConfigVersion
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/clfnavConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/clfnavConfigVersion.cmake
         DESTINATION ${CLFNAV_CMAKE_DIR})
+
+include(cmake/Packaging.cmake)

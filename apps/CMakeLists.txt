@@ -14,7 +14,8 @@ add_executable(clfnav_cli
   clfnav/plan_command.cpp
   clfnav/simulate_command.cpp
   clfnav/scenario_options.cpp
-  clfnav/suite_command.cpp)
+  clfnav/suite_command.cpp
+  clfnav/progress.cpp)
 set_target_properties(clfnav_cli PROPERTIES OUTPUT_NAME clfnav)
 target_include_directories(clfnav_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(clfnav_cli PRIVATE clfnav::clfnav CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)

@@ -69,6 +69,7 @@ if(CLFNAV_BUILD_APPS)
   clfnav_add_cli_test(real_map_referees real_map_referees_test.cmake TIMEOUT 900
     ARGS -DSOURCE=${PROJECT_SOURCE_DIR} -DSHARED=${CLFNAV_SHARED_DATA_DIR})
   clfnav_add_cli_test(cli_simulate simulate_cli_test.cmake TIMEOUT 900)
+  clfnav_add_cli_test(cli_progress progress_cli_test.cmake TIMEOUT 600)
   add_test(NAME cli_serve_robot
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/serve_robot_test.sh $<TARGET_FILE:clfnav_cli>
             ${PROJECT_SOURCE_DIR}/scenarios/turtlebot3_world.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_serve_robot)

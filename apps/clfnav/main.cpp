@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <clfnav/core/validate.hpp>
+#include <clfnav/core/version.hpp>
 #include <clfnav/io/image.hpp>
 
 #include "clfnav/cli_util.hpp"
@@ -30,6 +31,10 @@ int main(int argc, char** argv) {
       "clfnav"};
   app.require_subcommand(1, 1);
   app.set_help_all_flag("--help-all", "Describe every verb and option");
+  const clfnav::BuildInfo build = clfnav::build_info();
+  app.set_version_flag("--version",
+                       fmt::format("clfnav {} (commit {})", build.version, build.commit),
+                       "The version and the git commit this clfnav was built from");
   std::function<int()> run_steer = add_steer_command(app);
   std::function<int()> run_map = add_map_command(app);
   std::function<int()> run_schema = add_schema_command(app);

@@ -18,6 +18,7 @@
 #include "clfnav/cli_util.hpp"
 #include "clfnav/map_render.hpp"
 #include "clfnav/plan_command.hpp"
+#include "clfnav/progress.hpp"
 #include "clfnav/scenario_options.hpp"
 
 namespace clfnav::app {
@@ -29,6 +30,7 @@ struct SimulateOptions {
   std::string seed;
   std::vector<std::string> overrides;
   RunOptions run;
+  ProgressOptions progress;
 };
 
 void write_csvs(const std::string& dir, const system::SimResult& r) {
@@ -175,7 +177,7 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
   SimulationOutcome outcome{scenario.name,
                             seed,
                             options.realtime ? runtime::simulate_realtime(config, {}, stats)
-                                             : system::run_lockstep(config),
+                                             : system::run_lockstep(config, options.progress),
                             0.0,
                             {}};
   outcome.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -203,8 +205,17 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
 namespace {
 
 int run_simulate(const SimulateOptions& o) {
-  const SimulationOutcome outcome =
-      simulate_scenario(o.scenario, o.seed, o.overrides, o.out, o.run);
+  ProgressLine line(o.progress);
+  RunOptions run = o.run;
+  run.progress = [&line](const system::RunProgress& p) {
+    line.update(
+        fmt::format("simulate: simulated {} of at most {}, {} of {} goals reached, {} "
+                    "wall time",
+                    format_duration(p.time), format_duration(p.time_limit), p.goals_reached,
+                    p.goals, format_duration(line.elapsed())));
+  };
+  const SimulationOutcome outcome = simulate_scenario(o.scenario, o.seed, o.overrides, o.out, run);
+  line.finish();
   std::printf("%s\n%s\n", (o.out + "/run.png").c_str(), (o.out + "/commands.png").c_str());
   if (o.run.animate) std::printf("%s\n", (o.out + "/run.mp4").c_str());
   if (outcome.result.status != system::RunStatus::kCompleted) {
@@ -240,6 +251,9 @@ std::function<int()> add_simulate_command(CLI::App& app) {
   cmd->add_flag("--animate", o->run.animate,
                 "Also write run.mp4: the run drawn with cairo every 0.25 s and encoded by ffmpeg "
                 "(libx264) at 20 frames per second");
+  add_progress_options(*cmd, o->progress,
+                       "Progress on stderr (lockstep runs): the simulated time and the goals "
+                       "reached");
   return [o] {
     return run_simulate(*o);
   };

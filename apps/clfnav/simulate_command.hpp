@@ -45,6 +45,8 @@ std::unique_ptr<PreparedRun> prepare_run(const std::string& scenario_path,
 struct RunOptions {
   bool realtime{false};  ///< threads at the configured rates in wall time (else lockstep).
   bool animate{false};   ///< also write run.mp4 (cairo frames through ffmpeg).
+  /// Told of a lockstep run's progress once per simulated second (may be empty).
+  system::ProgressSink progress;
 };
 
 /// Loads @p scenario_path, applies @p overrides and @p seed_text (empty: the

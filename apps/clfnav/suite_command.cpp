@@ -13,12 +13,12 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include <clfnav/scenario/scenario.hpp>
 
 #include "clfnav/cli_util.hpp"
 #include "clfnav/plan_command.hpp"
+#include "clfnav/progress.hpp"
 #include "clfnav/simulate_command.hpp"
 
 namespace clfnav::app {
@@ -30,6 +30,7 @@ struct SuiteOptions {
   std::string jobs{"2"};
   std::string seeds{"1"};
   std::vector<std::string> overrides;
+  ProgressOptions progress;
 };
 
 /// One run of the suite: its record, or why it could not run.
@@ -100,9 +101,9 @@ int run_suite(const SuiteOptions& o) {
   std::vector<Row> rows(scenarios.size() * seeds);
   ensure_directory(o.out);
   std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
-  std::mutex print;
-  const bool terminal = isatty(2) != 0;
+  std::mutex print;  ///< guards line, done and failed.
+  ProgressLine line(o.progress);
+  std::size_t done = 0, failed = 0, unsupported = 0;
   const auto worker = [&] {
     for (std::size_t i = next++; i < rows.size(); i = next++) {
       const std::string& path = scenarios[i / seeds];
@@ -126,18 +127,30 @@ int run_suite(const SuiteOptions& o) {
         row.kind = Row::Kind::kError;
         row.problem = e.what();
       }
-      const std::size_t n = ++done;
-      if (terminal) {
-        const std::lock_guard<std::mutex> lock(print);
-        std::fprintf(stderr, "\r[%zu/%zu] %-40s", n, rows.size(), row.scenario.c_str());
-        std::fflush(stderr);
-      }
+      const std::lock_guard<std::mutex> lock(print);
+      ++done;
+      if (row.kind == Row::Kind::kUnsupported)
+        ++unsupported;
+      else if (!row.completed() || row.collisions() > 0)
+        ++failed;
+      // The time left at the pace so far (runs differ: an estimate).
+      const double elapsed = line.elapsed();
+      const double left =
+          elapsed / static_cast<double>(done) * static_cast<double>(rows.size() - done);
+      line.update(
+          fmt::format("suite: {}/{} runs done, {} failed{}, {} elapsed, about {} left "
+                      "(last: {} seed {})",
+                      done, rows.size(), failed,
+                      unsupported > 0 ? fmt::format(", {} unsupported", unsupported) : "",
+                      format_duration(elapsed), format_duration(left), row.scenario, row.seed));
     }
   };
   std::vector<std::thread> pool;
   for (std::size_t j = 0; j < static_cast<std::size_t>(jobs_d); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  if (terminal) std::fprintf(stderr, "\n");
+  line.finish(fmt::format("suite: {} runs in {}, {} failed{}", rows.size(),
+                          format_duration(line.elapsed()), failed,
+                          unsupported > 0 ? fmt::format(", {} unsupported", unsupported) : ""));
 
   nlohmann::json j;
   std::size_t supported = 0, completed = 0, collisions = 0;
@@ -211,6 +224,9 @@ std::function<int()> add_suite_command(CLI::App& app) {
       ->type_name("KEY=VALUE");
   cmd->add_option("--seeds", o->seeds, "Seeds per scenario: its seed, seed + 1, ... (default 1)")
       ->type_name("K");
+  add_progress_options(*cmd, o->progress,
+                       "Progress on stderr: runs done of all, failures so far and an estimate of "
+                       "the time left");
   return [o] {
     return run_suite(*o);
   };

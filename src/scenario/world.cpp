@@ -42,6 +42,18 @@ system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world, s
   return config;
 }
 
+namespace {
+/// A file a scenario names must exist: otherwise an error that names the
+/// scenario, its @p key and where the path led (relative paths are the
+/// scenario folder's), e.g. a real-map scenario installed without its data.
+void require_file(const Scenario& s, std::string_view key, const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_regular_file(path, error)) return;
+  fail(s.source, std::string(key) + ": no file at " + path +
+                     " (a relative path is read from the scenario's folder)");
+}
+}  // namespace
+
 LoadedWorld load_world(const Scenario& s) {
   const std::uint64_t seed = s.world.seed.value_or(s.seed);
   LoadedWorld out{map::GridMap({0.05, {0, 0}, 1, 1}), {}, {}, s.map};
@@ -54,9 +66,11 @@ LoadedWorld load_world(const Scenario& s) {
     if (!s.max_elevation_set) out.map_params.terrain.max_elevation = w.recommended_max_elevation;
     out.map = std::move(w.map);
   } else {
+    require_file(s, "world.file", s.world.file);
     out.map = load_map_file(s.world.file, s.world.file_options);
   }
   if (s.problem) {
+    require_file(s, "problem.scen", s.problem->scen);
     const auto problems = parse_movingai_scen(read_text_file(s.problem->scen), s.problem->scen);
     if (static_cast<std::size_t>(s.problem->index) >= problems.size()) {
       fail(s.source, "problem.index " + std::to_string(s.problem->index) + " is past the last of " +

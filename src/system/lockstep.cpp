@@ -9,7 +9,7 @@
 
 namespace clfnav::system {
 
-SimResult run_lockstep(const SimConfig& c) {
+SimResult run_lockstep(const SimConfig& c, const ProgressSink& progress) {
   validate_config(c);
   const TrueWorld truth(*c.world, c.map.terrain, c.robot.footprint_radius);
   if (auto why = check_mission(c, truth, mission_goals(c)))
@@ -22,8 +22,13 @@ SimResult run_lockstep(const SimConfig& c) {
   double next_plan = 0.0;
   BodyCommand command{};
   const auto n_ticks = static_cast<std::size_t>(std::ceil(c.system.time_limit / dt_tick));
+  const auto ticks_per_second =
+      static_cast<std::size_t>(std::max(1.0, std::round(c.reactive.rate)));
   for (std::size_t k = 0; k <= n_ticks && !navigator.done(); ++k) {
     const double t = static_cast<double>(k) * dt_tick;
+    if (progress && k % ticks_per_second == 0 && k > 0)
+      progress({t, c.system.time_limit, navigator.reactive_state().goal_index,
+                navigator.goals().size()});
     const Pose2 true_pose = robot.walk(t, command);
     const Pose2 estimate = robot.estimate(true_pose);
     if (t >= next_plan) {

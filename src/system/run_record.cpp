@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <clfnav/core/version.hpp>
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/system/run_record.hpp>
 
@@ -130,6 +131,8 @@ json link_json(const LinkRecord& l) {
 
 std::string to_json(const RunRecord& r, int indent) {
   json j;
+  const BuildInfo build = build_info();
+  j["clfnav"] = {{"version", build.version}, {"commit", build.commit}};
   j["scenario"] = r.scenario;
   j["seed"] = r.seed;
   j["mode"] = to_string(r.mode);

@@ -136,9 +136,25 @@ TEST(Scenario, LoadWorldChecksStartGoalAndMission) {
   EXPECT_NE(load_error("world: {generator: wave_field}\ngoals: [[1, 1], [2, 2]]\n")
                 .find("go_to_goal takes one goal"),
             std::string::npos);
-  EXPECT_NE(
-      load_error("world: {file: nowhere.csv}\nstart: [0, 0, 0]\n").find("nowhere.csv: cannot open"),
-      std::string::npos);
+  // A missing map file: the error names the scenario, the key and the path.
+  EXPECT_NE(load_error("world: {file: nowhere.csv}\nstart: [0, 0, 0]\n")
+                .find("w.yaml: world.file: no file at nowhere.csv"),
+            std::string::npos);
+  const auto load_in = [](std::string_view yaml, const std::string& dir) {
+    try {
+      (void)load_world(parse_scenario(yaml, dir + "/w.yaml", dir));
+    } catch (const FormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // Relative paths are the scenario folder's, wherever the program runs.
+  EXPECT_NE(load_in("world: {file: maps/none.yaml}\nstart: [0, 0, 0]\n", "/some/where")
+                .find("no file at /some/where/maps/none.yaml"),
+            std::string::npos);
+  EXPECT_EQ(load_in("world: {file: maps/open_hall.yaml}\nstart: [2, 12, 0]\ngoal: [33, 16]\n",
+                    CLFNAV_SOURCE_DIR "/scenarios"),
+            "");
   EXPECT_EQ(load_error("world: {generator: plus_corridors}\nmission: turn_left\n"), "");
 }
 

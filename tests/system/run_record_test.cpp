@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <clfnav/core/version.hpp>
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/system/run_record.hpp>
 #include <clfnav/system/run_status.hpp>
@@ -45,7 +46,8 @@ TEST(RunRecord, QuantilesAreTheNearestRankBelow) {
 }
 
 /// The keys of the run record, as docs/run_record.md lists them.
-const std::set<std::string> kKeys{"scenario",
+const std::set<std::string> kKeys{"clfnav",
+                                  "scenario",
                                   "seed",
                                   "mode",
                                   "status",
@@ -95,6 +97,10 @@ TEST(RunRecord, ALockstepRunHasEveryKeyWithNullsForWhatItDoesNotMeasure) {
   const RunRecord record = make_run_record(c, r, "floor", 0.5);
   const nlohmann::json j = nlohmann::json::parse(to_json(record));
   EXPECT_EQ(keys(j), kKeys);
+  // The code that made the record: this build's version and commit.
+  EXPECT_EQ(j["clfnav"]["version"], std::string(build_info().version));
+  EXPECT_EQ(j["clfnav"]["commit"], std::string(build_info().commit));
+  EXPECT_FALSE(build_info().commit.empty());
   EXPECT_EQ(j["scenario"], "floor");
   EXPECT_EQ(j["seed"], 7);
   EXPECT_EQ(j["mode"], "lockstep");

@@ -11,6 +11,7 @@
 /// (simulated_biped.hpp); run_lockstep is their clock.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -72,10 +73,23 @@ struct SimResult {
   std::size_t stop_and_go_events{0};
 };
 
+/// How far a run has come, for progress displays.
+struct RunProgress {
+  double time{0.0};              ///< [s] simulated time.
+  double time_limit{0.0};        ///< [s] system.time_limit.
+  std::size_t goals_reached{0};  ///< mission goals reached, in order.
+  std::size_t goals{0};          ///< the mission's goals.
+};
+
+/// Told of a run's progress once per simulated second, on the running thread.
+using ProgressSink = std::function<void(const RunProgress&)>;
+
 /// Runs the system (a Navigator, navigator.hpp) with the simulated biped in
-/// lockstep simulated time. Throws ParameterError for invalid parameters;
-/// bad starts and goals end the run with status kInvalid and a reason.
-[[nodiscard]] SimResult run_lockstep(const SimConfig& config);
+/// lockstep simulated time; @p progress (may be empty) hears of it once per
+/// simulated second, and does not change the run. Throws ParameterError for
+/// invalid parameters; bad starts and goals end the run with status kInvalid
+/// and a reason.
+[[nodiscard]] SimResult run_lockstep(const SimConfig& config, const ProgressSink& progress = {});
 
 /// The edges of @p tree as polylines (for drawing).
 [[nodiscard]] std::vector<std::vector<Vec2>> tree_edges(const planning::Tree& tree);
