@@ -39,9 +39,9 @@ string(FIND "${LAST_ERR}" "\r" has_return)
 if(NOT has_escape EQUAL -1 OR NOT has_return EQUAL -1)
   message(FATAL_ERROR "the non-terminal form has terminal controls: '${LAST_ERR}'")
 endif()
-# The default period (5 s): a run this short prints only the last line.
-run_stderr(suite ${WORK}/scenarios --out ${WORK}/suite)
-expect_match("${LAST_ERR}" "^suite: 2 runs in [^\n]+, 0 failed\n$" "suite, default period")
+# A period longer than the suite: only the last line.
+run_stderr(suite ${WORK}/scenarios --out ${WORK}/suite --progress-every 3600)
+expect_match("${LAST_ERR}" "^suite: 2 runs in [^\n]+, 0 failed\n$" "suite, a long period")
 run_stderr(suite ${WORK}/scenarios --out ${WORK}/suite --quiet)
 if(NOT LAST_ERR STREQUAL "")
   message(FATAL_ERROR "suite --quiet printed: '${LAST_ERR}'")
