@@ -65,7 +65,7 @@ clfnav_add_module(global DEPENDS clfnav_map)
 clfnav_add_module(reactive DEPENDS clfnav_clf clfnav_map)
 clfnav_add_module(mission DEPENDS clfnav_map clfnav_global)
 # system writes run records as JSON with nlohmann (header-only, private: not in the installed interface).
-clfnav_add_module(system DEPENDS clfnav_planning clfnav_reactive clfnav_mission clfnav_sim clfnav_global
+clfnav_add_module(system DEPENDS clfnav_planning clfnav_reactive clfnav_mission clfnav_sim clfnav_global clfnav_worlds
                   PRIVATE_DEPENDS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 clfnav_add_module(link DEPENDS clfnav_core PRIVATE_DEPENDS PkgConfig::SODIUM)
 clfnav_add_module(runtime DEPENDS clfnav_system clfnav_link Threads::Threads

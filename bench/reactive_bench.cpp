@@ -39,6 +39,45 @@ void BM_ReactiveTick(benchmark::State& state) {
 }
 BENCHMARK(BM_ReactiveTick)->Arg(0)->Arg(1);
 
+/// The tick with the filter and state.range(0) tracked movers (issue 17's
+/// case: 10), on the same poses: the movers stand 0.8-2.5 m around each pose
+/// and walk at up to 1 m/s, so most of their barriers are within influence
+/// and some bind; the tracks are set before each tick, as the runners do.
+void BM_ReactiveTickWithMovers(benchmark::State& state) {
+  const map::LocalMap local = test::wall_local_map();
+  const std::shared_ptr<const planning::Plan> p = test::plan_through_wall(local);
+  Rng rng(79);
+  const auto movers = static_cast<std::size_t>(state.range(0));
+  std::vector<Pose2> poses(1024);
+  std::vector<std::vector<reactive::TrackedObject>> tracks(poses.size());
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    poses[k] = {rng.uniform(2.0, 2.75), rng.uniform(1.0, 5.0), rng.uniform(-1.0, 1.0)};
+    for (std::size_t j = 0; j < movers; ++j) {
+      const double a = rng.uniform(-3.14, 3.14);
+      const double r = rng.uniform(0.8, 2.5);
+      const double b = rng.uniform(-3.14, 3.14);
+      const double v = rng.uniform(0.0, 1.0);
+      tracks[k].push_back({poses[k].position() + Vec2{r * std::cos(a), r * std::sin(a)},
+                           {v * std::cos(b), v * std::sin(b)},
+                           0.3,
+                           0.0});
+    }
+  }
+  reactive::ReactiveParams params;
+  reactive::ReactiveController c{params, clf::ClfParams{}, RobotParams{}};
+  std::size_t i = 0;
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1.0 / 300.0;
+    const std::size_t k = i++ & 1023U;
+    for (auto& o : tracks[k]) o.stamp = t - 0.05;
+    c.set_tracked(tracks[k]);
+    benchmark::DoNotOptimize(c.tick(poses[k], t, t, p, t));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+BENCHMARK(BM_ReactiveTickWithMovers)->Arg(0)->Arg(1)->Arg(10);
+
 /// The QP alone: one random binding constraint.
 void BM_FilterVelocity(benchmark::State& state) {
   Rng rng(78);

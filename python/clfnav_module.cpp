@@ -142,6 +142,8 @@ PYBIND11_MODULE(clfnav, m) {
   python::bind_params<system::GlobalParams>(m, "GlobalParams",
                                             "Map memory, cost-to-go, recoveries (global).");
   python::bind_params<mission::SubgoalParams>(m, "SubgoalParams", "The sub-goal finder (subgoal).");
+  python::bind_params<system::TrackingParams>(
+      m, "TrackingParams", "The simulated perception of moving obstacles (tracking).");
   python::bind_params<mission::BranchParams>(m, "BranchParams",
                                              "Intersections and turn missions (branches).");
   m.def(

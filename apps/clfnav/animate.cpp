@@ -68,6 +68,10 @@ void write_animation(const std::string& path, const map::GridMap& truth,
       axes.polygon(square, {0.3, 0.6, 1.0, 0.9}, 1.5);
       axes.cross(r.cycles[cycle].goal, 9.0, {0.1, 0.8, 0.2}, 2.5);
     }
+    for (const system::MoverTrack& m : r.movers) {
+      if (sample < m.positions.size())
+        axes.polygon(circle_points(m.positions[sample], m.radius), {0.8, 0.45, 1.0}, 2.5);
+    }
     path_so_far.push_back(now.pose.position());
     axes.line(path_so_far, {0.85, 0.1, 0.1}, 2.0);
     path_so_far.pop_back();

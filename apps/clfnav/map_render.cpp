@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include <clfnav/core/angle.hpp>
 #include <clfnav/map/terrain.hpp>
 
 namespace clfnav::app {
@@ -108,6 +109,16 @@ viz::Bounds map_view(const map::GridMap& m, std::span<const Vec2> points, double
   const viz::Bounds b = viz::Bounds::around(corners).padded(pad + g.resolution);
   return {std::max(b.x_min, all.x_min), std::min(b.x_max, all.x_max), std::max(b.y_min, all.y_min),
           std::min(b.y_max, all.y_max)};
+}
+
+std::vector<Vec2> circle_points(Vec2 c, double r) {
+  std::vector<Vec2> points;
+  constexpr int kSides = 32;
+  for (int i = 0; i < kSides; ++i) {
+    const double a = 2.0 * kPi * static_cast<double>(i) / kSides;
+    points.push_back(c + Vec2{r * std::cos(a), r * std::sin(a)});
+  }
+  return points;
 }
 
 viz::Axes map_axes(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& m,

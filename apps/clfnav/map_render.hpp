@@ -34,6 +34,9 @@ enum class MapLayer { kElevation, kSlope, kObstacle, kClearance, kCost };
 
 /// The axes draw_map_layer() uses for @p map in @p rect, drawing nothing:
 /// overlays on a copy of a drawn map. @p view: the part shown (default: all).
+/// A circle of radius @p r [m] around @p c as a closed polygon (a mover's disc).
+std::vector<Vec2> circle_points(Vec2 c, double r);
+
 viz::Axes map_axes(viz::Canvas& canvas, viz::PixelRect rect, const map::GridMap& map,
                    const std::string& title = "", std::optional<viz::Bounds> view = {});
 

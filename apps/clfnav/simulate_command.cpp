@@ -96,6 +96,12 @@ void draw_run(const std::string& path, const map::GridMap& truth,
   std::vector<Pose2> poses;
   for (const auto& s : r.trajectory) poses.push_back(s.pose);
   viz::draw_posed_path(axes, poses, {0.85, 0.1, 0.1}, 2.0, 0.5, 2.5);
+  // Moving obstacles: their paths during the run, and their discs at its end.
+  for (const system::MoverTrack& m : r.movers) {
+    axes.line(m.positions, {0.8, 0.45, 1.0, 0.8}, 1.5);
+    if (!m.positions.empty())
+      axes.polygon(circle_points(m.positions.back(), m.radius), {0.8, 0.45, 1.0}, 2.5);
+  }
   for (const Vec2& s : r.subgoals) axes.dot(s, 3.0, {0.1, 0.8, 0.2});
   for (const system::RecoveryRecord& rec : r.recoveries) {
     axes.cross(rec.position, 12.0, {0.9, 0.1, 0.9}, 2.5);
@@ -111,6 +117,10 @@ void draw_run(const std::string& path, const map::GridMap& truth,
       {"local maps along the run", {0.3, 0.6, 1.0}},
       {"sub-goals", {0.1, 0.8, 0.2}},
       {"goals", {0.95, 0.3, 0.0}}};
+  if (!r.movers.empty())
+    legend.push_back({fmt::format("movers ({}): paths, at the end; {} contacts", r.movers.size(),
+                                  r.mover_contacts),
+                      {0.8, 0.45, 1.0}});
   if (r.memory) {
     legend.push_back({"unseen (memory)", {0.85, 0.85, 0.85}});
     if (contours > 0.0)

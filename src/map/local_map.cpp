@@ -89,7 +89,7 @@ double default_robot_elevation(std::span<const float> smoothed, CellIndex robot,
 }  // namespace
 
 void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap& out,
-                            std::optional<double> z_robot) const {
+                            std::optional<double> z_robot, std::span<const Disc> movers) const {
   if (!pose_W.is_finite()) {
     throw std::invalid_argument("LocalMapBuilder: robot pose (" + format_value(pose_W.x) + ", " +
                                 format_value(pose_W.y) + ", " + format_value(pose_W.theta) +
@@ -141,6 +141,27 @@ void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap
       std::copy_n(obstacle.begin() + static_cast<std::ptrdiff_t>(j), len,
                   out.explicit_.begin() + static_cast<std::ptrdiff_t>(i));
     }
+  }
+  for (const Disc& d : movers) {
+    if (!(d.radius > 0.0) || !d.center.is_finite() || !d.sweep.is_finite()) continue;
+    // The cells whose centres the swept disc (a capsule) covers.
+    const Vec2 end = d.center + d.sweep;
+    const double len2 = d.sweep.squared_norm();
+    const Vec2 lo_p{std::min(d.center.x, end.x) - d.radius, std::min(d.center.y, end.y) - d.radius};
+    const Vec2 hi_p{std::max(d.center.x, end.x) + d.radius, std::max(d.center.y, end.y) + d.radius};
+    const CellIndex lo = g.cell_of(lo_p);
+    const CellIndex hi = g.cell_of(hi_p);
+    for (int y = std::max(lo.y, 0); y <= std::min(hi.y, n - 1); ++y) {
+      for (int x = std::max(lo.x, 0); x <= std::min(hi.x, n - 1); ++x) {
+        const Vec2 c = g.center({x, y});
+        const Vec2 rel = c - d.center;
+        const double u =
+            len2 > 0.0 ? std::clamp((rel.x * d.sweep.x + rel.y * d.sweep.y) / len2, 0.0, 1.0) : 0.0;
+        if ((rel - u * d.sweep).norm() <= d.radius) out.explicit_[g.linear({x, y})] = 1.0f;
+      }
+    }
+    // The cell under its centre, however coarse the grid.
+    if (const auto c = g.cell_at(d.center)) out.explicit_[g.linear(*c)] = 1.0f;
   }
   const TerrainParams& tp = params_.terrain;
   classify_terrain(g, out.raw_, out.explicit_, tp, out.smoothed_, out.slope_, out.classes_);

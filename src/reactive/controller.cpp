@@ -11,9 +11,13 @@ ValidationError ReactiveParams::validate() const {
   return validate_fields(*this);
 }
 
-std::string_view to_string(Tracker t) noexcept { return choice_name(kTrackerNames, t); }
+std::string_view to_string(Tracker t) noexcept {
+  return choice_name(kTrackerNames, t);
+}
 
-std::string_view to_string(SpeedRange s) noexcept { return choice_name(kSpeedRangeNames, s); }
+std::string_view to_string(SpeedRange s) noexcept {
+  return choice_name(kSpeedRangeNames, s);
+}
 
 std::string_view to_string(Behavior b) noexcept {
   switch (b) {
@@ -57,13 +61,12 @@ ReactiveController::ReactiveController(const ReactiveParams& params, const clf::
   const double braking = params.safety.barrier_rate * robot.max_forward_speed;
   if (params.safety.filter && params.max_acceleration > 0.0 &&
       braking > 1.5 * params.max_acceleration) {
-    throw ParameterError(
-        "reactive.max_acceleration = " + format_value(params.max_acceleration) +
-        " is invalid with the safety filter: the barrier brakes at up to "
-        "reactive.barrier_rate x robot.max_forward_speed = " +
-        format_value(braking) +
-        " m/s^2, more than 1.5 x max_acceleration (lower barrier_rate, raise "
-        "max_acceleration, set it to 0, or turn the filter off)");
+    throw ParameterError("reactive.max_acceleration = " + format_value(params.max_acceleration) +
+                         " is invalid with the safety filter: the barrier brakes at up to "
+                         "reactive.barrier_rate x robot.max_forward_speed = " +
+                         format_value(braking) +
+                         " m/s^2, more than 1.5 x max_acceleration (lower barrier_rate, raise "
+                         "max_acceleration, set it to 0, or turn the filter off)");
   }
 }
 
@@ -92,7 +95,7 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     // No fresh plan (the planner may find none from inside an obstacle's
     // margin): stand still, unless the old plan's clearance says the robot
     // is inside the barrier, then back away along its gradient.
-    const BodyCommand retreat = make_safe({}, pose, *plan, out.safety_active);
+    const BodyCommand retreat = make_safe({}, pose, plan.get(), now, out.safety_active);
     if (!out.safety_active) return stop(StopCause::kStalePlan);
     out.behavior = Behavior::kWalk;
     out.stop_cause = StopCause::kNone;
@@ -136,6 +139,16 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
   const clf::PolarState s = clf::polar_state(pose, out.target);
   if (index_ + 1 == w.size() && s.r <= params_.goal_tolerance) {
     out.waypose_index = index_;
+    // Arrived, and standing: unless a mover closes in, then step aside.
+    if (tracked_count_ > 0) {
+      const BodyCommand evade = make_safe({}, pose, plan.get(), now, out.safety_active);
+      if (out.safety_active) {
+        out.behavior = Behavior::kWalk;
+        out.stop_cause = StopCause::kNone;
+        out.command = ramp(evade, now);
+        return out;
+      }
+    }
     return stop(StopCause::kArrived);
   }
   // Field of view (Remark III.2): turn into it until well inside, ending
@@ -199,19 +212,47 @@ BodyCommand ReactiveController::ramped_and_safe(const BodyCommand& u, const Pose
   // biped's per-step commands turn into jitter in tight streets.) The ramp
   // limits braking too, so with the defaults the robot may overshoot the
   // barrier by about a centimetre (gamma x max speed = 1.4 m/s^2 > 1 m/s^2).
-  return ramp(make_safe(u, pose, plan, changed), now);
+  const BodyCommand ramped = ramp(make_safe(u, pose, &plan, now, changed), now);
+  if (tracked_count_ == 0) return ramped;
+  // A mover may close faster than the ramp lets the robot brake or back
+  // away: its distance barriers hold after the ramp too, exactly (safety
+  // before smoothness), and the ramp goes on from what was sent. (The
+  // look-ahead constraints steer before the ramp only: after it, their
+  // best-effort corners, when the robot cannot step aside in time, became
+  // jumps between opposite corners.)
+  bool again = false;
+  const BodyCommand safe = make_safe(ramped, pose, &plan, now, again, false);
+  if (again) {
+    previous_ = safe;
+    changed = true;
+  }
+  return safe;
+}
+
+void ReactiveController::set_tracked(std::span<const TrackedObject> objects) noexcept {
+  tracked_count_ = std::min(objects.size(), tracked_.size());
+  std::copy_n(objects.begin(), tracked_count_, tracked_.begin());
 }
 
 BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pose,
-                                          const planning::Plan& plan,
-                                          bool& changed) const noexcept {
+                                          const planning::Plan* plan, double now, bool& changed,
+                                          bool lookahead) const noexcept {
   changed = false;
-  if (!params_.safety.filter || !plan.clearance) return u;
-  const auto c =
-      clearance_constraint(*plan.clearance, pose, robot_.footprint_radius, params_.safety);
-  if (!c) return u;
+  if (!params_.safety.filter) return u;
+  std::array<VelocityConstraint, 1 + 2 * kMaxTrackedObjects> cs{};
+  std::size_t n = 0;
+  if (plan != nullptr && plan->clearance) {
+    if (const auto c =
+            clearance_constraint(*plan->clearance, pose, robot_.footprint_radius, params_.safety))
+      cs[n++] = *c;
+  }
+  for (std::size_t i = 0; i < tracked_count_; ++i) {
+    n += mover_constraints(pose, now, tracked_[i], robot_.footprint_radius, params_.safety,
+                           std::span<VelocityConstraint, 2>(cs.data() + n, 2), lookahead);
+  }
+  if (n == 0) return u;
   const FilteredVelocity f =
-      filter_velocity({u.v_x, u.v_y}, std::span<const VelocityConstraint>(&*c, 1),
+      filter_velocity({u.v_x, u.v_y}, std::span<const VelocityConstraint>(cs.data(), n),
                       {robot_.max_forward_speed, robot_.max_lateral_speed});
   changed = f.changed;
   return {f.velocity.x, f.velocity.y, u.yaw_rate};

@@ -23,10 +23,14 @@ struct Line {
   double d{0.0};
 };
 
+/// Lines of the plane: the box's four edges, and one per constraint (the
+/// static barrier and the tracked objects').
+using Lines = std::array<Line, 4 + 1 + 2 * kMaxTrackedObjects>;
+
 /// The four edges of the box |u| <= box, then the lines a . u = b + shift of
-/// (at most 8 of) the constraints; returns how many were written.
+/// (as many as fit of) the constraints; returns how many were written.
 std::size_t edge_lines(std::span<const VelocityConstraint> cs, Vec2 box, double shift,
-                       std::array<Line, 12>& lines) noexcept {
+                       Lines& lines) noexcept {
   std::size_t n = 0;
   lines[n++] = {{1.0, 0.0}, box.x};
   lines[n++] = {{1.0, 0.0}, -box.x};
@@ -75,7 +79,7 @@ std::optional<Vec2> solve_qp(Vec2 u0, std::span<const VelocityConstraint> cs, Ve
     }
     return true;
   };
-  std::array<Line, 12> lines{};
+  Lines lines{};
   const std::size_t n = edge_lines(cs, box, shift, lines);
   std::optional<Vec2> best;
   double best_f = std::numeric_limits<double>::infinity();
@@ -138,7 +142,7 @@ FilteredVelocity filter_velocity(Vec2 u0, std::span<const VelocityConstraint> cs
   for (double sx : {-1.0, 1.0}) {
     for (double sy : {-1.0, 1.0}) try_point({sx * box.x, sy * box.y});
   }
-  std::array<Line, 12> lines{};
+  Lines lines{};
   const std::size_t n = edge_lines(cs, box, 0.0, lines);
   for (std::size_t i = 4; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
@@ -170,6 +174,38 @@ std::optional<VelocityConstraint> clearance_constraint(const map::ClearanceGrid&
   c.a = rotate(s->gradient, -pose.theta);  // grad h in the body frame
   c.b = -params.barrier_rate * h;
   return c;
+}
+
+std::size_t mover_constraints(const Pose2& pose, double now, const TrackedObject& o,
+                              double footprint, const SafetyParams& params,
+                              std::span<VelocityConstraint, 2> out, bool lookahead) noexcept {
+  // Where the object is now: perception's position, carried on by its velocity.
+  const double age = std::clamp(now - o.stamp, 0.0, 1.0);
+  const Vec2 q = o.position + age * o.velocity;
+  const Vec2 d = pose.position() - q;
+  const double dist = d.norm();
+  if (!std::isfinite(dist) || !o.velocity.is_finite() || !(dist > 1e-9)) return 0;
+  const double safe = footprint + o.radius + params.mover_margin;
+  const double h = dist - safe;
+  if (h > params.mover_influence) return 0;
+  const Vec2 n = (1.0 / dist) * d;
+  std::size_t count = 0;
+  out[count++] = {rotate(n, -pose.theta), dot(n, o.velocity) - params.mover_rate * h};
+  // The look-ahead: the closest approach to a robot that stood still.
+  const double v2 = o.velocity.squared_norm();
+  if (!lookahead || !(params.mover_lookahead > 0.0) || !(v2 > 1e-6)) return count;
+  const double tau = dot(d, o.velocity) / v2;
+  if (!(tau > 0.05) || tau > params.mover_lookahead) return count;  // passed, or far off
+  const Vec2 miss = d - tau * o.velocity;
+  const double m = miss.norm();
+  if (m >= safe) return count;  // it passes clear
+  // The side to pass on: the one the robot is on, unless it is nearly
+  // head-on (within track noise), then the mover's left (each keeps right).
+  constexpr double kHeadOn = 0.1;  // [m]
+  const Vec2 left = (1.0 / std::sqrt(v2)) * Vec2{-o.velocity.y, o.velocity.x};
+  const Vec2 side = m > kHeadOn ? (1.0 / m) * miss : left;
+  out[count++] = {rotate(side, -pose.theta), (safe - m) / tau};
+  return count;
 }
 
 }  // namespace clfnav::reactive

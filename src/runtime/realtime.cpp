@@ -252,10 +252,18 @@ void Loops::reactive_loop(const std::stop_token& token) {
 
 }  // namespace
 
+void require_no_movers(const system::SimConfig& c) {
+  if (!c.movers.empty())
+    throw ParameterError(
+        "movers: moving obstacles are simulated in lockstep runs only (clfnav simulate without "
+        "--realtime); a real-time run has no perception of them");
+}
+
 system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWorld& truth,
                                RobotLink& robot, const RunClock& clock,
                                const RealtimeOptions& options, RealtimeStats& stats) {
   system::validate_config(c);
+  require_no_movers(c);
   if (!(options.planner_budget > 0.0 && options.planner_budget <= 1.0))
     throw ParameterError("RealtimeOptions.planner_budget = " +
                          format_value(options.planner_budget) + " is invalid: must be in (0, 1]");
@@ -275,6 +283,7 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
 system::SimResult simulate_realtime(const system::SimConfig& c, const RealtimeOptions& options,
                                     RealtimeStats& stats) {
   system::validate_config(c);
+  require_no_movers(c);
   const system::TrueWorld truth(*c.world, c.map.terrain, c.robot.footprint_radius);
   const RunClock clock;
   SimulatedRobot robot(c, truth, clock);

@@ -40,6 +40,7 @@ std::optional<StampedPose> UdpRobotEnd::send_state() {
 
 system::SimResult UdpRobotEnd::run() {
   system::validate_config(c_);
+  require_no_movers(c_);
   const std::vector<Vec2> goals = system::mission_goals(c_);
   if (auto why = system::check_mission(c_, truth_, goals))
     return system::invalid_run(std::move(*why), system::RunMode::kRealtime);

@@ -220,6 +220,71 @@ void parse_world(Parser& parser, const YAML::Node& node, WorldSpec& world) {
 
 }  // namespace
 
+/// The `movers:` list (docs/scenario.md): each entry a mapping of radius,
+/// speed, mode and waypoints, or (mode random) count and region.
+void parse_movers(Parser& parser, const YAML::Node& node, std::vector<worlds::MoverSpec>& out) {
+  if (!node.IsSequence())
+    parser.error(node, "movers", "expected a list of movers ({radius, speed, mode, waypoints})");
+  for (const auto& m : node) {
+    if (!m.IsMap()) parser.error(m, "movers", "expected a mapping per mover");
+    for (const auto& entry : m) {
+      const std::string key = entry.first.Scalar();
+      static const std::vector<std::string> known{"radius", "speed",      "mode",  "waypoints",
+                                                  "count",  "start_time", "region"};
+      if (std::find(known.begin(), known.end(), key) == known.end())
+        parser.error(entry.first, "movers." + key,
+                     "unknown key (known: radius, speed, mode, waypoints, count, start_time, "
+                     "region)");
+    }
+    worlds::MoverSpec spec;
+    if (m["radius"])
+      parser.guarded(m["radius"], "movers.radius", [&] { spec.radius = as_real(m["radius"]); });
+    if (m["speed"])
+      parser.guarded(m["speed"], "movers.speed", [&] { spec.speed = as_real(m["speed"]); });
+    if (m["start_time"])
+      parser.guarded(m["start_time"], "movers.start_time",
+                     [&] { spec.start_time = as_real(m["start_time"]); });
+    if (m["mode"]) {
+      std::string text;
+      parser.guarded(m["mode"], "movers.mode", [&] { text = scalar_text(m["mode"]); });
+      const auto mode = parse_choice(worlds::kMoverModeNames, text);
+      if (!mode)
+        parser.error(m["mode"], "movers.mode",
+                     "'" + text + "' is not " + choice_list(worlds::kMoverModeNames));
+      spec.mode = *mode;
+    }
+    if (m["waypoints"]) {
+      const YAML::Node w = m["waypoints"];
+      if (!w.IsSequence()) parser.error(w, "movers.waypoints", "expected a list of [x, y]");
+      for (const auto& p : w) {
+        parser.guarded(p, "movers.waypoints", [&] {
+          const auto v = as_reals(p, 2);
+          spec.waypoints.push_back({v[0], v[1]});
+        });
+      }
+    }
+    if (m["count"]) {
+      int count = 0;
+      parser.guarded(m["count"], "movers.count", [&] { count = as_int(m["count"]); });
+      if (count < 1) parser.error(m["count"], "movers.count", "must be >= 1");
+      spec.count = static_cast<std::size_t>(count);
+    }
+    if (m["region"]) {
+      parser.guarded(m["region"], "movers.region", [&] {
+        const auto v = as_reals(m["region"], 4);
+        spec.region_min = {v[0], v[1]};
+        spec.region_max = {v[2], v[3]};
+      });
+    }
+    if (spec.mode != worlds::MoverMode::kRandom && (m["count"] || m["region"]))
+      parser.error(m, "movers", "count and region are for mode random");
+    if (spec.mode == worlds::MoverMode::kRandom && m["waypoints"])
+      parser.error(m, "movers", "a random mover draws its own points: no waypoints");
+    if (auto why = spec.validate()) parser.error(m, "movers", *why);
+    out.push_back(std::move(spec));
+  }
+}
+
 Scenario parse_scenario(std::string_view text, std::string_view name, const std::string& base_dir) {
   YAML::Node root;
   try {
@@ -232,8 +297,8 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
   Scenario s;
   s.source = std::string(name);
   s.name = std::filesystem::path(std::string(name)).stem().string();
-  std::vector<std::string> keys{"name",    "world",   "start", "goal",      "goals",
-                                "problem", "mission", "seed",  "time_limit"};
+  std::vector<std::string> keys{"name",    "world",   "start", "goal",       "goals",
+                                "problem", "mission", "seed",  "time_limit", "movers"};
   for_each_section(
       s, [&](std::string_view section, std::string_view, auto&...) { keys.emplace_back(section); });
   for (const auto& entry : root) {
@@ -292,6 +357,7 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
       parser.error(p, "problem", "give a problem or start/goal, not both");
     s.problem = spec;
   }
+  if (root["movers"]) parse_movers(parser, root["movers"], s.movers);
   if (root["mission"]) {
     std::string mission_text;
     parser.guarded(root["mission"], "mission",

@@ -29,6 +29,7 @@ std::string scenario_schema_markdown() {
         "return_to_start |\n"
         "| `seed` | integer | 1 | seed of every random choice of the run |\n"
         "| `time_limit` | number | 600 | simulated-time limit of a run [s], (0, 1e6] |\n"
+        "| `movers` | list | none | moving obstacles, lockstep runs only (below) |\n"
      << "| ";
   {
     Scenario sections;
@@ -73,6 +74,34 @@ std::string scenario_schema_markdown() {
     table("`world.params` for `" + std::string(n) + "`",
           std::visit([](auto& q) { return field_entries(q); }, p));
   }
+  const worlds::MoverSpec mover;
+  md << "## `movers`\n\n"
+        "A list of moving obstacles: discs that walk through the world and ignore the robot "
+        "(docs/reactive.md,\n"
+        "\"Moving obstacles\"). The local maps see them at map time, swept along their velocity "
+        "over\n"
+        "`tracking.horizon`; the reactive loop's safety filter gets their tracks; `mover_contacts` "
+        "in\n"
+        "summary.json counts the robot's contacts with them. Real-time runs refuse them. Each "
+        "entry:\n\n"
+        "| key | unit | default | meaning |\n| --- | --- | --- | --- |\n"
+        "| `radius` | m | "
+     << format_value(mover.radius)
+     << " | radius of the disc, (0, 5] |\n"
+        "| `speed` | m/s | "
+     << format_value(mover.speed)
+     << " | walking speed, [0, 5] |\n"
+        "| `mode` | text | loop | "
+     << choice_list(worlds::kMoverModeNames)
+     << ": round the waypoints, there and back, to the last and stand, or random "
+        "points of `region` |\n"
+        "| `waypoints` | [[x, y], ...] | required (not for random) | its way, at least 2 points "
+        "|\n"
+        "| `start_time` | s | 0 | it waits at its first point until then |\n"
+        "| `count` | - | 1 | random: how many walkers the entry makes |\n"
+        "| `region` | [x_min, y_min, x_max, y_max] | required for random | random: the box "
+        "their points are drawn from (free points, joined by free straight legs; seeded by the "
+        "run's seed) |\n\n";
   md << "## Parameter sections\n\n";
   Scenario s;
   for_each_section(s, [&](std::string_view, std::string_view title, auto&... parts) {

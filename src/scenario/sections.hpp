@@ -45,6 +45,7 @@ void for_each_section(S& s, F&& f) {
   f("global", "`global` (map memory, cost-to-go and recoveries; beyond the paper)", s.global);
   f("subgoal", "`subgoal` (the sub-goal finder's arc, paper Sec. V-B-3)", s.subgoal);
   f("branches", "`branches` (intersections of turn missions, paper Sec. VI-E)", s.branches);
+  f("tracking", "`tracking` (the simulated perception of `movers`; beyond the paper)", s.tracking);
 }
 
 inline std::string section_names() {

@@ -39,6 +39,8 @@ system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world, s
   config.global = s.global;
   config.subgoal = s.subgoal;
   config.branches = s.branches;
+  config.tracking = s.tracking;
+  config.movers = s.movers;
   return config;
 }
 

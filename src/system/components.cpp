@@ -221,6 +221,14 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
   if (global_) {
     // Values up to 1 m beyond the hysteresis past the robot's are read.
     global_->update(local_, estimate, goal, c_.subgoal.hysteresis + 1.0);
+  }
+  // The movers, seen at map time: in the local map, not in the global
+  // layer's memory (it would keep their trails as walls).
+  if (!movers_.empty()) {
+    builder_.build(planning_world(), estimate, local_, std::nullopt, movers_);
+    cycle.local = local_.geometry();
+  }
+  if (global_) {
     sub = global_->choose(local_, estimate, goal, c_.subgoal, previous_subgoal_, t);
   } else if (c_.turning == Turning::kNone) {
     sub = mission::find_subgoal(local_, estimate, goal, c_.robot.footprint_radius, c_.subgoal,

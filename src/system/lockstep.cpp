@@ -16,6 +16,7 @@ SimResult run_lockstep(const SimConfig& c, const ProgressSink& progress) {
     return invalid_run(std::move(*why), RunMode::kLockstep);
 
   SimulatedBiped robot(c, truth);
+  SimulatedMovers movers(c, truth);
   Navigator navigator(c, RunMode::kLockstep);
   const double dt_tick = 1.0 / c.reactive.rate;
   const double dt_plan = 1.0 / c.system.planner_rate;
@@ -33,6 +34,7 @@ SimResult run_lockstep(const SimConfig& c, const ProgressSink& progress) {
     const Pose2 estimate = robot.estimate(true_pose);
     if (t >= next_plan) {
       next_plan += dt_plan;
+      if (!movers.empty()) navigator.set_movers(movers.discs(t, estimate.position()));
       planning::StopCondition stop = c.system.cycle_stop();
       stop.max_iterations = c.system.planner_iterations;
       PlanStep step = navigator.plan(t, estimate, navigator.reactive_state(), stop);
@@ -40,15 +42,23 @@ SimResult run_lockstep(const SimConfig& c, const ProgressSink& progress) {
       navigator.field_measure(step.cycle);
     }
     const auto t0 = std::chrono::steady_clock::now();
+    if (!movers.empty()) navigator.set_tracked(movers.track(t, estimate.position()));
     // The mission's progress is measured on the true trajectory.
     command = navigator.react(t, estimate, t, true_pose.position()).command;
     navigator.tick_took(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     robot.measure(true_pose);
-    if (k % 10 == 0) robot.sample(t, true_pose, navigator.planner_goal());
+    if (!movers.empty()) movers.measure(t, true_pose.position());
+    if (k % 10 == 0) {
+      robot.sample(t, true_pose, navigator.planner_goal());
+      if (!movers.empty()) movers.sample(t);
+    }
   }
   SimResult r = navigator.finish();
   robot.write(r);
+  r.mover_contacts = movers.measures().contacts;
+  r.min_mover_clearance = movers.measures().min_clearance;
+  r.movers = movers.tracks();
   return r;
 }
 

@@ -36,6 +36,11 @@ RunRecord make_run_record(const SimConfig& config, const SimResult& r, std::stri
     record.distance_travelled_m = r.distance_travelled;
     record.collisions = r.collisions;
     if (std::isfinite(r.min_clearance)) record.min_clearance_m = r.min_clearance;
+    if (!config.movers.empty()) {
+      record.mover_contacts = r.mover_contacts;
+      if (std::isfinite(r.min_mover_clearance))
+        record.min_mover_clearance_m = r.min_mover_clearance;
+    }
   }
   record.planner_cycles = r.cycles.size();
   std::vector<double> cycle_ms, iterations;
@@ -147,6 +152,8 @@ std::string to_json(const RunRecord& r, int indent) {
   j["distance_travelled_m"] = or_null(r.distance_travelled_m);
   j["collisions"] = or_null(r.collisions);
   j["min_clearance_m"] = or_null(r.min_clearance_m);
+  j["mover_contacts"] = or_null(r.mover_contacts);
+  j["min_mover_clearance_m"] = or_null(r.min_mover_clearance_m);
   j["planner_cycles"] = r.planner_cycles;
   j["planner_cycle_ms"] = quantiles_json(r.planner_cycle_ms);
   j["planner_iterations"] = quantiles_json(r.planner_iterations);

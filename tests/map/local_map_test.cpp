@@ -1,5 +1,6 @@
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -310,6 +311,32 @@ TEST(DerivedLayers, WholeMap) {
   const LayerId cls = global.layer_id("class");
   EXPECT_EQ(global.at(cls, {241, 10}), static_cast<float>(CellClass::kObstacle));
   EXPECT_EQ(global.at(global.layer_id("clearance"), {241, 10}), 0.0f);
+}
+
+// Movers seen at map time: the cells their swept discs cover are obstacles
+// of the local map, and nothing else changes; a disc smaller than a cell
+// still blocks the cell under its centre.
+TEST(LocalMap, MoversAreObstaclesAlongTheirSweep) {
+  GridMap m({0.05, {0.0, 0.0}, 200, 200});
+  m.add_layer(layers::kElevation, 0.0f);
+  const LocalMapBuilder builder(LocalMapParams{});
+  const Pose2 robot{5.0, 5.0, 0.0};
+  const LocalMap plain = builder.build(m, robot);
+  LocalMap seen;
+  const std::vector<Disc> movers{{{7.0, 5.0}, 0.3, {0.0, 1.0}}, {{3.0, 3.0}, 0.01, {}}};
+  builder.build(m, robot, seen, std::nullopt, movers);
+  EXPECT_EQ(plain.class_at({7.0, 5.0}), CellClass::kFree);
+  EXPECT_EQ(seen.class_at({7.0, 5.0}), CellClass::kObstacle);
+  EXPECT_EQ(seen.class_at({7.0, 6.0}), CellClass::kObstacle);   // the sweep's end
+  EXPECT_EQ(seen.class_at({7.25, 5.5}), CellClass::kObstacle);  // within 0.3 m of it
+  EXPECT_EQ(seen.class_at({7.0, 6.4}), CellClass::kFree);       // beyond
+  EXPECT_EQ(seen.class_at({7.4, 5.5}), CellClass::kFree);
+  EXPECT_EQ(seen.class_at({3.0, 3.0}), CellClass::kObstacle);  // the tiny one
+  EXPECT_TRUE(seen.is_free(robot.position(), 0.2));
+  EXPECT_FALSE(seen.is_free({7.0, 5.5}, 0.2));
+  // A mover that is not finite is ignored.
+  builder.build(m, robot, seen, std::nullopt, std::vector<Disc>{{{NAN, 5.0}, 0.3, {}}});
+  EXPECT_EQ(seen.class_at({7.0, 5.0}), CellClass::kFree);
 }
 
 }  // namespace

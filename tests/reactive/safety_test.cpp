@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -232,6 +233,122 @@ TEST(Controller, AStalePlanBacksARobotOutOfTheBarrier) {
   off.safety.filter = false;
   ReactiveController plain{off, clf::ClfParams{}, RobotParams{}};
   EXPECT_EQ(plain.tick({2.8, 3.0, 0.0}, 0.0, 0.0, p, plan_time).behavior, Behavior::kStop);
+}
+
+// --- Moving obstacles --------------------------------------------------------
+
+// Property (issue 17): with many constraints (a static barrier and up to ten
+// movers' barriers), the filter never changes a command that meets them all,
+// and a changed command meets them all whenever the problem is feasible; a
+// brute-force grid finds no feasible point where the filter says there is none.
+TEST(SafetyFilter, ManyConstraintsKeepAGoodCommandAndMeetEveryConstraintOtherwise) {
+  Rng rng(29);
+  int kept = 0, changed = 0;
+  const Vec2 limits{0.7, 0.2};
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<VelocityConstraint> cs(1 + rng.uniform_index(11));
+    for (auto& c : cs) {
+      const double angle = rng.uniform(-kPi, kPi);
+      c.a = {std::cos(angle), std::sin(angle)};
+      c.b = rng.uniform(-0.8, 0.15);
+    }
+    const Vec2 u0{rng.uniform(-0.7, 0.7), rng.uniform(-0.2, 0.2)};
+    const FilteredVelocity f = filter_velocity(u0, cs, limits);
+    if (smallest_slack(u0, cs) >= 0.0) {
+      ASSERT_FALSE(f.changed) << "trial " << trial;
+      ASSERT_EQ(f.velocity, u0) << "trial " << trial;
+      ++kept;
+      continue;
+    }
+    ++changed;
+    ASSERT_TRUE(f.changed) << "trial " << trial;
+    if (f.feasible) {
+      ASSERT_GE(smallest_slack(f.velocity, cs), -1e-7) << "trial " << trial;
+    } else {
+      double most = -std::numeric_limits<double>::infinity();
+      for (int i = 0; i <= 200; ++i) {
+        for (int j = 0; j <= 200; ++j)
+          most = std::max(most, smallest_slack({-0.7 + 1.4 * i / 200, -0.2 + 0.4 * j / 200}, cs));
+      }
+      ASSERT_LT(most, 1e-3) << "trial " << trial << ": the grid found a feasible point";
+    }
+  }
+  EXPECT_GT(kept, 20);
+  EXPECT_GT(changed, 100);
+}
+
+TEST(MoverConstraints, LimitTheClosingSpeedToGammaH) {
+  SafetyParams params;
+  const double footprint = 0.2;
+  // A mover 2 m ahead of a robot facing +x, walking towards it at 0.5 m/s,
+  // measured 0.1 s ago (it is predicted 5 cm nearer).
+  const TrackedObject o{{2.05, 0.0}, {-0.5, 0.0}, 0.3, -0.1};
+  std::array<VelocityConstraint, 2> out{};
+  ASSERT_EQ(mover_constraints({0.0, 0.0, 0.0}, 0.0, o, footprint, params, out), 1u);
+  const double h = 2.0 - (footprint + 0.3 + params.mover_margin);
+  EXPECT_NEAR(out[0].a.x, -1.0, 1e-12);
+  EXPECT_NEAR(out[0].a.y, 0.0, 1e-12);
+  EXPECT_NEAR(out[0].b, 0.5 - params.mover_rate * h, 1e-12);  // v_x <= gamma h - 0.5
+  // In the body frame: a robot turned by 90 degrees gets the same world constraint.
+  ASSERT_EQ(mover_constraints({0.0, 0.0, kPi / 2}, 0.0, o, footprint, params, out), 1u);
+  EXPECT_NEAR(out[0].a.x, 0.0, 1e-12);
+  EXPECT_NEAR(out[0].a.y, 1.0, 1e-12);
+  // Beyond the influence distance, or not finite: nothing.
+  EXPECT_EQ(mover_constraints({-5.0, 0.0, 0.0}, 0.0, o, footprint, params, out), 0u);
+  const TrackedObject nan{{NAN, 0.0}, {0.0, 0.0}, 0.3, 0.0};
+  EXPECT_EQ(mover_constraints({0.0, 0.0, 0.0}, 0.0, nan, footprint, params, out), 0u);
+}
+
+TEST(MoverConstraints, TheLookAheadSendsTheRobotToTheSideItPassesOn) {
+  SafetyParams params;
+  params.mover_lookahead = 2.0;
+  std::array<VelocityConstraint, 2> out{};
+  // Oncoming, 0.2 m to the robot's left of the mover's way: pass on the left.
+  const TrackedObject left{{1.2, -0.2}, {-0.7, 0.0}, 0.3, 0.0};
+  ASSERT_EQ(mover_constraints({0.0, 0.0, 0.0}, 0.0, left, 0.2, params, out), 2u);
+  EXPECT_GT(out[1].a.y, 0.99);  // move +y
+  EXPECT_GT(out[1].b, 0.0);
+  // Dead ahead: the mover's left, the robot's right (each keeps right).
+  const TrackedObject ahead{{1.2, 0.0}, {-0.7, 0.0}, 0.3, 0.0};
+  ASSERT_EQ(mover_constraints({0.0, 0.0, 0.0}, 0.0, ahead, 0.2, params, out), 2u);
+  EXPECT_LT(out[1].a.y, -0.99);
+  // Walking away, or passing clear: the distance barrier only.
+  const TrackedObject away{{2.0, 0.0}, {0.7, 0.0}, 0.3, 0.0};
+  EXPECT_EQ(mover_constraints({0.0, 0.0, 0.0}, 0.0, away, 0.2, params, out), 1u);
+  const TrackedObject clear{{1.2, 1.5}, {-0.7, 0.0}, 0.3, 0.0};
+  EXPECT_EQ(mover_constraints({0.0, 0.0, 0.0}, 0.0, clear, 0.2, params, out), 1u);
+  // Off by default.
+  EXPECT_EQ(mover_constraints({0.0, 0.0, 0.0}, 0.0, ahead, 0.2, SafetyParams{}, out), 1u);
+}
+
+// A person walks straight at a robot that follows its plan towards them: the
+// filter (after the ramp too) backs it away, so the gap never closes below
+// the margin less a tick's motion; without the filter they collide.
+TEST(Controller, BacksAwayFromAnOncomingMoverFasterThanTheRampAllows) {
+  const map::LocalMap local = test::wall_local_map();
+  auto plan = std::make_shared<planning::Plan>(*test::plan_through_wall(local));
+  plan->clearance.reset();  // no wall: the mover alone
+  plan->wayposes = {{1.0, 3.0, 0.0}, {2.9, 3.0, 0.0}};
+  const std::shared_ptr<const planning::Plan> p = plan;
+  const auto smallest_gap = [&](bool filter) {
+    ReactiveParams params;
+    params.safety.filter = filter;
+    ReactiveController c{params, clf::ClfParams{}, RobotParams{}};
+    Pose2 pose{1.0, 3.0, 0.0};
+    double gap = 10.0;
+    for (int k = 0; k < 300 * 6; ++k) {
+      const double t = k / 300.0;
+      const Vec2 q{4.5 - 0.5 * t, 3.0};  // walks at 0.5 m/s towards the robot
+      const TrackedObject o{q, {-0.5, 0.0}, 0.3, t};
+      c.set_tracked(std::span<const TrackedObject>(&o, 1));
+      const ReactiveOutput out = c.tick(pose, t, t, p, t);
+      pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+      gap = std::min(gap, (pose.position() - q).norm() - 0.3 - RobotParams{}.footprint_radius);
+    }
+    return gap;
+  };
+  EXPECT_GT(smallest_gap(true), SafetyParams{}.mover_margin - 0.01);
+  EXPECT_LT(smallest_gap(false), 0.0);
 }
 
 }  // namespace

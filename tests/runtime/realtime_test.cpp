@@ -144,5 +144,22 @@ TEST(Realtime, CancelEndsTheRunAndInvalidGoalsAreRefused) {
   EXPECT_THROW((void)simulate_realtime(config(w), options, stats), ParameterError);
 }
 
+// Movers are simulated in lockstep runs only: a real-time run refuses them
+// with a clear error instead of ignoring them.
+TEST(Realtime, RefusesMovers) {
+  const map::GridMap w = test::box_floor();
+  system::SimConfig c = test::box_floor_mission(w, 5, 10.0);
+  worlds::MoverSpec m;
+  m.waypoints = {{1.0, 1.0}, {2.0, 1.0}};
+  c.movers = {m};
+  RealtimeStats stats;
+  try {
+    (void)simulate_realtime(c, {}, stats);
+    FAIL() << "a real-time run took movers";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("lockstep runs only"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace clfnav::runtime

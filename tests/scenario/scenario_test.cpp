@@ -7,6 +7,7 @@
 
 #include <clfnav/scenario/scenario.hpp>
 #include <clfnav/system/lockstep.hpp>
+#include <clfnav/system/run_record.hpp>
 
 namespace clfnav::scenario {
 namespace {
@@ -268,6 +269,81 @@ TEST(Scenario, TheTurnMissionCrossesAnOpenHall) {
     EXPECT_GT(r.turns.back().x, 31.0) << "seed " << seed;
     EXPECT_GT(r.trajectory.back().pose.y, 14.0) << "seed " << seed;
   }
+}
+
+TEST(Scenario, ParsesMoversAndRefusesBadOnes) {
+  const Scenario s = parse_scenario(R"(
+world: {generator: wave_field}
+movers:
+  - {radius: 0.25, speed: 0.9, mode: back_and_forth, waypoints: [[1, 2], [5, 2]], start_time: 3}
+  - {mode: random, count: 4, region: [0, 0, 10, 8]}
+tracking: {latency: 0.1, horizon: 2}
+)",
+                                    "m.yaml", "");
+  ASSERT_EQ(s.movers.size(), 2u);
+  EXPECT_EQ(s.movers[0].mode, worlds::MoverMode::kBackAndForth);
+  EXPECT_EQ(s.movers[0].radius, 0.25);
+  EXPECT_EQ(s.movers[0].start_time, 3.0);
+  EXPECT_EQ(s.movers[0].waypoints.back(), (Vec2{5.0, 2.0}));
+  EXPECT_EQ(s.movers[1].count, 4u);
+  EXPECT_EQ(s.movers[1].region_max, (Vec2{10.0, 8.0}));
+  EXPECT_EQ(s.tracking.latency, 0.1);
+  EXPECT_EQ(s.tracking.horizon, 2.0);
+  const auto error_of = [](std::string_view movers) {
+    try {
+      (void)parse_scenario("world: {generator: wave_field}\nmovers:\n" + std::string(movers),
+                           "m.yaml", "");
+    } catch (const FormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of("  - {speed: 1, waypoints: [[0, 0], [1, 1]], colour: red}\n")
+                .find("movers.colour: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {mode: sideways, waypoints: [[0, 0], [1, 1]]}\n").find("sideways"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {waypoints: [[0, 0]]}\n").find("at least 2 waypoints"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {mode: random, count: 2, region: [0, 0, 5, 5], waypoints: [[0, 0], "
+                     "[1, 1]]}\n")
+                .find("no waypoints"),
+            std::string::npos);
+  EXPECT_NE(error_of("  - {radius: -1, waypoints: [[0, 0], [1, 1]]}\n").find("movers.radius"),
+            std::string::npos);
+  EXPECT_NE(error_of("  {radius: 1}\n").find("expected a list"), std::string::npos);
+}
+
+// Issue 17: six random walkers in a lab. With the filter the robot has no
+// contact with them and none with the walls; without it, it has some (the
+// same seeds, the same walkers). The run record counts them apart from
+// collisions, and the result keeps their paths for drawing.
+TEST(Scenario, TheSafetyFilterKeepsTheRobotOffTheMovers) {
+  Scenario s = load_scenario(kSource + "/scenarios/movers_lab_crowd.yaml");
+  const LoadedWorld w = load_world(s);
+  std::size_t contacts_off = 0;
+  for (std::uint64_t seed : {64u, 65u}) {
+    const system::SimConfig on = make_sim_config(s, w, seed);
+    const system::SimResult r = system::run_lockstep(on);
+    EXPECT_EQ(r.status, system::RunStatus::kCompleted) << "seed " << seed << ": " << r.reason;
+    EXPECT_EQ(r.mover_contacts, 0u) << "seed " << seed;
+    EXPECT_EQ(r.collisions, 0u) << "seed " << seed;
+    EXPECT_GT(r.min_mover_clearance, 0.0) << "seed " << seed;
+    ASSERT_EQ(r.movers.size(), 6u);
+    EXPECT_EQ(r.movers[0].positions.size(), r.trajectory.size());
+    const system::RunRecord record = system::make_run_record(on, r, s.name, 1.0);
+    EXPECT_EQ(record.mover_contacts, std::optional<std::size_t>(0));
+    system::SimConfig off = on;
+    off.reactive.safety.filter = false;
+    contacts_off += system::run_lockstep(off).mover_contacts;
+  }
+  EXPECT_GT(contacts_off, 0u);
+  // Without movers the record says null, not 0.
+  const Scenario plain = load_scenario(kSource + "/scenarios/wave_field.yaml");
+  const LoadedWorld pw = load_world(plain);
+  const system::SimConfig pc = make_sim_config(plain, pw, 1);
+  system::SimResult none;
+  EXPECT_FALSE(system::make_run_record(pc, none, "x", 0.0).mover_contacts.has_value());
 }
 
 }  // namespace

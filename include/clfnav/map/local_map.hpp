@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <clfnav/core/fields.hpp>
@@ -121,6 +122,14 @@ class LocalMap {
   std::vector<CellClass> classes_;
 };
 
+/// A disc in the world frame, swept along a segment: a moving obstacle as
+/// perception sees it, with where it goes next.
+struct Disc {
+  Vec2 center;
+  double radius{0.0};  ///< [m]
+  Vec2 sweep{};        ///< [m] it covers every disc centred on center + s sweep, s in [0, 1].
+};
+
 /// Builds local maps from a global map, reusing its buffers between cycles.
 class LocalMapBuilder {
  public:
@@ -134,8 +143,11 @@ class LocalMapBuilder {
   /// the smoothed elevation under the robot (or the median known elevation
   /// when that is unknown, 0 when nothing is known). Throws
   /// std::invalid_argument for a non-finite pose or a missing elevation layer.
+  /// Cells whose centres lie within one of @p movers (moving obstacles at map
+  /// time, seen by perception, swept over where they go next) are obstacles
+  /// too, before anything is derived.
   void build(const GridMap& global, const Pose2& pose_W, LocalMap& out,
-             std::optional<double> z_robot = std::nullopt) const;
+             std::optional<double> z_robot = std::nullopt, std::span<const Disc> movers = {}) const;
 
   /// Convenience: a new local map.
   [[nodiscard]] LocalMap build(const GridMap& global, const Pose2& pose_W,

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <string_view>
 
 #include <clfnav/clf/clf.hpp>
@@ -151,6 +152,11 @@ class ReactiveController {
   /// Scales @p u down uniformly when any component exceeds its limit.
   [[nodiscard]] BodyCommand saturate(const BodyCommand& u) const noexcept;
 
+  /// The moving obstacles perception tracks now (world frame), for the next
+  /// ticks' safety filter: at most kMaxTrackedObjects of them, the first ones
+  /// (give the nearest first). Copied: no allocation.
+  void set_tracked(std::span<const TrackedObject> objects) noexcept;
+
   [[nodiscard]] const ReactiveParams& params() const noexcept { return params_; }
 
  private:
@@ -165,8 +171,12 @@ class ReactiveController {
                                          double speed_range) noexcept;
 
   /// The safety filter applied to @p u at @p pose on @p plan's clearance.
+  /// The filtered @p u: the static barrier of @p plan's clearance (when
+  /// there is one) and the tracked objects' barriers at time @p now (with
+  /// their look-ahead constraints when @p lookahead).
   [[nodiscard]] BodyCommand make_safe(const BodyCommand& u, const Pose2& pose,
-                                      const planning::Plan& plan, bool& changed) const noexcept;
+                                      const planning::Plan* plan, double now, bool& changed,
+                                      bool lookahead = true) const noexcept;
   /// The safety filter applied to @p u, then the ramp; remembers what is sent.
   [[nodiscard]] BodyCommand ramped_and_safe(const BodyCommand& u, const Pose2& pose,
                                             const planning::Plan& plan, double now,
@@ -186,6 +196,8 @@ class ReactiveController {
   /// any on a new plan, is new (clf::TargetPhase), where a turn into view may
   /// begin at any range.
   Vec2 last_target_{NAN, NAN};
+  std::array<TrackedObject, kMaxTrackedObjects> tracked_{};
+  std::size_t tracked_count_{0};
 };
 
 }  // namespace clfnav::reactive

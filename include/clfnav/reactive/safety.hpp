@@ -17,8 +17,15 @@
 /// distance to the nearest blocked cell centre: h >= 0 keeps the footprint
 /// disc at the cell centre `margin` off every blocked square (the robot
 /// itself may stand up to half a diagonal nearer, inside its cell). A robot
-/// pushed inside (h < 0) is told to move away at gamma |h|. Moving obstacles
-/// add one constraint each.
+/// pushed inside (h < 0) is told to move away at gamma |h|.
+///
+/// Moving obstacles add one constraint each (tracked objects: position,
+/// velocity, radius): h = |p - q| - (footprint + radius + mover_margin), and
+/// dh/dt = n . (v_W - v_q) >= -gamma_m h with n = (p - q) / |p - q|, so
+/// a = R(theta)^T n, b = n . v_q - gamma_m h: the robot may close on a mover
+/// no faster than gamma_m h, and backs away from one that closes faster. The
+/// object's position is predicted to the tick's time with its velocity
+/// (perception's latency).
 
 #include <optional>
 #include <span>
@@ -38,6 +45,10 @@ struct SafetyParams {
   /// Obstacles farther than barrier_influence beyond the margin are ignored:
   /// their constraint cannot bind at walking speeds.
   double barrier_influence{0.6};
+  double mover_rate{2.0};
+  double mover_margin{0.15};
+  double mover_influence{2.5};
+  double mover_lookahead{0.0};
 
   /// Its fields live in the reactive loop's section.
   static constexpr std::string_view kSection = "reactive";
@@ -51,11 +62,34 @@ struct SafetyParams {
              "clearance the filter keeps beyond the footprint disc");
     v.number("barrier_influence", p.barrier_influence, "m", positive(),
              "obstacles farther than this beyond the barrier margin are ignored");
+    v.number("mover_rate", p.mover_rate, "1/s", open_closed(0, 100),
+             "gamma of a moving obstacle's barrier: the robot closes on one no faster than "
+             "gamma h");
+    v.number("mover_margin", p.mover_margin, "m", closed(0, 2),
+             "distance the filter keeps between the footprint and a moving obstacle's disc");
+    v.number("mover_influence", p.mover_influence, "m", positive(),
+             "moving obstacles farther than this beyond the margin are ignored");
+    v.number("mover_lookahead", p.mover_lookahead, "s", closed(0, 10),
+             "a mover whose closest approach to the robot comes within this time adds the "
+             "step-aside constraint on the miss distance (0, the default: off; docs/reactive.md "
+             "measured it on, 2 s: more contacts)");
   }
 
   /// Empty when valid; otherwise names the field and value.
   [[nodiscard]] ValidationError validate() const;
 };
+
+/// A moving obstacle as the reactive loop knows it: perception's track.
+struct TrackedObject {
+  Vec2 position;       ///< [m] world frame, measured at stamp.
+  Vec2 velocity;       ///< [m/s] world frame.
+  double radius{0.0};  ///< [m] of its disc.
+  double stamp{0.0};   ///< [s] when position was measured.
+};
+
+/// The tracked objects the filter takes at most (the nearest, by the
+/// caller's order): the tick stays allocation-free.
+inline constexpr std::size_t kMaxTrackedObjects = 16;
 
 /// One linear constraint a . u >= b on the body-frame velocity u.
 struct VelocityConstraint {
@@ -85,5 +119,15 @@ struct FilteredVelocity {
 [[nodiscard]] std::optional<VelocityConstraint> clearance_constraint(
     const map::ClearanceGrid& grid, const Pose2& pose, double footprint,
     const SafetyParams& params) noexcept;
+
+/// The constraints of tracked object @p o for the robot at @p pose at time
+/// @p now (body frame), written to @p out: its distance barrier and, on a
+/// collision course, the look-ahead one; returns how many (0 when the object
+/// is beyond the influence distance, not finite, or at the robot's very
+/// centre).
+/// @p lookahead false: the distance barrier only.
+std::size_t mover_constraints(const Pose2& pose, double now, const TrackedObject& o,
+                              double footprint, const SafetyParams& params,
+                              std::span<VelocityConstraint, 2> out, bool lookahead = true) noexcept;
 
 }  // namespace clfnav::reactive

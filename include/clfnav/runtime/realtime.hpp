@@ -125,6 +125,10 @@ struct RealtimeOptions {
   const std::atomic<bool>* cancel{nullptr};
 };
 
+/// Throws ParameterError when @p c has movers: the real-time runners have no
+/// perception of them (they are simulated in lockstep runs).
+void require_no_movers(const system::SimConfig& c);
+
 /// Runs the planning and reactive loops in real time against @p robot until
 /// the mission completes or fails, c.system.time_limit passes (kTimeout), or
 /// options.cancel is set (kCancelled), and then leaves it standing. Mission progress follows the

@@ -92,7 +92,9 @@ struct Scenario {
   system::GlobalParams global;
   mission::SubgoalParams subgoal;
   mission::BranchParams branches;
-  bool max_elevation_set{false};  ///< map.max_elevation given explicitly.
+  system::TrackingParams tracking;
+  std::vector<worlds::MoverSpec> movers;  ///< the `movers:` list (worlds/movers.hpp).
+  bool max_elevation_set{false};          ///< map.max_elevation given explicitly.
 };
 
 /// Parses scenario YAML @p text; @p name names it in errors and

@@ -20,6 +20,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,13 @@ class PlanningCycle {
   /// the cycle (on the calling thread; an exact returned plan has the cost
   /// of the last of them), so that a real-time runner can hand it over at once.
   using PlanSink = std::function<void(std::shared_ptr<const planning::Plan>)>;
+  /// The moving obstacles perception sees for the next run()s' local maps
+  /// (copied). The global layer never sees them: its memory is of the
+  /// static world.
+  void set_movers(std::span<const map::Disc> movers) {
+    movers_.assign(movers.begin(), movers.end());
+  }
+
   std::shared_ptr<const planning::Plan> run(double t, const Pose2& estimate, Vec2 goal,
                                             const std::shared_ptr<const planning::Plan>& previous,
                                             std::size_t waypose_index,
@@ -115,6 +123,7 @@ class PlanningCycle {
   planning::ClfRrtStar planner_;
   map::LocalMapBuilder builder_;
   map::LocalMap local_;
+  std::vector<map::Disc> movers_;  ///< set_movers().
   std::optional<GlobalLayer> global_;
   planning::Plan last_plan_;
   std::optional<Vec2> previous_subgoal_;

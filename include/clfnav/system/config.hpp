@@ -18,6 +18,7 @@
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/sim/alip.hpp>
 #include <clfnav/system/global_layer.hpp>
+#include <clfnav/worlds/movers.hpp>
 
 namespace clfnav::system {
 
@@ -96,6 +97,33 @@ struct SystemParams {
 enum class Turning { kNone, kLeft, kRight };
 
 /// Everything a run needs.
+/// The simulated perception of moving obstacles: what the reactive loop's
+/// tracks (reactive::TrackedObject) know of the movers, and how late.
+struct TrackingParams {
+  double latency{0.05};
+  double position_noise{0.02};
+  double velocity_noise{0.05};
+  double range{6.0};
+  double horizon{1.5};
+
+  static constexpr std::string_view kSection = "tracking";
+  template <class Self, class V>
+  static void fields(Self& p, V&& v) {
+    v.number("latency", p.latency, "s", closed(0, 1),
+             "age of a track when the reactive loop gets it (it predicts the position on)");
+    v.number("position_noise", p.position_noise, "m", closed(0, 1),
+             "standard deviation of a track's position, per axis");
+    v.number("velocity_noise", p.velocity_noise, "m/s", closed(0, 2),
+             "standard deviation of a track's velocity, per axis");
+    v.number("range", p.range, "m", open_closed(0, 50),
+             "movers farther than this from the robot are not tracked");
+    v.number("horizon", p.horizon, "s", closed(0, 10),
+             "a local map marks each tracked mover's disc swept along its velocity over this "
+             "long (where it goes next), so plans pass beside its way, not through it");
+  }
+  [[nodiscard]] ValidationError validate() const { return validate_fields(*this); }
+};
+
 struct SimConfig {
   const map::GridMap* world{nullptr};  ///< the true global map (must have "elevation").
   Pose2 start;
@@ -114,6 +142,10 @@ struct SimConfig {
   mission::BranchParams branches;
   SystemParams system;
   GlobalParams global;
+  /// Moving obstacles (worlds/movers.hpp), seen by the local maps and tracked
+  /// by the reactive loop's safety filter (lockstep runs).
+  std::vector<worlds::MoverSpec> movers;
+  TrackingParams tracking;
 };
 
 /// Throws ParameterError naming the first invalid parameter of @p c (or a

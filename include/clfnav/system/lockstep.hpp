@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/system/components.hpp>
 #include <clfnav/system/config.hpp>
+#include <clfnav/system/movers.hpp>
 #include <clfnav/system/run_status.hpp>
 
 namespace clfnav::system {
@@ -53,6 +55,12 @@ struct SimResult {
   std::size_t collisions{0};  ///< entries of the true footprint into blocked cells.
   double min_clearance{0.0};  ///< [m] smallest clearance minus footprint along the true path.
   std::size_t goals_reached{0};
+  /// Moving obstacles (lockstep runs with movers): contacts of the true
+  /// footprint with their discs, the smallest gap to one (+inf without), and
+  /// their positions at the trajectory's sample times.
+  std::size_t mover_contacts{0};
+  double min_mover_clearance{std::numeric_limits<double>::infinity()};
+  std::vector<MoverTrack> movers;
   std::vector<TrajectorySample> trajectory;  ///< at every reactive tick / 10.
   std::vector<CommandSample> commands;       ///< every reactive tick.
   std::vector<CycleRecord> cycles;

@@ -21,6 +21,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,8 @@ class Navigator {
   /// improved as PlanningCycle::run. The cycle is recorded.
   PlanStep plan(double t, const Pose2& estimate, const ReactiveState& state,
                 const planning::StopCondition& stop, const PlanningCycle::PlanSink& improved = {});
+  /// The moving obstacles perception sees, for the next plan steps' local maps.
+  void set_movers(std::span<const map::Disc> movers) { planning_.set_movers(movers); }
   /// The planning cycle (for the plan step's thread: e.g. the tree to draw).
   [[nodiscard]] const PlanningCycle& planning() const noexcept { return planning_; }
 
@@ -92,6 +95,11 @@ class Navigator {
   /// mission completes or fails.
   reactive::ReactiveOutput react(double t, const Pose2& estimate, double measured_at,
                                  std::optional<Vec2> position);
+  /// The moving obstacles perception tracks now, for the next react steps'
+  /// safety filter (reactive::ReactiveController::set_tracked; no allocation).
+  void set_tracked(std::span<const reactive::TrackedObject> objects) noexcept {
+    controller_.set_tracked(objects);
+  }
   /// Records the wall time a tick took [us].
   void tick_took(double us) { tick_us_.push_back(us); }
   /// Room for @p ticks reactive ticks (a real-time tick does not allocate).

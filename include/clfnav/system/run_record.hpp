@@ -76,6 +76,10 @@ struct RunRecord {
   std::optional<double> distance_travelled_m{};
   std::optional<std::size_t> collisions{};
   std::optional<double> min_clearance_m{};  ///< also nothing when not finite (no sample).
+  /// Moving obstacles: contacts of the true footprint with their discs, and
+  /// the smallest gap to one; nothing without movers (or without the true path).
+  std::optional<std::size_t> mover_contacts{};
+  std::optional<double> min_mover_clearance_m{};
   std::size_t planner_cycles{0};
   Quantiles planner_cycle_ms{};
   Quantiles planner_iterations{};
