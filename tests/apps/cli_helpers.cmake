@@ -1,11 +1,13 @@
 # Shared helpers of the CLI tests: run clfnav (${CLFNAV}) and check the outcome.
 
+# expect_ok(args...): exit 0; LAST_OUT and LAST_ERR are its stdout and stderr.
 function(expect_ok)
   execute_process(COMMAND ${CLFNAV} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "clfnav ${ARGN}: exit ${rc}, stderr: ${err}")
   endif()
   set(LAST_OUT "${out}" PARENT_SCOPE)
+  set(LAST_ERR "${err}" PARENT_SCOPE)
 endfunction()
 
 # expect_usage_error(<substring of stderr> args...): exit 2, one line naming it.

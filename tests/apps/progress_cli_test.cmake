@@ -5,22 +5,13 @@ file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK}/scenarios)
 include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 
-# run_stderr(args...): exit 0; LAST_ERR and LAST_OUT are its stderr and stdout.
-function(run_stderr)
-  execute_process(COMMAND ${CLFNAV} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "clfnav ${ARGN}: exit ${rc}, stderr: ${err}")
-  endif()
-  set(LAST_ERR "${err}" PARENT_SCOPE)
-  set(LAST_OUT "${out}" PARENT_SCOPE)
-endfunction()
 function(expect_match text regex what)
   if(NOT text MATCHES "${regex}")
     message(FATAL_ERROR "${what}: '${text}' does not match '${regex}'")
   endif()
 endfunction()
 
-run_stderr(--version)
+expect_ok(--version)
 expect_match("${LAST_OUT}" "^clfnav [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit ([0-9a-f]+(-dirty)?|unknown)\\)\n$" "--version")
 
 # Two small rooms: a plain line per finished run with --progress-every 0.
@@ -28,7 +19,7 @@ foreach(k 1 2)
   file(WRITE ${WORK}/scenarios/room${k}.yaml
        "world:\n  generator: indoor_lab\n  params: {size_x: 8, size_y: 6, boxes: 2, holes: 0}\nseed: ${k}\ntime_limit: 120\n")
 endforeach()
-run_stderr(suite ${WORK}/scenarios --out ${WORK}/suite --progress-every 0)
+expect_ok(suite ${WORK}/scenarios --out ${WORK}/suite --progress-every 0)
 expect_match("${LAST_ERR}" "suite: 1/2 runs done, [0-9]+ failed, [0-9:]+ s? ?elapsed, about [^\n]+ left \\(last: room[12] seed [12]\\)\n"
              "suite progress")
 expect_match("${LAST_ERR}" "suite: 2/2 runs done" "suite progress")
@@ -40,18 +31,18 @@ if(NOT has_escape EQUAL -1 OR NOT has_return EQUAL -1)
   message(FATAL_ERROR "the non-terminal form has terminal controls: '${LAST_ERR}'")
 endif()
 # A period longer than the suite: only the last line.
-run_stderr(suite ${WORK}/scenarios --out ${WORK}/suite --progress-every 3600)
+expect_ok(suite ${WORK}/scenarios --out ${WORK}/suite --progress-every 3600)
 expect_match("${LAST_ERR}" "^suite: 2 runs in [^\n]+, 0 failed\n$" "suite, a long period")
-run_stderr(suite ${WORK}/scenarios --out ${WORK}/suite --quiet)
+expect_ok(suite ${WORK}/scenarios --out ${WORK}/suite --quiet)
 if(NOT LAST_ERR STREQUAL "")
   message(FATAL_ERROR "suite --quiet printed: '${LAST_ERR}'")
 endif()
 
 # simulate: the simulated time and the goals, once per simulated second.
-run_stderr(simulate ${WORK}/scenarios/room1.yaml --out ${WORK}/sim --progress-every 0)
+expect_ok(simulate ${WORK}/scenarios/room1.yaml --out ${WORK}/sim --progress-every 0)
 expect_match("${LAST_ERR}" "simulate: simulated 1 s of at most 2:00, 0 of 1 goals reached, [^\n]+ wall time\n"
              "simulate progress")
-run_stderr(simulate ${WORK}/scenarios/room1.yaml --out ${WORK}/sim --quiet --progress-every 0)
+expect_ok(simulate ${WORK}/scenarios/room1.yaml --out ${WORK}/sim --quiet --progress-every 0)
 if(NOT LAST_ERR STREQUAL "")
   message(FATAL_ERROR "simulate --quiet printed: '${LAST_ERR}'")
 endif()

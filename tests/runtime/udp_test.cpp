@@ -31,6 +31,12 @@ link::StatePacket state(std::uint32_t sequence, double x) {
   return s;
 }
 
+/// A free loopback port (bound and released at once) for an end that binds later.
+Endpoint free_loopback_port() {
+  const UdpSocket probe(loopback_any());
+  return probe.local();
+}
+
 /// Sends @p bytes and gives the receive thread time to read them.
 void send(UdpSocket& from, const Endpoint& to, std::span<const std::uint8_t> bytes) {
   ASSERT_TRUE(from.send_to(to, bytes));
@@ -232,10 +238,7 @@ TEST(UdpRobotLink, AKeyMismatchIsReportedByBothEnds) {
   const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
   for (const bool robot_has_key : {true, false}) {
     const RunClock clock;  // each run's time limit counts from its own start
-    const Endpoint robot_at = [] {
-      const UdpSocket probe(loopback_any());
-      return probe.local();
-    }();
+    const Endpoint robot_at = free_loopback_port();
     Warnings serve_says, robot_says;
     UdpLinkOptions serve_options;
     serve_options.security.key = key_of(1);
@@ -355,10 +358,7 @@ TEST(UdpRobotEnd, TheTwoEndsCompleteAMissionOverLoopback) {
   c.clf.k_r2 = 1.0;  // walk briskly: the test runs in wall time
   const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
   const RunClock clock;
-  const Endpoint robot_at = [] {
-    const UdpSocket probe(loopback_any());  // a free port, released at once
-    return probe.local();
-  }();
+  const Endpoint robot_at = free_loopback_port();
   UdpRobotLink link(loopback_any(), robot_at, clock);
   UdpRobotEnd robot(c, truth, robot_at, link.local(), clock);
   system::SimResult walked;
@@ -388,10 +388,7 @@ TEST(UdpRobotEnd, TheTwoEndsCompleteAMissionWithAKey) {
   c.clf.k_r2 = 1.0;
   const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
   const RunClock clock;
-  const Endpoint robot_at = [] {
-    const UdpSocket probe(loopback_any());
-    return probe.local();
-  }();
+  const Endpoint robot_at = free_loopback_port();
   UdpLinkOptions serve_options;
   serve_options.security.key = key_of(0x33);
   UdpRobotLink link(loopback_any(), robot_at, clock, serve_options);

@@ -122,14 +122,20 @@ TEST(Scenario, ErrorsNameTheKeyAndLine) {
       std::string::npos);
 }
 
+/// The FormatError message of @p f(), or empty when it throws none.
+template <class F>
+std::string format_error(F&& f) {
+  try {
+    f();
+  } catch (const FormatError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(Scenario, LoadWorldChecksStartGoalAndMission) {
   const auto load_error = [](std::string_view yaml) {
-    try {
-      (void)load_world(parse_scenario(yaml, "w.yaml", ""));
-    } catch (const FormatError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return format_error([&] { (void)load_world(parse_scenario(yaml, "w.yaml", "")); });
   };
   EXPECT_NE(load_error("world: {generator: wave_field}\nstart: [100, 0, 0]\n")
                 .find("start: lies outside the map"),
@@ -142,12 +148,7 @@ TEST(Scenario, LoadWorldChecksStartGoalAndMission) {
                 .find("w.yaml: world.file: no file at nowhere.csv"),
             std::string::npos);
   const auto load_in = [](std::string_view yaml, const std::string& dir) {
-    try {
-      (void)load_world(parse_scenario(yaml, dir + "/w.yaml", dir));
-    } catch (const FormatError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return format_error([&] { (void)load_world(parse_scenario(yaml, dir + "/w.yaml", dir)); });
   };
   // Relative paths are the scenario folder's, wherever the program runs.
   EXPECT_NE(load_in("world: {file: maps/none.yaml}\nstart: [0, 0, 0]\n", "/some/where")
@@ -290,13 +291,10 @@ tracking: {latency: 0.1, horizon: 2}
   EXPECT_EQ(s.tracking.latency, 0.1);
   EXPECT_EQ(s.tracking.horizon, 2.0);
   const auto error_of = [](std::string_view movers) {
-    try {
+    return format_error([&] {
       (void)parse_scenario("world: {generator: wave_field}\nmovers:\n" + std::string(movers),
                            "m.yaml", "");
-    } catch (const FormatError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    });
   };
   EXPECT_NE(error_of("  - {speed: 1, waypoints: [[0, 0], [1, 1]], colour: red}\n")
                 .find("movers.colour: unknown key"),
