@@ -8,13 +8,17 @@ if(NOT COMMIT)
   set(COMMIT "unknown")
   find_program(GIT git)
   if(GIT AND EXISTS "${SOURCE_DIR}/.git")
-    execute_process(COMMAND "${GIT}" -C "${SOURCE_DIR}" rev-parse --short=12 HEAD
+    # safe.directory: a checkout owned by another user is still read (git
+    # refuses one otherwise, and the commit would be "unknown").
+    execute_process(COMMAND "${GIT}" -c "safe.directory=${SOURCE_DIR}" -C "${SOURCE_DIR}"
+                            rev-parse --short=12 HEAD
                     OUTPUT_VARIABLE head OUTPUT_STRIP_TRAILING_WHITESPACE
                     RESULT_VARIABLE rc ERROR_QUIET)
     if(rc EQUAL 0 AND head)
       set(COMMIT "${head}")
       # Tracked files changed since the commit: say so.
-      execute_process(COMMAND "${GIT}" -C "${SOURCE_DIR}" diff --quiet HEAD --
+      execute_process(COMMAND "${GIT}" -c "safe.directory=${SOURCE_DIR}" -C "${SOURCE_DIR}"
+                              diff --quiet HEAD --
                       RESULT_VARIABLE dirty ERROR_QUIET)
       if(NOT dirty EQUAL 0)
         string(APPEND COMMIT "-dirty")

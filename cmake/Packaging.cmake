@@ -17,11 +17,13 @@ endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/maps DESTINATION ${CLFNAV_SCENARIO_DIR})
 
 # The maintainer: by default the author of the commit built (the project's
-# own identity), else a placeholder; set CLFNAV_PACKAGE_CONTACT to yours.
-set(clfnav_contact "clfnav authors <clfnav@localhost>")
+# own identity), else a placeholder on a reserved domain (RFC 2606); set
+# CLFNAV_PACKAGE_CONTACT to yours.
+set(clfnav_contact "clfnav authors <clfnav@example.org>")
 find_program(CLFNAV_GIT git)
 if(CLFNAV_GIT AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
-  execute_process(COMMAND ${CLFNAV_GIT} -C ${PROJECT_SOURCE_DIR} log -1 "--format=%an <%ae>"
+  execute_process(COMMAND ${CLFNAV_GIT} -c safe.directory=${PROJECT_SOURCE_DIR} -C ${PROJECT_SOURCE_DIR}
+                          log -1 "--format=%an <%ae>"
                   OUTPUT_VARIABLE git_contact OUTPUT_STRIP_TRAILING_WHITESPACE
                   RESULT_VARIABLE rc ERROR_QUIET)
   if(rc EQUAL 0 AND git_contact MATCHES "^[^<>]+ <[^<>@ ]+@[^<>@ ]+\\.[^<>@ ]+>$")
@@ -40,12 +42,14 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CLFNAV_DOC_DIR}/docs
 # Debian wants a compressed changelog in every package's doc folder (a native
 # package: changelog.gz).
 set(clfnav_changelog ${CMAKE_CURRENT_BINARY_DIR}/debian/changelog)
+# Dated now, or at SOURCE_DATE_EPOCH for a reproducible package.
+string(TIMESTAMP clfnav_changelog_date "%a, %d %b %Y %H:%M:%S +0000" UTC)
 file(WRITE ${clfnav_changelog}
 "clfnav (${PROJECT_VERSION}) unstable; urgency=medium
 
   * Package built from the clfnav source tree (CPack).
 
- -- ${CLFNAV_PACKAGE_CONTACT}  Thu, 17 Dec 2026 00:00:00 +0000
+ -- ${CLFNAV_PACKAGE_CONTACT}  ${clfnav_changelog_date}
 ")
 add_custom_command(OUTPUT ${clfnav_changelog}.gz
   COMMAND gzip -9 -n -c ${clfnav_changelog} > ${clfnav_changelog}.gz

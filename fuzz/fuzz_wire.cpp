@@ -39,7 +39,7 @@ void fuzz_authenticated(std::span<const std::uint8_t> bytes) {
   if (const auto s = decode_state(bytes, key, words, e)) {
     if (e != WireError::kNone || words.session == 0 || !std::isfinite(s->x)) std::abort();
     if (!same(encode(*s, key, words), bytes.data(), bytes.size())) std::abort();
-    Session session(words.echo != 0 ? words.echo : 1);
+    Session session(words.echo != 0 ? words.echo : 1, [] { return std::uint64_t{0x5EED}; });
     const Session::Verdict first = session.admit(words, s->sequence);
     if (first == Session::Verdict::kFresh &&
         session.admit(words, s->sequence) == Session::Verdict::kFresh)

@@ -39,6 +39,8 @@ class ProgressLine {
 
   /// [s] wall time since the display started.
   [[nodiscard]] double elapsed() const;
+  /// The terminal form (a line redrawn in place) is in use.
+  [[nodiscard]] bool terminal() const noexcept { return terminal_; }
 
  private:
   ProgressOptions options_;

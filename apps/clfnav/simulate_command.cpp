@@ -1,11 +1,13 @@
 #include "clfnav/simulate_command.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -183,13 +185,34 @@ SimulationOutcome simulate_scenario(const std::string& scenario_path, const std:
   const std::uint64_t seed = run->seed;
   ensure_directory(out_dir);
   const auto t0 = std::chrono::steady_clock::now();
+  const auto seconds_since = [](std::chrono::steady_clock::time_point from) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count();
+  };
   runtime::RealtimeStats stats;
-  SimulationOutcome outcome{scenario.name,
-                            seed,
-                            options.realtime ? runtime::simulate_realtime(config, {}, stats)
-                                             : system::run_lockstep(config, options.progress),
-                            0.0,
-                            {}};
+  const auto realtime = [&] {
+    // Progress of a real-time run from a thread of its own: its time is the
+    // wall time since the start, its goals the reactive loop's count.
+    std::atomic<std::size_t> reached{0};
+    runtime::RealtimeOptions realtime_options;
+    realtime_options.goals_reached = &reached;
+    std::jthread ticker;
+    if (options.progress) {
+      const std::size_t goals = system::mission_goals(config).size();
+      ticker = std::jthread([&, goals](const std::stop_token& token) {
+        while (!token.stop_requested()) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(250));
+          options.progress({seconds_since(t0), config.system.time_limit, reached.load(), goals});
+        }
+      });
+    }
+    return runtime::simulate_realtime(config, realtime_options, stats);
+  };
+  SimulationOutcome outcome{
+      scenario.name,
+      seed,
+      options.realtime ? realtime() : system::run_lockstep(config, options.progress),
+      0.0,
+      {}};
   outcome.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const system::SimResult& r = outcome.result;
   outcome.record = system::make_run_record(config, r, scenario.name, outcome.wall_time);
@@ -262,8 +285,8 @@ std::function<int()> add_simulate_command(CLI::App& app) {
                 "Also write run.mp4: the run drawn with cairo every 0.25 s and encoded by ffmpeg "
                 "(libx264) at 20 frames per second");
   add_progress_options(*cmd, o->progress,
-                       "Progress on stderr (lockstep runs): the simulated time and the goals "
-                       "reached");
+                       "Progress on stderr: the simulated time (the wall time with --realtime) "
+                       "and the goals reached");
   return [o] {
     return run_simulate(*o);
   };

@@ -45,7 +45,8 @@ std::unique_ptr<PreparedRun> prepare_run(const std::string& scenario_path,
 struct RunOptions {
   bool realtime{false};  ///< threads at the configured rates in wall time (else lockstep).
   bool animate{false};   ///< also write run.mp4 (cairo frames through ffmpeg).
-  /// Told of a lockstep run's progress once per simulated second (may be empty).
+  /// Told of a run's progress (may be empty): once per simulated second in
+  /// lockstep, four times a second from another thread in real time.
   system::ProgressSink progress;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -101,9 +102,21 @@ int run_suite(const SuiteOptions& o) {
   std::vector<Row> rows(scenarios.size() * seeds);
   ensure_directory(o.out);
   std::atomic<std::size_t> next{0};
-  std::mutex print;  ///< guards line, done and failed.
+  std::mutex print;  ///< guards line, done, failed, unsupported and last.
   ProgressLine line(o.progress);
   std::size_t done = 0, failed = 0, unsupported = 0;
+  std::string last;  ///< the run finished last.
+  // Runs done of all, failures so far, and the time left at the pace so far
+  // (runs differ: an estimate). Called with print held.
+  const auto progress_text = [&] {
+    const double elapsed = line.elapsed();
+    const double left =
+        elapsed / static_cast<double>(done) * static_cast<double>(rows.size() - done);
+    return fmt::format("suite: {}/{} runs done, {} failed{}, {} elapsed, about {} left (last: {})",
+                       done, rows.size(), failed,
+                       unsupported > 0 ? fmt::format(", {} unsupported", unsupported) : "",
+                       format_duration(elapsed), format_duration(left), last);
+  };
   const auto worker = [&] {
     for (std::size_t i = next++; i < rows.size(); i = next++) {
       const std::string& path = scenarios[i / seeds];
@@ -133,21 +146,27 @@ int run_suite(const SuiteOptions& o) {
         ++unsupported;
       else if (!row.completed() || row.collisions() > 0)
         ++failed;
-      // The time left at the pace so far (runs differ: an estimate).
-      const double elapsed = line.elapsed();
-      const double left =
-          elapsed / static_cast<double>(done) * static_cast<double>(rows.size() - done);
-      line.update(
-          fmt::format("suite: {}/{} runs done, {} failed{}, {} elapsed, about {} left "
-                      "(last: {} seed {})",
-                      done, rows.size(), failed,
-                      unsupported > 0 ? fmt::format(", {} unsupported", unsupported) : "",
-                      format_duration(elapsed), format_duration(left), row.scenario, row.seed));
+      last = fmt::format("{} seed {}", row.scenario, row.seed);
+      line.update(progress_text());
     }
   };
   std::vector<std::thread> pool;
   for (std::size_t j = 0; j < static_cast<std::size_t>(jobs_d); ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  {
+    // On a terminal the line is redrawn every second between runs too, so
+    // that the elapsed time and the estimate do not freeze on long runs.
+    std::jthread ticker;
+    if (line.terminal()) {
+      ticker = std::jthread([&](const std::stop_token& token) {
+        while (!token.stop_requested()) {
+          std::this_thread::sleep_for(std::chrono::seconds(1));
+          const std::lock_guard<std::mutex> lock(print);
+          if (done > 0) line.update(progress_text());
+        }
+      });
+    }
+    for (auto& t : pool) t.join();
+  }
   line.finish(fmt::format("suite: {} runs in {}, {} failed{}", rows.size(),
                           format_duration(line.elapsed()), failed,
                           unsupported > 0 ? fmt::format(", {} unsupported", unsupported) : ""));

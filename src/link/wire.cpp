@@ -422,6 +422,12 @@ std::string key_text(const Key& key) {
   return out;
 }
 
+bool SequenceFilter::newer(std::uint32_t sequence) const noexcept {
+  if (!last_) return true;
+  const std::uint32_t ahead = sequence - *last_;
+  return ahead != 0 && ahead < 0x80000000U;
+}
+
 bool SequenceFilter::accept(std::uint32_t sequence) noexcept {
   if (last_) {
     const std::uint32_t ahead = sequence - *last_;
@@ -431,24 +437,45 @@ bool SequenceFilter::accept(std::uint32_t sequence) noexcept {
   return true;
 }
 
-bool Session::retired(std::uint64_t session) const noexcept {
-  const std::size_t n = std::min(retired_count_, retired_.size());
-  return std::find(retired_.begin(), retired_.begin() + static_cast<std::ptrdiff_t>(n), session) !=
-         retired_.begin() + static_cast<std::ptrdiff_t>(n);
+void Session::rechallenge() {
+  previous_own_ = own_;
+  std::uint64_t low = 0;
+  while (low == 0 || low == (own_ & 0xFFFFFFFFULL)) low = draw_() & 0xFFFFFFFFULL;
+  own_ = (own_ & 0xFFFFFFFF00000000ULL) | low;
 }
 
-Session::Verdict Session::admit(SessionWords words, std::uint32_t sequence) noexcept {
-  if (retired(words.session)) return Verdict::kStale;
-  if (words.echo != 0 && words.echo != own_) return Verdict::kStale;  // made for another run
-  echo_ = words.session;  // heard: from now on our packets confirm it
-  if (words.echo == 0) return Verdict::kUnconfirmed;
-  if (current_ != words.session) {
-    // A new session of the peer (it restarted): the old one ends for good.
-    if (current_) retired_[retired_count_++ % retired_.size()] = *current_;
-    current_ = words.session;
-    filter_.reset();
+void Session::peer_silent() {
+  live_ = false;
+  rechallenge();  // what was recorded before the silence is stale after it
+}
+
+Session::Verdict Session::admit(SessionWords words, std::uint32_t sequence) {
+  const std::uint32_t run = run_of(words.session);
+  const bool is_current = current_ == run;
+  if (words.echo == 0) {
+    // Its sender has not heard this end: answer it, unless a live session
+    // is answered already (a recorded packet must not take the echo).
+    if (!current_ || !live_ || is_current) echo_ = words.session;
+    return Verdict::kUnconfirmed;
   }
-  return filter_.accept(sequence) ? Verdict::kFresh : Verdict::kReplayed;
+  if (is_current && previous_own_ != 0 && words.echo == previous_own_) {
+    // The current peer has not heard the new challenge yet (or this is a replay).
+    if (!filter_.newer(sequence)) return Verdict::kReplayed;
+    echo_ = words.session;
+    return Verdict::kUnconfirmed;
+  }
+  if (words.echo != own_) return Verdict::kStale;
+  if (!is_current) {
+    // A live session's place goes only to the session this end answered.
+    if (current_ && live_ && words.session != echo_) return Verdict::kStale;
+    current_ = run;
+    filter_.reset();
+    rechallenge();  // ends everything recorded before the switch
+  }
+  if (!filter_.accept(sequence)) return Verdict::kReplayed;
+  live_ = true;
+  echo_ = words.session;
+  return Verdict::kFresh;
 }
 
 std::uint64_t LinkCounters::refused_total() const noexcept {

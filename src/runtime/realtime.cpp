@@ -242,6 +242,8 @@ void Loops::reactive_loop(const std::stop_token& token) {
     {
       const std::lock_guard<std::mutex> lock(shared_.mutex);
       shared_.state = navigator_.reactive_state();
+      if (options_.goals_reached != nullptr)
+        options_.goals_reached->store(shared_.state.goal_index, std::memory_order_relaxed);
     }
     if (t > c_.system.time_limit) navigator_.stop(system::RunStatus::kTimeout);
     if (options_.cancel != nullptr && options_.cancel->load())

@@ -38,6 +38,10 @@ link::Key read_key_file(const std::string& path) {
   struct stat st {};
   if (::fstat(f.fd, &st) != 0 || !S_ISREG(st.st_mode))
     throw std::runtime_error("key file " + path + ": not a regular file");
+  // Owned by another user (not root), the file could be swapped under us.
+  if (st.st_uid != ::geteuid() && st.st_uid != 0)
+    throw std::runtime_error("key file " + path + " belongs to another user (uid " +
+                             std::to_string(st.st_uid) + "); refusing to use it");
   constexpr mode_t kLoose = S_IRGRP | S_IWGRP | S_IROTH | S_IWOTH;
   if ((st.st_mode & kLoose) != 0) {
     std::array<char, 8> mode{};
@@ -77,18 +81,25 @@ void write_key_file(const std::string& path) {
     throw std::runtime_error(e == EEXIST ? "key file " + path + " exists; refusing to overwrite it"
                                          : "key file " + path + ": " + std::strerror(e));
   }
-  const std::string text = link::key_text(key) + "\n";
+  std::string text = link::key_text(key) + "\n";
   sodium_memzero(key.bytes.data(), key.bytes.size());
-  if (::fchmod(f.fd, S_IRUSR | S_IWUSR) != 0 ||
-      ::write(f.fd, text.data(), text.size()) != static_cast<ssize_t>(text.size()) ||
-      ::fsync(f.fd) != 0)
-    throw std::runtime_error("key file " + path + ": " + std::strerror(errno));
+  const bool written =
+      ::fchmod(f.fd, S_IRUSR | S_IWUSR) == 0 &&
+      ::write(f.fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) &&
+      ::fsync(f.fd) == 0;
+  const int e = errno;
+  sodium_memzero(text.data(), text.size());
+  if (!written) {
+    ::unlink(path.c_str());  // no half-written key left to block a retry
+    throw std::runtime_error("key file " + path + ": " + std::strerror(e));
+  }
 }
 
 std::uint64_t random_session() {
   sodium_ready();
   std::uint64_t s = 0;
-  while (s == 0) randombytes_buf(&s, sizeof(s));
+  // Both halves nonzero: the run (high) and the challenge (low), link::Session.
+  while ((s >> 32) == 0 || (s & 0xFFFFFFFFULL) == 0) randombytes_buf(&s, sizeof(s));
   return s;
 }
 
@@ -98,7 +109,7 @@ LinkGate::LinkGate(const Endpoint& peer, LinkSecurity security, LinkWarning warn
     : peer_(peer),
       security_(std::move(security)),
       warn_(std::move(warn)),
-      session_(security_.key ? random_session() : 1) {}
+      session_(security_.key ? random_session() : 1, &random_session) {}
 
 bool LinkGate::from_peer(const Endpoint& from) const noexcept {
   return from.address.sin_addr.s_addr == peer_.address.sin_addr.s_addr &&
@@ -140,8 +151,9 @@ void LinkGate::refuse(link::WireError e, std::span<const std::uint8_t> bytes,
             "someone else is sending";
       break;
     case link::WireError::kStale:
-      why = "refusing replayed packets from " + sender +
-            ": authentic, but made for another run of this end or by a session that has ended";
+      why = "refusing packets from " + sender +
+            " made for another run of this end, or before its peer went silent (a restart of "
+            "either end, or a replay)";
       break;
     default:
       return;  // noise and faults: counted, not a misconfiguration
@@ -214,6 +226,7 @@ std::optional<link::CommandPacket> LinkGate::admit_command(std::span<const std::
 void LinkGate::peer_silent() {
   ++counters_.timeouts;
   filter_.reset();
+  session_.peer_silent();
 }
 
 namespace {

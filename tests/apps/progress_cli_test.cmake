@@ -46,6 +46,14 @@ expect_ok(simulate ${WORK}/scenarios/room1.yaml --out ${WORK}/sim --quiet --prog
 if(NOT LAST_ERR STREQUAL "")
   message(FATAL_ERROR "simulate --quiet printed: '${LAST_ERR}'")
 endif()
+# A real-time run shows its wall time and goals too (from a thread of its own);
+# this one times out after 2 s (exit 3), which does not matter here.
+file(WRITE ${WORK}/short.yaml
+     "world:\n  generator: indoor_lab\n  params: {size_x: 8, size_y: 6, boxes: 2, holes: 0}\nseed: 1\ntime_limit: 2\n")
+execute_process(COMMAND ${CLFNAV} simulate ${WORK}/short.yaml --realtime --out ${WORK}/rt
+                        --progress-every 0 RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+expect_match("${err}" "simulate: simulated [0-9]+ s of at most 2 s, 0 of 1 goals reached, [^\n]+ wall time\n"
+             "simulate --realtime progress")
 expect_usage_error("--progress-every" simulate ${WORK}/scenarios/room1.yaml --progress-every -1)
 
 # Every summary.json names the code that made it.

@@ -318,35 +318,100 @@ TEST(Key, ParsesHexAndRefusesWithoutQuotingTheKey) {
 
 using Verdict = Session::Verdict;
 
+/// The session number of @p run with challenge @p challenge.
+constexpr std::uint64_t number(std::uint32_t run, std::uint32_t challenge) {
+  return (std::uint64_t{run} << 32) | challenge;
+}
+
+/// A session of run @p run whose challenges after the first are 1, 2, 3, ...
+/// (the OS's random source in the program): its numbers are run:challenge.
+Session counting_session(std::uint32_t run) {
+  return Session(number(run, 0xF0), [next = std::uint64_t{0}]() mutable { return ++next; });
+}
+
 TEST(Session, HandshakeThenFreshInOrderPackets) {
-  Session robot(0xAAULL);  // this end
-  EXPECT_EQ(robot.outgoing(), (SessionWords{0xAAULL, 0}));
-  // The planner (session 0xBB) has not heard the robot yet: held off, but heard.
-  EXPECT_EQ(robot.admit({0xBBULL, 0}, 1), Verdict::kUnconfirmed);
-  EXPECT_EQ(robot.outgoing(), (SessionWords{0xAAULL, 0xBBULL}));
-  // Once it echoes the robot's session its packets are acted on, in order.
-  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 2), Verdict::kFresh);
-  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 2), Verdict::kReplayed);
-  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 1), Verdict::kReplayed);
-  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 5), Verdict::kFresh);
+  Session robot = counting_session(0xA);  // this end, run 0xA, challenge 0xF0
+  EXPECT_EQ(robot.outgoing(), (SessionWords{number(0xA, 0xF0), 0}));
+  // The planner (run 0xB) has not heard the robot yet: held off, answered.
+  EXPECT_EQ(robot.admit({number(0xB, 7), 0}, 1), Verdict::kUnconfirmed);
+  EXPECT_EQ(robot.outgoing(), (SessionWords{number(0xA, 0xF0), number(0xB, 7)}));
+  // Once it echoes the robot's number its packets are acted on; the switch
+  // to it gives the robot a new challenge (same run), which the planner then echoes.
+  EXPECT_EQ(robot.admit({number(0xB, 7), number(0xA, 0xF0)}, 2), Verdict::kFresh);
+  EXPECT_EQ(robot.outgoing(), (SessionWords{number(0xA, 1), number(0xB, 7)}));
+  EXPECT_EQ(robot.admit({number(0xB, 7), number(0xA, 0xF0)}, 3), Verdict::kUnconfirmed);
+  EXPECT_EQ(robot.admit({number(0xB, 7), number(0xA, 0xF0)}, 3), Verdict::kUnconfirmed);
+  EXPECT_EQ(robot.admit({number(0xB, 7), number(0xA, 0xF0)}, 2), Verdict::kReplayed);
+  // The planner's own challenge changes too: the robot echoes its newest number.
+  EXPECT_EQ(robot.admit({number(0xB, 8), number(0xA, 1)}, 4), Verdict::kFresh);
+  EXPECT_EQ(robot.outgoing().echo, number(0xB, 8));
+  EXPECT_EQ(robot.admit({number(0xB, 8), number(0xA, 1)}, 4), Verdict::kReplayed);
+  EXPECT_EQ(robot.admit({number(0xB, 8), number(0xA, 1)}, 1), Verdict::kReplayed);
+  EXPECT_EQ(robot.admit({number(0xB, 8), number(0xA, 1)}, 9), Verdict::kFresh);
 }
 
 TEST(Session, RefusesReplaysFromEarlierRunsAndEndedSessions) {
-  Session robot(0xAAULL);
-  // Recorded in an earlier run of this end (it echoes that run's session).
-  EXPECT_EQ(robot.admit({0xBBULL, 0x99ULL}, 100), Verdict::kStale);
-  EXPECT_EQ(robot.outgoing().echo, 0u);  // a stale packet is not echoed
-  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 1), Verdict::kFresh);
-  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 2), Verdict::kFresh);
-  // The planner restarts with session 0xCC: its sequence starts again.
-  EXPECT_EQ(robot.admit({0xCCULL, 0}, 1), Verdict::kUnconfirmed);
-  EXPECT_EQ(robot.outgoing().echo, 0xCCULL);
-  EXPECT_EQ(robot.admit({0xCCULL, 0xAAULL}, 2), Verdict::kFresh);
-  // The old session ended: its packets, even new-numbered ones, are replays.
-  EXPECT_EQ(robot.admit({0xBBULL, 0xAAULL}, 3), Verdict::kStale);
-  EXPECT_EQ(robot.admit({0xBBULL, 0}, 3), Verdict::kStale);
-  EXPECT_EQ(robot.outgoing().echo, 0xCCULL);
-  EXPECT_EQ(robot.admit({0xCCULL, 0xAAULL}, 3), Verdict::kFresh);
+  Session robot = counting_session(0xA);
+  // Recorded in an earlier run of this end (it echoes that run's number).
+  EXPECT_EQ(robot.admit({number(0xB, 7), number(0x9, 1)}, 100), Verdict::kStale);
+  EXPECT_EQ(robot.outgoing().echo, 0u);  // a stale packet is not answered
+  EXPECT_EQ(robot.admit({number(0xB, 7), 0}, 1), Verdict::kUnconfirmed);
+  EXPECT_EQ(robot.admit({number(0xB, 7), number(0xA, 0xF0)}, 2), Verdict::kFresh);  // now A:1
+  EXPECT_EQ(robot.admit({number(0xB, 7), number(0xA, 1)}, 3), Verdict::kFresh);
+  // While run 0xB is live, another run's first packets are not answered.
+  EXPECT_EQ(robot.admit({number(0xC, 5), 0}, 1), Verdict::kUnconfirmed);
+  EXPECT_EQ(robot.outgoing().echo, number(0xB, 7));
+  // The planner restarts as run 0xC: once 0xB is silent (a new challenge,
+  // A:2), 0xC is answered, and switched to once it echoes A:2.
+  robot.peer_silent();
+  EXPECT_EQ(robot.outgoing().session, number(0xA, 2));
+  EXPECT_EQ(robot.admit({number(0xC, 5), 0}, 1), Verdict::kUnconfirmed);
+  EXPECT_EQ(robot.outgoing().echo, number(0xC, 5));
+  EXPECT_EQ(robot.admit({number(0xC, 5), number(0xA, 1)}, 2),
+            Verdict::kStale);  // before the silence
+  EXPECT_EQ(robot.admit({number(0xC, 5), number(0xA, 2)}, 2), Verdict::kFresh);  // now A:3
+  // The old run's packets, even new-numbered ones, are stale from now on.
+  EXPECT_EQ(robot.admit({number(0xB, 7), number(0xA, 1)}, 4), Verdict::kStale);
+  EXPECT_EQ(robot.admit({number(0xB, 7), 0}, 4), Verdict::kUnconfirmed);  // held, not acted on
+  EXPECT_EQ(robot.outgoing().echo, number(0xC, 5));                       // and not answered
+  EXPECT_EQ(robot.admit({number(0xC, 5), number(0xA, 3)}, 3), Verdict::kFresh);
+}
+
+// A review found this hole in the first version: a peer session whose
+// packets were all blocked on the way (and recorded) was taken for a restart
+// when replayed later. Every silence and every switch gives this end a new
+// challenge, so nothing recorded before them can be replayed after them.
+TEST(Session, ABlockedAndRecordedSessionCannotBeReplayedLater) {
+  Session planner = counting_session(0x1);
+  EXPECT_EQ(planner.admit({number(1, 1), 0}, 1), Verdict::kUnconfirmed);
+  EXPECT_EQ(planner.admit({number(1, 1), number(0x1, 0xF0)}, 2), Verdict::kFresh);  // now 1:1
+  EXPECT_EQ(planner.admit({number(1, 1), number(0x1, 1)}, 3), Verdict::kFresh);
+  // The robot restarts as run 2, which hears the planner (1:1) but whose
+  // packets are blocked and recorded; then run 1 goes silent (1:2).
+  const SessionWords recorded{number(2, 1), number(0x1, 1)};
+  planner.peer_silent();
+  EXPECT_EQ(planner.admit(recorded, 5), Verdict::kStale);  // replayed right after the silence
+  // Run 3 (a second restart) is answered and switched to (1:3).
+  EXPECT_EQ(planner.admit({number(3, 1), 0}, 1), Verdict::kUnconfirmed);
+  EXPECT_EQ(planner.admit({number(3, 1), number(0x1, 2)}, 2), Verdict::kFresh);
+  EXPECT_EQ(planner.admit({number(3, 1), number(0x1, 3)}, 3), Verdict::kFresh);
+  EXPECT_EQ(planner.admit(recorded, 6), Verdict::kStale);
+  EXPECT_EQ(planner.admit({number(3, 1), number(0x1, 3)}, 4), Verdict::kFresh);
+  // A live session's place goes only to a session that was answered.
+  EXPECT_EQ(planner.admit({number(4, 1), number(0x1, 3)}, 1), Verdict::kStale);
+}
+
+// Also found by the review: a recorded packet must not change whom this end
+// answers while a session is live (a cheap way to make the live peer refuse
+// this end's packets).
+TEST(Session, ARecordedPacketDoesNotTakeTheEchoFromALiveSession) {
+  Session planner = counting_session(0x5);
+  EXPECT_EQ(planner.admit({number(7, 1), 0}, 1), Verdict::kUnconfirmed);
+  EXPECT_EQ(planner.admit({number(7, 1), number(0x5, 0xF0)}, 2), Verdict::kFresh);
+  EXPECT_EQ(planner.admit({number(9, 1), 0}, 1), Verdict::kUnconfirmed);  // an earlier run's
+  EXPECT_EQ(planner.admit({number(9, 1), number(0x5, 0xF0)}, 1), Verdict::kStale);
+  EXPECT_EQ(planner.admit({number(7, 1), number(0x5, 0xF0)}, 2), Verdict::kReplayed);
+  EXPECT_EQ(planner.outgoing().echo, number(7, 1));
 }
 
 // Property: with random interleavings of a live session, replays of it,
@@ -355,29 +420,32 @@ TEST(Session, RefusesReplaysFromEarlierRunsAndEndedSessions) {
 TEST(Session, OnlyNewPacketsOfTheLiveSessionAreFreshUnderRandomReplays) {
   Rng rng(11);
   for (int trial = 0; trial < 200; ++trial) {
-    Session end(7);
-    ASSERT_EQ(end.admit({20, 7}, 1), Verdict::kFresh);  // a session that will end
-    ASSERT_EQ(end.admit({30, 0}, 1), Verdict::kUnconfirmed);
-    ASSERT_EQ(end.admit({30, 7}, 2), Verdict::kFresh);  // 30 is live: 20 has ended
+    Session end = counting_session(0x7);
+    ASSERT_EQ(end.admit({number(20, 1), 0}, 1), Verdict::kUnconfirmed);
+    ASSERT_EQ(end.admit({number(20, 1), number(0x7, 0xF0)}, 2), Verdict::kFresh);  // now 7:1
+    end.peer_silent();                                                             // 7:2
+    ASSERT_EQ(end.admit({number(30, 1), 0}, 1), Verdict::kUnconfirmed);
+    ASSERT_EQ(end.admit({number(30, 1), number(0x7, 2)}, 2), Verdict::kFresh);  // now 7:3
     std::uint32_t next = 3;
     std::vector<std::uint32_t> fresh{2};
     for (int k = 0; k < 200; ++k) {
       const double u = rng.uniform(0.0, 1.0);
       if (u < 0.4) {
-        if (end.admit({30, 7}, next) == Verdict::kFresh) fresh.push_back(next);
+        if (end.admit({number(30, 1), number(0x7, 3)}, next) == Verdict::kFresh)
+          fresh.push_back(next);
         ++next;
       } else if (u < 0.6 && next > 1) {
         const auto old = static_cast<std::uint32_t>(1 + rng.uniform_index(next - 1));
-        ASSERT_NE(end.admit({30, 7}, old), Verdict::kFresh);
+        ASSERT_NE(end.admit({number(30, 1), number(0x7, 3)}, old), Verdict::kFresh);
       } else if (u < 0.8) {
-        ASSERT_EQ(end.admit({30, 6}, next + 1000), Verdict::kStale);  // an earlier run
+        ASSERT_EQ(end.admit({number(30, 1), number(0x6, 1)}, next + 1000), Verdict::kStale);
       } else {
-        ASSERT_EQ(end.admit({20, 7}, next + 1000), Verdict::kStale);  // the ended session
+        ASSERT_NE(end.admit({number(20, 1), number(0x7, 1)}, next + 1000), Verdict::kFresh);
       }
     }
-    // 1 was held off (unconfirmed); every later one is fresh once, in order.
     for (std::size_t i = 0; i < fresh.size(); ++i) ASSERT_EQ(fresh[i], i + 2);
     ASSERT_EQ(fresh.size(), next - 2);
+    ASSERT_EQ(end.outgoing().echo, number(30, 1));
   }
 }
 

@@ -32,7 +32,8 @@ scenarios="$root/usr/share/clfnav/scenarios"
 
 version="$("$clfnav" --version)"
 echo "$version"
-[[ $version =~ ^clfnav\ [0-9]+\.[0-9]+\.[0-9]+\ \(commit\ [0-9a-f]+ ]] || fail "--version: '$version'"
+[[ $version =~ ^clfnav\ [0-9]+\.[0-9]+\.[0-9]+\ \(commit\ ([0-9a-f]+(-dirty)?|unknown)\)$ ]] ||
+  fail "--version: '$version'"
 
 # Installed scenarios run from any folder: their paths are the scenario file's.
 cd /

@@ -187,7 +187,7 @@ TEST(UdpRobotLink, WithAKeyRefusesWrongTagsReplaysFlippedBitsAndPlainPackets) {
   // The handshake: the robot's first state is held off (it has not heard
   // the planner), the planner's command echoes the robot's session, and
   // from then on the robot's states echo the planner's and are acted on.
-  link::Session session(0x1234);
+  link::Session session(0x0000123400005678ULL, [] { return std::uint64_t{0x9ABC}; });
   send(robot, to, link::encode(state(1, 1.0), key, session.outgoing()));
   settle();
   EXPECT_EQ(link.counters().unconfirmed, 1u);
@@ -196,7 +196,7 @@ TEST(UdpRobotLink, WithAKeyRefusesWrongTagsReplaysFlippedBitsAndPlainPackets) {
   link::SessionWords words;
   const auto cmd = receive_command(robot, key, words);
   ASSERT_TRUE(cmd);
-  EXPECT_EQ(words.echo, 0x1234u);
+  EXPECT_EQ(words.echo, 0x0000123400005678ULL);
   ASSERT_EQ(session.admit(words, cmd->sequence), link::Session::Verdict::kFresh);
   const auto good = link::encode(state(2, 1.5), key, session.outgoing());
   send(robot, to, good);
@@ -209,8 +209,10 @@ TEST(UdpRobotLink, WithAKeyRefusesWrongTagsReplaysFlippedBitsAndPlainPackets) {
   auto flipped = link::encode(state(4, 7.0), key, session.outgoing());
   flipped[50] ^= 0x04U;
   send(robot, to, flipped);
-  send(robot, to, link::encode(state(5, 7.0), key, {0x1234, words.session + 1}));  // earlier run
-  send(robot, to, link::encode(state(6, 7.0)));                                    // plain
+  send(robot, to,
+       link::encode(state(5, 7.0), key,
+                    {session.outgoing().session, words.session + 1}));  // earlier run
+  send(robot, to, link::encode(state(6, 7.0)));                         // plain
   settle();
   const link::LinkCounters c = link.counters();
   EXPECT_EQ(c.accepted, 1u);
@@ -221,7 +223,7 @@ TEST(UdpRobotLink, WithAKeyRefusesWrongTagsReplaysFlippedBitsAndPlainPackets) {
   EXPECT_EQ(refused(c, link::WireError::kUnauthenticated), 1u);
   EXPECT_EQ(link.latest_pose()->pose.x, 1.5);
   EXPECT_TRUE(warnings.any("fail authentication"));
-  EXPECT_TRUE(warnings.any("replayed"));
+  EXPECT_TRUE(warnings.any("made for another run of this end"));
   EXPECT_TRUE(warnings.any("unauthenticated"));
   EXPECT_TRUE(link.record().authenticated);
 }

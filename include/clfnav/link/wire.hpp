@@ -17,6 +17,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -158,6 +159,8 @@ struct SessionWords {
 class SequenceFilter {
  public:
   [[nodiscard]] bool accept(std::uint32_t sequence) noexcept;
+  /// Whether accept(@p sequence) would accept it (changes nothing).
+  [[nodiscard]] bool newer(std::uint32_t sequence) const noexcept;
   void reset() noexcept { last_.reset(); }
 
  private:
@@ -165,42 +168,57 @@ class SequenceFilter {
 };
 
 /// The freshness rules of one end of an authenticated stream (docs/wire.md,
-/// "Sessions"). Each end has a session number for its run and echoes the
-/// newest one it has heard from its peer; a packet is acted on only when it
-/// echoes this end's number (so it was made after its sender heard this run:
-/// a packet recorded in an earlier run is stale), comes from a session not
-/// retired, and its sequence number moves forward within its session. A
-/// restarted peer has a new session: the first fresh packet of it retires
-/// the old one, whose packets are stale from then on. The sequence filter is
-/// never reset on silence, so nothing recorded can be replayed into a gap.
+/// "Sessions"). A session number has two halves: the high 32 bits name the
+/// sender's run (its identity, fixed), the low 32 bits are its current
+/// challenge, which it draws anew whenever it switches to a peer session and
+/// whenever its peer goes silent. Each end echoes the newest number of the
+/// peer session it answers. A packet is acted on only when it echoes this
+/// end's current number (so it was made after its sender heard it: a packet
+/// recorded in an earlier run, or before this end's last switch or silence,
+/// is stale) and its sequence number moves forward within its session. This
+/// end answers a new peer session (a restart) only while no session is live,
+/// and a live session's place cannot be taken by a session it did not
+/// answer. The sequence filter is never reset on silence.
 class Session {
  public:
   /// What admit() decided about an authentic packet.
   enum class Verdict {
     kFresh,        ///< act on it.
-    kUnconfirmed,  ///< its sender has not heard this end yet (echo 0): hold off.
-    kStale,        ///< echoes another session, or its session was retired.
+    kUnconfirmed,  ///< its sender has not heard this end's (new) number yet: hold off.
+    kStale,        ///< made for another run, before a switch or silence, or unanswered.
     kReplayed,     ///< its sequence number does not move forward in its session.
   };
 
-  /// @p own: this end's session number for this run, nonzero and
-  /// unpredictable (the caller draws it from the OS's random source).
-  explicit Session(std::uint64_t own) noexcept : own_(own) {}
+  /// @p own: this end's first number (both halves nonzero); @p draw gives
+  /// the random bits of its later challenges (unpredictable: the caller
+  /// draws them from the OS's random source).
+  Session(std::uint64_t own, std::function<std::uint64_t()> draw)
+      : own_(own), draw_(std::move(draw)) {}
 
   /// The words to put in the next packet sent.
   [[nodiscard]] SessionWords outgoing() const noexcept { return {own_, echo_}; }
   /// Judges an authentic packet (its tag checked) with @p words and @p sequence.
-  [[nodiscard]] Verdict admit(SessionWords words, std::uint32_t sequence) noexcept;
+  [[nodiscard]] Verdict admit(SessionWords words, std::uint32_t sequence);
+  /// The peer went silent past the limit: a new challenge, and a new peer
+  /// session may be answered.
+  void peer_silent();
+
+  /// The run a session number names (its high half).
+  [[nodiscard]] static std::uint32_t run_of(std::uint64_t number) noexcept {
+    return static_cast<std::uint32_t>(number >> 32);
+  }
 
  private:
-  [[nodiscard]] bool retired(std::uint64_t session) const noexcept;
+  /// A new challenge for this end's number (same run, another low half).
+  void rechallenge();
 
   std::uint64_t own_;
-  std::uint64_t echo_{0};
-  std::optional<std::uint64_t> current_;  ///< the session of the packets acted on.
+  std::uint64_t previous_own_{0};         ///< own_ before the last new challenge.
+  std::uint64_t echo_{0};                 ///< the peer number this end answers.
+  std::optional<std::uint32_t> current_;  ///< the peer run whose packets are acted on.
+  bool live_{false};                      ///< current_ heard since the last silence.
   SequenceFilter filter_;                 ///< within current_.
-  std::array<std::uint64_t, 16> retired_{};
-  std::size_t retired_count_{0};
+  std::function<std::uint64_t()> draw_;
 };
 
 /// Counters a receiver keeps; every refused packet is counted by cause.

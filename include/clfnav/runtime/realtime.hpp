@@ -123,6 +123,9 @@ struct RealtimeOptions {
   double planner_budget{0.8};  ///< fraction of the planning period given to CLF-RRT*, (0, 1].
   /// When set, the run also stops once this is set (e.g. by a signal handler).
   const std::atomic<bool>* cancel{nullptr};
+  /// When set, the reactive loop stores the goals reached here after every
+  /// tick (for a progress display on another thread).
+  std::atomic<std::size_t>* goals_reached{nullptr};
 };
 
 /// Throws ParameterError when @p c has movers: the real-time runners have no

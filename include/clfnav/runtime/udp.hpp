@@ -73,13 +73,14 @@ struct LinkSecurity {
 
 /// Told once per refusal cause that points at a misconfiguration (another
 /// sender, a key on one end only, another key, a replay), with a sentence
-/// for the operator; called from the receiving thread.
+/// for the operator; called from the receiving thread, with the link's lock
+/// held: it must not call back into the link.
 using LinkWarning = std::function<void(const std::string&)>;
 
 /// Reads the key in @p path (64 hexadecimal digits, docs/wire.md). Throws
 /// std::runtime_error naming the file when it cannot be read, is not a
-/// regular file, is readable or writable by group or others, or does not
-/// hold a key.
+/// regular file, belongs to another user than this one or root, is readable
+/// or writable by group or others, or does not hold a key.
 [[nodiscard]] link::Key read_key_file(const std::string& path);
 
 /// Writes a new key from the OS's random source to @p path, created with
