@@ -31,6 +31,21 @@ link::StatePacket state(std::uint32_t sequence, double x) {
   return s;
 }
 
+/// 8 x 6 m flat floor.
+map::GridMap floor_map() {
+  return test::floor_world(8.0, 6.0);
+}
+
+/// A run across @p w (floor_map) from (1.5, 3) to (6.5, 3) for @p time_limit seconds.
+system::SimConfig floor_run(const map::GridMap& w, double time_limit) {
+  system::SimConfig c;
+  c.world = &w;
+  c.start = {1.5, 3.0, 0.0};
+  c.goals = {{6.5, 3.0}};
+  c.system.time_limit = time_limit;
+  return c;
+}
+
 /// A free loopback port (bound and released at once) for an end that binds later.
 Endpoint free_loopback_port() {
   const UdpSocket probe(loopback_any());
@@ -231,12 +246,8 @@ TEST(UdpRobotLink, WithAKeyRefusesWrongTagsReplaysFlippedBitsAndPlainPackets) {
 // Two ends with different keys, or a key on one end only, say so at once
 // (the first packets fail) instead of standing silent.
 TEST(UdpRobotLink, AKeyMismatchIsReportedByBothEnds) {
-  const map::GridMap w = test::floor_world(8.0, 6.0);
-  system::SimConfig c;
-  c.world = &w;
-  c.start = {1.5, 3.0, 0.0};
-  c.goals = {{6.5, 3.0}};
-  c.system.time_limit = 0.6;
+  const map::GridMap w = floor_map();
+  const system::SimConfig c = floor_run(w, 0.6);
   const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
   for (const bool robot_has_key : {true, false}) {
     const RunClock clock;  // each run's time limit counts from its own start
@@ -271,22 +282,13 @@ TEST(UdpRobotLink, AKeyMismatchIsReportedByBothEnds) {
   }
 }
 
-/// 8 x 6 m flat floor.
-map::GridMap floor_map() {
-  return test::floor_world(8.0, 6.0);
-}
-
 // The whole serve side over loopback against a faulty robot: lossy,
 // duplicating, reordering and corrupting for 1 s, then silent. Commands
 // flow while states arrive, turn into stop commands within the pose age
 // once the robot is silent, and nothing crashes.
 TEST(UdpRobotLink, FaultyThenSilentRobotGetsStopCommandsInTime) {
   const map::GridMap w = floor_map();
-  system::SimConfig c;
-  c.world = &w;
-  c.start = {1.5, 3.0, 0.0};
-  c.goals = {{6.5, 3.0}};
-  c.system.time_limit = 2.0;
+  const system::SimConfig c = floor_run(w, 2.0);
   const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
   UdpSocket robot(loopback_any());
   const RunClock clock;
