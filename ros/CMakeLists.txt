@@ -11,6 +11,13 @@ target_include_directories(clfnav_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(clfnav_node PRIVATE clfnav_ros_navigator ${catkin_LIBRARIES})
 clfnav_set_warnings(clfnav_node)
 install(TARGETS clfnav_node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Its manual page (written by hand: the node needs a roscore to print anything).
+set(clfnav_node_man ${CMAKE_CURRENT_BINARY_DIR}/clfnav_node.1.gz)
+add_custom_command(OUTPUT ${clfnav_node_man}
+  COMMAND gzip -9 -n -c ${CMAKE_CURRENT_SOURCE_DIR}/clfnav_node.1 > ${clfnav_node_man}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/clfnav_node.1 VERBATIM)
+add_custom_target(clfnav_node_man ALL DEPENDS ${clfnav_node_man})
+install(FILES ${clfnav_node_man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 
 if(CLFNAV_BUILD_TESTS)
   add_test(NAME ros_node_integration

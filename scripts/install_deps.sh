@@ -10,7 +10,7 @@ packages=(
   libyaml-cpp-dev libnanoflann-dev libpng-dev libcairo2-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  ffmpeg libsodium-dev dpkg-dev file lintian git
+  ffmpeg libsodium-dev dpkg-dev file lintian git help2man
   pybind11-dev python3-dev python3-numpy python3-pytest
   libroscpp-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev librosbag-dev
   catkin python3-rosmaster python3-roslaunch python3-rosbag python3-rostopic rosout

@@ -19,7 +19,8 @@ dpkg-deb -c "$deb" > "$work/contents.txt"
 for f in ./usr/bin/clfnav ./usr/lib/cmake/clfnav/clfnavConfig.cmake \
   ./usr/include/clfnav/planning/planner.hpp ./usr/lib/libclfnav_planning.a \
   ./usr/share/clfnav/scenarios/spiral_maze.yaml ./usr/share/clfnav/scenarios/maps/open_hall.yaml \
-  ./usr/share/doc/clfnav/copyright ./usr/share/doc/clfnav/docs/wire.md; do
+  ./usr/share/doc/clfnav/copyright ./usr/share/doc/clfnav/docs/wire.md \
+  ./usr/share/man/man1/clfnav.1.gz; do
   grep -q " $f\$" "$work/contents.txt" || fail "the package lacks $f"
 done
 if grep -q "/usr/local/\|setup.bash\|real_" "$work/contents.txt"; then
@@ -75,7 +76,7 @@ if grep -q "dist-packages/clfnav" "$work/contents.txt"; then
     fail "the installed Python module does not import"
 fi
 
-# lintian: no errors (warnings, e.g. no manual page, are listed).
+# lintian: no errors (warnings, if any, are listed).
 if command -v lintian > /dev/null; then
   lintian --allow-root "$deb" > "$work/lintian.txt" 2>&1 || true
   cat "$work/lintian.txt"
