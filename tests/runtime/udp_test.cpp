@@ -243,41 +243,62 @@ TEST(UdpRobotLink, WithAKeyRefusesWrongTagsReplaysFlippedBitsAndPlainPackets) {
   EXPECT_TRUE(link.record().authenticated);
 }
 
+/// What both ends of a link gave, run in one process over loopback as
+/// `clfnav serve` (run_realtime over a UdpRobotLink) and `clfnav robot`
+/// (UdpRobotEnd, the simulated biped) run them.
+struct LinkRun {
+  system::SimResult planned, walked;
+  link::LinkCounters serve, robot;
+  system::LinkRecord serve_record, robot_record;
+  std::uint64_t states_sent{0};
+};
+
+LinkRun run_both_ends(const system::SimConfig& c, UdpLinkOptions serve_options = {},
+                      UdpRobotOptions robot_options = {}) {
+  const system::TrueWorld truth(*c.world, c.map.terrain, c.robot.footprint_radius);
+  const RunClock clock;  // the run's time limit counts from here
+  const Endpoint robot_at = free_loopback_port();
+  UdpRobotLink link(loopback_any(), robot_at, clock, std::move(serve_options));
+  UdpRobotEnd robot(c, truth, robot_at, link.local(), clock, std::move(robot_options));
+  LinkRun r;
+  std::thread robot_thread([&] { r.walked = robot.run(); });
+  RealtimeStats stats;
+  r.planned = run_realtime(c, truth, link, clock, {}, stats);
+  robot_thread.join();
+  r.serve = link.counters();
+  r.robot = robot.counters();
+  r.serve_record = link.record();
+  r.robot_record = robot.record();
+  r.states_sent = robot.states_sent();
+  return r;
+}
+
 // Two ends with different keys, or a key on one end only, say so at once
 // (the first packets fail) instead of standing silent.
 TEST(UdpRobotLink, AKeyMismatchIsReportedByBothEnds) {
   const map::GridMap w = floor_map();
   const system::SimConfig c = floor_run(w, 0.6);
-  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
   for (const bool robot_has_key : {true, false}) {
-    const RunClock clock;  // each run's time limit counts from its own start
-    const Endpoint robot_at = free_loopback_port();
     Warnings serve_says, robot_says;
     UdpLinkOptions serve_options;
     serve_options.security.key = key_of(1);
     serve_options.warn = serve_says.sink();
-    UdpRobotLink link(loopback_any(), robot_at, clock, serve_options);
     UdpRobotOptions robot_options;
     if (robot_has_key) robot_options.security.key = key_of(2);
     robot_options.warn = robot_says.sink();
-    UdpRobotEnd robot(c, truth, robot_at, link.local(), clock, robot_options);
-    system::SimResult walked;
-    std::thread robot_thread([&] { walked = robot.run(); });
-    RealtimeStats stats;
-    const system::SimResult planned = run_realtime(c, truth, link, clock, {}, stats);
-    robot_thread.join();
-    EXPECT_NE(planned.status, system::RunStatus::kCompleted);
-    EXPECT_EQ(link.counters().accepted, 0u);
-    EXPECT_EQ(robot.counters().accepted, 0u);
+    const LinkRun r = run_both_ends(c, serve_options, robot_options);
+    EXPECT_NE(r.planned.status, system::RunStatus::kCompleted);
+    EXPECT_EQ(r.serve.accepted, 0u);
+    EXPECT_EQ(r.robot.accepted, 0u);
     if (robot_has_key) {
       EXPECT_TRUE(serve_says.any("do not have the same key")) << "robot_has_key " << robot_has_key;
       EXPECT_TRUE(robot_says.any("do not have the same key"));
-      EXPECT_GT(refused(link.counters(), link::WireError::kTag), 0u);
+      EXPECT_GT(refused(r.serve, link::WireError::kTag), 0u);
     } else {
       EXPECT_TRUE(serve_says.any("the peer has none"));
       EXPECT_TRUE(robot_says.any("the peer has a key and this end has none"));
-      EXPECT_GT(refused(link.counters(), link::WireError::kUnauthenticated), 0u);
-      EXPECT_GT(refused(robot.counters(), link::WireError::kBadVersion), 0u);
+      EXPECT_GT(refused(r.serve, link::WireError::kUnauthenticated), 0u);
+      EXPECT_GT(refused(r.robot, link::WireError::kBadVersion), 0u);
     }
   }
 }
@@ -360,28 +381,19 @@ TEST(UdpRobotEnd, TheTwoEndsCompleteAMissionOverLoopback) {
   const map::GridMap w = test::box_floor();
   system::SimConfig c = test::box_floor_mission(w, 5, 40.0);
   c.clf.k_r2 = 1.0;  // walk briskly: the test runs in wall time
-  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
-  const RunClock clock;
-  const Endpoint robot_at = free_loopback_port();
-  UdpRobotLink link(loopback_any(), robot_at, clock);
-  UdpRobotEnd robot(c, truth, robot_at, link.local(), clock);
-  system::SimResult walked;
-  std::thread robot_thread([&] { walked = robot.run(); });
-  RealtimeStats stats;
-  const system::SimResult planned = run_realtime(c, truth, link, clock, {}, stats);
-  robot_thread.join();
-  EXPECT_EQ(planned.status, system::RunStatus::kCompleted) << planned.reason;
-  EXPECT_FALSE(planned.true_path_measured);  // the planner sees pose estimates only
-  EXPECT_EQ(link.counters().refused_total(), 0u);
-  EXPECT_EQ(walked.status, system::RunStatus::kCompleted) << walked.reason;
-  EXPECT_TRUE(walked.mission_completed);
-  EXPECT_TRUE(walked.true_path_measured);
-  EXPECT_EQ(walked.collisions, 0u);
-  EXPECT_GT(walked.distance_travelled, 3.0);
-  EXPECT_FALSE(walked.trajectory.empty());
-  EXPECT_GT(robot.states_sent(), 100u);
-  EXPECT_GT(robot.counters().accepted, 100u);
-  EXPECT_EQ(robot.counters().refused_total(), 0u);
+  const LinkRun r = run_both_ends(c);
+  EXPECT_EQ(r.planned.status, system::RunStatus::kCompleted) << r.planned.reason;
+  EXPECT_FALSE(r.planned.true_path_measured);  // the planner sees pose estimates only
+  EXPECT_EQ(r.serve.refused_total(), 0u);
+  EXPECT_EQ(r.walked.status, system::RunStatus::kCompleted) << r.walked.reason;
+  EXPECT_TRUE(r.walked.mission_completed);
+  EXPECT_TRUE(r.walked.true_path_measured);
+  EXPECT_EQ(r.walked.collisions, 0u);
+  EXPECT_GT(r.walked.distance_travelled, 3.0);
+  EXPECT_FALSE(r.walked.trajectory.empty());
+  EXPECT_GT(r.states_sent, 100u);
+  EXPECT_GT(r.robot.accepted, 100u);
+  EXPECT_EQ(r.robot.refused_total(), 0u);
 }
 
 // The same with a key on both ends: every packet authenticated, none
@@ -390,30 +402,21 @@ TEST(UdpRobotEnd, TheTwoEndsCompleteAMissionWithAKey) {
   const map::GridMap w = test::box_floor();
   system::SimConfig c = test::box_floor_mission(w, 5, 40.0);
   c.clf.k_r2 = 1.0;
-  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
-  const RunClock clock;
-  const Endpoint robot_at = free_loopback_port();
   UdpLinkOptions serve_options;
   serve_options.security.key = key_of(0x33);
-  UdpRobotLink link(loopback_any(), robot_at, clock, serve_options);
   UdpRobotOptions robot_options;
   robot_options.security.key = key_of(0x33);
-  UdpRobotEnd robot(c, truth, robot_at, link.local(), clock, robot_options);
-  system::SimResult walked;
-  std::thread robot_thread([&] { walked = robot.run(); });
-  RealtimeStats stats;
-  const system::SimResult planned = run_realtime(c, truth, link, clock, {}, stats);
-  robot_thread.join();
-  EXPECT_EQ(planned.status, system::RunStatus::kCompleted) << planned.reason;
-  EXPECT_EQ(walked.status, system::RunStatus::kCompleted) << walked.reason;
-  EXPECT_EQ(walked.collisions, 0u);
-  EXPECT_EQ(link.counters().refused_total(), 0u);
-  EXPECT_EQ(robot.counters().refused_total(), 0u);
-  EXPECT_GT(link.counters().accepted, 100u);
-  EXPECT_GT(robot.counters().accepted, 100u);
-  EXPECT_LT(link.counters().unconfirmed + robot.counters().unconfirmed, 20u);
-  EXPECT_TRUE(link.record().authenticated);
-  EXPECT_TRUE(robot.record().authenticated);
+  const LinkRun r = run_both_ends(c, serve_options, robot_options);
+  EXPECT_EQ(r.planned.status, system::RunStatus::kCompleted) << r.planned.reason;
+  EXPECT_EQ(r.walked.status, system::RunStatus::kCompleted) << r.walked.reason;
+  EXPECT_EQ(r.walked.collisions, 0u);
+  EXPECT_EQ(r.serve.refused_total(), 0u);
+  EXPECT_EQ(r.robot.refused_total(), 0u);
+  EXPECT_GT(r.serve.accepted, 100u);
+  EXPECT_GT(r.robot.accepted, 100u);
+  EXPECT_LT(r.serve.unconfirmed + r.robot.unconfirmed, 20u);
+  EXPECT_TRUE(r.serve_record.authenticated);
+  EXPECT_TRUE(r.robot_record.authenticated);
 }
 
 /// A fresh scratch path for a key file.
