@@ -94,6 +94,19 @@ Image decode_pgm(std::span<const std::uint8_t> bytes, std::string_view name) {
   img.channels = 1;
   img.max_value = static_cast<int>(maxval);
   const std::size_t count = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  // The raster must be able to hold `count` samples before they are allocated,
+  // so that a short header cannot claim a 128 MiB image (found by fuzz_pgm):
+  // in text, n values take at least 2n - 1 bytes; in binary, exactly n or 2n.
+  const std::size_t left = bytes.size() - r.pos;
+  if (ascii && left + 1 < 2 * count) {
+    fail(name, "truncated: " + std::to_string(count) + " pixel values cannot fit in the " +
+                   std::to_string(left) + " bytes left");
+  }
+  const std::size_t bytes_per_sample = maxval > 255 ? 2 : 1;
+  if (!ascii && (left == 0 || left - 1 < count * bytes_per_sample)) {
+    fail(name, "truncated: expected " + std::to_string(count * bytes_per_sample) +
+                   " bytes of pixels, found " + std::to_string(left == 0 ? 0 : left - 1));
+  }
   img.samples.resize(count);
   if (ascii) {
     for (std::size_t i = 0; i < count; ++i) {
@@ -104,13 +117,7 @@ Image decode_pgm(std::span<const std::uint8_t> bytes, std::string_view name) {
     return img;
   }
   // Exactly one whitespace byte separates the header from the raster.
-  if (r.pos >= bytes.size()) fail(name, "truncated: no pixel data");
   ++r.pos;
-  const std::size_t bytes_per_sample = maxval > 255 ? 2 : 1;
-  if (bytes.size() - r.pos < count * bytes_per_sample) {
-    fail(name, "truncated: expected " + std::to_string(count * bytes_per_sample) +
-                   " bytes of pixels, found " + std::to_string(bytes.size() - r.pos));
-  }
   for (std::size_t i = 0; i < count; ++i) {
     std::uint16_t v = bytes[r.pos + i * bytes_per_sample];
     if (bytes_per_sample == 2) v = static_cast<std::uint16_t>((v << 8U) | bytes[r.pos + 2 * i + 1]);

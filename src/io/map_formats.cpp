@@ -256,6 +256,10 @@ MovingAiMap parse_movingai_map(std::string_view text, std::string_view name) {
   if (static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) > kMaxImagePixels) {
     fail(name, "map is too large");
   }
+  if (text.size() < static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height)) {
+    fail(name, "truncated: " + std::to_string(m.width) + " x " + std::to_string(m.height) +
+                   " cells cannot fit in " + std::to_string(text.size()) + " bytes");
+  }
   if (lines.size() - 4 != static_cast<std::size_t>(m.height)) {
     fail(name, "expected " + std::to_string(m.height) + " map rows, found " +
                    std::to_string(lines.size() - 4));

@@ -102,6 +102,20 @@ TEST(Pgm, BadFilesNameTheFileAndProblem) {
               (void)decode_pgm(bytes_of("P5 4 4 255\n\x01\x02"), "t.pgm");
             }).find("t.pgm: truncated"),
             std::string::npos);
+  // A short header that claims the largest image allowed is refused by its
+  // length, before 2^26 samples are allocated (found by fuzz_pgm).
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_pgm(bytes_of("P2 8192 8192 9\n1 2 3"), "big.pgm");
+            }).find("big.pgm: truncated: 67108864 pixel values cannot fit in the 6 bytes left"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_pgm(bytes_of("P5 8192 8192 65535\n\x01"), "big.pgm");
+            }).find("big.pgm: truncated: expected 134217728 bytes of pixels, found 1"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)decode_pgm(bytes_of("P5 2 1 255"), "n.pgm");
+            }).find("n.pgm: truncated"),
+            std::string::npos);
   EXPECT_NE(expect_format_error([] {
               (void)decode_pgm(bytes_of("P5 0 4 255\n"), "z.pgm");
             }).find("at least 1"),
@@ -320,6 +334,10 @@ TEST(MovingAi, BadMapsAndScenarios) {
   EXPECT_NE(expect_format_error([] {
               (void)parse_movingai_map("type octile\nheight 3\n", "a.map");
             }).find("a.map: truncated"),
+            std::string::npos);
+  EXPECT_NE(expect_format_error([] {
+              (void)parse_movingai_map("type octile\nheight 8192\nwidth 8192\nmap\n.\n", "c.map");
+            }).find("c.map: truncated: 8192 x 8192 cells cannot fit"),
             std::string::npos);
   EXPECT_NE(expect_format_error([] {
               (void)parse_movingai_map("type hex\nheight 1\nwidth 1\nmap\n.\n", "b.map");
