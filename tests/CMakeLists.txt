@@ -93,3 +93,14 @@ if(NOT CLFNAV_SANITIZE)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer_test.cmake)
   set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)
 endif()
+
+# The fault-injecting relay of the UDP soak test (scripts/soak_udp.sh).
+if(CLFNAV_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  add_executable(udp_chaos soak/udp_chaos.cpp)
+  target_link_libraries(udp_chaos PRIVATE clfnav::runtime CLI11::CLI11)
+  clfnav_set_warnings(udp_chaos)
+  add_test(NAME udp_soak
+    COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/soak_udp.sh 40 ${PROJECT_BINARY_DIR})
+  set_tests_properties(udp_soak PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}" TIMEOUT 400)
+endif()

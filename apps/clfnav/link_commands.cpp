@@ -22,9 +22,15 @@ namespace clfnav::app {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+std::atomic<bool> g_restart{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
 
 void on_signal(int /*signal*/) {
   g_interrupted.store(true);
+}
+
+void on_restart(int /*signal*/) {
+  g_restart.store(true);
 }
 
 /// SIGINT and SIGTERM end the run cleanly (summary written, sockets closed).
@@ -141,8 +147,12 @@ int run_serve(const LinkOptions& o) {
                                 run->config.robot.footprint_radius);
   install_signal_handlers();
   const runtime::RunClock clock;
-  runtime::UdpRobotLink robot(bind, peer, clock,
-                              {o.timeout, std::move(security), link_warning("serve")});
+  runtime::UdpLinkOptions link_options;
+  link_options.silence_timeout = o.timeout;
+  link_options.max_pose_age = run->config.reactive.max_pose_age;
+  link_options.security = std::move(security);
+  link_options.warn = link_warning("serve");
+  runtime::UdpRobotLink robot(bind, peer, clock, std::move(link_options));
   std::fprintf(stderr, "clfnav serve: %s: states on %s from %s, commands to %s%s\n",
                run->scenario.name.c_str(), robot.local().to_string().c_str(),
                robot.record().peer.c_str(), peer.to_string().c_str(),
@@ -171,10 +181,16 @@ int run_robot(const LinkOptions& o) {
   const system::SimConfig& c = run->config;
   const system::TrueWorld truth(run->world.map, c.map.terrain, c.robot.footprint_radius);
   install_signal_handlers();
+  std::signal(SIGUSR1, on_restart);
   const runtime::RunClock clock;
-  runtime::UdpRobotEnd robot(
-      c, truth, bind, peer, clock,
-      {o.timeout, o.rate, &g_interrupted, std::move(security), link_warning("robot")});
+  runtime::UdpRobotOptions robot_options;
+  robot_options.command_timeout = o.timeout;
+  robot_options.rate = o.rate;
+  robot_options.cancel = &g_interrupted;
+  robot_options.restart = &g_restart;
+  robot_options.security = std::move(security);
+  robot_options.warn = link_warning("robot");
+  runtime::UdpRobotEnd robot(c, truth, bind, peer, clock, std::move(robot_options));
   std::fprintf(stderr, "clfnav robot: %s: commands on %s from %s, states to %s%s\n",
                run->scenario.name.c_str(), robot.local().to_string().c_str(),
                robot.record().peer.c_str(), peer.to_string().c_str(),
@@ -229,9 +245,12 @@ std::function<int()> add_robot_command(CLI::App& app) {
       app, "robot",
       "The simulated ALIP biped of a scenario behind the UDP wire format (docs/wire.md): "
       "commands in on --bind, states out to --peer at --rate. Stands still when no valid "
-      "command arrives for --command-timeout. Ends once the mission's goals are reached and a "
-      "stop command arrives, at the scenario's time limit, or on SIGINT; summary.json has the "
-      "true path's collisions. Exit 3 when the mission does not complete.",
+      "command arrives for --command-timeout. Ends once the mission's goals are reached and the "
+      "planner stops it on arrival or is silent for 1 s, at the scenario's time limit, or on "
+      "SIGINT; summary.json has the "
+      "true path's collisions. SIGUSR1 restarts its end of the link (it stands, is silent for "
+      "0.5 s and starts a new session), as a robot's restarted link process would. Exit 3 when the "
+      "mission does not complete.",
       o, "127.0.0.1:30000", "127.0.0.1:31000", "--command-timeout", 0.2,
       "Seconds without a valid command before standing still");
   cmd->add_option("--rate", o->rate, "State packets per second (default 200)")->type_name("HZ");

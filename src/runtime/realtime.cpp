@@ -250,6 +250,14 @@ void Loops::reactive_loop(const std::stop_token& token) {
       navigator_.stop(system::RunStatus::kCancelled);
     if (navigator_.done()) done_.store(true);
   }
+  // A completed mission's last word is an arrival (the robot's end of a link
+  // knows from it that the planner saw the last goal reached too); three, as
+  // a datagram may be lost.
+  if (navigator_.status() == system::RunStatus::kCompleted) {
+    reactive::ReactiveOutput arrived;
+    arrived.stop_cause = reactive::StopCause::kArrived;
+    for (int i = 0; i < 3; ++i) robot_.send(arrived, clock_.now());
+  }
 }
 
 }  // namespace

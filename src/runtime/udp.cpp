@@ -97,6 +97,8 @@ UdpRobotLink::UdpRobotLink(const Endpoint& bind, const Endpoint& peer, const Run
       gate_(peer, options_.security, options_.warn) {
   if (!(options.silence_timeout > 0.0))
     throw ParameterError("UdpLinkOptions.silence_timeout must be > 0");
+  if (!(options.max_pose_age > 0.0))
+    throw ParameterError("UdpLinkOptions.max_pose_age must be > 0");
   thread_ = std::jthread([this](const std::stop_token& token) { receive_loop(token); });
 }
 
@@ -158,7 +160,13 @@ void UdpRobotLink::send(const reactive::ReactiveOutput& out, double t) {
   const std::lock_guard<std::mutex> lock(mutex_);
   p.torso_yaw = pose_ ? pose_->pose.theta : 0.0;
   p.state_sequence = state_sequence_;
-  if (socket_.send_to(peer_, gate_.frame(p))) ++sent_;
+  if (!socket_.send_to(peer_, gate_.frame(p))) return;
+  ++sent_;
+  if (p.behavior == link::WireBehavior::kStop) {
+    ++stops_sent_;
+  } else if (!pose_ || t - pose_->t > options_.max_pose_age) {
+    ++unsafe_sent_;
+  }
 }
 
 void UdpRobotLink::stand_still(double t) {
@@ -172,7 +180,10 @@ link::LinkCounters UdpRobotLink::counters() const {
 
 system::LinkRecord UdpRobotLink::record() const {
   const std::lock_guard<std::mutex> lock(mutex_);
-  return link_record("serve", gate_, sent_.load());
+  system::LinkRecord r = link_record("serve", gate_, sent_.load());
+  r.stop_commands = stops_sent_;
+  r.unsafe_commands = unsafe_sent_;
+  return r;
 }
 
 }  // namespace clfnav::runtime

@@ -223,6 +223,11 @@ std::optional<link::CommandPacket> LinkGate::admit_command(std::span<const std::
       });
 }
 
+void LinkGate::restart() {
+  filter_.reset();
+  session_ = link::Session(security_.key ? random_session() : 1, &random_session);
+}
+
 void LinkGate::peer_silent() {
   ++counters_.timeouts;
   filter_.reset();

@@ -1,11 +1,19 @@
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <limits>
+#include <thread>
 
 #include <clfnav/runtime/udp.hpp>
 #include <clfnav/system/navigator.hpp>
 
 namespace clfnav::runtime {
+namespace {
+/// [s] after the goals are reached, a planner silent this long has finished
+/// (a short silence is a link hiccup, and the planner may still need a state
+/// to see the last goal reached).
+constexpr double kCompletionSilence = 1.0;
+}  // namespace
 
 UdpRobotEnd::UdpRobotEnd(const system::SimConfig& config, const system::TrueWorld& truth,
                          const Endpoint& bind, const Endpoint& peer, const RunClock& clock,
@@ -20,6 +28,8 @@ UdpRobotEnd::UdpRobotEnd(const system::SimConfig& config, const system::TrueWorl
       gate_(peer, options_.security, options_.warn) {
   if (!(options.command_timeout > 0.0))
     throw ParameterError("UdpRobotOptions.command_timeout must be > 0");
+  if (!(options.restart_pause > 0.0))
+    throw ParameterError("UdpRobotOptions.restart_pause must be > 0");
   if (!(options.rate > 0.0 && options.rate <= 2000.0))
     throw ParameterError("UdpRobotOptions.rate = " + format_value(options.rate) +
                          " Hz is invalid: must be in (0, 2000]");
@@ -36,6 +46,19 @@ std::optional<StampedPose> UdpRobotEnd::send_state() {
   s.set_yaw(pose->pose.theta);
   if (socket_.send_to(peer_, gate_.frame(s))) ++states_sent_;
   return pose;
+}
+
+bool UdpRobotEnd::restart_link(double t) {
+  robot_.send(reactive::ReactiveOutput{}, t);  // the gait controller stands meanwhile
+  const double until = t + options_.restart_pause;
+  while (clock_.now() < until) {
+    if (options_.cancel != nullptr && options_.cancel->load()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  gate_.restart();
+  sequence_ = 0;
+  ++restarts_;
+  return true;
 }
 
 system::SimResult UdpRobotEnd::run() {
@@ -69,6 +92,13 @@ system::SimResult UdpRobotEnd::run() {
       break;
     }
     if (t > c_.system.time_limit) break;
+    if (options_.restart != nullptr && options_.restart->exchange(false)) {
+      if (!restart_link(t)) continue;  // cancelled: ends at the top of the loop
+      t = clock_.now();
+      last_command = t;
+      silent = true;  // standing until the planner answers the new session
+      next_send = t;
+    }
     Endpoint from;
     const std::size_t n = socket_.receive(buffer, std::max(0.0, next_send - t), &from);
     t = clock_.now();
@@ -79,13 +109,16 @@ system::SimResult UdpRobotEnd::run() {
         robot_.send(out, t);
         last_command = t;
         silent = false;
-        if (reached && cmd->behavior == link::WireBehavior::kStop) {
+        // The planner saw the arrival too (a stop for any other cause, such
+        // as a pose that arrived late, does not end the run).
+        if (reached && cmd->behavior == link::WireBehavior::kStop &&
+            cmd->stop_cause == static_cast<std::uint8_t>(reactive::StopCause::kArrived)) {
           status = system::RunStatus::kCompleted;
           break;
         }
       }
     }
-    if (reached && silent) {
+    if (reached && silent && t - last_command > kCompletionSilence) {
       status = system::RunStatus::kCompleted;  // the planner finished and went quiet
       break;
     }
@@ -117,7 +150,9 @@ system::SimResult UdpRobotEnd::run() {
 }
 
 system::LinkRecord UdpRobotEnd::record() const {
-  return link_record("robot", gate_, states_sent_);
+  system::LinkRecord r = link_record("robot", gate_, states_sent_);
+  r.restarts = restarts_;
+  return r;
 }
 
 }  // namespace clfnav::runtime

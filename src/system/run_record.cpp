@@ -129,7 +129,10 @@ json link_json(const LinkRecord& l) {
           {"sent", l.sent},
           {"peer", l.peer},
           {"authenticated", l.authenticated},
-          {"unconfirmed", l.unconfirmed}};
+          {"unconfirmed", l.unconfirmed},
+          {"stop_commands", l.stop_commands},
+          {"unsafe_commands", l.unsafe_commands},
+          {"restarts", l.restarts}};
 }
 
 }  // namespace

@@ -419,6 +419,65 @@ TEST(UdpRobotEnd, TheTwoEndsCompleteAMissionWithAKey) {
   EXPECT_TRUE(r.robot_record.authenticated);
 }
 
+// The robot's end of the link restarts mid-mission (new session, sequence
+// numbers from 1, silent for the pause): the planner sees one silence, stops
+// the robot meanwhile, takes up the new session and the mission completes;
+// the robot ends on the planner's arrival.
+TEST(UdpRobotEnd, ARestartOfTheRobotsLinkMidMissionIsTakenUp) {
+  const map::GridMap w = test::box_floor();
+  system::SimConfig c = test::box_floor_mission(w, 5, 40.0);
+  c.clf.k_r2 = 1.0;
+  for (const bool keyed : {false, true}) {
+    std::atomic<bool> restart{false};
+    UdpLinkOptions serve_options;
+    UdpRobotOptions robot_options;
+    if (keyed) serve_options.security.key = robot_options.security.key = key_of(0x44);
+    robot_options.restart = &restart;
+    std::thread trigger([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+      restart.store(true);
+    });
+    const LinkRun r = run_both_ends(c, serve_options, robot_options);
+    trigger.join();
+    EXPECT_EQ(r.planned.status, system::RunStatus::kCompleted) << "keyed " << keyed;
+    EXPECT_EQ(r.walked.status, system::RunStatus::kCompleted) << r.walked.reason;
+    EXPECT_EQ(r.walked.collisions, 0u);
+    EXPECT_EQ(r.robot_record.restarts, 1u);
+    EXPECT_GE(r.serve.timeouts, 1u) << "the pause is longer than the silence timeout";
+    EXPECT_FALSE(restart.load()) << "the request is taken";
+    EXPECT_EQ(r.serve_record.unsafe_commands, 0u);
+    EXPECT_GT(r.serve_record.stop_commands, 3u);
+    EXPECT_EQ(r.serve.refused_total(), 0u) << "no fault was injected";
+  }
+}
+
+// A walking command sent while the newest state is older than the watchdog's
+// limit is counted as unsafe (the soak test's check that it never happens);
+// stop commands are counted as such.
+TEST(UdpRobotLink, CountsStopsAndWalkingCommandsOnAStalePose) {
+  UdpSocket robot(loopback_any());
+  const RunClock clock;
+  UdpLinkOptions options;
+  options.max_pose_age = 0.05;
+  UdpRobotLink link(loopback_any(), robot.local(), clock, options);
+  reactive::ReactiveOutput walk;
+  walk.behavior = reactive::Behavior::kWalk;
+  walk.command = {0.3, 0.0, 0.0};
+  link.send(walk, clock.now());  // no state yet
+  EXPECT_EQ(link.record().unsafe_commands, 1u);
+  send(robot, link.local(), link::encode(state(1, 1.5)));
+  settle();
+  link.send(walk, link.latest_pose()->t + 0.01);
+  link.send(reactive::ReactiveOutput{}, clock.now());
+  EXPECT_EQ(link.record().unsafe_commands, 1u);
+  EXPECT_EQ(link.record().stop_commands, 1u);
+  link.send(walk, link.latest_pose()->t + 0.06);
+  EXPECT_EQ(link.record().unsafe_commands, 2u);
+  EXPECT_EQ(link.record().sent, 4u);
+  options.max_pose_age = 0.0;
+  EXPECT_THROW(UdpRobotLink(loopback_any(), robot.local(), clock, options), ParameterError);
+}
+
 /// A fresh scratch path for a key file.
 std::string scratch_key_path(const std::string& name) {
   const std::string path = ::testing::TempDir() + "clfnav_key_" + name;
@@ -499,6 +558,10 @@ TEST(UdpRobotEnd, RefusesABadGoalAndStopsWhenCancelled) {
   UdpRobotOptions no_rate;
   no_rate.rate = 0.0;
   EXPECT_THROW(UdpRobotEnd(c, truth, loopback_any(), planner.local(), clock, no_rate),
+               ParameterError);
+  UdpRobotOptions no_pause;
+  no_pause.restart_pause = 0.0;
+  EXPECT_THROW(UdpRobotEnd(c, truth, loopback_any(), planner.local(), clock, no_pause),
                ParameterError);
 }
 

@@ -50,6 +50,8 @@ class UdpSocket {
 
   /// The address actually bound (the port is filled in when 0 was asked).
   [[nodiscard]] Endpoint local() const;
+  /// The file descriptor (for poll() over several sockets); owned by this.
+  [[nodiscard]] int native_handle() const noexcept { return fd_; }
   /// Sends one datagram; false when the OS refused it (never throws).
   bool send_to(const Endpoint& peer, std::span<const std::uint8_t> bytes) noexcept;
   /// Waits up to @p timeout_s for a datagram; returns its size (0 when none;
@@ -114,6 +116,10 @@ class LinkGate {
   /// then accepts a restarted sender's sequence numbers again; an
   /// authenticated one needs no reset (a restarted peer has a new session).
   void peer_silent();
+  /// This end restarts (as a restarted process would): a new session number
+  /// (a new run half), no memory of the peer's sequence or session; the
+  /// counters are kept.
+  void restart();
 
   /// The datagram of @p p in this link's format (valid until the next call).
   [[nodiscard]] std::span<const std::uint8_t> frame(const link::StatePacket& p);
@@ -149,8 +155,12 @@ class LinkGate {
 /// Options of UdpRobotLink.
 struct UdpLinkOptions {
   double silence_timeout{0.25};  ///< [s] no valid state this long counts a timeout.
-  LinkSecurity security;         ///< who may send states; the commands' format.
-  LinkWarning warn;              ///< told of misconfigurations (LinkGate).
+  /// [s] the watchdog's limit (reactive.max_pose_age): a walking command sent
+  /// while the newest valid state is older is counted as unsafe (never sent
+  /// by a correct reactive loop; the soak test checks it).
+  double max_pose_age{0.1};
+  LinkSecurity security;  ///< who may send states; the commands' format.
+  LinkWarning warn;       ///< told of misconfigurations (LinkGate).
 };
 
 /// The robot behind UDP.
@@ -189,6 +199,8 @@ class UdpRobotLink final : public RobotLink {
   LinkGate gate_;
   std::atomic<std::uint8_t> planner_status_{0};
   std::atomic<std::uint64_t> sent_{0};
+  std::uint64_t stops_sent_{0};        ///< guarded by mutex_.
+  std::uint64_t unsafe_sent_{0};       ///< guarded by mutex_.
   std::uint32_t command_sequence_{0};  ///< reactive thread only.
   std::jthread thread_;
 };
@@ -199,6 +211,14 @@ struct UdpRobotOptions {
   double rate{200.0};           ///< [Hz] state packets, (0, 2000].
   /// When set, the run also stops once this is set (e.g. by a signal handler).
   const std::atomic<bool>* cancel{nullptr};
+  /// When set, this end restarts its link each time this is set (and clears
+  /// it): it stands still, is silent for restart_pause and then starts anew
+  /// (LinkGate::restart; its sequence numbers from 1), keeping its socket and
+  /// the walk. As a robot whose link process restarts; for soak tests.
+  std::atomic<bool>* restart{nullptr};
+  /// [s] how long a restart is silent, > 0 (longer than the planner's
+  /// silence timeout, so that it sees the restart as one).
+  double restart_pause{0.5};
   LinkSecurity security;  ///< who may send commands; the states' format.
   LinkWarning warn;       ///< told of misconfigurations (LinkGate).
 };
@@ -218,7 +238,7 @@ class UdpRobotEnd {
               const Endpoint& peer, const RunClock& clock, UdpRobotOptions options = {});
 
   /// Walks until the mission's goals are reached and then a stop command
-  /// arrives or the planner goes silent (kCompleted), c.system.time_limit
+  /// for the arrival comes or the planner is silent for 1 s (kCompleted), c.system.time_limit
   /// passes (kTimeout) or options.cancel is set (kCancelled); kInvalid, at
   /// once, for a bad start or goal. The result has the true path and its
   /// measures, no planning cycles and no commands. Call once.
@@ -234,6 +254,9 @@ class UdpRobotEnd {
  private:
   /// Sends the newest pose estimate; returns it (nothing before the first).
   std::optional<StampedPose> send_state();
+  /// A restart of this end's link (UdpRobotOptions::restart); false when
+  /// cancelled during its pause.
+  bool restart_link(double t);
 
   const system::SimConfig& c_;
   const system::TrueWorld& truth_;
@@ -245,6 +268,7 @@ class UdpRobotEnd {
   LinkGate gate_;
   std::uint32_t sequence_{0};
   std::uint64_t states_sent_{0};
+  std::uint64_t restarts_{0};
 };
 
 }  // namespace clfnav::runtime

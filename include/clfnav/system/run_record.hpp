@@ -44,10 +44,15 @@ struct LinkRecord {
   std::vector<std::pair<std::string, std::uint64_t>> refused;  ///< per cause (link::WireError).
   std::uint64_t refused_total{0};
   std::uint64_t timeouts{0};
-  std::uint64_t sent{0};         ///< datagrams sent: commands (serve) or states (robot).
-  std::string peer;              ///< whom packets are accepted from: "HOST:PORT", or "HOST:*".
-  bool authenticated{false};     ///< version 2 packets with a key (docs/wire.md).
-  std::uint64_t unconfirmed{0};  ///< authentic packets held off until the handshake.
+  std::uint64_t sent{0};           ///< datagrams sent: commands (serve) or states (robot).
+  std::string peer;                ///< whom packets are accepted from: "HOST:PORT", or "HOST:*".
+  bool authenticated{false};       ///< version 2 packets with a key (docs/wire.md).
+  std::uint64_t unconfirmed{0};    ///< authentic packets held off until the handshake.
+  std::uint64_t stop_commands{0};  ///< serve: stop commands among those sent.
+  /// serve: walking commands sent while the newest valid state was older than
+  /// reactive.max_pose_age (the watchdog's limit): must be 0.
+  std::uint64_t unsafe_commands{0};
+  std::uint64_t restarts{0};  ///< robot: restarts of its end of the link (new session).
 };
 
 /// The global layer at the end of a run.
