@@ -9,9 +9,12 @@
 # Usage:
 #   bash scripts/fuzz.sh [SECONDS [BUILD_DIR]]              (CI: a short run)
 #   bash scripts/fuzz.sh --time SECONDS | --runs N [--keep] [--targets "a b"]
-#                        [--build DIR] [--report FILE] [--jobs J]
+#                        [--build DIR] [--report FILE] [--jobs J] [--timeout S]
 # Exit status: 1 if any target found a crash, a leak, a timeout or ran out of
 # memory (its reproducer is kept in the work folder, whose path is printed).
+# --timeout (default 60 s) is wall-clock time for one input: on a busy machine
+# a 10 s limit reports the scheduler, not the parser (the slowest input of
+# the first campaign ran in 25 ms alone).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds=15
@@ -21,6 +24,7 @@ targets="pgm png ros_yaml movingai_map movingai_scen csv scenario wire"
 build="$root/build-fuzz"
 report=""
 jobs=1
+timeout=60
 positional=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -31,7 +35,8 @@ while [[ $# -gt 0 ]]; do
     --build) build="$2"; shift 2 ;;
     --report) report="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    --timeout) timeout="$2"; shift 2 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) positional+=("$1"); shift ;;
   esac
@@ -43,6 +48,7 @@ number='^[0-9]+$'
 [[ "$seconds" =~ $number ]] || { echo "fuzz.sh: --time must be a whole number of seconds" >&2; exit 2; }
 [[ -z "$runs" || "$runs" =~ $number ]] || { echo "fuzz.sh: --runs must be a whole number" >&2; exit 2; }
 [[ "$jobs" =~ $number && "$jobs" -ge 1 ]] || { echo "fuzz.sh: --jobs must be >= 1" >&2; exit 2; }
+[[ "$timeout" =~ $number && "$timeout" -ge 1 ]] || { echo "fuzz.sh: --timeout must be >= 1" >&2; exit 2; }
 
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DCLFNAV_SANITIZE=address,undefined -DCLFNAV_BUILD_FUZZERS=ON -DCLFNAV_BUILD_TESTS=OFF \
@@ -61,9 +67,10 @@ fuzz_one() {
   mkdir -p "$work/$target"
   cp "$root/fuzz/corpus/$target/"* "$work/$target/"
   if [[ -n "$runs" ]]; then limit="-runs=$runs"; else limit="-max_total_time=$seconds"; fi
+  echo "== fuzz_$target ($limit)"
   local start end
   start=$(date +%s)
-  (cd "$work" && "$build/fuzz/fuzz_$target" "$limit" -rss_limit_mb=2048 -timeout=10 \
+  (cd "$work" && "$build/fuzz/fuzz_$target" "$limit" -rss_limit_mb=2048 -timeout="$timeout" \
      -max_len=65536 -print_final_stats=1 -artifact_prefix="$work/$target-" "$work/$target") \
      > "$log" 2>&1 || status=$?
   end=$(date +%s)
@@ -78,7 +85,6 @@ last_field() { grep -oE " $2: [0-9]+" "$work/$1.log" | tail -1 | awk '{print $2}
 running=0
 for target in $targets; do
   [[ -x "$build/fuzz/fuzz_$target" ]] || { echo "fuzz.sh: no target fuzz_$target" >&2; exit 2; }
-  echo "== fuzz_$target (${runs:+$runs runs}${runs:-${seconds}s})"
   fuzz_one "$target" &
   running=$((running + 1))
   if [[ $running -ge $jobs ]]; then wait -n || true; running=$((running - 1)); fi

@@ -72,7 +72,7 @@ void SimulatedRobot::write(system::SimResult& r) const {
 
 system::LoopTiming loop_timing(const RealtimeStats& stats) {
   return {system::quantiles(stats.tick_lateness_us), system::quantiles(stats.tick_period_us),
-          stats.missed_deadlines};
+          stats.missed_deadlines, stats.planner_skipped_cycles};
 }
 
 // --- run_realtime ----------------------------------------------------------
@@ -144,6 +144,7 @@ class Loops {
 void Loops::planning_loop(const std::stop_token& token) {
   const double period = 1.0 / c_.system.planner_rate;
   std::size_t k = 0;
+  std::size_t cycles = 0;
   std::vector<std::shared_ptr<const planning::Plan>> retired;
   retired.reserve(64);
   // Every improvement goes to the reactive loop as soon as it is found.
@@ -159,7 +160,9 @@ void Loops::planning_loop(const std::stop_token& token) {
     if (token.stop_requested() || done_.load()) break;
     const double t = clock_.now();
     // An overrun skips the missed cycles instead of bunching them.
-    k = static_cast<std::size_t>(std::floor(t / period)) + 1;
+    const auto due = static_cast<std::size_t>(std::floor(t / period));
+    if (due > k) stats_.planner_skipped_cycles += due - k;
+    k = due + 1;
     const std::optional<StampedPose> pose = robot_.latest_pose();
     if (!fresh(pose, t)) continue;
     system::ReactiveState state;
@@ -187,12 +190,15 @@ void Loops::planning_loop(const std::stop_token& token) {
                  robot_.wants_tree() ? system::tree_edges(navigator_.planning().planner().tree())
                                      : std::vector<std::vector<Vec2>>{});
     if (already_handed) step.plan.reset();
-    const std::lock_guard<std::mutex> lock(shared_.mutex);
-    if (step.plan) {
-      shared_.plan = std::move(step.plan);
-      shared_.plan_time = clock_.now();
+    {
+      const std::lock_guard<std::mutex> lock(shared_.mutex);
+      if (step.plan) {
+        shared_.plan = std::move(step.plan);
+        shared_.plan_time = clock_.now();
+      }
+      if (step.cycle.has_field) shared_.field_measures.push_back(step.cycle);
     }
-    if (step.cycle.has_field) shared_.field_measures.push_back(step.cycle);
+    if (options_.after_cycle) options_.after_cycle(cycles++);
   }
 }
 

@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -126,6 +128,52 @@ TEST(Realtime, SilentRobotGetsStopCommandsWithinThePoseAge) {
     }
   }
   EXPECT_GT(stale, 100u);
+}
+
+// Overload: the planner stalls for 1.5 s in its fourth cycle (a test hook),
+// longer than max_plan_age. The reactive loop keeps its rate, stops once the
+// plan it follows is older than max_plan_age, walks again once a new plan
+// comes, and the skipped planning cycles are counted.
+TEST(Realtime, AStalledPlannerIsNeverFollowedPastThePlanAge) {
+  const map::GridMap w = world();
+  system::SimConfig c = config(w);
+  c.reactive.max_plan_age = 0.5;
+  static constexpr std::size_t kStalled = 3;
+  static constexpr double kStall = 1.5;
+  RealtimeOptions options;
+  options.after_cycle = [](std::size_t cycle) {
+    if (cycle == kStalled) std::this_thread::sleep_for(std::chrono::duration<double>(kStall));
+  };
+  RealtimeStats stats;
+  const system::SimResult r = simulate_realtime(c, options, stats);
+  ASSERT_EQ(r.status, system::RunStatus::kCompleted) << r.reason;
+  EXPECT_EQ(r.collisions, 0u);
+  ASSERT_GT(r.cycles.size(), kStalled + 1);
+  const double stalled_from = r.cycles[kStalled].t;
+  const double resumed_at = r.cycles[kStalled + 1].t;
+  EXPECT_GT(resumed_at - stalled_from, kStall);
+  // Its plan was handed over before its cycle ended, one period after it began.
+  const double stale_from = stalled_from + 1.0 / c.system.planner_rate + c.reactive.max_plan_age;
+  std::size_t walking_before = 0, stopped = 0, walking_after = 0;
+  for (const auto& s : r.commands) {
+    const bool walking = s.behavior != reactive::Behavior::kStop;
+    if (s.t < stalled_from && walking) ++walking_before;
+    if (s.t > stale_from + 0.01 && s.t < resumed_at) {
+      ASSERT_FALSE(walking) << "followed a plan older than max_plan_age at t = " << s.t;
+      ++stopped;
+    }
+    if (s.t > resumed_at + 0.5 && walking) ++walking_after;
+  }
+  EXPECT_GT(walking_before, 30u) << "the stall must come while the robot walks";
+  EXPECT_GT(stopped, 100u) << "stalled from " << stalled_from << " to " << resumed_at << ", " << r.cycles.size() << " cycles";
+  EXPECT_GT(walking_after, 30u) << "a new plan puts the robot back on its way";
+  // The reactive loop kept its rate meanwhile, and the skipped planning cycles are counted.
+  EXPECT_NEAR(median(stats.tick_period_us), 1e6 / 300.0, 0.2 * 1e6 / 300.0);
+  EXPECT_GE(stats.planner_skipped_cycles,
+            static_cast<std::size_t>(kStall * c.system.planner_rate) - 1);
+  EXPECT_LE(stats.planner_skipped_cycles,
+            static_cast<std::size_t>(kStall * c.system.planner_rate) + 1);
+  EXPECT_EQ(loop_timing(stats).planner_skipped_cycles, stats.planner_skipped_cycles);
 }
 
 TEST(Realtime, CancelEndsTheRunAndInvalidGoalsAreRefused) {

@@ -72,6 +72,7 @@ const std::set<std::string> kKeys{"clfnav",
                                   "reactive_jitter_us",
                                   "reactive_period_us",
                                   "reactive_missed_deadlines",
+                                  "planner_skipped_cycles",
                                   "stop_commands",
                                   "max_abs_dvx",
                                   "max_abs_dvy",
@@ -121,6 +122,7 @@ TEST(RunRecord, ALockstepRunHasEveryKeyWithNullsForWhatItDoesNotMeasure) {
   EXPECT_TRUE(j["reactive_jitter_us"].is_null());
   EXPECT_TRUE(j["reactive_period_us"].is_null());
   EXPECT_TRUE(j["reactive_missed_deadlines"].is_null());
+  EXPECT_TRUE(j["planner_skipped_cycles"].is_null());
   EXPECT_TRUE(j["link"].is_null());
   ASSERT_TRUE(j["global"].is_object());
   EXPECT_EQ(keys(j["global"]),
@@ -137,9 +139,10 @@ TEST(RunRecord, ARealTimeLinkEndWithoutTheTruePathWritesNulls) {
   record.mode = RunMode::kRealtime;
   record.status = RunStatus::kCancelled;
   record.reason = "the run was cancelled";
-  record.timing = LoopTiming{{10.0, 50.0}, {3333.0, 3400.0}, 2};
-  record.link = LinkRecord{"serve",           100,  98, {{"checksum", 2}, {"size", 0}}, 2, 1, 300,
-                           "127.0.0.1:30000", true, 4};
+  record.timing = LoopTiming{{10.0, 50.0}, {3333.0, 3400.0}, 2, 7};
+  record.link = LinkRecord{
+      "serve", 100, 98, {{"checksum", 2}, {"size", 0}}, 2, 1, 300, "127.0.0.1:30000", true, 4,
+      20,      0,   1};
   const nlohmann::json j = nlohmann::json::parse(to_json(record));
   EXPECT_EQ(keys(j), kKeys);
   EXPECT_EQ(j["mode"], "realtime");
@@ -151,9 +154,14 @@ TEST(RunRecord, ARealTimeLinkEndWithoutTheTruePathWritesNulls) {
   EXPECT_EQ(j["reactive_jitter_us"]["p99"], 50.0);
   EXPECT_EQ(j["reactive_period_us"]["median"], 3333.0);
   EXPECT_EQ(j["reactive_missed_deadlines"], 2);
+  EXPECT_EQ(j["planner_skipped_cycles"], 7);
   EXPECT_EQ(keys(j["link"]),
             (std::set<std::string>{"end", "received", "accepted", "refused", "refused_total",
-                                   "timeouts", "sent", "peer", "authenticated", "unconfirmed"}));
+                                   "timeouts", "sent", "peer", "authenticated", "unconfirmed",
+                                   "stop_commands", "unsafe_commands", "restarts"}));
+  EXPECT_EQ(j["link"]["stop_commands"], 20);
+  EXPECT_EQ(j["link"]["unsafe_commands"], 0);
+  EXPECT_EQ(j["link"]["restarts"], 1);
   EXPECT_EQ(j["link"]["end"], "serve");
   EXPECT_EQ(j["link"]["peer"], "127.0.0.1:30000");
   EXPECT_EQ(j["link"]["authenticated"], true);

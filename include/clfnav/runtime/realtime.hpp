@@ -13,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -113,6 +114,8 @@ struct RealtimeStats {
   std::vector<double> tick_lateness_us;  ///< reactive tick start minus its deadline.
   std::vector<double> tick_period_us;    ///< between consecutive tick starts.
   std::size_t missed_deadlines{0};       ///< ticks that started a whole period late.
+  /// Planning cycles skipped because the one before ran past its period.
+  std::size_t planner_skipped_cycles{0};
 };
 
 /// @p stats as the run record has them (median and p99).
@@ -126,6 +129,9 @@ struct RealtimeOptions {
   /// When set, the reactive loop stores the goals reached here after every
   /// tick (for a progress display on another thread).
   std::atomic<std::size_t>* goals_reached{nullptr};
+  /// Test hook: called on the planning thread after each planning cycle with
+  /// its number (from 0), e.g. to slow the planner down (overload tests).
+  std::function<void(std::size_t)> after_cycle;
 };
 
 /// Throws ParameterError when @p c has movers: the real-time runners have no

@@ -34,6 +34,7 @@ struct LoopTiming {
   Quantiles jitter_us;  ///< [us] tick start minus its deadline.
   Quantiles period_us;  ///< [us] between consecutive tick starts.
   std::size_t missed_deadlines{0};
+  std::size_t planner_skipped_cycles{0};  ///< planning cycles skipped after an overrun.
 };
 
 /// One end of the UDP link (docs/wire.md): its packet counters.
