@@ -3,7 +3,7 @@
 # with a fresh key) talk through udp_chaos, which loses 10 % of the datagrams,
 # duplicates, reorders and corrupts 3 % each and holds everything for 0.3 s
 # every 10 s; the robot's link restarts once (SIGUSR1) half-way. The mission is
-# the four-block loop's goals, as many as take about SECONDS of walking.
+# the four-block loop's goals, as many as take at least SECONDS of walking.
 # Prints one JSON line (docs/reliability.md, "UDP soak"): datagrams sent,
 # received and refused by cause at each end, the faults injected by kind, stop
 # commands, unsafe commands (walking commands sent while the newest valid pose
@@ -44,11 +44,12 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# About 22 s of walking per goal of the loop; the time limit leaves room for
-# the faults' stops.
+# 19-22 s of walking per goal of the loop, so that the mission lasts at least
+# SECONDS; the time limit leaves room for the faults' stops.
 goals=$(python3 -c "
+import math
 loop = [[0, 0], [0, 9], [-14, 9], [-14, 0], [-10, 0]]
-n = max(1, round(($seconds - 5) / 22.0))
+n = max(1, math.ceil($seconds / 19.0))
 print([loop[i % len(loop)] for i in range(n)])")
 cat > "$work/soak.yaml" << EOF
 name: soak_four_block_loop
