@@ -27,7 +27,7 @@ function(clfnav_add_tests module)
   endforeach()
 endfunction()
 
-clfnav_add_tests(core LINK clfnav::core TESTS angle random kinematics validate snapshot fields)
+clfnav_add_tests(core LINK clfnav::core TESTS angle random kinematics validate snapshot fields history)
 clfnav_add_tests(clf LINK clfnav::clf TESTS clf claims rollout law_properties)
 clfnav_add_tests(sim LINK clfnav::sim TESTS alip)
 clfnav_add_tests(viz LINK clfnav::viz TESTS canvas)
@@ -100,7 +100,11 @@ if(CLFNAV_BUILD_APPS)
   add_executable(udp_chaos soak/udp_chaos.cpp)
   target_link_libraries(udp_chaos PRIVATE clfnav::runtime CLI11::CLI11)
   clfnav_set_warnings(udp_chaos)
-  add_test(NAME udp_soak
-    COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/soak_udp.sh 40 ${PROJECT_BINARY_DIR})
-  set_tests_properties(udp_soak PROPERTIES LABELS apps ENVIRONMENT "${CLFNAV_TEST_ENV}" TIMEOUT 400)
+  # A 40 s soak in real time; not under sanitizers, whose slowdown is not
+  # the load the soak is about (the UDP tests run under them).
+  if(NOT CLFNAV_SANITIZE)
+    add_test(NAME udp_soak
+      COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/soak_udp.sh 40 ${PROJECT_BINARY_DIR})
+    set_tests_properties(udp_soak PROPERTIES LABELS apps TIMEOUT 400)
+  endif()
 endif()

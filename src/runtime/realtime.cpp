@@ -71,7 +71,8 @@ void SimulatedRobot::write(system::SimResult& r) const {
 }
 
 system::LoopTiming loop_timing(const RealtimeStats& stats) {
-  return {system::quantiles(stats.tick_lateness_us), system::quantiles(stats.tick_period_us),
+  return {system::quantiles(stats.tick_lateness_us.items()),
+          system::quantiles(stats.tick_period_us.items()),
           stats.missed_deadlines, stats.planner_skipped_cycles};
 }
 
@@ -214,8 +215,8 @@ void Loops::reactive_loop(const std::stop_token& token) {
     std::this_thread::sleep_until(clock_.at(deadline));
     const auto wall0 = std::chrono::steady_clock::now();
     const double t = clock_.seconds(wall0);
-    stats_.tick_lateness_us.push_back(1e6 * (t - deadline));
-    if (std::isfinite(previous_start)) stats_.tick_period_us.push_back(1e6 * (t - previous_start));
+    stats_.tick_lateness_us.push(1e6 * (t - deadline));
+    if (std::isfinite(previous_start)) stats_.tick_period_us.push(1e6 * (t - previous_start));
     previous_start = t;
     ++k;
     if (t - deadline >= period) {

@@ -89,7 +89,8 @@ reactive::ReactiveOutput Navigator::react(double t, const Pose2& estimate, doubl
   if (plan_) mission_.plan_published(plan_time_);
   const reactive::ReactiveOutput out =
       controller_.tick(estimate, measured_at, t, plan_, plan_time_);
-  commands_.push_back({t, out.command, out.behavior, out.waypose_index});
+  commands_.push({t, out.command, out.behavior, out.waypose_index});
+  if (out.behavior == reactive::Behavior::kStop) ++stop_commands_;
   // Without a position the robot is counted as at the goal, so that watchdog
   // stops are not taken for walk-and-stop events.
   command_metrics_.add(t, out, position ? *position : goals_.back());
@@ -130,8 +131,11 @@ SimResult Navigator::finish() {
                                                     : planning::to_string(cycles_.back().status))
           : stop_reason(r.status, c_.system.time_limit, r.goals_reached, goals_.size(), mode_);
   command_metrics_.write(r);
-  r.commands = std::move(commands_);
-  r.tick_us = std::move(tick_us_);
+  r.reactive_ticks = commands_.pushed();
+  r.stop_commands = stop_commands_;
+  r.history_stride = commands_.stride();
+  r.commands = commands_.take();
+  r.tick_us = tick_us_.take();
   r.cycles = std::move(cycles_);
   r.last_plan = plan_;
   collect_planning_record(std::move(planning_), r);

@@ -53,11 +53,9 @@ RunRecord make_run_record(const SimConfig& config, const SimResult& r, std::stri
   record.planner_cycle_ms = quantiles(std::move(cycle_ms));
   record.planner_iterations = quantiles(std::move(iterations));
   record.planner_statuses.assign(statuses.begin(), statuses.end());
-  record.reactive_ticks = r.commands.size();
+  record.reactive_ticks = r.reactive_ticks;
   record.reactive_tick_us = quantiles(r.tick_us);
-  record.stop_commands = static_cast<std::size_t>(std::count_if(
-      r.commands.begin(), r.commands.end(),
-      [](const CommandSample& c) { return c.behavior == reactive::Behavior::kStop; }));
+  record.stop_commands = r.stop_commands;
   record.max_abs_dvx = r.max_abs_dvx;
   record.max_abs_dvy = r.max_abs_dvy;
   record.max_abs_dyaw_rate = r.max_abs_dyaw_rate;

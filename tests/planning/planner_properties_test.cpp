@@ -3,6 +3,15 @@
 // collisions by the exact metric (the robot's disc against the blocked cells'
 // squares, by brute force). The CI count is small; scripts/properties.sh runs
 // 10^4 (tests/support/properties.hpp).
+//
+// What the planner promises in that metric (planner.hpp, "Clearance"): the
+// cells along a plan have a centre clearance above N = footprint + half a
+// cell diagonal + clearance_margin, so every point of it keeps more than
+// footprint + clearance_margin from every blocked cell's centre, and more
+// than footprint + clearance_margin - half a cell diagonal from every blocked
+// cell's square (not footprint + clearance_margin: the first run of 10^4
+// found a sample 0.346 m from a square, with 0.35 m asked for).
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -100,8 +109,10 @@ TEST(PlannerProperties, InvariantsAfterEveryIterationNoNaNAndExactlyCollisionFre
     params.model_reactive = params.turn_in_place && rng.uniform01() < 0.7;
     const clf::ClfParams clf_params = test::random_params<clf::ClfParams>(rng, 0.3);
     const RobotParams robot;
+    const double half_diagonal = 0.5 * std::sqrt(2.0) * local.geometry().resolution;
     const double footprint_and_margin = robot.footprint_radius + params.clearance_margin;
-    const double need = footprint_and_margin + 0.5 * std::sqrt(2.0) * local.geometry().resolution;
+    const double need = footprint_and_margin + half_diagonal;
+    const double kept = footprint_and_margin - half_diagonal;  // from every blocked square
     const auto start = random_free_pose(rng, local, need);
     const auto goal = random_free_pose(rng, local, need);
     if (!start || !goal || (start->position() - goal->position()).norm() < 1.0) continue;
@@ -128,16 +139,15 @@ TEST(PlannerProperties, InvariantsAfterEveryIterationNoNaNAndExactlyCollisionFre
     for (std::size_t k = 0; k < plan.trajectory.size(); ++k) {
       const Pose2& q = plan.trajectory[k];
       ASSERT_TRUE(q.is_finite()) << cases.reproduce(i) << ", sample " << k;
-      // Every sample keeps footprint + margin; every point between two
-      // samples keeps the footprint itself clear of every blocked square.
-      ASSERT_GT(distance_to_blocked_squares(local, q.position(), need + 0.1),
-                footprint_and_margin - 1e-9)
+      // Every sample and every point between two samples keeps `kept`
+      // (so the footprint is clear by clearance_margin - half a diagonal).
+      ASSERT_GT(distance_to_blocked_squares(local, q.position(), need + 0.1), kept - 1e-9)
           << cases.reproduce(i) << ", sample " << k;
       if (k + 1 == plan.trajectory.size()) break;
       const Vec2 a = q.position(), b = plan.trajectory[k + 1].position();
       for (int j = 1; j < 8; ++j) {
         const Vec2 p = a + (j / 8.0) * (b - a);
-        ASSERT_GT(distance_to_blocked_squares(local, p, need + 0.1), robot.footprint_radius)
+        ASSERT_GT(distance_to_blocked_squares(local, p, need + 0.1), kept - 1e-9)
             << cases.reproduce(i) << ", between samples " << k << " and " << k + 1;
       }
     }

@@ -42,8 +42,9 @@ TEST(Realtime, SimulatedRobotReachesTheGoalWithTheLoopsAtTheirRates) {
   const double expected_ticks = 300.0 * r.sim_time;
   EXPECT_GT(static_cast<double>(r.commands.size()), 0.8 * expected_ticks);
   EXPECT_LT(static_cast<double>(r.commands.size()), 1.05 * expected_ticks + 2.0);
-  EXPECT_NEAR(median(stats.tick_period_us), 1e6 / 300.0, 0.2 * 1e6 / 300.0);
-  ASSERT_EQ(stats.tick_lateness_us.size(), r.commands.size());
+  EXPECT_NEAR(median(stats.tick_period_us.items()), 1e6 / 300.0, 0.2 * 1e6 / 300.0);
+  ASSERT_EQ(stats.tick_lateness_us.pushed(), r.reactive_ticks);
+  ASSERT_EQ(r.commands.size(), r.reactive_ticks);  // shorter than 2^20 ticks: every one kept
   for (const auto& s : r.commands) ASSERT_TRUE(s.command.is_finite());
   // Planning cycles at 5 Hz, each within its budget (plus map and sub-goal time).
   EXPECT_NEAR(static_cast<double>(r.cycles.size()), 5.0 * r.sim_time, 0.3 * 5.0 * r.sim_time + 2);
@@ -168,7 +169,7 @@ TEST(Realtime, AStalledPlannerIsNeverFollowedPastThePlanAge) {
   EXPECT_GT(stopped, 100u) << "stalled from " << stalled_from << " to " << resumed_at << ", " << r.cycles.size() << " cycles";
   EXPECT_GT(walking_after, 30u) << "a new plan puts the robot back on its way";
   // The reactive loop kept its rate meanwhile, and the skipped planning cycles are counted.
-  EXPECT_NEAR(median(stats.tick_period_us), 1e6 / 300.0, 0.2 * 1e6 / 300.0);
+  EXPECT_NEAR(median(stats.tick_period_us.items()), 1e6 / 300.0, 0.2 * 1e6 / 300.0);
   EXPECT_GE(stats.planner_skipped_cycles,
             static_cast<std::size_t>(kStall * c.system.planner_rate) - 1);
   EXPECT_LE(stats.planner_skipped_cycles,

@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include <clfnav/core/history.hpp>
 #include <clfnav/system/components.hpp>
 #include <clfnav/system/lockstep.hpp>
 #include <clfnav/system/run_record.hpp>
@@ -111,9 +112,10 @@ class SimulatedRobot final : public RobotLink {
 
 /// Timing of the real-time loops.
 struct RealtimeStats {
-  std::vector<double> tick_lateness_us;  ///< reactive tick start minus its deadline.
-  std::vector<double> tick_period_us;    ///< between consecutive tick starts.
-  std::size_t missed_deadlines{0};       ///< ticks that started a whole period late.
+  // Per tick, in bounded memory (core/history.hpp): every tick for 2^20 ticks, then evenly fewer.
+  DecimatingHistory<double> tick_lateness_us;  ///< reactive tick start minus its deadline.
+  DecimatingHistory<double> tick_period_us;    ///< between consecutive tick starts.
+  std::size_t missed_deadlines{0};             ///< ticks that started a whole period late.
   /// Planning cycles skipped because the one before ran past its period.
   std::size_t planner_skipped_cycles{0};
 };

@@ -62,9 +62,14 @@ struct SimResult {
   double min_mover_clearance{std::numeric_limits<double>::infinity()};
   std::vector<MoverTrack> movers;
   std::vector<TrajectorySample> trajectory;  ///< at every reactive tick / 10.
-  std::vector<CommandSample> commands;       ///< every reactive tick.
+  /// The reactive ticks' commands: every tick, or every history_stride-th
+  /// once a run is longer than 2^20 ticks (about 1 h; core/history.hpp).
+  std::vector<CommandSample> commands;
   std::vector<CycleRecord> cycles;
-  std::vector<double> tick_us;  ///< wall time of each reactive tick.
+  std::vector<double> tick_us;    ///< wall time of the ticks of `commands`.
+  std::size_t history_stride{1};  ///< commands[k] and tick_us[k] are tick k * history_stride.
+  std::size_t reactive_ticks{0};  ///< all of them, recorded or not.
+  std::size_t stop_commands{0};   ///< stop commands among them.
   std::shared_ptr<const planning::Plan> last_plan;
   std::vector<std::vector<Vec2>> last_tree;  ///< edges of the last planning cycle's tree.
   std::vector<Vec2> subgoals;                ///< sub-goals chosen, in order.

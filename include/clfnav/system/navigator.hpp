@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include <clfnav/core/history.hpp>
 #include <clfnav/core/random.hpp>
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/system/components.hpp>
@@ -101,7 +102,7 @@ class Navigator {
     controller_.set_tracked(objects);
   }
   /// Records the wall time a tick took [us].
-  void tick_took(double us) { tick_us_.push_back(us); }
+  void tick_took(double us) { tick_us_.push(us); }
   /// Room for @p ticks reactive ticks (a real-time tick does not allocate).
   void reserve(std::size_t ticks);
   /// What the next plan step needs from the react steps.
@@ -144,8 +145,10 @@ class Navigator {
   std::shared_ptr<const planning::Plan> plan_;
   double plan_time_{-std::numeric_limits<double>::infinity()};
   reactive::ReactiveOutput last_;
-  std::vector<CommandSample> commands_;
-  std::vector<double> tick_us_;
+  // Per-tick histories in bounded memory (core/history.hpp).
+  DecimatingHistory<CommandSample> commands_;
+  DecimatingHistory<double> tick_us_;
+  std::size_t stop_commands_{0};
   double time_{0.0};
   std::optional<RunStatus> status_;
 };
