@@ -10,6 +10,11 @@
 #   bash scripts/fuzz.sh [SECONDS [BUILD_DIR]]              (CI: a short run)
 #   bash scripts/fuzz.sh --time SECONDS | --runs N [--keep] [--targets "a b"]
 #                        [--build DIR] [--report FILE] [--jobs J] [--timeout S]
+#                        [--sanitize LIST]
+# --sanitize (default address,undefined) is the build's -fsanitize list;
+# `undefined` alone runs about 3x faster for the slowest targets' long
+# campaigns (memory errors then show only as crashes); its default build
+# folder is build-fuzz-undefined.
 # Exit status: 1 if any target found a crash, a leak, a timeout or ran out of
 # memory (its reproducer is kept in the work folder, whose path is printed).
 # --timeout (default 60 s) is wall-clock time for one input: on a busy machine
@@ -25,6 +30,8 @@ build="$root/build-fuzz"
 report=""
 jobs=1
 timeout=60
+sanitize=address,undefined
+build_given=0
 positional=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -32,17 +39,21 @@ while [[ $# -gt 0 ]]; do
     --runs) runs="$2"; shift 2 ;;
     --keep) keep=1; shift ;;
     --targets) targets="$2"; shift 2 ;;
-    --build) build="$2"; shift 2 ;;
+    --build) build="$2"; build_given=1; shift 2 ;;
+    --sanitize) sanitize="$2"; shift 2 ;;
     --report) report="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
     --timeout) timeout="$2"; shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) positional+=("$1"); shift ;;
   esac
 done
 if [[ ${#positional[@]} -ge 1 ]]; then seconds="${positional[0]}"; fi
-if [[ ${#positional[@]} -ge 2 ]]; then build="${positional[1]}"; fi
+if [[ ${#positional[@]} -ge 2 ]]; then build="${positional[1]}"; build_given=1; fi
+if [[ $build_given -eq 0 && "$sanitize" != address,undefined ]]; then
+  build="$root/build-fuzz-${sanitize//,/-}"
+fi
 if [[ ${#positional[@]} -ge 3 ]]; then echo "fuzz.sh: too many arguments" >&2; exit 2; fi
 number='^[0-9]+$'
 [[ "$seconds" =~ $number ]] || { echo "fuzz.sh: --time must be a whole number of seconds" >&2; exit 2; }
@@ -51,7 +62,7 @@ number='^[0-9]+$'
 [[ "$timeout" =~ $number && "$timeout" -ge 1 ]] || { echo "fuzz.sh: --timeout must be >= 1" >&2; exit 2; }
 
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DCLFNAV_SANITIZE=address,undefined -DCLFNAV_BUILD_FUZZERS=ON -DCLFNAV_BUILD_TESTS=OFF \
+  -DCLFNAV_SANITIZE="$sanitize" -DCLFNAV_BUILD_FUZZERS=ON -DCLFNAV_BUILD_TESTS=OFF \
   -DCLFNAV_BUILD_BENCHMARKS=OFF -DCLFNAV_BUILD_APPS=OFF > /dev/null
 cmake --build "$build" --parallel
 

@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Memory over a long mission (docs/reliability.md, "Memory"): the four-block
 # loop's goals repeated for about MINUTES of simulated walking (lockstep,
-# `clfnav simulate`), run for a quarter of that and for all of it, each under
-# /usr/bin/time -v. Prints the peak RSS of both and the growth per hour
-# between them, with what the run records (trajectory samples, commands,
-# planning cycles), whose history is what grows.
+# `clfnav simulate`, which also writes its CSVs and pictures), run for half of
+# that and for all of it, each under /usr/bin/time -v. Prints the peak RSS of
+# both and the growth per hour between them. The per-tick histories are
+# bounded (core/history.hpp: 2^20 ticks, about 1 h at 300 Hz); the planning
+# cycles' and the trajectory's records (5 Hz and 30 Hz) still grow.
 #
-# Usage: bash scripts/memory_mission.sh [MINUTES] [BUILD_DIR]   (default 60)
+# Usage: bash scripts/memory_mission.sh [MINUTES] [BUILD_DIR]   (default 120)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-minutes="${1:-60}"
+minutes="${1:-120}"
 build="${2:-$root/build}"
 [[ -x "$build/apps/clfnav" ]] || { echo "memory_mission.sh: build $build first" >&2; exit 2; }
 [[ -x /usr/bin/time ]] || { echo "memory_mission.sh: needs /usr/bin/time (Debian package time)" >&2; exit 2; }
@@ -50,21 +51,21 @@ print(rss, round(wall_s, 1), round(d["time_s"], 1), d["reactive_ticks"], d["plan
       d["status"], d["goals_reached"], d["collisions"])
 PY
 }
-quarter=$((minutes * 15))
+half=$((minutes * 30))
 full=$((minutes * 60))
-read -r rss_q wall_q sim_q ticks_q cycles_q status_q goals_q coll_q < <(measure "$quarter")
+read -r rss_h wall_h sim_h ticks_h cycles_h status_h goals_h coll_h < <(measure "$half")
 read -r rss_f wall_f sim_f ticks_f cycles_f status_f goals_f coll_f < <(measure "$full")
 python3 - << PY
 import json
-growth = ($rss_f - $rss_q) / 1024.0 / (($sim_f - $sim_q) / 3600.0)
+growth = ($rss_f - $rss_h) / 1024.0 / (($sim_f - $sim_h) / 3600.0)
+def run(sim, wall, rss, ticks, cycles, status, goals, coll):
+    return {"sim_s": sim, "wall_s": wall, "peak_rss_mb": round(rss / 1024.0, 1),
+            "reactive_ticks": ticks, "planner_cycles": cycles, "status": status,
+            "goals_reached": goals, "collisions": coll}
 print(json.dumps({
-  "quarter": {"sim_s": $sim_q, "wall_s": $wall_q, "peak_rss_mb": round($rss_q / 1024.0, 1),
-              "reactive_ticks": $ticks_q, "planner_cycles": $cycles_q, "status": "$status_q",
-              "goals_reached": $goals_q, "collisions": $coll_q},
-  "full": {"sim_s": $sim_f, "wall_s": $wall_f, "peak_rss_mb": round($rss_f / 1024.0, 1),
-           "reactive_ticks": $ticks_f, "planner_cycles": $cycles_f, "status": "$status_f",
-           "goals_reached": $goals_f, "collisions": $coll_f},
+  "half": run($sim_h, $wall_h, $rss_h, $ticks_h, $cycles_h, "$status_h", $goals_h, $coll_h),
+  "full": run($sim_f, $wall_f, $rss_f, $ticks_f, $cycles_f, "$status_f", $goals_f, $coll_f),
   "growth_mb_per_hour": round(growth, 1),
-  "growth_bytes_per_tick": round(($rss_f - $rss_q) * 1024.0 / max(1, $ticks_f - $ticks_q), 1)},
+  "growth_bytes_per_tick": round(($rss_f - $rss_h) * 1024.0 / max(1, $ticks_f - $ticks_h), 1)},
   separators=(",", ":")))
 PY
