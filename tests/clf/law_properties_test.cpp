@@ -36,16 +36,15 @@ EllRate kinematic_ell_rate(const PolarState& s, const BodyCommand& u, const ClfP
   const double delta_dot = (u.v_x * sn - u.v_y * c) / s.r - u.yaw_rate;
   const double b = 0.5 * p.beta * p.gamma * p.gamma * std::sin(2.0 * p.beta * s.delta);
   const double scale_r = s.r * (std::abs(u.v_x) + std::abs(u.v_y));
-  const double scale_d = std::abs(b) * ((std::abs(u.v_x) + std::abs(u.v_y)) / s.r +
-                                        std::abs(u.yaw_rate));
+  const double scale_d =
+      std::abs(b) * ((std::abs(u.v_x) + std::abs(u.v_y)) / s.r + std::abs(u.yaw_rate));
   return {s.r * r_dot + b * delta_dot, scale_r + scale_d};
 }
 
 TEST(LawProperties, FiniteCommandsAndEllDecreasesOnTheKinematicModel) {
   const test::PropertyCases cases = test::property_cases(100000);
   std::uint64_t decreasing = 0;
-  for (std::uint64_t i = cases.first; i < cases.last; ++i) {
-    Rng rng = cases.rng(i);
+  cases.for_each([&](std::uint64_t i, Rng& rng) {
     const ClfParams p = test::random_params<ClfParams>(rng);
     const PolarState s = random_state(rng);
     const BodyCommand u = clf_command(s, p);
@@ -65,22 +64,21 @@ TEST(LawProperties, FiniteCommandsAndEllDecreasesOnTheKinematicModel) {
     const double r_dot = -(w.v_x * std::cos(s.delta) + w.v_y * std::sin(s.delta));
     ASSERT_NEAR(r_dot, -v_r, 1e-9 * (1.0 + std::abs(w.v_x) + std::abs(w.v_y)))
         << cases.reproduce(i);
-  }
+  });
   EXPECT_GT(decreasing, cases.count() * 99 / 100) << "strictly, not only within rounding";
   RecordProperty("cases", std::to_string(cases.count()));
 }
 
 TEST(LawProperties, SaturationKeepsTheLimitsAndTheDirection) {
   const test::PropertyCases cases = test::property_cases(100000);
-  for (std::uint64_t i = cases.first; i < cases.last; ++i) {
-    Rng rng = cases.rng(i);
+  cases.for_each([&](std::uint64_t i, Rng& rng) {
     const ClfParams p = test::random_params<ClfParams>(rng);
     const RobotParams robot = test::random_params<RobotParams>(rng);
     const BodyCommand law = clf_command(random_state(rng), p);
     const double scale = std::exp(rng.uniform(-5.0, 5.0));
     const BodyCommand u{scale * law.v_x, scale * law.v_y, scale * law.yaw_rate};
-    const BodyCommand s = saturate_command(u, robot.max_forward_speed, robot.max_lateral_speed,
-                                           robot.max_yaw_rate);
+    const BodyCommand s =
+        saturate_command(u, robot.max_forward_speed, robot.max_lateral_speed, robot.max_yaw_rate);
     ASSERT_TRUE(s.is_finite()) << cases.reproduce(i);
     ASSERT_LE(std::abs(s.v_x), robot.max_forward_speed * (1 + 1e-12)) << cases.reproduce(i);
     ASSERT_LE(std::abs(s.v_y), robot.max_lateral_speed * (1 + 1e-12)) << cases.reproduce(i);
@@ -96,32 +94,32 @@ TEST(LawProperties, SaturationKeepsTheLimitsAndTheDirection) {
       ASSERT_NEAR(s.yaw_rate, k * u.yaw_rate, 1e-9 * (1.0 + std::abs(u.yaw_rate)))
           << cases.reproduce(i);
     }
-  }
+  });
 }
 
 TEST(LawProperties, OutsideTheFieldOfViewTheRobotTurnsTowardsTheTarget) {
   const test::PropertyCases cases = test::property_cases(100000);
   std::uint64_t outside = 0;
-  for (std::uint64_t i = cases.first; i < cases.last; ++i) {
-    Rng rng = cases.rng(i);
+  cases.for_each([&](std::uint64_t i, Rng& rng) {
     const ClfParams p = test::random_params<ClfParams>(rng);
     const RobotParams robot = test::random_params<RobotParams>(rng);
     const PolarState s = random_state(rng);
     const bool in_view = in_field_of_view(s.delta, p);
     ASSERT_EQ(turn_in_place(s.delta, p, false), !in_view) << cases.reproduce(i);
-    if (in_view) continue;
+    if (in_view) return;
     ++outside;
     // A turn under way goes on outside the view, whatever its phase.
     ASSERT_TRUE(turn_in_place(s, p, true, TargetPhase::kUnderWay)) << cases.reproduce(i);
     ASSERT_TRUE(turn_in_place(s, p, false, TargetPhase::kNew)) << cases.reproduce(i);
-    const BodyCommand u = turn_into_view_command(s, robot.turn_in_place_rate, robot.turn_walk_speed);
+    const BodyCommand u =
+        turn_into_view_command(s, robot.turn_in_place_rate, robot.turn_walk_speed);
     ASSERT_TRUE(u.is_finite()) << cases.reproduce(i);
     // It yaws towards the target at the turn rate and walks straight at it.
     ASSERT_NEAR(std::abs(u.yaw_rate), robot.turn_in_place_rate, 1e-12) << cases.reproduce(i);
     ASSERT_GT(u.yaw_rate * s.delta, 0.0) << cases.reproduce(i);
     ASSERT_NEAR(u.v_x, robot.turn_walk_speed * std::cos(s.delta), 1e-12) << cases.reproduce(i);
     ASSERT_NEAR(u.v_y, robot.turn_walk_speed * std::sin(s.delta), 1e-12) << cases.reproduce(i);
-  }
+  });
   if (cases.count() >= 1000) {
     EXPECT_GT(outside, cases.count() / 10);
   }

@@ -14,6 +14,8 @@
 #include <string>
 #include <string_view>
 
+#include <gtest/gtest.h>
+
 #include <clfnav/core/fields.hpp>
 #include <clfnav/core/random.hpp>
 
@@ -37,10 +39,21 @@ struct PropertyCases {
   [[nodiscard]] std::uint64_t count() const { return last - first; }
   /// The engine of case @p i.
   [[nodiscard]] Rng rng(std::uint64_t i) const { return Rng(seed).derive(i); }
+  /// Calls @p f(i, rng) for every case with its engine; stops at the first
+  /// fatal failure (an ASSERT in @p f).
+  template <class F>
+  void for_each(F&& f) const {
+    for (std::uint64_t i = first; i < last; ++i) {
+      Rng engine = rng(i);
+      f(i, engine);
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+  }
   /// What a failure of case @p i prints: how to run it alone.
   [[nodiscard]] std::string reproduce(std::uint64_t i) const {
-    return "case " + std::to_string(i) + " (reproduce: CLFNAV_PROPERTY_SEED=" +
-           std::to_string(seed) + " CLFNAV_PROPERTY_ONLY=" + std::to_string(i) + ")";
+    return "case " + std::to_string(i) +
+           " (reproduce: CLFNAV_PROPERTY_SEED=" + std::to_string(seed) +
+           " CLFNAV_PROPERTY_ONLY=" + std::to_string(i) + ")";
   }
 };
 
