@@ -76,7 +76,7 @@ if [[ -n "$report" ]]; then : > "$report"; fi
 fuzz_one() {
   local target="$1" log="$work/$1.log" status=0 limit
   mkdir -p "$work/$target"
-  cp "$root/fuzz/corpus/$target/"* "$work/$target/"
+  cp "$root/fuzz/corpus/$target/"* "$work/$target/" 2> /dev/null || true
   if [[ -n "$runs" ]]; then limit="-runs=$runs"; else limit="-max_total_time=$seconds"; fi
   echo "== fuzz_$target ($limit)"
   local start end
@@ -89,9 +89,11 @@ fuzz_one() {
   echo "$((end - start))" > "$work/$target.seconds"
 }
 
-stat_of() { grep -E "^stat::$2:" "$work/$1.log" | awk '{print $2}' | tail -1; }
+# Each gives nothing (not a failure) when the log has no such line, e.g. for
+# a seed that crashes before libFuzzer's first report.
+stat_of() { { grep -E "^stat::$2:" "$work/$1.log" || true; } | awk '{print $2}' | tail -1; }
 # Coverage is the last "cov:" of the log (edges), "ft:" the features.
-last_field() { grep -oE " $2: [0-9]+" "$work/$1.log" | tail -1 | awk '{print $2}'; }
+last_field() { { grep -oE " $2: [0-9]+" "$work/$1.log" || true; } | tail -1 | awk '{print $2}'; }
 
 running=0
 for target in $targets; do
@@ -104,7 +106,7 @@ wait
 
 printf '%-14s %12s %9s %7s %7s %7s %7s %8s %s\n' target executions exec/s cov ft corpus new rss_mb result
 for target in $targets; do
-  status=$(cat "$work/$target.status")
+  status=$(cat "$work/$target.status" 2> /dev/null || echo 1)
   execs=$(stat_of "$target" number_of_executed_units); execs=${execs:-0}
   rate=$(stat_of "$target" average_exec_per_sec); rate=${rate:-0}
   rss=$(stat_of "$target" peak_rss_mb); rss=${rss:-0}
@@ -122,13 +124,16 @@ for target in $targets; do
     "$added" "$rss" "$result"
   if [[ -n "$report" ]]; then
     printf '{"target":"%s","executions":%s,"exec_per_s":%s,"seconds":%s,"cov":%s,"ft":%s,"corpus":%s,"new_units":%s,"peak_rss_mb":%s,"status":%s}\n' \
-      "$target" "$execs" "$rate" "$(cat "$work/$target.seconds")" "$cov" "$ft" "$corpus" "$added" "$rss" \
+      "$target" "$execs" "$rate" "$(cat "$work/$target.seconds" 2> /dev/null || echo 0)" "$cov" "$ft" "$corpus" "$added" "$rss" \
       "$status" >> "$report"
   fi
-  if [[ $keep -eq 1 && $status -eq 0 ]]; then
+  # The corpus grown before a finding is kept too (the finding itself is an
+  # artifact in the work folder, not a corpus file).
+  if [[ $keep -eq 1 ]]; then
     before=$(find "$root/fuzz/corpus/$target" -type f | wc -l)
-    "$build/fuzz/fuzz_$target" -merge=1 -max_len=65536 "$root/fuzz/corpus/$target" "$work/$target" \
-      > "$work/$target.merge.log" 2>&1
+    "$build/fuzz/fuzz_$target" -merge=1 -max_len=65536 -timeout="$timeout" \
+      "$root/fuzz/corpus/$target" "$work/$target" > "$work/$target.merge.log" 2>&1 ||
+      echo "   merge of fuzz_$target failed: $work/$target.merge.log"
     after=$(find "$root/fuzz/corpus/$target" -type f | wc -l)
     echo "   kept: fuzz/corpus/$target $before -> $after files"
   fi

@@ -8,12 +8,22 @@ one datagram's only fault:
   receiver.received == relay.forwarded             (received - unready - dropped
                                                     + duplicated)
   receiver.accepted + refused + unconfirmed == receiver.received
-  receiver.refused.checksum == relay.corrupted     (a flipped bit after the header)
+                                                   (the gate's bookkeeping)
+  relay.foreign == relay.send_failed == 0          (no stranger, no lost send)
+  receiver.refused.checksum == relay.corrupted     (a flipped bit after the header;
+                                                    within 1, in the last 50 ms)
   no refusal for any other cause of tampering (source, size, magic, version,
   unauthenticated, type, tag, not_finite, implausible)
   receiver.refused.sequence >= relay.duplicated + relay.reordered - allowance
   receiver.refused.sequence + stale <= relay.duplicated + relay.reordered
                                        + relay.delayed + allowance
+                                       + restarts * 0.5 s * rate (what queued
+                                       while a restarted end was down)
+  receiver.unconfirmed <= (silences + 1) * 0.5 s * rate
+                                       (each handshake, after every silence and
+                                       at the start, takes at most 0.5 s)
+The last two are bounds, not equalities: a datagram delayed across a silence
+may be refused as stale or go through, and which depends on timing.
 where the allowance is what a silence (a delay spike, the restart) makes
 unjudgeable: the datagrams of the last 0.1 s before each silence, whose
 successor or original may be refused as stale after it. The two ends stop one
@@ -66,6 +76,13 @@ def main():
         check(total == receiver["received"],
               f"{name}: accepted + refused + unconfirmed = {total} != received "
               f"{receiver['received']}")
+        check(relay["foreign"] == 0 and relay["send_failed"] == 0,
+              f"{name}: {relay['foreign']} datagrams from strangers, {relay['send_failed']} "
+              f"sends failed at the relay")
+        handshakes = (silences + 1) * int(0.5 * rate)
+        check(receiver["unconfirmed"] <= handshakes,
+              f"{name}: {receiver['unconfirmed']} unconfirmed > {handshakes} "
+              f"({silences + 1} handshakes of at most 0.5 s)")
         check(0 <= relay["corrupted"] - refused["checksum"] <= 1,
               f"{name}: {refused['checksum']} refused by checksum != {relay['corrupted']} corrupted")
         for cause in TAMPERING:
@@ -74,7 +91,10 @@ def main():
         check(refused["sequence"] >= late - allowance,
               f"{name}: {refused['sequence']} refused by sequence < {late} duplicated or "
               f"reordered (allowance {allowance})")
-        check(refused["sequence"] + refused["stale"] <= late + relay["delayed"] + allowance,
+        # A restarted end drops what queued while it was down (0.5 s), as stale.
+        dropped_at_restart = rl["restarts"] * int(0.5 * rate)
+        check(refused["sequence"] + refused["stale"] <=
+              late + relay["delayed"] + allowance + dropped_at_restart,
               f"{name}: {refused['sequence'] + refused['stale']} refused by sequence or stale > "
               f"{late + relay['delayed']} duplicated, reordered or delayed (allowance {allowance})")
     check(sl["unsafe_commands"] == 0, f"{sl['unsafe_commands']} unsafe commands")

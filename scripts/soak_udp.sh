@@ -37,11 +37,12 @@ fi
 clfnav="$build/apps/clfnav"
 chaos="$build/tests/udp_chaos"
 work="$(mktemp -d)"
-pids=()
+pids=()  # what may still run at exit (a reaped process leaves the list)
 cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2> /dev/null || true; done
   rm -rf "$work"
 }
+reaped() { local keep=(); for p in "${pids[@]}"; do [[ $p == "$1" ]] || keep+=("$p"); done; pids=("${keep[@]}"); }
 trap cleanup EXIT
 
 # 19-22 s of walking per goal of the loop, so that the mission lasts at least
@@ -63,8 +64,9 @@ seed: $seed
 time_limit: $((seconds * 3 + 60))
 EOF
 
-# Free loopback ports: four in a row from a pseudo-random base.
-base=$((20000 + (RANDOM % 20000)))
+# Four loopback ports in a row below Linux's ephemeral range (32768-60999),
+# from a pseudo-random base; a port in use stops the relay or an end at once.
+base=$((20000 + (RANDOM % 12000)))
 serve_port=$base robot_port=$((base + 1)) chaos_serve=$((base + 2)) chaos_robot=$((base + 3))
 key_args=()
 if [[ $plain -eq 0 ]]; then
@@ -76,6 +78,10 @@ fi
   --robot-side 127.0.0.1:$chaos_robot --robot 127.0.0.1:$robot_port --seed "$seed" \
   --report "$work/chaos.json" 2> "$work/chaos.err" &
 chaos_pid=$!; pids+=("$chaos_pid")
+sleep 0.3  # the relay is bound before anything is sent to it
+if ! kill -0 "$chaos_pid" 2> /dev/null; then
+  echo "soak_udp.sh: the relay did not start:" >&2; cat "$work/chaos.err" >&2; exit 1
+fi
 "$clfnav" robot "$work/soak.yaml" --bind 127.0.0.1:$robot_port --peer 127.0.0.1:$chaos_robot \
   "${key_args[@]}" --out "$work/robot" > /dev/null 2> "$work/robot.err" &
 robot_pid=$!; pids+=("$robot_pid")
@@ -85,20 +91,29 @@ start=$(date +%s.%N)
   "${key_args[@]}" --out "$work/serve" > /dev/null 2> "$work/serve.err" &
 serve_pid=$!; pids+=("$serve_pid")
 
-# One restart of the robot's link half-way, between two delay spikes.
+# One restart of the robot's link half-way, between two delay spikes (only
+# while the robot's process is this script's child: a reused pid is not hit).
 ( sleep "$(python3 -c "print(max(3.0, 10.0 * round($seconds / 20.0) - 4.5))")"
-  kill -USR1 "$robot_pid" 2> /dev/null || true ) &
-pids+=("$!")
+  if [[ "$(ps -o ppid= -p "$robot_pid" 2> /dev/null | tr -d ' ')" == "$$" ]]; then
+    kill -USR1 "$robot_pid" 2> /dev/null || true
+  fi ) &
+restart_pid=$!; pids+=("$restart_pid")
 
 serve_status=0
 wait "$serve_pid" || serve_status=$?
+reaped "$serve_pid"
 robot_status=0
 for _ in $(seq 100); do kill -0 "$robot_pid" 2> /dev/null || break; sleep 0.1; done
 kill -INT "$robot_pid" 2> /dev/null || true
 wait "$robot_pid" || robot_status=$?
+reaped "$robot_pid"
 end=$(date +%s.%N)
 kill -TERM "$chaos_pid" 2> /dev/null || true
 wait "$chaos_pid" || true
+reaped "$chaos_pid"
+kill "$restart_pid" 2> /dev/null || true
+wait "$restart_pid" 2> /dev/null || true
+reaped "$restart_pid"
 
 for f in serve/summary.json robot/summary.json chaos.json; do
   if [[ ! -s "$work/$f" ]]; then

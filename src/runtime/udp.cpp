@@ -162,9 +162,11 @@ void UdpRobotLink::send(const reactive::ReactiveOutput& out, double t) {
   p.state_sequence = state_sequence_;
   if (!socket_.send_to(peer_, gate_.frame(p))) return;
   ++sent_;
+  // Judged at the moment it leaves (not at the tick time the watchdog used):
+  // a tick that took too long is caught too.
   if (p.behavior == link::WireBehavior::kStop) {
     ++stops_sent_;
-  } else if (!pose_ || t - pose_->t > options_.max_pose_age) {
+  } else if (!pose_ || clock_.now() - pose_->t > options_.max_pose_age) {
     ++unsafe_sent_;
   }
 }

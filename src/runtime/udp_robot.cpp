@@ -55,6 +55,10 @@ bool UdpRobotEnd::restart_link(double t) {
     if (options_.cancel != nullptr && options_.cancel->load()) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  // What queued while this end was down is what a restarted process, with
+  // a new socket, would never read: dropped, counted as stale.
+  std::array<std::uint8_t, 2048> buffer{};
+  while (socket_.receive(buffer, 0.0) > 0) gate_.discard_stale();
   gate_.restart();
   sequence_ = 0;
   ++restarts_;

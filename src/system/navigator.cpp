@@ -68,8 +68,10 @@ PlanStep Navigator::plan(double t, const Pose2& estimate, const ReactiveState& s
   planning_.set_robot_command(state.command);
   step.plan =
       planning_.run(t, estimate, goals_.at(state.goal_index), state.following, state.waypose_index,
-                    stop, root_.derive(100 + cycles_.size()).seed(), step.cycle, improved);
-  cycles_.push_back(step.cycle);
+                    stop, root_.derive(100 + cycles_.pushed()).seed(), step.cycle, improved);
+  cycles_.push(step.cycle);
+  ++status_counts_[std::string(planning::to_string(step.cycle.status))];
+  last_status_ = step.cycle.status;
   return step;
 }
 
@@ -127,8 +129,8 @@ SimResult Navigator::finish() {
   r.sim_time = time_;
   r.reason =
       r.status == RunStatus::kFailed
-          ? mission_.failure_reason(cycles_.empty() ? "none"
-                                                    : planning::to_string(cycles_.back().status))
+          ? mission_.failure_reason(cycles_.pushed() == 0 ? "none"
+                                                          : planning::to_string(last_status_))
           : stop_reason(r.status, c_.system.time_limit, r.goals_reached, goals_.size(), mode_);
   command_metrics_.write(r);
   r.reactive_ticks = commands_.pushed();
@@ -136,7 +138,9 @@ SimResult Navigator::finish() {
   r.history_stride = commands_.stride();
   r.commands = commands_.take();
   r.tick_us = tick_us_.take();
-  r.cycles = std::move(cycles_);
+  r.planner_cycles = cycles_.pushed();
+  r.planner_statuses.assign(status_counts_.begin(), status_counts_.end());
+  r.cycles = cycles_.take();
   r.last_plan = plan_;
   collect_planning_record(std::move(planning_), r);
   return r;

@@ -42,17 +42,15 @@ RunRecord make_run_record(const SimConfig& config, const SimResult& r, std::stri
         record.min_mover_clearance_m = r.min_mover_clearance;
     }
   }
-  record.planner_cycles = r.cycles.size();
+  record.planner_cycles = r.planner_cycles;
   std::vector<double> cycle_ms, iterations;
-  std::map<std::string, std::size_t> statuses;
   for (const CycleRecord& c : r.cycles) {
     cycle_ms.push_back(c.wall_ms);
     iterations.push_back(static_cast<double>(c.iterations));
-    ++statuses[std::string(planning::to_string(c.status))];
   }
   record.planner_cycle_ms = quantiles(std::move(cycle_ms));
   record.planner_iterations = quantiles(std::move(iterations));
-  record.planner_statuses.assign(statuses.begin(), statuses.end());
+  record.planner_statuses = r.planner_statuses;
   record.reactive_ticks = r.reactive_ticks;
   record.reactive_tick_us = quantiles(r.tick_us);
   record.stop_commands = r.stop_commands;

@@ -34,12 +34,12 @@ void SimulatedBiped::measure(const Pose2& true_pose) {
 }
 
 void SimulatedBiped::sample(double t, const Pose2& true_pose, Vec2 planner_goal) {
-  trajectory_.push_back({t, true_pose, truth_.elevation(true_pose.position()), planner_goal});
+  trajectory_.push({t, true_pose, truth_.elevation(true_pose.position()), planner_goal});
 }
 
 void SimulatedBiped::write(SimResult& r) const {
   metrics_.write(r);
-  r.trajectory = trajectory_;
+  r.trajectory = trajectory_.items();
 }
 
 }  // namespace clfnav::system

@@ -92,14 +92,32 @@ std::optional<Pose2> random_free_pose(Rng& rng, const map::LocalMap& local, doub
   return std::nullopt;
 }
 
+/// The room a start or goal gets: footprint + the default clearance margin +
+/// half a cell diagonal.
+double need_of(const map::LocalMap& local) {
+  return RobotParams{}.footprint_radius + PlannerParams{}.clearance_margin +
+         0.5 * std::sqrt(2.0) * local.geometry().resolution;
+}
+
 TEST(PlannerProperties, InvariantsAfterEveryIterationNoNaNAndExactlyCollisionFreePlans) {
   const test::PropertyCases cases = test::property_cases(24);
   constexpr std::size_t kIterations = 250;
-  std::uint64_t problems = 0, exact = 0, iterations = 0;
+  std::uint64_t problems = 0, exact = 0, approximate = 0, iterations = 0;
   for (std::uint64_t i = cases.first; i < cases.last; ++i) {
     Rng rng = cases.rng(i);
-    const map::GridMap world = random_world(rng);
-    const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(world, {0, 0, 0});
+    // A world with a free start and goal at least 1 m apart (a few draws).
+    std::optional<map::GridMap> world;
+    std::optional<map::LocalMap> local_map;
+    std::optional<Pose2> start, goal;
+    for (int attempt = 0; attempt < 20 && !goal; ++attempt) {
+      world = random_world(rng);
+      local_map = map::LocalMapBuilder(map::LocalMapParams{}).build(*world, {0, 0, 0});
+      start = random_free_pose(rng, *local_map, need_of(*local_map));
+      goal = start ? random_free_pose(rng, *local_map, need_of(*local_map)) : std::nullopt;
+      if (goal && (start->position() - goal->position()).norm() < 1.0) goal.reset();
+    }
+    if (!goal) continue;
+    const map::LocalMap& local = *local_map;
     PlannerParams params;
     params.metric = rng.uniform01() < 0.5 ? EdgeCostMetric::kArcLength : EdgeCostMetric::kLyapunov;
     params.fov_penalty = rng.uniform01() < 0.5 ? 0.0 : rng.uniform(0.5, 4.0);
@@ -113,9 +131,6 @@ TEST(PlannerProperties, InvariantsAfterEveryIterationNoNaNAndExactlyCollisionFre
     const double footprint_and_margin = robot.footprint_radius + params.clearance_margin;
     const double need = footprint_and_margin + half_diagonal;
     const double kept = footprint_and_margin - half_diagonal;  // from every blocked square
-    const auto start = random_free_pose(rng, local, need);
-    const auto goal = random_free_pose(rng, local, need);
-    if (!start || !goal || (start->position() - goal->position()).norm() < 1.0) continue;
     ++problems;
     ClfRrtStar planner(params, clf_params, robot);
     ASSERT_EQ(planner.reset(local, *start, goal->position(), rng()), PlanStatus::kReady)
@@ -132,8 +147,10 @@ TEST(PlannerProperties, InvariantsAfterEveryIterationNoNaNAndExactlyCollisionFre
     for (const Node& n : planner.tree().nodes()) {
       ASSERT_TRUE(std::isfinite(n.cost) && n.pose.is_finite()) << cases.reproduce(i);
     }
-    if (plan.status != PlanStatus::kExact) continue;
-    ++exact;
+    // Every plan with a path, exact or approximate (the best partial path).
+    if (plan.status == PlanStatus::kExact) ++exact;
+    if (plan.status == PlanStatus::kApproximate) ++approximate;
+    if (plan.trajectory.empty()) continue;
     ASSERT_TRUE(std::isfinite(plan.cost)) << cases.reproduce(i);
     ASSERT_GE(plan.trajectory.size(), 2u) << cases.reproduce(i);
     for (std::size_t k = 0; k < plan.trajectory.size(); ++k) {
@@ -152,16 +169,18 @@ TEST(PlannerProperties, InvariantsAfterEveryIterationNoNaNAndExactlyCollisionFre
       }
     }
   }
-  EXPECT_GT(problems, cases.count() / 2);
   if (cases.count() >= 20) {
+    EXPECT_GT(problems, cases.count() * 9 / 10);
     EXPECT_GT(exact, problems / 3) << "too few exact plans to check the paths";
   }
   RecordProperty("problems", std::to_string(problems));
   RecordProperty("exact", std::to_string(exact));
   RecordProperty("iterations", std::to_string(iterations));
-  std::printf("planner properties: %llu problems, %llu exact plans, %llu iterations checked\n",
-              static_cast<unsigned long long>(problems), static_cast<unsigned long long>(exact),
-              static_cast<unsigned long long>(iterations));
+  std::printf(
+      "planner properties: %llu problems, %llu exact and %llu approximate plans, %llu iterations "
+      "checked\n",
+      static_cast<unsigned long long>(problems), static_cast<unsigned long long>(exact),
+      static_cast<unsigned long long>(approximate), static_cast<unsigned long long>(iterations));
 }
 
 }  // namespace

@@ -467,12 +467,15 @@ TEST(UdpRobotLink, CountsStopsAndWalkingCommandsOnAStalePose) {
   EXPECT_EQ(link.record().unsafe_commands, 1u);
   send(robot, link.local(), link::encode(state(1, 1.5)));
   settle();
-  link.send(walk, link.latest_pose()->t + 0.01);
+  link.send(walk, clock.now());  // fresh, if this thread was not held up for 50 ms
   link.send(reactive::ReactiveOutput{}, clock.now());
-  EXPECT_EQ(link.record().unsafe_commands, 1u);
+  EXPECT_LE(link.record().unsafe_commands, 2u);
   EXPECT_EQ(link.record().stop_commands, 1u);
-  link.send(walk, link.latest_pose()->t + 0.06);
-  EXPECT_EQ(link.record().unsafe_commands, 2u);
+  const std::uint64_t before = link.record().unsafe_commands;
+  std::this_thread::sleep_for(std::chrono::milliseconds(80));
+  // Stamped with an old tick time or a new one: judged when it leaves.
+  link.send(walk, link.latest_pose()->t);
+  EXPECT_EQ(link.record().unsafe_commands, before + 1);
   EXPECT_EQ(link.record().sent, 4u);
   options.max_pose_age = 0.0;
   EXPECT_THROW(UdpRobotLink(loopback_any(), robot.local(), clock, options), ParameterError);

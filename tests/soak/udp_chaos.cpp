@@ -259,7 +259,14 @@ int main(int argc, char** argv) {
       }
       was_in_spike = in_spike;
       for (Direction* d : {&states, &commands}) {
-        if (d->held && now - d->held_since > kHoldLimit) d->release_held();
+        if (!d->held || now - d->held_since <= kHoldLimit) continue;
+        if (in_spike) {  // a spike holds it with the others
+          d->spiked.push_back(std::move(*d->held));
+          d->held.reset();
+          ++d->reorder_unpaired;
+        } else {
+          d->release_held();
+        }
       }
       std::array<pollfd, 2> fds{pollfd{to_robot.native_handle(), POLLIN, 0},
                                 pollfd{to_serve.native_handle(), POLLIN, 0}};

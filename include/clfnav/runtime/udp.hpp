@@ -120,6 +120,12 @@ class LinkGate {
   /// (a new run half), no memory of the peer's sequence or session; the
   /// counters are kept.
   void restart();
+  /// A datagram that arrived while this end was down (a restart): counted
+  /// as received and refused as stale, never decoded.
+  void discard_stale() noexcept {
+    ++counters_.received;
+    counters_.refuse(link::WireError::kStale);
+  }
 
   /// The datagram of @p p in this link's format (valid until the next call).
   [[nodiscard]] std::span<const std::uint8_t> frame(const link::StatePacket& p);
@@ -155,9 +161,10 @@ class LinkGate {
 /// Options of UdpRobotLink.
 struct UdpLinkOptions {
   double silence_timeout{0.25};  ///< [s] no valid state this long counts a timeout.
-  /// [s] the watchdog's limit (reactive.max_pose_age): a walking command sent
-  /// while the newest valid state is older is counted as unsafe (never sent
-  /// by a correct reactive loop; the soak test checks it).
+  /// [s] the watchdog's limit (reactive.max_pose_age): a walking command that
+  /// leaves while the newest valid state is older (by this link's clock, at
+  /// the moment of sending) is counted as unsafe; the soak test checks that
+  /// none does.
   double max_pose_age{0.1};
   LinkSecurity security;  ///< who may send states; the commands' format.
   LinkWarning warn;       ///< told of misconfigurations (LinkGate).
@@ -212,9 +219,10 @@ struct UdpRobotOptions {
   /// When set, the run also stops once this is set (e.g. by a signal handler).
   const std::atomic<bool>* cancel{nullptr};
   /// When set, this end restarts its link each time this is set (and clears
-  /// it): it stands still, is silent for restart_pause and then starts anew
-  /// (LinkGate::restart; its sequence numbers from 1), keeping its socket and
-  /// the walk. As a robot whose link process restarts; for soak tests.
+  /// it): it stands still, is silent for restart_pause, drops what queued
+  /// meanwhile (refused as stale) and then starts anew (LinkGate::restart;
+  /// its sequence numbers from 1), keeping the walk. As a robot whose link
+  /// process restarts; for soak tests.
   std::atomic<bool>* restart{nullptr};
   /// [s] how long a restart is silent, > 0 (longer than the planner's
   /// silence timeout, so that it sees the restart as one).

@@ -61,11 +61,15 @@ struct SimResult {
   std::size_t mover_contacts{0};
   double min_mover_clearance{std::numeric_limits<double>::infinity()};
   std::vector<MoverTrack> movers;
-  std::vector<TrajectorySample> trajectory;  ///< at every reactive tick / 10.
+  /// At every reactive tick / 10; evenly fewer after 2^20 samples.
+  std::vector<TrajectorySample> trajectory;
   /// The reactive ticks' commands: every tick, or every history_stride-th
   /// once a run is longer than 2^20 ticks (about 1 h; core/history.hpp).
   std::vector<CommandSample> commands;
+  /// The planning cycles: every one, or evenly fewer after 2^18 (14.5 h at 5 Hz).
   std::vector<CycleRecord> cycles;
+  std::size_t planner_cycles{0};                                      ///< all of them.
+  std::vector<std::pair<std::string, std::size_t>> planner_statuses;  ///< of all, per status.
   std::vector<double> tick_us;    ///< wall time of the ticks of `commands`.
   std::size_t history_stride{1};  ///< commands[k] and tick_us[k] are tick k * history_stride.
   std::size_t reactive_ticks{0};  ///< all of them, recorded or not.

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
@@ -136,7 +137,10 @@ class Navigator {
   Rng root_;
   // The plan step's state.
   PlanningCycle planning_;
-  std::vector<CycleRecord> cycles_;
+  /// The cycles' records (5 Hz): every one for 2^18 cycles (14.5 h), then evenly fewer.
+  DecimatingHistory<CycleRecord> cycles_{std::size_t{1} << 18};
+  std::map<std::string, std::size_t> status_counts_;  ///< of every cycle.
+  planning::PlanStatus last_status_{planning::PlanStatus::kNoSolution};
   std::size_t goal_seen_{0};  ///< the goal index of the last plan step.
   // The react step's state.
   reactive::ReactiveController controller_;

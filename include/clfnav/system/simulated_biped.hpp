@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <clfnav/core/command.hpp>
+#include <clfnav/core/history.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/random.hpp>
 #include <clfnav/sim/alip.hpp>
@@ -45,7 +46,7 @@ class SimulatedBiped {
   sim::AlipRobot robot_;
   Rng noise_;
   TruthMetrics metrics_;
-  std::vector<TrajectorySample> trajectory_;
+  DecimatingHistory<TrajectorySample> trajectory_;  ///< bounded (core/history.hpp).
 };
 
 }  // namespace clfnav::system
