@@ -83,7 +83,8 @@ def main():
         check(receiver["unconfirmed"] <= handshakes,
               f"{name}: {receiver['unconfirmed']} unconfirmed > {handshakes} "
               f"({silences + 1} handshakes of at most 0.5 s)")
-        check(0 <= relay["corrupted"] - refused["checksum"] <= 1,
+        # A corrupted datagram that a restarted end dropped undecoded counts as stale.
+        check(0 <= relay["corrupted"] - refused["checksum"] <= 1 + refused["stale"],
               f"{name}: {refused['checksum']} refused by checksum != {relay['corrupted']} corrupted")
         for cause in TAMPERING:
             check(refused[cause] == 0, f"{name}: {refused[cause]} refused as {cause}")
@@ -136,6 +137,7 @@ def main():
         "distance_m": round(robot["distance_travelled_m"], 2),
         "collisions": robot["collisions"],
         "reactive_missed_deadlines": serve["reactive_missed_deadlines"],
+        "reactive_late_stops": serve["reactive_late_stops"],
         "accounted": not problems,
     }
     print(json.dumps(line, separators=(",", ":")))

@@ -71,9 +71,13 @@ void SimulatedRobot::write(system::SimResult& r) const {
 }
 
 system::LoopTiming loop_timing(const RealtimeStats& stats) {
-  return {system::quantiles(stats.tick_lateness_us.items()),
-          system::quantiles(stats.tick_period_us.items()),
-          stats.missed_deadlines, stats.planner_skipped_cycles};
+  system::LoopTiming t;
+  t.jitter_us = system::quantiles(stats.tick_lateness_us.items());
+  t.period_us = system::quantiles(stats.tick_period_us.items());
+  t.missed_deadlines = stats.missed_deadlines;
+  t.planner_skipped_cycles = stats.planner_skipped_cycles;
+  t.late_stops = stats.late_stops;
+  return t;
 }
 
 // --- run_realtime ----------------------------------------------------------
@@ -241,7 +245,16 @@ void Loops::reactive_loop(const std::stop_token& token) {
     // Mission progress follows the pose estimates (all a real robot gives).
     const std::optional<Vec2> position =
         fresh(pose, t) ? std::optional<Vec2>(p.pose.position()) : std::nullopt;
-    const reactive::ReactiveOutput out = navigator_.react(t, p.pose, p.t, position);
+    reactive::ReactiveOutput out = navigator_.react(t, p.pose, p.t, position);
+    // A tick that ran late (a busy CPU) must not send a walking command
+    // resting on a pose the watchdog would now refuse (1 ms of margin for
+    // the send itself): a stop goes instead.
+    if (out.behavior != reactive::Behavior::kStop &&
+        !(pose && clock_.now() + 1e-3 - pose->t <= c_.reactive.max_pose_age)) {
+      out = reactive::ReactiveOutput{};
+      out.stop_cause = reactive::StopCause::kStalePose;
+      ++stats_.late_stops;
+    }
     robot_.send(out, t);
     navigator_.tick_took(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - wall0)

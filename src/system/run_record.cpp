@@ -165,6 +165,7 @@ std::string to_json(const RunRecord& r, int indent) {
   j["reactive_period_us"] = r.timing ? quantiles_json(r.timing->period_us) : json(nullptr);
   j["reactive_missed_deadlines"] = r.timing ? json(r.timing->missed_deadlines) : json(nullptr);
   j["planner_skipped_cycles"] = r.timing ? json(r.timing->planner_skipped_cycles) : json(nullptr);
+  j["reactive_late_stops"] = r.timing ? json(r.timing->late_stops) : json(nullptr);
   j["stop_commands"] = r.stop_commands;
   j["max_abs_dvx"] = r.max_abs_dvx;
   j["max_abs_dvy"] = r.max_abs_dvy;

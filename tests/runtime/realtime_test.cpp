@@ -166,7 +166,8 @@ TEST(Realtime, AStalledPlannerIsNeverFollowedPastThePlanAge) {
     if (s.t > resumed_at + 0.5 && walking) ++walking_after;
   }
   EXPECT_GT(walking_before, 30u) << "the stall must come while the robot walks";
-  EXPECT_GT(stopped, 100u) << "stalled from " << stalled_from << " to " << resumed_at << ", " << r.cycles.size() << " cycles";
+  EXPECT_GT(stopped, 100u) << "stalled from " << stalled_from << " to " << resumed_at << ", "
+                           << r.cycles.size() << " cycles";
   EXPECT_GT(walking_after, 30u) << "a new plan puts the robot back on its way";
   // The reactive loop kept its rate meanwhile, and the skipped planning cycles are counted.
   EXPECT_NEAR(median(stats.tick_period_us.items()), 1e6 / 300.0, 0.2 * 1e6 / 300.0);
@@ -175,6 +176,47 @@ TEST(Realtime, AStalledPlannerIsNeverFollowedPastThePlanAge) {
   EXPECT_LE(stats.planner_skipped_cycles,
             static_cast<std::size_t>(kStall * c.system.planner_rate) + 1);
   EXPECT_EQ(loop_timing(stats).planner_skipped_cycles, stats.planner_skipped_cycles);
+}
+
+/// A robot whose pose is 90 ms old when it is asked for it and which takes
+/// 20 ms to give it: every reactive tick runs late past max_pose_age (0.1 s).
+class LateRobot final : public RobotLink {
+ public:
+  LateRobot(const RunClock& clock, Pose2 pose) : clock_(clock), pose_(pose) {}
+  std::optional<StampedPose> latest_pose() override {
+    const double t = clock_.now();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return StampedPose{pose_, t - 0.09};
+  }
+  void send(const reactive::ReactiveOutput& out, double /*t*/) override {
+    if (out.behavior != reactive::Behavior::kStop) ++walking_;
+    if (out.stop_cause == reactive::StopCause::kStalePose) ++stale_;
+  }
+  std::atomic<std::size_t> walking_{0}, stale_{0};
+
+ private:
+  RunClock clock_;
+  Pose2 pose_;
+};
+
+// A tick that runs late must not send a walking command resting on a pose
+// the watchdog would refuse by then: the watchdog passed the pose at the
+// tick's start (80 ms old), but by the send it is older than 0.1 s, so a
+// stop goes instead, and those stops are counted.
+TEST(Realtime, ALateTickSendsAStopInsteadOfWalkingOnAStalePose) {
+  const map::GridMap w = world();
+  system::SimConfig c = config(w);
+  c.system.time_limit = 2.0;
+  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
+  const RunClock clock;
+  LateRobot robot(clock, c.start);
+  RealtimeStats stats;
+  const system::SimResult r = run_realtime(c, truth, robot, clock, {}, stats);
+  EXPECT_EQ(r.status, system::RunStatus::kTimeout);
+  EXPECT_EQ(robot.walking_.load(), 0u);
+  EXPECT_GT(stats.late_stops, 10u) << "the planner must have given plans to walk on";
+  EXPECT_GE(robot.stale_.load(), stats.late_stops);
+  EXPECT_EQ(loop_timing(stats).late_stops, stats.late_stops);
 }
 
 TEST(Realtime, CancelEndsTheRunAndInvalidGoalsAreRefused) {

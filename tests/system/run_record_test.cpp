@@ -73,6 +73,7 @@ const std::set<std::string> kKeys{"clfnav",
                                   "reactive_period_us",
                                   "reactive_missed_deadlines",
                                   "planner_skipped_cycles",
+                                  "reactive_late_stops",
                                   "stop_commands",
                                   "max_abs_dvx",
                                   "max_abs_dvy",
@@ -123,6 +124,7 @@ TEST(RunRecord, ALockstepRunHasEveryKeyWithNullsForWhatItDoesNotMeasure) {
   EXPECT_TRUE(j["reactive_period_us"].is_null());
   EXPECT_TRUE(j["reactive_missed_deadlines"].is_null());
   EXPECT_TRUE(j["planner_skipped_cycles"].is_null());
+  EXPECT_TRUE(j["reactive_late_stops"].is_null());
   EXPECT_TRUE(j["link"].is_null());
   ASSERT_TRUE(j["global"].is_object());
   EXPECT_EQ(keys(j["global"]),
@@ -139,7 +141,7 @@ TEST(RunRecord, ARealTimeLinkEndWithoutTheTruePathWritesNulls) {
   record.mode = RunMode::kRealtime;
   record.status = RunStatus::kCancelled;
   record.reason = "the run was cancelled";
-  record.timing = LoopTiming{{10.0, 50.0}, {3333.0, 3400.0}, 2, 7};
+  record.timing = LoopTiming{{10.0, 50.0}, {3333.0, 3400.0}, 2, 7, 3};
   record.link = LinkRecord{
       "serve", 100, 98, {{"checksum", 2}, {"size", 0}}, 2, 1, 300, "127.0.0.1:30000", true, 4,
       20,      0,   1};
@@ -155,6 +157,7 @@ TEST(RunRecord, ARealTimeLinkEndWithoutTheTruePathWritesNulls) {
   EXPECT_EQ(j["reactive_period_us"]["median"], 3333.0);
   EXPECT_EQ(j["reactive_missed_deadlines"], 2);
   EXPECT_EQ(j["planner_skipped_cycles"], 7);
+  EXPECT_EQ(j["reactive_late_stops"], 3);
   EXPECT_EQ(keys(j["link"]),
             (std::set<std::string>{"end", "received", "accepted", "refused", "refused_total",
                                    "timeouts", "sent", "peer", "authenticated", "unconfirmed",

@@ -118,6 +118,9 @@ struct RealtimeStats {
   std::size_t missed_deadlines{0};             ///< ticks that started a whole period late.
   /// Planning cycles skipped because the one before ran past its period.
   std::size_t planner_skipped_cycles{0};
+  /// Walking commands replaced by a stop because their tick ran so late that
+  /// the pose they rest on had grown older than reactive.max_pose_age.
+  std::size_t late_stops{0};
 };
 
 /// @p stats as the run record has them (median and p99).

@@ -35,6 +35,7 @@ struct LoopTiming {
   Quantiles period_us;  ///< [us] between consecutive tick starts.
   std::size_t missed_deadlines{0};
   std::size_t planner_skipped_cycles{0};  ///< planning cycles skipped after an overrun.
+  std::size_t late_stops{0};              ///< walking commands turned into stops by a late tick.
 };
 
 /// One end of the UDP link (docs/wire.md): its packet counters.
