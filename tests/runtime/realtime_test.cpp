@@ -108,15 +108,27 @@ class FadingRobot final : public RobotLink {
   double silent_after_;
 };
 
-TEST(Realtime, SilentRobotGetsStopCommandsWithinThePoseAge) {
-  const map::GridMap w = world();
+/// The mission of config() for 2 s.
+system::SimConfig two_seconds(const map::GridMap& w) {
   system::SimConfig c = config(w);
   c.system.time_limit = 2.0;
-  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
+  return c;
+}
+
+/// The loops of @p c against @p robot on @p clock.
+system::SimResult run_against(const system::SimConfig& c, RobotLink& robot, const RunClock& clock,
+                              RealtimeStats& stats) {
+  const system::TrueWorld truth(*c.world, c.map.terrain, c.robot.footprint_radius);
+  return run_realtime(c, truth, robot, clock, {}, stats);
+}
+
+TEST(Realtime, SilentRobotGetsStopCommandsWithinThePoseAge) {
+  const map::GridMap w = world();
+  const system::SimConfig c = two_seconds(w);
   const RunClock clock;
   FadingRobot robot(clock, c.start, 0.8);
   RealtimeStats stats;
-  const system::SimResult r = run_realtime(c, truth, robot, clock, {}, stats);
+  const system::SimResult r = run_against(c, robot, clock, stats);
   EXPECT_EQ(r.status, system::RunStatus::kTimeout);
   // The robot never moved, so every command after the pose went silent is a stop.
   EXPECT_GT(robot.last_moving_.load(), 0.2) << "the loops never commanded motion";
@@ -205,13 +217,11 @@ class LateRobot final : public RobotLink {
 // stop goes instead, and those stops are counted.
 TEST(Realtime, ALateTickSendsAStopInsteadOfWalkingOnAStalePose) {
   const map::GridMap w = world();
-  system::SimConfig c = config(w);
-  c.system.time_limit = 2.0;
-  const system::TrueWorld truth(w, c.map.terrain, c.robot.footprint_radius);
+  const system::SimConfig c = two_seconds(w);
   const RunClock clock;
   LateRobot robot(clock, c.start);
   RealtimeStats stats;
-  const system::SimResult r = run_realtime(c, truth, robot, clock, {}, stats);
+  const system::SimResult r = run_against(c, robot, clock, stats);
   EXPECT_EQ(r.status, system::RunStatus::kTimeout);
   EXPECT_EQ(robot.walking_.load(), 0u);
   EXPECT_GT(stats.late_stops, 10u) << "the planner must have given plans to walk on";
