@@ -58,7 +58,6 @@ struct Faults {
 
 /// One direction of the relay and its figures.
 struct Direction {
-  std::string name;
   UdpSocket* in{nullptr};
   UdpSocket* out{nullptr};
   Endpoint sender;  ///< datagrams are relayed only from here.
@@ -225,13 +224,11 @@ int main(int argc, char** argv) {
     UdpSocket to_serve(endpoint("--serve-side", serve_side));
     UdpSocket to_robot(endpoint("--robot-side", robot_side));
     Direction states;  // robot -> serve
-    states.name = "states";
     states.in = &to_robot;
     states.out = &to_serve;
     states.sender = endpoint("--robot", robot);
     states.to = endpoint("--serve", serve);
     Direction commands;  // serve -> robot
-    commands.name = "commands";
     commands.in = &to_serve;
     commands.out = &to_robot;
     commands.sender = states.to;
