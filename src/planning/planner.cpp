@@ -24,9 +24,11 @@ namespace clfnav::planning {
 
 ValidationError PlannerParams::validate() const {
   if (auto e = validate_fields(*this)) return e;
-  const double total = goal_bias + gaussian_probability + sector_probability + route_probability;
+  const double total =
+      goal_bias + gaussian_probability + sector_probability + route_probability + mover_probability;
   if (total > 1.0 + 1e-12) {
-    return "planner.goal_bias + gaussian_probability + sector_probability + route_probability = " +
+    return "planner.goal_bias + gaussian_probability + sector_probability + route_probability + "
+           "mover_probability = " +
            format_value(total) + " is invalid: must be <= 1";
   }
   if (rollout_sample > rollout_step)
@@ -160,6 +162,15 @@ PlanStatus ClfRrtStar::validate_endpoints(const Pose2& start, Vec2 goal) {
   const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
   const double start_clearance = static_cast<double>(local_->clearance_at(start.position()));
   root_level_ = std::max(r + half_diagonal, start_clearance - 1e-3);
+  // Moving obstacles the start is closer to than R(0) already: edges need
+  // only stay out of contact with them, or not close in where the start is
+  // in contact (planner.hpp).
+  mover_floors_.assign(movers_.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < movers_.size(); ++i) {
+    const double d = (start.position() - movers_[i].position).norm();
+    if (d > mover_requirement(i, 0.0)) continue;
+    mover_floors_[i] = std::max(0.0, std::min(r + movers_[i].radius, d - 1e-3));
+  }
   return PlanStatus::kReady;
 }
 
@@ -178,6 +189,8 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   levels_.push_back(root_level_);
   commands_.clear();
   commands_.push_back(start_command_);
+  times_.clear();
+  times_.push_back(0.0);
   domains_.clear();
   domains_.push_back(std::numeric_limits<double>::infinity());
   index_.reset(g.origin, {g.origin.x + g.size_x(), g.origin.y + g.size_y()}, params_.index_cell);
@@ -228,6 +241,47 @@ void ClfRrtStar::set_route(std::span<const Vec2> route) {
     route_.clear();
     route_length_.clear();
   }
+}
+
+void ClfRrtStar::set_moving_obstacles(std::span<const MovingObstacle> obstacles) {
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const MovingObstacle& o = obstacles[i];
+    if (!o.position.is_finite() || !o.velocity.is_finite() || !std::isfinite(o.radius) ||
+        o.radius < 0.0) {
+      throw std::invalid_argument("ClfRrtStar::set_moving_obstacles: obstacle " +
+                                  std::to_string(i) +
+                                  " has a non-finite position, velocity or radius, or a "
+                                  "negative radius");
+    }
+  }
+  movers_.assign(obstacles.begin(), obstacles.end());
+  mover_floors_.assign(movers_.size(), std::numeric_limits<double>::infinity());
+}
+
+double ClfRrtStar::mover_requirement(std::size_t i, double tau) const noexcept {
+  return robot_.footprint_radius + movers_[i].radius + params_.mover_margin +
+         params_.mover_growth * tau;
+}
+
+NodeId ClfRrtStar::refuge_node() const noexcept {
+  if (movers_.empty()) return kNoNode;
+  double best = standing_margin(0);
+  if (best > 0.0) return kNoNode;  // the root is safe: standing still is
+  // The node safe to end at closest to the goal; without one, the node of
+  // the largest margin.
+  NodeId refuge = kNoNode;
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < tree_.size(); ++i) {
+    const auto id = static_cast<NodeId>(i);
+    const double m = standing_margin(id);
+    const double d = (tree_.node(id).pose.position() - goal_).norm();
+    if (m > 0.0 ? d < closest : closest == std::numeric_limits<double>::infinity() && m > best) {
+      if (m > 0.0) closest = d;
+      best = std::max(best, m);
+      refuge = id;
+    }
+  }
+  return refuge;
 }
 
 Plan ClfRrtStar::solve(const StopCondition& stop) {
@@ -286,13 +340,34 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
   if (best_goal_node_ != kNoNode) {
     plan = make_plan(best_goal_node_, PlanStatus::kExact, "");
   } else {
+    // Rewires may have changed the closest node's time (moving obstacles).
+    if (!safe_to_end(closest_node_)) {
+      closest_node_ = 0;
+      for (std::size_t i = 1; i < tree_.size(); ++i) {
+        const auto id = static_cast<NodeId>(i);
+        if ((tree_.node(id).pose.position() - goal_).norm() <
+                (tree_.node(closest_node_).pose.position() - goal_).norm() &&
+            safe_to_end(id))
+          closest_node_ = id;
+      }
+    }
     const double d_root = (tree_.node(0).pose.position() - goal_).norm();
     const double d_close = (tree_.node(closest_node_).pose.position() - goal_).norm();
     if (cancelled) {
       plan = make_plan(closest_node_, PlanStatus::kCancelled,
                        "cancelled after " + std::to_string(iterations_) +
                            " iterations before reaching the goal");
-    } else if (closest_node_ != 0 && d_close < d_root) {
+    } else if (const NodeId refuge = closest_node_ == 0 ? refuge_node() : kNoNode;
+               refuge != kNoNode) {
+      plan = make_plan(refuge, PlanStatus::kApproximate,
+                       "no node the robot may stand at keeps its distance from the moving "
+                       "obstacles until the horizon; the plan goes to the one that keeps the "
+                       "most (" +
+                           format_value(standing_margin(refuge)) + " m against " +
+                           format_value(standing_margin(0)) + " m at the start)");
+    } else if (closest_node_ != 0 && (d_close < d_root || !safe_to_end(0))) {
+      // (A root a moving obstacle will reach: any node safe to end at is
+      // better than standing there.)
       plan = make_plan(closest_node_, PlanStatus::kApproximate,
                        "no path reached the goal within " + format_value(params_.goal_tolerance) +
                            " m; the closest reachable node is " + format_value(d_close) +

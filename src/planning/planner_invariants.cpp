@@ -21,6 +21,8 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
   if (n == 0) return std::nullopt;
   if (levels_.size() != n) return std::string("clearance levels do not match the tree size");
   if (commands_.size() != n) return std::string("node commands do not match the tree size");
+  if (times_.size() != n) return std::string("node times do not match the tree size");
+  if (times_[0] != 0.0) return "root: time " + format_value(times_[0]) + " != 0";
   // The clearance ratchet, recomputed from the root down: the root's level
   // from the map, every edge tested from its parent's recomputed level.
   const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
@@ -86,6 +88,25 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
     if (level[i] != levels_[i]) {
       return "node " + std::to_string(i) + ": clearance level " + format_value(levels_[i]) +
              " != " + format_value(level[i]) + " recomputed along its path";
+    }
+    if (!(times_[i] > times_[static_cast<std::size_t>(node.parent)])) {
+      return "node " + std::to_string(i) + ": time " + format_value(times_[i]) +
+             " is not after its parent's " +
+             format_value(times_[static_cast<std::size_t>(node.parent)]);
+    }
+    // Moving obstacles: a node within the horizon is where its edge ends,
+    // which keeps the distance at the node's time (planner.hpp).
+    if (params_.mover_horizon > 0.0 && times_[i] <= params_.mover_horizon) {
+      for (std::size_t m = 0; m < movers_.size(); ++m) {
+        const Vec2 q = movers_[m].position + times_[i] * movers_[m].velocity;
+        const double gap = (node.pose.position() - q).norm();
+        const double need = std::min(mover_requirement(m, times_[i]), mover_floors_[m]);
+        if (!(gap > need)) {
+          return "node " + std::to_string(i) + " at time " + format_value(times_[i]) + " s is " +
+                 format_value(gap) + " m from moving obstacle " + std::to_string(m) +
+                 ", which needs " + format_value(need) + " m";
+        }
+      }
     }
     if (params_.metric == EdgeCostMetric::kArcLength) {
       // The effort-weighted length can never be shorter than the path.

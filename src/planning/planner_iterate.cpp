@@ -49,6 +49,28 @@ Vec2 ClfRrtStar::sample() {
         std::atan2(d.y, d.x) + rng_.uniform(-params_.sector_half_angle, params_.sector_half_angle);
     const double radius = rng_.uniform(0.0, d.norm() + 1.0);
     p = root + radius * Vec2{std::cos(bearing), std::sin(bearing)};
+  } else if (u < params_.goal_bias + params_.gaussian_probability + params_.route_probability +
+                     params_.sector_probability + params_.mover_probability &&
+             !movers_.empty() && params_.mover_horizon > 0.0) {
+    // Beside a moving obstacle's predicted way, where the robot may stand
+    // aside until the horizon: at a random time, on a random side, at least
+    // the distance it needs then.
+    const std::size_t i = rng_.uniform_index(movers_.size());
+    const MovingObstacle& m = movers_[i];
+    const double tau = rng_.uniform(0.0, params_.mover_horizon);
+    const double speed = m.velocity.norm();
+    const Vec2 along = speed > 1e-6 ? (1.0 / speed) * m.velocity : Vec2{1.0, 0.0};
+    // Three in four on the root's side of its way (stepping aside), the rest
+    // on the far side (passing behind it).
+    const Vec2 rel = root - m.position;
+    const double root_side = along.x * rel.y - along.y * rel.x >= 0.0 ? 0.5 : -0.5;
+    const double angle = speed > 1e-6 ? (rng_.uniform01() < 0.75 ? root_side : -root_side) * kPi
+                                      : rng_.uniform(-kPi, kPi);
+    const Vec2 side{std::cos(angle) * along.x - std::sin(angle) * along.y,
+                    std::sin(angle) * along.x + std::cos(angle) * along.y};
+    const double offset = mover_requirement(i, params_.mover_horizon) +
+                          std::abs(rng_.normal(0.0, params_.gaussian_sigma));
+    p = m.position + tau * m.velocity + offset * side;
   } else {
     p = {rng_.uniform(g.origin.x, g.origin.x + g.size_x()),
          rng_.uniform(g.origin.y, g.origin.y + g.size_y())};

@@ -37,10 +37,14 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
     }
     parent = insert(parent, edge_a_);
   }
+
   // Every new path goes through the first unreached waypose: the root keeps
   // it as its only child, so the robot's current target does not jump.
+  // Among moving obstacles the kept branch is a start, not a constraint:
+  // the way it takes may be the one they are about to block, so new paths
+  // may leave the root in any direction.
   warm_started_ = true;
-  anchored_ = true;
+  anchored_ = movers_.empty();
   update_best();
   return status;
 }
@@ -50,7 +54,7 @@ void ClfRrtStar::update_best() {
   double best_cost = std::numeric_limits<double>::infinity();
   for (NodeId id : goal_nodes_) {
     const Node& n = tree_.node(id);
-    if ((n.pose.position() - goal_).norm() > params_.goal_tolerance) continue;
+    if ((n.pose.position() - goal_).norm() > params_.goal_tolerance || !safe_to_end(id)) continue;
     if (n.cost < best_cost || (n.cost == best_cost && id < best)) {
       best_cost = n.cost;
       best = id;

@@ -65,6 +65,67 @@ bool ClfRrtStar::collision_free(std::span<const Pose2> samples, double& level) c
   return true;
 }
 
+bool ClfRrtStar::clear_of_movers(const clf::Rollout& r, double t0) const noexcept {
+  if (movers_.empty() || !(params_.mover_horizon > 0.0)) return true;
+  const double s0 = r.samples.front().t;
+  for (std::size_t k = 0; k + 1 < r.samples.size(); ++k) {
+    const double ta = t0 + (r.samples[k].t - s0);
+    if (ta >= params_.mover_horizon) break;
+    const double tb = t0 + (r.samples[k + 1].t - s0);
+    const Pose2& pa = r.samples[k].pose;
+    const Pose2& pb = r.samples[k + 1].pose;
+    const Vec2 a = pa.position();
+    const Vec2 b = pb.position();
+    const double turn = std::abs(angle_difference(pb.theta, pa.theta));
+    const double sagitta = 0.125 * (b - a).norm() * std::min(turn, kPi);
+    for (std::size_t i = 0; i < movers_.size(); ++i) {
+      const MovingObstacle& m = movers_[i];
+      // Relative positions at both ends; both move linearly in between.
+      const Vec2 ra = a - (m.position + ta * m.velocity);
+      const Vec2 rb = b - (m.position + tb * m.velocity);
+      const Vec2 d = rb - ra;
+      const double len2 = d.squared_norm();
+      const double u = len2 > 0.0 ? std::clamp(-(ra.x * d.x + ra.y * d.y) / len2, 0.0, 1.0) : 0.0;
+      const double gap = (ra + u * d).norm();
+      const double need = std::min(mover_requirement(i, tb) + sagitta, mover_floors_[i]);
+      if (!(gap > need)) return false;
+    }
+  }
+  return true;
+}
+
+double ClfRrtStar::standing_margin(Vec2 p, double t0, std::size_t i) const noexcept {
+  if (!(params_.mover_horizon > 0.0) || t0 >= params_.mover_horizon)
+    return std::numeric_limits<double>::infinity();
+  // f(tau) = |p - q(tau)| - R(tau) changes at most |v| + growth per second:
+  // sampled every dt, it stays above its samples less half a step of that in
+  // between.
+  constexpr double dt = 0.1;
+  const MovingObstacle& m = movers_[i];
+  const double slack = 0.5 * dt * (m.velocity.norm() + params_.mover_growth);
+  const auto steps = static_cast<int>(std::ceil((params_.mover_horizon - t0) / dt));
+  double margin = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= steps; ++k) {
+    const double tau = std::min(params_.mover_horizon, t0 + k * dt);
+    margin =
+        std::min(margin, (p - (m.position + tau * m.velocity)).norm() - mover_requirement(i, tau));
+  }
+  return margin - slack;
+}
+
+double ClfRrtStar::standing_margin(NodeId id) const noexcept {
+  double margin = std::numeric_limits<double>::infinity();
+  const Vec2 p = tree_.node(id).pose.position();
+  const double t0 = times_[static_cast<std::size_t>(id)];
+  for (std::size_t i = 0; i < movers_.size(); ++i)
+    margin = std::min(margin, standing_margin(p, t0, i));
+  return margin;
+}
+
+bool ClfRrtStar::safe_to_end(NodeId id) const noexcept {
+  return standing_margin(id) > 0.0;
+}
+
 double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutSample& b,
                                 double& distance, double& traversability,
                                 double& integrand) const noexcept {
@@ -143,7 +204,8 @@ bool ClfRrtStar::connect(const Start& start, Vec2 to, double max_length, Reach r
   for (const auto& sample : rollout_.samples) out.samples.push_back(sample.pose);
   out.level = start.level;
   out.command = rollout_.final_command;
-  return collision_free(out.samples, out.level);
+  out.time = start.time + (rollout_.samples.back().t - rollout_.samples.front().t);
+  return collision_free(out.samples, out.level) && clear_of_movers(rollout_, start.time);
 }
 
 NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
@@ -152,13 +214,15 @@ NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
                                    node_traversability(p));
   levels_.push_back(edge.level);
   commands_.push_back(edge.command);
+  times_.push_back(edge.time);
   domains_.push_back(std::numeric_limits<double>::infinity());
   index_.insert(id, p);
   if ((p - goal_).norm() <= params_.goal_tolerance) {
     goal_nodes_.push_back(id);
     consider_goal(id);
   }
-  if ((p - goal_).norm() < (tree_.node(closest_node_).pose.position() - goal_).norm())
+  if ((p - goal_).norm() < (tree_.node(closest_node_).pose.position() - goal_).norm() &&
+      safe_to_end(id))
     closest_node_ = id;
   return id;
 }
@@ -168,7 +232,7 @@ void ClfRrtStar::consider_goal(NodeId id) {
   // edges end exactly at their targets), so the best goal node can be kept
   // incrementally.
   const Node& n = tree_.node(id);
-  if ((n.pose.position() - goal_).norm() > params_.goal_tolerance) return;
+  if ((n.pose.position() - goal_).norm() > params_.goal_tolerance || !safe_to_end(id)) return;
   if (best_goal_node_ == kNoNode || n.cost < tree_.node(best_goal_node_).cost ||
       (n.cost == tree_.node(best_goal_node_).cost && id < best_goal_node_)) {
     best_goal_node_ = id;

@@ -271,13 +271,16 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
         distance_to_path(previous->trajectory, estimate.position()) <= c_.system.follow_tolerance;
     // A tree that found nothing yet keeps growing while the robot stands
     // still at its root (anytime across cycles), instead of starting over.
+    // (Not among moving obstacles: the tree was tested against where they
+    // were.)
     const bool resume =
-        !keep && unsolved_root_ &&
+        !keep && unsolved_root_ && predicted_.empty() && movers_.empty() &&
         (unsolved_root_->position() - estimate.position()).norm() < c_.system.resume_distance &&
         std::abs(angle_difference(unsolved_root_->theta, estimate.theta)) <
             c_.system.resume_angle &&
         (unsolved_goal_ - sub->goal).norm() < 1e-6;
     planner_.set_start_command(robot_command_);
+    planner_.set_moving_obstacles(predicted_);
     const planning::PlanStatus ready =
         resume ? planning::PlanStatus::kReady
         : keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)

@@ -34,7 +34,10 @@ SimResult run_lockstep(const SimConfig& c, const ProgressSink& progress) {
     const Pose2 estimate = robot.estimate(true_pose);
     if (t >= next_plan) {
       next_plan += dt_plan;
-      if (!movers.empty()) navigator.set_movers(movers.discs(t, estimate.position()));
+      if (!movers.empty()) {
+        const std::vector<map::Disc>& discs = movers.discs(t, estimate.position());
+        navigator.set_movers(discs, movers.predicted());
+      }
       planning::StopCondition stop = c.system.cycle_stop();
       stop.max_iterations = c.system.planner_iterations;
       PlanStep step = navigator.plan(t, estimate, navigator.reactive_state(), stop);

@@ -52,6 +52,7 @@ SimulatedMovers::SimulatedMovers(const SimConfig& c, const TrueWorld& truth)
                                   c.system.time_limit, Rng(c.seed).derive(0x6D6F76).seed())),
       rng_(Rng(c.seed).derive(0x747261)) {
   discs_.reserve(movers_.size());
+  predicted_.reserve(movers_.size());
   in_contact_.assign(movers_.size(), false);
   tracks_.resize(movers_.size());
   for (std::size_t i = 0; i < movers_.size(); ++i) tracks_[i].radius = movers_[i].radius();
@@ -61,9 +62,11 @@ SimulatedMovers::SimulatedMovers(const SimConfig& c, const TrueWorld& truth)
 
 const std::vector<map::Disc>& SimulatedMovers::discs(double t, Vec2 robot) {
   discs_.clear();
+  predicted_.clear();
   for (const reactive::TrackedObject& o : track(t, robot)) {
     // Where the track says the mover is now, and where it goes next.
     const Vec2 now = o.position + (t - o.stamp) * o.velocity;
+    predicted_.push_back({now, o.velocity, o.radius});
     discs_.push_back({now, o.radius,
                       clipped_sweep(now, c_.tracking.horizon * o.velocity,
                                     o.radius + c_.robot.footprint_radius, robot)});

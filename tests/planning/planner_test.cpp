@@ -841,7 +841,7 @@ TEST(Planner, AnEmptyRouteSamplesAsWithoutOne) {
   EXPECT_TRUE(planner.route().empty());
   PlannerParams p;
   p.route_probability = 0.5;
-  EXPECT_NE(p.validate()->find("route_probability = 1.15 is invalid"), std::string::npos);
+  EXPECT_NE(p.validate()->find("mover_probability = 1.25 is invalid"), std::string::npos);
 }
 
 }  // namespace

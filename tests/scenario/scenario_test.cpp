@@ -312,9 +312,9 @@ tracking: {latency: 0.1, horizon: 2}
   EXPECT_NE(error_of("  {radius: 1}\n").find("expected a list"), std::string::npos);
 }
 
-// Issue 17: six random walkers in a lab. With the filter the robot has no
-// contact with them and none with the walls; without it, it has some (the
-// same seeds, the same walkers). The run record counts them apart from
+// Issue 17: six random walkers in a lab. With the filter and the planner
+// planning in time the robot has no contact with them and none with the
+// walls; without both, it has some (the same seeds, the same walkers). The run record counts them apart from
 // collisions, and the result keeps their paths for drawing.
 TEST(Scenario, TheSafetyFilterKeepsTheRobotOffTheMovers) {
   Scenario s = load_scenario(kSource + "/scenarios/movers_lab_crowd.yaml");
@@ -333,6 +333,7 @@ TEST(Scenario, TheSafetyFilterKeepsTheRobotOffTheMovers) {
     EXPECT_EQ(record.mover_contacts, std::optional<std::size_t>(0));
     system::SimConfig off = on;
     off.reactive.safety.filter = false;
+    off.planner.mover_horizon = 0.0;
     contacts_off += system::run_lockstep(off).mover_contacts;
   }
   EXPECT_GT(contacts_off, 0u);

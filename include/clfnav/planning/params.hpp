@@ -38,6 +38,9 @@ struct PlannerParams {
   /// way to the goal); without a route, a route sample is a sector sample.
   double route_probability{0.15};
   double route_sigma{0.1};
+  /// Among moving obstacles (set_moving_obstacles), samples beside their
+  /// predicted ways; without them, this share is uniform.
+  double mover_probability{0.1};
   double sector_half_angle{kPi / 4};
   // Extension and steering (Sec. IV-B-7).
   /// Steer and Extend roll out the robot's motion as the reactive loop makes
@@ -105,6 +108,14 @@ struct PlannerParams {
   /// until they have reached it (the ratchet of planner.hpp); the rest of the
   /// tree keeps the margin.
   double clearance_margin{0.15};
+  /// Moving obstacles (ClfRrtStar::set_moving_obstacles): every edge keeps
+  /// footprint + the obstacle's radius + mover_margin + mover_growth tau
+  /// from where the obstacle is predicted (constant velocity) at the time
+  /// tau the edge's rollout is there, for tau up to mover_horizon after the
+  /// root (0: moving obstacles are not planned against).
+  double mover_horizon{4.0};
+  double mover_margin{0.15};
+  double mover_growth{0.05};
 
   static constexpr std::string_view kSection = "planner";
   template <class Self, class V>
@@ -115,7 +126,7 @@ struct PlannerParams {
     v.number("gaussian_sigma", p.gaussian_sigma, "m", open_closed(0, 10),
              "std dev of Gaussian samples");
     v.number("sector_probability", p.sector_probability, "1", closed(0, 1),
-             "probability of a sample in the sector towards the goal (the four probabilities sum "
+             "probability of a sample in the sector towards the goal (the five probabilities sum "
              "to at most 1)");
     v.number("sector_half_angle", p.sector_half_angle, "rad", open_closed(0, kPi),
              "half-angle of that sector around the start-goal bearing");
@@ -124,6 +135,9 @@ struct PlannerParams {
              "(without one: in the sector)");
     v.number("route_sigma", p.route_sigma, "m", open_closed(0, 10),
              "standard deviation of route samples");
+    v.number("mover_probability", p.mover_probability, "1", closed(0, 1),
+             "probability of a sample beside a moving obstacle's predicted way, where the robot "
+             "may stand aside (without moving obstacles: uniform)");
     v.number("domain_radius", p.domain_radius, "m", closed(0, 50),
              "a node whose Extend was blocked takes only samples this close (dynamic domain; "
              "0: off)");
@@ -176,6 +190,14 @@ struct PlannerParams {
     v.number("clearance_margin", p.clearance_margin, "m", closed(0, 1),
              "edges keep this clearance beyond the footprint; a start with less leaves through "
              "clearances that do not decrease until they reach it");
+    v.number("mover_horizon", p.mover_horizon, "s", closed(0, 60),
+             "edges keep their distance from moving obstacles where they are predicted at the "
+             "edge's planned time, up to this long after the root (0: off)");
+    v.number("mover_margin", p.mover_margin, "m", closed(0, 2),
+             "distance kept beyond the footprint and a moving obstacle's radius");
+    v.number("mover_growth", p.mover_growth, "m/s", closed(0, 2),
+             "the kept distance grows this fast with the planned time (the prediction's "
+             "uncertainty)");
   }
 
   /// Empty when valid; otherwise names the field and value.

@@ -35,6 +35,27 @@
 /// node and the tree is the one of a planner without the ratchet. Rewires and
 /// re-steered subtrees recompute q from the new parent along every edge and
 /// validate each edge with it; warm_start() applies it to the kept branch.
+///
+/// Moving obstacles (set_moving_obstacles; the next step of the paper's
+/// Sec. VII, planned in time). Every node has the time tau its path from the
+/// root takes, the sum of its edges' rollout times (the reactive loop's
+/// motion, model_reactive). Along every edge, each segment between samples,
+/// from tau_a to tau_b, tau_a < mover_horizon, keeps from each obstacle,
+/// predicted at constant velocity, a distance above R(tau_b) + the segment's
+/// sagitta, R(tau) = footprint + radius + mover_margin + mover_growth tau;
+/// both move linearly over the segment, so the distance is that of the
+/// origin from the segment of their relative positions (exact for the
+/// chord). A plan ends where the robot then stands: a node is a plan's end
+/// (the goal set, or the closest node of an approximate plan) only when
+/// standing there from its time to mover_horizon keeps more than R
+/// (safe_to_end, standing_margin > 0). An obstacle the root is closer to
+/// than R(0) already is a threat: edges need only keep out of contact with
+/// it (footprint + radius; where the root is in contact already, the root's
+/// distance less 1 mm: they may not close in). When no node closer
+/// to the goal is safe to end at and the root is not either, the plan goes
+/// to the refuge: the node safe to end at closest to the goal, else the
+/// node of the largest standing margin, if larger than the root's. Rewires and warm starts re-steer
+/// from the new parents' times, so every edge is tested at the times its path has.
 
 #include <atomic>
 #include <chrono>
@@ -61,6 +82,15 @@
 #include <clfnav/planning/tree.hpp>
 
 namespace clfnav::planning {
+
+/// A moving obstacle as the planner predicts it: a disc of @p radius at
+/// @p position at the root's time (the problem's start), moving at the
+/// constant @p velocity.
+struct MovingObstacle {
+  Vec2 position;
+  Vec2 velocity;
+  double radius{0.0};  ///< [m]
+};
 
 /// When solve() stops: whichever comes first.
 struct StopCondition {
@@ -115,7 +145,10 @@ class ClfRrtStar {
   /// of the old tree is dropped. The goal may differ from the previous
   /// plan's. If the new map blocks the prefix (robot -> that waypose), the
   /// tree starts afresh (warm_started() is false); a later edge it blocks
-  /// cuts the branch there (stats().warm_cut). Returns as reset().
+  /// cuts the branch there (stats().warm_cut). With moving obstacles set,
+  /// the kept branch does not hold new paths: they may leave the root in
+  /// any direction (the way it takes may be the one the obstacles are
+  /// about to block). Returns as reset().
   PlanStatus warm_start(const map::LocalMap& local, const Pose2& robot, Vec2 goal,
                         std::uint64_t seed, const Plan& previous, std::size_t first_unreached);
 
@@ -126,6 +159,15 @@ class ClfRrtStar {
   /// std::invalid_argument for a non-finite point.
   void set_route(std::span<const Vec2> route);
   [[nodiscard]] std::span<const Vec2> route() const noexcept { return route_; }
+
+  /// The moving obstacles of the next reset() or warm_start(), predicted
+  /// from its start (see the file comment); empty: none. Kept until set
+  /// again. Throws std::invalid_argument for a non-finite value or a
+  /// negative radius.
+  void set_moving_obstacles(std::span<const MovingObstacle> obstacles);
+  [[nodiscard]] std::span<const MovingObstacle> moving_obstacles() const noexcept {
+    return movers_;
+  }
 
   /// Called on the solving thread with every improved path solve() publishes
   /// (the snapshot latest() returns), while the tree keeps growing; empty: none.
@@ -151,6 +193,27 @@ class ClfRrtStar {
   [[nodiscard]] double clearance_level(NodeId id) const noexcept {
     return levels_[static_cast<std::size_t>(id)];
   }
+  /// [s] the time the path from the root to node @p id takes (the sum of
+  /// its edges' rollout times).
+  [[nodiscard]] double node_time(NodeId id) const noexcept {
+    return times_[static_cast<std::size_t>(id)];
+  }
+  /// [m] the distance every edge keeps from moving obstacle @p i at planned
+  /// time @p tau, without an edge's sagitta (see the file comment).
+  [[nodiscard]] double mover_requirement(std::size_t i, double tau) const noexcept;
+  /// Whether a plan may end at node @p id: standing at it from its time to
+  /// mover_horizon keeps the distance from every moving obstacle (always
+  /// true without them).
+  [[nodiscard]] bool safe_to_end(NodeId id) const noexcept;
+  /// [m] how much more than it needs node @p id keeps from the moving
+  /// obstacles while the robot stands there from its time to mover_horizon
+  /// (the smallest excess, less the sampling's bound; +inf without them):
+  /// safe_to_end() is standing_margin() > 0.
+  [[nodiscard]] double standing_margin(NodeId id) const noexcept;
+  /// ... of a robot standing at @p p from planned time @p t0, against moving
+  /// obstacle @p i alone.
+  [[nodiscard]] double standing_margin(Vec2 p, double t0, std::size_t i) const noexcept;
+
   /// [m] N = footprint_radius + half a cell diagonal + clearance_margin on
   /// the current local map (0 before reset()).
   [[nodiscard]] double clearance_normal() const noexcept;
@@ -178,6 +241,7 @@ class ClfRrtStar {
     Pose2 pose;
     double level{0.0};
     BodyCommand command;
+    double time{0.0};  ///< [s] planned time since the root.
   };
   struct Edge {
     std::vector<Pose2> samples;
@@ -185,12 +249,13 @@ class ClfRrtStar {
     double traversability{0.0};
     double level{0.0};    ///< [m] clearance level q after the last cell (the child's).
     BodyCommand command;  ///< the command at the last sample (the child's).
+    double time{0.0};     ///< [s] planned time at the last sample (the child's).
     [[nodiscard]] double cost() const noexcept { return distance + traversability; }
-    [[nodiscard]] Start end() const { return {samples.back(), level, command}; }
+    [[nodiscard]] Start end() const { return {samples.back(), level, command, time}; }
   };
   [[nodiscard]] Start start_of(NodeId id) const {
     const auto i = static_cast<std::size_t>(id);
-    return {tree_.node(id).pose, levels_[i], commands_[i]};
+    return {tree_.node(id).pose, levels_[i], commands_[i], times_[i]};
   }
 
   PlanStatus validate_endpoints(const Pose2& start, Vec2 goal);
@@ -213,6 +278,9 @@ class ClfRrtStar {
   /// True when every sample passes the ratchet from @p level (the parent's
   /// q); @p level returns with the q after the last cell.
   bool collision_free(std::span<const Pose2> samples, double& level) const noexcept;
+  /// True when the rollout @p r, starting at planned time @p t0, keeps its
+  /// distance from every moving obstacle (see the file comment).
+  bool clear_of_movers(const clf::Rollout& r, double t0) const noexcept;
   /// Adds the distance part and k_t T of the rollout segment @p a -> @p b to
   /// @p distance and @p traversability; returns their sum.
   /// @p integrand chains the cost integrand from segment to segment (see
@@ -223,6 +291,10 @@ class ClfRrtStar {
   NodeId insert(NodeId parent, Edge& edge);
   void rewire(NodeId from, NodeId target);
   void update_best();
+  /// With moving obstacles and a root not safe_to_end(): the node safe to
+  /// end at closest to the goal, else the node of the largest
+  /// standing_margin() if larger than the root's; else kNoNode.
+  [[nodiscard]] NodeId refuge_node() const noexcept;
   void consider_goal(NodeId id);
   void publish(double elapsed);
   Plan make_plan(NodeId last, PlanStatus status, std::string reason) const;
@@ -250,14 +322,19 @@ class ClfRrtStar {
   std::vector<double> levels_;         ///< [m] q of every node, by NodeId.
   std::vector<double> domains_;        ///< [m] dynamic domain of every node (inf: none).
   std::vector<BodyCommand> commands_;  ///< the robot's command at every node, by NodeId.
+  std::vector<double> times_;          ///< [s] planned time of every node, by NodeId.
   BodyCommand start_command_;          ///< ... at the root (set_start_command).
   PlanStatus last_status_{PlanStatus::kInvalidStart};
   bool warm_started_{false};
   bool anchored_{false};  ///< warm-started: the root's only child is the kept waypose.
   Snapshot<Plan> published_;
   ImprovementHook on_improvement_;
-  std::vector<Vec2> route_;           ///< sampling guide (set_route()), empty: none.
-  std::vector<double> route_length_;  ///< [m] length along route_ up to each point.
+  std::vector<Vec2> route_;             ///< sampling guide (set_route()), empty: none.
+  std::vector<double> route_length_;    ///< [m] length along route_ up to each point.
+  std::vector<MovingObstacle> movers_;  ///< set_moving_obstacles().
+  /// [m] per obstacle: what edges need of a threat (see the file comment),
+  /// else +inf (validate_endpoints()).
+  std::vector<double> mover_floors_;
   // Scratch reused across iterations.
   clf::Rollout rollout_;
   Edge edge_a_, edge_b_;

@@ -68,11 +68,15 @@ class PlanningCycle {
   /// the cycle (on the calling thread; an exact returned plan has the cost
   /// of the last of them), so that a real-time runner can hand it over at once.
   using PlanSink = std::function<void(std::shared_ptr<const planning::Plan>)>;
-  /// The moving obstacles perception sees for the next run()s' local maps
-  /// (copied). The global layer never sees them: its memory is of the
-  /// static world.
-  void set_movers(std::span<const map::Disc> movers) {
-    movers_.assign(movers.begin(), movers.end());
+  /// The moving obstacles perception sees for the next run()s (copied): as
+  /// @p discs in the local maps, and as @p predicted for the planner, which
+  /// keeps its distance from them in time (planning::MovingObstacle, their
+  /// positions at the next run()'s time). The global layer never sees them:
+  /// its memory is of the static world.
+  void set_movers(std::span<const map::Disc> discs,
+                  std::span<const planning::MovingObstacle> predicted) {
+    movers_.assign(discs.begin(), discs.end());
+    predicted_.assign(predicted.begin(), predicted.end());
   }
 
   std::shared_ptr<const planning::Plan> run(double t, const Pose2& estimate, Vec2 goal,
@@ -123,7 +127,8 @@ class PlanningCycle {
   planning::ClfRrtStar planner_;
   map::LocalMapBuilder builder_;
   map::LocalMap local_;
-  std::vector<map::Disc> movers_;  ///< set_movers().
+  std::vector<map::Disc> movers_;                    ///< set_movers().
+  std::vector<planning::MovingObstacle> predicted_;  ///< set_movers().
   std::optional<GlobalLayer> global_;
   planning::Plan last_plan_;
   std::optional<Vec2> previous_subgoal_;

@@ -12,6 +12,7 @@
 
 #include <clfnav/core/random.hpp>
 #include <clfnav/map/local_map.hpp>
+#include <clfnav/planning/planner.hpp>
 #include <clfnav/reactive/safety.hpp>
 #include <clfnav/system/components.hpp>
 #include <clfnav/system/config.hpp>
@@ -44,6 +45,11 @@ class SimulatedMovers {
   /// The movers tracked at time @p t from @p robot, as discs swept over the
   /// next tracking.horizon seconds (for a local map built then).
   [[nodiscard]] const std::vector<map::Disc>& discs(double t, Vec2 robot);
+  /// The same tracks as the last discs(), for the planner: where each is
+  /// predicted at that call's time, its velocity and radius.
+  [[nodiscard]] const std::vector<planning::MovingObstacle>& predicted() const noexcept {
+    return predicted_;
+  }
   /// The tracks the reactive loop has at time @p t for a robot at @p robot:
   /// each mover within range as measured tracking.latency ago, with noise,
   /// nearest first, at most reactive::kMaxTrackedObjects.
@@ -60,6 +66,7 @@ class SimulatedMovers {
   const SimConfig& c_;
   std::vector<worlds::MoverPath> movers_;
   std::vector<map::Disc> discs_;
+  std::vector<planning::MovingObstacle> predicted_;
   std::vector<reactive::TrackedObject> tracked_;
   std::vector<bool> in_contact_;
   std::vector<MoverTrack> tracks_;

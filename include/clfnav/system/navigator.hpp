@@ -74,8 +74,12 @@ class Navigator {
   /// improved as PlanningCycle::run. The cycle is recorded.
   PlanStep plan(double t, const Pose2& estimate, const ReactiveState& state,
                 const planning::StopCondition& stop, const PlanningCycle::PlanSink& improved = {});
-  /// The moving obstacles perception sees, for the next plan steps' local maps.
-  void set_movers(std::span<const map::Disc> movers) { planning_.set_movers(movers); }
+  /// The moving obstacles perception sees, for the next plan steps (as
+  /// PlanningCycle::set_movers).
+  void set_movers(std::span<const map::Disc> discs,
+                  std::span<const planning::MovingObstacle> predicted) {
+    planning_.set_movers(discs, predicted);
+  }
   /// The planning cycle (for the plan step's thread: e.g. the tree to draw).
   [[nodiscard]] const PlanningCycle& planning() const noexcept { return planning_; }
 
