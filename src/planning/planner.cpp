@@ -264,7 +264,7 @@ double ClfRrtStar::mover_requirement(std::size_t i, double tau) const noexcept {
 }
 
 NodeId ClfRrtStar::refuge_node() const noexcept {
-  if (movers_.empty()) return kNoNode;
+  if (!in_time()) return kNoNode;
   double best = standing_margin(0);
   if (best > 0.0) return kNoNode;  // the root is safe: standing still is
   // The node safe to end at closest to the goal; without one, the node of

@@ -51,7 +51,7 @@ Vec2 ClfRrtStar::sample() {
     p = root + radius * Vec2{std::cos(bearing), std::sin(bearing)};
   } else if (u < params_.goal_bias + params_.gaussian_probability + params_.route_probability +
                      params_.sector_probability + params_.mover_probability &&
-             !movers_.empty() && params_.mover_horizon > 0.0) {
+             in_time()) {
     // Beside a moving obstacle's predicted way, where the robot may stand
     // aside until the horizon: at a random time, on a random side, at least
     // the distance it needs then.

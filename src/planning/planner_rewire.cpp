@@ -65,7 +65,7 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
     index_.move(p.id, old_position, tree_.node(p.id).pose.position());
     consider_goal(p.id);
   }
-  if (best_moved && !movers_.empty() && !safe_to_end(best_goal_node_)) update_best();
+  if (best_moved && in_time() && !safe_to_end(best_goal_node_)) update_best();
 }
 
 }  // namespace clfnav::planning

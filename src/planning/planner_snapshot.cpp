@@ -44,7 +44,7 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
   // the way it takes may be the one they are about to block, so new paths
   // may leave the root in any direction.
   warm_started_ = true;
-  anchored_ = movers_.empty();
+  anchored_ = !in_time();
   update_best();
   return status;
 }

@@ -66,7 +66,7 @@ bool ClfRrtStar::collision_free(std::span<const Pose2> samples, double& level) c
 }
 
 bool ClfRrtStar::clear_of_movers(const clf::Rollout& r, double t0) const noexcept {
-  if (movers_.empty() || !(params_.mover_horizon > 0.0)) return true;
+  if (!in_time()) return true;
   const double s0 = r.samples.front().t;
   for (std::size_t k = 0; k + 1 < r.samples.size(); ++k) {
     const double ta = t0 + (r.samples[k].t - s0);

@@ -227,6 +227,16 @@ TEST(PlannerMovers, AWarmStartAmongMoversLetsNewPathsLeaveTheRootAnyWay) {
   EXPECT_TRUE(planner.warm_started());
   EXPECT_GT(children_of_root(planner), 1U);
   EXPECT_FALSE(planner.check_invariants().has_value()) << *planner.check_invariants();
+  // Off (mover_horizon 0), the obstacle changes nothing: anchored again.
+  PlannerParams off;
+  off.mover_horizon = 0.0;
+  ClfRrtStar blind(off, clf::ClfParams{}, RobotParams{});
+  blind.set_moving_obstacles(std::span<const MovingObstacle>(&far, 1));
+  ASSERT_EQ(blind.warm_start(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, 6, previous, 1),
+            PlanStatus::kReady);
+  (void)blind.solve(iterations(400));
+  EXPECT_TRUE(blind.warm_started());
+  EXPECT_EQ(children_of_root(blind), 1U);
 }
 
 TEST(PlannerMovers, RejectsObstaclesThatAreNotFinite) {

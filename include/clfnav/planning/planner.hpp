@@ -291,6 +291,11 @@ class ClfRrtStar {
   NodeId insert(NodeId parent, Edge& edge);
   void rewire(NodeId from, NodeId target);
   void update_best();
+  /// Whether the planner plans against moving obstacles: some are set and
+  /// mover_horizon > 0.
+  [[nodiscard]] bool in_time() const noexcept {
+    return !movers_.empty() && params_.mover_horizon > 0.0;
+  }
   /// With moving obstacles and a root not safe_to_end(): the node safe to
   /// end at closest to the goal, else the node of the largest
   /// standing_margin() if larger than the root's; else kNoNode.
