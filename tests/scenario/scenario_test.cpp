@@ -314,8 +314,8 @@ tracking: {latency: 0.1, horizon: 2}
 
 // Issue 17: six random walkers in a lab. With the filter and the planner
 // planning in time the robot has no contact with them and none with the
-// walls; without both, it has some (the same seeds, the same walkers). The run record counts them apart from
-// collisions, and the result keeps their paths for drawing.
+// walls; without both, it has some (the same seeds, the same walkers). The run record counts them
+// apart from collisions, and the result keeps their paths for drawing.
 TEST(Scenario, TheSafetyFilterKeepsTheRobotOffTheMovers) {
   Scenario s = load_scenario(kSource + "/scenarios/movers_lab_crowd.yaml");
   const LoadedWorld w = load_world(s);
