@@ -359,12 +359,18 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
                            " iterations before reaching the goal");
     } else if (const NodeId refuge = closest_node_ == 0 ? refuge_node() : kNoNode;
                refuge != kNoNode) {
-      plan = make_plan(refuge, PlanStatus::kApproximate,
-                       "no node the robot may stand at keeps its distance from the moving "
-                       "obstacles until the horizon; the plan goes to the one that keeps the "
-                       "most (" +
-                           format_value(standing_margin(refuge)) + " m against " +
-                           format_value(standing_margin(0)) + " m at the start)");
+      const double margin = standing_margin(refuge);
+      plan = make_plan(
+          refuge, PlanStatus::kApproximate,
+          (margin > 0.0
+               ? std::string("the start is in a moving obstacle's way and no node closer to the "
+                             "goal may stand until the horizon; the plan goes to the one closest "
+                             "to the goal that may (")
+               : std::string("no node the robot may stand at keeps its distance from the moving "
+                             "obstacles until the horizon; the plan goes to the one that keeps "
+                             "the most (")) +
+              format_value(margin) + " m of margin against " + format_value(standing_margin(0)) +
+              " m at the start)");
     } else if (closest_node_ != 0 && (d_close < d_root || !safe_to_end(0))) {
       // (A root a moving obstacle will reach: any node safe to end at is
       // better than standing there.)
