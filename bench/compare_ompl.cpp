@@ -1,7 +1,14 @@
-// Our CLF-RRT* against OMPL's RRT* (SE(2) with Reeds-Shepp and Dubins
-// curves) on the same local maps, starts, goals and footprint validity
-// check, over many seeds, in one process. Both optimise path length here
-// (ours with k_t = 0 and lateral_weight = 1) so that costs compare.
+// Our CLF-RRT* against OMPL's planners on the same local maps, starts, goals
+// and footprint validity check, over many seeds: the peers an
+// omnidirectional robot's user would pick (RRT*, Informed RRT*, BIT* and
+// RRT# in SE(2) with straight-line motions), and OMPL's RRT* with
+// Reeds-Shepp and Dubins curves (car-like, 0.5 m turning radius). Each runs
+// in a child process (an assertion in OMPL counts as a failed run). Every
+// final and intermediate path is measured by one function, quality(): the
+// length walked along it and the traversability integral of the local map
+// along it (docs/benchmarks.md), not by each planner's own cost. Ours
+// minimises path length here (k_t = 0, lateral_weight = 1), OMPL's planners
+// PathLengthOptimizationObjective.
 //
 // Usage: compare_ompl [--seeds N] [--budget S] [--json FILE]
 #include <algorithm>
@@ -16,16 +23,22 @@
 
 #include <nlohmann/json.hpp>
 #include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTsharp.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <clfnav/map/segment.hpp>
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/scenario/scenario.hpp>
 
@@ -45,12 +58,57 @@ struct Problem {
   double footprint{0.2};
 };
 
-/// One run: improvements over time and work done.
+/// What a path is worth, the same for every planner: the length walked
+/// along it and the traversability integral T of the local map along it.
+struct Quality {
+  double length{0.0};          ///< [m]
+  double traversability{0.0};  ///< [m] T (map::traversability_integral)
+};
+
+/// The one measure of every path (dense samples: our trajectories, OMPL's
+/// paths interpolated at their validity-checking resolution).
+Quality quality(const map::LocalMap& local, std::span<const Pose2> path) {
+  Quality q;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    q.length += (path[i].position() - path[i - 1].position()).norm();
+  q.traversability = map::traversability_integral(local, path);
+  return q;
+}
+
+/// One run: each improved path's time [s] and quality, and the work done.
+/// (OMPL's runs have one entry: the exact solution path at the end, see
+/// run_ompl.)
 struct Run {
-  std::vector<std::pair<double, double>> history;  // (s, path length)
+  std::vector<std::pair<double, Quality>> history;
+  double first_solution{std::numeric_limits<double>::quiet_NaN()};  ///< [s]
   double iterations_per_second{0.0};
   bool crashed{false};  ///< the planner aborted (OMPL 1.5's Dubins asserts on some inputs)
 };
+
+enum class Peer { kClf, kRrtStar, kInformedRrtStar, kBitStar, kRrtSharp, kReedsShepp, kDubins };
+constexpr Peer kPeers[] = {Peer::kClf,     Peer::kRrtStar,  Peer::kInformedRrtStar,
+                           Peer::kBitStar, Peer::kRrtSharp, Peer::kReedsShepp,
+                           Peer::kDubins};
+
+const char* name_of(Peer p) {
+  switch (p) {
+    case Peer::kClf:
+      return "clfnav CLF-RRT*";
+    case Peer::kRrtStar:
+      return "OMPL RRT* SE(2)";
+    case Peer::kInformedRrtStar:
+      return "OMPL Informed RRT* SE(2)";
+    case Peer::kBitStar:
+      return "OMPL BIT* SE(2)";
+    case Peer::kRrtSharp:
+      return "OMPL RRT# SE(2)";
+    case Peer::kReedsShepp:
+      return "OMPL RRT* Reeds-Shepp";
+    case Peer::kDubins:
+      return "OMPL RRT* Dubins";
+  }
+  return "?";
+}
 
 Problem make_problem(const std::string& scenario) {
   const scenario::Scenario s =
@@ -72,6 +130,11 @@ Run run_ours(const Problem& p, std::uint64_t seed, double budget) {
   planning::PlannerParams params;
   params.k_t = 0.0;
   params.lateral_weight = 1.0;
+  // The validity test OMPL gets (the footprint disc overlaps no blocked
+  // square) without our margin for the biped's tracking error; the planner
+  // still keeps footprint + half a cell diagonal from blocked cells' centres,
+  // a little more than OMPL's test (planner.hpp).
+  params.clearance_margin = 0.0;
   RobotParams robot;
   robot.footprint_radius = p.footprint;
   planning::ClfRrtStar planner(params, clf::ClfParams{}, robot);
@@ -79,21 +142,83 @@ Run run_ours(const Problem& p, std::uint64_t seed, double budget) {
   if (planner.reset(p.local, p.start, p.goal, seed) != planning::PlanStatus::kReady) return run;
   planning::StopCondition stop;
   stop.time_budget = budget;
+  // The improved plans as published (snapshots: keeping one costs a
+  // pointer); measured after the run, off the clock.
+  std::vector<std::pair<double, std::shared_ptr<const planning::Plan>>> improved;
+  improved.reserve(256);
   const auto t0 = std::chrono::steady_clock::now();
+  planner.set_on_improvement([&improved, t0](const std::shared_ptr<const planning::Plan>& plan) {
+    improved.emplace_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), plan);
+  });
   const planning::Plan plan = planner.solve(stop);
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  run.history = plan.cost_history;
+  for (const auto& [t, snapshot] : improved)
+    run.history.emplace_back(t, quality(p.local, snapshot->trajectory));
+  if (!run.history.empty()) run.first_solution = run.history.front().first;
   run.iterations_per_second = static_cast<double>(plan.iterations) / elapsed;
   return run;
 }
 
-Run run_ompl(const Problem& p, std::uint64_t seed, double budget, bool reeds_shepp) {
-  ompl::RNG::setSeed(seed == 0 ? 1 : static_cast<std::uint_fast32_t>(seed));
+/// The goal as every planner here has it: within 0.3 m of the goal
+/// position, any heading (ours: PlannerParams::goal_tolerance). Sampleable
+/// (8 headings), for BIT* and Informed RRT*.
+class PositionGoal : public ob::GoalSampleableRegion {
+ public:
+  PositionGoal(const ob::SpaceInformationPtr& si, Vec2 goal)
+      : ob::GoalSampleableRegion(si), goal_(goal) {
+    setThreshold(0.3);
+  }
+  double distanceGoal(const ob::State* s) const override {
+    const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+    return std::hypot(se2->getX() - goal_.x, se2->getY() - goal_.y);
+  }
+  void sampleGoal(ob::State* s) const override {
+    auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+    se2->setXY(goal_.x, goal_.y);
+    se2->setYaw(rng_.uniformReal(-kPi, kPi));
+  }
+  /// Goal states per problem (BIT* and RRT*'s input states take each as a
+  /// vertex, as many as there are: a few headings, not an endless stream).
+  unsigned int maxSampleCount() const override { return 8; }
+
+ private:
+  Vec2 goal_;
+  mutable ompl::RNG rng_;
+};
+
+ob::StateSpacePtr make_space(Peer peer) {
   constexpr double kTurningRadius = 0.5;
-  ob::StateSpacePtr space =
-      reeds_shepp ? ob::StateSpacePtr(std::make_shared<ob::ReedsSheppStateSpace>(kTurningRadius))
-                  : ob::StateSpacePtr(std::make_shared<ob::DubinsStateSpace>(kTurningRadius, true));
+  if (peer == Peer::kReedsShepp) return std::make_shared<ob::ReedsSheppStateSpace>(kTurningRadius);
+  if (peer == Peer::kDubins) return std::make_shared<ob::DubinsStateSpace>(kTurningRadius, true);
+  return std::make_shared<ob::SE2StateSpace>();  // straight lines: a holonomic robot
+}
+
+ob::PlannerPtr make_planner(Peer peer, const ob::SpaceInformationPtr& si) {
+  switch (peer) {
+    case Peer::kInformedRrtStar:
+      return std::make_shared<og::InformedRRTstar>(si);
+    case Peer::kBitStar:
+      return std::make_shared<og::BITstar>(si);
+    case Peer::kRrtSharp:
+      return std::make_shared<og::RRTsharp>(si);
+    default:
+      return std::make_shared<og::RRTstar>(si);
+  }
+}
+
+/// The planner's iterations, where it counts them (BIT* counts batches and
+/// edges instead: NaN).
+double iterations_of(const ob::PlannerPtr& planner) {
+  if (const auto* r = dynamic_cast<const og::RRTstar*>(planner.get()))
+    return static_cast<double>(r->numIterations());
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+Run run_ompl(const Problem& p, std::uint64_t seed, double budget, Peer peer) {
+  ompl::RNG::setSeed(seed == 0 ? 1 : static_cast<std::uint_fast32_t>(seed));
+  ob::StateSpacePtr space = make_space(peer);
   const map::GridGeometry& g = p.local.geometry();
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, g.origin.x);
@@ -110,50 +235,62 @@ Run run_ompl(const Problem& p, std::uint64_t seed, double budget, bool reeds_she
   });
   // Check motions every 2.5 cm (the resolution is a fraction of the extent).
   ss.getSpaceInformation()->setStateValidityCheckingResolution(0.025 / space->getMaximumExtent());
-  ob::ScopedState<ob::SE2StateSpace> start(space), goal(space);
+  ob::ScopedState<ob::SE2StateSpace> start(space);
   start->setXY(p.start.x, p.start.y);
   start->setYaw(p.start.theta);
-  goal->setXY(p.goal.x, p.goal.y);
-  goal->setYaw(std::atan2(p.goal.y - p.start.y, p.goal.x - p.start.x));
-  ss.setStartAndGoalStates(start, goal, 0.3);
-  auto planner = std::make_shared<og::RRTstar>(ss.getSpaceInformation());
+  const ob::SpaceInformationPtr si = ss.getSpaceInformation();
+  ss.setStartState(start);
+  ss.setGoal(std::make_shared<PositionGoal>(si, p.goal));
+  const ob::PlannerPtr planner = make_planner(peer, si);
   ss.setPlanner(planner);
-  ss.setOptimizationObjective(
-      std::make_shared<ob::PathLengthOptimizationObjective>(ss.getSpaceInformation()));
-  Run run;
+  ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  // The callback's states leave out the start and the goal state (RRT*,
+  // RRT#), so only its time is used: the first solution's. The quality is
+  // that of the exact solution path the run ends with; compare_ompl runs
+  // each checkpoint's budget on its own (main).
+  double first = std::numeric_limits<double>::quiet_NaN();
   const auto t0 = std::chrono::steady_clock::now();
   ss.getProblemDefinition()->setIntermediateSolutionCallback(
-      [&run, t0](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost cost) {
-        const double t =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (run.history.empty() || cost.value() < run.history.back().second)
-          run.history.emplace_back(t, cost.value());
+      [&first, t0](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost) {
+        if (std::isnan(first))
+          first = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       });
   ss.setup();
   const ob::PlannerStatus status = ss.solve(budget);
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (status != ob::PlannerStatus::EXACT_SOLUTION)
-    run.history.clear();  // approximate does not count
-  run.iterations_per_second = planner->numIterations() / elapsed;
+  Run run;
+  if (status == ob::PlannerStatus::EXACT_SOLUTION) {  // approximate does not count
+    og::PathGeometric path = ss.getSolutionPath();
+    path.interpolate();  // at the validity-checking resolution: curves are curves
+    std::vector<Pose2> poses;
+    for (const ob::State* s : path.getStates()) {
+      const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+      poses.push_back({se2->getX(), se2->getY(), se2->getYaw()});
+    }
+    run.first_solution = std::isnan(first) ? elapsed : first;
+    run.history.emplace_back(elapsed, quality(p.local, poses));
+  }
+  run.iterations_per_second = iterations_of(planner) / elapsed;
   return run;
 }
 
 /// Runs OMPL in a child process so that an assertion in OMPL (seen with
 /// its Dubins space) counts as a failed run instead of ending the benchmark.
-Run run_ompl_isolated(const Problem& p, std::uint64_t seed, double budget, bool reeds_shepp) {
+Run run_ompl_isolated(const Problem& p, std::uint64_t seed, double budget, Peer peer) {
   int fd[2];
-  if (pipe(fd) != 0) return run_ompl(p, seed, budget, reeds_shepp);
+  if (pipe(fd) != 0) return run_ompl(p, seed, budget, peer);
   const pid_t pid = fork();
   if (pid == 0) {
     close(fd[0]);
-    const Run run = run_ompl(p, seed, budget, reeds_shepp);
+    const Run run = run_ompl(p, seed, budget, peer);
     const std::size_t n = run.history.size();
     [[maybe_unused]] ssize_t w = write(fd[1], &run.iterations_per_second, sizeof(double));
+    w = write(fd[1], &run.first_solution, sizeof(double));
     w = write(fd[1], &n, sizeof(n));
-    for (const auto& [t, c] : run.history) {
-      w = write(fd[1], &t, sizeof(double));
-      w = write(fd[1], &c, sizeof(double));
+    for (const auto& [t, q] : run.history) {
+      const double values[3] = {t, q.length, q.traversability};
+      w = write(fd[1], values, sizeof(values));
     }
     close(fd[1]);
     _exit(0);
@@ -162,12 +299,12 @@ Run run_ompl_isolated(const Problem& p, std::uint64_t seed, double budget, bool 
   Run run;
   std::size_t n = 0;
   bool ok = read(fd[0], &run.iterations_per_second, sizeof(double)) == sizeof(double) &&
+            read(fd[0], &run.first_solution, sizeof(double)) == sizeof(double) &&
             read(fd[0], &n, sizeof(n)) == sizeof(n);
   for (std::size_t i = 0; ok && i < n; ++i) {
-    double t = 0.0, c = 0.0;
-    ok = read(fd[0], &t, sizeof(double)) == sizeof(double) &&
-         read(fd[0], &c, sizeof(double)) == sizeof(double);
-    if (ok) run.history.emplace_back(t, c);
+    double values[3] = {0.0, 0.0, 0.0};
+    ok = read(fd[0], values, sizeof(values)) == static_cast<ssize_t>(sizeof(values));
+    if (ok) run.history.push_back({values[0], {values[1], values[2]}});
   }
   close(fd[0]);
   int status = 0;
@@ -179,12 +316,13 @@ Run run_ompl_isolated(const Problem& p, std::uint64_t seed, double budget, bool 
   return run;
 }
 
-double cost_at(const Run& run, double t) {
-  double c = std::numeric_limits<double>::quiet_NaN();
-  for (const auto& [time, cost] : run.history) {
-    if (time <= t) c = cost;
+/// The quality of the best path by time @p t (NaN parts when none yet).
+Quality quality_at(const Run& run, double t) {
+  Quality q{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  for (const auto& [time, value] : run.history) {
+    if (time <= t) q = value;
   }
-  return c;
+  return q;
 }
 
 /// Median and quartiles of the finite values (NaN when none).
@@ -227,43 +365,79 @@ int main(int argc, char** argv) {
                                            "berlin_street.yaml"};
   std::vector<Problem> problems;
   for (const auto& s : scenarios) problems.push_back(make_problem(s));
-  const char* planners[] = {"clfnav CLF-RRT*", "OMPL RRT* Reeds-Shepp", "OMPL RRT* Dubins"};
   nlohmann::json out;
   out["seeds"] = seeds;
   out["budget_s"] = budget;
   out["checkpoints_s"] = kCheckpoints;
+  out["quality"] =
+      "length: metres walked along the path; traversability: the local map's T along it "
+      "(map::traversability_integral); both from compare_ompl's quality()";
+  out["runs"] = nlohmann::json::array();
   std::printf(
-      "| planner | problem | success | first solution [ms] | iterations/s | cost@20ms | cost@50ms "
-      "| cost@200ms | cost@1000ms |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
-  for (int k = 0; k < 3; ++k) {
+      "| planner | problem | success | first solution [ms] | iterations/s | length@20ms | "
+      "length@50ms | length@200ms | length@1000ms | T@1000ms |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  for (const Peer peer : kPeers) {
     for (const Problem& p : problems) {
-      std::vector<double> first, rate;
+      std::vector<double> first, rate, final_t;
       std::vector<std::vector<double>> at(std::size(kCheckpoints));
       int success = 0;
       int crashes = 0;
       for (int s = 0; s < seeds; ++s) {
         const auto seed = static_cast<std::uint64_t>(s + 1);
-        const Run run =
-            k == 0 ? run_ours(p, seed, budget) : run_ompl_isolated(p, seed, budget, k == 1);
-        crashes += run.crashed ? 1 : 0;
+        // The quality at each checkpoint: ours from the plans it published
+        // by then; OMPL's from a run with that budget (the last is the full
+        // budget's run, which gives the first solution and the rate).
+        std::vector<Quality> at_checkpoint;
+        Run run;
+        if (peer == Peer::kClf) {
+          run = run_ours(p, seed, budget);
+          for (const double c : kCheckpoints) at_checkpoint.push_back(quality_at(run, c));
+        } else {
+          for (const double c : kCheckpoints) {
+            run = run_ompl_isolated(p, seed, std::min(c, budget), peer);
+            at_checkpoint.push_back(quality_at(run, c + 1.0));  // the run's end, within c
+            crashes += run.crashed ? 1 : 0;
+          }
+        }
+        if (peer == Peer::kClf) crashes += run.crashed ? 1 : 0;
         if (!run.history.empty()) {
           ++success;
-          first.push_back(1e3 * run.history.front().first);
+          first.push_back(1e3 * run.first_solution);
         }
         rate.push_back(run.iterations_per_second);
         for (std::size_t c = 0; c < std::size(kCheckpoints); ++c)
-          at[c].push_back(cost_at(run, kCheckpoints[c]));
+          at[c].push_back(at_checkpoint[c].length);
+        final_t.push_back(at_checkpoint.back().traversability);
+        // Every run, so that the table can be recomputed.
+        nlohmann::json r;
+        r["planner"] = name_of(peer);
+        r["problem"] = p.name;
+        r["seed"] = seed;
+        r["success"] = !run.history.empty();
+        r["aborted"] = run.crashed;
+        r["first_solution_s"] = run.first_solution;
+        r["iterations_per_second"] = run.iterations_per_second;
+        r["at_checkpoints"] = nlohmann::json::array();  // [length m, traversability m] or nulls
+        for (const Quality& q : at_checkpoint)
+          r["at_checkpoints"].push_back({q.length, q.traversability});
+        if (peer == Peer::kClf) {
+          r["history"] = nlohmann::json::array();  // [time s, length m, traversability m]
+          for (const auto& [t, q] : run.history)
+            r["history"].push_back({t, q.length, q.traversability});
+        }
+        out["runs"].push_back(r);
       }
       const auto fq = quartiles(first);
       const auto rq = quartiles(rate);
+      const auto tq = quartiles(final_t);
       const std::string crash_note =
           crashes > 0 ? " (" + std::to_string(crashes) + " aborted)" : "";
-      std::printf("| %s | %s | %d/%d%s | %.2f [%.2f, %.2f] | %.0f [%.0f, %.0f] |", planners[k],
+      std::printf("| %s | %s | %d/%d%s | %.2f [%.2f, %.2f] | %.0f [%.0f, %.0f] |", name_of(peer),
                   p.name.c_str(), success, seeds, crash_note.c_str(), fq.median, fq.q1, fq.q3,
                   rq.median, rq.q1, rq.q3);
       nlohmann::json row;
-      row["planner"] = planners[k];
+      row["planner"] = name_of(peer);
       row["problem"] = p.name;
       row["success"] = success;
       row["aborted"] = crashes;
@@ -272,14 +446,15 @@ int main(int argc, char** argv) {
       for (std::size_t c = 0; c < std::size(kCheckpoints); ++c) {
         const auto q = quartiles(at[c]);
         std::printf(" %.2f [%.2f, %.2f] (%zu) |", q.median, q.q1, q.q3, q.count);
-        row["cost_at_" + std::to_string(static_cast<int>(kCheckpoints[c] * 1000)) + "ms"] = {
+        row["length_at_" + std::to_string(static_cast<int>(kCheckpoints[c] * 1000)) + "ms"] = {
             q.q1, q.median, q.q3, q.count};
       }
-      std::printf("\n");
+      std::printf(" %.3f [%.3f, %.3f] |\n", tq.median, tq.q1, tq.q3);
+      row["traversability_at_1000ms"] = {tq.q1, tq.median, tq.q3, tq.count};
       std::fflush(stdout);
       out["rows"].push_back(row);
     }
   }
-  if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
+  if (!json_path.empty()) std::ofstream(json_path) << out.dump(1) << "\n";
   return 0;
 }

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -185,8 +186,18 @@ TEST(Realtime, AStalledPlannerIsNeverFollowedPastThePlanAge) {
   EXPECT_NEAR(median(stats.tick_period_us.items()), 1e6 / 300.0, 0.2 * 1e6 / 300.0);
   EXPECT_GE(stats.planner_skipped_cycles,
             static_cast<std::size_t>(kStall * c.system.planner_rate) - 1);
-  EXPECT_LE(stats.planner_skipped_cycles,
-            static_cast<std::size_t>(kStall * c.system.planner_rate) + 1);
+  // At most the periods between the cycles that ran, less those cycles: a
+  // loaded machine (sanitizers, a busy CI) skips some besides the stall, and
+  // those count too (the first cycle starts at t = 0, period 0).
+  const double period = 1.0 / c.system.planner_rate;
+  std::size_t between = 0;
+  for (std::size_t i = 0; i + 1 < r.cycles.size(); ++i) {
+    const auto a = static_cast<std::size_t>(std::floor(r.cycles[i].t / period));
+    const auto b = static_cast<std::size_t>(std::floor(r.cycles[i + 1].t / period));
+    if (b > a) between += b - a - 1;
+  }
+  between += static_cast<std::size_t>(std::floor(r.cycles.front().t / period));
+  EXPECT_LE(stats.planner_skipped_cycles, between);
   EXPECT_EQ(loop_timing(stats).planner_skipped_cycles, stats.planner_skipped_cycles);
 }
 
