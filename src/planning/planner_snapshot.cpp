@@ -37,7 +37,6 @@ PlanStatus ClfRrtStar::warm_start(const map::LocalMap& local, const Pose2& robot
     }
     parent = insert(parent, edge_a_);
   }
-
   // Every new path goes through the first unreached waypose: the root keeps
   // it as its only child, so the robot's current target does not jump.
   // Among moving obstacles the kept branch is a start, not a constraint:

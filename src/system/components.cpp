@@ -274,7 +274,7 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     // (Not among moving obstacles: the tree was tested against where they
     // were.)
     const bool resume =
-        !keep && unsolved_root_ && predicted_.empty() && movers_.empty() &&
+        !keep && unsolved_root_ && movers_.empty() &&
         (unsolved_root_->position() - estimate.position()).norm() < c_.system.resume_distance &&
         std::abs(angle_difference(unsolved_root_->theta, estimate.theta)) <
             c_.system.resume_angle &&

@@ -54,8 +54,9 @@
 /// distance less 1 mm: they may not close in). When no node closer
 /// to the goal is safe to end at and the root is not either, the plan goes
 /// to the refuge: the node safe to end at closest to the goal, else the
-/// node of the largest standing margin, if larger than the root's. Rewires and warm starts re-steer
-/// from the new parents' times, so every edge is tested at the times its path has.
+/// node of the largest standing margin, if larger than the root's. Rewires
+/// and warm starts re-steer from the new parents' times, so every edge is
+/// tested at the times its path has.
 
 #include <atomic>
 #include <chrono>
