@@ -128,15 +128,17 @@ if(NOT CLFNAV_BUILD_ROS STREQUAL "OFF" AND NOT (CLFNAV_BUILD_ROS STREQUAL "AUTO"
   set(CATKIN_ENABLE_TESTING OFF CACHE BOOL "catkin's own test targets (clfnav has its own)")
   # Install the node only, not catkin's workspace setup files (the Debian package).
   set(CATKIN_INSTALL_INTO_PREFIX_ROOT FALSE)
+  set(clfnav_ros_components roscpp geometry_msgs nav_msgs visualization_msgs std_msgs tf2_ros
+      tf2_geometry_msgs actionlib move_base_msgs)
   if(CLFNAV_BUILD_ROS STREQUAL "AUTO")
-    find_package(catkin QUIET COMPONENTS roscpp geometry_msgs nav_msgs visualization_msgs std_msgs)
+    find_package(catkin QUIET COMPONENTS ${clfnav_ros_components})
   else()
-    find_package(catkin REQUIRED COMPONENTS roscpp geometry_msgs nav_msgs visualization_msgs std_msgs)
+    find_package(catkin REQUIRED COMPONENTS ${clfnav_ros_components})
   endif()
   if(catkin_FOUND)
     add_subdirectory(ros)
   else()
-    message(STATUS "ROS node off (catkin roscpp not found)")
+    message(STATUS "ROS node off (catkin with ${clfnav_ros_components} not found)")
   endif()
 endif()
 

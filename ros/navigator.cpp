@@ -2,6 +2,7 @@
 // Navigator interface (ros/navigator.hpp).
 #include "navigator.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -10,12 +11,69 @@
 #include <stdexcept>
 #include <thread>
 
+#include <clfnav/global/cost_to_go.hpp>
 #include <clfnav/runtime/realtime.hpp>
 #include <clfnav/scenario/scenario.hpp>
+#include <clfnav/system/global_layer.hpp>
 
 namespace clfnav_ros {
 
 using namespace clfnav;
+
+namespace {
+
+Occupancy occupancy_of(const map::GridGeometry& g) {
+  Occupancy o;
+  o.resolution = g.resolution;
+  o.origin_x = g.origin.x;
+  o.origin_y = g.origin.y;
+  o.width = g.width;
+  o.height = g.height;
+  o.data.assign(g.cell_count(), -1);
+  return o;
+}
+
+/// The local map's classes and traversability cost as occupancy values.
+Occupancy local_occupancy(const map::LocalMap& local, double blocked_cost) {
+  if (local.empty()) return {};
+  Occupancy o = occupancy_of(local.geometry());
+  const auto classes = local.classes();
+  const auto cost = local.cost();
+  for (std::size_t i = 0; i < o.data.size(); ++i) {
+    switch (classes[i]) {
+      case map::CellClass::kFree:
+        o.data[i] = static_cast<std::int8_t>(std::clamp(
+            std::lround(99.0 * static_cast<double>(cost[i]) / std::max(blocked_cost, 1e-9)), 0L,
+            99L));
+        break;
+      case map::CellClass::kUnknown:
+        o.data[i] = -1;
+        break;
+      default:
+        o.data[i] = 100;
+    }
+  }
+  return o;
+}
+
+/// The cost-to-go as occupancy values (0 .. 99 for 0 .. the largest finite value).
+Occupancy field_occupancy(const global::CostToGoField& field) {
+  Occupancy o = occupancy_of(field.geometry());
+  const auto values = field.values();
+  double largest = 0.0;
+  for (const double v : values)
+    if (std::isfinite(v)) largest = std::max(largest, v);
+  for (std::size_t i = 0; i < o.data.size(); ++i) {
+    if (!field.passable(i))
+      o.data[i] = 100;
+    else if (std::isfinite(values[i]))
+      o.data[i] = static_cast<std::int8_t>(
+          largest > 0.0 ? std::clamp(std::lround(99.0 * values[i] / largest), 0L, 99L) : 0L);
+  }
+  return o;
+}
+
+}  // namespace
 
 struct Navigator::Impl final : runtime::RobotLink {
   scenario::Scenario scenario;
@@ -23,10 +81,13 @@ struct Navigator::Impl final : runtime::RobotLink {
   std::optional<map::GridMap> map;
   std::optional<std::pair<Pose2, std::chrono::steady_clock::time_point>> pose;
   std::function<void(const Command&)> command_callback;
-  std::function<void(const std::string&, const std::string&)> finished_callback;
+  std::function<void(std::uint64_t, const std::string&, const std::string&)> finished_callback;
   PlanView view;
-  std::vector<Vec2> subgoals;
-  runtime::RunClock clock;  ///< the running mission's clock.
+  std::optional<std::chrono::steady_clock::time_point> cost_to_go_drawn;
+  std::uint64_t field_revision_drawn{0};  ///< the field revision last drawn (this mission).
+  std::uint64_t missions{0};  ///< missions started.
+  double blocked_cost{10.0};  ///< the terrain's, for the local map's colours.
+  runtime::RunClock clock;    ///< the running mission's clock.
   std::atomic<bool> cancel{false};
   std::jthread mission;
 
@@ -49,23 +110,51 @@ struct Navigator::Impl final : runtime::RobotLink {
                                                                    : 0});
     }
   }
-  bool wants_tree() const override { return true; }
   void cycle(const system::CycleRecord& record, const std::shared_ptr<const planning::Plan>& plan,
-             const std::vector<std::vector<Vec2>>& tree) override {
+             const system::PlanningCycle& planning) override {
+    // Drawn outside the lock (the planning thread's own state), stored under it.
+    std::vector<std::array<double, 2>> segments;
+    for (const auto& edge : system::tree_edges(planning.planner().tree())) {
+      for (std::size_t i = 1; i < edge.size(); ++i) {
+        segments.push_back({edge[i - 1].x, edge[i - 1].y});
+        segments.push_back({edge[i].x, edge[i].y});
+      }
+    }
+    Occupancy local = local_occupancy(planning.local_map(), blocked_cost);
+    std::vector<std::array<double, 2>> global_path;
+    std::optional<Occupancy> field;
+    std::uint64_t revision = 0;
+    if (const system::GlobalLayer* global = planning.global()) {
+      const global::CostToGoField& f = global->field();
+      for (const Vec2& p : f.path_from(record.pose.position(), 20000))
+        global_path.push_back({p.x, p.y});
+      revision = f.revision();
+      const auto now = std::chrono::steady_clock::now();
+      bool due = false;
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        due = f.valid() && revision != field_revision_drawn &&
+              (!cost_to_go_drawn || now - *cost_to_go_drawn >= std::chrono::seconds(1));
+        if (due) cost_to_go_drawn = now;
+      }
+      if (due) field = field_occupancy(f);
+    }
     const std::lock_guard<std::mutex> lock(mutex);
     view.status = std::string(planning::to_string(record.status));
+    ++view.cycle;
     if (plan) {
       view.trajectory.clear();
       view.wayposes.clear();
       for (const Pose2& p : plan->trajectory) view.trajectory.push_back({p.x, p.y, p.theta});
       for (const Pose2& p : plan->wayposes) view.wayposes.push_back({p.x, p.y, p.theta});
     }
-    view.tree_segments.clear();
-    for (const auto& edge : tree) {
-      for (std::size_t i = 1; i < edge.size(); ++i) {
-        view.tree_segments.push_back({edge[i - 1].x, edge[i - 1].y});
-        view.tree_segments.push_back({edge[i].x, edge[i].y});
-      }
+    view.tree_segments = std::move(segments);
+    view.local_map = std::move(local);
+    view.global_path = std::move(global_path);
+    if (field) {
+      view.cost_to_go = std::move(*field);
+      field_revision_drawn = revision;
+      ++view.cost_to_go_revision;
     }
     if (record.subgoal &&
         (view.subgoals.empty() || std::hypot(view.subgoals.back()[0] - record.goal.x,
@@ -116,35 +205,58 @@ void Navigator::set_map(const Grid& grid) {
   impl_->map = std::move(m);
 }
 
-void Navigator::set_pose(const Pose& pose) {
+void Navigator::set_pose(const Pose& pose, double age) {
   const Pose2 p{pose.x, pose.y, pose.yaw};
-  if (!p.is_finite()) return;  // never act on a non-finite pose: it goes stale instead
+  // Never act on a non-finite pose: the last one goes stale instead.
+  if (!p.is_finite() || !std::isfinite(age)) return;
+  const auto measured = std::chrono::steady_clock::now() -
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(std::max(age, 0.0)));
   const std::lock_guard<std::mutex> lock(impl_->mutex);
-  impl_->pose = std::make_pair(p, std::chrono::steady_clock::now());
+  impl_->pose = std::make_pair(p, measured);
 }
 
-bool Navigator::set_goal(double x, double y, std::string& why) {
+bool Navigator::pose(Pose& pose, double& age) const {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (!impl_->pose) return false;
+  const Pose2& p = impl_->pose->first;
+  pose = {p.x, p.y, 0.0, p.theta};
+  age =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->pose->second).count();
+  return true;
+}
+
+std::uint64_t Navigator::set_goal(double x, double y, std::string& why) {
   impl_->stop_mission();
   std::optional<Pose2> start;
+  std::uint64_t id = 0;
   {
     const std::lock_guard<std::mutex> lock(impl_->mutex);
     if (!impl_->map) {
       why = "no map yet";
-      return false;
+      return 0;
     }
     if (!impl_->pose) {
       why = "no pose yet";
-      return false;
+      return 0;
+    }
+    if (!std::isfinite(x) || !std::isfinite(y)) {
+      why = "goal is not finite";
+      return 0;
     }
     start = impl_->pose->first;
-    impl_->view = PlanView{};
-  }
-  if (!std::isfinite(x) || !std::isfinite(y)) {
-    why = "goal is not finite";
-    return false;
+    // A new mission's view; the counters go on, so that a change is never missed.
+    PlanView fresh;
+    fresh.cycle = impl_->view.cycle;
+    fresh.cost_to_go_revision = impl_->view.cost_to_go_revision;
+    impl_->view = std::move(fresh);
+    impl_->cost_to_go_drawn.reset();
+    impl_->field_revision_drawn = 0;
+    impl_->blocked_cost = impl_->scenario.map.terrain.blocked_cost;
+    id = ++impl_->missions;
   }
   impl_->clock = runtime::RunClock();
-  impl_->mission = std::jthread([this, x, y, start = *start] {
+  impl_->mission = std::jthread([this, id, x, y, start = *start] {
     Impl& s = *impl_;
     scenario::LoadedWorld world{*s.map, start, {{x, y}}, s.scenario.map};
     system::SimConfig config;
@@ -164,14 +276,14 @@ bool Navigator::set_goal(double x, double y, std::string& why) {
       reason = e.what();
     }
     s.send(reactive::ReactiveOutput{}, 0.0);  // leave the robot standing
-    std::function<void(const std::string&, const std::string&)> callback;
+    std::function<void(std::uint64_t, const std::string&, const std::string&)> callback;
     {
       const std::lock_guard<std::mutex> lock(s.mutex);
       callback = s.finished_callback;
     }
-    if (callback) callback(status, reason);
+    if (callback) callback(id, status, reason);
   });
-  return true;
+  return id;
 }
 
 void Navigator::cancel() {
@@ -183,7 +295,8 @@ void Navigator::on_command(std::function<void(const Command&)> callback) {
   impl_->command_callback = std::move(callback);
 }
 
-void Navigator::on_finished(std::function<void(const std::string&, const std::string&)> callback) {
+void Navigator::on_finished(
+    std::function<void(std::uint64_t, const std::string&, const std::string&)> callback) {
   const std::lock_guard<std::mutex> lock(impl_->mutex);
   impl_->finished_callback = std::move(callback);
 }

@@ -1,20 +1,32 @@
-// clfnav_node: clfnav's reactive planning system as a ROS 1 node (C++17;
-// sees clfnav only through ros/navigator.hpp).
+// clfnav_node: clfnav's reactive planning system as a ROS 1 node that drops
+// in where move_base was (C++17; sees clfnav only through ros/navigator.hpp).
 //
-// Subscribes: odom (nav_msgs/Odometry) or pose (geometry_msgs/PoseStamped),
-//             map (nav_msgs/OccupancyGrid, obstacles), elevation
-//             (nav_msgs/OccupancyGrid whose cell values times ~elevation_scale
-//             are heights [m]; optional), goal (geometry_msgs/PoseStamped).
-// Publishes:  cmd_vel (geometry_msgs/Twist) at the reactive rate, plan
-//             (nav_msgs/Path) and markers (visualization_msgs/MarkerArray:
-//             the tree and the sub-goals) at the planning rate, status
-//             (std_msgs/String) when a mission ends.
-// Parameters: ~scenario (a scenario YAML for the defaults) and every
-//             scenario key as ~section/key (e.g. ~planner/kappa), with the
-//             same names and defaults as the scenario files (docs/scenario.md).
+// Poses:      tf2 (~global_frame -> ~robot_base_frame, older than
+//             ~transform_tolerance is stale) by default; ~pose_source odom or
+//             pose reads nav_msgs/Odometry on odom or
+//             geometry_msgs/PoseStamped on pose instead.
+// Goals:      the actionlib server move_base (move_base_msgs/MoveBaseAction:
+//             feedback with the pose, SUCCEEDED / ABORTED with the mission's
+//             reason, preemption by a new goal, cancel) and
+//             move_base_simple/goal (geometry_msgs/PoseStamped, sent on as an
+//             action goal, as move_base does); goals in any frame tf2 can
+//             transform into ~global_frame. Only their positions are used.
+// Maps:       map (nav_msgs/OccupancyGrid, obstacles), elevation
+//             (nav_msgs/OccupancyGrid whose values times ~elevation_scale are
+//             heights [m]; optional).
+// Publishes:  cmd_vel (geometry_msgs/Twist) at the reactive rate; at the
+//             planning rate ~local_plan and ~global_plan (nav_msgs/Path),
+//             ~local_costmap and ~global_costmap (nav_msgs/OccupancyGrid: the
+//             local map's traversability, the global layer's cost-to-go),
+//             ~markers (tree, sub-goals); ~current_goal; ~mission_status when a
+//             mission ends.
+// Parameters: ~scenario (a scenario YAML for the defaults), every scenario
+//             key as ~section/key (docs/scenario.md), and the node's own
+//             (docs/ros.md).
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -23,70 +35,28 @@
 #include <utility>
 #include <vector>
 
+#include <actionlib/server/simple_action_server.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
+#include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "navigator.hpp"
+#include "ros_util.hpp"
 
 namespace {
 
-double yaw_of(const geometry_msgs::Quaternion& q) {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
-
-std::string to_text(const XmlRpc::XmlRpcValue& v) {
-  switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeBoolean:
-      return static_cast<bool>(const_cast<XmlRpc::XmlRpcValue&>(v)) ? "true" : "false";
-    case XmlRpc::XmlRpcValue::TypeInt:
-      return std::to_string(static_cast<int>(const_cast<XmlRpc::XmlRpcValue&>(v)));
-    case XmlRpc::XmlRpcValue::TypeDouble: {
-      std::ostringstream s;
-      s.precision(17);
-      s << static_cast<double>(const_cast<XmlRpc::XmlRpcValue&>(v));
-      return s.str();
-    }
-    case XmlRpc::XmlRpcValue::TypeString:
-      return static_cast<std::string>(const_cast<XmlRpc::XmlRpcValue&>(v));
-    default:
-      return "";
-  }
-}
-
-/// Every ~section/key parameter as ("section.key", value): the names of
-/// Navigator::parameter_names(), and any other ~a/b (a typo: the navigator
-/// rejects it, naming the key, instead of ignoring it).
-std::vector<std::pair<std::string, std::string>> scenario_params(const ros::NodeHandle& pnh) {
-  std::vector<std::pair<std::string, std::string>> out;
-  const std::vector<std::string> known = clfnav_ros::Navigator::parameter_names();
-  const auto dotted = [](std::string name) {
-    name[name.find('/')] = '.';
-    return name;
-  };
-  for (const std::string& name : known) {
-    XmlRpc::XmlRpcValue v;
-    if (pnh.getParam(name, v)) out.emplace_back(dotted(name), to_text(v));
-  }
-  std::vector<std::string> names;
-  ros::param::getParamNames(names);
-  const std::string prefix = pnh.getNamespace() + "/";
-  for (const std::string& name : names) {
-    if (name.rfind(prefix, 0) != 0) continue;
-    const std::string rest = name.substr(prefix.size());
-    const std::size_t slash = rest.find('/');
-    if (slash == std::string::npos || rest.find('/', slash + 1) != std::string::npos) continue;
-    if (std::find(known.begin(), known.end(), rest) != known.end()) continue;
-    XmlRpc::XmlRpcValue v;
-    if (ros::param::get(name, v)) out.emplace_back(dotted(rest), to_text(v));
-  }
-  return out;
-}
+using clfnav_ros::quaternion_of;
+using clfnav_ros::scenario_params;
+using clfnav_ros::yaw_of;
 
 /// An RViz marker of @p points (x, y) in namespace @p ns: a LINE_LIST of
 /// lines @p scale wide or a SPHERE_LIST of spheres @p scale across, in
@@ -114,21 +84,87 @@ visualization_msgs::Marker marker(const std_msgs::Header& header, const char* ns
   return m;
 }
 
+nav_msgs::OccupancyGrid grid_message(const std_msgs::Header& header,
+                                     const clfnav_ros::Occupancy& o) {
+  nav_msgs::OccupancyGrid g;
+  g.header = header;
+  g.info.map_load_time = header.stamp;
+  g.info.resolution = static_cast<float>(o.resolution);
+  g.info.width = static_cast<std::uint32_t>(o.width);
+  g.info.height = static_cast<std::uint32_t>(o.height);
+  g.info.origin.position.x = o.origin_x;
+  g.info.origin.position.y = o.origin_y;
+  g.info.origin.orientation.w = 1.0;
+  g.data = o.data;
+  return g;
+}
+
+/// A path through @p points: (x, y, yaw) or (x, y) with the heading of the next segment.
+nav_msgs::Path path_message(const std_msgs::Header& header,
+                            const std::vector<std::array<double, 3>>& points) {
+  nav_msgs::Path path;
+  path.header = header;
+  for (const auto& p : points) {
+    geometry_msgs::PoseStamped ps;
+    ps.header = header;
+    ps.pose.position.x = p[0];
+    ps.pose.position.y = p[1];
+    ps.pose.orientation = quaternion_of(p[2]);
+    path.poses.push_back(ps);
+  }
+  return path;
+}
+nav_msgs::Path path_message(const std_msgs::Header& header,
+                            const std::vector<std::array<double, 2>>& points) {
+  std::vector<std::array<double, 3>> poses;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& a = points[i];
+    const auto& b = points[std::min(i + 1, points.size() - 1)];
+    const auto& c = i + 1 < points.size() ? a : points[i > 0 ? i - 1 : 0];
+    const auto& d = i + 1 < points.size() ? b : a;
+    poses.push_back({a[0], a[1], std::atan2(d[1] - c[1], d[0] - c[0])});
+  }
+  return path_message(header, poses);
+}
+
+using ActionServer = actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>;
+
 class Node {
  public:
-  explicit Node(ros::NodeHandle& nh, ros::NodeHandle& pnh)
-      : navigator_(pnh.param<std::string>("scenario", ""), scenario_params(pnh)) {
-    pnh.param("frame_id", frame_, std::string("map"));
+  Node(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+      : navigator_(pnh.param<std::string>("scenario", ""), scenario_params(pnh)),
+        listener_(buffer_),
+        server_(nh, "move_base", false) {
+    pnh.param("global_frame", global_frame_, std::string("map"));
+    pnh.param("robot_base_frame", base_frame_, std::string("base_link"));
+    pnh.param("transform_tolerance", transform_tolerance_, 0.2);
+    pnh.param("pose_source", pose_source_, std::string("tf"));
     pnh.param("elevation_scale", elevation_scale_, 0.01);
+    const double pose_rate = pnh.param("pose_rate", 100.0);
+    const double feedback_rate = pnh.param("feedback_rate", 5.0);
+    if (pose_source_ != "tf" && pose_source_ != "odom" && pose_source_ != "pose")
+      throw std::invalid_argument("~pose_source = '" + pose_source_ +
+                                  "' is invalid: tf, odom or pose");
+    if (!(transform_tolerance_ > 0.0) || !(pose_rate > 0.0) || !(feedback_rate > 0.0) ||
+        !std::isfinite(elevation_scale_))
+      throw std::invalid_argument(
+          "~transform_tolerance, ~pose_rate and ~feedback_rate must be positive, "
+          "~elevation_scale finite");
     cmd_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
-    path_ = nh.advertise<nav_msgs::Path>("plan", 2, true);
-    markers_ = nh.advertise<visualization_msgs::MarkerArray>("markers", 2);
-    status_ = nh.advertise<std_msgs::String>("status", 10, true);
-    subs_.push_back(nh.subscribe("odom", 10, &Node::on_odom, this));
-    subs_.push_back(nh.subscribe("pose", 10, &Node::on_pose, this));
+    local_plan_ = pnh.advertise<nav_msgs::Path>("local_plan", 2, true);
+    global_plan_ = pnh.advertise<nav_msgs::Path>("global_plan", 2, true);
+    local_costmap_ = pnh.advertise<nav_msgs::OccupancyGrid>("local_costmap", 2);
+    global_costmap_ = pnh.advertise<nav_msgs::OccupancyGrid>("global_costmap", 1, true);
+    markers_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 2);
+    current_goal_ = pnh.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
+    status_ = pnh.advertise<std_msgs::String>("mission_status", 10, true);
+    // A move_base_simple goal becomes an action goal of this node's server.
+    action_goal_ = nh.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
+    if (pose_source_ == "odom") subs_.push_back(nh.subscribe("odom", 10, &Node::on_odom, this));
+    if (pose_source_ == "pose") subs_.push_back(nh.subscribe("pose", 10, &Node::on_pose, this));
     subs_.push_back(nh.subscribe("map", 1, &Node::on_map, this));
     subs_.push_back(nh.subscribe("elevation", 1, &Node::on_elevation, this));
-    subs_.push_back(nh.subscribe("goal", 1, &Node::on_goal, this));
+    subs_.push_back(nh.subscribe("move_base_simple/goal", 1, &Node::on_simple_goal, this));
     navigator_.on_command([this](const clfnav_ros::Command& c) {
       geometry_msgs::Twist t;
       t.linear.x = c.v_x;
@@ -136,27 +172,69 @@ class Node {
       t.angular.z = c.yaw_rate;
       cmd_.publish(t);  // ROS publishers are thread-safe
     });
-    navigator_.on_finished([this](const std::string& status, const std::string& reason) {
-      std_msgs::String s;
-      s.data = reason.empty() ? status : status + ": " + reason;
-      status_.publish(s);
-      ROS_INFO("clfnav: mission %s", s.data.c_str());
-    });
-    timer_ =
-        nh.createTimer(ros::Duration(1.0 / navigator_.planner_rate()), &Node::publish_plan, this);
+    // The mission thread only queues its end: the action server is answered
+    // from a timer (its lock may be held by a callback waiting for that thread).
+    navigator_.on_finished(
+        [this](std::uint64_t id, const std::string& status, const std::string& reason) {
+          const std::lock_guard<std::mutex> lock(mutex_);
+          finished_.push_back({id, status, reason});
+        });
+    server_.registerGoalCallback([this] { on_action_goal(); });
+    server_.registerPreemptCallback([this] { on_preempt(); });
+    server_.start();
+    timers_.push_back(
+        nh.createTimer(ros::Duration(1.0 / navigator_.planner_rate()), &Node::publish_plan, this));
+    timers_.push_back(nh.createTimer(ros::Duration(0.05), &Node::answer_finished, this));
+    timers_.push_back(
+        nh.createTimer(ros::Duration(1.0 / feedback_rate), &Node::publish_feedback, this));
+    if (pose_source_ == "tf")
+      timers_.push_back(nh.createTimer(ros::Duration(1.0 / pose_rate), &Node::poll_tf, this));
+    ROS_INFO("clfnav: move_base action server up; poses from %s (%s -> %s)", pose_source_.c_str(),
+             global_frame_.c_str(), base_frame_.c_str());
   }
   ~Node() { navigator_.cancel(); }  // the mission thread publishes through members
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
  private:
+  struct Finished {
+    std::uint64_t id;
+    std::string status, reason;
+  };
+
+  /// The age [s] of a message stamped @p stamp (0 for an unstamped one).
+  static double age_of(const ros::Time& stamp) {
+    return stamp.isZero() ? 0.0 : std::max((ros::Time::now() - stamp).toSec(), 0.0);
+  }
+  void poll_tf(const ros::TimerEvent&) {
+    geometry_msgs::TransformStamped t;
+    try {
+      t = buffer_.lookupTransform(global_frame_, base_frame_, ros::Time(0));
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN_THROTTLE(2.0, "clfnav: no pose from tf (%s -> %s): %s", global_frame_.c_str(),
+                        base_frame_.c_str(), e.what());
+      return;
+    }
+    const double age = age_of(t.header.stamp);
+    if (age > transform_tolerance_) {
+      // Not passed on: the navigator's pose goes stale and its watchdog stops the robot.
+      ROS_WARN_THROTTLE(2.0, "clfnav: the tf pose is %.3f s old (transform_tolerance %.3f s)", age,
+                        transform_tolerance_);
+      return;
+    }
+    navigator_.set_pose({t.transform.translation.x, t.transform.translation.y,
+                         t.transform.translation.z, yaw_of(t.transform.rotation)},
+                        age);
+  }
   void on_odom(const nav_msgs::Odometry& m) {
     navigator_.set_pose({m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z,
-                         yaw_of(m.pose.pose.orientation)});
+                         yaw_of(m.pose.pose.orientation)},
+                        age_of(m.header.stamp));
   }
   void on_pose(const geometry_msgs::PoseStamped& m) {
     navigator_.set_pose(
-        {m.pose.position.x, m.pose.position.y, m.pose.position.z, yaw_of(m.pose.orientation)});
+        {m.pose.position.x, m.pose.position.y, m.pose.position.z, yaw_of(m.pose.orientation)},
+        age_of(m.header.stamp));
   }
   void on_map(const nav_msgs::OccupancyGrid& m) {
     obstacles_ = m;
@@ -208,52 +286,156 @@ class Node {
       ROS_ERROR("clfnav: map refused: %s", e.what());
     }
   }
-  void on_goal(const geometry_msgs::PoseStamped& m) {
-    std::string why;
-    if (navigator_.set_goal(m.pose.position.x, m.pose.position.y, why)) {
-      ROS_INFO("clfnav: goal (%.2f, %.2f)", m.pose.position.x, m.pose.position.y);
-    } else {
-      ROS_WARN("clfnav: goal refused: %s", why.c_str());
-      std_msgs::String s;
-      s.data = "invalid: " + why;
-      status_.publish(s);
+  void on_simple_goal(const geometry_msgs::PoseStamped& m) {
+    move_base_msgs::MoveBaseActionGoal goal;
+    goal.header.stamp = ros::Time::now();
+    goal.goal_id.stamp = goal.header.stamp;
+    goal.goal.target_pose = m;
+    action_goal_.publish(goal);
+  }
+  /// @p in in ~global_frame (an empty frame is taken as it), or false with @p why.
+  bool to_global(const geometry_msgs::PoseStamped& in, geometry_msgs::PoseStamped& out,
+                 std::string& why) {
+    if (in.header.frame_id.empty() || in.header.frame_id == global_frame_) {
+      out = in;
+      out.header.frame_id = global_frame_;
+      return true;
     }
+    try {
+      geometry_msgs::PoseStamped latest = in;
+      latest.header.stamp = ros::Time(0);  // the latest transform, as RViz's goals need
+      out = buffer_.transform(latest, global_frame_, ros::Duration(transform_tolerance_));
+      return true;
+    } catch (const tf2::TransformException& e) {
+      why = "cannot transform the goal from '" + in.header.frame_id + "' to '" + global_frame_ +
+            "': " + e.what();
+      return false;
+    }
+  }
+  // Goal and preempt callbacks run under the action server's lock.
+  void on_action_goal() {
+    const auto goal = server_.acceptNewGoal();  // a running goal ends PREEMPTED
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      closed_ = true;  // the replaced mission's end is not this goal's
+    }
+    geometry_msgs::PoseStamped target;
+    std::string why;
+    std::uint64_t id = 0;
+    if (to_global(goal->target_pose, target, why))
+      id = navigator_.set_goal(target.pose.position.x, target.pose.position.y, why);
+    if (id == 0) {
+      navigator_.cancel();  // the goal it replaced must not walk on
+      ROS_WARN("clfnav: goal refused: %s", why.c_str());
+      publish_status("invalid: " + why);
+      server_.setAborted(move_base_msgs::MoveBaseResult(), "invalid: " + why);
+      return;
+    }
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      current_ = id;
+      closed_ = false;
+    }
+    current_goal_.publish(target);
+    ROS_INFO("clfnav: goal %llu (%.2f, %.2f) in %s", static_cast<unsigned long long>(id),
+             target.pose.position.x, target.pose.position.y, global_frame_.c_str());
+  }
+  void on_preempt() {
+    if (server_.isNewGoalAvailable()) return;  // on_action_goal() replaces the mission
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      closed_ = true;
+    }
+    navigator_.cancel();  // returns after the stop command
+    ROS_INFO("clfnav: goal cancelled");
+    publish_status("cancelled: by the action client");
+    server_.setPreempted(move_base_msgs::MoveBaseResult(), "cancelled by the action client");
+  }
+  void answer_finished(const ros::TimerEvent&) {
+    std::vector<Finished> mine;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      // Ends of later missions than the current goal's wait for on_action_goal.
+      std::vector<Finished> later;
+      for (Finished& f : finished_) {
+        if (f.id > current_)
+          later.push_back(std::move(f));
+        else if (f.id == current_ && !closed_)
+          mine.push_back(std::move(f));
+      }
+      finished_ = std::move(later);
+      if (!mine.empty()) closed_ = true;
+    }
+    for (const Finished& f : mine) {
+      const std::string text = f.reason.empty() ? f.status : f.status + ": " + f.reason;
+      publish_status(text);
+      ROS_INFO("clfnav: mission %s", text.c_str());
+      if (!server_.isActive()) continue;
+      if (f.status == "completed")
+        server_.setSucceeded(move_base_msgs::MoveBaseResult(), text);
+      else
+        server_.setAborted(move_base_msgs::MoveBaseResult(), text);
+    }
+  }
+  void publish_status(const std::string& text) {
+    std_msgs::String s;
+    s.data = text;
+    status_.publish(s);
+  }
+  void publish_feedback(const ros::TimerEvent&) {
+    clfnav_ros::Pose p;
+    double age = 0.0;
+    if (!server_.isActive() || !navigator_.pose(p, age)) return;
+    move_base_msgs::MoveBaseFeedback feedback;
+    feedback.base_position.header.stamp = ros::Time::now() - ros::Duration(age);
+    feedback.base_position.header.frame_id = global_frame_;
+    feedback.base_position.pose.position.x = p.x;
+    feedback.base_position.pose.position.y = p.y;
+    feedback.base_position.pose.position.z = p.z;
+    feedback.base_position.pose.orientation = quaternion_of(p.yaw);
+    server_.publishFeedback(feedback);
   }
   void publish_plan(const ros::TimerEvent&) {
     const clfnav_ros::PlanView v = navigator_.plan_view();
-    if (v.status.empty()) return;
-    const ros::Time now = ros::Time::now();
-    nav_msgs::Path path;
-    path.header.stamp = now;
-    path.header.frame_id = frame_;
-    for (const auto& p : v.trajectory) {
-      geometry_msgs::PoseStamped ps;
-      ps.header = path.header;
-      ps.pose.position.x = p[0];
-      ps.pose.position.y = p[1];
-      ps.pose.orientation.z = std::sin(0.5 * p[2]);
-      ps.pose.orientation.w = std::cos(0.5 * p[2]);
-      path.poses.push_back(ps);
+    if (v.status.empty() || v.cycle == last_cycle_) return;
+    last_cycle_ = v.cycle;
+    std_msgs::Header header;
+    header.stamp = ros::Time::now();
+    header.frame_id = global_frame_;
+    local_plan_.publish(path_message(header, v.trajectory));
+    global_plan_.publish(path_message(header, v.global_path));
+    if (!v.local_map.data.empty()) local_costmap_.publish(grid_message(header, v.local_map));
+    if (v.cost_to_go_revision != 0 && v.cost_to_go_revision != cost_to_go_revision_) {
+      cost_to_go_revision_ = v.cost_to_go_revision;
+      global_costmap_.publish(grid_message(header, v.cost_to_go));
     }
-    path_.publish(path);
     visualization_msgs::MarkerArray markers;
-    markers.markers.push_back(marker(path.header, "clfnav_tree",
-                                     visualization_msgs::Marker::LINE_LIST, 0.01,
-                                     {0.45f, 0.85f, 1.0f, 0.6f}, v.tree_segments));
-    markers.markers.push_back(marker(path.header, "clfnav_subgoals",
+    markers.markers.push_back(marker(header, "clfnav_tree", visualization_msgs::Marker::LINE_LIST,
+                                     0.01, {0.45f, 0.85f, 1.0f, 0.6f}, v.tree_segments));
+    markers.markers.push_back(marker(header, "clfnav_subgoals",
                                      visualization_msgs::Marker::SPHERE_LIST, 0.12,
                                      {0.1f, 0.8f, 0.2f, 1.0f}, v.subgoals));
     markers_.publish(markers);
   }
 
   clfnav_ros::Navigator navigator_;
-  std::string frame_;
+  tf2_ros::Buffer buffer_;
+  tf2_ros::TransformListener listener_;
+  ActionServer server_;
+  std::string global_frame_, base_frame_, pose_source_;
+  double transform_tolerance_{0.2};
   double elevation_scale_{0.01};
-  ros::Publisher cmd_, path_, markers_, status_;
+  ros::Publisher cmd_, local_plan_, global_plan_, local_costmap_, global_costmap_, markers_,
+      current_goal_, status_, action_goal_;
   std::vector<ros::Subscriber> subs_;
-  ros::Timer timer_;
+  std::vector<ros::Timer> timers_;
   nav_msgs::OccupancyGrid obstacles_, elevation_;
   bool have_obstacles_{false}, have_elevation_{false};
+  std::uint64_t last_cycle_{0}, cost_to_go_revision_{0};
+  std::mutex mutex_;  ///< guards the three below (mission thread and callbacks).
+  std::vector<Finished> finished_;
+  std::uint64_t current_{0};  ///< the action goal's mission.
+  bool closed_{true};         ///< the current goal has been answered (or replaced).
 };
 
 }  // namespace

@@ -15,6 +15,9 @@ packages=(
   libroscpp-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev librosbag-dev
   catkin python3-rosmaster python3-roslaunch python3-rosbag python3-rostopic rosout
   python3-geometry-msgs python3-nav-msgs python3-std-msgs
+  libtf2-ros-dev libtf2-geometry-msgs-dev python3-tf2-ros libactionlib-dev python3-actionlib
+  libmove-base-msgs-dev python3-move-base-msgs python3-visualization-msgs rviz xvfb libgl1-mesa-dri
+  imagemagick
 )
 
 missing=()

@@ -27,9 +27,9 @@ rosparam list > /dev/null || { cat "$work/roscore.log"; echo "FAIL: roscore did 
 # Parameters with the scenario files' names, on the parameter server.
 rosparam set /clfnav/reactive/max_pose_age 0.2
 rosparam set /clfnav/planner/kappa 1.5
-"$node" __name:=clfnav > "$work/node.log" 2>&1 &
+"$node" __name:=clfnav _pose_source:=odom > "$work/node.log" 2>&1 &
 pids+=($!)
-rosbag record -O "$work/run.bag" /cmd_vel /odom /plan /status __name:=recorder > "$work/rosbag.log" 2>&1 &
+rosbag record -O "$work/run.bag" /cmd_vel /odom /clfnav/local_plan /clfnav/mission_status __name:=recorder > "$work/rosbag.log" 2>&1 &
 recorder=$!
 pids+=($recorder)
 status=0

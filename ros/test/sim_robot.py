@@ -37,7 +37,7 @@ def main():
     grid.data = [100 if in_box((i % W + 0.5) * RES, (i // W + 0.5) * RES) else 0 for i in range(W * H)]
     map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
     odom_pub = rospy.Publisher("odom", Odometry, queue_size=10)
-    goal_pub = rospy.Publisher("goal", PoseStamped, queue_size=1, latch=True)
+    goal_pub = rospy.Publisher("move_base_simple/goal", PoseStamped, queue_size=1, latch=True)
     state = {"x": 1.0, "y": 3.0, "yaw": 0.0, "cmd": (0.0, 0.0, 0.0), "status": "", "cmds": 0}
 
     def on_cmd(t):
@@ -49,7 +49,7 @@ def main():
         rospy.loginfo("status: %s", s.data)
 
     rospy.Subscriber("cmd_vel", Twist, on_cmd)
-    rospy.Subscriber("status", String, on_status)
+    rospy.Subscriber("clfnav/mission_status", String, on_status)
     map_pub.publish(grid)
     rate, dt = rospy.Rate(100), 0.01
     start = rospy.get_time()

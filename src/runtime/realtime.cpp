@@ -191,9 +191,7 @@ void Loops::planning_loop(const std::stop_token& token) {
                                 step.plan->status == planning::PlanStatus::kExact &&
                                 step.plan->cost == handed->cost;
     robot_.planner_status(step.cycle.status);
-    robot_.cycle(step.cycle, already_handed ? handed : step.plan,
-                 robot_.wants_tree() ? system::tree_edges(navigator_.planning().planner().tree())
-                                     : std::vector<std::vector<Vec2>>{});
+    robot_.cycle(step.cycle, already_handed ? handed : step.plan, navigator_.planning());
     if (already_handed) step.plan.reset();
     {
       const std::lock_guard<std::mutex> lock(shared_.mutex);

@@ -64,12 +64,13 @@ class RobotLink {
   virtual void send(const reactive::ReactiveOutput& out, double t) = 0;
   /// The status of each planning cycle (planning thread); ignored by default.
   virtual void planner_status(planning::PlanStatus /*status*/) {}
-  /// Each planning cycle's record and new plan (null when none), and the
-  /// tree's edges when wants_tree() (planning thread); ignored by default.
+  /// Each planning cycle's record and new plan (null when none), on the
+  /// planning thread, with the cycle's state (its tree, local map and global
+  /// layer, e.g. to draw): @p planning may be read during the call only.
+  /// Ignored by default.
   virtual void cycle(const system::CycleRecord& /*record*/,
                      const std::shared_ptr<const planning::Plan>& /*plan*/,
-                     const std::vector<std::vector<Vec2>>& /*tree*/) {}
-  [[nodiscard]] virtual bool wants_tree() const { return false; }
+                     const system::PlanningCycle& /*planning*/) {}
   /// After the loops have ended: leave the robot standing (a stop command).
   virtual void stand_still(double t) { send(reactive::ReactiveOutput{}, t); }
 };

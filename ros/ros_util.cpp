@@ -1,0 +1,72 @@
+// The ROS helpers both clfnav nodes share (ros/ros_util.hpp).
+#include "ros_util.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "navigator.hpp"
+
+namespace clfnav_ros {
+
+namespace {
+
+std::string to_text(const XmlRpc::XmlRpcValue& v) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return static_cast<bool>(const_cast<XmlRpc::XmlRpcValue&>(v)) ? "true" : "false";
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return std::to_string(static_cast<int>(const_cast<XmlRpc::XmlRpcValue&>(v)));
+    case XmlRpc::XmlRpcValue::TypeDouble: {
+      std::ostringstream s;
+      s.precision(17);
+      s << static_cast<double>(const_cast<XmlRpc::XmlRpcValue&>(v));
+      return s.str();
+    }
+    case XmlRpc::XmlRpcValue::TypeString:
+      return static_cast<std::string>(const_cast<XmlRpc::XmlRpcValue&>(v));
+    default:
+      return "";
+  }
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> scenario_params(const ros::NodeHandle& pnh) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const std::vector<std::string> known = clfnav_ros::Navigator::parameter_names();
+  const auto dotted = [](std::string name) {
+    name[name.find('/')] = '.';
+    return name;
+  };
+  for (const std::string& name : known) {
+    XmlRpc::XmlRpcValue v;
+    if (pnh.getParam(name, v)) out.emplace_back(dotted(name), to_text(v));
+  }
+  std::vector<std::string> names;
+  ros::param::getParamNames(names);
+  const std::string prefix = pnh.getNamespace() + "/";
+  for (const std::string& name : names) {
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const std::size_t slash = rest.find('/');
+    if (slash == std::string::npos || rest.find('/', slash + 1) != std::string::npos) continue;
+    if (std::find(known.begin(), known.end(), rest) != known.end()) continue;
+    XmlRpc::XmlRpcValue v;
+    if (ros::param::get(name, v)) out.emplace_back(dotted(rest), to_text(v));
+  }
+  return out;
+}
+
+double yaw_of(const geometry_msgs::Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+geometry_msgs::Quaternion quaternion_of(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(0.5 * yaw);
+  q.w = std::cos(0.5 * yaw);
+  return q;
+}
+
+}  // namespace clfnav_ros
