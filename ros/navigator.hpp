@@ -83,7 +83,8 @@ class Navigator {
   [[nodiscard]] static std::vector<std::string> parameter_names();
   Navigator& operator=(const Navigator&) = delete;
 
-  /// The map missions plan in (latched: a new map restarts the mission).
+  /// The map missions plan in. A running mission stops (it ends as
+  /// "cancelled"); the node starts its goal again in the new map.
   void set_map(const Grid& grid);
   /// The newest pose estimate, measured @p age seconds ago (>= 0; any
   /// thread). A non-finite pose is ignored: the last one goes stale and the

@@ -30,6 +30,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -279,12 +280,32 @@ class Node {
         if (v < 0) g.elevation[i] = std::numeric_limits<float>::quiet_NaN();
       }
     }
+    // A goal being walked goes on in the new map (as move_base's does when its
+    // costmap changes): its mission restarts from the newest pose.
+    const std::lock_guard<std::mutex> control(control_);
+    std::optional<std::array<double, 2>> resume;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (!closed_ && target_) {
+        resume = target_;
+        closed_ = true;  // the stopped mission's end is not the goal's
+      }
+    }
     try {
       navigator_.set_map(g);
       ROS_INFO("clfnav: map %d x %d at %.3f m", g.width, g.height, g.resolution);
     } catch (const std::exception& e) {
       ROS_ERROR("clfnav: map refused: %s", e.what());
     }
+    if (!resume) return;
+    std::string why;
+    const std::uint64_t id = navigator_.set_goal((*resume)[0], (*resume)[1], why);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    closed_ = false;
+    if (id != 0)
+      current_ = id;
+    else
+      finished_.push_back({current_, "invalid", why});  // answered by answer_finished()
   }
   void on_simple_goal(const geometry_msgs::PoseStamped& m) {
     move_base_msgs::MoveBaseActionGoal goal;
@@ -315,9 +336,11 @@ class Node {
   // Goal and preempt callbacks run under the action server's lock.
   void on_action_goal() {
     const auto goal = server_.acceptNewGoal();  // a running goal ends PREEMPTED
+    const std::lock_guard<std::mutex> control(control_);
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       closed_ = true;  // the replaced mission's end is not this goal's
+      target_.reset();
     }
     geometry_msgs::PoseStamped target;
     std::string why;
@@ -335,6 +358,7 @@ class Node {
       const std::lock_guard<std::mutex> lock(mutex_);
       current_ = id;
       closed_ = false;
+      target_ = {target.pose.position.x, target.pose.position.y};
     }
     current_goal_.publish(target);
     ROS_INFO("clfnav: goal %llu (%.2f, %.2f) in %s", static_cast<unsigned long long>(id),
@@ -342,9 +366,11 @@ class Node {
   }
   void on_preempt() {
     if (server_.isNewGoalAvailable()) return;  // on_action_goal() replaces the mission
+    const std::lock_guard<std::mutex> control(control_);
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       closed_ = true;
+      target_.reset();
     }
     navigator_.cancel();  // returns after the stop command
     ROS_INFO("clfnav: goal cancelled");
@@ -364,7 +390,10 @@ class Node {
           mine.push_back(std::move(f));
       }
       finished_ = std::move(later);
-      if (!mine.empty()) closed_ = true;
+      if (!mine.empty()) {
+        closed_ = true;
+        target_.reset();
+      }
     }
     for (const Finished& f : mine) {
       const std::string text = f.reason.empty() ? f.status : f.status + ": " + f.reason;
@@ -432,10 +461,14 @@ class Node {
   nav_msgs::OccupancyGrid obstacles_, elevation_;
   bool have_obstacles_{false}, have_elevation_{false};
   std::uint64_t last_cycle_{0}, cost_to_go_revision_{0};
-  std::mutex mutex_;  ///< guards the three below (mission thread and callbacks).
+  /// Serialises the navigator's mission calls (set_map, set_goal, cancel) from
+  /// the callbacks. Lock order: the action server's, control_, mutex_.
+  std::mutex control_;
+  std::mutex mutex_;  ///< guards the four below (mission thread and callbacks).
   std::vector<Finished> finished_;
   std::uint64_t current_{0};  ///< the action goal's mission.
   bool closed_{true};         ///< the current goal has been answered (or replaced).
+  std::optional<std::array<double, 2>> target_;  ///< the open goal in ~global_frame.
 };
 
 }  // namespace

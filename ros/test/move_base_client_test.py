@@ -10,6 +10,8 @@ against ros/test/move_base_sim.py (ros/test/move_base_test.sh runs both):
                     ~local_costmap is the 8 m local map around the robot with the
                     box blocked, ~global_costmap has the goal cheapest, markers hold
                     the tree
+  map_update        a new map while a goal is walked: the goal goes on in it and
+                    SUCCEEDED (not aborted)
   goal_in_obstacle  a goal inside the box is ABORTED with a reason
   rviz_goal         a move_base_simple/goal (RViz's topic) in another tf frame is
                     transformed into map and reached
@@ -46,6 +48,7 @@ class Harness:
         rospy.Subscriber("move_base/result", MoveBaseActionResult, self.on_result)
         self.simple_goal = rospy.Publisher("move_base_simple/goal", PoseStamped, queue_size=1)
         self.freeze = rospy.Publisher("sim/freeze_tf", Bool, queue_size=1, latch=True)
+        self.republish = rospy.Publisher("sim/republish_map", Bool, queue_size=1)
         self.latest = {}
         for topic, kind in (("local_plan", Path), ("global_plan", Path),
                             ("local_costmap", OccupancyGrid), ("global_costmap", OccupancyGrid),
@@ -214,6 +217,20 @@ def rviz_topics(h, watchdog):
                  "; ".join(problems) or f"all five topics as expected, state {c.get_state()}")
 
 
+def map_update(h, watchdog):
+    c = h.client()
+    c.send_goal(goal(1.0, 5.0))  # from (1, 1) after rviz_topics
+    walking = wait_moving(h)
+    while h.republish.get_num_connections() == 0:
+        rospy.sleep(0.1)
+    h.republish.publish(Bool(True))
+    done = c.wait_for_result(rospy.Duration(60.0))
+    d = h.near(1.0, 5.0)
+    return check("map_update",
+                 walking and done and c.get_state() == GoalStatus.SUCCEEDED and d < TOLERANCE,
+                 f"state {c.get_state()} '{c.get_goal_status_text()}', {d:.2f} m from the goal")
+
+
 def goal_in_obstacle(h, watchdog):
     c = h.client()
     c.send_goal(goal(4.0, 3.0))
@@ -227,6 +244,7 @@ def goal_in_obstacle(h, watchdog):
 
 def rviz_goal(h, watchdog):
     # rviz_frame is map rotated by +90 deg about (2, 1): (0, -4) there is (6, 1) in map.
+    # From (1, 5) after map_update: around the box.
     with h.lock:
         seen = len(h.results)
     g = PoseStamped()
@@ -286,7 +304,8 @@ def main():
             rospy.sleep(0.2)
     rospy.sleep(2.0)  # the node has the map and a pose
     results = [succeeds(h, watchdog), preempted(h, watchdog), cancel_stops(h, watchdog),
-               rviz_topics(h, watchdog), goal_in_obstacle(h, watchdog), rviz_goal(h, watchdog),
+               rviz_topics(h, watchdog), map_update(h, watchdog), goal_in_obstacle(h, watchdog),
+               rviz_goal(h, watchdog),
                stale_tf_stops(h, watchdog)]
     print(f"{sum(results)} of {len(results)} cases passed")
     return 0 if all(results) else 1

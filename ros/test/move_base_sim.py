@@ -5,7 +5,8 @@ middle), the tf map -> odom (static, identity), odom -> base_link at 100 Hz
 from integrating cmd_vel (body frame), and a static frame rviz_frame (map
 rotated by +90 deg about (2, 1)) for goals in another frame. Publishing True
 on sim/freeze_tf stops the odom -> base_link broadcasts (a localiser that
-died); False resumes them. Prints the smallest clearance to the box at exit
+died); False resumes them. Anything on sim/republish_map publishes the map
+again (a map server's update). Prints the smallest clearance to the box at exit
 and exits 1 if the robot's footprint (0.2 m) ever touched it."""
 import math
 import sys
@@ -67,6 +68,7 @@ def main():
 
     rospy.Subscriber("cmd_vel", Twist, on_cmd)
     rospy.Subscriber("sim/freeze_tf", Bool, on_freeze)
+    rospy.Subscriber("sim/republish_map", Bool, lambda _: map_pub.publish(grid))
     rate, dt = rospy.Rate(100), 0.01
     closest = float("inf")
     while not rospy.is_shutdown():
