@@ -85,9 +85,9 @@ struct Navigator::Impl final : runtime::RobotLink {
   PlanView view;
   std::optional<std::chrono::steady_clock::time_point> cost_to_go_drawn;
   std::uint64_t field_revision_drawn{0};  ///< the field revision last drawn (this mission).
-  std::uint64_t missions{0};  ///< missions started.
-  double blocked_cost{10.0};  ///< the terrain's, for the local map's colours.
-  runtime::RunClock clock;    ///< the running mission's clock.
+  std::uint64_t missions{0};              ///< missions started.
+  double blocked_cost{10.0};              ///< the terrain's, for the local map's colours.
+  runtime::RunClock clock;                ///< the running mission's clock.
   std::atomic<bool> cancel{false};
   std::jthread mission;
 
