@@ -1,8 +1,9 @@
 // Our CLF-RRT* against OMPL's planners on the same local maps, starts, goals
 // and footprint validity check, over many seeds: the peers an
 // omnidirectional robot's user would pick (RRT*, Informed RRT*, BIT* and
-// RRT# in SE(2) with straight-line motions), and OMPL's RRT* with
-// Reeds-Shepp and Dubins curves (car-like, 0.5 m turning radius). Each runs
+// RRT# in SE(2) with straight-line motions), OMPL's RRT* driven by our CLF
+// (ClfSpace: distance sqrt(2 ell), motions the CLF rollout), and OMPL's RRT*
+// with Reeds-Shepp and Dubins curves (car-like, 0.5 m turning radius). Each runs
 // in a child process (an assertion in OMPL counts as a failed run). Every
 // final and intermediate path is measured by one function, quality(): the
 // length walked along it and the traversability integral of the local map
@@ -10,7 +11,8 @@
 // minimises path length here (k_t = 0, lateral_weight = 1), OMPL's planners
 // PathLengthOptimizationObjective.
 //
-// Usage: compare_ompl [--seeds N] [--budget S] [--json FILE]
+// Usage: compare_ompl [--seeds N] [--budget S] [--json FILE] [--planner NAME ...]
+// (--planner: only the planners named as in the table, e.g. "OMPL RRT* CLF").
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -28,6 +30,7 @@
 #include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
@@ -38,6 +41,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <clfnav/clf/rollout.hpp>
 #include <clfnav/map/segment.hpp>
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/scenario/scenario.hpp>
@@ -85,10 +89,18 @@ struct Run {
   bool crashed{false};  ///< the planner aborted (OMPL 1.5's Dubins asserts on some inputs)
 };
 
-enum class Peer { kClf, kRrtStar, kInformedRrtStar, kBitStar, kRrtSharp, kReedsShepp, kDubins };
-constexpr Peer kPeers[] = {Peer::kClf,     Peer::kRrtStar,  Peer::kInformedRrtStar,
-                           Peer::kBitStar, Peer::kRrtSharp, Peer::kReedsShepp,
-                           Peer::kDubins};
+enum class Peer {
+  kClf,
+  kRrtStar,
+  kInformedRrtStar,
+  kBitStar,
+  kRrtSharp,
+  kClfSpace,
+  kReedsShepp,
+  kDubins
+};
+constexpr Peer kPeers[] = {Peer::kClf,      Peer::kRrtStar,  Peer::kInformedRrtStar, Peer::kBitStar,
+                           Peer::kRrtSharp, Peer::kClfSpace, Peer::kReedsShepp,      Peer::kDubins};
 
 const char* name_of(Peer p) {
   switch (p) {
@@ -102,6 +114,8 @@ const char* name_of(Peer p) {
       return "OMPL BIT* SE(2)";
     case Peer::kRrtSharp:
       return "OMPL RRT# SE(2)";
+    case Peer::kClfSpace:
+      return "OMPL RRT* CLF";
     case Peer::kReedsShepp:
       return "OMPL RRT* Reeds-Shepp";
     case Peer::kDubins:
@@ -188,7 +202,131 @@ class PositionGoal : public ob::GoalSampleableRegion {
   mutable ompl::RNG rng_;
 };
 
+/// SE(2) whose motions are clfnav's: from a state to another, the CLF
+/// closed-loop rollout (clf::rollout, paper eq. 4-6) to the second state's
+/// position, then a turn on the spot to its heading; the distance is
+/// sqrt(2 ell) (ell, eq. 2: metres, the Euclidean distance when the heading
+/// points at the target), asymmetric like ell. This separates the
+/// algorithm (OMPL's RRT*) from the implementation (clfnav's CLF-RRT*).
+class ClfSpace final : public ob::SE2StateSpace {
+ public:
+  /// @p rollout: how motions are integrated (ours: the planner's own steering).
+  explicit ClfSpace(const clf::RolloutParams& rollout) : rollout_(rollout) { setName("CLF"); }
+  bool isMetricSpace() const override { return false; }
+  bool hasSymmetricDistance() const override { return false; }
+  bool hasSymmetricInterpolate() const override { return false; }
+  static Pose2 pose(const ob::State* s) {
+    const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+    return {se2->getX(), se2->getY(), se2->getYaw()};
+  }
+  double distance(const ob::State* a, const ob::State* b) const override {
+    return std::sqrt(2.0 * clf::lyapunov(pose(a), pose(b).position(), clf_));
+  }
+  /// The rollout from @p a to @p b's position (empty samples when it fails to arrive).
+  clf::Rollout motion(const ob::State* a, const ob::State* b) const {
+    clf::Rollout r = clf::rollout(pose(a), pose(b).position(), clf_, rollout_);
+    if (r.end != clf::RolloutEnd::kReachedTarget) r.samples.clear();
+    return r;
+  }
+  void interpolate(const ob::State* from, const ob::State* to, double t,
+                   ob::State* state) const override {
+    if (t >= 1.0) {
+      copyState(state, to);  // the turn on the spot ends at the target's heading
+      return;
+    }
+    const clf::Rollout r = motion(from, to);
+    if (r.samples.size() < 2 || t <= 0.0) {
+      copyState(state, t <= 0.0 || r.samples.empty() ? from : to);
+      return;
+    }
+    const double s = t * r.length();
+    std::size_t i = 1;
+    while (i + 1 < r.samples.size() && r.samples[i].length < s) ++i;
+    const clf::RolloutSample& a = r.samples[i - 1];
+    const clf::RolloutSample& b = r.samples[i];
+    const double span = b.length - a.length;
+    const double u = span > 0.0 ? std::clamp((s - a.length) / span, 0.0, 1.0) : 1.0;
+    auto* out = state->as<ob::SE2StateSpace::StateType>();
+    out->setXY(a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y));
+    out->setYaw(wrap_angle(a.pose.theta + u * wrap_angle(b.pose.theta - a.pose.theta)));
+  }
+
+ private:
+  clf::ClfParams clf_;
+  clf::RolloutParams rollout_;
+};
+
+/// The CLF motion is valid when the rollout arrives and every sample of it
+/// (2 cm apart at most at 1 m/s) is free for the footprint.
+class ClfMotionValidator final : public ob::MotionValidator {
+ public:
+  ClfMotionValidator(const ob::SpaceInformationPtr& si, const map::LocalMap* local,
+                     double footprint)
+      : ob::MotionValidator(si), local_(local), footprint_(footprint) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    std::pair<ob::State*, double> unused{nullptr, 0.0};
+    return check(s1, s2, unused);
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    return check(s1, s2, last_valid);
+  }
+
+ private:
+  bool check(const ob::State* s1, const ob::State* s2,
+             std::pair<ob::State*, double>& last_valid) const {
+    const clf::Rollout r = si_->getStateSpace()->as<ClfSpace>()->motion(s1, s2);
+    bool ok = !r.samples.empty() && si_->isValid(s2);
+    std::size_t good = 0;
+    for (; ok && good < r.samples.size(); ++good)
+      ok = local_->is_free(r.samples[good].pose.position(), footprint_);
+    if (ok) {
+      ++valid_;
+      return true;
+    }
+    ++invalid_;
+    if (last_valid.first != nullptr) {
+      const std::size_t k = good > 0 ? good - 1 : 0;
+      const double total = r.length();
+      last_valid.second = total > 0.0 && !r.samples.empty() ? r.samples[k].length / total : 0.0;
+      auto* out = last_valid.first->as<ob::SE2StateSpace::StateType>();
+      const Pose2 p = r.samples.empty() ? ClfSpace::pose(s1) : r.samples[k].pose;
+      out->setXY(p.x, p.y);
+      out->setYaw(p.theta);
+    }
+    return false;
+  }
+  const map::LocalMap* local_;
+  double footprint_;
+};
+
+/// Path length along the CLF motions (the rollout's length; the turn on the
+/// spot adds none), with the straight line as the admissible heuristic.
+class ClfLengthObjective final : public ob::PathLengthOptimizationObjective {
+ public:
+  explicit ClfLengthObjective(const ob::SpaceInformationPtr& si)
+      : ob::PathLengthOptimizationObjective(si) {}
+  ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
+    const clf::Rollout r = si_->getStateSpace()->as<ClfSpace>()->motion(s1, s2);
+    return ob::Cost(r.samples.empty() ? std::numeric_limits<double>::infinity() : r.length());
+  }
+  ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
+    return ob::Cost((ClfSpace::pose(s1).position() - ClfSpace::pose(s2).position()).norm());
+  }
+};
+
 ob::StateSpacePtr make_space(Peer peer) {
+  if (peer == Peer::kClfSpace) {
+    // The motions CLF-RRT*'s Steer integrates (piecewise-constant commands,
+    // the turn into view), without the reactive loop's ramp: a ramp starts
+    // from the parent edge's last command, which OMPL's states do not carry.
+    planning::PlannerParams params;
+    params.model_reactive = false;
+    const planning::ClfRrtStar ours(params, clf::ClfParams{}, RobotParams{});
+    clf::RolloutParams rollout = ours.steer_params();
+    rollout.max_length = 40.0;
+    return std::make_shared<ClfSpace>(rollout);
+  }
   constexpr double kTurningRadius = 0.5;
   if (peer == Peer::kReedsShepp) return std::make_shared<ob::ReedsSheppStateSpace>(kTurningRadius);
   if (peer == Peer::kDubins) return std::make_shared<ob::DubinsStateSpace>(kTurningRadius, true);
@@ -203,6 +341,12 @@ ob::PlannerPtr make_planner(Peer peer, const ob::SpaceInformationPtr& si) {
       return std::make_shared<og::BITstar>(si);
     case Peer::kRrtSharp:
       return std::make_shared<og::RRTsharp>(si);
+    case Peer::kClfSpace: {
+      // ell is no metric: exact neighbours by linear search (GNAT needs the triangle inequality).
+      auto rrt = std::make_shared<og::RRTstar>(si);
+      rrt->setNearestNeighbors<ompl::NearestNeighborsLinear>();
+      return rrt;
+    }
     default:
       return std::make_shared<og::RRTstar>(si);
   }
@@ -239,11 +383,16 @@ Run run_ompl(const Problem& p, std::uint64_t seed, double budget, Peer peer) {
   start->setXY(p.start.x, p.start.y);
   start->setYaw(p.start.theta);
   const ob::SpaceInformationPtr si = ss.getSpaceInformation();
+  if (peer == Peer::kClfSpace)
+    si->setMotionValidator(std::make_shared<ClfMotionValidator>(si, local, footprint));
   ss.setStartState(start);
   ss.setGoal(std::make_shared<PositionGoal>(si, p.goal));
   const ob::PlannerPtr planner = make_planner(peer, si);
   ss.setPlanner(planner);
-  ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  if (peer == Peer::kClfSpace)
+    ss.setOptimizationObjective(std::make_shared<ClfLengthObjective>(si));
+  else
+    ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
   // The callback's states leave out the start and the goal state (RRT*,
   // RRT#), so only its time is used: the first solution's. The quality is
   // that of the exact solution path the run ends with; compare_ompl runs
@@ -346,6 +495,7 @@ int main(int argc, char** argv) {
   int seeds = 20;
   double budget = 1.0;
   std::string json_path;
+  std::vector<std::string> only;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--seeds") == 0 && i + 1 < argc)
       seeds = std::atoi(argv[++i]);
@@ -353,8 +503,19 @@ int main(int argc, char** argv) {
       budget = std::atof(argv[++i]);
     else if (std::strcmp(argv[i], "--json") == 0 && i + 1 < argc)
       json_path = argv[++i];
+    else if (std::strcmp(argv[i], "--planner") == 0 && i + 1 < argc)
+      only.emplace_back(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: compare_ompl [--seeds N] [--budget S] [--json FILE]\n");
+      std::fprintf(stderr,
+                   "usage: compare_ompl [--seeds N] [--budget S] [--json FILE] [--planner NAME "
+                   "...]\n");
+      return 2;
+    }
+  }
+  for (const std::string& name : only) {
+    if (std::none_of(std::begin(kPeers), std::end(kPeers),
+                     [&](Peer p) { return name == name_of(p); })) {
+      std::fprintf(stderr, "compare_ompl: no planner is called '%s'\n", name.c_str());
       return 2;
     }
   }
@@ -378,6 +539,7 @@ int main(int argc, char** argv) {
       "length@50ms | length@200ms | length@1000ms | T@1000ms |\n");
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const Peer peer : kPeers) {
+    if (!only.empty() && std::find(only.begin(), only.end(), name_of(peer)) == only.end()) continue;
     for (const Problem& p : problems) {
       std::vector<double> first, rate, final_t;
       std::vector<std::vector<double>> at(std::size(kCheckpoints));
