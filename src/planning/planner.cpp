@@ -194,7 +194,7 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   domains_.clear();
   domains_.push_back(std::numeric_limits<double>::infinity());
   index_.reset(g.origin, {g.origin.x + g.size_x(), g.origin.y + g.size_y()}, params_.index_cell);
-  index_.insert(0, start.position());
+  index_.insert(0, tree_.node(0).pose);
   goal_nodes_.clear();
   best_goal_node_ = kNoNode;
   closest_node_ = 0;

@@ -4,6 +4,7 @@
 // set, and the near-from set handed to ReWire (Algorithm 3, planner_rewire.cpp).
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -12,6 +13,51 @@
 #include <clfnav/planning/planner.hpp>
 
 namespace clfnav::planning {
+
+namespace {
+
+/// A necessary condition for ell(pose -> target) <= L that needs no
+/// trigonometric call, read from cos(delta) = heading . (target - position) / r:
+/// ell = (r^2 + gamma^2 sin^2(beta delta)) / 2 <= L needs sin^2(beta delta)
+/// <= 2 L / gamma^2, which puts delta within a = asin(sqrt(2 L) / gamma) / beta
+/// of a zero k pi / beta of sin(beta delta); |delta| in [c - a, c + a] is
+/// cos(delta) in [cos(c + a), cos(c - a)]. Widened by 1e-6 rad (rounding), it
+/// only skips nodes the exact test would refuse: the tree is the same.
+class HeadingWindows {
+ public:
+  HeadingWindows(double L, const clf::ClfParams& clf) {
+    const double q = 2.0 * L / (clf.gamma * clf.gamma);
+    if (!(q < 1.0) || !(clf.beta > 0.0)) return;  // every heading may pass
+    const double a = std::asin(std::sqrt(q)) / clf.beta + 1e-6;
+    for (int k = 0; k * kPi / clf.beta - a <= kPi; ++k) {
+      if (static_cast<std::size_t>(k) == windows_.size()) return;  // too many: no filter
+      const double c = k * kPi / clf.beta;
+      windows_[static_cast<std::size_t>(k)] = {std::cos(std::min(c + a, kPi)) - 1e-12,
+                                               std::cos(std::max(c - a, 0.0)) + 1e-12};
+      count_ = static_cast<std::size_t>(k) + 1;
+    }
+    active_ = true;
+  }
+  /// False only when a pose with unit heading @p heading at @p from cannot
+  /// be within ell L of @p to.
+  [[nodiscard]] bool may_pass(Vec2 heading, Vec2 from, Vec2 to) const noexcept {
+    if (!active_) return true;
+    const Vec2 d = to - from;
+    const double r = d.norm();
+    if (!(r > 1e-9)) return true;
+    const double c = (heading.x * d.x + heading.y * d.y) / r;
+    for (std::size_t i = 0; i < count_; ++i)
+      if (c >= windows_[i].first && c <= windows_[i].second) return true;
+    return false;
+  }
+
+ private:
+  std::array<std::pair<double, double>, 16> windows_{};
+  std::size_t count_{0};
+  bool active_{false};
+};
+
+}  // namespace
 
 Vec2 ClfRrtStar::sample() {
   const map::GridGeometry& g = local_->geometry();
@@ -82,9 +128,6 @@ Vec2 ClfRrtStar::sample() {
 
 void ClfRrtStar::iterate() {
   if (tree_.size() >= params_.max_nodes) return;
-  const auto position_of = [this](NodeId id) {
-    return tree_.node(id).pose.position();
-  };
   // Dynamic domain (Yershova et al., ICRA 2005): a node whose Extend was
   // blocked only takes samples within domain_radius of it; a sample whose
   // nearest node is farther is drawn again (at most kMaxDraws times, so an
@@ -101,15 +144,13 @@ void ClfRrtStar::iterate() {
       ++stats_.samples_rejected;
       return;
     }
-    nearest = index_.nearest(
-        target,
-        [&](NodeId id) {
-          return anchored_ && id == 0 ? std::numeric_limits<double>::infinity()
-                                      : distance(tree_.node(id).pose, target);
-        },
-        position_of);
+    nearest = index_.nearest(target, [&](NodeId id) {
+      return anchored_ && id == 0 ? std::numeric_limits<double>::infinity()
+                                  : distance(tree_.node(id).pose, target);
+    });
     if (nearest == kNoNode || (anchored_ && nearest == 0)) return;
-    if ((target - position_of(nearest)).norm() <= domains_[static_cast<std::size_t>(nearest)])
+    if ((target - tree_.node(nearest).pose.position()).norm() <=
+        domains_[static_cast<std::size_t>(nearest)])
       break;
     ++stats_.samples_outside_domain;
   }
@@ -129,10 +170,17 @@ void ClfRrtStar::iterate() {
     const double r = (a - b).norm();
     return params_.metric == EdgeCostMetric::kLyapunov ? 0.5 * r * r : r;
   };
-  // ChooseParent (Algorithm 2) over the near-to set, best lower bound first.
+  // Nodes the exact test would refuse are skipped from the index alone.
+  const HeadingWindows windows = params_.fov_penalty > 0.0
+                                     ? HeadingWindows(std::numeric_limits<double>::infinity(), clf_)
+                                     : HeadingWindows(L, clf_);
+  // ChooseParent (Algorithm 2) over the near-to set, best lower bound first
+  // (sorted by bound and id: the order the index gives them in does not matter).
   candidates_.clear();
-  index_.within(p_new, search, position_of, [&](NodeId id) {
+  index_.within_any_order(p_new, search, [&](const IndexedNode& e) {
+    const NodeId id = e.id;
     if (id == nearest || (anchored_ && id == 0)) return;
+    if (!windows.may_pass(e.heading, e.position, p_new)) return;
     const Node& n = tree_.node(id);
     if (distance(n.pose, p_new) > L) return;
     if (std::abs(n.node_traversability - t_new) > params_.traversability_gap) return;
@@ -161,14 +209,19 @@ void ClfRrtStar::iterate() {
   candidates_.clear();
   const Pose2 pose_new = tree_.node(added).pose;
   const double cost_new = tree_.node(added).cost;
-  index_.within(p_new, search, position_of, [&](NodeId id) {
-    if (id == added || id == parent || id == 0) return;
-    const Node& n = tree_.node(id);
-    if (distance(pose_new, n.pose.position()) > L) return;
-    if (std::abs(n.node_traversability - t_new) > params_.traversability_gap) return;
-    if (prune && cost_new + lower_bound(p_new, n.pose.position()) >= n.cost) return;
-    candidates_.emplace_back(n.cost, id);
-  });
+  const Vec2 heading_new{std::cos(pose_new.theta), std::sin(pose_new.theta)};
+  index_.within(
+      p_new, search,
+      [&](const IndexedNode& e) { return windows.may_pass(heading_new, p_new, e.position); },
+      [&](const IndexedNode& e) {
+        const NodeId id = e.id;
+        if (id == added || id == parent || id == 0) return;
+        const Node& n = tree_.node(id);
+        if (distance(pose_new, n.pose.position()) > L) return;
+        if (std::abs(n.node_traversability - t_new) > params_.traversability_gap) return;
+        if (prune && cost_new + lower_bound(p_new, n.pose.position()) >= n.cost) return;
+        candidates_.emplace_back(n.cost, id);
+      });
   if (!candidates_.empty()) {
     std::vector<NodeId> ancestors = tree_.path_to(added);
     std::sort(ancestors.begin(), ancestors.end());

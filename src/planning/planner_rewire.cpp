@@ -57,12 +57,11 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
   bool best_moved = false;
   for (Pending& p : pending) {
     best_moved = best_moved || p.id == best_goal_node_;
-    const Vec2 old_position = tree_.node(p.id).pose.position();
     tree_.set_edge(p.id, p.parent, p.edge.samples, p.edge.distance, p.edge.traversability);
     levels_[static_cast<std::size_t>(p.id)] = p.edge.level;
     commands_[static_cast<std::size_t>(p.id)] = p.edge.command;
     times_[static_cast<std::size_t>(p.id)] = p.edge.time;
-    index_.move(p.id, old_position, tree_.node(p.id).pose.position());
+    index_.move(p.id, tree_.node(p.id).pose);
     consider_goal(p.id);
   }
   if (best_moved && in_time() && !safe_to_end(best_goal_node_)) update_best();

@@ -216,7 +216,7 @@ NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
   commands_.push_back(edge.command);
   times_.push_back(edge.time);
   domains_.push_back(std::numeric_limits<double>::infinity());
-  index_.insert(id, p);
+  index_.insert(id, tree_.node(id).pose);
   if ((p - goal_).norm() <= params_.goal_tolerance) {
     goal_nodes_.push_back(id);
     consider_goal(id);

@@ -429,16 +429,27 @@ TEST(NodeIndex, NearestMatchesBruteForceOnRandomTrees) {
   const clf::ClfParams clf;
   for (int trial = 0; trial < 40; ++trial) {
     NodeIndex index;
-    index.reset({-4.0, -4.0}, {4.0, 4.0}, rng.uniform(0.1, 1.5));
+    const double cell = rng.uniform(0.1, 1.5);
+    index.reset({-4.0, -4.0}, {4.0, 4.0}, cell);
     std::vector<Pose2> poses;
-    const std::size_t n = 1 + rng.uniform_index(2000);
+    // Up to 8000 nodes: the search cells shrink several times.
+    const std::size_t n = 1 + rng.uniform_index(trial % 4 == 0 ? 8000 : 2000);
     for (std::size_t i = 0; i < n; ++i) {
       poses.push_back({rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-kPi, kPi)});
-      index.insert(static_cast<NodeId>(i), poses.back().position());
+      index.insert(static_cast<NodeId>(i), poses.back());
     }
-    const auto position_of = [&](NodeId id) {
-      return poses[static_cast<std::size_t>(id)].position();
-    };
+    // Some nodes move (as rewiring moves them), some a little, some far.
+    for (std::size_t i = 0; i < n; i += 7) {
+      const Vec2 from = poses[i].position();
+      const Vec2 to = i % 2 == 0 ? from + Vec2{rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)}
+                                 : Vec2{rng.uniform(-4, 4), rng.uniform(-4, 4)};
+      poses[i] = {to.x, to.y, rng.uniform(-kPi, kPi)};
+      index.move(static_cast<NodeId>(i), poses[i]);
+    }
+    const double side = std::ceil(8.0 / cell);
+    if (static_cast<double>(n) > 4.0 * side * side) {
+      EXPECT_LT(index.search_cell(), cell) << "trial " << trial;
+    }
     for (int q = 0; q < 50; ++q) {
       const Vec2 query{rng.uniform(-5, 5), rng.uniform(-5, 5)};
       const auto ell = [&](NodeId id) {
@@ -448,16 +459,76 @@ TEST(NodeIndex, NearestMatchesBruteForceOnRandomTrees) {
       for (std::size_t i = 1; i < n; ++i) {
         if (ell(static_cast<NodeId>(i)) < ell(brute)) brute = static_cast<NodeId>(i);
       }
-      ASSERT_EQ(index.nearest(query, ell, position_of), brute)
-          << "trial " << trial << " query " << q;
-      // within() returns exactly the nodes in the disc.
+      ASSERT_EQ(index.nearest(query, ell), brute) << "trial " << trial << " query " << q;
+      // within() returns exactly the nodes in the disc, with their poses.
       const double radius = rng.uniform(0.0, 2.0);
       std::vector<NodeId> found;
-      index.within(query, radius, position_of, [&](NodeId id) { found.push_back(id); });
-      std::size_t expected = 0;
+      index.within(query, radius, [&](const IndexedNode& e) {
+        const Pose2& p = poses[static_cast<std::size_t>(e.id)];
+        EXPECT_EQ(e.position, p.position());
+        EXPECT_NEAR(e.heading.x, std::cos(p.theta), 1e-15);
+        EXPECT_NEAR(e.heading.y, std::sin(p.theta), 1e-15);
+        found.push_back(e.id);
+      });
+      std::vector<NodeId> expected;
       for (std::size_t i = 0; i < n; ++i)
-        expected += (poses[i].position() - query).norm() <= radius ? 1 : 0;
-      ASSERT_EQ(found.size(), expected);
+        if ((poses[i].position() - query).norm() <= radius)
+          expected.push_back(static_cast<NodeId>(i));
+      std::vector<NodeId> sorted = found;
+      std::sort(sorted.begin(), sorted.end());
+      ASSERT_EQ(sorted, expected);
+    }
+  }
+}
+
+/// within()'s order is the order grid's (by order cell, then when the node
+/// entered it), whatever the search cells: a naive list kept in that order
+/// gives the same sequence.
+TEST(NodeIndex, WithinVisitsInTheOrderOfTheOrderCells) {
+  Rng rng(82);
+  for (int trial = 0; trial < 10; ++trial) {
+    const double cell = 0.4;
+    NodeIndex index;
+    index.reset({-4.0, -4.0}, {4.0, 4.0}, cell);
+    const auto order_cell = [&](Vec2 p) {
+      const auto c = [&](double v) {
+        return std::clamp(static_cast<int>(std::floor((v + 4.0) / cell)), 0, 19);
+      };
+      return c(p.y) * 20 + c(p.x);
+    };
+    // The naive reference: one list per order cell, in entering order.
+    std::vector<std::vector<NodeId>> lists(400);
+    std::vector<Vec2> at;
+    const std::size_t n = 3000 + rng.uniform_index(3000);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Pose2 p{rng.uniform(-4, 4), rng.uniform(-4, 4), 0.0};
+      index.insert(static_cast<NodeId>(i), p);
+      lists[static_cast<std::size_t>(order_cell(p.position()))].push_back(static_cast<NodeId>(i));
+      at.push_back(p.position());
+      if (i % 5 == 4) {  // a move, sometimes into another order cell
+        const std::size_t j = rng.uniform_index(i + 1);
+        const Vec2 to = at[j] + Vec2{rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)};
+        const auto a = static_cast<std::size_t>(order_cell(at[j]));
+        const auto b = static_cast<std::size_t>(order_cell(to));
+        if (a != b) {
+          auto& la = lists[a];
+          la.erase(std::find(la.begin(), la.end(), static_cast<NodeId>(j)));
+          lists[b].push_back(static_cast<NodeId>(j));
+        }
+        at[j] = to;
+        index.move(static_cast<NodeId>(j), {to.x, to.y, 0.0});
+      }
+    }
+    for (int q = 0; q < 30; ++q) {
+      const Vec2 query{rng.uniform(-4, 4), rng.uniform(-4, 4)};
+      const double radius = rng.uniform(0.05, 1.0);
+      std::vector<NodeId> got;
+      index.within(query, radius, [&](const IndexedNode& e) { got.push_back(e.id); });
+      std::vector<NodeId> want;
+      for (const auto& list : lists)
+        for (const NodeId id : list)
+          if ((at[static_cast<std::size_t>(id)] - query).norm() <= radius) want.push_back(id);
+      ASSERT_EQ(got, want) << "trial " << trial << " query " << q;
     }
   }
 }
