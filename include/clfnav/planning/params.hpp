@@ -177,7 +177,8 @@ struct PlannerParams {
              "rewires re-steer at most this many descendants");
     v.number("max_nodes", p.max_nodes, "-", at_least(2), "tree size cap");
     v.number("index_cell", p.index_cell, "m", open_closed(0, 10),
-             "bucket size of the spatial index");
+             "order cell of the spatial index: rewiring visits near nodes by these cells (its "
+             "search cells shrink as the tree grows)");
     v.boolean("turn_in_place", p.turn_in_place,
               "Steer rolls out the reactive loop's (walking) turn into the FoV, its time in the "
               "cost (false: the CLF alone)");
