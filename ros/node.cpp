@@ -43,6 +43,7 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
@@ -55,6 +56,7 @@
 
 namespace {
 
+using clfnav_ros::grid_message;
 using clfnav_ros::quaternion_of;
 using clfnav_ros::scenario_params;
 using clfnav_ros::yaw_of;
@@ -83,21 +85,6 @@ visualization_msgs::Marker marker(const std_msgs::Header& header, const char* ns
     m.points.push_back(q);
   }
   return m;
-}
-
-nav_msgs::OccupancyGrid grid_message(const std_msgs::Header& header,
-                                     const clfnav_ros::Occupancy& o) {
-  nav_msgs::OccupancyGrid g;
-  g.header = header;
-  g.info.map_load_time = header.stamp;
-  g.info.resolution = static_cast<float>(o.resolution);
-  g.info.width = static_cast<std::uint32_t>(o.width);
-  g.info.height = static_cast<std::uint32_t>(o.height);
-  g.info.origin.position.x = o.origin_x;
-  g.info.origin.position.y = o.origin_y;
-  g.info.origin.orientation.w = 1.0;
-  g.data = o.data;
-  return g;
 }
 
 /// A path through @p points: (x, y, yaw) or (x, y) with the heading of the next segment.
@@ -130,12 +117,55 @@ nav_msgs::Path path_message(const std_msgs::Header& header,
 
 using ActionServer = actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>;
 
+/// @p nh with its callbacks on @p queue.
+ros::NodeHandle on_queue(ros::NodeHandle nh, ros::CallbackQueue* queue) {
+  nh.setCallbackQueue(queue);
+  return nh;
+}
+
+/// The node's own parameters (every other ~name is a scenario key ~section/key).
+const char* const kNodeParams[] = {
+    "scenario",    "global_frame", "robot_base_frame", "transform_tolerance",
+    "pose_source", "pose_rate",    "feedback_rate",    "elevation_scale"};
+
+/// The scenario keys for the navigator. With poses from tf, ~transform_tolerance
+/// is the staleness limit: it becomes reactive.max_pose_age (the watchdog)
+/// unless ~reactive/max_pose_age is set itself.
+std::vector<std::pair<std::string, std::string>> navigator_params(const ros::NodeHandle& pnh) {
+  auto params = scenario_params(pnh);
+  if (pnh.param<std::string>("pose_source", "tf") == "tf" &&
+      !pnh.hasParam("reactive/max_pose_age")) {
+    std::ostringstream v;
+    v.precision(17);
+    v << pnh.param("transform_tolerance", 0.2);
+    params.emplace_back("reactive.max_pose_age", v.str());
+  }
+  return params;
+}
+
+/// Warns of a ~name that is neither a node parameter nor a scenario section
+/// (a misspelt node parameter would otherwise be ignored).
+void warn_unknown_params(const ros::NodeHandle& pnh) {
+  std::vector<std::string> names;
+  ros::param::getParamNames(names);
+  const std::string prefix = pnh.getNamespace() + "/";
+  for (const std::string& name : names) {
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    if (rest.find('/') != std::string::npos) continue;  // ~section/key: checked by clfnav
+    if (std::find(std::begin(kNodeParams), std::end(kNodeParams), rest) == std::end(kNodeParams))
+      ROS_WARN("clfnav: unknown parameter ~%s (ignored)", rest.c_str());
+  }
+}
+
 class Node {
  public:
   Node(ros::NodeHandle& nh, ros::NodeHandle& pnh)
-      : navigator_(pnh.param<std::string>("scenario", ""), scenario_params(pnh)),
+      : navigator_(pnh.param<std::string>("scenario", ""), navigator_params(pnh)),
         listener_(buffer_),
-        server_(nh, "move_base", false) {
+        action_nh_(on_queue(nh, &action_queue_)),
+        server_(action_nh_, "move_base", false),
+        action_spinner_(1, &action_queue_) {
     pnh.param("global_frame", global_frame_, std::string("map"));
     pnh.param("robot_base_frame", base_frame_, std::string("base_link"));
     pnh.param("transform_tolerance", transform_tolerance_, 0.2);
@@ -185,15 +215,22 @@ class Node {
     server_.start();
     timers_.push_back(
         nh.createTimer(ros::Duration(1.0 / navigator_.planner_rate()), &Node::publish_plan, this));
-    timers_.push_back(nh.createTimer(ros::Duration(0.05), &Node::answer_finished, this));
+    // The goal and preempt callbacks, the answers and the feedback run on one
+    // thread (action_queue_): an answer cannot meet a goal being accepted.
+    timers_.push_back(action_nh_.createTimer(ros::Duration(0.05), &Node::answer_finished, this));
     timers_.push_back(
-        nh.createTimer(ros::Duration(1.0 / feedback_rate), &Node::publish_feedback, this));
+        action_nh_.createTimer(ros::Duration(1.0 / feedback_rate), &Node::publish_feedback, this));
+    action_spinner_.start();
+    warn_unknown_params(pnh);
     if (pose_source_ == "tf")
       timers_.push_back(nh.createTimer(ros::Duration(1.0 / pose_rate), &Node::poll_tf, this));
     ROS_INFO("clfnav: move_base action server up; poses from %s (%s -> %s)", pose_source_.c_str(),
              global_frame_.c_str(), base_frame_.c_str());
   }
-  ~Node() { navigator_.cancel(); }  // the mission thread publishes through members
+  ~Node() {
+    action_spinner_.stop();  // no new goal from here on
+    navigator_.cancel();     // the mission thread publishes through members
+  }
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
@@ -237,16 +274,43 @@ class Node {
         {m.pose.position.x, m.pose.position.y, m.pose.position.z, yaw_of(m.pose.orientation)},
         age_of(m.header.stamp));
   }
+  /// False (with an error) for a grid the navigator cannot take as it is.
+  bool usable(const nav_msgs::OccupancyGrid& m, const char* topic) const {
+    if (!m.header.frame_id.empty() && m.header.frame_id != global_frame_) {
+      ROS_ERROR("clfnav: %s is in frame '%s', not ~global_frame '%s': ignored", topic,
+                m.header.frame_id.c_str(), global_frame_.c_str());
+      return false;
+    }
+    const auto& q = m.info.origin.orientation;
+    if (std::abs(yaw_of(q)) > 1e-6 || std::abs(q.x) > 1e-6 || std::abs(q.y) > 1e-6) {
+      ROS_ERROR("clfnav: %s has a rotated origin (unsupported): ignored", topic);
+      return false;
+    }
+    return true;
+  }
+  static bool same_grid(const nav_msgs::OccupancyGrid& a, const nav_msgs::OccupancyGrid& b) {
+    return a.info.width == b.info.width && a.info.height == b.info.height &&
+           a.info.resolution == b.info.resolution && a.info.origin == b.info.origin &&
+           a.data == b.data;
+  }
+  // Both map callbacks take control_ (the spinner has two threads).
   void on_map(const nav_msgs::OccupancyGrid& m) {
+    const std::lock_guard<std::mutex> control(control_);
+    if (!usable(m, "map")) return;
+    if (have_obstacles_ && same_grid(m, obstacles_)) return;  // a republished map changes nothing
     obstacles_ = m;
     have_obstacles_ = true;
     update_map();
   }
   void on_elevation(const nav_msgs::OccupancyGrid& m) {
+    const std::lock_guard<std::mutex> control(control_);
+    if (!usable(m, "elevation")) return;
+    if (have_elevation_ && same_grid(m, elevation_)) return;
     elevation_ = m;
     have_elevation_ = true;
     update_map();
   }
+  /// Under control_.
   void update_map() {
     const nav_msgs::OccupancyGrid& base = have_obstacles_ ? obstacles_ : elevation_;
     clfnav_ros::Grid g;
@@ -282,7 +346,6 @@ class Node {
     }
     // A goal being walked goes on in the new map (as move_base's does when its
     // costmap changes): its mission restarts from the newest pose.
-    const std::lock_guard<std::mutex> control(control_);
     std::optional<std::array<double, 2>> resume;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -302,10 +365,14 @@ class Node {
     const std::uint64_t id = navigator_.set_goal((*resume)[0], (*resume)[1], why);
     const std::lock_guard<std::mutex> lock(mutex_);
     closed_ = false;
-    if (id != 0)
+    if (id != 0) {
       current_ = id;
-    else
+    } else {  // the stopped mission's "cancelled" is not the answer: this is
+      finished_.erase(std::remove_if(finished_.begin(), finished_.end(),
+                                     [this](const Finished& f) { return f.id == current_; }),
+                      finished_.end());
       finished_.push_back({current_, "invalid", why});  // answered by answer_finished()
+    }
   }
   void on_simple_goal(const geometry_msgs::PoseStamped& m) {
     move_base_msgs::MoveBaseActionGoal goal;
@@ -416,7 +483,9 @@ class Node {
     double age = 0.0;
     if (!server_.isActive() || !navigator_.pose(p, age)) return;
     move_base_msgs::MoveBaseFeedback feedback;
-    feedback.base_position.header.stamp = ros::Time::now() - ros::Duration(age);
+    const ros::Time now = ros::Time::now();
+    feedback.base_position.header.stamp =
+        age < now.toSec() ? now - ros::Duration(age) : ros::Time(0);
     feedback.base_position.header.frame_id = global_frame_;
     feedback.base_position.pose.position.x = p.x;
     feedback.base_position.pose.position.y = p.y;
@@ -450,7 +519,10 @@ class Node {
   clfnav_ros::Navigator navigator_;
   tf2_ros::Buffer buffer_;
   tf2_ros::TransformListener listener_;
+  ros::CallbackQueue action_queue_;
+  ros::NodeHandle action_nh_;
   ActionServer server_;
+  ros::AsyncSpinner action_spinner_;
   std::string global_frame_, base_frame_, pose_source_;
   double transform_tolerance_{0.2};
   double elevation_scale_{0.01};

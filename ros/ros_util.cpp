@@ -62,6 +62,20 @@ double yaw_of(const geometry_msgs::Quaternion& q) {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
 
+nav_msgs::OccupancyGrid grid_message(const std_msgs::Header& header, const Occupancy& o) {
+  nav_msgs::OccupancyGrid g;
+  g.header = header;
+  g.info.map_load_time = header.stamp;
+  g.info.resolution = static_cast<float>(o.resolution);
+  g.info.width = static_cast<std::uint32_t>(o.width);
+  g.info.height = static_cast<std::uint32_t>(o.height);
+  g.info.origin.position.x = o.origin_x;
+  g.info.origin.position.y = o.origin_y;
+  g.info.origin.orientation.w = 1.0;
+  g.data = o.data;
+  return g;
+}
+
 geometry_msgs::Quaternion quaternion_of(double yaw) {
   geometry_msgs::Quaternion q;
   q.z = std::sin(0.5 * yaw);

@@ -1,12 +1,16 @@
 #pragma once
 // What clfnav's two ROS nodes (node.cpp, sim_node.cpp) share: the scenario
-// keys from the parameter server and yaw <-> quaternion (C++17, ROS types).
+// keys from the parameter server, occupancy grids and yaw <-> quaternion
+// (C++17, ROS types).
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <geometry_msgs/Quaternion.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
+
+#include "navigator.hpp"
 
 namespace clfnav_ros {
 
@@ -14,6 +18,9 @@ namespace clfnav_ros {
 /// the names of Navigator::parameter_names(), and any other ~a/b (a typo:
 /// clfnav rejects it, naming the key, instead of ignoring it).
 std::vector<std::pair<std::string, std::string>> scenario_params(const ros::NodeHandle& pnh);
+
+/// @p o as a message with @p header (origin unrotated).
+nav_msgs::OccupancyGrid grid_message(const std_msgs::Header& header, const Occupancy& o);
 
 /// The heading of @p q (rotation about z).
 double yaw_of(const geometry_msgs::Quaternion& q);

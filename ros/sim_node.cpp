@@ -85,28 +85,21 @@ class SimNode {
  private:
   void publish_maps(double scale) {
     const clfnav_ros::Grid& g = world_.map();
-    nav_msgs::OccupancyGrid m;
-    m.header.stamp = ros::Time::now();
-    m.header.frame_id = map_frame_;
-    m.info.map_load_time = m.header.stamp;
-    m.info.resolution = static_cast<float>(g.resolution);
-    m.info.width = static_cast<std::uint32_t>(g.width);
-    m.info.height = static_cast<std::uint32_t>(g.height);
-    m.info.origin.position.x = g.origin_x;
-    m.info.origin.position.y = g.origin_y;
-    m.info.origin.orientation.w = 1.0;
-    nav_msgs::OccupancyGrid e = m;
-    m.data.resize(g.obstacle.size());
+    clfnav_ros::Occupancy o{g.resolution, g.origin_x, g.origin_y, g.width, g.height, {}};
+    std_msgs::Header header;
+    header.stamp = ros::Time::now();
+    header.frame_id = map_frame_;
+    o.data.resize(g.obstacle.size());
     for (std::size_t i = 0; i < g.obstacle.size(); ++i)
-      m.data[i] = std::isnan(g.obstacle[i]) ? -1 : (g.obstacle[i] > 0.5f ? 100 : 0);
-    e.data.resize(g.elevation.size());
+      o.data[i] = std::isnan(g.obstacle[i]) ? -1 : (g.obstacle[i] > 0.5f ? 100 : 0);
+    map_pub_.publish(clfnav_ros::grid_message(header, o));
+    o.data.resize(g.elevation.size());
     for (std::size_t i = 0; i < g.elevation.size(); ++i)
-      e.data[i] =
+      o.data[i] =
           std::isnan(g.elevation[i])
               ? -1
               : static_cast<std::int8_t>(std::clamp(std::lround(g.elevation[i] / scale), 0L, 127L));
-    map_pub_.publish(m);
-    elevation_pub_.publish(e);
+    elevation_pub_.publish(clfnav_ros::grid_message(header, o));
   }
   void on_cmd(const geometry_msgs::Twist& t) {
     const std::lock_guard<std::mutex> lock(mutex_);

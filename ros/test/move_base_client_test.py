@@ -10,8 +10,8 @@ against ros/test/move_base_sim.py (ros/test/move_base_test.sh runs both):
                     ~local_costmap is the 8 m local map around the robot with the
                     box blocked, ~global_costmap has the goal cheapest, markers hold
                     the tree
-  map_update        a new map while a goal is walked: the goal goes on in it and
-                    SUCCEEDED (not aborted)
+  map_update        an updated map while a goal is walked: the goal goes on in
+                    it and SUCCEEDED (not aborted)
   goal_in_obstacle  a goal inside the box is ABORTED with a reason
   rviz_goal         a move_base_simple/goal (RViz's topic) in another tf frame is
                     transformed into map and reached
@@ -118,11 +118,19 @@ def check(name, ok, detail):
 
 def succeeds(h, watchdog):
     c = h.client()
-    c.send_goal(goal(6.5, 3.0))
+    feedback = []
+    start = rospy.get_time()
+    c.send_goal(goal(6.5, 3.0), feedback_cb=lambda f: feedback.append(f.base_position))
     done = c.wait_for_result(rospy.Duration(60.0))
+    took = rospy.get_time() - start
     state, d = c.get_state(), h.near(6.5, 3.0)
-    return check("succeeds", done and state == GoalStatus.SUCCEEDED and d < TOLERANCE,
-                 f"state {state} '{c.get_goal_status_text()}', {d:.2f} m from the goal")
+    rate = len(feedback) / took if took > 0 else 0.0
+    # Feedback is the pose in map at ~feedback_rate (5 Hz).
+    fed = rate >= 3.0 and all(f.header.frame_id == "map" for f in feedback) and \
+        math.hypot(feedback[-1].pose.position.x - 6.5, feedback[-1].pose.position.y - 3.0) < 1.0
+    return check("succeeds", done and state == GoalStatus.SUCCEEDED and d < TOLERANCE and fed,
+                 f"state {state} '{c.get_goal_status_text()}', {d:.2f} m from the goal, "
+                 f"feedback {rate:.1f} Hz")
 
 
 def preempted(h, watchdog):
@@ -149,7 +157,10 @@ def cancel_stops(h, watchdog):
     rospy.sleep(1.0)
     after = h.commands_since(t0)
     last = last_nonzero(after)
-    latency = 0.0 if last is None else last - t0
+    # The first stop after the last walking command: when a robot that holds
+    # its last cmd_vel stands.
+    stops = [c[0] for c in after if c[1:] == (0.0, 0.0, 0.0) and (last is None or c[0] > last)]
+    latency = stops[0] - t0 if stops else float("inf")
     still = bool(after) and after[-1][1:] == (0.0, 0.0, 0.0)
     p0 = h.position()
     rospy.sleep(0.5)
@@ -158,7 +169,7 @@ def cancel_stops(h, watchdog):
     return check("cancel_stops",
                  walking and c.get_state() == GoalStatus.PREEMPTED and latency <= watchdog
                  and still and drift < 1e-6,
-                 f"state {c.get_state()}, last walking command {latency * 1e3:.0f} ms after the "
+                 f"state {c.get_state()}, stop command {latency * 1e3:.0f} ms after the "
                  f"cancel (watchdog {watchdog * 1e3:.0f} ms), stands: {still}, "
                  f"drift {drift:.3f} m")
 
@@ -278,7 +289,8 @@ def stale_tf_stops(h, watchdog):
     rospy.sleep(1.5)
     after = h.commands_since(t0)
     last = last_nonzero(after)
-    latency = 0.0 if last is None else last - t0
+    stops = [c[0] for c in after if c[1:] == (0.0, 0.0, 0.0) and (last is None or c[0] > last)]
+    latency = stops[0] - t0 if stops else float("inf")
     bound = watchdog + 0.1  # tf's own latency and the poll period
     stopped = bool(after) and after[-1][1:] == (0.0, 0.0, 0.0) and latency <= bound
     h.freeze.publish(Bool(False))
@@ -287,13 +299,16 @@ def stale_tf_stops(h, watchdog):
     return check("stale_tf_stops",
                  walking and stopped and done and c.get_state() == GoalStatus.SUCCEEDED
                  and d < TOLERANCE,
-                 f"last walking command {latency * 1e3:.0f} ms after tf stopped (bound "
+                 f"stop command {latency * 1e3:.0f} ms after tf stopped (bound "
                  f"{bound * 1e3:.0f} ms), then state {c.get_state()}, {d:.2f} m from the goal")
 
 
 def main():
     rospy.init_node("move_base_client_test")
-    watchdog = float(rospy.get_param("/move_base/reactive/max_pose_age", 0.1))
+    # With poses from tf the watchdog is ~transform_tolerance (0.2 s) unless
+    # ~reactive/max_pose_age is set.
+    watchdog = float(rospy.get_param("/move_base/reactive/max_pose_age",
+                                     rospy.get_param("/move_base/transform_tolerance", 0.2)))
     h = Harness()
     deadline = rospy.get_time() + 30.0
     while rospy.get_time() < deadline:

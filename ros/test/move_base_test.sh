@@ -7,24 +7,8 @@ node="$1"
 here="$2"
 work="$3"
 rm -rf "$work"
-mkdir -p "$work/ros_home"
-port=$((11911 + ($$ % 500)))
-export ROS_MASTER_URI="http://127.0.0.1:$port" ROS_IP=127.0.0.1 ROS_HOME="$work/ros_home"
-export PATH="/usr/bin:$PATH"  # roscore and rospy live with Debian's python3
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
-  sleep 1
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
-}
-trap cleanup EXIT
-roscore -p "$port" > "$work/roscore.log" 2>&1 &
-pids+=($!)
-for _ in $(seq 1 60); do
-  if rosparam list > /dev/null 2>&1; then break; fi
-  sleep 0.5
-done
-rosparam list > /dev/null || { cat "$work/roscore.log"; echo "FAIL: roscore did not start"; exit 1; }
+source "$here/roscore.sh"
+start_roscore "$work" $((11911 + ($$ % 500)))
 /usr/bin/python3 "$here/move_base_sim.py" > "$work/sim.log" 2>&1 &
 sim=$!
 pids+=($sim)

@@ -8,33 +8,17 @@ import math
 import sys
 
 import rospy
+from box_world import FOOTPRINT, box_distance, integrate, occupancy_grid
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Odometry
 from std_msgs.msg import String
 
-RES, W, H = 0.05, 160, 120
 GOAL = (6.5, 3.0)
-BOX = (3.6, 4.4, 2.2, 3.8)  # x0, x1, y0, y1
-
-
-def box_distance(x, y):
-    dx = max(BOX[0] - x, 0.0, x - BOX[1])
-    dy = max(BOX[2] - y, 0.0, y - BOX[3])
-    return math.hypot(dx, dy)
-
-
-def in_box(x, y, margin=0.0):
-    return BOX[0] - margin < x < BOX[1] + margin and BOX[2] - margin < y < BOX[3] + margin
 
 
 def main():
     rospy.init_node("sim_robot")
-    grid = OccupancyGrid()
-    grid.header.frame_id = "map"
-    grid.info.resolution = RES
-    grid.info.width, grid.info.height = W, H
-    grid.info.origin.orientation.w = 1.0
-    grid.data = [100 if in_box((i % W + 0.5) * RES, (i // W + 0.5) * RES) else 0 for i in range(W * H)]
+    grid = occupancy_grid()
     map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
     odom_pub = rospy.Publisher("odom", Odometry, queue_size=10)
     goal_pub = rospy.Publisher("move_base_simple/goal", PoseStamped, queue_size=1, latch=True)
@@ -57,13 +41,9 @@ def main():
     collided = False
     closest = float("inf")
     while not rospy.is_shutdown():
-        vx, vy, w = state["cmd"]
-        c, s = math.cos(state["yaw"]), math.sin(state["yaw"])
-        state["x"] += (c * vx - s * vy) * dt
-        state["y"] += (s * vx + c * vy) * dt
-        state["yaw"] += w * dt
+        integrate(state, dt)
         closest = min(closest, box_distance(state["x"], state["y"]))
-        collided |= closest < 0.2  # the footprint radius
+        collided |= closest < FOOTPRINT
         odom = Odometry()
         odom.header.stamp = rospy.Time.now()
         odom.header.frame_id = "map"
