@@ -146,12 +146,7 @@ std::vector<std::pair<std::string, std::string>> navigator_params(const ros::Nod
 /// Warns of a ~name that is neither a node parameter nor a scenario section
 /// (a misspelt node parameter would otherwise be ignored).
 void warn_unknown_params(const ros::NodeHandle& pnh) {
-  std::vector<std::string> names;
-  ros::param::getParamNames(names);
-  const std::string prefix = pnh.getNamespace() + "/";
-  for (const std::string& name : names) {
-    if (name.rfind(prefix, 0) != 0) continue;
-    const std::string rest = name.substr(prefix.size());
+  for (const std::string& rest : clfnav_ros::private_param_names(pnh)) {
     if (rest.find('/') != std::string::npos) continue;  // ~section/key: checked by clfnav
     if (std::find(std::begin(kNodeParams), std::end(kNodeParams), rest) == std::end(kNodeParams))
       ROS_WARN("clfnav: unknown parameter ~%s (ignored)", rest.c_str());

@@ -32,6 +32,15 @@ std::string to_text(const XmlRpc::XmlRpcValue& v) {
 
 }  // namespace
 
+std::vector<std::string> private_param_names(const ros::NodeHandle& pnh) {
+  std::vector<std::string> names, out;
+  ros::param::getParamNames(names);
+  const std::string prefix = pnh.getNamespace() + "/";
+  for (const std::string& name : names)
+    if (name.rfind(prefix, 0) == 0) out.push_back(name.substr(prefix.size()));
+  return out;
+}
+
 std::vector<std::pair<std::string, std::string>> scenario_params(const ros::NodeHandle& pnh) {
   std::vector<std::pair<std::string, std::string>> out;
   const std::vector<std::string> known = clfnav_ros::Navigator::parameter_names();
@@ -43,17 +52,12 @@ std::vector<std::pair<std::string, std::string>> scenario_params(const ros::Node
     XmlRpc::XmlRpcValue v;
     if (pnh.getParam(name, v)) out.emplace_back(dotted(name), to_text(v));
   }
-  std::vector<std::string> names;
-  ros::param::getParamNames(names);
-  const std::string prefix = pnh.getNamespace() + "/";
-  for (const std::string& name : names) {
-    if (name.rfind(prefix, 0) != 0) continue;
-    const std::string rest = name.substr(prefix.size());
+  for (const std::string& rest : private_param_names(pnh)) {
     const std::size_t slash = rest.find('/');
     if (slash == std::string::npos || rest.find('/', slash + 1) != std::string::npos) continue;
     if (std::find(known.begin(), known.end(), rest) != known.end()) continue;
     XmlRpc::XmlRpcValue v;
-    if (ros::param::get(name, v)) out.emplace_back(dotted(rest), to_text(v));
+    if (pnh.getParam(rest, v)) out.emplace_back(dotted(rest), to_text(v));
   }
   return out;
 }

@@ -14,6 +14,9 @@
 
 namespace clfnav_ros {
 
+/// The names of @p pnh's private parameters, without its namespace ("a", "b/c").
+std::vector<std::string> private_param_names(const ros::NodeHandle& pnh);
+
 /// Every ~section/key parameter of @p pnh as ("section.key", value text):
 /// the names of Navigator::parameter_names(), and any other ~a/b (a typo:
 /// clfnav rejects it, naming the key, instead of ignoring it).
