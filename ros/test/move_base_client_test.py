@@ -104,6 +104,15 @@ def last_nonzero(commands):
     return max(moving) if moving else None
 
 
+def stop_latency(commands, t0):
+    """Seconds from t0 to the first stop command after the last walking one (when
+    a robot that holds its last cmd_vel stands); inf when none came."""
+    last = last_nonzero(commands)
+    stops = [c[0] for c in commands
+             if c[1:] == (0.0, 0.0, 0.0) and (last is None or c[0] > last)]
+    return stops[0] - t0 if stops else float("inf")
+
+
 def wait_moving(h, timeout=15.0):
     deadline = rospy.get_time() + timeout
     while not h.moving() and rospy.get_time() < deadline:
@@ -156,11 +165,7 @@ def cancel_stops(h, watchdog):
     c.wait_for_result(rospy.Duration(5.0))
     rospy.sleep(1.0)
     after = h.commands_since(t0)
-    last = last_nonzero(after)
-    # The first stop after the last walking command: when a robot that holds
-    # its last cmd_vel stands.
-    stops = [c[0] for c in after if c[1:] == (0.0, 0.0, 0.0) and (last is None or c[0] > last)]
-    latency = stops[0] - t0 if stops else float("inf")
+    latency = stop_latency(after, t0)
     still = bool(after) and after[-1][1:] == (0.0, 0.0, 0.0)
     p0 = h.position()
     rospy.sleep(0.5)
@@ -288,9 +293,7 @@ def stale_tf_stops(h, watchdog):
     h.freeze.publish(Bool(True))
     rospy.sleep(1.5)
     after = h.commands_since(t0)
-    last = last_nonzero(after)
-    stops = [c[0] for c in after if c[1:] == (0.0, 0.0, 0.0) and (last is None or c[0] > last)]
-    latency = stops[0] - t0 if stops else float("inf")
+    latency = stop_latency(after, t0)
     bound = watchdog + 0.1  # tf's own latency and the poll period
     stopped = bool(after) and after[-1][1:] == (0.0, 0.0, 0.0) and latency <= bound
     h.freeze.publish(Bool(False))
