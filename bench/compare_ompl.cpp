@@ -60,6 +60,9 @@ struct Problem {
   Pose2 start;
   Vec2 goal;
   double footprint{0.2};
+  /// A whole real map (start and goal far apart, walls between): reported,
+  /// not one of the issue's local-map goals.
+  bool global{false};
 };
 
 /// What a path is worth, the same for every planner: the length walked
@@ -124,6 +127,8 @@ const char* name_of(Peer p) {
   return "?";
 }
 
+/// The local problem of @p scenario: the 8 m local map around its start,
+/// the first goal clipped into it.
 Problem make_problem(const std::string& scenario) {
   const scenario::Scenario s =
       scenario::load_scenario(std::string(CLFNAV_SOURCE_DIR) + "/scenarios/" + scenario);
@@ -137,6 +142,29 @@ Problem make_problem(const std::string& scenario) {
             s.robot.footprint_radius};
   p.goal = planning::clip_goal_to_local_map(p.local, w.start.position(), w.goals.front(),
                                             p.footprint + 0.1);
+  return p;
+}
+
+/// The global problem of @p scenario: its whole world map as one "local"
+/// map (a square centred on the map's centre, side its longer extent), at
+/// the cells the system would plan on (footprint / 3, coarsening the
+/// world), from its start to its first goal, unclipped.
+Problem make_global_problem(const std::string& scenario) {
+  const scenario::Scenario s =
+      scenario::load_scenario(std::string(CLFNAV_SOURCE_DIR) + "/scenarios/" + scenario);
+  const scenario::LoadedWorld w = scenario::load_world(s);
+  const map::GridGeometry& g = w.map.geometry();
+  map::LocalMapParams mp = w.map_params;
+  mp.side = std::max(g.size_x(), g.size_y());
+  const double cell = mp.cell_size > 0.0 ? mp.cell_size : s.robot.footprint_radius / 3.0;
+  const map::GridMap coarse = map::coarsen(w.map, map::coarsening_factor(g.resolution, cell));
+  const Pose2 centre{g.origin.x + 0.5 * g.size_x(), g.origin.y + 0.5 * g.size_y(), 0.0};
+  Problem p{s.name + " (whole map)",
+            map::LocalMapBuilder(mp).build(coarse, centre),
+            w.start,
+            w.goals.front(),
+            s.robot.footprint_radius,
+            true};
   return p;
 }
 
@@ -524,8 +552,15 @@ int main(int argc, char** argv) {
                                            "outdoor_undulating_1.yaml", "wave_field.yaml",
                                            "glass_loop.yaml",           "four_block_loop.yaml",
                                            "berlin_street.yaml"};
+  // The whole real maps of shared/data (issue 15's global problems): the
+  // depot's 1 m corridor between rows of boxes (15.7 m, referee
+  // footprint_optimum.py) and the warehouse's dead-end corridor, whose way
+  // goes round the top shelf row (40.5 m).
+  const std::vector<std::string> global_scenarios{"real_depot_crossing.yaml",
+                                                  "real_warehouse_dead_end.yaml"};
   std::vector<Problem> problems;
   for (const auto& s : scenarios) problems.push_back(make_problem(s));
+  for (const auto& s : global_scenarios) problems.push_back(make_global_problem(s));
   nlohmann::json out;
   out["seeds"] = seeds;
   out["budget_s"] = budget;
@@ -575,6 +610,7 @@ int main(int argc, char** argv) {
         nlohmann::json r;
         r["planner"] = name_of(peer);
         r["problem"] = p.name;
+        r["global"] = p.global;
         r["seed"] = seed;
         r["success"] = !run.history.empty();
         r["aborted"] = run.crashed;
@@ -601,6 +637,7 @@ int main(int argc, char** argv) {
       nlohmann::json row;
       row["planner"] = name_of(peer);
       row["problem"] = p.name;
+      row["global"] = p.global;
       row["success"] = success;
       row["aborted"] = crashes;
       row["time_to_first_solution_ms"] = {fq.q1, fq.median, fq.q3};

@@ -31,7 +31,8 @@ struct LocalMapParams {
   static constexpr std::string_view kSection = "map";
   template <class Self, class V>
   static void fields(Self& p, V&& v) {
-    v.number("side", p.side, "m", open_closed(0, 20), "side of the robot-centric local map");
+    v.number("side", p.side, "m", open_closed(0, 100),
+             "side of the robot-centric local map (the paper's 8 m; a benchmark's whole map)");
     v.boolean("glass_wall_cleanup", p.glass_wall_cleanup,
               "shadow cells behind obstacles seen from the robot (Bresenham rays)");
     v.number("cell_size", p.cell_size, "m", closed(0, 1),
