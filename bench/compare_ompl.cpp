@@ -12,7 +12,9 @@
 // PathLengthOptimizationObjective.
 //
 // Usage: compare_ompl [--seeds N] [--budget S] [--json FILE] [--planner NAME ...]
-// (--planner: only the planners named as in the table, e.g. "OMPL RRT* CLF").
+//                     [--problems local|global|all]
+// (--planner: only the planners named as in the table, e.g. "OMPL RRT* CLF";
+// --problems: the 8 m local maps, the whole real maps, or both, the default).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -524,6 +526,7 @@ int main(int argc, char** argv) {
   double budget = 1.0;
   std::string json_path;
   std::vector<std::string> only;
+  std::string which = "all";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--seeds") == 0 && i + 1 < argc)
       seeds = std::atoi(argv[++i]);
@@ -533,12 +536,19 @@ int main(int argc, char** argv) {
       json_path = argv[++i];
     else if (std::strcmp(argv[i], "--planner") == 0 && i + 1 < argc)
       only.emplace_back(argv[++i]);
+    else if (std::strcmp(argv[i], "--problems") == 0 && i + 1 < argc)
+      which = argv[++i];
     else {
       std::fprintf(stderr,
                    "usage: compare_ompl [--seeds N] [--budget S] [--json FILE] [--planner NAME "
-                   "...]\n");
+                   "...] [--problems local|global|all]\n");
       return 2;
     }
+  }
+  if (which != "local" && which != "global" && which != "all") {
+    std::fprintf(stderr, "compare_ompl: --problems takes local, global or all, not '%s'\n",
+                 which.c_str());
+    return 2;
   }
   for (const std::string& name : only) {
     if (std::none_of(std::begin(kPeers), std::end(kPeers),
@@ -559,8 +569,10 @@ int main(int argc, char** argv) {
   const std::vector<std::string> global_scenarios{"real_depot_crossing.yaml",
                                                   "real_warehouse_dead_end.yaml"};
   std::vector<Problem> problems;
-  for (const auto& s : scenarios) problems.push_back(make_problem(s));
-  for (const auto& s : global_scenarios) problems.push_back(make_global_problem(s));
+  if (which != "global")
+    for (const auto& s : scenarios) problems.push_back(make_problem(s));
+  if (which != "local")
+    for (const auto& s : global_scenarios) problems.push_back(make_global_problem(s));
   nlohmann::json out;
   out["seeds"] = seeds;
   out["budget_s"] = budget;

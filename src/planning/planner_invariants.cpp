@@ -122,10 +122,12 @@ std::optional<std::string> ClfRrtStar::check_invariants() const {
     if (node.edge_traversability < 0.0)
       return "edge of node " + std::to_string(i) + " has a negative traversability";
     // The incremental sums of connect() against the reference integral.
-    const double integral = params_.k_t * map::traversability_integral(*local_, edge);
+    double integral = params_.k_t * map::traversability_integral(*local_, edge);
+    for (std::size_t k = 1; k < edge.size(); ++k)
+      integral += clearance_cost(edge[k - 1].position(), edge[k].position());
     if (std::abs(node.edge_traversability - integral) > 1e-9 * (1.0 + integral)) {
       return "edge of node " + std::to_string(i) + ": traversability " +
-             format_value(node.edge_traversability) + " != k_t T of its path " +
+             format_value(node.edge_traversability) + " != k_t T + clearance cost of its path " +
              format_value(integral);
     }
   }

@@ -1,6 +1,6 @@
 // ClfRrtStar's Steer and the edges it makes (paper Sec. IV-B, the Extend and
 // Steer of Algorithm 1): the CLF closed-loop rollout that stops once it cannot
-// win, the edge cost c = d + k_t T, ObstacleFree with the clearance ratchet
+// win, the edge cost c = d + k_t T (+ the clearance cost), ObstacleFree with the clearance ratchet
 // (planner.hpp), and adding a node to the tree and the goal set.
 
 #include <algorithm>
@@ -29,6 +29,13 @@ double ClfRrtStar::clearance_normal() const noexcept {
   if (local_ == nullptr) return 0.0;
   const double half_diagonal = 0.5 * std::sqrt(2.0) * local_->geometry().resolution;
   return robot_.footprint_radius + half_diagonal + params_.clearance_margin;
+}
+
+double ClfRrtStar::clearance_cost(Vec2 a, Vec2 b) const noexcept {
+  if (!(params_.clearance_cost > 0.0) || !(params_.clearance_preferred > 0.0)) return 0.0;
+  const double h = static_cast<double>(local_->clearance_at(b)) - clearance_normal();
+  const double shortfall = std::clamp(1.0 - h / params_.clearance_preferred, 0.0, 1.0);
+  return params_.clearance_cost * (b - a).norm() * shortfall;
 }
 
 bool ClfRrtStar::collision_free(std::span<const Pose2> samples, double& level) const noexcept {
@@ -140,7 +147,8 @@ double ClfRrtStar::segment_cost(const clf::RolloutSample& a, const clf::RolloutS
     if (a.turning) d = (b.t - a.t) * robot_.max_forward_speed;
   }
   const double t = params_.k_t * map::segment_traversability(*local_, a.pose.position(),
-                                                             b.pose.position(), integrand);
+                                                             b.pose.position(), integrand) +
+                   clearance_cost(a.pose.position(), b.pose.position());
   distance += d;
   traversability += t;
   return d + t;

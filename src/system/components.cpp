@@ -57,20 +57,32 @@ std::optional<map::GridMap> coarse_world(const SimConfig& c) {
 }
 }  // namespace
 
-namespace {
-/// The planner's params with the reactive loop's ramp, which Steer rolls out.
-planning::PlannerParams planner_params(const SimConfig& c) {
+double push_displacement(const sim::AlipParams& a) {
+  if (!(a.push_probability > 0.0)) return 0.0;
+  // A push dv just after touchdown (the foot placed for the old velocity)
+  // moves the CoM dv sinh(xi) / rho off its way within the step, xi = rho
+  // tau, and leaves it dv cosh(xi) faster; the next foot, placed so that the
+  // step ends without that velocity, lets it run on by dv cosh(xi)
+  // (cosh(xi) - 1) / (rho sinh(xi)). The ALIP is linear: this holds for the
+  // deviation from any walk.
+  const double rho = a.rho();
+  const double xi = rho * a.step_duration;
+  const double run_on = std::cosh(xi) * (std::cosh(xi) - 1.0) / std::sinh(xi);
+  return a.push_speed * (std::sinh(xi) + run_on) / rho;
+}
+
+planning::PlannerParams resolved_planner_params(const SimConfig& c) {
   planning::PlannerParams p = c.planner;
   p.ramp_acceleration = c.reactive.max_acceleration;
   p.ramp_yaw_acceleration = c.reactive.max_yaw_acceleration;
+  if (!(p.clearance_preferred > 0.0)) p.clearance_preferred = push_displacement(c.alip);
   return p;
 }
-}  // namespace
 
 PlanningCycle::PlanningCycle(const SimConfig& config)
     : c_(config),
       coarse_world_(coarse_world(config)),
-      planner_(planner_params(config), config.clf, config.robot),
+      planner_(resolved_planner_params(config), config.clf, config.robot),
       builder_(config.map),
       planner_goal_(config.goals.empty() ? config.start.position() : config.goals.front()) {
   if (config.global.enabled && config.turning == Turning::kNone) {

@@ -31,8 +31,8 @@ GridMap hilly_map() {
 TEST(LocalMapParams, Validation) {
   LocalMapParams p;
   EXPECT_FALSE(p.validate());
-  p.side = 25.0;
-  EXPECT_NE(p.validate()->find("map.side = 25"), std::string::npos);
+  p.side = 125.0;
+  EXPECT_NE(p.validate()->find("map.side = 125"), std::string::npos);
   EXPECT_THROW(LocalMapBuilder{p}, ParameterError);
   p = {};
   p.terrain.max_slope = -1.0;

@@ -669,6 +669,69 @@ TEST(Planner, GoldenPlanCostForSeed7) {
   EXPECT_NEAR(p.cost, 11.661112789715487, 1e-9);
 }
 
+// The clearance cost (PlannerParams::clearance_cost): round the wall and
+// the box the plans keep more room with it than without (8 seeds), the cost
+// is part of the map part of edge costs that the invariants recompute, and
+// the length it costs is small.
+TEST(Planner, TheClearanceCostKeepsRoomRoundCorners) {
+  const map::GridMap global = scene();
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(global, {});
+  // Room: the least clearance along the plan.
+  const auto room = [&local](const Plan& p) {
+    double least = std::numeric_limits<double>::infinity();
+    for (const Pose2& q : p.trajectory)
+      least = std::min(least, static_cast<double>(local.clearance_at(q.position())));
+    return least;
+  };
+  double room_on = 0.0;
+  double room_off = 0.0;
+  double length_on = 0.0;
+  double length_off = 0.0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    for (const double weight : {0.0, 1.0}) {
+      PlannerParams params;
+      params.clearance_cost = weight;
+      params.clearance_preferred = 0.3;
+      ClfRrtStar planner(params, clf::ClfParams{}, RobotParams{});
+      ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {3.0, 0.5}, seed), PlanStatus::kReady);
+      const Plan p = planner.solve(iterations(3000));
+      ASSERT_EQ(p.status, PlanStatus::kExact) << "seed " << seed;
+      ASSERT_FALSE(planner.check_invariants()) << *planner.check_invariants();
+      (weight > 0.0 ? room_on : room_off) += room(p) / 8.0;
+      (weight > 0.0 ? length_on : length_off) += p.distance_cost / 8.0;
+      if (weight > 0.0) {
+        EXPECT_GT(p.traversability_cost, 0.0) << "seed " << seed;
+      }
+    }
+  }
+  EXPECT_GT(room_on, room_off + 0.08) << "least clearance " << room_on << " against " << room_off;
+  EXPECT_LT(length_on, 1.1 * length_off) << length_on << " against " << length_off;
+}
+
+// A cost, not a constraint: a 0.9 m gap (0.15 m of room either side beyond
+// the footprint and the margin, less than clearance_preferred) is still
+// taken when the way round is long, and the clearance part of an edge is
+// zero where the room exceeds the preferred distance.
+TEST(Planner, TheClearanceCostStillPassesANarrowGap) {
+  const map::GridMap global = test::centred_floor([](Vec2 c) {
+    return c.x > -0.2 && c.x < 0.2 && std::abs(c.y) > 0.45;  // a wall across, one gap
+  });
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(global, {});
+  PlannerParams params;
+  params.clearance_cost = 2.0;
+  params.clearance_preferred = 0.3;
+  ClfRrtStar planner(params, clf::ClfParams{}, RobotParams{});
+  ASSERT_EQ(planner.reset(local, {-2.0, 0.0, 0.0}, {2.0, 0.0}, 3), PlanStatus::kReady);
+  const Plan p = planner.solve(iterations(3000));
+  ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
+  EXPECT_FALSE(planner.check_invariants());
+  EXPECT_GT(planner.clearance_cost({-0.05, 0.0}, {0.05, 0.0}), 0.0);
+  EXPECT_EQ(planner.clearance_cost({-3.05, 0.0}, {-3.0, 0.0}), 0.0);  // 2.8 m of room
+  EXPECT_NEAR(planner.clearance_cost({-0.05, 0.0}, {0.05, 0.0}) /
+                  planner.clearance_cost({-0.05, 0.0}, {0.0, 0.0}),
+              2.0, 1e-9);  // per metre walked
+}
+
 // Lower-bound pruning (ChooseParent, ReWire, and rollouts stopped once their
 // cost cannot win) leaves the tree unchanged: on and off give the same tree,
 // node for node, with fewer steers when on. Both metrics.

@@ -82,8 +82,8 @@ TEST(Scenario, ErrorsNameTheKeyAndLine) {
   EXPECT_NE(error_of("world: {generator: wave_field}\nmap:\n  side: abc\n")
                 .find("s.yaml:3: map.side: 'abc' is not a number"),
             std::string::npos);
-  EXPECT_NE(error_of("world: {generator: wave_field}\nmap:\n  side: 50\n")
-                .find("s.yaml:3: map.side: map.side = 50"),
+  EXPECT_NE(error_of("world: {generator: wave_field}\nmap:\n  side: 150\n")
+                .find("s.yaml:3: map.side: map.side = 150"),
             std::string::npos);
   EXPECT_NE(error_of("world: {generator: wave_field}\nrobot:\n  step_duration: 0.2\n  "
                      "step_time_jitter: 0.15\n")

@@ -218,5 +218,51 @@ TEST(PlanningCycle, ATurnMissionGoesOnFromACornerItOvershot) {
   EXPECT_LT(std::abs(record.goal.x), 1.25);
 }
 
+// push_displacement() against the ALIP's own flow (sim::alip_flow): a push
+// at touchdown, the step it lands in with the foot placed before it, then a
+// step whose foot stops the push's velocity; the deviation's largest value
+// over both steps is the formula's (the ALIP is linear, so any walk's
+// deviation is this one).
+TEST(PushDisplacement, IsTheAlipsDeviationOverTheTwoSteps) {
+  for (const double speed : {0.1, 0.3, 0.5}) {
+    for (const double tau : {0.25, 0.3, 0.4}) {
+      sim::AlipParams a;
+      a.push_probability = 0.05;
+      a.push_speed = speed;
+      a.step_duration = tau;
+      const double rho = a.rho();
+      const sim::AlipAxis pushed{0.0, speed};
+      double largest = 0.0;
+      for (int k = 0; k <= 200; ++k)
+        largest = std::max(largest, sim::alip_flow(pushed, 0.0, rho, tau * k / 200.0).position);
+      const sim::AlipAxis at_touchdown = sim::alip_flow(pushed, 0.0, rho, tau);
+      const double foot = sim::alip_foot_for_end_velocity(at_touchdown, 0.0, rho, tau);
+      for (int k = 0; k <= 200; ++k)
+        largest =
+            std::max(largest, sim::alip_flow(at_touchdown, foot, rho, tau * k / 200.0).position);
+      EXPECT_NEAR(push_displacement(a), largest, 1e-9) << speed << " m/s, " << tau << " s";
+    }
+  }
+  sim::AlipParams calm;
+  calm.push_probability = 0.0;
+  EXPECT_EQ(push_displacement(calm), 0.0);
+}
+
+// The planning cycle's clearance_preferred: an explicit value is kept, 0
+// becomes the robot's push_displacement(), and without pushes the cost is
+// off (the planner's clearance_cost() is 0 whatever the room).
+TEST(ResolvedPlannerParams, ClearancePreferredFromTheRobotsPushes) {
+  SimConfig c;
+  c.alip.push_probability = 0.05;
+  EXPECT_DOUBLE_EQ(resolved_planner_params(c).clearance_preferred, push_displacement(c.alip));
+  EXPECT_NEAR(resolved_planner_params(c).clearance_preferred, 0.174, 0.001);
+  c.planner.clearance_preferred = 0.4;
+  EXPECT_EQ(resolved_planner_params(c).clearance_preferred, 0.4);
+  c.planner.clearance_preferred = 0.0;
+  c.alip.push_probability = 0.0;
+  EXPECT_EQ(resolved_planner_params(c).clearance_preferred, 0.0);
+  EXPECT_EQ(resolved_planner_params(c).ramp_acceleration, c.reactive.max_acceleration);
+}
+
 }  // namespace
 }  // namespace clfnav::system

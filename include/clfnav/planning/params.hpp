@@ -108,6 +108,17 @@ struct PlannerParams {
   /// until they have reached it (the ratchet of planner.hpp); the rest of the
   /// tree keeps the margin.
   double clearance_margin{0.15};
+  /// Edges cost clearance_cost x the length they walk closer than
+  /// clearance_margin + clearance_preferred to an obstacle, scaled by how
+  /// much closer (1 at the margin, 0 beyond the preferred distance): plans
+  /// keep room from walls where room costs little (corners, wide corridors)
+  /// and still pass narrow gaps (a cost, not a constraint). Room for a robot
+  /// that is pushed: clearance_preferred 0 (the default) is off for the
+  /// planner alone, and the system resolves it from the robot's declared
+  /// pushes (system::resolved_planner_params: how far a push moves the biped
+  /// before its steps can stop it; off for a robot that declares none).
+  double clearance_cost{1.0};
+  double clearance_preferred{0.0};
   /// Moving obstacles (ClfRrtStar::set_moving_obstacles): every edge keeps
   /// footprint + the obstacle's radius + mover_margin + mover_growth tau
   /// from where the obstacle is predicted (constant velocity) at the time
@@ -191,6 +202,13 @@ struct PlannerParams {
     v.number("clearance_margin", p.clearance_margin, "m", closed(0, 1),
              "edges keep this clearance beyond the footprint; a start with less leaves through "
              "clearances that do not decrease until they reach it");
+    v.number("clearance_cost", p.clearance_cost, "1", closed(0, 10),
+             "edges cost this x the length walked within clearance_preferred of the margin, "
+             "scaled from 1 at the margin to 0 beyond it (0: off)");
+    v.number("clearance_preferred", p.clearance_preferred, "m", closed(0, 5),
+             "room beyond clearance_margin below which walking costs clearance_cost more (0: how "
+             "far a robot.push_speed push moves the biped in two steps when "
+             "robot.push_probability > 0, else off)");
     v.number("mover_horizon", p.mover_horizon, "s", closed(0, 60),
              "edges keep their distance from moving obstacles where they are predicted at the "
              "edge's planned time, up to this long after the root (0: off)");

@@ -219,11 +219,18 @@ class ClfRrtStar {
   /// the current local map (0 before reset()).
   [[nodiscard]] double clearance_normal() const noexcept;
 
+  /// The clearance part of the segment @p a -> @p b's cost: clearance_cost x
+  /// |b - a| x the shortfall at b, (1 - h / clearance_preferred) clamped to
+  /// [0, 1] with h = the local map's clearance at b - clearance_normal()
+  /// (0 when clearance_cost or clearance_preferred is 0).
+  [[nodiscard]] double clearance_cost(Vec2 a, Vec2 b) const noexcept;
+
   /// Checks the tree invariants: costs add up along edges, no cycles, every
   /// edge starts at its parent and ends at its child, is collision-free
   /// under the clearance ratchet (q recomputed from the root down), and
-  /// (arc-length metric) costs at least its path length, and its traversability
-  /// is k_t T of its path (map::traversability_integral).
+  /// (arc-length metric) costs at least its path length, and its map part
+  /// is k_t T of its path (map::traversability_integral) plus the
+  /// clearance_cost() of its segments.
   /// Returns the first violation, or nothing.
   [[nodiscard]] std::optional<std::string> check_invariants() const;
 
@@ -282,8 +289,9 @@ class ClfRrtStar {
   /// True when the rollout @p r, starting at planned time @p t0, keeps its
   /// distance from every moving obstacle (see the file comment).
   bool clear_of_movers(const clf::Rollout& r, double t0) const noexcept;
-  /// Adds the distance part and k_t T of the rollout segment @p a -> @p b to
-  /// @p distance and @p traversability; returns their sum.
+  /// Adds the distance part and the map part (k_t T and clearance_cost()) of
+  /// the rollout segment @p a -> @p b to @p distance and @p traversability;
+  /// returns their sum.
   /// @p integrand chains the cost integrand from segment to segment (see
   /// map::segment_traversability).
   double segment_cost(const clf::RolloutSample& a, const clf::RolloutSample& b, double& distance,

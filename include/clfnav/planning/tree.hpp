@@ -21,7 +21,8 @@ struct Node {
   NodeId parent{kNoNode};     ///< kNoNode for the root.
   double cost{0.0};           ///< cost from the root.
   double edge_distance{0.0};  ///< distance part d of the incoming edge's cost.
-  double edge_traversability{0.0};  ///< traversability part k_t T of the incoming edge's cost.
+  double edge_traversability{
+      0.0};  ///< map part of the incoming edge's cost: k_t T + the clearance cost.
   double node_traversability{
       0.0};  ///< the traversability integrand at the node's cell (near-set test).
   std::uint32_t trajectory_begin{0};  ///< first sample of the incoming edge in Tree::samples().

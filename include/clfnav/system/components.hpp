@@ -37,6 +37,18 @@ namespace clfnav::system {
 struct SimConfig;
 struct SimResult;
 
+/// [m] How far a push moves the biped @p a off its way before its steps can
+/// stop it: with xi = rho tau, push_speed / rho (sinh(xi) + cosh(xi)
+/// (cosh(xi) - 1) / sinh(xi)): the step it lands in, then one step placed to
+/// end without the push's velocity. 0 when push_probability is 0. With the
+/// defaults and 0.3 m/s: 0.17 m.
+[[nodiscard]] double push_displacement(const sim::AlipParams& a);
+
+/// The planner's parameters as the planning cycle uses them: the reactive
+/// loop's ramp (which Steer rolls out) and, for clearance_preferred 0, the
+/// push_displacement() of the robot (the clearance cost off without pushes).
+[[nodiscard]] planning::PlannerParams resolved_planner_params(const SimConfig& c);
+
 /// What one planning cycle did.
 struct CycleRecord {
   double t{0.0};
