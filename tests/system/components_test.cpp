@@ -264,5 +264,41 @@ TEST(ResolvedPlannerParams, ClearancePreferredFromTheRobotsPushes) {
   EXPECT_EQ(resolved_planner_params(c).ramp_acceleration, c.reactive.max_acceleration);
 }
 
+// The wiring: a planning cycle for a robot that declares pushes plans with
+// the clearance cost at its push_displacement(), one that declares none
+// without it, and round the inner corner of a 2.5 m corridor the first keeps
+// more room (the least clearance along each plan, 4 seeds).
+TEST(PlanningCycle, DeclaredPushesBuyRoomRoundACorner) {
+  const map::GridMap w = test::centred_floor([](Vec2 c) {
+    const bool east = std::abs(c.y) < 1.25 && c.x < 1.25;
+    const bool south = std::abs(c.x) < 1.25 && c.y < 1.25;
+    return !(east || south);
+  });
+  double room[2] = {0.0, 0.0};
+  for (const bool pushed : {false, true}) {
+    SimConfig c;
+    c.world = &w;
+    c.start = {-3.0, 0.0, 0.0};
+    c.goals = {{0.0, -3.0}};
+    c.map.side = 9.0;
+    c.alip.push_probability = pushed ? 0.05 : 0.0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      PlanningCycle cycle(c);
+      EXPECT_EQ(cycle.planner().params().clearance_preferred, push_displacement(c.alip));
+      planning::StopCondition stop;
+      stop.max_iterations = 1500;
+      CycleRecord record;
+      const auto plan = cycle.run(0.0, c.start, c.goals.front(), nullptr, 0, stop, seed, record);
+      ASSERT_TRUE(plan != nullptr) << cycle.last_plan().reason;
+      double least = std::numeric_limits<double>::infinity();
+      for (const Pose2& q : plan->trajectory) {
+        least = std::min(least, static_cast<double>(cycle.local_map().clearance_at(q.position())));
+      }
+      room[pushed ? 1 : 0] += least / 4.0;
+    }
+  }
+  EXPECT_GT(room[1], room[0] + 0.05) << room[1] << " against " << room[0];
+}
+
 }  // namespace
 }  // namespace clfnav::system
