@@ -14,7 +14,7 @@
 // Usage: compare_ompl [--seeds N] [--budget S] [--json FILE] [--planner NAME ...]
 //                     [--problems local|global|all]
 // (--planner: only the planners named as in the table, e.g. "OMPL RRT* CLF";
-// --problems: the 8 m local maps, the whole real maps, or both, the default).
+// --problems: the 8 m local maps (the default), the whole real maps, or both).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -526,7 +526,7 @@ int main(int argc, char** argv) {
   double budget = 1.0;
   std::string json_path;
   std::vector<std::string> only;
-  std::string which = "all";
+  std::string which = "local";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--seeds") == 0 && i + 1 < argc)
       seeds = std::atoi(argv[++i]);

@@ -290,7 +290,8 @@ PYBIND11_MODULE(clfnav, m) {
                              [](const planning::Plan& p) { return poses_to_numpy(p.trajectory); })
       .def_readonly("cost", &planning::Plan::cost)
       .def_readonly("distance_cost", &planning::Plan::distance_cost)
-      .def_readonly("traversability_cost", &planning::Plan::traversability_cost)
+      .def_readonly("traversability_cost", &planning::Plan::traversability_cost,
+                    "the map part of cost: k_t T and the clearance cost")
       .def_readonly("iterations", &planning::Plan::iterations)
       .def_readonly("tree_size", &planning::Plan::tree_size);
 

@@ -26,9 +26,12 @@ def main():
     i50 = checkpoints.index(0.05)
     last = len(checkpoints) - 1
     by = {}
-    for run in data["runs"]:
+    # The goals are for the local-map problems; whole maps (global)
+    # are reported in their own table.
+    runs = [r for r in data["runs"] if not r.get("global", False)]
+    for run in runs:
         by.setdefault((run["problem"], run["planner"]), []).append(run)
-    problems = sorted({p for p, _ in by}, key=lambda p: [r["problem"] for r in data["runs"]].index(p))
+    problems = sorted({p for p, _ in by}, key=lambda p: [r["problem"] for r in runs].index(p))
     ours = "clfnav CLF-RRT*"
     print("| problem | clfnav first [ms] | fastest OMPL first [ms] (planner) | ratio | goal <= 0.1 | "
           "clfnav length@50ms [m] | shortest OMPL length@1s [m] (planner) | goal met |")

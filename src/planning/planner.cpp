@@ -5,7 +5,8 @@
 //   planner_iterate.cpp    one iteration of Algorithm 1: Sample, Nearest with the
 //                          dynamic domain, Extend, ChooseParent (Algorithm 2);
 //   planner_rewire.cpp     ReWire (Algorithm 3) with subtree re-steering;
-//   planner_steer.cpp      Steer and its edges: cost d + k_t T, ObstacleFree and
+//   planner_steer.cpp      Steer and its edges: cost d + k_t T (+ the clearance
+//                          cost), ObstacleFree and
 //                          the clearance ratchet, adding a node;
 //   planner_snapshot.cpp   warm start, the best goal node, the published plans;
 //   planner_invariants.cpp check_invariants().

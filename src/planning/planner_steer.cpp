@@ -1,7 +1,8 @@
 // ClfRrtStar's Steer and the edges it makes (paper Sec. IV-B, the Extend and
 // Steer of Algorithm 1): the CLF closed-loop rollout that stops once it cannot
-// win, the edge cost c = d + k_t T (+ the clearance cost), ObstacleFree with the clearance ratchet
-// (planner.hpp), and adding a node to the tree and the goal set.
+// win, the edge cost c = d + k_t T (+ the clearance cost), ObstacleFree with
+// the clearance ratchet (planner.hpp), and adding a node to the tree and the
+// goal set.
 
 #include <algorithm>
 #include <cmath>
@@ -32,7 +33,8 @@ double ClfRrtStar::clearance_normal() const noexcept {
 }
 
 double ClfRrtStar::clearance_cost(Vec2 a, Vec2 b) const noexcept {
-  if (!(params_.clearance_cost > 0.0) || !(params_.clearance_preferred > 0.0)) return 0.0;
+  if (local_ == nullptr || !(params_.clearance_cost > 0.0) || !(params_.clearance_preferred > 0.0))
+    return 0.0;
   const double h = static_cast<double>(local_->clearance_at(b)) - clearance_normal();
   const double shortfall = std::clamp(1.0 - h / params_.clearance_preferred, 0.0, 1.0);
   return params_.clearance_cost * (b - a).norm() * shortfall;
@@ -169,7 +171,7 @@ bool ClfRrtStar::connect(const Start& start, Vec2 to, double max_length, Reach r
   struct Meter {
     const ClfRrtStar* planner;
     double distance{0.0};        // distance part of the settled segments
-    double traversability{0.0};  // k_t T of the settled segments
+    double traversability{0.0};  // k_t T + clearance cost of the settled segments
     std::size_t settled{0};      // segments [0, settled) are settled
     double max_cost{0.0};
     double integrand{std::numeric_limits<double>::quiet_NaN()};  // at sample `settled`

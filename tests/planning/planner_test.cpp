@@ -708,14 +708,15 @@ TEST(Planner, TheClearanceCostKeepsRoomRoundCorners) {
   EXPECT_LT(length_on, 1.1 * length_off) << length_on << " against " << length_off;
 }
 
-// A cost, not a constraint: a 0.9 m gap (0.15 m of room either side beyond
-// the footprint and the margin, less than clearance_preferred) is still
-// taken when the way round is long, and the clearance part of an edge is
-// zero where the room exceeds the preferred distance.
+// A cost, not a constraint: a wall across with a 0.9 m gap (0.10 m of room
+// either side beyond the footprint and the margin, less than
+// clearance_preferred) and a way round its end 4 m away. The plan still
+// takes the gap (the way round is longer than the gap costs), and the
+// clearance part of a segment is clearance_cost per metre times the
+// shortfall, zero where the room exceeds the preferred distance.
 TEST(Planner, TheClearanceCostStillPassesANarrowGap) {
-  const map::GridMap global = test::centred_floor([](Vec2 c) {
-    return c.x > -0.2 && c.x < 0.2 && std::abs(c.y) > 0.45;  // a wall across, one gap
-  });
+  const map::GridMap global = test::centred_floor(
+      [](Vec2 c) { return c.x > -0.2 && c.x < 0.2 && std::abs(c.y) > 0.45 && c.y < 4.0; });
   const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(global, {});
   PlannerParams params;
   params.clearance_cost = 2.0;
@@ -725,8 +726,15 @@ TEST(Planner, TheClearanceCostStillPassesANarrowGap) {
   const Plan p = planner.solve(iterations(3000));
   ASSERT_EQ(p.status, PlanStatus::kExact) << p.reason;
   EXPECT_FALSE(planner.check_invariants());
+  double widest = 0.0;  // how far from y = 0 the plan crosses the wall's line
+  for (std::size_t i = 1; i < p.trajectory.size(); ++i) {
+    if ((p.trajectory[i - 1].x < 0.0) != (p.trajectory[i].x < 0.0))
+      widest = std::max(widest, std::abs(p.trajectory[i].y));
+  }
+  EXPECT_LT(widest, 0.45);
+  EXPECT_GT(p.traversability_cost, 0.0);
   EXPECT_GT(planner.clearance_cost({-0.05, 0.0}, {0.05, 0.0}), 0.0);
-  EXPECT_EQ(planner.clearance_cost({-3.05, 0.0}, {-3.0, 0.0}), 0.0);  // 2.8 m of room
+  EXPECT_EQ(planner.clearance_cost({-3.05, -3.0}, {-3.0, -3.0}), 0.0);  // metres of room
   EXPECT_NEAR(planner.clearance_cost({-0.05, 0.0}, {0.05, 0.0}) /
                   planner.clearance_cost({-0.05, 0.0}, {0.0, 0.0}),
               2.0, 1e-9);  // per metre walked
@@ -734,13 +742,15 @@ TEST(Planner, TheClearanceCostStillPassesANarrowGap) {
 
 // Lower-bound pruning (ChooseParent, ReWire, and rollouts stopped once their
 // cost cannot win) leaves the tree unchanged: on and off give the same tree,
-// node for node, with fewer steers when on. Both metrics.
+// node for node, with fewer steers when on. Both metrics, and the clearance
+// cost on (seed 3), whose part the bounds leave out.
 TEST(Planner, LowerBoundPruningDoesNotChangeTheTree) {
   Fixture f;
   for (const EdgeCostMetric metric : {EdgeCostMetric::kArcLength, EdgeCostMetric::kLyapunov}) {
-    for (std::uint64_t seed : {1u, 2u}) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
       PlannerParams on;
       on.metric = metric;
+      if (seed == 3) on.clearance_preferred = 0.3;
       PlannerParams off = on;
       off.lower_bound_pruning = false;
       ClfRrtStar a{on, clf::ClfParams{}, RobotParams{}};

@@ -206,9 +206,9 @@ struct PlannerParams {
              "edges cost this x the length walked within clearance_preferred of the margin, "
              "scaled from 1 at the margin to 0 beyond it (0: off)");
     v.number("clearance_preferred", p.clearance_preferred, "m", closed(0, 5),
-             "room beyond clearance_margin below which walking costs clearance_cost more (0: how "
-             "far a robot.push_speed push moves the biped in two steps when "
-             "robot.push_probability > 0, else off)");
+             "room beyond clearance_margin below which walking costs clearance_cost more (0: off "
+             "for a bare planner; a planning cycle takes how far a robot.push_speed push moves "
+             "the biped in two steps when robot.push_probability > 0, else off)");
     v.number("mover_horizon", p.mover_horizon, "s", closed(0, 60),
              "edges keep their distance from moving obstacles where they are predicted at the "
              "edge's planned time, up to this long after the root (0: off)");

@@ -70,6 +70,7 @@ struct Plan {
   double continues_for{0.0};
   double cost{0.0};
   double distance_cost{0.0};
+  /// The map part of cost: k_t T and the clearance cost (PlannerParams::clearance_cost).
   double traversability_cost{0.0};
   std::size_t iterations{0};
   std::size_t tree_size{0};

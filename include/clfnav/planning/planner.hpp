@@ -222,7 +222,7 @@ class ClfRrtStar {
   /// The clearance part of the segment @p a -> @p b's cost: clearance_cost x
   /// |b - a| x the shortfall at b, (1 - h / clearance_preferred) clamped to
   /// [0, 1] with h = the local map's clearance at b - clearance_normal()
-  /// (0 when clearance_cost or clearance_preferred is 0).
+  /// (0 when clearance_cost or clearance_preferred is 0, and before reset()).
   [[nodiscard]] double clearance_cost(Vec2 a, Vec2 b) const noexcept;
 
   /// Checks the tree invariants: costs add up along edges, no cycles, every
@@ -279,7 +279,7 @@ class ClfRrtStar {
   };
   /// Rolls out from @p start to @p to; false when it collides, stops short of
   /// the steer tolerance while @p reach is kTarget, or when its cost
-  /// (distance + k_t T) reaches @p max_cost, which stops the rollout as soon
+  /// (distance + k_t T + clearance cost) reaches @p max_cost, which stops the rollout as soon
   /// as the part already walked costs that much (before the collision test).
   bool connect(const Start& start, Vec2 to, double max_length, Reach reach, Edge& out,
                double max_cost = std::numeric_limits<double>::infinity());
