@@ -3,7 +3,10 @@
 // omnidirectional robot's user would pick (RRT*, Informed RRT*, BIT* and
 // RRT# in SE(2) with straight-line motions), OMPL's RRT* driven by our CLF
 // (ClfSpace: distance sqrt(2 ell), motions the CLF rollout), and OMPL's RRT*
-// with Reeds-Shepp and Dubins curves (car-like, 0.5 m turning radius). Each runs
+// with Reeds-Shepp and Dubins curves (car-like, 0.5 m turning radius); on the
+// whole real maps (--problems global) also ours with the global layer's way
+// as route samples ("clfnav CLF-RRT* + route"), as the system plans a whole
+// map. Each runs
 // in a child process (an assertion in OMPL counts as a failed run). Every
 // final and intermediate path is measured by one function, quality(): the
 // length walked along it and the traversability integral of the local map
@@ -44,6 +47,8 @@
 #include <unistd.h>
 
 #include <clfnav/clf/rollout.hpp>
+#include <clfnav/global/cost_to_go.hpp>
+#include <clfnav/global/memory.hpp>
 #include <clfnav/map/segment.hpp>
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/scenario/scenario.hpp>
@@ -65,6 +70,9 @@ struct Problem {
   /// A whole real map (start and goal far apart, walls between): reported,
   /// not one of the local-map goals.
   bool global{false};
+  /// Global problems: the map memory of the whole world (as the global
+  /// layer seeds it from a prior map), for "clfnav CLF-RRT* + route".
+  std::shared_ptr<const global::MapMemory> memory;
 };
 
 /// What a path is worth, the same for every planner: the length walked
@@ -96,6 +104,7 @@ struct Run {
 
 enum class Peer {
   kClf,
+  kClfRoute,
   kRrtStar,
   kInformedRrtStar,
   kBitStar,
@@ -104,13 +113,16 @@ enum class Peer {
   kReedsShepp,
   kDubins
 };
-constexpr Peer kPeers[] = {Peer::kClf,      Peer::kRrtStar,  Peer::kInformedRrtStar, Peer::kBitStar,
-                           Peer::kRrtSharp, Peer::kClfSpace, Peer::kReedsShepp,      Peer::kDubins};
+constexpr Peer kPeers[] = {Peer::kClf,     Peer::kClfRoute, Peer::kRrtStar,  Peer::kInformedRrtStar,
+                           Peer::kBitStar, Peer::kRrtSharp, Peer::kClfSpace, Peer::kReedsShepp,
+                           Peer::kDubins};
 
 const char* name_of(Peer p) {
   switch (p) {
     case Peer::kClf:
       return "clfnav CLF-RRT*";
+    case Peer::kClfRoute:
+      return "clfnav CLF-RRT* + route";
     case Peer::kRrtStar:
       return "OMPL RRT* SE(2)";
     case Peer::kInformedRrtStar:
@@ -141,7 +153,9 @@ Problem make_problem(const std::string& scenario) {
             map::LocalMapBuilder(mp).build(w.map, w.start),
             w.start,
             {},
-            s.robot.footprint_radius};
+            s.robot.footprint_radius,
+            false,
+            nullptr};
   p.goal = planning::clip_goal_to_local_map(p.local, w.start.position(), w.goals.front(),
                                             p.footprint + 0.1);
   return p;
@@ -166,11 +180,25 @@ Problem make_global_problem(const std::string& scenario) {
             w.start,
             w.goals.front(),
             s.robot.footprint_radius,
-            true};
+            true,
+            nullptr};
+  // The memory the global layer would hold with the map as its prior (its
+  // cells no coarser than half the footprint radius; system/global_layer.cpp).
+  map::GridMap prior = coarse;
+  map::compute_derived_layers(prior, mp.terrain);
+  auto memory = std::make_shared<global::MapMemory>(
+      prior.geometry(),
+      global::MapMemory::factor_for(prior.geometry(), std::min(0.1, 0.5 * p.footprint)));
+  memory->seed_from_prior(prior);
+  p.memory = std::move(memory);
   return p;
 }
 
-Run run_ours(const Problem& p, std::uint64_t seed, double budget) {
+/// Ours; with @p routed, first the global layer's cheapest way (the
+/// cost-to-go field over the problem's memory, Dijkstra from the goal, then
+/// path_from the start: its time counts) as the planner's route samples
+/// (PlannerParams::route_probability), as the system plans a whole map.
+Run run_ours(const Problem& p, std::uint64_t seed, double budget, bool routed = false) {
   planning::PlannerParams params;
   params.k_t = 0.0;
   params.lateral_weight = 1.0;
@@ -183,14 +211,25 @@ Run run_ours(const Problem& p, std::uint64_t seed, double budget) {
   robot.footprint_radius = p.footprint;
   planning::ClfRrtStar planner(params, clf::ClfParams{}, robot);
   Run run;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (routed) {
+    global::FieldParams f;
+    f.footprint = p.footprint;
+    f.margin = 0.0;
+    global::CostToGoField field(f);
+    if (!field.compute(*p.memory, p.goal)) return run;
+    const std::vector<Vec2> route = field.path_from(p.start.position());
+    if (route.empty()) return run;
+    planner.set_route(route);
+  }
   if (planner.reset(p.local, p.start, p.goal, seed) != planning::PlanStatus::kReady) return run;
   planning::StopCondition stop;
-  stop.time_budget = budget;
+  stop.time_budget =
+      budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The improved plans as published (snapshots: keeping one costs a
   // pointer); measured after the run, off the clock.
   std::vector<std::pair<double, std::shared_ptr<const planning::Plan>>> improved;
   improved.reserve(256);
-  const auto t0 = std::chrono::steady_clock::now();
   planner.set_on_improvement([&improved, t0](const std::shared_ptr<const planning::Plan>& plan) {
     improved.emplace_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), plan);
@@ -588,6 +627,7 @@ int main(int argc, char** argv) {
   for (const Peer peer : kPeers) {
     if (!only.empty() && std::find(only.begin(), only.end(), name_of(peer)) == only.end()) continue;
     for (const Problem& p : problems) {
+      if (peer == Peer::kClfRoute && !p.global) continue;  // a local map has no whole-map way
       std::vector<double> first, rate, final_t;
       std::vector<std::vector<double>> at(std::size(kCheckpoints));
       int success = 0;
@@ -599,8 +639,8 @@ int main(int argc, char** argv) {
         // budget's run, which gives the first solution and the rate).
         std::vector<Quality> at_checkpoint;
         Run run;
-        if (peer == Peer::kClf) {
-          run = run_ours(p, seed, budget);
+        if (peer == Peer::kClf || peer == Peer::kClfRoute) {
+          run = run_ours(p, seed, budget, peer == Peer::kClfRoute);
           for (const double c : kCheckpoints) at_checkpoint.push_back(quality_at(run, c));
         } else {
           for (const double c : kCheckpoints) {
@@ -609,7 +649,7 @@ int main(int argc, char** argv) {
             crashes += run.crashed ? 1 : 0;
           }
         }
-        if (peer == Peer::kClf) crashes += run.crashed ? 1 : 0;
+        if (peer == Peer::kClf || peer == Peer::kClfRoute) crashes += run.crashed ? 1 : 0;
         if (!run.history.empty()) {
           ++success;
           first.push_back(1e3 * run.first_solution);
@@ -631,7 +671,7 @@ int main(int argc, char** argv) {
         r["at_checkpoints"] = nlohmann::json::array();  // [length m, traversability m] or nulls
         for (const Quality& q : at_checkpoint)
           r["at_checkpoints"].push_back({q.length, q.traversability});
-        if (peer == Peer::kClf) {
+        if (peer == Peer::kClf || peer == Peer::kClfRoute) {
           r["history"] = nlohmann::json::array();  // [time s, length m, traversability m]
           for (const auto& [t, q] : run.history)
             r["history"].push_back({t, q.length, q.traversability});
