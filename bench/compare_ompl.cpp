@@ -6,8 +6,8 @@
 // with Reeds-Shepp and Dubins curves (car-like, 0.5 m turning radius); on the
 // whole real maps (--problems global) also ours with the global layer's way
 // as route samples ("clfnav CLF-RRT* + route"), as the system plans a whole
-// map. Each runs
-// in a child process (an assertion in OMPL counts as a failed run). Every
+// map. Each OMPL run is in a child process (an assertion in OMPL counts as a
+// failed run). Every
 // final and intermediate path is measured by one function, quality(): the
 // length walked along it and the traversability integral of the local map
 // along it (docs/benchmarks.md), not by each planner's own cost. Ours
