@@ -120,11 +120,30 @@ def _flow(text, i=0):
     return _scalar(text[i:j]), j
 
 
+def _depth(text):
+    """How many flow brackets ([ and {) text leaves open, outside quotes."""
+    depth, quote = 0, None
+    for ch in text:
+        if quote:
+            quote = None if ch == quote else quote
+        elif ch in '"\'':
+            quote = ch
+        elif ch in '[{':
+            depth += 1
+        elif ch in ']}':
+            depth -= 1
+    return depth
+
+
 def parse_yaml(text):
     lines = []
     for raw in text.split('\n'):
         line = _strip_comment(raw).rstrip()
-        if line.strip():
+        if not line.strip():
+            continue
+        if lines and _depth(lines[-1][1]) > 0:  # a flow collection goes on
+            lines[-1] = (lines[-1][0], lines[-1][1] + ' ' + line.strip())
+        else:
             lines.append((len(line) - len(line.lstrip(' ')), line.strip()))
 
     def block(k, indent):

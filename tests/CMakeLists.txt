@@ -68,6 +68,9 @@ if(CLFNAV_BUILD_APPS)
   clfnav_add_cli_test(cli_plan plan_cli_test.cmake ARGS -DSOURCE=${PROJECT_SOURCE_DIR})
   clfnav_add_cli_test(real_map_referees real_map_referees_test.cmake TIMEOUT 900
     ARGS -DSOURCE=${PROJECT_SOURCE_DIR} -DSHARED=${CLFNAV_SHARED_DATA_DIR})
+  add_test(NAME check_real_maps_yaml
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/check_real_maps_yaml_test.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(check_real_maps_yaml PROPERTIES LABELS apps)
   clfnav_add_cli_test(cli_simulate simulate_cli_test.cmake TIMEOUT 900)
   clfnav_add_cli_test(cli_progress progress_cli_test.cmake TIMEOUT 600)
   add_test(NAME cli_serve_robot
