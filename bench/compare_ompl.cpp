@@ -7,10 +7,10 @@
 // whole real maps (--problems global) also ours with the global layer's way
 // as route samples ("clfnav CLF-RRT* + route"), as the system plans a whole
 // map. Each OMPL run is in a child process (an assertion in OMPL counts as a
-// failed run). Every
-// final and intermediate path is measured by one function, quality(): the
-// length walked along it and the traversability integral of the local map
-// along it (docs/benchmarks.md), not by each planner's own cost. Ours
+// failed run). Every final and intermediate path is measured by one function,
+// quality(): the length walked along it and the traversability integral of
+// the local map along it (docs/benchmarks.md), not by each planner's own
+// cost. Ours
 // minimises path length here (k_t = 0, lateral_weight = 1), OMPL's planners
 // PathLengthOptimizationObjective.
 //
@@ -116,6 +116,11 @@ enum class Peer {
 constexpr Peer kPeers[] = {Peer::kClf,     Peer::kClfRoute, Peer::kRrtStar,  Peer::kInformedRrtStar,
                            Peer::kBitStar, Peer::kRrtSharp, Peer::kClfSpace, Peer::kReedsShepp,
                            Peer::kDubins};
+
+/// Our CLF-RRT* (alone or with the global layer's way), not an OMPL planner.
+constexpr bool is_ours(Peer p) {
+  return p == Peer::kClf || p == Peer::kClfRoute;
+}
 
 const char* name_of(Peer p) {
   switch (p) {
@@ -639,7 +644,7 @@ int main(int argc, char** argv) {
         // budget's run, which gives the first solution and the rate).
         std::vector<Quality> at_checkpoint;
         Run run;
-        if (peer == Peer::kClf || peer == Peer::kClfRoute) {
+        if (is_ours(peer)) {
           run = run_ours(p, seed, budget, peer == Peer::kClfRoute);
           for (const double c : kCheckpoints) at_checkpoint.push_back(quality_at(run, c));
         } else {
@@ -649,7 +654,7 @@ int main(int argc, char** argv) {
             crashes += run.crashed ? 1 : 0;
           }
         }
-        if (peer == Peer::kClf || peer == Peer::kClfRoute) crashes += run.crashed ? 1 : 0;
+        if (is_ours(peer)) crashes += run.crashed ? 1 : 0;
         if (!run.history.empty()) {
           ++success;
           first.push_back(1e3 * run.first_solution);
@@ -671,7 +676,7 @@ int main(int argc, char** argv) {
         r["at_checkpoints"] = nlohmann::json::array();  // [length m, traversability m] or nulls
         for (const Quality& q : at_checkpoint)
           r["at_checkpoints"].push_back({q.length, q.traversability});
-        if (peer == Peer::kClf || peer == Peer::kClfRoute) {
+        if (is_ours(peer)) {
           r["history"] = nlohmann::json::array();  // [time s, length m, traversability m]
           for (const auto& [t, q] : run.history)
             r["history"].push_back({t, q.length, q.traversability});

@@ -249,8 +249,8 @@ TEST(PushDisplacement, IsTheAlipsDeviationOverTheTwoSteps) {
 }
 
 // The planning cycle's clearance_preferred: an explicit value is kept, 0
-// becomes the robot's push_displacement(), and without pushes the cost is
-// off (the planner's clearance_cost() is 0 whatever the room).
+// becomes the robot's push_displacement(), and without pushes it stays 0,
+// which turns the cost off (ClfRrtStar::clearance_cost; the planner tests).
 TEST(ResolvedPlannerParams, ClearancePreferredFromTheRobotsPushes) {
   SimConfig c;
   c.alip.push_probability = 0.05;
