@@ -10,9 +10,8 @@
 // failed run). Every final and intermediate path is measured by one function,
 // quality(): the length walked along it and the traversability integral of
 // the local map along it (docs/benchmarks.md), not by each planner's own
-// cost. Ours
-// minimises path length here (k_t = 0, lateral_weight = 1), OMPL's planners
-// PathLengthOptimizationObjective.
+// cost. Ours minimises path length here (k_t = 0, lateral_weight = 1),
+// OMPL's planners PathLengthOptimizationObjective.
 //
 // Usage: compare_ompl [--seeds N] [--budget S] [--json FILE] [--planner NAME ...]
 //                     [--problems local|global|all]
