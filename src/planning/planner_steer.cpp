@@ -36,7 +36,9 @@ double ClfRrtStar::clearance_cost(Vec2 a, Vec2 b) const noexcept {
   if (local_ == nullptr || !(params_.clearance_cost > 0.0) || !(params_.clearance_preferred > 0.0))
     return 0.0;
   const double h = static_cast<double>(local_->clearance_at(b)) - clearance_normal();
-  const double shortfall = std::clamp(1.0 - h / params_.clearance_preferred, 0.0, 1.0);
+  // Not capped at 1: within the margin (the edges that leave a tight start)
+  // every centimetre of room gained still pays.
+  const double shortfall = std::max(0.0, 1.0 - h / params_.clearance_preferred);
   return params_.clearance_cost * (b - a).norm() * shortfall;
 }
 

@@ -95,8 +95,13 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     // No fresh plan (the planner may find none from inside an obstacle's
     // margin): stand still, unless the old plan's clearance says the robot
     // is inside the barrier, then back away along its gradient.
+    // A retreat slower than kSettledRetreat stands: the barrier's continuous
+    // field is met only in the limit (gamma |h| -> 0), and 1 cm/s is within
+    // half a centimetre of it with the default rate.
+    constexpr double kSettledRetreat = 0.01;  // [m/s]
     const BodyCommand retreat = make_safe({}, pose, plan.get(), now, out.safety_active);
-    if (!out.safety_active) return stop(StopCause::kStalePlan);
+    if (!out.safety_active || std::hypot(retreat.v_x, retreat.v_y) < kSettledRetreat)
+      return stop(StopCause::kStalePlan);
     out.behavior = Behavior::kWalk;
     out.stop_cause = StopCause::kNone;
     out.target = pose.position();  // no waypose: the barrier alone steers

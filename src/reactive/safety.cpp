@@ -159,11 +159,12 @@ std::optional<VelocityConstraint> clearance_constraint(const map::ClearanceGrid&
                                                        const SafetyParams& params) noexcept {
   const auto s = grid.sample(pose.position());
   if (!s) return std::nullopt;
-  // The value is the robot's cell centre's distance to the nearest blocked
-  // cell centre, and a blocked square reaches half a diagonal beyond its
-  // centre (LocalMap::is_free's rule). The robot itself may stand up to
-  // another half diagonal nearer than its cell centre: a full diagonal here
-  // closed the streets of 0.2 m maps (measured: more contacts, not fewer).
+  // The value is the distance to the nearest blocked cell centre at the
+  // robot's position (interpolated between cell centres), and a blocked
+  // square reaches half a diagonal beyond its centre (LocalMap::is_free's
+  // rule). The cell's own value instead was blind to where in its cell the
+  // robot stands: on 0.2 m maps, 10 cm either way (measured: a start 3 cm
+  // off a wall, in the middle cell of a 0.6 m street, saw no barrier).
   const double floor =
       footprint + 0.5 * std::sqrt(2.0) * grid.geometry().resolution + params.barrier_margin;
   const double h = s->clearance - floor;

@@ -71,8 +71,11 @@ const AlipStep& AlipRobot::step(const BodyCommand& command) noexcept {
       alip_foot_for_end_velocity({state_.pose.x, state_.velocity_W.x}, v_W.x, rho_, tau),
       alip_foot_for_end_velocity({state_.pose.y, state_.velocity_W.y}, v_W.y, rho_, tau)};
   if (params_.foot_placement_noise > 0.0) {
-    next.foot_W.x += rng_.normal(0.0, params_.foot_placement_noise);
-    next.foot_W.y += rng_.normal(0.0, params_.foot_placement_noise);
+    // The first step is taken from standing: its stance foot was not swung,
+    // so it carries no placement error (the draws keep the stream aligned).
+    const Vec2 error{rng_.normal(0.0, params_.foot_placement_noise),
+                     rng_.normal(0.0, params_.foot_placement_noise)};
+    if (steps_taken_ > 0) next.foot_W = next.foot_W + error;
   }
   next.duration = tau;
   if (params_.step_time_jitter > 0.0) {
@@ -86,6 +89,7 @@ const AlipStep& AlipRobot::step(const BodyCommand& command) noexcept {
   }
   last_step_ = next;
   state_ = last_step_.end();
+  ++steps_taken_;
   return last_step_;
 }
 

@@ -738,6 +738,15 @@ TEST(Planner, TheClearanceCostStillPassesANarrowGap) {
   EXPECT_NEAR(planner.clearance_cost({-0.05, 0.0}, {0.05, 0.0}) /
                   planner.clearance_cost({-0.05, 0.0}, {0.0, 0.0}),
               2.0, 1e-9);  // per metre walked
+  // Inside the margin (the edges that leave a tight start) the cost keeps
+  // growing as the room shrinks: every centimetre gained there pays.
+  double previous = 0.0;
+  for (const double y : {0.0, 0.1, 0.2, 0.25}) {  // towards the gap's side (|y| > 0.45 blocked)
+    const double c = planner.clearance_cost({0.0, y}, {0.0, y + 0.01});
+    EXPECT_GT(c, previous + 1e-4) << "y " << y;
+    previous = c;
+  }
+  EXPECT_GT(previous, 2.0 * 0.01);  // more than the cap of the room beyond the margin
 }
 
 // Lower-bound pruning (ChooseParent, ReWire, and rollouts stopped once their

@@ -103,13 +103,32 @@ TEST(ClearanceGrid, GradientPointsAwayFromTheWall) {
   const map::ClearanceGrid grid(test::wall_local_map());
   const auto s = grid.sample({2.0, 3.0});
   ASSERT_TRUE(s);
-  EXPECT_NEAR(s->clearance, 3.025 - 2.025, 1e-4);  // cell centres 2.025 and 3.025
-  EXPECT_NEAR(s->gradient.x, -1.0, 1e-6);
-  EXPECT_NEAR(s->gradient.y, 0.0, 1e-6);
+  // The wall's first blocked cell centres stand at x = 3.025: in front of it
+  // the interpolated field is that distance, at the point itself.
+  EXPECT_NEAR(s->clearance, 3.025 - 2.0, 1e-4);
+  EXPECT_NEAR(s->gradient.x, -1.0, 1e-5);  // float layer
+  EXPECT_NEAR(s->gradient.y, 0.0, 1e-5);
   const auto beyond = grid.sample({4.0, 3.0});
   ASSERT_TRUE(beyond);
-  EXPECT_NEAR(beyond->gradient.x, 1.0, 1e-6);
+  EXPECT_NEAR(beyond->gradient.x, 1.0, 1e-5);
   EXPECT_FALSE(grid.sample({-1.5, 3.0}));  // outside the 8 m local map
+}
+
+// Within a cell the sample moves with the point (a cell's own value is blind
+// to half a cell either way): random points in front of the wall see their
+// own distance to the blocked centres, and nearby points nearby values.
+TEST(ClearanceGrid, IsContinuousAndExactInFrontOfAStraightWall) {
+  const map::ClearanceGrid grid(test::wall_local_map());
+  Rng rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vec2 p{rng.uniform(2.2, 2.95), rng.uniform(1.0, 5.0)};
+    const auto s = grid.sample(p);
+    ASSERT_TRUE(s) << "trial " << trial;
+    EXPECT_NEAR(s->clearance, 3.025 - p.x, 2e-4) << "trial " << trial;
+    const auto t = grid.sample(p + Vec2{1e-4, 1e-4});
+    ASSERT_TRUE(t);
+    EXPECT_LT(std::abs(t->clearance - s->clearance), 3e-4) << "trial " << trial;
+  }
 }
 
 // The barrier's constraint: far from the wall nothing, near it an approach
@@ -122,7 +141,7 @@ TEST(ClearanceConstraint, LimitsTheApproachSpeedToGammaH) {
   EXPECT_FALSE(clearance_constraint(grid, {1.0, 3.0, 0.0}, footprint, p));  // beyond influence
   const auto near = clearance_constraint(grid, {2.5, 3.0, 0.0}, footprint, p);
   ASSERT_TRUE(near);
-  const double h = (3.025 - 2.525) - floor;
+  const double h = (3.025 - 2.5) - floor;
   EXPECT_NEAR(near->a.x, -1.0, 1e-6);  // facing the wall: forward speed is approach
   EXPECT_NEAR(near->b, -p.barrier_rate * h, 1e-6);
   const FilteredVelocity f =

@@ -154,6 +154,25 @@ TEST(AlipRobot, JitterAndNoiseAreReproducibleFromTheSeed) {
   EXPECT_TRUE(varied);
 }
 
+// The robot starts standing: its first step is taken on the foot it stands
+// on, which no swing placed, so the placement noise starts with the second
+// step (and the first step's draws keep the later steps' errors in place).
+TEST(AlipRobot, TheFirstStepFromStandingHasNoPlacementError) {
+  AlipParams p;
+  p.foot_placement_noise = 0.05;
+  const BodyCommand command{0.3, -0.1, 0.0};
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    AlipRobot noisy(p, {1.0, 2.0, 0.5}, seed);
+    AlipRobot exact(AlipParams{}, {1.0, 2.0, 0.5}, seed);
+    const AlipStep& first = noisy.step(command);
+    const AlipStep& reference = exact.step(command);
+    ASSERT_EQ(first.foot_W, reference.foot_W) << "seed " << seed;
+    ASSERT_EQ(noisy.state().pose, exact.state().pose) << "seed " << seed;
+    EXPECT_GT((noisy.step(command).foot_W - exact.step(command).foot_W).norm(), 1e-6)
+        << "seed " << seed;
+  }
+}
+
 TEST(AlipRobot, PushesAddTheirVelocityAfterTheFootIsPlaced) {
   AlipParams p;
   p.push_probability = 1.0;

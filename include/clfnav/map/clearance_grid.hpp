@@ -16,9 +16,11 @@ namespace clfnav::map {
 
 /// The clearance at a point and its gradient.
 struct ClearanceSample {
-  double clearance{0.0};  ///< [m] to the nearest blocked cell centre (the cell's value).
-  /// [1] its gradient (central differences; unit length near an obstacle, pointing away from
-  /// it).
+  /// [m] the cells' distance to the nearest blocked cell centre, interpolated
+  /// bilinearly between the four cell centres around the point.
+  double clearance{0.0};
+  /// [1] the interpolant's gradient (unit length near a straight wall,
+  /// pointing away from it).
   Vec2 gradient;
 };
 
@@ -30,10 +32,13 @@ class ClearanceGrid {
 
   [[nodiscard]] const GridGeometry& geometry() const noexcept { return geometry_; }
 
-  /// The clearance of @p p_W's cell and its gradient by central differences
-  /// over the neighbouring cells (one-sided at the border). Nothing outside
-  /// the grid, or where a value involved is not finite (a map without any
-  /// blocked cell has clearance +inf everywhere).
+  /// The clearance at @p p_W, interpolated bilinearly between the centres of
+  /// the four cells around it, and the interpolant's gradient: continuous in
+  /// p_W, so a robot sees the room it has within its cell (on a 0.2 m map a
+  /// cell's value is blind to 10 cm either way). Beyond the outermost
+  /// centres the border cells' values hold. Nothing outside the grid, or
+  /// where a value involved is not finite (a map without any blocked cell
+  /// has clearance +inf everywhere).
   [[nodiscard]] std::optional<ClearanceSample> sample(Vec2 p_W) const noexcept;
 
  private:

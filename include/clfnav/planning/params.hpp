@@ -110,7 +110,8 @@ struct PlannerParams {
   double clearance_margin{0.15};
   /// Edges cost clearance_cost x the length they walk closer than
   /// clearance_margin + clearance_preferred to an obstacle, scaled by how
-  /// much closer (1 at the margin, 0 beyond the preferred distance): plans
+  /// much closer (0 beyond the preferred distance, 1 at the margin, more
+  /// within it, where edges leaving a tight start gain room first): plans
   /// keep room from walls where room costs little (corners, wide corridors)
   /// and still pass narrow gaps (a cost, not a constraint). Room for a robot
   /// that is pushed: clearance_preferred 0 (the default) is off for the
@@ -204,7 +205,7 @@ struct PlannerParams {
              "clearances that do not decrease until they reach it");
     v.number("clearance_cost", p.clearance_cost, "1", closed(0, 10),
              "edges cost this x the length walked within clearance_preferred of the margin, "
-             "scaled from 1 at the margin to 0 beyond it (0: off)");
+             "scaled from 0 beyond it to 1 at the margin, and more inside the margin (0: off)");
     v.number("clearance_preferred", p.clearance_preferred, "m", closed(0, 5),
              "room beyond clearance_margin below which walking costs clearance_cost more (0: off "
              "for a bare planner; a planning cycle takes how far a robot.push_speed push moves "

@@ -220,8 +220,9 @@ class ClfRrtStar {
   [[nodiscard]] double clearance_normal() const noexcept;
 
   /// The clearance part of the segment @p a -> @p b's cost: clearance_cost x
-  /// |b - a| x the shortfall at b, (1 - h / clearance_preferred) clamped to
-  /// [0, 1] with h = the local map's clearance at b - clearance_normal()
+  /// |b - a| x the shortfall at b, max(0, 1 - h / clearance_preferred) with
+  /// h = the local map's clearance at b - clearance_normal() (above 1 inside
+  /// the margin, where only the edges that leave a tight start go)
   /// (0 when clearance_cost or clearance_preferred is 0, and before reset()).
   [[nodiscard]] double clearance_cost(Vec2 a, Vec2 b) const noexcept;
 

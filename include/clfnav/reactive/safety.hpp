@@ -13,11 +13,12 @@
 /// 1/Y^2), the change relative to the speed limits. The yaw rate is kept.
 ///
 /// The static barrier is the clearance: h = c(p) - (footprint + half a cell
-/// diagonal + margin), with c the value of the robot's cell, its centre's
-/// distance to the nearest blocked cell centre: h >= 0 keeps the footprint
-/// disc at the cell centre `margin` off every blocked square (the robot
-/// itself may stand up to half a diagonal nearer, inside its cell). A robot
-/// pushed inside (h < 0) is told to move away at gamma |h|.
+/// diagonal + margin), with c the cells' distance to the nearest blocked cell
+/// centre interpolated bilinearly to the robot's position
+/// (map::ClearanceGrid::sample): h >= 0 keeps the footprint disc `margin` off
+/// every blocked square (exactly so beside a straight wall, where c less half
+/// a cell is the distance to the square's face). A robot pushed inside
+/// (h < 0) is told to move away at gamma |h|.
 ///
 /// Moving obstacles add one constraint each (tracked objects: position,
 /// velocity, radius): h = |p - q| - (footprint + radius + mover_margin), and

@@ -118,6 +118,7 @@ class AlipRobot {
   AlipState state_;
   AlipStep last_step_;
   Rng rng_;
+  std::size_t steps_taken_{0};
 };
 
 }  // namespace clfnav::sim
