@@ -13,10 +13,6 @@ ValidationError SafetyParams::validate() const {
 
 namespace {
 
-double dot(Vec2 a, Vec2 b) noexcept {
-  return a.x * b.x + a.y * b.y;
-}
-
 /// A line n . u = d of the velocity plane (a constraint's or a limit's edge).
 struct Line {
   Vec2 n;

@@ -27,6 +27,11 @@ struct Vec2 {
   [[nodiscard]] bool is_finite() const noexcept { return std::isfinite(x) && std::isfinite(y); }
 };
 
+/// The dot product a . b.
+[[nodiscard]] constexpr double dot(Vec2 a, Vec2 b) noexcept {
+  return a.x * b.x + a.y * b.y;
+}
+
 /// Rotates @p v by @p angle [rad] counter-clockwise.
 [[nodiscard]] inline Vec2 rotate(Vec2 v, double angle) noexcept {
   const double c = std::cos(angle);
