@@ -100,16 +100,31 @@ const map::GridMap& PlanningCycle::planning_world() const noexcept {
 double PlanningCycle::travel_direction(const Pose2& estimate) {
   const Vec2 p = estimate.position();
   if (history_.empty() || (history_.back() - p).norm() > 0.05) history_.push_back(p);
+  // The history reaches back travel_history of path for the direction of
+  // travel, and at least to the branch ring for approach_direction().
+  const double keep = std::max(c_.branches.travel_history, c_.branches.radius) + 1.0;
   double along = 0.0;
+  std::optional<double> travel;
   for (std::size_t i = history_.size(); i-- > 1;) {
     along += (history_[i] - history_[i - 1]).norm();
-    if (along >= c_.branches.travel_history) {
+    if (!travel && along >= c_.branches.travel_history) {
+      const Vec2 d = p - history_[i - 1];
+      travel = std::atan2(d.y, d.x);
+    }
+    if (along >= keep) {
       history_.erase(history_.begin(), history_.begin() + static_cast<std::ptrdiff_t>(i - 1));
-      const Vec2 d = p - history_.front();
-      return std::atan2(d.y, d.x);
+      break;
     }
   }
-  return estimate.theta;
+  return travel ? *travel : estimate.theta;
+}
+
+std::optional<double> PlanningCycle::approach_direction(Vec2 p) const {
+  for (std::size_t i = history_.size(); i-- > 0;) {
+    const Vec2 d = p - history_[i];
+    if (d.norm() >= c_.branches.radius) return std::atan2(d.y, d.x);
+  }
+  return std::nullopt;
 }
 
 /// The planner's goal in a turn mission: keep the branch committed to at the
@@ -157,11 +172,17 @@ std::optional<mission::Subgoal> PlanningCycle::turn_goal(const Pose2& pose, Vec2
   }
   const bool fresh = !last_decision_ || (*last_decision_ - p).norm() > c_.branches.decision_spacing;
   if (branches.size() >= 3 && fresh) {
-    if (const auto turn = mission::choose_turn(branches, travel, left)) {
+    // The way back is where the walked path crosses the ring: the direction
+    // from there to the robot is the approach, which the last metre's chord
+    // is not when the robot wiggles or cuts a corner under noise (it then
+    // took a corner's outer pocket for the way back and turned "left" into
+    // the corridor it came from). After a turn the committed bearing holds.
+    const double heading = turned_ ? travel : approach_direction(p).value_or(travel);
+    if (const auto turn = mission::choose_turn(branches, heading, left)) {
       committed_turn_ = turn->representative;
       committed_bearing_ = turn->bearing;
       decided_branches_ = branches.size();
-      decision_travel_ = travel;
+      decision_travel_ = heading;
       last_decision_ = p;
       turns_.push_back(p);
       return mission::Subgoal{turn->representative, false, {}};

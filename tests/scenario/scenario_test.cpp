@@ -272,6 +272,26 @@ TEST(Scenario, TheTurnMissionCrossesAnOpenHall) {
   }
 }
 
+// Issue 19's noise profile on the spiral maze's turn mission. Seed 37 cut
+// the corner at the innermost ring's entrance, the last metre's chord
+// pointed back the way it came, the corner's outer pocket showed as a third
+// branch, and "left" of the chord was the corridor it came from: it walked
+// back 30 m and stood between two sub-goals until the no-progress watchdog
+// ended it. The decision now takes the approach from where the walked path
+// crosses the branch ring (PlanningCycle::approach_direction).
+TEST(Scenario, TheTurnMissionWalksTheSpiralUnderNoise) {
+  Scenario s = load_scenario(kSource + "/scenarios/spiral_maze.yaml");
+  apply_override(s, "robot.foot_placement_noise", "0.02");
+  apply_override(s, "robot.push_probability", "0.05");
+  apply_override(s, "robot.step_time_jitter", "0.03");
+  apply_override(s, "system.pose_noise", "0.02");
+  const LoadedWorld w = load_world(s);
+  const system::SimResult r = system::run_lockstep(make_sim_config(s, w, 37));
+  EXPECT_EQ(r.status, system::RunStatus::kCompleted) << r.reason;
+  EXPECT_EQ(r.collisions, 0u);
+  EXPECT_LT(r.sim_time, 1000.0);  // one walk of the spiral (about 740 s), not a second
+}
+
 TEST(Scenario, ParsesMoversAndRefusesBadOnes) {
   const Scenario s = parse_scenario(R"(
 world: {generator: wave_field}
