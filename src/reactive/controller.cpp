@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include <clfnav/core/angle.hpp>
 #include <clfnav/core/kinematics.hpp>
@@ -226,7 +228,7 @@ BodyCommand ReactiveController::ramped_and_safe(const BodyCommand& u, const Pose
   // best-effort corners, when the robot cannot step aside in time, became
   // jumps between opposite corners.)
   bool again = false;
-  const BodyCommand safe = make_safe(ramped, pose, &plan, now, again, false);
+  const BodyCommand safe = make_safe(ramped, pose, &plan, now, again, false, false);
   if (again) {
     previous_ = safe;
     changed = true;
@@ -241,7 +243,7 @@ void ReactiveController::set_tracked(std::span<const TrackedObject> objects) noe
 
 BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pose,
                                           const planning::Plan* plan, double now, bool& changed,
-                                          bool lookahead) const noexcept {
+                                          bool lookahead, bool escape_turn) const noexcept {
   changed = false;
   if (!params_.safety.filter) return u;
   std::array<VelocityConstraint, 1 + 2 * kMaxTrackedObjects> cs{};
@@ -251,6 +253,7 @@ BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pos
             clearance_constraint(*plan->clearance, pose, robot_.footprint_radius, params_.safety))
       cs[n++] = *c;
   }
+  const std::size_t first_mover = n;
   for (std::size_t i = 0; i < tracked_count_; ++i) {
     n += mover_constraints(pose, now, tracked_[i], robot_.footprint_radius, params_.safety,
                            std::span<VelocityConstraint, 2>(cs.data() + n, 2), lookahead);
@@ -260,7 +263,35 @@ BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pos
       filter_velocity({u.v_x, u.v_y}, std::span<const VelocityConstraint>(cs.data(), n),
                       {robot_.max_forward_speed, robot_.max_lateral_speed});
   changed = f.changed;
-  return {f.velocity.x, f.velocity.y, u.yaw_rate};
+  double yaw_rate = u.yaw_rate;
+  // Met only at a speed limit (or not at all): the limits, not the barrier,
+  // decide, and a turn gives the barrier the robot's fast axis.
+  const bool at_limit = std::abs(f.velocity.x) >= robot_.max_forward_speed - 1e-9 ||
+                        std::abs(f.velocity.y) >= robot_.max_lateral_speed - 1e-9;
+  if (f.changed && (!f.feasible || at_limit) && escape_turn) {
+    // The binding mover barrier (the one met least): turn its gradient a
+    // onto the body's x axis, forward or backward, whichever is nearer.
+    // Without the turn, the cheapest way to meet it is often to walk
+    // backwards in front of the person, as fast as they walk, for as long as
+    // they do; along a, the robot leaves their way.
+    double least = std::numeric_limits<double>::infinity();
+    std::optional<Vec2> a;
+    for (std::size_t i = first_mover; i < n; ++i) {
+      const double slack = dot(cs[i].a, f.velocity) - cs[i].b;
+      if (slack < least) {
+        least = slack;
+        a = cs[i].a;
+      }
+    }
+    if (a && least < 1e-9) {
+      constexpr double kEscapeTurnGain = 2.0;  // [1/s]
+      const double phi = std::atan2(a->y, a->x);
+      const double error = std::abs(phi) <= 0.5 * kPi ? phi : wrap_angle(phi - kPi);
+      yaw_rate = std::clamp(kEscapeTurnGain * error, -robot_.max_yaw_rate, robot_.max_yaw_rate);
+      changed = true;
+    }
+  }
+  return {f.velocity.x, f.velocity.y, yaw_rate};
 }
 
 BodyCommand ReactiveController::ramp(const BodyCommand& u, double now) noexcept {

@@ -370,5 +370,40 @@ TEST(Controller, BacksAwayFromAnOncomingMoverFasterThanTheRampAllows) {
   EXPECT_LT(smallest_gap(false), 0.0);
 }
 
+// A person walks at 0.7 m/s at a robot 0.44 m off their line, inside the
+// mover margin: the barrier can be met only by backing at full speed (or not
+// at all), since 0.2 m/s sideways cannot open the gap, so the filter also
+// turns the body's backward axis towards the barrier's gradient (clockwise
+// here), and the robot gets out of the person's way instead of being walked
+// backwards in front of them (movers_oncoming_corridor seed 61: 3.6 s in
+// contact).
+TEST(Controller, TurnsToGetOutOfTheWayOfAPersonItCannotSidestep) {
+  const map::LocalMap local = test::wall_local_map();
+  auto plan = std::make_shared<planning::Plan>(*test::plan_through_wall(local));
+  plan->clearance.reset();  // no wall: the mover alone
+  plan->wayposes = {{1.0, 3.0, 0.26}, {2.9, 3.0, 0.26}};
+  const std::shared_ptr<const planning::Plan> p = plan;
+  ReactiveController c{ReactiveParams{}, clf::ClfParams{}, RobotParams{}};
+  Pose2 pose{1.0, 3.0, 0.26};
+  double gap = 10.0;
+  double least_x = pose.x;
+  for (int k = 0; k < 300 * 4; ++k) {
+    const double t = k / 300.0;
+    const Vec2 q{1.45 - 0.7 * t, 2.56};
+    const TrackedObject o{q, {-0.7, 0.0}, 0.3, t};
+    c.set_tracked(std::span<const TrackedObject>(&o, 1));
+    const ReactiveOutput out = c.tick(pose, t, t, p, t);
+    pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+    gap = std::min(gap, (pose.position() - q).norm() - 0.3 - RobotParams{}.footprint_radius);
+    least_x = std::min(least_x, pose.x);
+  }
+  EXPECT_GT(gap, 0.12);  // it starts 0.13 m off the person's disc
+  // Walked back about a metre (without the turn: 2.8 m, at the person's
+  // speed, for the whole 4 s), and on its way to the goal again.
+  EXPECT_GT(least_x, -0.5);
+  EXPECT_GT(pose.x, 0.5);
+  EXPECT_GT(pose.y, 3.0);  // out of the person's way, on its own side
+}
+
 }  // namespace
 }  // namespace clfnav::reactive

@@ -173,10 +173,16 @@ class ReactiveController {
   /// The safety filter applied to @p u at @p pose on @p plan's clearance.
   /// The filtered @p u: the static barrier of @p plan's clearance (when
   /// there is one) and the tracked objects' barriers at time @p now (with
-  /// their look-ahead constraints when @p lookahead).
+  /// their look-ahead constraints when @p lookahead). When a mover's barrier
+  /// binds at a speed limit (or cannot be met within them) and @p escape_turn, the yaw
+  /// rate turns the body's nearer walking axis (forward or backward, the
+  /// fast one) towards the barrier's gradient: with 0.2 m/s sideways the
+  /// cheapest way to meet it is otherwise to walk backwards in front of the
+  /// person, at their speed, instead of leaving their way.
   [[nodiscard]] BodyCommand make_safe(const BodyCommand& u, const Pose2& pose,
                                       const planning::Plan* plan, double now, bool& changed,
-                                      bool lookahead = true) const noexcept;
+                                      bool lookahead = true,
+                                      bool escape_turn = true) const noexcept;
   /// The safety filter applied to @p u, then the ramp; remembers what is sent.
   [[nodiscard]] BodyCommand ramped_and_safe(const BodyCommand& u, const Pose2& pose,
                                             const planning::Plan& plan, double now,
