@@ -340,15 +340,20 @@ TEST(MoverConstraints, TheLookAheadSendsTheRobotToTheSideItPassesOn) {
   EXPECT_EQ(mover_constraints({0.0, 0.0, 0.0}, 0.0, ahead, 0.2, SafetyParams{}, out), 1u);
 }
 
+/// A plan from (1, 3) to (2.9, 3) at heading @p theta without a clearance
+/// layer: the movers' barriers alone.
+std::shared_ptr<const planning::Plan> plan_without_walls(double theta) {
+  auto plan = std::make_shared<planning::Plan>(*test::plan_through_wall(test::wall_local_map()));
+  plan->clearance.reset();
+  plan->wayposes = {{1.0, 3.0, theta}, {2.9, 3.0, theta}};
+  return plan;
+}
+
 // A person walks straight at a robot that follows its plan towards them: the
 // filter (after the ramp too) backs it away, so the gap never closes below
 // the margin less a tick's motion; without the filter they collide.
 TEST(Controller, BacksAwayFromAnOncomingMoverFasterThanTheRampAllows) {
-  const map::LocalMap local = test::wall_local_map();
-  auto plan = std::make_shared<planning::Plan>(*test::plan_through_wall(local));
-  plan->clearance.reset();  // no wall: the mover alone
-  plan->wayposes = {{1.0, 3.0, 0.0}, {2.9, 3.0, 0.0}};
-  const std::shared_ptr<const planning::Plan> p = plan;
+  const std::shared_ptr<const planning::Plan> p = plan_without_walls(0.0);
   const auto smallest_gap = [&](bool filter) {
     ReactiveParams params;
     params.safety.filter = filter;
@@ -378,11 +383,7 @@ TEST(Controller, BacksAwayFromAnOncomingMoverFasterThanTheRampAllows) {
 // backwards in front of them (movers_oncoming_corridor seed 61: 3.6 s in
 // contact).
 TEST(Controller, TurnsToGetOutOfTheWayOfAPersonItCannotSidestep) {
-  const map::LocalMap local = test::wall_local_map();
-  auto plan = std::make_shared<planning::Plan>(*test::plan_through_wall(local));
-  plan->clearance.reset();  // no wall: the mover alone
-  plan->wayposes = {{1.0, 3.0, 0.26}, {2.9, 3.0, 0.26}};
-  const std::shared_ptr<const planning::Plan> p = plan;
+  const std::shared_ptr<const planning::Plan> p = plan_without_walls(0.26);
   ReactiveController c{ReactiveParams{}, clf::ClfParams{}, RobotParams{}};
   Pose2 pose{1.0, 3.0, 0.26};
   double gap = 10.0;
