@@ -165,7 +165,9 @@ std::optional<VelocityConstraint> clearance_constraint(const map::ClearanceGrid&
       footprint + 0.5 * std::sqrt(2.0) * grid.geometry().resolution + params.barrier_margin;
   const double h = s->clearance - floor;
   if (h > params.barrier_influence) return std::nullopt;
-  // Inside a blocked cell the distance field is flat: no direction to go.
+  // Where the interpolated field is flat (between two equal centres, e.g.
+  // the middle strip of a street an even number of cells wide, where h is
+  // largest), no direction to go.
   if (s->gradient.norm() < 0.5) return std::nullopt;
   VelocityConstraint c;
   c.a = rotate(s->gradient, -pose.theta);  // grad h in the body frame

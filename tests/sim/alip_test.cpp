@@ -168,8 +168,17 @@ TEST(AlipRobot, TheFirstStepFromStandingHasNoPlacementError) {
     const AlipStep& reference = exact.step(command);
     ASSERT_EQ(first.foot_W, reference.foot_W) << "seed " << seed;
     ASSERT_EQ(noisy.state().pose, exact.state().pose) << "seed " << seed;
-    EXPECT_GT((noisy.step(command).foot_W - exact.step(command).foot_W).norm(), 1e-6)
-        << "seed " << seed;
+    // The second step's error is the stream's second pair of draws: the
+    // first step drew its pair too.
+    Rng stream(seed);
+    (void)stream.normal(0.0, 0.05);
+    (void)stream.normal(0.0, 0.05);
+    const double ex = stream.normal(0.0, 0.05);
+    const double ey = stream.normal(0.0, 0.05);
+    const Vec2 error = noisy.step(command).foot_W - exact.step(command).foot_W;
+    EXPECT_NEAR(error.x, ex, 1e-12) << "seed " << seed;
+    EXPECT_NEAR(error.y, ey, 1e-12) << "seed " << seed;
+    EXPECT_GT(error.norm(), 1e-6) << "seed " << seed;
   }
 }
 

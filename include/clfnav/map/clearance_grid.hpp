@@ -36,7 +36,8 @@ class ClearanceGrid {
   /// the four cells around it, and the interpolant's gradient: continuous in
   /// p_W, so a robot sees the room it has within its cell (on a 0.2 m map a
   /// cell's value is blind to 10 cm either way). Beyond the outermost
-  /// centres the border cells' values hold. Nothing outside the grid, or
+  /// centres the border cells' values hold (the value is flat there; the
+  /// gradient is the border cells' slope). Nothing outside the grid, or
   /// where a value involved is not finite (a map without any blocked cell
   /// has clearance +inf everywhere).
   [[nodiscard]] std::optional<ClearanceSample> sample(Vec2 p_W) const noexcept;

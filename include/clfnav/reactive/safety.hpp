@@ -15,10 +15,13 @@
 /// The static barrier is the clearance: h = c(p) - (footprint + half a cell
 /// diagonal + margin), with c the cells' distance to the nearest blocked cell
 /// centre interpolated bilinearly to the robot's position
-/// (map::ClearanceGrid::sample): h >= 0 keeps the footprint disc `margin` off
-/// every blocked square (exactly so beside a straight wall, where c less half
-/// a cell is the distance to the square's face). A robot pushed inside
-/// (h < 0) is told to move away at gamma |h|.
+/// (map::ClearanceGrid::sample). Beside a straight wall c less half a cell
+/// is the distance to the squares' face, so h >= 0 keeps the footprint disc
+/// `margin` plus (sqrt 2 - 1) / 2 of a cell off it (the floor's half
+/// diagonal); near a convex corner or a pillar the interpolation reads a
+/// little more than the true distance (about 1 cm on a 0.2 m map), which the
+/// planner's clearance_margin covers. A robot pushed inside (h < 0) is told
+/// to move away at gamma |h|.
 ///
 /// Moving obstacles add one constraint each (tracked objects: position,
 /// velocity, radius): h = |p - q| - (footprint + radius + mover_margin), and

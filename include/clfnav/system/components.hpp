@@ -133,8 +133,9 @@ class PlanningCycle {
   /// Direction of travel: from where the robot was 1 m of path ago.
   double travel_direction(const Pose2& estimate);
   /// Direction from the newest walked point at least branches.radius from
-  /// @p p (where the path crossed the branch ring) to @p p; nothing while the
-  /// walked path is shorter.
+  /// @p p in a straight line (where the path crossed the branch ring) to
+  /// @p p; nothing when no walked point is that far (the caller then takes
+  /// the direction of travel).
   [[nodiscard]] std::optional<double> approach_direction(Vec2 p) const;
   std::optional<mission::Subgoal> turn_goal(const Pose2& pose, Vec2 goal, double travel);
 
