@@ -152,7 +152,7 @@ class PlanningCycle {
   std::optional<Vec2> committed_turn_;  ///< branch target committed to at the last intersection.
   double committed_bearing_{0.0};       ///< [rad] that branch's bearing from the decision point.
   std::size_t decided_branches_{0};     ///< branches seen at that decision ...
-  double decision_travel_{0.0};         ///< ... and the direction of travel then [rad].
+  double decision_travel_{0.0};         ///< ... and the approach it was decided from [rad].
   std::optional<Vec2> last_decision_;   ///< where that decision was taken.
   /// Where a committed branch was reached and its bearing, the direction of
   /// travel for the next metre (the walked path still points the old way).
