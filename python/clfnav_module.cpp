@@ -144,6 +144,9 @@ PYBIND11_MODULE(clfnav, m) {
   python::bind_params<mission::SubgoalParams>(m, "SubgoalParams", "The sub-goal finder (subgoal).");
   python::bind_params<system::TrackingParams>(
       m, "TrackingParams", "The simulated perception of moving obstacles (tracking).");
+  python::bind_params<system::TrackFilterParams>(
+      m, "TrackFilterParams",
+      "The moving obstacles' tracks smoothed for the planner (track_filter).");
   python::bind_params<mission::BranchParams>(m, "BranchParams",
                                              "Intersections and turn missions (branches).");
   m.def(

@@ -198,6 +198,18 @@ void ClfRrtStar::start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed) {
   index_.insert(0, tree_.node(0).pose);
   goal_nodes_.clear();
   best_goal_node_ = kNoNode;
+  // The sides committed to: those of the plan the robot follows.
+  committed_sides_.assign(movers_.size(), 0);
+  sides_committed_ = false;
+  if (in_time() && params_.mover_side_cost > 0.0) {
+    for (const PassSide& s : pass_sides_) {
+      for (std::size_t i = 0; i < movers_.size(); ++i) {
+        if (movers_[i].id == 0 || movers_[i].id != s.id) continue;
+        committed_sides_[i] = s.side;
+        sides_committed_ = true;
+      }
+    }
+  }
   closest_node_ = 0;
   published_cost_ = std::numeric_limits<double>::infinity();
   iterations_ = 0;
@@ -259,6 +271,10 @@ void ClfRrtStar::set_moving_obstacles(std::span<const MovingObstacle> obstacles)
   mover_floors_.assign(movers_.size(), std::numeric_limits<double>::infinity());
 }
 
+void ClfRrtStar::set_pass_sides(std::span<const PassSide> sides) {
+  pass_sides_.assign(sides.begin(), sides.end());
+}
+
 double ClfRrtStar::mover_requirement(std::size_t i, double tau) const noexcept {
   return robot_.footprint_radius + movers_[i].radius + params_.mover_margin +
          params_.mover_growth * tau;
@@ -275,7 +291,8 @@ NodeId ClfRrtStar::refuge_node() const noexcept {
   for (std::size_t i = 1; i < tree_.size(); ++i) {
     const auto id = static_cast<NodeId>(i);
     const double m = standing_margin(id);
-    const double d = (tree_.node(id).pose.position() - goal_).norm();
+    double d = (tree_.node(id).pose.position() - goal_).norm();
+    if (m > 0.0 && d < closest) d += side_penalty(id);
     if (m > 0.0 ? d < closest : closest == std::numeric_limits<double>::infinity() && m > best) {
       if (m > 0.0) closest = d;
       best = std::max(best, m);
@@ -315,7 +332,7 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
       break;
     }
     if (best_goal_node_ != kNoNode) {
-      const double cost = tree_.node(best_goal_node_).cost;
+      const double cost = best_cost();
       if (cost <= stop.cost_threshold) {
         stopped = StopReason::kCost;
         break;
@@ -332,8 +349,7 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
     }
     iterate();
     ++iterations_;
-    if (best_goal_node_ != kNoNode && tree_.node(best_goal_node_).cost < published_cost_)
-      publish(elapsed());
+    if (best_goal_node_ != kNoNode && best_cost() < published_cost_) publish(elapsed());
   }
   const bool cancelled = stopped == StopReason::kCancelled;
   tree_.compact();
@@ -341,8 +357,23 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
   if (best_goal_node_ != kNoNode) {
     plan = make_plan(best_goal_node_, PlanStatus::kExact, "");
   } else {
-    // Rewires may have changed the closest node's time (moving obstacles).
-    if (!safe_to_end(closest_node_)) {
+    // Rewires may have changed the closest node's time (moving obstacles);
+    // with sides committed to, the closest is the node safe to end at of the
+    // least distance + side_penalty() (the root: its distance).
+    if (sides_committed_) {
+      closest_node_ = 0;
+      double best = (tree_.node(0).pose.position() - goal_).norm();
+      for (std::size_t i = 1; i < tree_.size(); ++i) {
+        const auto id = static_cast<NodeId>(i);
+        const double d = (tree_.node(id).pose.position() - goal_).norm();
+        if (!(d < best) || !safe_to_end(id)) continue;
+        const double score = d + side_penalty(id);
+        if (score < best) {
+          best = score;
+          closest_node_ = id;
+        }
+      }
+    } else if (!safe_to_end(closest_node_)) {
       closest_node_ = 0;
       for (std::size_t i = 1; i < tree_.size(); ++i) {
         const auto id = static_cast<NodeId>(i);

@@ -64,7 +64,9 @@ void ClfRrtStar::rewire(NodeId from, NodeId target) {
     index_.move(p.id, tree_.node(p.id).pose);
     consider_goal(p.id);
   }
-  if (best_moved && in_time() && !safe_to_end(best_goal_node_)) update_best();
+  // ... or pass a moving obstacle on another side.
+  if (best_moved && ((in_time() && !safe_to_end(best_goal_node_)) || sides_committed_))
+    update_best();
 }
 
 }  // namespace clfnav::planning

@@ -239,16 +239,4 @@ NodeId ClfRrtStar::insert(NodeId parent, Edge& edge) {
   return id;
 }
 
-void ClfRrtStar::consider_goal(NodeId id) {
-  // Costs in the tree never increase and node positions never move (steered
-  // edges end exactly at their targets), so the best goal node can be kept
-  // incrementally.
-  const Node& n = tree_.node(id);
-  if ((n.pose.position() - goal_).norm() > params_.goal_tolerance || !safe_to_end(id)) return;
-  if (best_goal_node_ == kNoNode || n.cost < tree_.node(best_goal_node_).cost ||
-      (n.cost == tree_.node(best_goal_node_).cost && id < best_goal_node_)) {
-    best_goal_node_ = id;
-  }
-}
-
 }  // namespace clfnav::planning

@@ -46,6 +46,9 @@ void for_each_section(S& s, F&& f) {
   f("subgoal", "`subgoal` (the sub-goal finder's arc, paper Sec. V-B-3)", s.subgoal);
   f("branches", "`branches` (intersections of turn missions, paper Sec. VI-E)", s.branches);
   f("tracking", "`tracking` (the simulated perception of `movers`; beyond the paper)", s.tracking);
+  f("track_filter",
+    "`track_filter` (the moving obstacles' tracks smoothed for the planner; beyond the paper)",
+    s.track_filter);
 }
 
 inline std::string section_names() {

@@ -40,6 +40,7 @@ system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world, s
   config.subgoal = s.subgoal;
   config.branches = s.branches;
   config.tracking = s.tracking;
+  config.track_filter = s.track_filter;
   config.movers = s.movers;
   return config;
 }

@@ -46,6 +46,39 @@ std::optional<std::string> check_mission(const SimConfig& c, const TrueWorld& tr
 // --- PlanningCycle ---------------------------------------------------------
 
 namespace {
+/// The longest part of @p sweep from @p c that keeps the swept disc @p gap
+/// (its radius and the robot's footprint) plus 5 cm off the robot at @p robot.
+Vec2 clipped_sweep(Vec2 c, Vec2 sweep, double gap, Vec2 robot) {
+  const double keep = gap + 0.05;
+  const auto clear = [&](double s) {
+    const Vec2 d = s * sweep;
+    const double len2 = d.squared_norm();
+    const Vec2 rel = robot - c;
+    const double u = len2 > 0.0 ? std::clamp((rel.x * d.x + rel.y * d.y) / len2, 0.0, 1.0) : 0.0;
+    return (rel - u * d).norm() >= keep;
+  };
+  if (clear(1.0)) return sweep;
+  if (!clear(0.0)) return {};
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 20; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (clear(mid) ? lo : hi) = mid;
+  }
+  return lo * sweep;
+}
+}  // namespace
+
+std::vector<map::Disc> mover_discs(std::span<const planning::MovingObstacle> movers, double horizon,
+                                   double footprint, Vec2 robot) {
+  std::vector<map::Disc> discs;
+  discs.reserve(movers.size());
+  for (const planning::MovingObstacle& m : movers)
+    discs.push_back({m.position, m.radius,
+                     clipped_sweep(m.position, horizon * m.velocity, m.radius + footprint, robot)});
+  return discs;
+}
+
+namespace {
 /// The world coarsened to the cells the planner needs, or nothing when its
 /// own cells are no finer than that.
 std::optional<map::GridMap> coarse_world(const SimConfig& c) {
@@ -314,6 +347,10 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
         (unsolved_goal_ - sub->goal).norm() < 1e-6;
     planner_.set_start_command(robot_command_);
     planner_.set_moving_obstacles(predicted_);
+    // Passing a person on one side, the robot keeps to it from cycle to cycle
+    // (whatever the plan's status) unless the other saves mover_side_cost.
+    planner_.set_pass_sides(previous ? std::span<const planning::PassSide>(previous->pass_sides)
+                                     : std::span<const planning::PassSide>());
     const planning::PlanStatus ready =
         resume ? planning::PlanStatus::kReady
         : keep ? planner_.warm_start(local_, estimate, sub->goal, seed, *previous, waypose_index)

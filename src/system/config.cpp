@@ -28,6 +28,7 @@ void validate_config(const SimConfig& c) {
   throw_if_invalid(c.branches.validate());
   throw_if_invalid(c.global.validate());
   throw_if_invalid(c.tracking.validate());
+  throw_if_invalid(c.track_filter.validate());
   for (const worlds::MoverSpec& m : c.movers) throw_if_invalid(m.validate());
   if (c.world == nullptr) throw ParameterError("SimConfig.world is not set");
 }

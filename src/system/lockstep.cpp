@@ -35,8 +35,7 @@ SimResult run_lockstep(const SimConfig& c, const ProgressSink& progress) {
     if (t >= next_plan) {
       next_plan += dt_plan;
       if (!movers.empty()) {
-        const std::vector<map::Disc>& discs = movers.discs(t, estimate.position());
-        navigator.set_movers(discs, movers.predicted());
+        navigator.set_movers(t, estimate.position(), movers.observe(t, estimate.position()));
       }
       planning::StopCondition stop = c.system.cycle_stop();
       stop.max_iterations = c.system.planner_iterations;

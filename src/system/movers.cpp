@@ -21,29 +21,6 @@ worlds::SegmentFree free_space(const TrueWorld& truth, double footprint) {
     return true;
   };
 }
-/// The longest part of @p sweep from @p c that keeps the swept disc @p gap
-/// (its radius and the robot's footprint) plus 5 cm off the robot at @p robot:
-/// the robot's own cell is never marked where the mover will be (its start
-/// would be in collision, and no plan could leave).
-Vec2 clipped_sweep(Vec2 c, Vec2 sweep, double gap, Vec2 robot) {
-  const double keep = gap + 0.05;
-  const auto clear = [&](double s) {
-    const Vec2 d = s * sweep;
-    const double len2 = d.squared_norm();
-    const Vec2 rel = robot - c;
-    const double u = len2 > 0.0 ? std::clamp((rel.x * d.x + rel.y * d.y) / len2, 0.0, 1.0) : 0.0;
-    return (rel - u * d).norm() >= keep;
-  };
-  if (clear(1.0)) return sweep;
-  if (!clear(0.0)) return {};
-  double lo = 0.0, hi = 1.0;
-  for (int i = 0; i < 20; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (clear(mid) ? lo : hi) = mid;
-  }
-  return lo * sweep;
-}
-
 }  // namespace
 
 SimulatedMovers::SimulatedMovers(const SimConfig& c, const TrueWorld& truth)
@@ -51,7 +28,6 @@ SimulatedMovers::SimulatedMovers(const SimConfig& c, const TrueWorld& truth)
       movers_(worlds::make_movers(c.movers, free_space(truth, c.robot.footprint_radius),
                                   c.system.time_limit, Rng(c.seed).derive(0x6D6F76).seed())),
       rng_(Rng(c.seed).derive(0x747261)) {
-  discs_.reserve(movers_.size());
   predicted_.reserve(movers_.size());
   in_contact_.assign(movers_.size(), false);
   tracks_.resize(movers_.size());
@@ -60,26 +36,23 @@ SimulatedMovers::SimulatedMovers(const SimConfig& c, const TrueWorld& truth)
   measures_.min_clearance = std::numeric_limits<double>::infinity();
 }
 
-const std::vector<map::Disc>& SimulatedMovers::discs(double t, Vec2 robot) {
-  discs_.clear();
+const std::vector<planning::MovingObstacle>& SimulatedMovers::observe(double t, Vec2 robot) {
   predicted_.clear();
   for (const reactive::TrackedObject& o : track(t, robot)) {
     // Where the track says the mover is now, and where it goes next.
-    const Vec2 now = o.position + (t - o.stamp) * o.velocity;
-    predicted_.push_back({now, o.velocity, o.radius});
-    discs_.push_back({now, o.radius,
-                      clipped_sweep(now, c_.tracking.horizon * o.velocity,
-                                    o.radius + c_.robot.footprint_radius, robot)});
+    predicted_.push_back({o.position + (t - o.stamp) * o.velocity, o.velocity, o.radius, o.id});
   }
-  return discs_;
+  return predicted_;
 }
 
 const std::vector<reactive::TrackedObject>& SimulatedMovers::track(double t, Vec2 robot) {
   tracked_.clear();
   const TrackingParams& p = c_.tracking;
   const double seen = t - p.latency;
-  for (const worlds::MoverPath& m : movers_) {
+  for (std::size_t i = 0; i < movers_.size(); ++i) {
+    const worlds::MoverPath& m = movers_[i];
     reactive::TrackedObject o;
+    o.id = i + 1;
     o.position = m.position(seen);
     o.velocity = m.velocity(seen);
     o.radius = m.radius();

@@ -50,12 +50,19 @@ Navigator::Navigator(const SimConfig& config, RunMode mode)
       goals_(mission_goals(config)),
       root_(config.seed),
       planning_(config),
+      track_filter_(config.track_filter),
       controller_(config.reactive, config.clf, config.robot),
       mission_(goals_,
                config.turning != Turning::kNone ? MissionProgress::GoalKind::kCheckpoint
                                                 : MissionProgress::GoalKind::kGoal,
                config.system),
       command_metrics_(config.system.stop_speed, goals_.back()) {}
+
+void Navigator::set_movers(double t, Vec2 robot, std::span<const planning::MovingObstacle> tracks) {
+  const std::vector<planning::MovingObstacle> smoothed = track_filter_.update(t, tracks);
+  planning_.set_movers(mover_discs(smoothed, c_.tracking.horizon, c_.robot.footprint_radius, robot),
+                       smoothed);
+}
 
 PlanStep Navigator::plan(double t, const Pose2& estimate, const ReactiveState& state,
                          const planning::StopCondition& stop,

@@ -128,6 +128,12 @@ struct PlannerParams {
   double mover_horizon{4.0};
   double mover_margin{0.15};
   double mover_growth{0.05};
+  /// Side commitment among moving obstacles: a goal path that passes a
+  /// moving obstacle on the other side of its way than the warm start's
+  /// kept branch does costs mover_side_cost more when the best path is
+  /// chosen (not in the tree), and the samples beside its way keep to that
+  /// side; a side switch must save that much (0: off).
+  double mover_side_cost{1.0};
 
   static constexpr std::string_view kSection = "planner";
   template <class Self, class V>
@@ -218,6 +224,10 @@ struct PlannerParams {
     v.number("mover_growth", p.mover_growth, "m/s", closed(0, 2),
              "the kept distance grows this fast with the planned time (the prediction's "
              "uncertainty)");
+    v.number("mover_side_cost", p.mover_side_cost, "m", closed(0, 100),
+             "a best path that passes a moving obstacle on the other side than the last plan "
+             "did costs this much more (hysteresis against switching sides at every cycle; 0: "
+             "off)");
   }
 
   /// Empty when valid; otherwise names the field and value.

@@ -6,6 +6,7 @@
 /// robot interfaces need no planner.
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -54,6 +55,13 @@ enum class StopReason {
 /// "tree_full".
 [[nodiscard]] std::string_view to_string(StopReason s) noexcept;
 
+/// The side of a moving obstacle's way a plan passes it on (planner.hpp,
+/// PlannerParams::mover_side_cost).
+struct PassSide {
+  std::uint64_t id{0};  ///< the obstacle's track (MovingObstacle::id).
+  int side{0};          ///< +1: on its left (its velocity's), -1: on its right.
+};
+
 /// An immutable planning result.
 struct Plan {
   PlanStatus status{PlanStatus::kNoSolution};
@@ -80,6 +88,10 @@ struct Plan {
   /// ([s] since the start of the solve() that found it, cost) per improvement since reset().
   std::vector<std::pair<double, double>> cost_history;
   Vec2 goal{};
+  /// The side of every tracked moving obstacle's way (id not 0, moving at
+  /// 0.1 m/s or more) that the path passes it on where it comes closest:
+  /// the next cycle's planner commits to them (set_pass_sides).
+  std::vector<PassSide> pass_sides;
   /// The clearance of the local map the plan was made on (set by the system
   /// for the reactive loop's safety filter; null: no filter).
   std::shared_ptr<const map::ClearanceGrid> clearance;

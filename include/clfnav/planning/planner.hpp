@@ -90,7 +90,8 @@ namespace clfnav::planning {
 struct MovingObstacle {
   Vec2 position;
   Vec2 velocity;
-  double radius{0.0};  ///< [m]
+  double radius{0.0};   ///< [m]
+  std::uint64_t id{0};  ///< its track, the same from cycle to cycle (0: unknown).
 };
 
 /// When solve() stops: whichever comes first.
@@ -169,6 +170,11 @@ class ClfRrtStar {
   [[nodiscard]] std::span<const MovingObstacle> moving_obstacles() const noexcept {
     return movers_;
   }
+  /// The sides the plan the robot follows passes the moving obstacles on
+  /// (its Plan::pass_sides): the next reset() or warm_start() commits to
+  /// them for the obstacles of the same id (PlannerParams::mover_side_cost);
+  /// empty: none. Kept until set again.
+  void set_pass_sides(std::span<const PassSide> sides);
 
   /// Called on the solving thread with every improved path solve() publishes
   /// (the snapshot latest() returns), while the tree keeps growing; empty: none.
@@ -311,6 +317,21 @@ class ClfRrtStar {
   /// standing_margin() if larger than the root's; else kNoNode.
   [[nodiscard]] NodeId refuge_node() const noexcept;
   void consider_goal(NodeId id);
+  /// Side commitment (PlannerParams::mover_side_cost): per moving obstacle,
+  /// the side of its way (+1 left, -1 right) that the path to node @p id,
+  /// and the robot standing at its end until mover_horizon, is on where it
+  /// comes closest to the obstacle's predicted position (at the sample's
+  /// planned time, held after mover_horizon; times within an edge are
+  /// interpolated by sample); 0 where the obstacle is then more ahead or
+  /// behind than beside (not passed) or moves at less than 0.1 m/s.
+  [[nodiscard]] std::vector<int> pass_sides(NodeId id) const;
+  /// mover_side_cost per committed obstacle the path to @p id passes on the
+  /// other side.
+  [[nodiscard]] double side_penalty(NodeId id) const;
+  /// The cost the best path is chosen by: the node's cost + side_penalty().
+  [[nodiscard]] double selection_cost(NodeId id) const;
+  /// selection_cost() of the best goal node (+inf: none).
+  [[nodiscard]] double best_cost() const noexcept;
   void publish(double elapsed);
   Plan make_plan(NodeId last, PlanStatus status, std::string reason) const;
 
@@ -325,6 +346,7 @@ class ClfRrtStar {
   NodeIndex index_;
   std::vector<NodeId> goal_nodes_;
   NodeId best_goal_node_{kNoNode};
+  double best_cost_{std::numeric_limits<double>::infinity()};  ///< its selection_cost().
   NodeId closest_node_{kNoNode};
   double published_cost_{std::numeric_limits<double>::infinity()};
   std::size_t iterations_{0};
@@ -350,6 +372,10 @@ class ClfRrtStar {
   /// [m] per obstacle: what edges need of a threat (see the file comment),
   /// else +inf (validate_endpoints()).
   std::vector<double> mover_floors_;
+  std::vector<PassSide> pass_sides_;  ///< set_pass_sides().
+  /// Per obstacle: the side of its way committed to (from pass_sides_; 0: none).
+  std::vector<int> committed_sides_;
+  bool sides_committed_{false};  ///< some committed_sides_ entry is not 0.
   // Scratch reused across iterations.
   clf::Rollout rollout_;
   Edge edge_a_, edge_b_;

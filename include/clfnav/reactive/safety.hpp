@@ -31,6 +31,7 @@
 /// object's position is predicted to the tick's time with its velocity
 /// (perception's latency).
 
+#include <cstdint>
 #include <optional>
 #include <span>
 
@@ -85,10 +86,11 @@ struct SafetyParams {
 
 /// A moving obstacle as the reactive loop knows it: perception's track.
 struct TrackedObject {
-  Vec2 position;       ///< [m] world frame, measured at stamp.
-  Vec2 velocity;       ///< [m/s] world frame.
-  double radius{0.0};  ///< [m] of its disc.
-  double stamp{0.0};   ///< [s] when position was measured.
+  Vec2 position;        ///< [m] world frame, measured at stamp.
+  Vec2 velocity;        ///< [m/s] world frame.
+  double radius{0.0};   ///< [m] of its disc.
+  double stamp{0.0};    ///< [s] when position was measured.
+  std::uint64_t id{0};  ///< its track, the same from report to report (0: unknown).
 };
 
 /// The tracked objects the filter takes at most (the nearest, by the

@@ -93,6 +93,7 @@ struct Scenario {
   mission::SubgoalParams subgoal;
   mission::BranchParams branches;
   system::TrackingParams tracking;
+  system::TrackFilterParams track_filter;
   std::vector<worlds::MoverSpec> movers;  ///< the `movers:` list (worlds/movers.hpp).
   bool max_elevation_set{false};          ///< map.max_elevation given explicitly.
 };

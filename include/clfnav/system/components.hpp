@@ -65,6 +65,16 @@ struct CycleRecord {
 };
 
 /// The planning loop's state between cycles.
+/// The moving obstacles @p movers as a local map marks them for a robot at
+/// @p robot with footprint radius @p footprint: each disc swept along its
+/// velocity over @p horizon seconds (where it goes next, so plans pass beside
+/// its way, not through it), the sweep cut short where the swept disc would
+/// come within 5 cm of the robot's footprint (the robot's own cell is never
+/// marked where a mover will be: its start would be in collision, and no
+/// plan could leave).
+[[nodiscard]] std::vector<map::Disc> mover_discs(std::span<const planning::MovingObstacle> movers,
+                                                 double horizon, double footprint, Vec2 robot);
+
 class PlanningCycle {
  public:
   /// @p config must outlive the object; throws ParameterError for invalid parameters.

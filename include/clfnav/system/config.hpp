@@ -18,6 +18,7 @@
 #include <clfnav/reactive/controller.hpp>
 #include <clfnav/sim/alip.hpp>
 #include <clfnav/system/global_layer.hpp>
+#include <clfnav/system/track_filter.hpp>
 #include <clfnav/worlds/movers.hpp>
 
 namespace clfnav::system {
@@ -146,6 +147,7 @@ struct SimConfig {
   /// by the reactive loop's safety filter (lockstep runs).
   std::vector<worlds::MoverSpec> movers;
   TrackingParams tracking;
+  TrackFilterParams track_filter;
 };
 
 /// Throws ParameterError naming the first invalid parameter of @p c (or a

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The movers of a simulated run (worlds/movers.hpp) and the simulated
-/// perception of them: discs in the local maps at map time, and tracks for
+/// perception of them: tracks for the planning cycles (at map time) and for
 /// the reactive loop's safety filter (position and velocity with noise and
 /// latency, within range, nearest first). Also measures the robot's contacts
 /// with them, separately from the static world's collisions. Seeded: the same
@@ -42,14 +42,10 @@ class SimulatedMovers {
   SimulatedMovers(const SimConfig& c, const TrueWorld& truth);
 
   [[nodiscard]] bool empty() const noexcept { return movers_.empty(); }
-  /// The movers tracked at time @p t from @p robot, as discs swept over the
-  /// next tracking.horizon seconds (for a local map built then).
-  [[nodiscard]] const std::vector<map::Disc>& discs(double t, Vec2 robot);
-  /// The same tracks as the last discs(), for the planner: where each is
-  /// predicted at that call's time, its velocity and radius.
-  [[nodiscard]] const std::vector<planning::MovingObstacle>& predicted() const noexcept {
-    return predicted_;
-  }
+  /// The movers tracked at time @p t from @p robot, for a planning cycle
+  /// then (Navigator::set_movers): where each track predicts its mover at
+  /// @p t, its velocity and radius (the tracks of track()).
+  [[nodiscard]] const std::vector<planning::MovingObstacle>& observe(double t, Vec2 robot);
   /// The tracks the reactive loop has at time @p t for a robot at @p robot:
   /// each mover within range as measured tracking.latency ago, with noise,
   /// nearest first, at most reactive::kMaxTrackedObjects.
@@ -65,7 +61,6 @@ class SimulatedMovers {
  private:
   const SimConfig& c_;
   std::vector<worlds::MoverPath> movers_;
-  std::vector<map::Disc> discs_;
   std::vector<planning::MovingObstacle> predicted_;
   std::vector<reactive::TrackedObject> tracked_;
   std::vector<bool> in_contact_;

@@ -74,12 +74,13 @@ class Navigator {
   /// improved as PlanningCycle::run. The cycle is recorded.
   PlanStep plan(double t, const Pose2& estimate, const ReactiveState& state,
                 const planning::StopCondition& stop, const PlanningCycle::PlanSink& improved = {});
-  /// The moving obstacles perception sees, for the next plan steps (as
-  /// PlanningCycle::set_movers).
-  void set_movers(std::span<const map::Disc> discs,
-                  std::span<const planning::MovingObstacle> predicted) {
-    planning_.set_movers(discs, predicted);
-  }
+  /// The moving obstacles perception tracks at time @p t (@p tracks: where
+  /// each is then, its velocity and radius), for the next plan steps of a
+  /// robot at @p robot: smoothed across calls (TrackFilter,
+  /// SimConfig::track_filter), they are planned against in time and marked
+  /// in the local maps as discs swept along their velocities
+  /// (mover_discs()); see PlanningCycle::set_movers.
+  void set_movers(double t, Vec2 robot, std::span<const planning::MovingObstacle> tracks);
   /// The planning cycle (for the plan step's thread: e.g. the tree to draw).
   [[nodiscard]] const PlanningCycle& planning() const noexcept { return planning_; }
 
@@ -141,6 +142,7 @@ class Navigator {
   Rng root_;
   // The plan step's state.
   PlanningCycle planning_;
+  TrackFilter track_filter_;
   /// The cycles' records (5 Hz): every one for 2^18 cycles (14.5 h), then evenly fewer.
   DecimatingHistory<CycleRecord> cycles_{std::size_t{1} << 18};
   std::map<std::string, std::size_t> status_counts_;  ///< of every cycle.
