@@ -43,7 +43,7 @@ SECTION_CLASSES = {
     "clf": ["ClfParams"], "robot": ["RobotParams", "AlipParams"], "map": ["LocalMapParams"],
     "planner": ["PlannerParams"], "system": ["SystemParams"], "reactive": ["ReactiveParams"],
     "global": ["GlobalParams"], "subgoal": ["SubgoalParams"], "branches": ["BranchParams"],
-    "tracking": ["TrackingParams"],
+    "tracking": ["TrackingParams"], "track_filter": ["TrackFilterParams"],
 }
 
 

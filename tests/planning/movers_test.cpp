@@ -4,6 +4,7 @@
 // an obstacle's way gets a refuge, and a warm start does not hold new paths
 // to the old way.
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -237,6 +238,107 @@ TEST(PlannerMovers, AWarmStartAmongMoversLetsNewPathsLeaveTheRootAnyWay) {
   (void)blind.solve(iterations(400));
   EXPECT_TRUE(blind.warm_started());
   EXPECT_EQ(children_of_root(blind), 1U);
+}
+
+/// The side of the person's way @p plan passes them on (PassSide::side of
+/// id 1), 0 when it names none.
+int side_of_person(const Plan& plan) {
+  for (const PassSide& s : plan.pass_sides)
+    if (s.id == 1) return s.side;
+  return 0;
+}
+
+TEST(PlannerMovers, APlanKeepsToTheSideItIsCommittedTo) {
+  // The head-on person of the corridor: left or right of them costs about
+  // the same, so without a commitment the seed decides.
+  const map::GridMap world = corridor();
+  const map::LocalMap local =
+      map::LocalMapBuilder(map::LocalMapParams{}).build(world, {0.0, 0.0, 0.0});
+  const MovingObstacle person{{2.0, 0.0}, {-0.7, 0.0}, 0.3, 1};
+  const auto side = [&](std::uint64_t seed, std::vector<PassSide> commitment) {
+    ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
+    planner.set_moving_obstacles(std::span<const MovingObstacle>(&person, 1));
+    planner.set_pass_sides(commitment);
+    EXPECT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, seed), PlanStatus::kReady);
+    const Plan plan = planner.solve(iterations(1200));
+    EXPECT_FALSE(planner.check_invariants().has_value()) << *planner.check_invariants();
+    return side_of_person(plan);
+  };
+  constexpr int kSeeds = 16;
+  int free_left = 0;
+  int free_right = 0;
+  int kept_left = 0;
+  int kept_right = 0;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    const int free = side(seed, {});
+    free_left += free == 1 ? 1 : 0;
+    free_right += free == -1 ? 1 : 0;
+    kept_left += side(seed, {{1, 1}}) == 1 ? 1 : 0;
+    kept_right += side(seed, {{1, -1}}) == -1 ? 1 : 0;
+    // A commitment to another track changes nothing.
+    EXPECT_EQ(side(seed, {{2, -free}}), free) << "seed " << seed;
+  }
+  // Uncommitted, both sides occur; committed, nearly every plan keeps to
+  // the side (a switch must save mover_side_cost, which a few trees of
+  // 1200 iterations find).
+  // (16 seeds at 1200 iterations: 12 left and 4 right free, 15 left and 13
+  // right committed.)
+  EXPECT_GT(free_left, 2);
+  EXPECT_GT(free_right, 2);
+  EXPECT_GE(kept_left, 12);
+  EXPECT_GE(kept_right, 12);
+  EXPECT_GE(kept_left, free_left);
+  EXPECT_GT(kept_right, free_right + 4);
+}
+
+TEST(PlannerMovers, ACommitmentIsACostNotAConstraint) {
+  // The person's right (y > 0 for a person walking towards -x) is walled off
+  // all along their way: committed to it, the plan still passes on their
+  // left.
+  const map::GridMap world =
+      test::centred_floor([](Vec2 c) { return std::abs(c.y) > 2.5 || (c.y > 0.5 && c.x > -2.5); });
+  const map::LocalMap local =
+      map::LocalMapBuilder(map::LocalMapParams{}).build(world, {0.0, 0.0, 0.0});
+  const MovingObstacle person{{2.0, 0.0}, {-0.7, 0.0}, 0.3, 1};
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
+    planner.set_moving_obstacles(std::span<const MovingObstacle>(&person, 1));
+    const std::vector<PassSide> right{{1, -1}};
+    planner.set_pass_sides(right);
+    ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, seed), PlanStatus::kReady);
+    const Plan plan = planner.solve(iterations(800));
+    ASSERT_TRUE(plan.status == PlanStatus::kExact || plan.status == PlanStatus::kApproximate)
+        << plan.reason;
+    EXPECT_EQ(side_of_person(plan), 1) << "seed " << seed;
+  }
+}
+
+TEST(PlannerMovers, NoCommitmentWithoutMoversOrWhenOff) {
+  // Without moving obstacles, or with mover_side_cost 0, pass sides change
+  // nothing: the same tree as without them.
+  const map::GridMap world = corridor();
+  const map::LocalMap local =
+      map::LocalMapBuilder(map::LocalMapParams{}).build(world, {0.0, 0.0, 0.0});
+  const MovingObstacle person{{2.0, 0.0}, {-0.7, 0.0}, 0.3, 1};
+  const std::vector<PassSide> left{{1, 1}};
+  PlannerParams off;
+  off.mover_side_cost = 0.0;
+  for (const bool with_person : {false, true}) {
+    ClfRrtStar a(with_person ? off : PlannerParams{}, clf::ClfParams{}, RobotParams{});
+    ClfRrtStar b(with_person ? off : PlannerParams{}, clf::ClfParams{}, RobotParams{});
+    if (with_person) {
+      a.set_moving_obstacles(std::span<const MovingObstacle>(&person, 1));
+      b.set_moving_obstacles(std::span<const MovingObstacle>(&person, 1));
+    }
+    b.set_pass_sides(left);
+    ASSERT_EQ(a.reset(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, 4), PlanStatus::kReady);
+    ASSERT_EQ(b.reset(local, {-3.0, 0.0, 0.0}, {2.5, 0.0}, 4), PlanStatus::kReady);
+    const Plan pa = a.solve(iterations(500));
+    const Plan pb = b.solve(iterations(500));
+    EXPECT_EQ(a.tree().hash(), b.tree().hash());
+    EXPECT_EQ(pa.wayposes.size(), pb.wayposes.size());
+    EXPECT_EQ(pa.pass_sides.empty(), !with_person);
+  }
 }
 
 TEST(PlannerMovers, RejectsObstaclesThatAreNotFinite) {
