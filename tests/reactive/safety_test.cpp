@@ -406,5 +406,37 @@ TEST(Controller, TurnsToGetOutOfTheWayOfAPersonItCannotSidestep) {
   EXPECT_GT(pose.y, 3.0);  // out of the person's way, on its own side
 }
 
+// A robot stands at its goal with its back to a wall when a person walks
+// straight at it: no command meets both barriers (the wall behind, 0.2 m/s
+// sideways), and the filter keeps the wall's: the robot sidesteps and turns
+// as it can, and never backs into the wall (weighed alike, the movers'
+// barrier walked it backwards into a pillar at full speed: lab crowd, seed
+// 78).
+TEST(Controller, APersonDoesNotPushTheRobotIntoAWall) {
+  const map::LocalMap local = test::wall_local_map();
+  auto plan = std::make_shared<planning::Plan>(*test::plan_through_wall(local));
+  const double footprint = RobotParams{}.footprint_radius;
+  const double kept = footprint + SafetyParams{}.barrier_margin - 0.5 * std::sqrt(2.0) * 0.05;
+  const Pose2 start{3.0 - kept - 0.05, 3.0, kPi};  // 5 cm more than the barrier keeps
+  plan->wayposes = {start, start};
+  const std::shared_ptr<const planning::Plan> p = plan;
+  ReactiveController c{ReactiveParams{}, clf::ClfParams{}, RobotParams{}};
+  Pose2 pose = start;
+  double nearest_wall = 10.0;
+  bool stepped_aside = false;
+  for (int k = 0; k < 300 * 5; ++k) {
+    const double t = k / 300.0;
+    const Vec2 q{0.5 + 0.7 * t, 3.1};  // walks at the robot at 0.7 m/s
+    const TrackedObject o{q, {0.7, 0.0}, 0.3, t};
+    c.set_tracked(std::span<const TrackedObject>(&o, 1));
+    const ReactiveOutput out = c.tick(pose, t, t, p, t);
+    pose = integrate_constant_command(pose, out.command, 1.0 / 300.0);
+    nearest_wall = std::min(nearest_wall, 3.0 - pose.x);
+    stepped_aside = stepped_aside || std::abs(pose.y - 3.0) > 0.05;
+  }
+  EXPECT_GT(nearest_wall, kept - 0.015);  // as a robot the barrier stops alone
+  EXPECT_TRUE(stepped_aside);
+}
+
 }  // namespace
 }  // namespace clfnav::reactive
