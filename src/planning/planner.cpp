@@ -441,6 +441,54 @@ std::optional<std::string> start_collision(const map::LocalMap& local, Vec2 star
          ")";
 }
 
+std::optional<Plan> escape_plan(const map::LocalMap& local, const Pose2& start, double footprint,
+                                double target) {
+  const map::GridGeometry& g = local.geometry();
+  const std::optional<map::CellIndex> first = g.cell_at(start.position());
+  if (!first || !start.is_finite()) return std::nullopt;
+  const auto clearance = [&](map::CellIndex c) {
+    return static_cast<double>(local.clearance()[g.linear(c)]);
+  };
+  // A centre inside a blocked cell has no way out to follow (and through a
+  // thin wall, the steepest ascent could lead to its far side).
+  if (!(clearance(*first) > 0.0)) return std::nullopt;
+  std::vector<map::CellIndex> cells{*first};
+  // A step gains at least a hundredth of a cell, so the ascent ends.
+  const double gain = 0.01 * g.resolution;
+  while (clearance(cells.back()) < target) {
+    const map::CellIndex at = cells.back();
+    map::CellIndex best = at;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const map::CellIndex n{at.x + dx, at.y + dy};
+        if ((dx != 0 || dy != 0) && g.contains(n) && clearance(n) > clearance(best)) best = n;
+      }
+    }
+    if (!(clearance(best) > clearance(at) + gain)) break;
+    cells.push_back(best);
+  }
+  const double floor = footprint + 0.5 * std::sqrt(2.0) * g.resolution;
+  const double reached = clearance(cells.back());
+  if (cells.size() < 2 || !(reached > floor)) return std::nullopt;
+  Plan plan;
+  plan.status = PlanStatus::kApproximate;
+  plan.wayposes.push_back(start);
+  for (std::size_t i = 1; i < cells.size(); ++i) {
+    const Vec2 p = g.center(cells[i]);
+    plan.wayposes.push_back({p.x, p.y, start.theta});
+    plan.distance_cost += (p - plan.wayposes[i - 1].position()).norm();
+  }
+  plan.trajectory = plan.wayposes;
+  for (std::size_t i = 0; i < plan.wayposes.size(); ++i) plan.waypose_samples.push_back(i);
+  plan.cost = plan.distance_cost;
+  plan.goal = plan.wayposes.back().position();
+  plan.reason = "the start is in collision (clearance " + format_value(clearance(cells.front())) +
+                " m, footprint " + format_value(footprint) +
+                " m): the plan steps out along the clearance's steepest ascent to " +
+                format_value(reached) + " m";
+  return plan;
+}
+
 Vec2 clip_goal_to_local_map(const map::LocalMap& local, Vec2 from, Vec2 goal, double margin) {
   const map::GridGeometry& g = local.geometry();
   const double x0 = g.origin.x + margin;

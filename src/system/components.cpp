@@ -397,6 +397,19 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
       result = handover(p);
     }
   }
+  if (!result && last_plan_.status == planning::PlanStatus::kStartInCollision) {
+    // The planner plans from nowhere in collision (a push, a walker or a
+    // pose error put the robot there): the robot steps out first, and the
+    // next cycles plan from where it is then. The cycle keeps its status.
+    const double half_diagonal = 0.5 * std::sqrt(2.0) * local_.geometry().resolution;
+    if (auto out = planning::escape_plan(
+            local_, estimate, c_.robot.footprint_radius,
+            c_.robot.footprint_radius + half_diagonal + c_.planner.clearance_margin)) {
+      out->clearance = std::make_shared<const map::ClearanceGrid>(local_);
+      last_plan_.reason += "; " + out->reason;
+      result = std::make_shared<const planning::Plan>(std::move(*out));
+    }
+  }
   if (global_) {
     global_->watch(t, local_, estimate, cycle.status, planner_goal_, result != nullptr);
     cycle.has_field = true;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -212,6 +213,49 @@ TEST(Escape, StartInCollisionHasItsOwnStatus) {
   EXPECT_EQ(planner.reset(local, {NAN, 0.0, 0.0}, {-3.0, 0.0}, 1), PlanStatus::kInvalidStart);
   EXPECT_EQ(planner.reset(local, {40.0, 0.0, 0.0}, {-3.0, 0.0}, 1), PlanStatus::kInvalidStart);
   EXPECT_NE(planner.reason().find("outside the local map"), std::string::npos);
+}
+
+// A start in collision gets no tree (above), but a way out: the steepest
+// ascent of the clearance, every step clearer than the last, to the normal
+// clearance (or the ascent's top), heading kept; from its end the planner
+// plans again. A centre inside the wall has none.
+TEST(Escape, AStartInCollisionStepsOutAlongTheClearance) {
+  const map::GridMap global = floor_with([](Vec2 c) { return c.x > -0.2 && c.x < 0.2; });
+  const map::LocalMap local = local_of(global);
+  const double footprint = RobotParams{}.footprint_radius;
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * local.geometry().resolution;
+  const double normal = footprint + half_diagonal + PlannerParams{}.clearance_margin;
+  Rng rng(20261218);
+  for (int k = 0; k < 40; ++k) {
+    // Overlapping the wall on either side, at any heading.
+    const double side = k % 2 == 0 ? -1.0 : 1.0;
+    const Pose2 start{side * rng.uniform(0.21, 0.39), rng.uniform(-2.0, 2.0),
+                      rng.uniform(-kPi, kPi)};
+    ASSERT_TRUE(start_collision(local, start.position(), footprint).has_value());
+    const std::optional<Plan> out = escape_plan(local, start, footprint, normal);
+    ASSERT_TRUE(out.has_value()) << start.x;
+    EXPECT_EQ(out->status, PlanStatus::kApproximate);
+    EXPECT_NE(out->reason.find("in collision"), std::string::npos) << out->reason;
+    ASSERT_GE(out->wayposes.size(), 2U);
+    EXPECT_EQ(out->wayposes.front().position(), start.position());
+    EXPECT_EQ(out->waypose_samples.size(), out->wayposes.size());
+    double last = clearance(local, start.position());
+    for (std::size_t i = 1; i < out->wayposes.size(); ++i) {
+      const Pose2& w = out->wayposes[i];
+      EXPECT_GT(clearance(local, w.position()), last) << "step " << i;
+      last = clearance(local, w.position());
+      EXPECT_EQ(w.theta, start.theta);
+      EXPECT_GT(side * w.x, 0.2);  // on the start's side of the wall
+    }
+    EXPECT_GE(last, normal);
+    // From there the planner plans.
+    ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
+    EXPECT_EQ(planner.reset(local, out->wayposes.back(), {side * 3.0, 0.0}, 1), PlanStatus::kReady)
+        << planner.reason();
+  }
+  // Inside the wall, or outside the map: no way out.
+  EXPECT_FALSE(escape_plan(local, {0.0, 0.0, 0.0}, footprint, normal).has_value());
+  EXPECT_FALSE(escape_plan(local, {40.0, 0.0, 0.0}, footprint, normal).has_value());
 }
 
 // (d) Starts with the normal clearance: the trees are the ones of the planner

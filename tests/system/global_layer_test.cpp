@@ -176,6 +176,30 @@ TEST(PlanningCycle, AStartInCollisionHasItsOwnStatus) {
       << cycle.last_plan().reason;
 }
 
+TEST(PlanningCycle, AStartOverlappingAWallStepsOutOfIt) {
+  // Pushed against the box (its disc 0.1 m into it): the cycle keeps the
+  // status, and hands over the way out, whose end the next cycle plans from.
+  map::GridMap w = test::floor_world(12.0, 8.0, test::Box{5.0, 7.0, 3.0, 5.0});
+  SimConfig c = test::sim_config(w, {4.9, 4.0, 0.3}, {{1.0, 4.0}});
+  PlanningCycle cycle(c);
+  CycleRecord record;
+  planning::StopCondition stop;
+  stop.max_iterations = 100;
+  const auto out = cycle.run(0.0, c.start, c.goals.front(), nullptr, 0, stop, 1, record);
+  EXPECT_EQ(record.status, planning::PlanStatus::kStartInCollision);
+  ASSERT_NE(out, nullptr);
+  EXPECT_EQ(out->status, planning::PlanStatus::kApproximate);
+  EXPECT_NE(out->reason.find("steps out"), std::string::npos) << out->reason;
+  ASSERT_NE(out->clearance, nullptr);  // the safety filter has its barrier
+  const Pose2 end = out->wayposes.back();
+  EXPECT_LT(end.x, 4.9);  // away from the box
+  EXPECT_EQ(end.theta, 0.3);
+  CycleRecord next;
+  const auto plan = cycle.run(0.2, end, c.goals.front(), nullptr, 0, stop, 2, next);
+  EXPECT_NE(next.status, planning::PlanStatus::kStartInCollision);
+  EXPECT_NE(plan, nullptr);
+}
+
 TEST(PlanningCycle, AFineWorldIsPlannedOnCellsOfAThirdOfTheFootprint) {
   // A 0.025 m floor with a box between start and goal.
   map::GridMap w({0.025, {0.0, 0.0}, 480, 320});

@@ -391,6 +391,17 @@ class ClfRrtStar {
 [[nodiscard]] std::optional<std::string> start_collision(const map::LocalMap& local, Vec2 start,
                                                          double footprint);
 
+/// For a robot at @p start in collision on @p local (start_collision): the
+/// way out, an approximate Plan through the cell centres of the steepest
+/// ascent of the clearance from the start's cell (each step to the 8-neighbour
+/// of the largest clearance, while it is larger), up to the first cell of at
+/// least @p target clearance [m] or the ascent's top, heading kept (the robot
+/// steps out as it stands; the planner plans from there). Nothing when the
+/// start is outside the map, its centre's cell is blocked, or the ascent
+/// ends no clearer than footprint + half a cell diagonal (no way out).
+[[nodiscard]] std::optional<Plan> escape_plan(const map::LocalMap& local, const Pose2& start,
+                                              double footprint, double target);
+
 /// The point where the segment from @p from to @p goal leaves @p local,
 /// pulled @p margin metres inside (the goal itself when it is inside).
 [[nodiscard]] Vec2 clip_goal_to_local_map(const map::LocalMap& local, Vec2 from, Vec2 goal,
