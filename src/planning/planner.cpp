@@ -269,6 +269,9 @@ void ClfRrtStar::set_moving_obstacles(std::span<const MovingObstacle> obstacles)
   }
   movers_.assign(obstacles.begin(), obstacles.end());
   mover_floors_.assign(movers_.size(), std::numeric_limits<double>::infinity());
+  // Commitments are per obstacle: the next reset() or warm_start() makes them.
+  committed_sides_.assign(movers_.size(), 0);
+  sides_committed_ = false;
 }
 
 void ClfRrtStar::set_pass_sides(std::span<const PassSide> sides) {
@@ -280,7 +283,7 @@ double ClfRrtStar::mover_requirement(std::size_t i, double tau) const noexcept {
          params_.mover_growth * tau;
 }
 
-NodeId ClfRrtStar::refuge_node() const noexcept {
+NodeId ClfRrtStar::refuge_node() const {
   if (!in_time()) return kNoNode;
   double best = standing_margin(0);
   if (best > 0.0) return kNoNode;  // the root is safe: standing still is
@@ -359,7 +362,10 @@ Plan ClfRrtStar::solve(const StopCondition& stop) {
   } else {
     // Rewires may have changed the closest node's time (moving obstacles);
     // with sides committed to, the closest is the node safe to end at of the
-    // least distance + side_penalty() (the root: its distance).
+    // least distance + side_penalty(), the root at its distance (a node must
+    // be mover_side_cost closer than the root to be worth a hedge; with the
+    // root's own penalty the corridor had 16 runs with a contact of 90
+    // against 11).
     if (sides_committed_) {
       closest_node_ = 0;
       double best = (tree_.node(0).pose.position() - goal_).norm();
@@ -442,7 +448,7 @@ std::optional<std::string> start_collision(const map::LocalMap& local, Vec2 star
 }
 
 std::optional<Plan> escape_plan(const map::LocalMap& local, const Pose2& start, double footprint,
-                                double target) {
+                                double target, double reach) {
   const map::GridGeometry& g = local.geometry();
   const std::optional<map::CellIndex> first = g.cell_at(start.position());
   if (!first || !start.is_finite()) return std::nullopt;
@@ -476,8 +482,17 @@ std::optional<Plan> escape_plan(const map::LocalMap& local, const Pose2& start, 
   for (std::size_t i = 1; i < cells.size(); ++i) {
     const Vec2 p = g.center(cells[i]);
     plan.wayposes.push_back({p.x, p.y, start.theta});
-    plan.distance_cost += (p - plan.wayposes[i - 1].position()).norm();
   }
+  // A carrot reach (and half a cell) beyond the end, along the last step:
+  // a loop that arrives within reach of a plan's end stops at the ascent's
+  // end, not reach short of it (still in collision, in a street whose middle
+  // is less than reach from the robot). Inside the map.
+  const Vec2 end = g.center(cells.back());
+  const Vec2 step = end - g.center(cells[cells.size() - 2]);
+  const Vec2 carrot = end + ((reach + 0.5 * g.resolution) / step.norm()) * step;
+  if (reach > 0.0 && g.cell_at(carrot)) plan.wayposes.push_back({carrot.x, carrot.y, start.theta});
+  for (std::size_t i = 1; i < plan.wayposes.size(); ++i)
+    plan.distance_cost += (plan.wayposes[i].position() - plan.wayposes[i - 1].position()).norm();
   plan.trajectory = plan.wayposes;
   for (std::size_t i = 0; i < plan.wayposes.size(); ++i) plan.waypose_samples.push_back(i);
   plan.cost = plan.distance_cost;

@@ -252,13 +252,13 @@ BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pos
     if (const auto c =
             clearance_constraint(*plan->clearance, pose, robot_.footprint_radius, params_.safety)) {
       // The walls first: when the barriers cannot all be met, filter_velocity
-      // reaches the largest smallest slack, and a slack scaled by 100 keeps
-      // the wall's barrier to within a hundredth of what the movers' miss.
+      // reaches the largest smallest slack, and a slack scaled by 128 keeps
+      // the wall's barrier to within a 128th of what the movers' miss.
       // (Weighed alike, a person walking at a robot with its back to a
       // pillar walked it backwards into the pillar at full speed: lab crowd,
-      // seed 78.) Scaling a constraint changes nothing else: the QP of a
-      // feasible case has the same solution.
-      constexpr double kWallPriority = 100.0;
+      // seed 78.) A power of two scales exactly: the QP of a feasible case
+      // has the same solution (up to its tolerances, 128 times finer here).
+      constexpr double kWallPriority = 128.0;
       cs[n++] = {kWallPriority * c->a, kWallPriority * c->b};
     }
   }

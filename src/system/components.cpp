@@ -404,7 +404,8 @@ std::shared_ptr<const planning::Plan> PlanningCycle::run(
     const double half_diagonal = 0.5 * std::sqrt(2.0) * local_.geometry().resolution;
     if (auto out = planning::escape_plan(
             local_, estimate, c_.robot.footprint_radius,
-            c_.robot.footprint_radius + half_diagonal + c_.planner.clearance_margin)) {
+            c_.robot.footprint_radius + half_diagonal + c_.planner.clearance_margin,
+            c_.reactive.goal_tolerance)) {
       out->clearance = std::make_shared<const map::ClearanceGrid>(local_);
       last_plan_.reason += "; " + out->reason;
       result = std::make_shared<const planning::Plan>(std::move(*out));

@@ -65,9 +65,9 @@ std::vector<planning::MovingObstacle> TrackFilter::update(
       throw std::invalid_argument("TrackFilter::update: a report is not finite");
   }
   std::vector<planning::MovingObstacle> out(reports.begin(), reports.end());
-  if (!params_.enabled) return out;
   started_ = true;
   last_t_ = t;
+  if (!params_.enabled) return out;
   // Drop the tracks not reported for max_age, predict the others to t.
   std::erase_if(tracks_, [&](const Track& k) { return t - k.time > params_.max_age; });
   std::vector<Track> predicted = tracks_;
@@ -117,7 +117,11 @@ std::vector<planning::MovingObstacle> TrackFilter::update(
     } else {
       k.x = start(r.position.x, r.velocity.x);
       k.y = start(r.position.y, r.velocity.y);
-      k.id = r.id != 0 ? r.id : next_id_++;
+      // An id already given to a track now (two reports of one id) is not
+      // reused: the planner tells obstacles apart by it.
+      const bool taken = r.id != 0 && std::any_of(next.begin(), next.end(),
+                                                  [&](const Track& o) { return o.id == r.id; });
+      k.id = r.id != 0 && !taken ? r.id : next_id_++;
     }
     k.time = t;
     out[j].position = {k.x.p, k.y.p};

@@ -232,7 +232,7 @@ TEST(Escape, AStartInCollisionStepsOutAlongTheClearance) {
     const Pose2 start{side * rng.uniform(0.21, 0.39), rng.uniform(-2.0, 2.0),
                       rng.uniform(-kPi, kPi)};
     ASSERT_TRUE(start_collision(local, start.position(), footprint).has_value());
-    const std::optional<Plan> out = escape_plan(local, start, footprint, normal);
+    const std::optional<Plan> out = escape_plan(local, start, footprint, normal, 0.15);
     ASSERT_TRUE(out.has_value()) << start.x;
     EXPECT_EQ(out->status, PlanStatus::kApproximate);
     EXPECT_NE(out->reason.find("in collision"), std::string::npos) << out->reason;
@@ -240,7 +240,12 @@ TEST(Escape, AStartInCollisionStepsOutAlongTheClearance) {
     EXPECT_EQ(out->wayposes.front().position(), start.position());
     EXPECT_EQ(out->waypose_samples.size(), out->wayposes.size());
     double last = clearance(local, start.position());
-    for (std::size_t i = 1; i < out->wayposes.size(); ++i) {
+    // The ascent, then the carrot 0.15 m and half a cell beyond it.
+    ASSERT_GE(out->wayposes.size(), 3U);
+    const std::size_t n = out->wayposes.size() - 1;
+    EXPECT_NEAR((out->wayposes[n].position() - out->wayposes[n - 1].position()).norm(),
+                0.15 + 0.025, 1e-9);
+    for (std::size_t i = 1; i < n; ++i) {
       const Pose2& w = out->wayposes[i];
       EXPECT_GT(clearance(local, w.position()), last) << "step " << i;
       last = clearance(local, w.position());
@@ -250,12 +255,12 @@ TEST(Escape, AStartInCollisionStepsOutAlongTheClearance) {
     EXPECT_GE(last, normal);
     // From there the planner plans.
     ClfRrtStar planner(PlannerParams{}, clf::ClfParams{}, RobotParams{});
-    EXPECT_EQ(planner.reset(local, out->wayposes.back(), {side * 3.0, 0.0}, 1), PlanStatus::kReady)
+    EXPECT_EQ(planner.reset(local, out->wayposes[n - 1], {side * 3.0, 0.0}, 1), PlanStatus::kReady)
         << planner.reason();
   }
   // Inside the wall, or outside the map: no way out.
-  EXPECT_FALSE(escape_plan(local, {0.0, 0.0, 0.0}, footprint, normal).has_value());
-  EXPECT_FALSE(escape_plan(local, {40.0, 0.0, 0.0}, footprint, normal).has_value());
+  EXPECT_FALSE(escape_plan(local, {0.0, 0.0, 0.0}, footprint, normal, 0.15).has_value());
+  EXPECT_FALSE(escape_plan(local, {40.0, 0.0, 0.0}, footprint, normal, 0.15).has_value());
 }
 
 // (d) Starts with the normal clearance: the trees are the ones of the planner

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <clfnav/core/kinematics.hpp>
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/mission/subgoal.hpp>
+#include <clfnav/reactive/controller.hpp>
 #include <clfnav/system/components.hpp>
 #include <clfnav/system/global_layer.hpp>
 #include <clfnav/system/lockstep.hpp>
@@ -176,28 +178,48 @@ TEST(PlanningCycle, AStartInCollisionHasItsOwnStatus) {
       << cycle.last_plan().reason;
 }
 
+/// Where a reactive loop following @p plan for 4 s from @p start stands.
+Pose2 walk(const SimConfig& c, const std::shared_ptr<const planning::Plan>& plan, Pose2 start) {
+  reactive::ReactiveController controller(c.reactive, c.clf, c.robot);
+  Pose2 pose = start;
+  for (int k = 0; k < 300 * 4; ++k) {
+    const double t = k / 300.0;
+    pose =
+        integrate_constant_command(pose, controller.tick(pose, t, t, plan, t).command, 1.0 / 300.0);
+  }
+  return pose;
+}
+
 TEST(PlanningCycle, AStartOverlappingAWallStepsOutOfIt) {
-  // Pushed against the box (its disc 0.1 m into it): the cycle keeps the
-  // status, and hands over the way out, whose end the next cycle plans from.
-  map::GridMap w = test::floor_world(12.0, 8.0, test::Box{5.0, 7.0, 3.0, 5.0});
-  SimConfig c = test::sim_config(w, {4.9, 4.0, 0.3}, {{1.0, 4.0}});
-  PlanningCycle cycle(c);
-  CycleRecord record;
-  planning::StopCondition stop;
-  stop.max_iterations = 100;
-  const auto out = cycle.run(0.0, c.start, c.goals.front(), nullptr, 0, stop, 1, record);
-  EXPECT_EQ(record.status, planning::PlanStatus::kStartInCollision);
-  ASSERT_NE(out, nullptr);
-  EXPECT_EQ(out->status, planning::PlanStatus::kApproximate);
-  EXPECT_NE(out->reason.find("steps out"), std::string::npos) << out->reason;
-  ASSERT_NE(out->clearance, nullptr);  // the safety filter has its barrier
-  const Pose2 end = out->wayposes.back();
-  EXPECT_LT(end.x, 4.9);  // away from the box
-  EXPECT_EQ(end.theta, 0.3);
-  CycleRecord next;
-  const auto plan = cycle.run(0.2, end, c.goals.front(), nullptr, 0, stop, 2, next);
-  EXPECT_NE(next.status, planning::PlanStatus::kStartInCollision);
-  EXPECT_NE(plan, nullptr);
+  // Pushed against a wall (its disc into it): the cycle keeps the status and
+  // hands over the way out; the reactive loop walks it and stands free, and
+  // the next cycle plans from there. Beside a box, and in a 0.6 m street
+  // whose middle is less than the loop's arrival tolerance away.
+  map::GridMap box = test::floor_world(12.0, 8.0, test::Box{5.0, 7.0, 3.0, 5.0});
+  map::GridMap street = test::floor_world(12.0, 8.0, test::Box{0.0, 12.0, 0.0, 3.7});
+  test::add_box(street, test::Box{0.0, 12.0, 4.3, 8.0});
+  const std::vector<std::pair<const map::GridMap*, Pose2>> cases{{&box, {4.9, 4.0, 0.3}},
+                                                                 {&street, {6.0, 3.88, 0.1}}};
+  for (const auto& [world, start] : cases) {
+    SimConfig c = test::sim_config(*world, start, {{1.0, 4.0}});
+    PlanningCycle cycle(c);
+    CycleRecord record;
+    planning::StopCondition stop;
+    stop.max_iterations = 100;
+    const auto out = cycle.run(0.0, start, c.goals.front(), nullptr, 0, stop, 1, record);
+    EXPECT_EQ(record.status, planning::PlanStatus::kStartInCollision);
+    ASSERT_NE(out, nullptr);
+    EXPECT_EQ(out->status, planning::PlanStatus::kApproximate);
+    EXPECT_NE(out->reason.find("steps out"), std::string::npos) << out->reason;
+    ASSERT_NE(out->clearance, nullptr);  // the safety filter has its barrier
+    EXPECT_EQ(out->wayposes.back().theta, start.theta);
+    const Pose2 stood = walk(c, out, start);
+    EXPECT_GT((stood.position() - start.position()).norm(), 0.02);
+    CycleRecord next;
+    const auto plan = cycle.run(4.0, stood, c.goals.front(), out, 1, stop, 2, next);
+    EXPECT_NE(next.status, planning::PlanStatus::kStartInCollision)
+        << stood.x << " " << stood.y << ": " << cycle.last_plan().reason;
+  }
 }
 
 TEST(PlanningCycle, AFineWorldIsPlannedOnCellsOfAThirdOfTheFootprint) {

@@ -128,11 +128,11 @@ struct PlannerParams {
   double mover_horizon{4.0};
   double mover_margin{0.15};
   double mover_growth{0.05};
-  /// Side commitment among moving obstacles: a goal path that passes a
-  /// moving obstacle on the other side of its way than the warm start's
-  /// kept branch does costs mover_side_cost more when the best path is
-  /// chosen (not in the tree), and the samples beside its way keep to that
-  /// side; a side switch must save that much (0: off).
+  /// Side commitment among moving obstacles: a path that does not pass a
+  /// tracked moving obstacle on the side the followed plan did (the other
+  /// side, or not yet) costs mover_side_cost more when the best path, an
+  /// approximate plan's end or a refuge is chosen (not in the tree), and the
+  /// samples beside its way keep to that side (0: off).
   double mover_side_cost{1.0};
 
   static constexpr std::string_view kSection = "planner";
@@ -225,9 +225,9 @@ struct PlannerParams {
              "the kept distance grows this fast with the planned time (the prediction's "
              "uncertainty)");
     v.number("mover_side_cost", p.mover_side_cost, "m", closed(0, 100),
-             "a best path that passes a moving obstacle on the other side than the last plan "
-             "did costs this much more (hysteresis against switching sides at every cycle; 0: "
-             "off)");
+             "a best path that does not pass a moving obstacle on the side the last plan did "
+             "(the other side, or not within the horizon) costs this much more (hysteresis "
+             "against switching sides at every cycle; 0: off)");
   }
 
   /// Empty when valid; otherwise names the field and value.

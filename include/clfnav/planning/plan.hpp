@@ -85,7 +85,9 @@ struct Plan {
   StopReason stopped{StopReason::kNotRun};  ///< why the solve() that made it ended.
   /// [s] since the start of the solve() that found it; NaN if none.
   double time_to_first_solution{std::numeric_limits<double>::quiet_NaN()};
-  /// ([s] since the start of the solve() that found it, cost) per improvement since reset().
+  /// ([s] since the start of the solve() that found it, cost) per improvement since reset();
+  /// the cost the best path is chosen by: `cost` plus any side penalty of a
+  /// committed moving obstacle (PlannerParams::mover_side_cost).
   std::vector<std::pair<double, double>> cost_history;
   Vec2 goal{};
   /// The side of every tracked moving obstacle's way (id not 0, moving at

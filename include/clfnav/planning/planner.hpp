@@ -315,7 +315,7 @@ class ClfRrtStar {
   /// With moving obstacles and a root not safe_to_end(): the node safe to
   /// end at closest to the goal, else the node of the largest
   /// standing_margin() if larger than the root's; else kNoNode.
-  [[nodiscard]] NodeId refuge_node() const noexcept;
+  [[nodiscard]] NodeId refuge_node() const;
   void consider_goal(NodeId id);
   /// Side commitment (PlannerParams::mover_side_cost): per moving obstacle,
   /// the side of its way (+1 left, -1 right) that the path to node @p id,
@@ -325,8 +325,10 @@ class ClfRrtStar {
   /// interpolated by sample); 0 where the obstacle is then more ahead or
   /// behind than beside (not passed) or moves at less than 0.1 m/s.
   [[nodiscard]] std::vector<int> pass_sides(NodeId id) const;
-  /// mover_side_cost per committed obstacle the path to @p id passes on the
-  /// other side.
+  /// mover_side_cost per committed obstacle the path to @p id does not pass
+  /// on the committed side: on the other one, or not yet (side 0; measured,
+  /// penalising the other side only gave the corridor 18 runs with a contact
+  /// of 90 against 11: paths that keep to the middle until the horizon hedge).
   [[nodiscard]] double side_penalty(NodeId id) const;
   /// The cost the best path is chosen by: the node's cost + side_penalty().
   [[nodiscard]] double selection_cost(NodeId id) const;
@@ -396,11 +398,15 @@ class ClfRrtStar {
 /// ascent of the clearance from the start's cell (each step to the 8-neighbour
 /// of the largest clearance, while it is larger), up to the first cell of at
 /// least @p target clearance [m] or the ascent's top, heading kept (the robot
-/// steps out as it stands; the planner plans from there). Nothing when the
-/// start is outside the map, its centre's cell is blocked, or the ascent
-/// ends no clearer than footprint + half a cell diagonal (no way out).
+/// steps out as it stands; the planner plans from there). Its last waypose
+/// is a carrot @p reach [m] and half a cell beyond the ascent's end along the
+/// last step (when inside the map): a reactive loop that arrives within
+/// reach of a plan's end stops at the ascent's end, not reach short of it.
+/// Nothing when the start is outside the map, its centre's cell is blocked,
+/// or the ascent ends no clearer than footprint + half a cell diagonal (no
+/// way out).
 [[nodiscard]] std::optional<Plan> escape_plan(const map::LocalMap& local, const Pose2& start,
-                                              double footprint, double target);
+                                              double footprint, double target, double reach);
 
 /// The point where the segment from @p from to @p goal leaves @p local,
 /// pulled @p margin metres inside (the goal itself when it is inside).

@@ -64,7 +64,6 @@ struct CycleRecord {
   std::uint64_t field_revision{0};  ///< the field's revision after this cycle.
 };
 
-/// The planning loop's state between cycles.
 /// The moving obstacles @p movers as a local map marks them for a robot at
 /// @p robot with footprint radius @p footprint: each disc swept along its
 /// velocity over @p horizon seconds (where it goes next, so plans pass beside
@@ -75,6 +74,7 @@ struct CycleRecord {
 [[nodiscard]] std::vector<map::Disc> mover_discs(std::span<const planning::MovingObstacle> movers,
                                                  double horizon, double footprint, Vec2 robot);
 
+/// The planning loop's state between cycles.
 class PlanningCycle {
  public:
   /// @p config must outlive the object; throws ParameterError for invalid parameters.

@@ -6,7 +6,7 @@
 /// velocity error of a few cm/s moves the predicted way by decimetres and the
 /// planner's side of it flips from cycle to cycle. TrackFilter keeps a
 /// constant-velocity Kalman filter per obstacle (each axis its own
-/// position-velocity pair; the discretised white-noise acceleration model of
+/// position-velocity pair; the discrete white-noise acceleration model of
 /// Bar-Shalom, Li and Kirubarajan, "Estimation with Applications to Tracking
 /// and Navigation", 2001, Sec. 6.3.3), fed with the reported position and
 /// velocity. A report with a track id (MovingObstacle::id, as a tracker
@@ -64,9 +64,10 @@ class TrackFilter {
   /// ids), smoothed with the tracks of the earlier calls: one obstacle per
   /// report, in the reports' order, with its track's id. A report of a new
   /// id, or without an id and with no track predicted within the gate,
-  /// starts a track; tracks not reported for max_age are dropped. Disabled,
-  /// the reports as they are. Throws std::invalid_argument for a time
-  /// before the last call's or a non-finite report.
+  /// starts a track (a second report of one id in a call gets an id of the
+  /// filter's); tracks not reported for max_age are dropped. Disabled, the
+  /// reports as they are. Throws std::invalid_argument for a time before the
+  /// last call's or a non-finite report.
   [[nodiscard]] std::vector<planning::MovingObstacle> update(
       double t, std::span<const planning::MovingObstacle> reports);
 
