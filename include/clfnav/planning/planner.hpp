@@ -164,8 +164,9 @@ class ClfRrtStar {
 
   /// The moving obstacles of the next reset() or warm_start(), predicted
   /// from its start (see the file comment); empty: none. Kept until set
-  /// again. Throws std::invalid_argument for a non-finite value or a
-  /// negative radius.
+  /// again; the side commitments (set_pass_sides) are made anew for them at
+  /// the next reset() or warm_start(). Throws std::invalid_argument for a
+  /// non-finite value or a negative radius.
   void set_moving_obstacles(std::span<const MovingObstacle> obstacles);
   [[nodiscard]] std::span<const MovingObstacle> moving_obstacles() const noexcept {
     return movers_;

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include <clfnav/core/random.hpp>
-#include <clfnav/map/local_map.hpp>
 #include <clfnav/planning/planner.hpp>
 #include <clfnav/reactive/safety.hpp>
 #include <clfnav/system/components.hpp>
