@@ -541,17 +541,9 @@ class Node {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "clfnav");
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  try {
-    Node node(nh, pnh);
+  return clfnav_ros::run_node<Node>(argc, argv, "clfnav", [](Node&) {
     ros::AsyncSpinner spinner(2);
     spinner.start();
     ros::waitForShutdown();
-  } catch (const std::exception& e) {
-    ROS_FATAL("clfnav: %s", e.what());
-    return 2;
-  }
-  return 0;
+  });
 }

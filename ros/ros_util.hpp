@@ -1,7 +1,8 @@
 #pragma once
 // What clfnav's two ROS nodes (node.cpp, sim_node.cpp) share: the scenario
-// keys from the parameter server, occupancy grids and yaw <-> quaternion
-// (C++17, ROS types).
+// keys from the parameter server, occupancy grids, yaw <-> quaternion and
+// their main() (C++17, ROS types).
+#include <exception>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,5 +30,23 @@ nav_msgs::OccupancyGrid grid_message(const std_msgs::Header& header, const Occup
 double yaw_of(const geometry_msgs::Quaternion& q);
 /// The rotation by @p yaw about z.
 geometry_msgs::Quaternion quaternion_of(double yaw);
+
+/// A node's main(): ros::init as @p name, then the node @p N built from the
+/// public and the private node handle, run by @p run(node) (a spinner). An
+/// exception from either is a ROS_FATAL naming the node, and exit code 2.
+template <class N, class Run>
+int run_node(int argc, char** argv, const char* name, Run&& run) {
+  ros::init(argc, argv, name);
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  try {
+    N node(nh, pnh);
+    run(node);
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s: %s", name, e.what());
+    return 2;
+  }
+  return 0;
+}
 
 }  // namespace clfnav_ros

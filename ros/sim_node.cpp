@@ -157,15 +157,6 @@ class SimNode {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "clfnav_sim");
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  try {
-    SimNode node(nh, pnh);
-    ros::spin();  // one thread: the walk and the commands never race
-  } catch (const std::exception& e) {
-    ROS_FATAL("clfnav_sim: %s", e.what());
-    return 2;
-  }
-  return 0;
+  // One thread: the walk and the commands never race.
+  return clfnav_ros::run_node<SimNode>(argc, argv, "clfnav_sim", [](SimNode&) { ros::spin(); });
 }

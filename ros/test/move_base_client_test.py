@@ -120,6 +120,22 @@ def wait_moving(h, timeout=15.0):
     return h.moving()
 
 
+def walking_to(h, x, y):
+    """A goal (x, y) sent and the robot walking for 1 s: (client, walking, now)."""
+    c = h.client()
+    c.send_goal(goal(x, y))
+    walking = wait_moving(h) and (rospy.sleep(1.0) or True)
+    return c, walking, rospy.get_time()
+
+
+def stopped_since(h, t0, wait):
+    """After `wait` s: the stop command's latency since t0, and whether the last
+    command stands."""
+    rospy.sleep(wait)
+    after = h.commands_since(t0)
+    return stop_latency(after, t0), bool(after) and after[-1][1:] == (0.0, 0.0, 0.0)
+
+
 def check(name, ok, detail):
     print(f"{'PASS' if ok else 'FAIL'} {name}: {detail}", flush=True)
     return ok
@@ -157,16 +173,10 @@ def preempted(h, watchdog):
 
 
 def cancel_stops(h, watchdog):
-    c = h.client()
-    c.send_goal(goal(1.0, 5.0))
-    walking = wait_moving(h) and (rospy.sleep(1.0) or True)
-    t0 = rospy.get_time()
+    c, walking, t0 = walking_to(h, 1.0, 5.0)
     c.cancel_goal()
     c.wait_for_result(rospy.Duration(5.0))
-    rospy.sleep(1.0)
-    after = h.commands_since(t0)
-    latency = stop_latency(after, t0)
-    still = bool(after) and after[-1][1:] == (0.0, 0.0, 0.0)
+    latency, still = stopped_since(h, t0, 1.0)
     p0 = h.position()
     rospy.sleep(0.5)
     p1 = h.position()
@@ -286,16 +296,11 @@ def rviz_goal(h, watchdog):
 
 
 def stale_tf_stops(h, watchdog):
-    c = h.client()
-    c.send_goal(goal(1.0, 1.0))
-    walking = wait_moving(h) and (rospy.sleep(1.0) or True)
-    t0 = rospy.get_time()
+    c, walking, t0 = walking_to(h, 1.0, 1.0)
     h.freeze.publish(Bool(True))
-    rospy.sleep(1.5)
-    after = h.commands_since(t0)
-    latency = stop_latency(after, t0)
+    latency, stands = stopped_since(h, t0, 1.5)
     bound = watchdog + 0.1  # tf's own latency and the poll period
-    stopped = bool(after) and after[-1][1:] == (0.0, 0.0, 0.0) and latency <= bound
+    stopped = stands and latency <= bound
     h.freeze.publish(Bool(False))
     done = c.wait_for_result(rospy.Duration(60.0))
     d = h.near(1.0, 1.0)

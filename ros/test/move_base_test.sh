@@ -3,12 +3,9 @@
 # against ros/test/move_base_sim.py on a real roscore on loopback; the cases are
 # in ros/test/move_base_client_test.py. Usage: NODE TESTDIR WORKDIR
 set -euo pipefail
-node="$1"
-here="$2"
-work="$3"
-rm -rf "$work"
+node="$1" here="$2" work="$3"
 source "$here/roscore.sh"
-start_roscore "$work" $((11911 + ($$ % 500)))
+begin_ros_test "$work" 11911
 /usr/bin/python3 "$here/move_base_sim.py" > "$work/sim.log" 2>&1 &
 sim=$!
 pids+=($sim)

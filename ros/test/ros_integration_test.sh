@@ -2,12 +2,9 @@
 # clfnav_node against a small simulated robot node on a real roscore on
 # loopback; the run is recorded with rosbag. Usage: NODE TESTDIR WORKDIR
 set -euo pipefail
-node="$1"
-here="$2"
-work="$3"
-rm -rf "$work"
+node="$1" here="$2" work="$3"
 source "$here/roscore.sh"
-start_roscore "$work" $((11411 + ($$ % 500)))
+begin_ros_test "$work" 11411
 # Parameters with the scenario files' names, on the parameter server.
 rosparam set /clfnav/reactive/max_pose_age 0.2
 rosparam set /clfnav/planner/kappa 1.5

@@ -2,6 +2,8 @@
 # process they start (in the array pids) stopped at exit, SIGINT first.
 # start_roscore WORKDIR PORT: ROS_* for loopback with ROS_HOME in WORKDIR,
 # roscore on PORT, and a wait until it answers (exit 1 if it does not).
+# begin_ros_test WORKDIR BASE_PORT: WORKDIR made anew, and start_roscore on a
+# port from BASE_PORT that differs between concurrent tests.
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
@@ -23,4 +25,8 @@ start_roscore() {
   cat "$work/roscore.log"
   echo "FAIL: roscore did not start"
   exit 1
+}
+begin_ros_test() {
+  rm -rf "$1"
+  start_roscore "$1" $(($2 + ($$ % 500)))
 }

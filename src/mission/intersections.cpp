@@ -98,7 +98,8 @@ std::vector<Branch> detect_branches(const map::LocalMap& local, Vec2 center, dou
   return branches;
 }
 
-std::optional<Branch> choose_turn(const std::vector<Branch>& branches, double heading, bool left) {
+std::optional<Branch> choose_turn(const std::vector<Branch>& branches, double heading,
+                                  TurnSide side, const BranchParams& params) {
   if (branches.empty()) return std::nullopt;
   // The way back: closest to heading + pi.
   std::size_t back = 0;
@@ -115,8 +116,8 @@ std::optional<Branch> choose_turn(const std::vector<Branch>& branches, double he
   for (std::size_t i = 0; i < branches.size(); ++i) {
     if (i == back && branches.size() > 1) continue;
     double rel = angle_difference(branches[i].bearing, heading);
-    if (!left) rel = -rel;
-    if (rel < deg_to_rad(-20.0) || rel > deg_to_rad(110.0)) continue;
+    if (side == TurnSide::kRight) rel = -rel;
+    if (rel < -params.turn_window_back || rel > params.turn_window_ahead) continue;
     if (rel > best_score) {
       best_score = rel;
       best = branches[i];

@@ -228,7 +228,7 @@ BodyCommand ReactiveController::ramped_and_safe(const BodyCommand& u, const Pose
   // best-effort corners, when the robot cannot step aside in time, became
   // jumps between opposite corners.)
   bool again = false;
-  const BodyCommand safe = make_safe(ramped, pose, &plan, now, again, false, false);
+  const BodyCommand safe = make_safe(ramped, pose, &plan, now, again, SafetyPass::kBarriersOnly);
   if (again) {
     previous_ = safe;
     changed = true;
@@ -243,7 +243,7 @@ void ReactiveController::set_tracked(std::span<const TrackedObject> objects) noe
 
 BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pose,
                                           const planning::Plan* plan, double now, bool& changed,
-                                          bool lookahead, bool escape_turn) const noexcept {
+                                          SafetyPass pass) const noexcept {
   changed = false;
   if (!params_.safety.filter) return u;
   std::array<VelocityConstraint, 1 + 2 * kMaxTrackedObjects> cs{};
@@ -265,7 +265,8 @@ BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pos
   const std::size_t first_mover = n;
   for (std::size_t i = 0; i < tracked_count_; ++i) {
     n += mover_constraints(pose, now, tracked_[i], robot_.footprint_radius, params_.safety,
-                           std::span<VelocityConstraint, 2>(cs.data() + n, 2), lookahead);
+                           std::span<VelocityConstraint, 2>(cs.data() + n, 2),
+                           pass == SafetyPass::kFull);
   }
   if (n == 0) return u;
   const FilteredVelocity f =
@@ -277,7 +278,7 @@ BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pos
   // decide, and a turn gives the barrier the robot's fast axis.
   const bool at_limit = std::abs(f.velocity.x) >= robot_.max_forward_speed - 1e-9 ||
                         std::abs(f.velocity.y) >= robot_.max_lateral_speed - 1e-9;
-  if (f.changed && (!f.feasible || at_limit) && escape_turn) {
+  if (f.changed && (!f.feasible || at_limit) && pass == SafetyPass::kFull) {
     // The binding mover barrier (the one met least): turn its gradient a
     // onto the body's x axis, forward or backward, whichever is nearer.
     // Without the turn, the cheapest way to meet it is often to walk

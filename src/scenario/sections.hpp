@@ -4,6 +4,7 @@
 // all iterate, over the field lists of core/fields.hpp.
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <clfnav/scenario/scenario.hpp>
@@ -32,23 +33,11 @@ ValidationError section_error(const P&... parts) {
 }
 
 /// Calls f(name, title, parts...) for every parameter section of a scenario,
-/// in the order of docs/scenario.md. The one list of sections: the reader,
-/// --set, the ROS names and the docs all iterate it.
+/// in the order of docs/scenario.md (system::RunParameters::for_each_section,
+/// the one list of sections).
 template <class S, class F>
 void for_each_section(S& s, F&& f) {
-  f("clf", "`clf` (paper Table I)", s.clf);
-  f("robot", "`robot`", s.robot, s.alip);
-  f("map", "`map`", s.map);
-  f("planner", "`planner` (CLF-RRT*, paper Sec. IV)", s.planner);
-  f("system", "`system` (the two loops, paper Sec. V)", s.system);
-  f("reactive", "`reactive` (the 300 Hz loop, paper Sec. V-C)", s.reactive);
-  f("global", "`global` (map memory, cost-to-go and recoveries; beyond the paper)", s.global);
-  f("subgoal", "`subgoal` (the sub-goal finder's arc, paper Sec. V-B-3)", s.subgoal);
-  f("branches", "`branches` (intersections of turn missions, paper Sec. VI-E)", s.branches);
-  f("tracking", "`tracking` (the simulated perception of `movers`; beyond the paper)", s.tracking);
-  f("track_filter",
-    "`track_filter` (the moving obstacles' tracks smoothed for the planner; beyond the paper)",
-    s.track_filter);
+  system::RunParameters::for_each_section(s, std::forward<F>(f));
 }
 
 inline std::string section_names() {

@@ -28,19 +28,9 @@ system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world, s
     }
   }
   config.seed = seed;
-  config.clf = s.clf;
-  config.robot = s.robot;
-  config.alip = s.alip;
+  static_cast<system::RunParameters&>(config) = s;
   config.map = world.map_params;
-  config.planner = s.planner;
-  config.system = s.system;
   config.system.time_limit = s.time_limit;
-  config.reactive = s.reactive;
-  config.global = s.global;
-  config.subgoal = s.subgoal;
-  config.branches = s.branches;
-  config.tracking = s.tracking;
-  config.track_filter = s.track_filter;
   config.movers = s.movers;
   return config;
 }

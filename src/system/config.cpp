@@ -16,19 +16,16 @@ planning::StopCondition SystemParams::cycle_stop() const noexcept {
   return stop;
 }
 
+ValidationError RunParameters::validate() const {
+  ValidationError error;
+  for_each_section(*this, [&](std::string_view, std::string_view, const auto&... parts) {
+    ((error = error ? error : parts.validate()), ...);
+  });
+  return error;
+}
+
 void validate_config(const SimConfig& c) {
-  throw_if_invalid(c.system.validate());
-  throw_if_invalid(c.clf.validate());
-  throw_if_invalid(c.robot.validate());
-  throw_if_invalid(c.alip.validate());
-  throw_if_invalid(c.map.validate());
-  throw_if_invalid(c.planner.validate());
-  throw_if_invalid(c.reactive.validate());
-  throw_if_invalid(c.subgoal.validate());
-  throw_if_invalid(c.branches.validate());
-  throw_if_invalid(c.global.validate());
-  throw_if_invalid(c.tracking.validate());
-  throw_if_invalid(c.track_filter.validate());
+  throw_if_invalid(c.validate());
   for (const worlds::MoverSpec& m : c.movers) throw_if_invalid(m.validate());
   if (c.world == nullptr) throw ParameterError("SimConfig.world is not set");
 }

@@ -90,13 +90,13 @@ TEST(Branches, TurnChoiceAtACrossing) {
   const auto branches = detect_branches(local, {10.0, 10.0}, 0.2, BranchParams{});
   ASSERT_EQ(branches.size(), 4u);
   // Heading +x: left is +y (bearing +90 deg), right is -y.
-  const auto left = choose_turn(branches, 0.0, true);
-  const auto right = choose_turn(branches, 0.0, false);
+  const auto left = choose_turn(branches, 0.0, TurnSide::kLeft, {});
+  const auto right = choose_turn(branches, 0.0, TurnSide::kRight, {});
   ASSERT_TRUE(left && right);
   EXPECT_NEAR(left->bearing, kPi / 2, 0.1);
   EXPECT_NEAR(right->bearing, -kPi / 2, 0.1);
   // Coming down the vertical corridor (heading -y), a left turn goes +x.
-  const auto from_north = choose_turn(branches, -kPi / 2, true);
+  const auto from_north = choose_turn(branches, -kPi / 2, TurnSide::kLeft, {});
   ASSERT_TRUE(from_north);
   EXPECT_NEAR(from_north->bearing, 0.0, 0.1);
 }

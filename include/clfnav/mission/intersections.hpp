@@ -32,6 +32,8 @@ struct BranchParams {
   double reach_distance{1.0};
   double decision_spacing{2.5};
   double corner_min_angle{kPi / 3};
+  double turn_window_back{deg_to_rad(20.0)};
+  double turn_window_ahead{deg_to_rad(110.0)};
 
   static constexpr std::string_view kSection = "branches";
   template <class Self, class V>
@@ -56,6 +58,11 @@ struct BranchParams {
     v.number("corner_min_angle", p.corner_min_angle, "rad", open_closed(0, kPi),
              "... past a corner, the end of the one branch round it is taken when it lies at "
              "least this far from the way back (else a dead end)");
+    v.number("turn_window_back", p.turn_window_back, "rad", closed(0, kPi / 2),
+             "... a left turn takes a branch from this far right of the heading (mirrored for "
+             "right turns)");
+    v.number("turn_window_ahead", p.turn_window_ahead, "rad", closed(0, kPi),
+             "... to this far left of it (the left-most such branch but the way back)");
   }
 
   [[nodiscard]] ValidationError validate() const;
@@ -86,12 +93,16 @@ struct Branch {
 [[nodiscard]] std::vector<Branch> detect_branches(const map::LocalMap& local, Vec2 center,
                                                   double footprint, const BranchParams& params);
 
+/// Which way a turn mission turns at every intersection.
+enum class TurnSide { kLeft, kRight };
+
 /// The branch a turn mission takes: among branches other than the way back
 /// (the one closest to heading + pi), the left-most (largest bearing relative
 /// to @p heading) for a left turn, the right-most for a right turn; only
-/// branches within [-20 deg, 110 deg] (mirrored for right turns) of the
-/// heading qualify. Returns nothing when no branch qualifies.
+/// branches within [-turn_window_back, turn_window_ahead] of @p params
+/// (mirrored for right turns) of the heading qualify. Returns nothing when no
+/// branch qualifies.
 [[nodiscard]] std::optional<Branch> choose_turn(const std::vector<Branch>& branches, double heading,
-                                                bool left);
+                                                TurnSide side, const BranchParams& params);
 
 }  // namespace clfnav::mission

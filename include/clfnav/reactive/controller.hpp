@@ -137,6 +137,12 @@ struct ReactiveOutput {
   bool safety_active{false};     ///< the safety filter changed the velocity.
 };
 
+/// The two passes of ReactiveController's safety filter: the full one on the
+/// command the law gives (the movers' look-ahead constraints and the escape
+/// turn), and the exact one after the ramp, on the barriers alone (so that
+/// what is sent meets them).
+enum class SafetyPass { kFull, kBarriersOnly };
+
 /// One controller per robot; tick() is allocation-free and noexcept.
 class ReactiveController {
  public:
@@ -173,16 +179,15 @@ class ReactiveController {
   /// The safety filter applied to @p u at @p pose on @p plan's clearance.
   /// The filtered @p u: the static barrier of @p plan's clearance (when
   /// there is one) and the tracked objects' barriers at time @p now (with
-  /// their look-ahead constraints when @p lookahead). When a mover's barrier
-  /// binds at a speed limit (or cannot be met within them) and @p escape_turn, the yaw
+  /// their look-ahead constraints in the full @p pass). When a mover's barrier
+  /// binds at a speed limit (or cannot be met within them) in the full pass, the yaw
   /// rate turns the body's nearer walking axis (forward or backward, the
   /// fast one) towards the barrier's gradient: with 0.2 m/s sideways the
   /// cheapest way to meet it is otherwise to walk backwards in front of the
   /// person, at their speed, instead of leaving their way.
   [[nodiscard]] BodyCommand make_safe(const BodyCommand& u, const Pose2& pose,
                                       const planning::Plan* plan, double now, bool& changed,
-                                      bool lookahead = true,
-                                      bool escape_turn = true) const noexcept;
+                                      SafetyPass pass = SafetyPass::kFull) const noexcept;
   /// The safety filter applied to @p u, then the ramp; remembers what is sent.
   [[nodiscard]] BodyCommand ramped_and_safe(const BodyCommand& u, const Pose2& pose,
                                             const planning::Plan& plan, double now,

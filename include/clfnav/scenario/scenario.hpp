@@ -71,8 +71,9 @@ struct ProblemSpec {
   int index{0};      ///< 0-based line of the problem, after the version line.
 };
 
-/// A parsed scenario file.
-struct Scenario {
+/// A parsed scenario file: its world, mission and seed, and every module's
+/// parameters (system::RunParameters, whose sections are the file's).
+struct Scenario : system::RunParameters {
   std::string name;    ///< "name" key, else the file stem.
   std::string source;  ///< file the scenario came from.
   WorldSpec world;
@@ -80,20 +81,8 @@ struct Scenario {
   std::vector<Vec2> goals;     ///< when empty, the generator's or the problem's.
   std::optional<ProblemSpec> problem;
   Mission mission{Mission::kGoToGoal};
-  std::uint64_t seed{1};     ///< drives every random choice of the run.
-  double time_limit{600.0};  ///< [s] simulated-time limit of a run, (0, 1e6].
-  clf::ClfParams clf;
-  sim::AlipParams alip;
-  RobotParams robot;
-  map::LocalMapParams map;
-  planning::PlannerParams planner;
-  system::SystemParams system;  ///< its time_limit is the top-level time_limit.
-  reactive::ReactiveParams reactive;
-  system::GlobalParams global;
-  mission::SubgoalParams subgoal;
-  mission::BranchParams branches;
-  system::TrackingParams tracking;
-  system::TrackFilterParams track_filter;
+  std::uint64_t seed{1};                  ///< drives every random choice of the run.
+  double time_limit{600.0};               ///< [s] simulated-time limit of a run, (0, 1e6].
   std::vector<worlds::MoverSpec> movers;  ///< the `movers:` list (worlds/movers.hpp).
   bool max_elevation_set{false};          ///< map.max_elevation given explicitly.
 };

@@ -125,29 +125,69 @@ struct TrackingParams {
   [[nodiscard]] ValidationError validate() const { return validate_fields(*this); }
 };
 
-struct SimConfig {
-  const map::GridMap* world{nullptr};  ///< the true global map (must have "elevation").
-  Pose2 start;
-  std::vector<Vec2> goals;      ///< in order (checkpoints of turn missions).
-  bool return_to_start{false};  ///< append the start as the last goal.
-  Turning turning{
-      Turning::kNone};  ///< turn missions pick the planner goal from the branches around the robot.
-  std::uint64_t seed{1};
+/// Every module's parameters, as a run takes them: the part that a scenario
+/// (scenario::Scenario) and a run's configuration (SimConfig) share, so that
+/// one copies into the other whole. for_each_section() is the one list of its
+/// sections, in the order of docs/scenario.md: validation, the scenario
+/// reader, `--set`, the ROS parameter names and the schema all iterate it.
+struct RunParameters {
   clf::ClfParams clf;
   RobotParams robot;
   sim::AlipParams alip;
   map::LocalMapParams map;
   planning::PlannerParams planner;
+  /// In a scenario, its time_limit is the top-level `time_limit`.
+  SystemParams system;
   reactive::ReactiveParams reactive;
+  GlobalParams global;
   mission::SubgoalParams subgoal;
   mission::BranchParams branches;
-  SystemParams system;
-  GlobalParams global;
+  TrackingParams tracking;
+  TrackFilterParams track_filter;
+
+  /// Calls f(section, title, parts...) for every section: its name in
+  /// scenario files and after `--set`, its heading in docs/scenario.md and
+  /// the parameter structs whose fields it holds (robot: RobotParams and
+  /// AlipParams). Self is RunParameters or const RunParameters, or a type
+  /// derived from it.
+  template <class Self, class F>
+  static void for_each_section(Self& s, F&& f) {
+    f("clf", "`clf` (paper Table I)", s.clf);
+    f("robot", "`robot`", s.robot, s.alip);
+    f("map", "`map`", s.map);
+    f("planner", "`planner` (CLF-RRT*, paper Sec. IV)", s.planner);
+    f("system", "`system` (the two loops, paper Sec. V)", s.system);
+    f("reactive", "`reactive` (the 300 Hz loop, paper Sec. V-C)", s.reactive);
+    f("global", "`global` (map memory, cost-to-go and recoveries; beyond the paper)", s.global);
+    f("subgoal", "`subgoal` (the sub-goal finder's arc, paper Sec. V-B-3)", s.subgoal);
+    f("branches", "`branches` (intersections of turn missions, paper Sec. VI-E)", s.branches);
+    f("tracking", "`tracking` (the simulated perception of `movers`; beyond the paper)",
+      s.tracking);
+    f("track_filter",
+      "`track_filter` (the moving obstacles' tracks smoothed for the planner; beyond the paper)",
+      s.track_filter);
+  }
+
+  /// The first error of the sections' validate(), in their order.
+  [[nodiscard]] ValidationError validate() const;
+};
+
+/// What a run of the system takes: the true world, the mission, the seed and
+/// every module's parameters (RunParameters).
+struct SimConfig : RunParameters {
+  /// The true global map (must have "elevation").
+  const map::GridMap* world{nullptr};
+  Pose2 start;
+  /// In order (checkpoints of turn missions).
+  std::vector<Vec2> goals;
+  /// Append the start as the last goal.
+  bool return_to_start{false};
+  /// Turn missions pick the planner goal from the branches around the robot.
+  Turning turning{Turning::kNone};
+  std::uint64_t seed{1};
   /// Moving obstacles (worlds/movers.hpp), seen by the local maps and tracked
   /// by the reactive loop's safety filter (lockstep runs).
   std::vector<worlds::MoverSpec> movers;
-  TrackingParams tracking;
-  TrackFilterParams track_filter;
 };
 
 /// Throws ParameterError naming the first invalid parameter of @p c (or a
