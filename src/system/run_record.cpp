@@ -131,49 +131,60 @@ json link_json(const LinkRecord& l) {
           {"restarts", l.restarts}};
 }
 
+/// The real-time loop's timing keys (docs/run_record.md), null in lockstep runs.
+json timing_json(const std::optional<LoopTiming>& t) {
+  if (!t) {
+    return {{"reactive_jitter_us", nullptr},
+            {"reactive_period_us", nullptr},
+            {"reactive_missed_deadlines", nullptr},
+            {"planner_skipped_cycles", nullptr},
+            {"reactive_late_stops", nullptr}};
+  }
+  return {{"reactive_jitter_us", quantiles_json(t->jitter_us)},
+          {"reactive_period_us", quantiles_json(t->period_us)},
+          {"reactive_missed_deadlines", t->missed_deadlines},
+          {"planner_skipped_cycles", t->planner_skipped_cycles},
+          {"reactive_late_stops", t->late_stops}};
+}
+
 }  // namespace
 
 std::string to_json(const RunRecord& r, int indent) {
-  json j;
   const BuildInfo build = build_info();
-  j["clfnav"] = {{"version", build.version}, {"commit", build.commit}};
-  j["scenario"] = r.scenario;
-  j["seed"] = r.seed;
-  j["mode"] = to_string(r.mode);
-  j["status"] = to_string(r.status);
-  j["reason"] = r.reason;
-  j["reached_goal"] = r.reached_goal;
-  j["mission_completed"] = r.mission_completed;
-  j["goals"] = r.goals;
-  j["goals_reached"] = r.goals_reached;
-  j["time_s"] = r.time_s;
-  j["wall_time_s"] = r.wall_time_s;
-  j["distance_travelled_m"] = or_null(r.distance_travelled_m);
-  j["collisions"] = or_null(r.collisions);
-  j["min_clearance_m"] = or_null(r.min_clearance_m);
-  j["mover_contacts"] = or_null(r.mover_contacts);
-  j["min_mover_clearance_m"] = or_null(r.min_mover_clearance_m);
-  j["planner_cycles"] = r.planner_cycles;
-  j["planner_cycle_ms"] = quantiles_json(r.planner_cycle_ms);
-  j["planner_iterations"] = quantiles_json(r.planner_iterations);
   json statuses = json::object();
   for (const auto& [name, count] : r.planner_statuses) statuses[name] = count;
-  j["planner_statuses"] = statuses;
-  j["reactive_ticks"] = r.reactive_ticks;
-  j["reactive_tick_us"] = quantiles_json(r.reactive_tick_us);
-  j["reactive_jitter_us"] = r.timing ? quantiles_json(r.timing->jitter_us) : json(nullptr);
-  j["reactive_period_us"] = r.timing ? quantiles_json(r.timing->period_us) : json(nullptr);
-  j["reactive_missed_deadlines"] = r.timing ? json(r.timing->missed_deadlines) : json(nullptr);
-  j["planner_skipped_cycles"] = r.timing ? json(r.timing->planner_skipped_cycles) : json(nullptr);
-  j["reactive_late_stops"] = r.timing ? json(r.timing->late_stops) : json(nullptr);
-  j["stop_commands"] = r.stop_commands;
-  j["max_abs_dvx"] = r.max_abs_dvx;
-  j["max_abs_dvy"] = r.max_abs_dvy;
-  j["max_abs_dyaw_rate"] = r.max_abs_dyaw_rate;
-  j["waypose_switch_jumps"] = r.waypose_switch_jumps;
-  j["stop_and_go_events"] = r.stop_and_go_events;
-  j["global"] = r.global ? global_json(*r.global) : json(nullptr);
-  j["link"] = r.link ? link_json(*r.link) : json(nullptr);
+  json j = {{"clfnav", {{"version", build.version}, {"commit", build.commit}}},
+            {"scenario", r.scenario},
+            {"seed", r.seed},
+            {"mode", to_string(r.mode)},
+            {"status", to_string(r.status)},
+            {"reason", r.reason},
+            {"reached_goal", r.reached_goal},
+            {"mission_completed", r.mission_completed},
+            {"goals", r.goals},
+            {"goals_reached", r.goals_reached},
+            {"time_s", r.time_s},
+            {"wall_time_s", r.wall_time_s},
+            {"distance_travelled_m", or_null(r.distance_travelled_m)},
+            {"collisions", or_null(r.collisions)},
+            {"min_clearance_m", or_null(r.min_clearance_m)},
+            {"mover_contacts", or_null(r.mover_contacts)},
+            {"min_mover_clearance_m", or_null(r.min_mover_clearance_m)},
+            {"planner_cycles", r.planner_cycles},
+            {"planner_cycle_ms", quantiles_json(r.planner_cycle_ms)},
+            {"planner_iterations", quantiles_json(r.planner_iterations)},
+            {"planner_statuses", statuses},
+            {"reactive_ticks", r.reactive_ticks},
+            {"reactive_tick_us", quantiles_json(r.reactive_tick_us)},
+            {"stop_commands", r.stop_commands},
+            {"max_abs_dvx", r.max_abs_dvx},
+            {"max_abs_dvy", r.max_abs_dvy},
+            {"max_abs_dyaw_rate", r.max_abs_dyaw_rate},
+            {"waypose_switch_jumps", r.waypose_switch_jumps},
+            {"stop_and_go_events", r.stop_and_go_events},
+            {"global", r.global ? global_json(*r.global) : json(nullptr)},
+            {"link", r.link ? link_json(*r.link) : json(nullptr)}};
+  j.update(timing_json(r.timing));
   return j.dump(indent);
 }
 
