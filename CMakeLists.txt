@@ -42,8 +42,8 @@ if(CLFNAV_BUILD_FUZZERS)
 endif()
 
 # Library modules, an acyclic chain (docs/architecture.md): core <- clf <- sim; core <- map <- worlds,
-# global; clf + map <- planning, reactive; map + global <- mission; all of those <- system <- runtime;
-# map <- io <- scenario (with worlds, system); core <- link, viz.
+# global, mission; clf + map <- planning, reactive; all of those <- system <- runtime;
+# core <- link <- runtime; map <- io <- scenario (with worlds, system); core <- viz.
 clfnav_add_module(core)
 # The version and git commit of this build (core/version.hpp), refreshed at every build.
 set(CLFNAV_GIT_COMMIT "" CACHE STRING "The commit to report when building outside git (default: git's)")
@@ -63,7 +63,7 @@ clfnav_add_module(worlds DEPENDS clfnav_map)
 clfnav_add_module(planning DEPENDS clfnav_clf clfnav_map)
 clfnav_add_module(global DEPENDS clfnav_map)
 clfnav_add_module(reactive DEPENDS clfnav_clf clfnav_map)
-clfnav_add_module(mission DEPENDS clfnav_map clfnav_global)
+clfnav_add_module(mission DEPENDS clfnav_map)
 # system writes run records as JSON with nlohmann (header-only, private: not in the installed interface).
 clfnav_add_module(system DEPENDS clfnav_planning clfnav_reactive clfnav_mission clfnav_sim clfnav_global clfnav_worlds
                   PRIVATE_DEPENDS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

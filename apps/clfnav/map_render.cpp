@@ -151,10 +151,10 @@ viz::Axes draw_map_layer(viz::Canvas& canvas, viz::PixelRect rect, const map::Gr
       y += 20.0;
     }
   } else {
-    const char* name = layer == MapLayer::kElevation   ? "elevation"
-                       : layer == MapLayer::kSlope     ? "slope"
-                       : layer == MapLayer::kClearance ? "clearance"
-                                                       : "cost";
+    const std::string_view name = layer == MapLayer::kElevation   ? map::layers::kElevation
+                                  : layer == MapLayer::kSlope     ? map::layers::kSlope
+                                  : layer == MapLayer::kClearance ? map::layers::kClearance
+                                                                  : map::layers::kCost;
     // Cost and slope are drawn on walkable cells only; blocked cells take the
     // "unknown" grey so that their placeholder values do not set the scale.
     std::vector<float> values(m.layer(m.layer_id(name)).begin(), m.layer(m.layer_id(name)).end());

@@ -3,40 +3,34 @@
 
 #include <clfnav/clf/rollout.hpp>
 #include <clfnav/core/angle.hpp>
+#include <clfnav/core/fields.hpp>
 #include <clfnav/core/kinematics.hpp>
 
 namespace clfnav::clf {
 
 ValidationError RolloutParams::validate() const {
-  if (auto e = require_in_range("RolloutParams.dt", dt, 1e-9, 1.0)) return e;
-  if (auto e = require_positive("RolloutParams.tolerance", tolerance)) return e;
-  if (!(max_length > 0.0)) {
-    return "RolloutParams.max_length = " + format_value(max_length) +
-           " is invalid: must be > 0 (infinity for no cap)";
-  }
-  if (max_steps < 1) return std::string("RolloutParams.max_steps = 0 is invalid: must be >= 1");
-  if (auto e = require_in_range("RolloutParams.step_duration", step_duration, 1e-6, 10.0)) return e;
-  if (!(max_step_length > 0.0)) {
-    return "RolloutParams.max_step_length = " + format_value(max_step_length) +
-           " is invalid: must be > 0";
-  }
-  if (auto e = require_fraction("RolloutParams.min_step_fraction", min_step_fraction)) return e;
-  if (auto e = require_positive("RolloutParams.max_step_turn", max_step_turn)) return e;
-  if (auto e = require_non_negative("RolloutParams.turn_rate", turn_rate)) return e;
-  if (auto e = require_non_negative("RolloutParams.turn_speed", turn_speed)) return e;
-  if (auto e = require_non_negative("RolloutParams.cruise_speed", cruise_speed)) return e;
-  for (const auto& [name, value] : {std::pair{"RolloutParams.max_forward_speed", max_forward_speed},
-                                    std::pair{"RolloutParams.max_lateral_speed", max_lateral_speed},
-                                    std::pair{"RolloutParams.max_yaw_rate", max_yaw_rate}}) {
-    if (!(value > 0.0)) {
-      return std::string(name) + " = " + format_value(value) + " is invalid: must be > 0";
-    }
-  }
-  if (auto e = require_non_negative("RolloutParams.max_acceleration", max_acceleration)) return e;
-  if (auto e = require_non_negative("RolloutParams.max_yaw_acceleration", max_yaw_acceleration))
-    return e;
+  const auto check = [](std::string_view key, double value, const Range& range) -> ValidationError {
+    if (range.contains(value)) return std::nullopt;
+    return range_error("rollout", key, value, range);
+  };
+  if (auto e = check("dt", dt, closed(1e-9, 1))) return e;
+  if (auto e = check("tolerance", tolerance, positive())) return e;
+  if (auto e = check("max_length", max_length, positive_or_inf())) return e;
+  if (max_steps < 1) return range_error("rollout", "max_steps", 0, at_least(1));
+  if (auto e = check("step_duration", step_duration, closed(1e-6, 10))) return e;
+  if (auto e = check("max_step_length", max_step_length, positive_or_inf())) return e;
+  if (auto e = check("min_step_fraction", min_step_fraction, closed_open(0, 1))) return e;
+  if (auto e = check("max_step_turn", max_step_turn, positive())) return e;
+  if (auto e = check("turn_rate", turn_rate, non_negative())) return e;
+  if (auto e = check("turn_speed", turn_speed, non_negative())) return e;
+  if (auto e = check("cruise_speed", cruise_speed, non_negative())) return e;
+  if (auto e = check("max_forward_speed", max_forward_speed, positive_or_inf())) return e;
+  if (auto e = check("max_lateral_speed", max_lateral_speed, positive_or_inf())) return e;
+  if (auto e = check("max_yaw_rate", max_yaw_rate, positive_or_inf())) return e;
+  if (auto e = check("max_acceleration", max_acceleration, non_negative())) return e;
+  if (auto e = check("max_yaw_acceleration", max_yaw_acceleration, non_negative())) return e;
   if (!initial_command.is_finite())
-    return std::string("RolloutParams.initial_command is invalid: must be finite");
+    return std::string("rollout.initial_command is invalid: must be finite");
   return std::nullopt;
 }
 

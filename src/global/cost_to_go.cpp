@@ -12,7 +12,9 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string_view>
 
+#include <clfnav/core/fields.hpp>
 #include <clfnav/global/cost_to_go.hpp>
 
 #include "global/cost_to_go_internal.hpp"
@@ -38,13 +40,17 @@ detail::RadixHeap& field_heap() {
 }  // namespace
 
 ValidationError FieldParams::validate() const {
-  if (auto e = require_in_range("FieldParams.footprint", footprint, 0.0, 2.0)) return e;
-  if (auto e = require_in_range("FieldParams.margin", margin, 0.0, 2.0)) return e;
-  if (auto e = require_non_negative("FieldParams.margin_penalty", margin_penalty)) return e;
-  if (auto e = require_non_negative("FieldParams.unknown_penalty", unknown_penalty)) return e;
-  if (auto e = require_non_negative("FieldParams.k_traversability", k_traversability)) return e;
-  if (auto e = require_non_negative("FieldParams.k_s", k_s)) return e;
-  if (auto e = require_in_range("FieldParams.coarsening", coarsening, 0.0, 1.0)) return e;
+  const auto check = [](std::string_view key, double value, const Range& range) -> ValidationError {
+    if (range.contains(value)) return std::nullopt;
+    return range_error("cost_to_go", key, value, range);
+  };
+  if (auto e = check("footprint", footprint, closed(0, 2))) return e;
+  if (auto e = check("margin", margin, closed(0, 2))) return e;
+  if (auto e = check("margin_penalty", margin_penalty, non_negative())) return e;
+  if (auto e = check("unknown_penalty", unknown_penalty, non_negative())) return e;
+  if (auto e = check("k_traversability", k_traversability, non_negative())) return e;
+  if (auto e = check("k_s", k_s, non_negative())) return e;
+  if (auto e = check("coarsening", coarsening, closed(0, 1))) return e;
   return std::nullopt;
 }
 

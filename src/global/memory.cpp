@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <clfnav/core/fields.hpp>
 #include <clfnav/global/memory.hpp>
 
 namespace clfnav::global {
@@ -38,8 +39,7 @@ int integer_cells(double value, const char* what) {
 MapMemory::MapMemory(const map::GridGeometry& world, int factor) : world_(world), factor_(factor) {
   throw_if_invalid(world.validate());
   if (factor < 1) {
-    throw ParameterError("MapMemory.factor = " + std::to_string(factor) +
-                         " is invalid: must be >= 1");
+    throw ParameterError(range_error("map_memory", "factor", factor, at_least(1)));
   }
   geometry_.resolution = world.resolution * factor;
   geometry_.origin = world.origin;

@@ -1,22 +1,29 @@
 #include <stdexcept>
+#include <string_view>
 
+#include <clfnav/core/fields.hpp>
 #include <clfnav/map/grid.hpp>
 
 namespace clfnav::map {
 
 ValidationError GridGeometry::validate() const {
-  if (auto e = require_in_range("GridGeometry.resolution", resolution, 1e-6, 100.0)) return e;
-  if (auto e = require_finite("GridGeometry.origin.x", origin.x)) return e;
-  if (auto e = require_finite("GridGeometry.origin.y", origin.y)) return e;
+  const auto check = [](std::string_view key, double value, const Range& range) -> ValidationError {
+    if (range.contains(value)) return std::nullopt;
+    return range_error("grid_geometry", key, value, range);
+  };
+  if (auto e = check("resolution", resolution, closed(1e-6, 100))) return e;
+  const Range finite{};  // (-inf, inf)
+  if (auto e = check("origin.x", origin.x, finite)) return e;
+  if (auto e = check("origin.y", origin.y, finite)) return e;
   constexpr int kMaxSide = 1 << 16;
   if (width < 1 || width > kMaxSide) {
-    return "GridGeometry.width = " + std::to_string(width) + " is invalid: must be in [1, 65536]";
+    return range_error("grid_geometry", "width", width, closed(1, kMaxSide));
   }
   if (height < 1 || height > kMaxSide) {
-    return "GridGeometry.height = " + std::to_string(height) + " is invalid: must be in [1, 65536]";
+    return range_error("grid_geometry", "height", height, closed(1, kMaxSide));
   }
   if (cell_count() > (std::size_t{1} << 28)) {
-    return "GridGeometry: " + std::to_string(width) + " x " + std::to_string(height) +
+    return "grid_geometry: " + std::to_string(width) + " x " + std::to_string(height) +
            " cells is too large: at most 2^28 cells";
   }
   return std::nullopt;

@@ -106,15 +106,17 @@ Vec2 ClfRrtStar::sample() {
     const double tau = rng_.uniform(0.0, params_.mover_horizon);
     const double speed = m.velocity.norm();
     const Vec2 along = speed > 1e-6 ? (1.0 / speed) * m.velocity : Vec2{1.0, 0.0};
-    // Three in four on the side committed to (PlannerParams::mover_side_cost),
-    // else on the root's side of its way (stepping aside), the rest on the
-    // far side (passing behind it).
+    // mover_side_probability (three in four) on the side committed to
+    // (PlannerParams::mover_side_cost), else on the root's side of its way
+    // (stepping aside), the rest on the far side (passing behind it).
     const Vec2 rel = root - m.position;
     const double root_side = sides_committed_ && committed_sides_[i] != 0
                                  ? 0.5 * committed_sides_[i]
                                  : (along.x * rel.y - along.y * rel.x >= 0.0 ? 0.5 : -0.5);
-    const double angle = speed > 1e-6 ? (rng_.uniform01() < 0.75 ? root_side : -root_side) * kPi
-                                      : rng_.uniform(-kPi, kPi);
+    const double angle =
+        speed > 1e-6
+            ? (rng_.uniform01() < params_.mover_side_probability ? root_side : -root_side) * kPi
+            : rng_.uniform(-kPi, kPi);
     const Vec2 side{std::cos(angle) * along.x - std::sin(angle) * along.y,
                     std::sin(angle) * along.x + std::cos(angle) * along.y};
     const double offset = mover_requirement(i, params_.mover_horizon) +

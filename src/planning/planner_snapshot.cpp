@@ -88,8 +88,7 @@ double ClfRrtStar::best_cost() const noexcept {
 }
 
 std::vector<int> ClfRrtStar::pass_sides(NodeId id) const {
-  // Below this speed an obstacle's way has no direction to pass it by.
-  constexpr double kMinSpeed = 0.1;  // [m/s]
+  // Below mover_side_min_speed an obstacle's way has no direction to pass it by.
   std::vector<int> sides(movers_.size(), 0);
   std::vector<double> closest(movers_.size(), std::numeric_limits<double>::infinity());
   const auto visit = [&](Vec2 p, double tau) {
@@ -97,7 +96,7 @@ std::vector<int> ClfRrtStar::pass_sides(NodeId id) const {
     for (std::size_t i = 0; i < movers_.size(); ++i) {
       const MovingObstacle& m = movers_[i];
       const double speed = m.velocity.norm();
-      if (!(speed >= kMinSpeed)) continue;
+      if (!(speed >= params_.mover_side_min_speed)) continue;
       const Vec2 rel = p - (m.position + tau * m.velocity);
       const double d2 = dot(rel, rel);
       if (!(d2 < closest[i])) continue;

@@ -97,12 +97,11 @@ ReactiveOutput ReactiveController::tick(const Pose2& pose, double pose_time, dou
     // No fresh plan (the planner may find none from inside an obstacle's
     // margin): stand still, unless the old plan's clearance says the robot
     // is inside the barrier, then back away along its gradient.
-    // A retreat slower than kSettledRetreat stands: the barrier's continuous
-    // field is met only in the limit (gamma |h| -> 0), and 1 cm/s is within
-    // half a centimetre of it with the default rate.
-    constexpr double kSettledRetreat = 0.01;  // [m/s]
+    // A retreat slower than settled_retreat_speed stands: the barrier's
+    // continuous field is met only in the limit (gamma |h| -> 0), and the
+    // default 1 cm/s is within half a centimetre of it with the default rate.
     const BodyCommand retreat = make_safe({}, pose, plan.get(), now, out.safety_active);
-    if (!out.safety_active || std::hypot(retreat.v_x, retreat.v_y) < kSettledRetreat)
+    if (!out.safety_active || std::hypot(retreat.v_x, retreat.v_y) < params_.settled_retreat_speed)
       return stop(StopCause::kStalePlan);
     out.behavior = Behavior::kWalk;
     out.stop_cause = StopCause::kNone;
@@ -294,10 +293,10 @@ BodyCommand ReactiveController::make_safe(const BodyCommand& u, const Pose2& pos
       }
     }
     if (a && least < 1e-9) {
-      constexpr double kEscapeTurnGain = 2.0;  // [1/s]
       const double phi = std::atan2(a->y, a->x);
       const double error = std::abs(phi) <= 0.5 * kPi ? phi : wrap_angle(phi - kPi);
-      yaw_rate = std::clamp(kEscapeTurnGain * error, -robot_.max_yaw_rate, robot_.max_yaw_rate);
+      yaw_rate = std::clamp(params_.safety.escape_turn_gain * error, -robot_.max_yaw_rate,
+                            robot_.max_yaw_rate);
       changed = true;
     }
   }
@@ -329,13 +328,13 @@ Vec2 closest_on_segment(const std::vector<Pose2>& path, std::size_t i, Vec2 p) n
 
 void ReactiveController::update_progress(const Pose2& pose,
                                          const std::vector<Pose2>& path) noexcept {
-  // The segment nearest the robot within the next 3 m of path (monotone:
-  // the robot never goes back along a plan).
+  // The segment nearest the robot within the next progress_window of path
+  // (monotone: the robot never goes back along a plan).
   const Vec2 p = pose.position();
   progress_ = std::min(progress_, path.size() - 2);
   double best = (closest_on_segment(path, progress_, p) - p).norm();
   double along = 0.0;
-  for (std::size_t i = progress_ + 1; i + 1 < path.size() && along < 3.0; ++i) {
+  for (std::size_t i = progress_ + 1; i + 1 < path.size() && along < params_.progress_window; ++i) {
     along += (path[i].position() - path[i - 1].position()).norm();
     const double d = (closest_on_segment(path, i, p) - p).norm();
     if (d < best) {

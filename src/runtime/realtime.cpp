@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 
+#include <clfnav/core/fields.hpp>
 #include <clfnav/runtime/realtime.hpp>
 #include <clfnav/system/navigator.hpp>
 
@@ -293,8 +294,8 @@ system::SimResult run_realtime(const system::SimConfig& c, const system::TrueWor
   system::validate_config(c);
   require_no_movers(c);
   if (!(options.planner_budget > 0.0 && options.planner_budget <= 1.0))
-    throw ParameterError("RealtimeOptions.planner_budget = " +
-                         format_value(options.planner_budget) + " is invalid: must be in (0, 1]");
+    throw ParameterError(
+        range_error("realtime", "planner_budget", options.planner_budget, open_closed(0, 1)));
   if (auto why = system::check_mission(c, truth, system::mission_goals(c)))
     return system::invalid_run(std::move(*why), system::RunMode::kRealtime);
   stats = RealtimeStats{};

@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <clfnav/core/fields.hpp>
 #include <clfnav/runtime/udp.hpp>
 
 namespace clfnav::runtime {
@@ -95,10 +96,14 @@ UdpRobotLink::UdpRobotLink(const Endpoint& bind, const Endpoint& peer, const Run
       clock_(clock),
       options_(options),
       gate_(peer, options_.security, options_.warn) {
-  if (!(options.silence_timeout > 0.0))
-    throw ParameterError("UdpLinkOptions.silence_timeout must be > 0");
-  if (!(options.max_pose_age > 0.0))
-    throw ParameterError("UdpLinkOptions.max_pose_age must be > 0");
+  if (!(options.silence_timeout > 0.0)) {
+    throw ParameterError(
+        range_error("udp_link", "silence_timeout", options.silence_timeout, positive_or_inf()));
+  }
+  if (!(options.max_pose_age > 0.0)) {
+    throw ParameterError(
+        range_error("udp_link", "max_pose_age", options.max_pose_age, positive_or_inf()));
+  }
   thread_ = std::jthread([this](const std::stop_token& token) { receive_loop(token); });
 }
 

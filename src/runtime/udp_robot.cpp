@@ -4,6 +4,7 @@
 #include <limits>
 #include <thread>
 
+#include <clfnav/core/fields.hpp>
 #include <clfnav/runtime/udp.hpp>
 #include <clfnav/system/navigator.hpp>
 
@@ -26,13 +27,16 @@ UdpRobotEnd::UdpRobotEnd(const system::SimConfig& config, const system::TrueWorl
       peer_(peer),
       robot_(config, truth, clock),
       gate_(peer, options_.security, options_.warn) {
-  if (!(options.command_timeout > 0.0))
-    throw ParameterError("UdpRobotOptions.command_timeout must be > 0");
-  if (!(options.restart_pause > 0.0))
-    throw ParameterError("UdpRobotOptions.restart_pause must be > 0");
+  if (!(options.command_timeout > 0.0)) {
+    throw ParameterError(
+        range_error("udp_robot", "command_timeout", options.command_timeout, positive_or_inf()));
+  }
+  if (!(options.restart_pause > 0.0)) {
+    throw ParameterError(
+        range_error("udp_robot", "restart_pause", options.restart_pause, positive_or_inf()));
+  }
   if (!(options.rate > 0.0 && options.rate <= 2000.0))
-    throw ParameterError("UdpRobotOptions.rate = " + format_value(options.rate) +
-                         " Hz is invalid: must be in (0, 2000]");
+    throw ParameterError(range_error("udp_robot", "rate", options.rate, open_closed(0, 2000)));
 }
 
 std::optional<StampedPose> UdpRobotEnd::send_state() {

@@ -27,7 +27,7 @@ ValidationError RunParameters::validate() const {
 void validate_config(const SimConfig& c) {
   throw_if_invalid(c.validate());
   for (const worlds::MoverSpec& m : c.movers) throw_if_invalid(m.validate());
-  if (c.world == nullptr) throw ParameterError("SimConfig.world is not set");
+  if (c.world == nullptr) throw ParameterError("sim_config.world is not set");
 }
 
 }  // namespace clfnav::system

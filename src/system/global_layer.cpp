@@ -10,9 +10,6 @@ namespace clfnav::system {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kCrumbSpacing = 0.25;    ///< [m] between breadcrumbs of the walked path.
-constexpr double kCrumbLength = 30.0;     ///< [m] of walked path kept.
-constexpr double kBackoutTimeout = 10.0;  ///< [s] a back-out goal is given up after this.
 }  // namespace
 
 ValidationError GlobalParams::validate() const {
@@ -104,8 +101,8 @@ std::optional<mission::Subgoal> GlobalLayer::choose(const map::LocalMap& local, 
   }
   repair_now();
   come_.compute(field_, p, local.geometry());
-  auto sub = mission::find_subgoal_on_field(local, pose, goal, footprint_, planner_clearance_,
-                                            params, field_, come_, previous);
+  auto sub = find_subgoal_on_field(local, pose, goal, footprint_, planner_clearance_, params,
+                                   field_, come_, previous);
   last_choice_ = sub;
   last_choice_t_ = std::isfinite(t) ? t : 0.0;
   if (!std::isfinite(t)) last_choice_.reset();
@@ -158,9 +155,10 @@ void GlobalLayer::end_recovery(double t) noexcept {
 void GlobalLayer::watch(double t, const map::LocalMap& local, const Pose2& pose,
                         planning::PlanStatus status, Vec2 planner_goal, bool have_plan) {
   const Vec2 p = pose.position();
-  if (breadcrumbs_.empty() || (breadcrumbs_.back() - p).norm() >= kCrumbSpacing) {
+  if (breadcrumbs_.empty() || (breadcrumbs_.back() - p).norm() >= params_.breadcrumb_spacing) {
     breadcrumbs_.push_back(p);
-    while (static_cast<double>(breadcrumbs_.size()) * kCrumbSpacing > kCrumbLength)
+    while (static_cast<double>(breadcrumbs_.size()) * params_.breadcrumb_spacing >
+           params_.breadcrumb_length)
       breadcrumbs_.pop_front();
   }
   if (backout_ && ((*backout_ - p).norm() < 0.5 || t > backout_until_)) backout_.reset();
@@ -251,7 +249,7 @@ void GlobalLayer::start_recovery(double t, const map::LocalMap& local, const Pos
       const Vec2 q = breadcrumbs_[i - 1];
       if (along >= params_.backout_distance && local.is_free(q, footprint_)) {
         backout_ = q;
-        backout_until_ = t + kBackoutTimeout;
+        backout_until_ = t + params_.backout_timeout;
         r.backed_out = true;
         break;
       }

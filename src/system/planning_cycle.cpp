@@ -50,7 +50,7 @@ namespace {
 /// The world coarsened to the cells the planner needs, or nothing when its
 /// own cells are no finer than that.
 std::optional<map::GridMap> coarse_world(const SimConfig& c) {
-  if (c.world == nullptr) throw ParameterError("SimConfig.world is not set");
+  if (c.world == nullptr) throw ParameterError("sim_config.world is not set");
   const double cell = c.map.cell_size > 0.0 ? c.map.cell_size : c.robot.footprint_radius / 3.0;
   const int factor = map::coarsening_factor(c.world->geometry().resolution, cell);
   if (factor == 1) return std::nullopt;

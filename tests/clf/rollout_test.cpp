@@ -15,13 +15,13 @@ TEST(RolloutParams, ValidationNamesField) {
   RolloutParams p;
   EXPECT_FALSE(p.validate());
   p.dt = 0.0;
-  EXPECT_NE(p.validate()->find("RolloutParams.dt = 0"), std::string::npos);
+  EXPECT_NE(p.validate()->find("rollout.dt = 0"), std::string::npos);
   p = {};
   p.max_length = -1.0;
-  EXPECT_NE(p.validate()->find("RolloutParams.max_length = -1"), std::string::npos);
+  EXPECT_EQ(p.validate(), "rollout.max_length = -1 is invalid: must be in (0, inf]");
   p = {};
   p.max_steps = 0;
-  EXPECT_TRUE(p.validate());
+  EXPECT_EQ(p.validate(), "rollout.max_steps = 0 is invalid: must be finite and >= 1");
   EXPECT_THROW((void)rollout({}, {1, 1}, ClfParams{}, p), ParameterError);
   ClfParams bad;
   bad.gamma = -1.0;
@@ -31,12 +31,12 @@ TEST(RolloutParams, ValidationNamesField) {
 TEST(RolloutParams, TailParametersAreValidated) {
   RolloutParams p;
   p.min_step_fraction = 1.0;
-  EXPECT_NE(p.validate()->find("RolloutParams.min_step_fraction = 1"), std::string::npos);
+  EXPECT_NE(p.validate()->find("rollout.min_step_fraction = 1"), std::string::npos);
   p.min_step_fraction = -0.1;
   EXPECT_TRUE(p.validate());
   p = {};
   p.max_step_turn = 0.0;
-  EXPECT_NE(p.validate()->find("RolloutParams.max_step_turn"), std::string::npos);
+  EXPECT_NE(p.validate()->find("rollout.max_step_turn"), std::string::npos);
 }
 
 TEST(Rollout, ObserverSeesEverySampleAndCanStop) {
@@ -260,7 +260,7 @@ TEST(Rollout, TurnsInPlaceIntoTheFieldOfViewFirstAsTheReactiveLoopDoes) {
   }
   RolloutParams bad;
   bad.turn_rate = -1.0;
-  EXPECT_NE(bad.validate()->find("RolloutParams.turn_rate"), std::string::npos);
+  EXPECT_NE(bad.validate()->find("rollout.turn_rate"), std::string::npos);
 }
 
 // The walking turn (issue 12, item 2): straight at the target at
@@ -323,7 +323,7 @@ TEST(Rollout, TheWalkingTurnGoesStraightAtTheTargetWhileItTurns) {
   }
   RolloutParams bad;
   bad.turn_speed = -1.0;
-  EXPECT_NE(bad.validate()->find("RolloutParams.turn_speed"), std::string::npos);
+  EXPECT_NE(bad.validate()->find("rollout.turn_speed"), std::string::npos);
 }
 
 /// Steer's shaped rollout with the planner's defaults: cruise at 0.7 m/s,

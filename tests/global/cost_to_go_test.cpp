@@ -267,17 +267,17 @@ TEST(FieldParams, Validation) {
   EXPECT_FALSE(p.validate());
   p.margin = -0.1;
   ASSERT_TRUE(p.validate());
-  EXPECT_NE(p.validate()->find("FieldParams.margin = -0.1"), std::string::npos);
+  EXPECT_EQ(p.validate(), "cost_to_go.margin = -0.1 is invalid: must be in [0, 2]");
   EXPECT_THROW(CostToGoField{p}, ParameterError);
   p = {};
   p.footprint = 2.5;
-  EXPECT_NE(p.validate()->find("FieldParams.footprint"), std::string::npos);
+  EXPECT_NE(p.validate()->find("cost_to_go.footprint"), std::string::npos);
   p = {};
   p.unknown_penalty = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(p.validate()->find("FieldParams.unknown_penalty"), std::string::npos);
+  EXPECT_NE(p.validate()->find("cost_to_go.unknown_penalty"), std::string::npos);
   p = {};
   p.k_s = -1.0;
-  EXPECT_NE(p.validate()->find("FieldParams.k_s"), std::string::npos);
+  EXPECT_NE(p.validate()->find("cost_to_go.k_s"), std::string::npos);
 }
 
 TEST(CostToGoField, MatchesNaiveDijkstraOnRandomMaps) {

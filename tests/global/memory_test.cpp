@@ -69,7 +69,12 @@ TEST(MapMemory, GeometryAndValidation) {
   EXPECT_EQ(m.seen_count(), 0u);
   for (const Knowledge k : m.knowledge()) EXPECT_EQ(k, Knowledge::kUnseen);
   for (const float e : m.elevation()) EXPECT_TRUE(std::isnan(e));
-  EXPECT_THROW(MapMemory(world, 0), ParameterError);
+  try {
+    (void)MapMemory(world, 0);
+    ADD_FAILURE() << "a factor of 0 was taken";
+  } catch (const ParameterError& e) {
+    EXPECT_STREQ(e.what(), "map_memory.factor = 0 is invalid: must be finite and >= 1");
+  }
   EXPECT_THROW(MapMemory(map::GridGeometry{0.05, {0.0, 0.0}, 0, 10}, 1), ParameterError);
 }
 

@@ -17,10 +17,10 @@ TEST(GridGeometry, Validation) {
   EXPECT_FALSE(geometry().validate());
   GridGeometry g = geometry();
   g.resolution = -0.1;
-  EXPECT_NE(g.validate()->find("GridGeometry.resolution = -0.1"), std::string::npos);
+  EXPECT_NE(g.validate()->find("grid_geometry.resolution = -0.1"), std::string::npos);
   g = geometry();
   g.width = 0;
-  EXPECT_NE(g.validate()->find("GridGeometry.width = 0"), std::string::npos);
+  EXPECT_EQ(g.validate(), "grid_geometry.width = 0 is invalid: must be in [1, 65536]");
   g = geometry();
   g.origin.x = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(g.validate());

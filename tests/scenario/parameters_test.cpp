@@ -80,6 +80,14 @@ std::vector<Probe> probes() {
        [](const Scenario& s) {
          return s.branches.decision_spacing;
        }},
+      {"tracking", "range", "4",
+       [](const Scenario& s) {
+         return s.tracking.range;
+       }},
+      {"track_filter", "gate", "0.5",
+       [](const Scenario& s) {
+         return s.track_filter.gate;
+       }},
   };
 }
 
@@ -109,6 +117,15 @@ TEST(Parameters, OneFieldOfEveryStructReachesYamlSetRosAndDocs) {
   const Scenario w =
       parse_scenario("world:\n  generator: spiral_maze\n  params: {corridor: 1.5}\n", "s.yaml", "");
   EXPECT_EQ(std::get<worlds::SpiralParams>(w.world.generator_params).corridor, 1.5);
+  // ... and --set world.params.KEY; a world without a generator has none.
+  Scenario set = parse_scenario("world: {generator: spiral_maze}\n", "s.yaml", "");
+  apply_override(set, "world.params.corridor", "1.5");
+  EXPECT_EQ(std::get<worlds::SpiralParams>(set.world.generator_params).corridor, 1.5);
+  EXPECT_THROW(apply_override(set, "world.params.no_such_key", "1"), FormatError);
+  EXPECT_THROW(apply_override(set, "world.params.corridor", "-1"), FormatError);
+  Scenario file;
+  file.world.file = "map.pgm";
+  EXPECT_THROW(apply_override(file, "world.params.corridor", "1.5"), FormatError);
 }
 
 TEST(Parameters, EveryFieldIsInTheDocsAndTheRosTableOnce) {

@@ -31,10 +31,10 @@ enum class CommandMode {
 struct RolloutParams {
   double dt{0.02};         ///< [s] RK4 step, and sample spacing in both modes, (0, 1].
   double tolerance{0.05};  ///< [m] stop once r <= tolerance, > 0.
-  double max_length{
-      std::numeric_limits<double>::infinity()};  ///< [m] kappa: path-length cap, > 0 (inf: none).
-  std::size_t max_steps{200000};                 ///< cap on integration steps, >= 1.
-  CommandMode mode{CommandMode::kContinuous};    ///< continuous or piecewise constant.
+  /// [m] kappa: path-length cap, > 0 (inf: none).
+  double max_length{std::numeric_limits<double>::infinity()};
+  std::size_t max_steps{200000};               ///< cap on integration steps, >= 1.
+  CommandMode mode{CommandMode::kContinuous};  ///< continuous or piecewise constant.
   double step_duration{0.3};  ///< [s] tau, the hold time in kPiecewiseConstant mode, (0, 10].
   /// [m] piecewise mode: a step also ends after this much path (planner edges), > 0.
   double max_step_length{std::numeric_limits<double>::infinity()};

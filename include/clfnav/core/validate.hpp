@@ -2,7 +2,13 @@
 /// @file
 /// Parameter validation helpers. Every parameter struct in clfnav has a
 /// `validate()` returning a ValidationError: empty when valid, else one line
-/// naming the struct field and its bad value.
+/// naming the field and its bad value.
+///
+/// Every error names its field "scope.key" and is worded as range_error()
+/// (core/fields.hpp) words it: the scope is the scenario section of a struct
+/// that is part of one ("planner.kappa"), else the struct's snake_case name
+/// without a Params/Options suffix, or what it configures
+/// ("rollout.max_length", "grid_geometry.resolution", "cost_to_go.margin").
 
 #include <optional>
 #include <stdexcept>
@@ -12,7 +18,7 @@
 namespace clfnav {
 
 /// Empty when valid; otherwise a message such as
-/// "ClfParams.alpha = -1 is invalid: must be finite and > 0".
+/// "clf.alpha = -1 is invalid: must be finite and > 0".
 using ValidationError = std::optional<std::string>;
 
 /// Thrown by constructors and functions given invalid parameters.

@@ -14,7 +14,6 @@
 #include <clfnav/core/fields.hpp>
 #include <clfnav/core/pose.hpp>
 #include <clfnav/core/validate.hpp>
-#include <clfnav/global/cost_to_go.hpp>
 #include <clfnav/map/local_map.hpp>
 
 namespace clfnav::mission {
@@ -27,6 +26,9 @@ struct SubgoalParams {
   double k_traversability{1.0};
   double hysteresis{0.5};
   double margin{0.1};
+  double route_factor{1.05};
+  double route_slack{0.5};
+  double winding_factor{1.5};
 
   static constexpr std::string_view kSection = "subgoal";
   template <class Self, class V>
@@ -42,6 +44,13 @@ struct SubgoalParams {
              "keep the previous sub-goal unless a candidate is this much cheaper");
     v.number("margin", p.margin, "m", non_negative(),
              "clearance beyond the footprint for a candidate to be free");
+    v.number("route_factor", p.route_factor, "1", closed(1, 10),
+             "with the global layer, the final goal in view is the goal when its cheapest route "
+             "inside the local map costs at most this times the cost-to-go at the robot ...");
+    v.number("route_slack", p.route_slack, "m", non_negative(), "... plus this");
+    v.number("winding_factor", p.winding_factor, "1", closed(1, 100),
+             "... and at most this times the straight distance plus the radius (a winding way "
+             "is left to sub-goals along it)");
   }
 
   [[nodiscard]] ValidationError validate() const;
@@ -69,24 +78,16 @@ struct Subgoal {
                                                   const SubgoalParams& params,
                                                   std::optional<Vec2> previous);
 
-/// The same choice with the global layer's field instead of the straight-line
-/// cost-to-goal (beyond the paper; its Sec. VII): the final goal is the goal
-/// when it lies inside the local map, is free for the footprint and its cheapest
-/// route stays inside the local map (cost-to-come there at most 5 % + 0.5 m
-/// above the cost-to-go at the robot) and is not winding (at most 1.5 times the
-/// straight distance plus the arc radius); otherwise each arc candidate that
-/// keeps @p clearance [m] (what the planner keeps: footprint + its margin; the
-/// footprint alone where no candidate does) costs @p come (cost-to-come within the local map)
-/// plus @p field (cost-to-go) at it, and the cheapest wins, with the previous
-/// sub-goal kept unless a candidate is cheaper by params.hysteresis. A
-/// candidate need not be visible from the robot: the cost-to-come goes round
-/// what is in the way. When no arc candidate is reachable, the last point of
-/// the field's descent path inside the arc is the goal. Returns nothing when
-/// neither exists.
-[[nodiscard]] std::optional<Subgoal> find_subgoal_on_field(
-    const map::LocalMap& local, const Pose2& robot, Vec2 final_goal, double footprint,
-    double clearance, const SubgoalParams& params, const global::CostToGoField& field,
-    const global::CostToCome& come, std::optional<Vec2> previous);
+/// The arc both finders score (find_subgoal here, and the global layer's
+/// system::find_subgoal_on_field): its radius, params.radius kept inside the
+/// local map of geometry @p g with @p clearance [m] to spare (nothing when it
+/// does not fit) ...
+[[nodiscard]] std::optional<double> arc_radius(const map::GridGeometry& g, double clearance,
+                                               const SubgoalParams& params);
+/// ... and its candidates at @p radius from @p p, every params.step within
+/// +-half_view of @p final_goal's bearing (unscored, unusable).
+[[nodiscard]] std::vector<Candidate> arc_candidates(Vec2 p, Vec2 final_goal, double radius,
+                                                    const SubgoalParams& params);
 
 /// True when the straight segment from @p a to @p b keeps the footprint free
 /// (every sample, one per half cell, passes LocalMap::is_free; samples that

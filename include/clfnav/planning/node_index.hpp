@@ -113,8 +113,9 @@ class NodeIndex {
   std::vector<Where> where_;                  ///< by node id.
   std::size_t count_{0};
   std::uint64_t next_seq_{0};
+  /// within()'s scratch (the planner is single-threaded).
   mutable std::vector<std::pair<std::pair<std::uint32_t, std::uint64_t>, const IndexedNode*>>
-      found_;  ///< within()'s scratch (the planner is single-threaded).
+      found_;
 };
 
 template <class Distance>

@@ -134,6 +134,8 @@ struct PlannerParams {
   /// approximate plan's end or a refuge is chosen (not in the tree), and the
   /// samples beside its way keep to that side (0: off).
   double mover_side_cost{1.0};
+  double mover_side_min_speed{0.1};
+  double mover_side_probability{0.75};
 
   static constexpr std::string_view kSection = "planner";
   template <class Self, class V>
@@ -228,6 +230,11 @@ struct PlannerParams {
              "a best path that does not pass a moving obstacle on the side the last plan did "
              "(the other side, or not within the horizon) costs this much more (hysteresis "
              "against switching sides at every cycle; 0: off)");
+    v.number("mover_side_min_speed", p.mover_side_min_speed, "m/s", non_negative(),
+             "... an obstacle slower than this has no way to pass on a side of");
+    v.number("mover_side_probability", p.mover_side_probability, "1", closed(0, 1),
+             "a sample beside a moving obstacle's way falls on the side committed to (else the "
+             "start's side) with this probability, else on the other side");
   }
 
   /// Empty when valid; otherwise names the field and value.

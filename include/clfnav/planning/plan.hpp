@@ -66,8 +66,8 @@ struct PassSide {
 struct Plan {
   PlanStatus status{PlanStatus::kNoSolution};
   std::string reason;  ///< empty for kExact; else why, for a person.
-  std::vector<Pose2>
-      wayposes;  ///< root, ..., last node (the robot steers to each position in turn).
+  /// root, ..., last node (the robot steers to each position in turn).
+  std::vector<Pose2> wayposes;
   std::vector<Pose2> trajectory;  ///< the dense CLF trajectory through the wayposes.
   /// Index into trajectory of each waypose (the trajectory passes through
   /// them); empty for a hand-made plan.

@@ -98,9 +98,9 @@ struct MovingObstacle {
 struct StopCondition {
   double time_budget{std::numeric_limits<double>::infinity()};  ///< [s] wall time.
   std::size_t max_iterations{std::numeric_limits<std::size_t>::max()};
-  double cost_threshold{
-      -std::numeric_limits<double>::infinity()};  ///< stop once an exact path costs at most this.
-  const std::atomic<bool>* cancel{nullptr};       ///< stop when set (thread-safe).
+  /// stop once an exact path costs at most this.
+  double cost_threshold{-std::numeric_limits<double>::infinity()};
+  const std::atomic<bool>* cancel{nullptr};  ///< stop when set (thread-safe).
   /// Convergence: stop once an exact path exists and the last this many
   /// iterations lowered its cost by less than stall_fraction of it (0: never).
   /// Anytime planning keeps refining a warm-started path that rarely

@@ -21,10 +21,10 @@ struct Node {
   NodeId parent{kNoNode};     ///< kNoNode for the root.
   double cost{0.0};           ///< cost from the root.
   double edge_distance{0.0};  ///< distance part d of the incoming edge's cost.
-  double edge_traversability{
-      0.0};  ///< map part of the incoming edge's cost: k_t T + the clearance cost.
-  double node_traversability{
-      0.0};  ///< the traversability integrand at the node's cell (near-set test).
+  /// map part of the incoming edge's cost: k_t T + the clearance cost.
+  double edge_traversability{0.0};
+  /// the traversability integrand at the node's cell (near-set test).
+  double node_traversability{0.0};
   std::uint32_t trajectory_begin{0};  ///< first sample of the incoming edge in Tree::samples().
   std::uint32_t trajectory_size{0};   ///< number of samples of the incoming edge (0 for the root).
   std::vector<NodeId> children;

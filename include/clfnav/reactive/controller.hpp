@@ -75,6 +75,8 @@ struct ReactiveParams {
   double max_acceleration{1.0};
   double max_yaw_acceleration{1.0};
   double max_plan_age{3.0};
+  double progress_window{3.0};
+  double settled_retreat_speed{0.01};
   /// The CBF safety filter on the clearance of the plan's local map
   /// (safety.hpp), applied to walking and turning commands before the ramp.
   SafetyParams safety;
@@ -106,7 +108,15 @@ struct ReactiveParams {
              "largest change rate of v_x, v_y while walking or turning (0: off)");
     v.number("max_yaw_acceleration", p.max_yaw_acceleration, "rad/s^2", non_negative(),
              "largest change rate of the yaw rate (0: off)");
-    v.number("max_plan_age", p.max_plan_age, "s", positive(), "older plans give a stop command");
+    v.number("max_plan_age", p.max_plan_age, "s", positive(),
+             "older plans give a stop command ...");
+    v.number("settled_retreat_speed", p.settled_retreat_speed, "m/s", non_negative(),
+             "... unless the old plan's clearance says the robot is inside the barrier: then it "
+             "backs out along the barrier's gradient, until that is slower than this (the "
+             "barrier is met only in the limit)");
+    v.number("progress_window", p.progress_window, "m", positive(),
+             "the progress along a plan is the segment nearest the robot within this much path "
+             "ahead of the last (it never goes back)");
     SafetyParams::fields(p.safety, v);
   }
 

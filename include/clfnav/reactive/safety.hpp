@@ -54,6 +54,7 @@ struct SafetyParams {
   double mover_margin{0.15};
   double mover_influence{2.5};
   double mover_lookahead{0.0};
+  double escape_turn_gain{2.0};
 
   /// Its fields live in the reactive loop's section.
   static constexpr std::string_view kSection = "reactive";
@@ -78,6 +79,9 @@ struct SafetyParams {
              "a mover whose closest approach to the robot comes within this time adds the "
              "step-aside constraint on the miss distance (0, the default: off; docs/reactive.md "
              "measured it on, 2 s: more contacts)");
+    v.number("escape_turn_gain", p.escape_turn_gain, "1/s", non_negative(),
+             "a mover's barrier met only at a speed limit (or not at all) turns the body's nearer "
+             "fast axis towards its gradient at this gain times the angle (0: no turn)");
   }
 
   /// Empty when valid; otherwise names the field and value.

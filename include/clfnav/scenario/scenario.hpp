@@ -95,8 +95,10 @@ struct Scenario : system::RunParameters {
 /// Reads and parses a scenario file.
 [[nodiscard]] Scenario load_scenario(const std::string& path);
 
-/// Sets one parameter "section.key" (e.g. "clf.alpha", "planner.kappa") from
-/// text, as the CLI's --set does; throws FormatError naming the key.
+/// Sets one parameter "section.key" (e.g. "clf.alpha", "planner.kappa"), or
+/// "world.params.KEY" of the scenario's world generator (e.g.
+/// "world.params.corridor"), from text, as the CLI's --set does; throws
+/// FormatError naming the key.
 void apply_override(Scenario& scenario, std::string_view dotted_key, std::string_view value);
 
 /// Every parameter of @p s as (section, its field bound to @p s), in the
@@ -113,8 +115,8 @@ struct LoadedWorld {
   map::GridMap map;
   Pose2 start;
   std::vector<Vec2> goals;
-  map::LocalMapParams
-      map_params;  ///< the scenario's, with the world's recommended obstacle height applied.
+  /// the scenario's, with the world's recommended obstacle height applied.
+  map::LocalMapParams map_params;
 };
 
 /// The system configuration of @p s on @p world (which must outlive it:

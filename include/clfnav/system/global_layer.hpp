@@ -10,7 +10,7 @@
 ///  3. chooses the planner's goal: the final goal when its cheapest route stays
 ///     inside the local map, else the arc candidate of least cost-to-come
 ///     (global::CostToCome within the local map) plus cost-to-go, with the
-///     hysteresis of the paper's finder (mission::find_subgoal_on_field),
+///     hysteresis of the paper's finder (find_subgoal_on_field),
 ///  4. watches the cost-to-go at the robot: when it has not fallen by
 ///     recovery_progress for recovery_time while the robot stays put, a
 ///     recovery marks what blocks in the memory (the field's narrow passage the
@@ -53,6 +53,9 @@ struct GlobalParams {
   double recovery_radius{2.0};
   double mark_radius{0.4};
   double backout_distance{1.5};
+  double backout_timeout{10.0};
+  double breadcrumb_spacing{0.25};
+  double breadcrumb_length{30.0};
   std::size_t max_recoveries{20};
   /// As move_base / Nav2 run their global planner slower than the local one.
   double replan_period{1.0};
@@ -86,6 +89,12 @@ struct GlobalParams {
              "radius of the disc a recovery marks as blocked");
     v.number("backout_distance", p.backout_distance, "m", closed(0, 20),
              "how far back along the walked path a back-out goes");
+    v.number("backout_timeout", p.backout_timeout, "s", positive(),
+             "a back-out goal not reached in this long is given up");
+    v.number("breadcrumb_spacing", p.breadcrumb_spacing, "m", open_closed(0, 5),
+             "the walked path that back-outs follow is kept as points this far apart ...");
+    v.number("breadcrumb_length", p.breadcrumb_length, "m", positive(),
+             "... over its last this much");
     v.number("max_recoveries", p.max_recoveries, "-", non_negative(),
              "recoveries per mission goal");
     v.number("replan_period", p.replan_period, "s", open_closed(0, 60),
@@ -201,5 +210,23 @@ class GlobalLayer {
   std::deque<Vec2> breadcrumbs_;  ///< walked path, every 0.25 m, newest last.
   std::vector<RecoveryRecord> recoveries_;
 };
+
+/// The sub-goal finder's choice (mission::find_subgoal) with the global
+/// layer's field instead of the straight-line cost-to-goal (beyond the paper; its Sec. VII): the
+/// final goal is the goal when it lies inside the local map, is free for the footprint and its
+/// cheapest route stays inside the local map (cost-to-come there at most route_factor times the
+/// cost-to-go at the robot plus route_slack) and is not winding (at most winding_factor times the
+/// straight distance plus the arc radius); otherwise each arc candidate that keeps @p clearance [m]
+/// (what the planner keeps: footprint + its margin; the footprint alone where no candidate does)
+/// costs @p come (cost-to-come within the local map) plus @p field (cost-to-go) at it, and the
+/// cheapest wins, with the previous sub-goal kept unless a candidate is cheaper by
+/// params.hysteresis. A candidate need not be visible from the robot: the cost-to-come goes round
+/// what is in the way. When no arc candidate is reachable, the last point of
+/// the field's descent path inside the arc is the goal. Returns nothing when
+/// neither exists.
+[[nodiscard]] std::optional<mission::Subgoal> find_subgoal_on_field(
+    const map::LocalMap& local, const Pose2& robot, Vec2 final_goal, double footprint,
+    double clearance, const mission::SubgoalParams& params, const global::CostToGoField& field,
+    const global::CostToCome& come, std::optional<Vec2> previous);
 
 }  // namespace clfnav::system

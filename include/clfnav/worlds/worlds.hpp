@@ -26,8 +26,8 @@ struct World {
   map::GridMap map;         ///< the global map.
   Pose2 start;              ///< suggested start pose.
   std::vector<Vec2> goals;  ///< suggested goal(s), in order.
-  double recommended_max_elevation{
-      std::numeric_limits<double>::infinity()};  ///< [m] obstacle threshold for indoor scenes.
+  /// [m] obstacle threshold for indoor scenes.
+  double recommended_max_elevation{std::numeric_limits<double>::infinity()};
 };
 
 /// Parameters every generator shares.
