@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
         const clfnav::scenario::Scenario& scene = scenes[columns[col].variant];
         clfnav::system::SimConfig c =
             clfnav::scenario::make_sim_config(scene, worlds[columns[col].variant], scene.seed);
-        c.system.time_limit = std::min(seconds, scene.time_limit);
+        c.system.time_limit = std::min(seconds, scene.system.time_limit);
         c.system.planner_iterations = columns[col].iterations;
         c.system.planner_stall_iterations = columns[col].stall;
         const auto t0 = std::chrono::steady_clock::now();

@@ -371,10 +371,11 @@ Scenario parse_scenario(std::string_view text, std::string_view name, const std:
   }
   if (root["seed"]) parser.guarded(root["seed"], "seed", [&] { s.seed = as_seed(root["seed"]); });
   if (root["time_limit"]) {
-    parser.guarded(root["time_limit"], "time_limit",
-                   [&] { s.time_limit = as_real(root["time_limit"]); });
-    if (!(s.time_limit > 0.0 && s.time_limit <= 1e6))
-      parser.error(root["time_limit"], "time_limit", "must be in (0, 1e6] s");
+    double& limit = s.system.time_limit;
+    parser.guarded(root["time_limit"], "time_limit", [&] { limit = as_real(root["time_limit"]); });
+    if (!system::SystemParams::kTimeLimitRange.contains(limit))
+      parser.error(root["time_limit"], "time_limit",
+                   "must be " + system::SystemParams::kTimeLimitRange.requirement() + " s");
   }
   for_each_section(s, [&](std::string_view section, std::string_view, auto&... parts) {
     const YAML::Node node = root[std::string(section)];

@@ -28,7 +28,10 @@ std::string scenario_schema_markdown() {
         "| `mission` | text | go_to_goal | go_to_goal, waypoints, turn_left, turn_right, "
         "return_to_start |\n"
         "| `seed` | integer | 1 | seed of every random choice of the run |\n"
-        "| `time_limit` | number | 600 | simulated-time limit of a run [s], (0, 1e6] |\n"
+        "| `time_limit` | number | "
+     << field_value_text(system::SystemParams{}.time_limit)
+     << " | simulated-time limit of a run [s], " << system::SystemParams::kTimeLimitRange.text()
+     << " |\n"
         "| `movers` | list | none | moving obstacles, lockstep runs only (below) |\n"
      << "| ";
   {

@@ -30,7 +30,6 @@ system::SimConfig make_sim_config(const Scenario& s, const LoadedWorld& world, s
   config.seed = seed;
   static_cast<system::RunParameters&>(config) = s;
   config.map = world.map_params;
-  config.system.time_limit = s.time_limit;
   config.movers = s.movers;
   return config;
 }

@@ -4,8 +4,8 @@ namespace clfnav::system {
 
 ValidationError SystemParams::validate() const {
   if (auto e = validate_fields(*this)) return e;
-  if (!open_closed(0, 1e6).contains(time_limit))
-    return range_error("", "time_limit", time_limit, open_closed(0, 1e6));
+  if (!kTimeLimitRange.contains(time_limit))
+    return range_error("", "time_limit", time_limit, kTimeLimitRange);
   return std::nullopt;
 }
 

@@ -54,7 +54,7 @@ map: {side: 10, glass_wall_cleanup: true, max_slope: 0.8}
   ASSERT_EQ(s.goals.size(), 2u);
   EXPECT_EQ(s.mission, Mission::kWaypoints);
   EXPECT_EQ(s.seed, 4u);
-  EXPECT_EQ(s.time_limit, 120.0);
+  EXPECT_EQ(s.system.time_limit, 120.0);
   EXPECT_EQ(s.clf.alpha, 20.0);
   EXPECT_EQ(s.clf.beta, 1.5);
   EXPECT_EQ(s.clf.gamma, 1.0);  // untouched default
@@ -113,7 +113,7 @@ TEST(Scenario, ErrorsNameTheKeyAndLine) {
                 .find("seed: '-1' is not a non-negative integer"),
             std::string::npos);
   EXPECT_NE(error_of("world: {generator: wave_field}\ntime_limit: 0\n")
-                .find("time_limit: must be in (0, 1e6]"),
+                .find("time_limit: must be in (0, 1e+06]"),
             std::string::npos);
   EXPECT_NE(error_of("world: {generator: wave_field\n").find("invalid YAML"), std::string::npos);
   EXPECT_NE(error_of("- 1\n- 2\n").find("must be a mapping"), std::string::npos);

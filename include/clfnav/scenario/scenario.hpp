@@ -82,7 +82,6 @@ struct Scenario : system::RunParameters {
   std::optional<ProblemSpec> problem;
   Mission mission{Mission::kGoToGoal};
   std::uint64_t seed{1};                  ///< drives every random choice of the run.
-  double time_limit{600.0};               ///< [s] simulated-time limit of a run, (0, 1e6].
   std::vector<worlds::MoverSpec> movers;  ///< the `movers:` list (worlds/movers.hpp).
   bool max_elevation_set{false};          ///< map.max_elevation given explicitly.
 };

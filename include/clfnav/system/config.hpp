@@ -40,9 +40,11 @@ struct SystemParams {
   double resume_distance{0.15};
   double resume_angle{0.15};
   double goal_tolerance{0.5};
-  /// [s] simulated-time limit, (0, 1e6]: not a field, a scenario's top-level
-  /// time_limit sets it.
+  /// [s] simulated-time limit, in kTimeLimitRange: not a field, a scenario's
+  /// top-level time_limit sets it.
   double time_limit{600.0};
+  /// The admissible time_limit (validate(), the scenario reader, the schema).
+  static constexpr Range kTimeLimitRange = open_closed(0, 1e6);
   double no_progress_time{40.0};
   double progress_distance{0.25};
   double checkpoint_tolerance{1.0};
