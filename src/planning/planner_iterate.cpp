@@ -59,9 +59,54 @@ class HeadingWindows {
 
 }  // namespace
 
+std::optional<double> ClfRrtStar::informed_bound() const noexcept {
+  if (!params_.informed_sampling || best_goal_node_ == kNoNode ||
+      params_.metric != EdgeCostMetric::kArcLength)
+    return std::nullopt;
+  const double c = tree_.node(best_goal_node_).cost + params_.goal_tolerance;
+  if (!std::isfinite(c)) return std::nullopt;
+  return c;
+}
+
+std::optional<Vec2> ClfRrtStar::informed_sample() {
+  const std::optional<double> bound = informed_bound();
+  if (!bound) return std::nullopt;
+  // The ellipse with foci root and goal and major axis c: a path that reaches
+  // the goal disc at cost below the best passes only points x with
+  // |x - root| + |x - goal| <= cost + goal_tolerance (a cost is at least the
+  // length walked). Uniform in it: a uniform point of the unit disc, scaled
+  // by the half axes and turned to the foci's bearing.
+  const Vec2 root = tree_.node(0).pose.position();
+  const double c = *bound;
+  const Vec2 d = goal_ - root;
+  const double focal = d.norm();
+  if (!(c > focal)) return std::nullopt;
+  const double a = 0.5 * c;
+  const double b = 0.5 * std::sqrt(c * c - focal * focal);
+  const Vec2 axis = focal > 1e-9 ? (1.0 / focal) * d : Vec2{1.0, 0.0};
+  const Vec2 center = root + 0.5 * d;
+  const map::GridGeometry& g = local_->geometry();
+  for (int draw = 0; draw < 16; ++draw) {
+    const double r = std::sqrt(rng_.uniform01());
+    const double phi = rng_.uniform(-kPi, kPi);
+    const double x = a * r * std::cos(phi);
+    const double y = b * r * std::sin(phi);
+    const Vec2 q = center + Vec2{axis.x * x - axis.y * y, axis.y * x + axis.x * y};
+    if (g.contains(q)) return q;
+  }
+  return std::nullopt;
+}
+
 Vec2 ClfRrtStar::sample() {
   const map::GridGeometry& g = local_->geometry();
   const Vec2 root = tree_.node(0).pose.position();
+  // Once a path exists, a sample on no cheaper path is drawn again from the
+  // informed set (when it has points in the map).
+  const auto informed_or = [&](Vec2 q) {
+    const std::optional<double> bound = informed_bound();
+    if (!bound || (q - root).norm() + (q - goal_).norm() <= *bound) return q;
+    return informed_sample().value_or(q);
+  };
   const double u = rng_.uniform01();
   Vec2 p;
   if (u < params_.goal_bias) {
@@ -75,6 +120,7 @@ Vec2 ClfRrtStar::sample() {
     }
     p = {rng_.normal(center.x, params_.gaussian_sigma),
          rng_.normal(center.y, params_.gaussian_sigma)};
+    p = informed_or(p);
   } else if (u < params_.goal_bias + params_.gaussian_probability + params_.route_probability &&
              !route_.empty()) {
     // Near a point drawn uniformly by length along the route.
@@ -95,6 +141,7 @@ Vec2 ClfRrtStar::sample() {
         std::atan2(d.y, d.x) + rng_.uniform(-params_.sector_half_angle, params_.sector_half_angle);
     const double radius = rng_.uniform(0.0, d.norm() + 1.0);
     p = root + radius * Vec2{std::cos(bearing), std::sin(bearing)};
+    p = informed_or(p);
   } else if (u < params_.goal_bias + params_.gaussian_probability + params_.route_probability +
                      params_.sector_probability + params_.mover_probability &&
              in_time()) {
@@ -125,6 +172,7 @@ Vec2 ClfRrtStar::sample() {
   } else {
     p = {rng_.uniform(g.origin.x, g.origin.x + g.size_x()),
          rng_.uniform(g.origin.y, g.origin.y + g.size_y())};
+    p = informed_or(p);
   }
   const double eps = 1e-6;
   return {std::clamp(p.x, g.origin.x + eps, g.origin.x + g.size_x() - eps),

@@ -269,11 +269,13 @@ TEST(Escape, AStartInCollisionStepsOutAlongTheClearance) {
 // between samples (the levels, checked below, still never move).
 TEST(Escape, NormalStartsGiveTheSameTreesAsBefore) {
   // Recorded with Steer's CLF alone (before the turn into the field of view
-  // and the reactive loop's shaping) and without the dynamic domain.
+  // and the reactive loop's shaping), without the dynamic domain and without
+  // informed sampling.
   PlannerParams recorded;
   recorded.turn_in_place = false;
   recorded.model_reactive = false;
   recorded.domain_radius = 0.0;
+  recorded.informed_sampling = false;
   struct Expected {
     Pose2 start;
     Vec2 goal;

@@ -669,6 +669,50 @@ TEST(Planner, GoldenPlanCostForSeed7) {
   EXPECT_NEAR(p.cost, 11.661112789715487, 1e-9);
 }
 
+// Informed sampling (PlannerParams::informed_sampling): once a path exists,
+// uniform, sector and Gaussian samples that could lie on no cheaper path are
+// drawn again in the ellipse of those that could. Round a box on a flat floor
+// (no terrain cost, so the ellipse is tight) the paths of 800 iterations are
+// shorter with it than without, the trees keep their invariants, and with
+// the lyapunov metric (no length bound) it changes nothing.
+TEST(Planner, InformedSamplingShortensThePathsOfABudget) {
+  const map::GridMap global = test::centred_floor(
+      [](Vec2 c) { return c.x > -0.3 && c.x < 0.3 && c.y > -0.6 && c.y < 0.6; });
+  const map::LocalMap local =
+      map::LocalMapBuilder(map::LocalMapParams{}).build(global, {0.0, 0.0, 0.0});
+  double sum[2] = {0.0, 0.0};
+  int shorter = 0;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    double cost[2] = {0.0, 0.0};
+    for (int informed = 0; informed < 2; ++informed) {
+      PlannerParams p;
+      p.informed_sampling = informed == 1;
+      ClfRrtStar planner(p, clf::ClfParams{}, RobotParams{});
+      ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {3.0, 0.0}, seed), PlanStatus::kReady);
+      const Plan plan = planner.solve(iterations(800));
+      ASSERT_EQ(plan.status, PlanStatus::kExact) << "seed " << seed;
+      EXPECT_FALSE(planner.check_invariants()) << *planner.check_invariants();
+      cost[informed] = plan.cost;
+    }
+    sum[0] += cost[0];
+    sum[1] += cost[1];
+    if (cost[1] < cost[0] - 1e-9) ++shorter;
+  }
+  EXPECT_LT(sum[1], sum[0]);
+  EXPECT_GE(shorter, 10) << "of 16";
+  std::uint64_t hashes[2] = {0, 0};
+  for (int informed = 0; informed < 2; ++informed) {
+    PlannerParams p;
+    p.metric = EdgeCostMetric::kLyapunov;
+    p.informed_sampling = informed == 1;
+    ClfRrtStar planner(p, clf::ClfParams{}, RobotParams{});
+    ASSERT_EQ(planner.reset(local, {-3.0, 0.0, 0.0}, {3.0, 0.0}, 3), PlanStatus::kReady);
+    (void)planner.solve(iterations(400));
+    hashes[informed] = planner.tree().hash();
+  }
+  EXPECT_EQ(hashes[0], hashes[1]);
+}
+
 // The clearance cost (PlannerParams::clearance_cost): round the wall and
 // the box the plans keep more room with it than without (8 seeds), the cost
 // is part of the map part of edge costs that the invariants recompute, and
