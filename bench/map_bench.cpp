@@ -35,6 +35,7 @@ void BM_LocalMapBuild(benchmark::State& state) {
   LocalMapParams params;
   params.side = static_cast<double>(state.range(0));
   params.glass_wall_cleanup = state.range(1) != 0;
+  params.incremental = false;  // random poses: every build a full one
   const LocalMapBuilder builder(params);
   LocalMap local;
   Rng rng(1);
@@ -119,6 +120,39 @@ void BM_LocalMapStage(benchmark::State& state) {
 BENCHMARK(BM_LocalMapStage)
     ->ArgsProduct({benchmark::CreateDenseRange(0, 4, 1), {0, 1}})
     ->ArgNames({"stage", "terrain"})
+    ->Unit(benchmark::kMicrosecond);
+
+/// One planning cycle's local map while the robot walks: 0.1 m further along a
+/// circle of radius 4 m around the world's middle each cycle (0.5 m/s at the
+/// paper's 5 Hz), into the same LocalMap, as PlanningCycle builds it; full
+/// builds (incremental:0) against the incremental one (incremental:1).
+void BM_LocalMapCycle(benchmark::State& state) {
+  const GridMap global = state.range(1) == 0 ? noisy_terrain() : outdoor_terrain();
+  const GridGeometry& gg = global.geometry();
+  const Vec2 middle = gg.center({gg.width / 2, gg.height / 2});
+  LocalMapParams params;
+  params.incremental = state.range(0) != 0;
+  const LocalMapBuilder builder(params);
+  LocalMap local;
+  double s = 0.0;
+  std::size_t kept = 0;
+  std::size_t builds = 0;
+  for (auto _ : state) {
+    s += 0.1;
+    const double a = s / 4.0;
+    builder.build(global, {middle.x + 4.0 * std::cos(a), middle.y + 4.0 * std::sin(a), a + 1.57},
+                  local);
+    kept += local.reused().smoothed;
+    ++builds;
+    benchmark::DoNotOptimize(local.cost().data());
+  }
+  state.counters["kept"] =
+      static_cast<double>(kept) /
+      (static_cast<double>(builds) * static_cast<double>(local.geometry().cell_count()));
+}
+BENCHMARK(BM_LocalMapCycle)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"incremental", "terrain"})
     ->Unit(benchmark::kMicrosecond);
 
 /// Every derived layer of a whole 30 m x 30 m world at 0.05 m (360k cells), as

@@ -31,7 +31,7 @@ clfnav_add_tests(core LINK clfnav::core TESTS angle random kinematics validate s
 clfnav_add_tests(clf LINK clfnav::clf TESTS clf claims rollout law_properties)
 clfnav_add_tests(sim LINK clfnav::sim TESTS alip)
 clfnav_add_tests(viz LINK clfnav::viz TESTS canvas)
-clfnav_add_tests(map LINK clfnav::map TESTS grid terrain raycast local_map segment)
+clfnav_add_tests(map LINK clfnav::map TESTS grid terrain raycast local_map incremental_map segment)
 clfnav_add_tests(worlds LINK clfnav::worlds TESTS worlds movers)
 clfnav_add_tests(global LINK clfnav::global TESTS memory cost_to_go)
 clfnav_add_tests(io LINK clfnav::io PNG::PNG TESTS formats)

@@ -1,11 +1,15 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 #include <clfnav/map/local_map.hpp>
 #include <clfnav/map/raycast.hpp>
+
+#include "terrain_region.hpp"
 
 namespace clfnav::map {
 
@@ -86,6 +90,58 @@ double default_robot_elevation(std::span<const float> smoothed, CellIndex robot,
   return static_cast<double>(*mid);
 }
 
+using detail::CellRect;
+
+/// [lo, hi) of the cells at least m from both ends of [0, n) in a crop and
+/// in the one before, shifted by d (cell x is the earlier crop's x + d).
+CellRect kept_rect(int n, int m, int dx, int dy) {
+  const int x0 = std::max(m, m - dx);
+  const int y0 = std::max(m, m - dy);
+  return {x0, y0, std::max(x0, std::min(n - m, n - m - dx)),
+          std::max(y0, std::min(n - m, n - m - dy))};
+}
+
+/// The strips of [0, n)^2 around @p keep: below, above, left and right of it.
+std::array<CellRect, 4> around(int n, const CellRect& keep) {
+  if (keep.empty()) return {CellRect{0, 0, n, n}, CellRect{}, CellRect{}, CellRect{}};
+  return {CellRect{0, 0, n, keep.y0}, CellRect{0, keep.y1, n, n},
+          CellRect{0, keep.y0, keep.x0, keep.y1}, CellRect{keep.x1, keep.y0, n, keep.y1}};
+}
+
+std::size_t area(const CellRect& r) {
+  return r.empty() ? 0
+                   : static_cast<std::size_t>(r.x1 - r.x0) * static_cast<std::size_t>(r.y1 - r.y0);
+}
+
+/// Copies the cells of @p r from @p from, the n x n crop shifted by (dx, dy).
+void copy_shifted(std::span<const float> from, int dx, int dy, std::span<float> to, int n,
+                  const CellRect& r) {
+  if (r.empty()) return;
+  const auto at = [n](int x, int y) {
+    return static_cast<std::ptrdiff_t>(y) * n + static_cast<std::ptrdiff_t>(x);
+  };
+  for (int y = r.y0; y < r.y1; ++y) {
+    std::copy_n(from.begin() + at(r.x0 + dx, y + dy), r.x1 - r.x0, to.begin() + at(r.x0, y));
+  }
+}
+
+/// Whether the cells two n x n crops shifted by (dx, dy) share hold the same bits.
+bool same_shared_cells(std::span<const float> before, std::span<const float> now, int n, int dx,
+                       int dy) {
+  const int x0 = std::max(0, -dx);
+  const int x1 = std::min(n, n - dx);
+  const int y0 = std::max(0, -dy);
+  const int y1 = std::min(n, n - dy);
+  if (x0 >= x1 || y0 >= y1) return false;
+  const auto bytes = static_cast<std::size_t>(x1 - x0) * sizeof(float);
+  for (int y = y0; y < y1; ++y) {
+    const float* a = now.data() + static_cast<std::ptrdiff_t>(y) * n + x0;
+    const float* b = before.data() + static_cast<std::ptrdiff_t>(y + dy) * n + x0 + dx;
+    if (std::memcmp(a, b, bytes) != 0) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap& out,
@@ -106,6 +162,23 @@ void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap
   const int n = std::max(1, static_cast<int>(std::lround(params_.side / gg.resolution)));
   const CellIndex robot_global = gg.cell_of(pose_W.position());
   const CellIndex first{robot_global.x - n / 2, robot_global.y - n / 2};
+  const TerrainParams& tp = params_.terrain;
+  // The previous build, when it is of the same source grid, size and
+  // smoothing, may lend its smoothed elevation and slope (see below).
+  const LocalMap::Source& before = out.source_;
+  const bool may_keep = params_.incremental && before.valid && before.origin == gg.origin &&
+                        before.resolution == gg.resolution && out.geometry_.width == n &&
+                        out.geometry_.height == n &&
+                        before.smoothing_radius == tp.smoothing_radius &&
+                        before.min_known_fraction == tp.min_known_fraction;
+  const int dx = first.x - before.first.x;
+  const int dy = first.y - before.first.y;
+  out.source_ = {};
+  if (may_keep) {
+    out.raw_.swap(out.previous_raw_);
+    out.smoothed_.swap(out.previous_smoothed_);
+    out.slope_.swap(out.previous_slope_);
+  }
   GridGeometry& g = out.geometry_;
   g.resolution = gg.resolution;
   g.width = n;
@@ -163,8 +236,26 @@ void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap
     // The cell under its centre, however coarse the grid.
     if (const auto c = g.cell_at(d.center)) out.explicit_[g.linear(*c)] = 1.0f;
   }
-  const TerrainParams& tp = params_.terrain;
-  classify_terrain(g, out.raw_, out.explicit_, tp, out.smoothed_, out.slope_, out.classes_);
+  // Smoothed elevation and slope (classify_terrain's first two stages). Away
+  // from the crop's border a cell's values depend only on the raw cells
+  // around it (terrain_region.hpp): those the previous crop had away from its
+  // border too are kept when the raw cells the crops share are unchanged.
+  CellRect keep_smoothed;
+  CellRect keep_slope;
+  if (may_keep && same_shared_cells(out.previous_raw_, out.raw_, n, dx, dy)) {
+    const int k = detail::smoothing_cells(tp.smoothing_radius, g.resolution);
+    keep_smoothed = kept_rect(n, k, dx, dy);
+    keep_slope = kept_rect(n, k + detail::slope_cells(tp.smoothing_radius, g.resolution), dx, dy);
+    copy_shifted(out.previous_smoothed_, dx, dy, out.smoothed_, n, keep_smoothed);
+    copy_shifted(out.previous_slope_, dx, dy, out.slope_, n, keep_slope);
+  }
+  const std::array<CellRect, 4> smooth_rest = around(n, keep_smoothed);
+  detail::smooth_elevation_in(g, out.raw_, tp.smoothing_radius, tp.min_known_fraction,
+                              out.smoothed_, smooth_rest);
+  const std::array<CellRect, 4> slope_rest = around(n, keep_slope);
+  detail::compute_slope_in(g, out.smoothed_, tp.smoothing_radius, out.slope_, slope_rest);
+  out.reused_ = {area(keep_smoothed), area(keep_slope)};
+  classify_cells(g, out.raw_, out.smoothed_, out.slope_, out.explicit_, tp, out.classes_);
   for (int y = 0; y < n; ++y) {
     const auto row = out.classes_.begin() + static_cast<std::ptrdiff_t>(g.linear({0, y}));
     if (y < y0 || y >= y1) {
@@ -179,6 +270,7 @@ void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap
   clearance_transform(g, out.classes_, out.clearance_);
   out.z_robot_ = z_robot ? *z_robot : default_robot_elevation(out.smoothed_, robot_local, g);
   traversability_cost(g, out.smoothed_, out.slope_, out.classes_, tp, out.cost_);
+  out.source_ = {true, gg.origin, gg.resolution, first, tp.smoothing_radius, tp.min_known_fraction};
 }
 
 LocalMap LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W,

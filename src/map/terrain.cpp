@@ -6,6 +6,8 @@
 
 #include <clfnav/map/terrain.hpp>
 
+#include "terrain_region.hpp"
+
 namespace clfnav::map {
 
 ValidationError TerrainParams::validate() const {
@@ -30,95 +32,169 @@ std::string_view to_string(CellClass c) noexcept {
   return "invalid";
 }
 
-void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double radius,
-                      double min_known_fraction, std::span<float> out) {
+namespace detail {
+
+int smoothing_cells(double radius, double resolution) noexcept {
+  return static_cast<int>(std::floor(radius / resolution + 1e-9));
+}
+
+int slope_cells(double half_baseline, double resolution) noexcept {
+  return std::max(1, static_cast<int>(std::floor(half_baseline / resolution + 1e-9)));
+}
+
+void smooth_elevation_in(const GridGeometry& g, std::span<const float> raw, double radius,
+                         double min_known_fraction, std::span<float> out,
+                         std::span<const CellRect> rects) {
   const int w = g.width;
   const int h = g.height;
-  const int k = static_cast<int>(std::floor(radius / g.resolution + 1e-9));
+  const int k = smoothing_cells(radius, g.resolution);
   // Half-width in x of the disc's row at each dy.
   std::vector<int> half_width(static_cast<std::size_t>(2 * k + 1));
   for (int dy = -k; dy <= k; ++dy) {
     half_width[static_cast<std::size_t>(dy + k)] =
         static_cast<int>(std::floor(std::sqrt(static_cast<double>(k * k - dy * dy)) + 1e-9));
   }
-  // Prefix sums of known values and of known counts along each row, so that
-  // every row segment of the disc costs O(1): O(cells x (2k + 1)) in all.
-  // Scratch kept between calls (one set per thread): a fresh allocation of
-  // this size costs its page faults on every local map. The loops work on
-  // plain pointers into it, taken once.
+  // A cell's sum adds, for dy = -k..k in order, the sum of its disc's row
+  // segment of half-width hw, S_hw(x) = (S_hw-1(x) + v[x - hw]) + v[x + hw]
+  // with S_0(x) = v[x] (terms beyond the grid's edge left out): a fixed order
+  // over the cells around it, so that away from the edges the value does not
+  // depend on where the grid begins (differences of prefix sums along the
+  // rows would: they round with what lies before). Each row's S_hw are
+  // computed once, then added up the column. Scratch kept between calls (one
+  // set per thread: a fresh allocation of this size costs its page faults on
+  // every local map).
   struct Scratch {
-    std::vector<double> sum, acc_sum;
-    std::vector<int> known, acc_known, acc_total;
+    std::vector<double> value, seg;
+    std::vector<int> known, seg_known, total;
+    std::vector<double> acc_sum;
+    std::vector<int> acc_known, acc_total;
   };
   thread_local Scratch scratch;
-  const std::size_t stride = static_cast<std::size_t>(w) + 1;
-  scratch.sum.resize(stride * static_cast<std::size_t>(h));
-  scratch.known.resize(stride * static_cast<std::size_t>(h));
-  scratch.acc_sum.resize(static_cast<std::size_t>(w));
-  scratch.acc_known.resize(static_cast<std::size_t>(w));
-  scratch.acc_total.resize(static_cast<std::size_t>(w));
-  double* const sum = scratch.sum.data();
+  const auto cells = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const auto wn = static_cast<std::size_t>(w);
+  scratch.value.resize(cells);
+  scratch.known.resize(cells);
+  double* const value = scratch.value.data();
   int* const known = scratch.known.data();
-  double* const a_sum = scratch.acc_sum.data();
-  int* const a_known = scratch.acc_known.data();
-  int* const a_total = scratch.acc_total.data();
-  for (int y = 0; y < h; ++y) {
-    const float* row = raw.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
-    double* s_row = sum + static_cast<std::size_t>(y) * stride;
-    int* k_row = known + static_cast<std::size_t>(y) * stride;
-    double s_acc = 0.0;
-    int k_acc = 0;
-    s_row[0] = 0.0;
-    k_row[0] = 0;
-    for (int x = 0; x < w; ++x) {
-      const bool is_known = !std::isnan(row[x]);
-      s_acc += is_known ? static_cast<double>(row[x]) : 0.0;
-      k_acc += is_known ? 1 : 0;
-      s_row[x + 1] = s_acc;
-      k_row[x + 1] = k_acc;
-    }
-  }
-  // Row by row, each row segment of the disc is added to every cell at once;
-  // away from the borders the segment needs no clamping and the loop
-  // vectorises. The sums run over dy in the same order as cell by cell.
-  for (int y = 0; y < h; ++y) {
-    std::fill(a_sum, a_sum + w, 0.0);
-    std::fill(a_known, a_known + w, 0);
-    std::fill(a_total, a_total + w, 0);
-    const int dy0 = std::max(-k, -y);
-    const int dy1 = std::min(k, h - 1 - y);
-    for (int dy = dy0; dy <= dy1; ++dy) {
-      const int hw = half_width[static_cast<std::size_t>(dy + k)];
-      const double* s_row = sum + static_cast<std::size_t>(y + dy) * stride;
-      const int* k_row = known + static_cast<std::size_t>(y + dy) * stride;
-      const auto clamped = [&](int x) {
-        const int x0 = std::max(x - hw, 0);
-        const int x1 = std::min(x + hw, w - 1) + 1;
-        a_sum[x] += s_row[x1] - s_row[x0];
-        a_known[x] += k_row[x1] - k_row[x0];
-        a_total[x] += x1 - x0;
-      };
-      const int lo = std::min(hw, w);
-      const int hi = std::max(w - hw, lo);
-      for (int x = 0; x < lo; ++x) clamped(x);
-      const int span = 2 * hw + 1;
-      for (int x = lo; x < hi; ++x) {
-        a_sum[x] += s_row[x + hw + 1] - s_row[x - hw];
-        a_known[x] += k_row[x + hw + 1] - k_row[x - hw];
-        a_total[x] += span;
+  for (const CellRect& rect : rects) {
+    const int xa = std::max(rect.x0, 0);
+    const int xb = std::min(rect.x1, w);
+    const int ya = std::max(rect.y0, 0);
+    const int yb = std::min(rect.y1, h);
+    if (xa >= xb || ya >= yb) continue;
+    // S_hw of rows [r0, r1), columns [xa, xb), one plane per half-width
+    // (plane 0 unused: S_0 is the row): plane hw, row r, column x at
+    // hw * plane + (r - r0) * cols + x - xa.
+    const int r0 = std::max(ya - k, 0);
+    const int r1 = std::min(yb + k, h);
+    const auto cols = static_cast<std::size_t>(xb - xa);
+    const auto plane = static_cast<std::size_t>(r1 - r0) * cols;
+    const auto planes = static_cast<std::size_t>(k + 1);
+    // The known values (unknown ones as 0) and the known flags as numbers,
+    // of the cells the rectangle's discs reach.
+    const int ca = std::max(xa - k, 0);
+    const int cb = std::min(xb + k, w);
+    for (int r = r0; r < r1; ++r) {
+      const std::size_t row = static_cast<std::size_t>(r) * wn;
+      for (int x = ca; x < cb; ++x) {
+        const float e = raw[row + static_cast<std::size_t>(x)];
+        const bool is_known = !std::isnan(e);
+        value[row + static_cast<std::size_t>(x)] = is_known ? static_cast<double>(e) : 0.0;
+        known[row + static_cast<std::size_t>(x)] = is_known ? 1 : 0;
       }
-      for (int x = hi; x < w; ++x) clamped(x);
     }
-    float* out_row = out.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
-    for (int x = 0; x < w; ++x) {
-      // Branch-free (the mean of no value is computed and discarded).
-      const int enough =
-          static_cast<int>(a_known[x] > 0) &
-          static_cast<int>(static_cast<double>(a_known[x]) >= min_known_fraction * a_total[x]);
-      const auto mean = static_cast<float>(a_sum[x] / a_known[x]);
-      out_row[x] = enough != 0 ? mean : std::numeric_limits<float>::quiet_NaN();
+    scratch.seg.resize(plane * planes);
+    scratch.seg_known.resize(plane * planes);
+    scratch.total.resize(cols * planes);
+    for (int hw = 0; hw <= k; ++hw) {
+      int* total = scratch.total.data() + static_cast<std::size_t>(hw) * cols;
+      for (int x = xa; x < xb; ++x) {
+        total[x - xa] = std::min(x + hw, w - 1) - std::max(x - hw, 0) + 1;
+      }
+    }
+    for (int r = r0; r < r1; ++r) {
+      const double* v = value + static_cast<std::size_t>(r) * wn;
+      const int* kn = known + static_cast<std::size_t>(r) * wn;
+      const std::size_t row = static_cast<std::size_t>(r - r0) * cols;
+      for (int hw = 1; hw <= k; ++hw) {
+        // S_0 is the row itself.
+        const std::size_t at = static_cast<std::size_t>(hw) * plane + row;
+        const double* prev = hw == 1 ? v + xa : scratch.seg.data() + (at - plane);
+        const int* prev_known = hw == 1 ? kn + xa : scratch.seg_known.data() + (at - plane);
+        double* seg = scratch.seg.data() + at;
+        int* seg_known = scratch.seg_known.data() + at;
+        // Both terms inside the row for x in [lo, hi): there the loop
+        // vectorises; at the ends the missing terms are left out.
+        const int lo = std::clamp(hw, xa, xb);
+        const int hi = std::clamp(w - hw, lo, xb);
+        const auto edge = [&](int x) {
+          const std::size_t i = static_cast<std::size_t>(x - xa);
+          double sum = prev[i];
+          int c = prev_known[i];
+          if (x - hw >= 0) {
+            sum += v[x - hw];
+            c += kn[x - hw];
+          }
+          if (x + hw < w) {
+            sum += v[x + hw];
+            c += kn[x + hw];
+          }
+          seg[i] = sum;
+          seg_known[i] = c;
+        };
+        for (int x = xa; x < lo; ++x) edge(x);
+        for (int x = lo; x < hi; ++x) {
+          const std::size_t i = static_cast<std::size_t>(x - xa);
+          seg[i] = (prev[i] + v[x - hw]) + v[x + hw];
+          seg_known[i] = prev_known[i] + kn[x - hw] + kn[x + hw];
+        }
+        for (int x = hi; x < xb; ++x) edge(x);
+      }
+    }
+    scratch.acc_sum.resize(cols);
+    scratch.acc_known.resize(cols);
+    scratch.acc_total.resize(cols);
+    double* const a_sum = scratch.acc_sum.data();
+    int* const a_known = scratch.acc_known.data();
+    int* const a_total = scratch.acc_total.data();
+    for (int y = ya; y < yb; ++y) {
+      std::fill(a_sum, a_sum + cols, 0.0);
+      std::fill(a_known, a_known + cols, 0);
+      std::fill(a_total, a_total + cols, 0);
+      for (int dy = std::max(-k, -y); dy <= std::min(k, h - 1 - y); ++dy) {
+        const int hw = half_width[static_cast<std::size_t>(dy + k)];
+        const std::size_t at =
+            static_cast<std::size_t>(hw) * plane + static_cast<std::size_t>(y + dy - r0) * cols;
+        const std::size_t own =
+            static_cast<std::size_t>(y + dy) * wn + static_cast<std::size_t>(xa);
+        const double* seg = hw == 0 ? value + own : scratch.seg.data() + at;
+        const int* seg_known = hw == 0 ? known + own : scratch.seg_known.data() + at;
+        const int* total = scratch.total.data() + static_cast<std::size_t>(hw) * cols;
+        for (std::size_t i = 0; i < cols; ++i) {
+          a_sum[i] += seg[i];
+          a_known[i] += seg_known[i];
+          a_total[i] += total[i];
+        }
+      }
+      float* out_row = out.data() + static_cast<std::size_t>(y) * wn + xa;
+      for (std::size_t i = 0; i < cols; ++i) {
+        // Branch-free (the mean of no value is computed and discarded).
+        const int enough =
+            static_cast<int>(a_known[i] > 0) &
+            static_cast<int>(static_cast<double>(a_known[i]) >= min_known_fraction * a_total[i]);
+        const auto mean = static_cast<float>(a_sum[i] / a_known[i]);
+        out_row[i] = enough != 0 ? mean : std::numeric_limits<float>::quiet_NaN();
+      }
     }
   }
+}
+
+}  // namespace detail
+
+void smooth_elevation(const GridGeometry& g, std::span<const float> raw, double radius,
+                      double min_known_fraction, std::span<float> out) {
+  const detail::CellRect all{0, 0, g.width, g.height};
+  detail::smooth_elevation_in(g, raw, radius, min_known_fraction, out, {&all, 1});
 }
 
 namespace {
@@ -142,33 +218,47 @@ inline float slope_of(float left, float c, float right, float down, float up, do
 }
 }  // namespace
 
-void compute_slope(const GridGeometry& g, std::span<const float> e, double half_baseline,
-                   std::span<float> out) {
+namespace detail {
+
+void compute_slope_in(const GridGeometry& g, std::span<const float> e, double half_baseline,
+                      std::span<float> out, std::span<const CellRect> rects) {
   const int w = g.width;
   const int h = g.height;
-  const int k = std::max(1, static_cast<int>(std::floor(half_baseline / g.resolution + 1e-9)));
+  const int k = slope_cells(half_baseline, g.resolution);
   const double inv_span = 1.0 / (k * g.resolution);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const auto wn = static_cast<std::size_t>(w);
   // Rows k above or below the map read as unknown.
   const std::vector<float> unknown_row(wn, nan);
-  const int inner_lo = std::min(k, w);
-  const int inner_hi = std::max(w - k, inner_lo);
-  for (int y = 0; y < h; ++y) {
-    const float* r = e.data() + static_cast<std::size_t>(y) * wn;
-    const float* down = y - k >= 0 ? r - static_cast<std::ptrdiff_t>(k) * w : unknown_row.data();
-    const float* up = y + k < h ? r + static_cast<std::ptrdiff_t>(k) * w : unknown_row.data();
-    float* o = out.data() + static_cast<std::size_t>(y) * wn;
-    const auto edge = [&](int x) {
-      const float left = x - k >= 0 ? r[x - k] : nan;
-      const float right = x + k < w ? r[x + k] : nan;
-      o[x] = slope_of(left, r[x], right, down[x], up[x], inv_span);
-    };
-    for (int x = 0; x < inner_lo; ++x) edge(x);
-    for (int x = inner_lo; x < inner_hi; ++x)
-      o[x] = slope_of(r[x - k], r[x], r[x + k], down[x], up[x], inv_span);
-    for (int x = inner_hi; x < w; ++x) edge(x);
+  for (const CellRect& rect : rects) {
+    const int xa = std::max(rect.x0, 0);
+    const int xb = std::min(rect.x1, w);
+    const int inner_lo = std::clamp(k, xa, std::max(xa, xb));
+    const int inner_hi = std::clamp(w - k, inner_lo, std::max(inner_lo, xb));
+    for (int y = std::max(rect.y0, 0); y < std::min(rect.y1, h); ++y) {
+      const float* r = e.data() + static_cast<std::size_t>(y) * wn;
+      const float* down = y - k >= 0 ? r - static_cast<std::ptrdiff_t>(k) * w : unknown_row.data();
+      const float* up = y + k < h ? r + static_cast<std::ptrdiff_t>(k) * w : unknown_row.data();
+      float* o = out.data() + static_cast<std::size_t>(y) * wn;
+      const auto edge = [&](int x) {
+        const float left = x - k >= 0 ? r[x - k] : nan;
+        const float right = x + k < w ? r[x + k] : nan;
+        o[x] = slope_of(left, r[x], right, down[x], up[x], inv_span);
+      };
+      for (int x = xa; x < inner_lo; ++x) edge(x);
+      for (int x = inner_lo; x < inner_hi; ++x)
+        o[x] = slope_of(r[x - k], r[x], r[x + k], down[x], up[x], inv_span);
+      for (int x = inner_hi; x < xb; ++x) edge(x);
+    }
   }
+}
+
+}  // namespace detail
+
+void compute_slope(const GridGeometry& g, std::span<const float> e, double half_baseline,
+                   std::span<float> out) {
+  const detail::CellRect all{0, 0, g.width, g.height};
+  detail::compute_slope_in(g, e, half_baseline, out, {&all, 1});
 }
 
 namespace {

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -58,6 +60,50 @@ TEST(Smoothing, MatchesNaiveDiscAverage) {
         ASSERT_TRUE(std::isnan(out[i])) << "trial " << trial << " cell " << i;
       } else {
         ASSERT_NEAR(out[i], expected[i], 1e-5) << "trial " << trial << " cell " << i;
+      }
+    }
+  }
+}
+
+// What the incremental local map relies on: away from the border (k cells,
+// k = floor(radius / resolution)), a smoothed value is a function of the cells
+// around it, bit for bit, wherever the grid was cropped; so is the slope
+// k + max(1, k) cells in.
+TEST(Smoothing, InnerValuesDoNotDependOnWhereTheGridBegins) {
+  Rng rng(52);
+  for (int trial = 0; trial < 10; ++trial) {
+    const GridGeometry big{0.05, {0, 0}, 60, 50};
+    std::vector<float> raw(big.cell_count());
+    for (float& v : raw) v = rng.bernoulli(0.2) ? kNan : static_cast<float>(rng.uniform(-3, 3));
+    const double radius = rng.uniform(0.0, 0.3);
+    const int x0 = 1 + trial;
+    const int y0 = 2 + trial / 2;
+    const GridGeometry crop{0.05, {0, 0}, 37, 31};
+    std::vector<float> crop_raw(crop.cell_count());
+    for (int y = 0; y < crop.height; ++y) {
+      for (int x = 0; x < crop.width; ++x) {
+        crop_raw[crop.linear({x, y})] = raw[big.linear({x0 + x, y0 + y})];
+      }
+    }
+    std::vector<float> s_big(big.cell_count()), s_crop(crop.cell_count());
+    std::vector<float> g_big(big.cell_count()), g_crop(crop.cell_count());
+    smooth_elevation(big, raw, radius, 0.5, s_big);
+    smooth_elevation(crop, crop_raw, radius, 0.5, s_crop);
+    compute_slope(big, s_big, radius, g_big);
+    compute_slope(crop, s_crop, radius, g_crop);
+    const int k = static_cast<int>(std::floor(radius / 0.05 + 1e-9));
+    const int m = k + std::max(1, k);
+    for (int y = k; y < crop.height - k; ++y) {
+      for (int x = k; x < crop.width - k; ++x) {
+        const float a = s_crop[crop.linear({x, y})];
+        const float b = s_big[big.linear({x0 + x, y0 + y})];
+        ASSERT_TRUE(std::memcmp(&a, &b, sizeof a) == 0)
+            << "trial " << trial << " " << x << "," << y;
+        if (x < m || y < m || x >= crop.width - m || y >= crop.height - m) continue;
+        const float c = g_crop[crop.linear({x, y})];
+        const float d = g_big[big.linear({x0 + x, y0 + y})];
+        ASSERT_TRUE(std::memcmp(&c, &d, sizeof c) == 0)
+            << "trial " << trial << " " << x << "," << y;
       }
     }
   }

@@ -26,6 +26,11 @@ struct LocalMapParams {
   /// coarsened (see coarsen()) by coarsening_factor() before cropping. 0: a
   /// third of the robot's footprint radius (resolved by the system).
   double cell_size{0.0};
+  /// A build into a LocalMap that holds the previous build keeps the smoothed
+  /// elevation and slope of the cells the two crops share (when the shared
+  /// raw cells are bit-identical), computing only the rest: the layers are
+  /// bit-identical to a fresh build either way.
+  bool incremental{true};
   TerrainParams terrain;
 
   static constexpr std::string_view kSection = "map";
@@ -38,6 +43,9 @@ struct LocalMapParams {
     v.number("cell_size", p.cell_size, "m", closed(0, 1),
              "a world with finer cells is coarsened by floor(cell_size / resolution) (blocked or "
              "unknown when any merged cell is; 0: footprint_radius / 3)");
+    v.boolean("incremental", p.incremental,
+              "keep the smoothed elevation and slope of the cells an overlapping previous crop "
+              "shares (bit-identical to a full build; off: every build is a full one)");
     TerrainParams::fields(p.terrain, v);
   }
 
@@ -112,8 +120,27 @@ class LocalMap {
   /// kClass, kClearance, kCost), for drawing and export.
   [[nodiscard]] GridMap to_grid_map() const;
 
+  /// What the last build kept from the one before it (LocalMapParams::incremental).
+  struct Reused {
+    std::size_t smoothed{0};  ///< cells whose smoothed elevation was kept.
+    std::size_t slope{0};     ///< cells whose slope was kept.
+  };
+  [[nodiscard]] Reused reused() const noexcept { return reused_; }
+
  private:
   friend class LocalMapBuilder;
+  /// Where the layers came from, so that the next build can tell what it may keep.
+  struct Source {
+    bool valid{false};
+    Vec2 origin;  ///< of the source grid.
+    double resolution{0.0};
+    CellIndex first;  ///< the source cell of local cell (0, 0).
+    double smoothing_radius{0.0};
+    double min_known_fraction{0.0};
+  };
+  Source source_;
+  Reused reused_;
+  std::vector<float> previous_raw_, previous_smoothed_, previous_slope_;
   /// The exact test of is_free(): no blocked square within @p radius.
   [[nodiscard]] bool disc_clear_of_blocked_squares(Vec2 p_W, double radius) const noexcept;
   GridGeometry geometry_;
