@@ -165,10 +165,12 @@ void LocalMapBuilder::build(const GridMap& global, const Pose2& pose_W, LocalMap
   const TerrainParams& tp = params_.terrain;
   // The previous build, when it is of the same source grid, size and
   // smoothing, may lend its smoothed elevation and slope (see below).
-  const LocalMap::Source& before = out.source_;
+  const LocalMap::Source before = out.source_;
+  const std::size_t cells_n = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
   const bool may_keep = params_.incremental && before.valid && before.origin == gg.origin &&
-                        before.resolution == gg.resolution && out.geometry_.width == n &&
-                        out.geometry_.height == n &&
+                        out.raw_.size() == cells_n && out.smoothed_.size() == cells_n &&
+                        out.slope_.size() == cells_n && before.resolution == gg.resolution &&
+                        out.geometry_.width == n && out.geometry_.height == n &&
                         before.smoothing_radius == tp.smoothing_radius &&
                         before.min_known_fraction == tp.min_known_fraction;
   const int dx = first.x - before.first.x;

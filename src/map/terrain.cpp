@@ -76,15 +76,23 @@ void smooth_elevation_in(const GridGeometry& g, std::span<const float> raw, doub
   scratch.known.resize(cells);
   double* const value = scratch.value.data();
   int* const known = scratch.known.data();
+  // Bands of at most kBand rows, so that the scratch of the segment sums
+  // stays small on a large grid.
+  constexpr int kBand = 64;
+  std::vector<CellRect> bands;
   for (const CellRect& rect : rects) {
+    for (int y = std::max(rect.y0, 0); y < std::min(rect.y1, h); y += kBand)
+      bands.push_back({rect.x0, y, rect.x1, std::min({y + kBand, rect.y1, h})});
+  }
+  for (const CellRect& rect : bands) {
     const int xa = std::max(rect.x0, 0);
     const int xb = std::min(rect.x1, w);
-    const int ya = std::max(rect.y0, 0);
-    const int yb = std::min(rect.y1, h);
+    const int ya = rect.y0;
+    const int yb = rect.y1;
     if (xa >= xb || ya >= yb) continue;
-    // S_hw of rows [r0, r1), columns [xa, xb), one plane per half-width
-    // (plane 0 unused: S_0 is the row): plane hw, row r, column x at
-    // hw * plane + (r - r0) * cols + x - xa.
+    // S_hw for hw = 1..k of rows [r0, r1), columns [xa, xb), one plane per
+    // half-width (S_0 is the row itself): plane hw, row r, column x at
+    // (hw - 1) * plane + (r - r0) * cols + x - xa.
     const int r0 = std::max(ya - k, 0);
     const int r1 = std::min(yb + k, h);
     const auto cols = static_cast<std::size_t>(xb - xa);
@@ -103,8 +111,8 @@ void smooth_elevation_in(const GridGeometry& g, std::span<const float> raw, doub
         known[row + static_cast<std::size_t>(x)] = is_known ? 1 : 0;
       }
     }
-    scratch.seg.resize(plane * planes);
-    scratch.seg_known.resize(plane * planes);
+    scratch.seg.resize(plane * static_cast<std::size_t>(std::max(k, 1)));
+    scratch.seg_known.resize(plane * static_cast<std::size_t>(std::max(k, 1)));
     scratch.total.resize(cols * planes);
     for (int hw = 0; hw <= k; ++hw) {
       int* total = scratch.total.data() + static_cast<std::size_t>(hw) * cols;
@@ -118,7 +126,7 @@ void smooth_elevation_in(const GridGeometry& g, std::span<const float> raw, doub
       const std::size_t row = static_cast<std::size_t>(r - r0) * cols;
       for (int hw = 1; hw <= k; ++hw) {
         // S_0 is the row itself.
-        const std::size_t at = static_cast<std::size_t>(hw) * plane + row;
+        const std::size_t at = static_cast<std::size_t>(hw - 1) * plane + row;
         const double* prev = hw == 1 ? v + xa : scratch.seg.data() + (at - plane);
         const int* prev_known = hw == 1 ? kn + xa : scratch.seg_known.data() + (at - plane);
         double* seg = scratch.seg.data() + at;
@@ -163,8 +171,9 @@ void smooth_elevation_in(const GridGeometry& g, std::span<const float> raw, doub
       std::fill(a_total, a_total + cols, 0);
       for (int dy = std::max(-k, -y); dy <= std::min(k, h - 1 - y); ++dy) {
         const int hw = half_width[static_cast<std::size_t>(dy + k)];
-        const std::size_t at =
-            static_cast<std::size_t>(hw) * plane + static_cast<std::size_t>(y + dy - r0) * cols;
+        const std::size_t at = hw == 0 ? 0
+                                       : static_cast<std::size_t>(hw - 1) * plane +
+                                             static_cast<std::size_t>(y + dy - r0) * cols;
         const std::size_t own =
             static_cast<std::size_t>(y + dy) * wn + static_cast<std::size_t>(xa);
         const double* seg = hw == 0 ? value + own : scratch.seg.data() + at;

@@ -8,6 +8,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -75,22 +76,32 @@ void expect_identical(const LocalMap& a, const LocalMap& b, const std::string& w
   EXPECT_EQ(a.robot_elevation(), b.robot_elevation()) << where;
 }
 
-LocalMapParams params(bool incremental, bool glass) {
+LocalMapParams params(bool incremental, bool glass, double radius = 0.1,
+                      double min_known_fraction = 0.2) {
   LocalMapParams p;
   p.side = 4.0;
   p.glass_wall_cleanup = glass;
   p.incremental = incremental;
+  p.terrain.smoothing_radius = radius;
+  p.terrain.min_known_fraction = min_known_fraction;
   return p;
 }
 
 TEST(IncrementalLocalMap, RandomWalksGiveTheLayersOfAFullBuild) {
   std::size_t kept = 0;
   std::size_t builds = 0;
+  // Smoothing radii of 0, 1, 2 and 5 cells (the slope's half baseline is
+  // max(1, k) cells), with several known fractions.
+  const double radii[] = {0.0, 0.03, 0.1, 0.27};
+  const double fractions[] = {0.2, 0.6, 0.2, 0.9};
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const GridMap world = rough_world(seed);
+    GridMap world = rough_world(seed);
+    const LayerId elevation = world.layer_id(layers::kElevation);
     const bool glass = seed % 2 == 0;
-    const LocalMapBuilder incremental(params(true, glass));
-    const LocalMapBuilder full(params(false, glass));
+    const double radius = radii[seed - 1];
+    const double fraction = fractions[seed - 1];
+    const LocalMapBuilder incremental(params(true, glass, radius, fraction));
+    const LocalMapBuilder full(params(false, glass, radius, fraction));
     Rng rng(100 + seed);
     LocalMap walked;   // built cycle after cycle, like PlanningCycle's
     LocalMap control;  // rebuilt from nothing
@@ -119,6 +130,17 @@ TEST(IncrementalLocalMap, RandomWalksGiveTheLayersOfAFullBuild) {
       EXPECT_EQ(control.reused().smoothed, 0u) << "incremental = false keeps nothing";
       kept += walked.reused().smoothed;
       ++builds;
+      // Sometimes the world changes near the crop's border between cycles
+      // (a map update where the next crop shares cells with this one).
+      if (rng.bernoulli(0.15)) {
+        const int n = walked.geometry().width;
+        const int edge = static_cast<int>(rng.uniform(0, 3));
+        const int along = static_cast<int>(rng.uniform(0, n));
+        const CellIndex local =
+            rng.bernoulli(0.5) ? CellIndex{edge, along} : CellIndex{along, n - 1 - edge};
+        const CellIndex cell = world.geometry().cell_of(walked.geometry().center(local));
+        if (world.geometry().contains(cell)) world.at(elevation, cell) += 0.05f;
+      }
     }
   }
   // Most cycles are short steps: most cells were kept, not recomputed.
@@ -178,6 +200,13 @@ TEST(IncrementalLocalMap, ChangedCellsOrParametersMeanAFullBuild) {
   builder.build(moved, {0.6, 0.5, 0.0}, local);
   EXPECT_EQ(local.reused().smoothed, 0u);
   expect_identical(local, control.build(moved, {0.6, 0.5, 0.0}), "moved grid");
+  // A LocalMap whose buffers were moved away keeps nothing.
+  builder.build(world, {0.6, 0.5, 0.0}, local);
+  const LocalMap taken = std::move(local);
+  builder.build(world, {0.65, 0.5, 0.0}, local);  // NOLINT(bugprone-use-after-move): reused
+  EXPECT_EQ(local.reused().smoothed, 0u);
+  expect_identical(local, control.build(world, {0.65, 0.5, 0.0}), "moved-from map");
+  EXPECT_FALSE(taken.empty());
 }
 
 }  // namespace

@@ -713,6 +713,43 @@ TEST(Planner, InformedSamplingShortensThePathsOfABudget) {
   EXPECT_EQ(hashes[0], hashes[1]);
 }
 
+// What the informed set rests on: with the arc_length metric a node's path
+// from the root is no longer than its cost. (A turn into the field of view is
+// charged its time at max_forward_speed; in principle a ramp blend of the held
+// command could walk up to hypot(max_forward, max_lateral), 4 % faster with
+// the defaults, which this would catch.) Every node of trees grown from starts
+// that face away from the goal (so that they turn first), on a map with a box
+// and terrain cost; seeded random starts.
+TEST(Planner, EveryPathIsAtMostItsCost) {
+  const map::GridMap global = scene();
+  const map::LocalMap local = map::LocalMapBuilder(map::LocalMapParams{}).build(global, {});
+  const RobotParams robot;
+  Rng rng(404);
+  std::size_t checked = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    PlannerParams p;
+    p.lateral_weight = trial % 2 == 0 ? 1.0 : 2.0;
+    p.k_t = trial % 3 == 0 ? 0.0 : 1.0;
+    ClfRrtStar planner(p, clf::ClfParams{}, robot);
+    const Pose2 start{rng.uniform(-3.0, -2.0), rng.uniform(-1.0, 1.0), rng.uniform(1.5, 4.7)};
+    ASSERT_EQ(planner.reset(local, start, {3.0, rng.uniform(-1.0, 1.0)}, 10 + trial),
+              PlanStatus::kReady);
+    (void)planner.solve(iterations(300));
+    const Tree& tree = planner.tree();
+    for (NodeId id = 1; id < static_cast<NodeId>(tree.size()); ++id) {
+      double length = 0.0;
+      for (NodeId n : tree.path_to(id)) {
+        const auto edge = tree.edge(n);
+        for (std::size_t i = 1; i < edge.size(); ++i)
+          length += (edge[i].position() - edge[i - 1].position()).norm();
+      }
+      ASSERT_LE(length, tree.node(id).cost + 1e-9) << "trial " << trial << " node " << id;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000u);
+}
+
 // The clearance cost (PlannerParams::clearance_cost): round the wall and
 // the box the plans keep more room with it than without (8 seeds), the cost
 // is part of the map part of edge costs that the invariants recompute, and
