@@ -29,7 +29,11 @@ unjudgeable: the datagrams of the last 0.1 s before each silence, whose
 successor or original may be refused as stale after it. The two ends stop one
 after the other, and each takes its figures as it stops: the datagrams of the
 last 50 ms may reach the relay and not the receiver's figures, so the first
-two rules hold within that (10 states, 15 commands).
+two rules hold within that (10 states, 15 commands). On a loaded machine the
+end that stops last may go on sending for longer: what the relay forwards to
+an end that has stopped reaches no socket, and the kernel counts it (Udp
+NoPorts, machine-wide, --closed-port: the delta over the soak). The rules on
+what reached the receiver (received, refused by checksum) allow that many more.
 """
 import argparse
 import json
@@ -48,6 +52,8 @@ def main():
     ap.add_argument("--serve-status", type=int, required=True)
     ap.add_argument("--robot-status", type=int, required=True)
     ap.add_argument("--authenticated", type=int, required=True)
+    ap.add_argument("--closed-port", type=int, default=0,
+                    help="datagrams the kernel got for closed ports during the soak")
     a = ap.parse_args()
     serve = json.load(open(a.serve))
     robot = json.load(open(a.robot))
@@ -70,7 +76,8 @@ def main():
         refused = receiver["refused"]
         check(0 <= relay["received"] - sender["sent"] <= tail,
               f"{name}: sent {sender['sent']}, relayed {relay['received']}")
-        check(0 <= relay["forwarded"] - receiver["received"] <= tail,
+        closed = max(a.closed_port, 0)
+        check(0 <= relay["forwarded"] - receiver["received"] <= tail + closed,
               f"{name}: received {receiver['received']}, forwarded {relay['forwarded']}")
         total = receiver["accepted"] + receiver["refused_total"] + receiver["unconfirmed"]
         check(total == receiver["received"],
@@ -84,7 +91,7 @@ def main():
               f"{name}: {receiver['unconfirmed']} unconfirmed > {handshakes} "
               f"({silences + 1} handshakes of at most 0.5 s)")
         # A corrupted datagram that a restarted end dropped undecoded counts as stale.
-        check(0 <= relay["corrupted"] - refused["checksum"] <= 1 + refused["stale"],
+        check(0 <= relay["corrupted"] - refused["checksum"] <= 1 + refused["stale"] + closed,
               f"{name}: {refused['checksum']} refused by checksum != {relay['corrupted']} corrupted")
         for cause in TAMPERING:
             check(refused[cause] == 0, f"{name}: {refused[cause]} refused as {cause}")
@@ -138,6 +145,7 @@ def main():
         "collisions": robot["collisions"],
         "reactive_missed_deadlines": serve["reactive_missed_deadlines"],
         "reactive_late_stops": serve["reactive_late_stops"],
+        "closed_port": a.closed_port,
         "accounted": not problems,
     }
     print(json.dumps(line, separators=(",", ":")))

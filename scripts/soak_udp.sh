@@ -74,6 +74,10 @@ if [[ $plain -eq 0 ]]; then
   key_args=(--key-file "$work/link.key")
 fi
 
+# Datagrams the kernel got for a port nobody listened on (Udp NoPorts): what
+# the relay forwards to an end that has already stopped (or not yet bound).
+no_ports() { awk '/^Udp: [0-9]/ { print $3 }' /proc/net/snmp 2> /dev/null || echo 0; }
+no_ports_before=$(no_ports)
 "$chaos" --serve-side 127.0.0.1:$chaos_serve --serve 127.0.0.1:$serve_port \
   --robot-side 127.0.0.1:$chaos_robot --robot 127.0.0.1:$robot_port --seed "$seed" \
   --report "$work/chaos.json" 2> "$work/chaos.err" &
@@ -122,6 +126,8 @@ for f in serve/summary.json robot/summary.json chaos.json; do
     exit 1
   fi
 done
+no_ports_after=$(no_ports)
 python3 "$root/scripts/soak_report.py" "$work/serve/summary.json" "$work/robot/summary.json" \
   "$work/chaos.json" --wall "$(python3 -c "print($end - $start)")" --serve-status "$serve_status" \
+  --closed-port $((no_ports_after - no_ports_before)) \
   --robot-status "$robot_status" --authenticated $((1 - plain))
