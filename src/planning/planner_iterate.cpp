@@ -68,16 +68,13 @@ std::optional<double> ClfRrtStar::informed_bound() const noexcept {
   return c;
 }
 
-std::optional<Vec2> ClfRrtStar::informed_sample() {
-  const std::optional<double> bound = informed_bound();
-  if (!bound) return std::nullopt;
+std::optional<Vec2> ClfRrtStar::informed_sample(double c) {
   // The ellipse with foci root and goal and major axis c: a path that reaches
   // the goal disc at cost below the best passes only points x with
   // |x - root| + |x - goal| <= cost + goal_tolerance (a cost is at least the
   // length walked). Uniform in it: a uniform point of the unit disc, scaled
   // by the half axes and turned to the foci's bearing.
   const Vec2 root = tree_.node(0).pose.position();
-  const double c = *bound;
   const Vec2 d = goal_ - root;
   const double focal = d.norm();
   if (!(c > focal)) return std::nullopt;
@@ -105,7 +102,7 @@ Vec2 ClfRrtStar::sample() {
   const auto informed_or = [&](Vec2 q) {
     const std::optional<double> bound = informed_bound();
     if (!bound || (q - root).norm() + (q - goal_).norm() <= *bound) return q;
-    return informed_sample().value_or(q);
+    return informed_sample(*bound).value_or(q);
   };
   const double u = rng_.uniform01();
   Vec2 p;

@@ -42,8 +42,8 @@ struct PlannerParams {
   /// predicted ways; without them, this share is uniform.
   double mover_probability{0.1};
   double sector_half_angle{kPi / 4};
-  /// Once a path exists, uniform and sector samples that could not lie on a
-  /// cheaper one are drawn again from the informed set (Gammell, Srinivasa
+  /// Once a path exists, Gaussian, sector and uniform samples that could not
+  /// lie on a cheaper one are drawn again from the informed set (Gammell, Srinivasa
   /// and Barfoot, IROS 2014): with the arc_length metric a path costs at
   /// least its length, so a point whose distances to the root and the goal
   /// sum to more than the best cost plus goal_tolerance is on no better path.
@@ -156,10 +156,11 @@ struct PlannerParams {
              "to at most 1)");
     v.number("sector_half_angle", p.sector_half_angle, "rad", open_closed(0, kPi),
              "half-angle of that sector around the start-goal bearing");
-    v.boolean("informed_sampling", p.informed_sampling,
-              "once a path exists, uniform and sector samples outside the ellipse of points "
-              "that could lie on a cheaper one are drawn again inside it (Informed RRT*; "
-              "arc_length metric only)");
+    v.boolean(
+        "informed_sampling", p.informed_sampling,
+        "once a path exists, Gaussian, sector and uniform samples outside the ellipse of points "
+        "that could lie on a cheaper one are drawn again inside it (Informed RRT*; "
+        "arc_length metric only)");
     v.number("route_probability", p.route_probability, "1", closed(0, 1),
              "probability of a sample near the global layer's way through the local map "
              "(without one: in the sector)");

@@ -279,11 +279,11 @@ class ClfRrtStar {
   void start_tree(const Pose2& start, Vec2 goal, std::uint64_t seed);
   void iterate();
   Vec2 sample();
-  /// A point drawn uniformly from the informed set of the best path (the
-  /// points whose distances to the root and the goal sum to at most its cost
-  /// plus goal_tolerance) inside the local map; nothing without a best path,
-  /// with the lyapunov metric, or when 16 draws all fall outside the map.
-  [[nodiscard]] std::optional<Vec2> informed_sample();
+  /// A point drawn uniformly from the informed set of bound @p c (the points
+  /// whose distances to the root and the goal sum to at most c, from
+  /// informed_bound()) inside the local map; nothing when c does not exceed
+  /// the root-goal distance or when 16 draws all fall outside the map.
+  [[nodiscard]] std::optional<Vec2> informed_sample(double c);
   /// The informed set's bound (best cost + goal_tolerance), when informed
   /// sampling applies: on, a path found, the arc_length metric (whose costs
   /// are at least the length walked, lateral_weight >= 1 and k_t T >= 0).
